@@ -1,0 +1,189 @@
+"""MJCF builder: the PR2 scene (`assets/pr2/scene.xml`) plus a door built from a `DoorSpec`.
+
+Collision bits (a pair collides when `contype_a & conaffinity_b` or the reverse is non-zero):
+
+=================  =======  ===========  ==========================================
+geom               contype  conaffinity  touches
+=================  =======  ===========  ==========================================
+robot primitives   2        1            environment only (no self-contacts)
+wall, frame, leaf  1        0            the robot
+handle lever       1        0            the robot
+strike lip         1        4            the robot and the bolt
+latch bolt         4        0            the strike lip only
+floor, visuals     0        0            nothing
+=================  =======  ===========  ==========================================
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from dooropen.door import DoorGeometry, DoorSpec
+from dooropen.resources import assets_dir
+
+import mujoco  # isort: skip  (only this layer imports mujoco)
+
+__all__ = ["ENV_PREFIXES", "add_door", "build_door_spec", "build_scene_spec", "look_at_xyaxes"]
+
+BOX = mujoco.mjtGeom.mjGEOM_BOX
+ENV_PREFIXES = {"wall": "wall_", "frame": "frame_", "leaf": "door_leaf", "handle": "door_lever"}
+WALL_HEIGHT = 2.6
+
+
+def _box(body: mujoco.MjsBody, name: str, lo, hi, rgba, contype=1, conaffinity=0, **kw):
+    lo, hi = np.asarray(lo, float), np.asarray(hi, float)
+    return body.add_geom(
+        name=name, type=BOX, pos=(lo + hi) / 2, size=(hi - lo) / 2, rgba=rgba,
+        contype=contype, conaffinity=conaffinity, **kw,
+    )
+
+
+def look_at_xyaxes(eye, target, up=(0.0, 0.0, 1.0)) -> list[float]:
+    """MJCF `xyaxes` of a camera at `eye` looking at `target` (camera looks along -z)."""
+    eye, target, up = (np.asarray(v, float) for v in (eye, target, up))
+    fwd = target - eye
+    fwd /= np.linalg.norm(fwd)
+    x = np.cross(fwd, up)
+    x /= np.linalg.norm(x)
+    y = np.cross(x, fwd)
+    return [*x, *y]
+
+
+def _wall(world: mujoco.MjsBody, door: DoorSpec) -> None:
+    t = door.wall_thickness / 2
+    hw, f, L, h = door.width / 2, DoorGeometry.FRAME_WIDTH, door.wall_half_length, door.height
+    wall = [0.82, 0.80, 0.74, 1]
+    frame = [0.45, 0.42, 0.40, 1]
+    _box(world, "wall_left", [-t, hw + f, 0], [t, L, WALL_HEIGHT], wall)
+    _box(world, "wall_right", [-t, -L, 0], [t, -hw - f, WALL_HEIGHT], wall)
+    _box(world, "wall_top", [-t, -hw - f, h + f], [t, hw + f, WALL_HEIGHT], wall)
+    _box(world, "frame_jamb_left", [-t - 0.005, hw, 0], [t + 0.005, hw + f, h + f], frame)
+    _box(world, "frame_jamb_right", [-t - 0.005, -hw - f, 0], [t + 0.005, -hw, h + f], frame)
+    _box(world, "frame_header", [-t - 0.005, -hw, h], [t + 0.005, hw, h + f], frame)
+
+
+def _bolt_vertices(g: DoorGeometry) -> np.ndarray:
+    """A convex bolt: flat on the opening side (it holds), bevelled on the closing side."""
+    hx, hz, inner, bevel = 0.006, 0.012, 0.02, 0.008
+    t = g.BOLT_THROW
+    profile = [(-inner, -hx), (-inner, hx), (t, hx), (t - bevel, -hx)]  # (s, x_open)
+    verts = [(g.sx * xo, g.sy * s, z) for s, xo in profile for z in (-hz, hz)]
+    return np.array(verts, float)
+
+
+def _latch(spec: mujoco.MjSpec, world: mujoco.MjsBody, leaf: mujoco.MjsBody, g: DoorGeometry) -> None:
+    door = g.spec
+    bolt = leaf.add_body(name="door_bolt", pos=g.bolt_pos)
+    if door.latch == "locked":
+        brange = [-0.0003, 0.0]
+    elif door.latch == "unlatched":
+        brange = [-0.02, -(g.BOLT_THROW - g.GAP + 0.002)]
+    else:
+        brange = [-0.02, 0.0]
+    bolt.add_joint(
+        name="door_bolt", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=g.bolt_axis, range=brange,
+        stiffness=[300.0, 0, 0], springref=0.005, damping=[2.0, 0, 0], armature=0.01,
+    )
+    spec.add_mesh(name="door_bolt_mesh", uservert=_bolt_vertices(g).flatten())
+    bolt.add_geom(
+        name="door_bolt", type=mujoco.mjtGeom.mjGEOM_MESH, meshname="door_bolt_mesh",
+        contype=4, conaffinity=0, condim=1, mass=0.05, rgba=[0.75, 0.75, 0.78, 1],
+    )
+    # Strike lip in the latch-side jamb, on the opening side of the extended bolt.
+    hx, c, lip_t = 0.006, g.BOLT_CLEARANCE, 0.01
+    xo0 = g.sx * g.bolt_pos[0] + hx + c
+    x_a, x_b = sorted((g.sx * xo0, g.sx * (xo0 + lip_t)))
+    s_a, s_b = door.width, door.width + g.STRIKE_DEPTH
+    y_a, y_b = sorted((g.sy * s_a, g.sy * s_b))
+    z = g.bolt_pos[2]
+    lo = np.array([x_a, y_a, z - 0.02]) + g.hinge_pos
+    hi = np.array([x_b, y_b, z + 0.02]) + g.hinge_pos
+    _box(world, "frame_strike", lo, hi, [0.7, 0.7, 0.72, 1], contype=1, conaffinity=4, condim=1)
+    # One-sided coupling: bolt + k * handle <= 0, so turning the handle pulls the bolt back
+    # while the bevel can still push the bolt in on its own when the door closes.
+    tendon = spec.add_tendon(name="door_latch", limited=mujoco.mjtLimited.mjLIMITED_TRUE,
+                             range=[-1.0, 0.0], solref_limit=[0.004, 1.0])
+    tendon.wrap_joint("door_bolt", 1.0)
+    tendon.wrap_joint("door_handle", g.bolt_per_rad)
+
+
+def _handle(leaf: mujoco.MjsBody, g: DoorGeometry) -> None:
+    door = g.spec
+    quat = np.zeros(4)
+    mujoco.mju_mat2Quat(quat, g.R_leaf_handle.flatten())
+    handle = leaf.add_body(name="door_handle", pos=g.handle_pos, quat=quat)
+    stop = 0.01 if door.latch == "locked" else door.handle_stop
+    handle.add_joint(
+        name="door_handle", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[1, 0, 0], range=[0.0, stop],
+        stiffness=[door.handle_spring, 0, 0], springref=-0.3, damping=[0.05, 0, 0],
+        armature=0.002, solref_limit=[0.004, 1.0],
+    )
+    metal = [0.78, 0.78, 0.80, 1]
+    to_face = g.sy * door.handle_standoff  # the leaf's face along the handle's x axis
+    handle.add_geom(
+        name="door_lever_spindle", type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+        fromto=[0, 0, 0, to_face, 0, 0], size=[0.009, 0, 0], rgba=metal, mass=0.1,
+    )
+    handle.add_geom(
+        name="door_lever", type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+        fromto=[0, 0, 0, 0, door.lever_length, 0], size=[0.011, 0, 0], rgba=metal, mass=0.2,
+        friction=[1.0, 0.005, 0.0001],
+    )
+    leaf.add_geom(
+        name="door_rose", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+        pos=[g.robot_face_x - 0.004, g.handle_pos[1], g.handle_pos[2]],
+        quat=[np.sqrt(0.5), 0, np.sqrt(0.5), 0], size=[0.03, 0.004, 0],
+        rgba=metal, contype=1, conaffinity=0, mass=0.01,
+    )
+
+
+def add_door(spec: mujoco.MjSpec, door: DoorSpec) -> None:
+    """Add the wall, door frame, leaf, handle and latch of `door` to `spec`'s world."""
+    g = door.geometry
+    world = spec.worldbody
+    _wall(world, door)
+    leaf = world.add_body(name="door_leaf", pos=g.hinge_pos)
+    leaf.add_joint(
+        name="door_hinge", type=mujoco.mjtJoint.mjJNT_HINGE, axis=g.hinge_axis,
+        range=[0.0, door.max_open_angle], damping=[door.hinge_damping, 0, 0],
+        frictionloss=door.hinge_friction, stiffness=[door.closing_spring, 0, 0],
+        springref=-0.05 if door.closing_spring > 0 else 0.0, armature=0.05,
+        solref_limit=[0.004, 1.0],
+    )
+    lo = np.array([g.leaf_x[0], g.leaf_y[0], g.leaf_z[0]])
+    hi = np.array([g.leaf_x[1], g.leaf_y[1], g.leaf_z[1]])
+    _box(leaf, "door_leaf", lo, hi, [0.62, 0.45, 0.30, 1], mass=door.leaf_mass)
+    # The marker the detector "sees" (visual only).
+    mk = g.marker_pos.copy()
+    mk[0] = g.robot_face_x - 0.0005
+    _box(leaf, "door_marker", mk - [0.0005, 0.06, 0.06], mk + [0.0005, 0.06, 0.06],
+         [0.05, 0.05, 0.05, 1], contype=0, conaffinity=0)
+    _handle(leaf, g)
+    _latch(spec, world, leaf, g)
+
+
+def build_door_spec(door: DoorSpec) -> mujoco.MjSpec:
+    """A model of the door and its wall alone (no robot)."""
+    spec = mujoco.MjSpec()
+    spec.compiler.degree = False
+    spec.modelname = f"door_{door.hinge}_{door.opening}_{door.latch}"
+    spec.worldbody.add_light(pos=[-2.0, 0.0, 3.0], dir=[0.5, 0.0, -1.0])
+    add_door(spec, door)
+    return spec
+
+
+def build_scene_spec(door: DoorSpec) -> mujoco.MjSpec:
+    """The PR2 scene (floor, lights) with `door` added: the world a `MuJoCoBackend` runs."""
+    spec = mujoco.MjSpec.from_file(str(assets_dir() / "pr2" / "scene.xml"))
+    spec.compiler.degree = False
+    spec.modelname = f"pr2_door_{door.hinge}_{door.opening}_{door.latch}"
+    add_door(spec, door)
+    world = spec.worldbody
+    for name, eye, target in (
+        ("overview", [-2.6, -1.9, 2.3], [0.1, 0.0, 0.8]),
+        ("side", [-1.0, -3.2, 1.6], [-0.2, 0.0, 0.9]),
+        ("top", [-0.6, 0.0, 5.0], [-0.6, 0.0, 0.0]),
+    ):
+        up = (1.0, 0.0, 0.0) if name == "top" else (0.0, 0.0, 1.0)
+        world.add_camera(name=name, pos=eye, xyaxes=look_at_xyaxes(eye, target, up), fovy=55)
+    return spec

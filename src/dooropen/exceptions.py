@@ -1,0 +1,39 @@
+"""Exception hierarchy of dooropen.
+
+Every failure has its own class; messages name the valid alternatives where there are any.
+"""
+
+from __future__ import annotations
+
+
+class DoorOpenError(Exception):
+    """Base class of every error raised by dooropen."""
+
+
+class InvalidSpecError(DoorOpenError, ValueError):
+    """A value object (door spec, description, option) was built from invalid values.
+
+    Attributes:
+        problems: Every problem found, one specific message each.
+    """
+
+    def __init__(self, problems: list[str] | tuple[str, ...]) -> None:
+        self.problems: tuple[str, ...] = tuple(problems)
+        super().__init__("; ".join(self.problems))
+
+
+class BackendError(DoorOpenError):
+    """The simulation backend was asked for something it cannot do."""
+
+
+class UnknownNameError(BackendError, KeyError):
+    """A joint, body, camera or group name is not known; the message lists the known ones."""
+
+    def __init__(self, kind: str, name: str, known: list[str] | tuple[str, ...]) -> None:
+        self.kind = kind
+        self.name = name
+        self.known = tuple(known)
+        super().__init__(f"unknown {kind} {name!r}; available: {sorted(self.known)}")
+
+    def __str__(self) -> str:  # KeyError would quote the whole message otherwise
+        return str(self.args[0])

@@ -118,14 +118,42 @@ def _aabb(points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return (lo + hi) / 2, (hi - lo) / 2, np.eye(3)
 
 
+PAD_THICKNESS = 0.012  # depth of the fingertip pad box behind its contact face [m]
+
+
+def _fingertip_pad(model, data, body: str, pts: np.ndarray):
+    """A box over the inner (contact) face of a fingertip, `PAD_THICKNESS` deep.
+
+    The inner side is the one facing the tool frame between the fingers.
+    """
+    side = body[0]
+    bid = model.body(body).id
+    tool = model.body(f"{side}_gripper_tool_frame").id
+    R = data.xmat[bid].reshape(3, 3)
+    tool_in_tip = R.T @ (data.xpos[tool] - data.xpos[bid])
+    if tool_in_tip[1] < pts[:, 1].mean():
+        face = pts[:, 1].min()
+        band = pts[pts[:, 1] < face + PAD_THICKNESS]
+        lo = np.array([band[:, 0].min(), face, band[:, 2].min()])
+        hi = np.array([band[:, 0].max(), face + PAD_THICKNESS, band[:, 2].max()])
+    else:
+        face = pts[:, 1].max()
+        band = pts[pts[:, 1] > face - PAD_THICKNESS]
+        lo = np.array([band[:, 0].min(), face - PAD_THICKNESS, band[:, 2].min()])
+        hi = np.array([band[:, 0].max(), face, band[:, 2].max()])
+    return (lo + hi) / 2, (hi - lo) / 2, np.eye(3)
+
+
 def collision_primitives(spec: mujoco.MjSpec) -> None:
     """Step 3: fit a box to each URDF collision mesh; meshes become visual only.
 
-    Links aligned with their mesh (base, torso, palm, shoulder) get the axis-aligned box; the
-    slanted finger links and the long arm links get the PCA-oriented box.
+    Each link gets the tighter (smaller volume) of its axis-aligned and its PCA-oriented box;
+    a fingertip gets a box over its contact pad (see `_fingertip_pad`).
     """
     _name_geoms(spec)
     model = spec.compile()
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)  # qpos0: fingers closed, tips touching
     new: list[tuple[str, str, np.ndarray, np.ndarray, np.ndarray]] = []
     for g in list(spec.geoms):
         gid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, g.name)
@@ -140,14 +168,23 @@ def collision_primitives(spec: mujoco.MjSpec) -> None:
             R_bg = np.zeros(9)
             mujoco.mju_quat2Mat(R_bg, model.geom_quat[gid])
             pts = verts @ R_bg.reshape(3, 3).T + model.geom_pos[gid]
-            fit = _obb if re.search(r"finger|upper_arm_link|forearm_link", body) else _aabb
-            centre, half, R = fit(pts)
+            if "finger_tip" in body:
+                centre, half, R = _fingertip_pad(model, data, body, pts)
+            else:
+                # The tighter of the axis-aligned and the PCA-oriented box.
+                centre, half, R = min(_aabb(pts), _obb(pts), key=lambda f: float(np.prod(f[1])))
             new.append((body, f"{body}_collision", centre, half, R))
         spec.delete(g)
     for body_name, name, centre, half, R in new:
         quat = np.zeros(4)
         mujoco.mju_mat2Quat(quat, R.flatten())
+        # Fingertip pads: stiff contacts that win over the other geom's parameters, so a light
+        # handle does not sink into the pad when squeezed (priority 1).
+        pad = "finger_tip" in body_name
         spec.body(body_name).add_geom(
+            priority=1 if pad else 0,
+            solref=[0.004, 1.0] if pad else [0.02, 1.0],
+            solimp=[0.95, 0.99, 0.001, 0.5, 2.0] if pad else [0.9, 0.95, 0.001, 0.5, 2.0],
             name=name,
             type=mujoco.mjtGeom.mjGEOM_BOX,
             size=np.maximum(half, 0.002),
@@ -178,8 +215,8 @@ def planar_base(spec: mujoco.MjSpec) -> None:
     base.add_joint(name="base_y", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, 1, 0])
     base.add_joint(name="base_yaw", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1])
     # Velocity servos in the world frame (the backend rotates base_footprint commands by yaw).
-    for jname, kv, force in (("base_x", 3000.0, 800.0), ("base_y", 3000.0, 800.0),
-                             ("base_yaw", 800.0, 400.0)):
+    for jname, kv, force in (("base_x", 10000.0, 1000.0), ("base_y", 10000.0, 1000.0),
+                             ("base_yaw", 2000.0, 500.0)):
         a = spec.add_actuator(name=jname, target=jname, trntype=mujoco.mjtTrn.mjTRN_JOINT)
         a.set_to_velocity(kv=kv)
         a.ctrlrange = [-2.0, 2.0]
@@ -253,6 +290,8 @@ def srdf_tuck(pr2_dir: Path) -> dict[str, float]:
     return out
 
 
+GRIPPER_OPEN = 0.33  # finger angle of the keyframes [rad]
+
 HOME = {
     "torso_lift_joint": 0.15,
     "l_shoulder_pan_joint": 0.3, "l_shoulder_lift_joint": 0.0, "l_upper_arm_roll_joint": 0.0,
@@ -272,6 +311,9 @@ def keyframes(spec: mujoco.MjSpec, pr2_dir: Path) -> None:
         ctrl = np.zeros(model.nu)
         for jname, v in pose.items():
             qpos[model.joint(jname).qposadr[0]] = v
+        for side in "lr":  # grippers open (about 55 mm)
+            for f in ("l_finger", "r_finger", "l_finger_tip", "r_finger_tip"):
+                qpos[model.joint(f"{side}_gripper_{f}_joint").qposadr[0]] = GRIPPER_OPEN
         for i in range(model.nu):
             if model.actuator_trntype[i] == mujoco.mjtTrn.mjTRN_JOINT and model.actuator_gaintype[
                 i
@@ -279,6 +321,8 @@ def keyframes(spec: mujoco.MjSpec, pr2_dir: Path) -> None:
                 jid = model.actuator_trnid[i, 0]
                 if model.actuator_biasprm[i, 1] != 0:  # position servo
                     ctrl[i] = qpos[model.jnt_qposadr[jid]]
+            elif model.actuator_trntype[i] == mujoco.mjtTrn.mjTRN_TENDON:
+                ctrl[i] = GRIPPER_OPEN
         spec.add_key(name=name, qpos=qpos, ctrl=ctrl)
 
 
@@ -308,6 +352,9 @@ def build(out: Path) -> Path:
     gravity_compensation(spec)
     spec.option.timestep = 0.002
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    # Stiff friction for holding a handle: elliptic cones with a high impedance ratio.
+    spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    spec.option.impratio = 10.0
     keyframes(spec, pr2_dir)
     renames = relocate_meshes(spec, out)
     xml = spec.to_xml()

@@ -2,7 +2,7 @@
 <mujoco model="pr2">
   <compiler meshdir="assets" angle="radian"/>
 
-  <option integrator="implicitfast"/>
+  <option impratio="10" integrator="implicitfast" cone="elliptic"/>
 
   <size nkey="2"/>
 
@@ -201,7 +201,7 @@
                       <body name="r_forearm_link" gravcomp="1">
                         <inertial pos="0.18791 -0.00017 -0.00912" quat="-0.000586585 0.726286 -0.0039687 0.687381" mass="2.57968" diaginertia="0.0166326 0.0150775 0.00360892"/>
                         <geom name="r_forearm_link_urdf0" pos="-1.63758e-15 -1.01644e-19 3.07913e-17" quat="1 0 0 0" type="mesh" contype="0" conaffinity="0" group="2" rgba="0.7 0.7 0.7 1" density="0" mesh="forearm"/>
-                        <geom name="r_forearm_link_collision" size="0.132219 0.060207 0.0608123" pos="0.224641 0.000370754 0.00117493" quat="-0.00267597 0.0248464 0.012567 0.999609" type="box" contype="2" group="3" rgba="0.9 0.4 0.2 0.5"/>
+                        <geom name="r_forearm_link_collision" size="0.131314 0.0597965 0.0599003" pos="0.225858 0.000191907 0.00598748" type="box" contype="2" group="3" rgba="0.9 0.4 0.2 0.5"/>
                         <body name="r_wrist_flex_link" pos="0.321 0 0" gravcomp="1">
                           <inertial pos="-0.00157 0 -0.00075" quat="0.695976 0.696411 -0.12356 0.123942" mass="0.61402" diaginertia="0.000652771 0.000643391 0.000198244"/>
                           <joint name="r_wrist_flex_joint" range="-2.094 0" actuatorfrcrange="-10 10" armature="0.01" damping="0.1" axis="0 1 0"/>
@@ -226,24 +226,24 @@
                                 <inertial pos="0.03598 0.0173 -0.00164" quat="0.57444 0.429111 0.518782 0.465562" mass="0.17126" diaginertia="0.00019774 0.000181336 7.66239e-05"/>
                                 <joint name="r_gripper_l_finger_joint" range="0 0.548" actuatorfrcrange="-1000 1000" armature="0.002" damping="0.02"/>
                                 <geom name="r_gripper_l_finger_link_urdf0" quat="1 0 0 0" type="mesh" contype="0" conaffinity="0" group="2" rgba="0.7 0.7 0.7 1" density="0" mesh="l_finger"/>
-                                <geom name="r_gripper_l_finger_link_collision" size="0.0524901 0.0293507 0.0316389" pos="0.0427481 0.0106164 -0.0015335" quat="0.073229 0.124279 0.690582 0.708723" type="box" contype="2" group="3" rgba="0.9 0.4 0.2 0.5"/>
+                                <geom name="r_gripper_l_finger_link_collision" size="0.0520279 0.0271807 0.0275499" pos="0.043091 0.0184247 -4.80885e-05" type="box" contype="2" group="3" rgba="0.9 0.4 0.2 0.5"/>
                                 <body name="r_gripper_l_finger_tip_link" pos="0.09137 0.00495 0" gravcomp="1">
                                   <inertial pos="0.00423 0.00284 0" quat="0.249588 0.661594 -0.249588 0.661594" mass="0.04419" diaginertia="1.54177e-05 1.50049e-05 3.23624e-06"/>
                                   <joint name="r_gripper_l_finger_tip_joint" range="0 0.548" actuatorfrcrange="-1000 1000" armature="0.001" damping="0.01" axis="0 0 -1"/>
                                   <geom name="r_gripper_l_finger_tip_link_urdf0" quat="1 0 0 0" type="mesh" contype="0" conaffinity="0" group="2" rgba="0 0.8 0 1" density="0" mesh="l_finger_tip"/>
-                                  <geom name="r_gripper_l_finger_tip_link_collision" size="0.0333419 0.0116386 0.0151676" pos="0.000232936 9.55402e-05 0.000280656" quat="0.690347 -0.653806 0.213476 -0.224469" type="box" contype="2" group="3" rgba="0.9 0.4 0.2 0.5"/>
+                                  <geom name="r_gripper_l_finger_tip_link_collision" size="0.0177555 0.006 0.0112188" pos="0.0132516 -0.00982123 2.05114e-05" type="box" contype="2" group="3" priority="1" solref="0.004" solimp="0.95 0.99" rgba="0.9 0.4 0.2 0.5"/>
                                 </body>
                               </body>
                               <body name="r_gripper_r_finger_link" pos="0.07691 -0.01 0" gravcomp="1">
                                 <inertial pos="0.03576 -0.01736 -0.00095" quat="0.474684 0.510909 0.446353 0.560727" mass="0.17389" diaginertia="0.000198903 0.00018134 7.66847e-05"/>
                                 <joint name="r_gripper_r_finger_joint" range="0 0.548" actuatorfrcrange="-1000 1000" armature="0.002" damping="0.02" axis="0 0 -1"/>
                                 <geom name="r_gripper_r_finger_link_urdf0" quat="0 1 0 0" type="mesh" contype="0" conaffinity="0" group="2" rgba="0.7 0.7 0.7 1" density="0" mesh="l_finger"/>
-                                <geom name="r_gripper_r_finger_link_collision" size="0.0524901 0.0293507 0.0316389" pos="0.0427481 -0.0106164 0.0015335" quat="0.124279 -0.073229 0.708723 -0.690582" type="box" contype="2" group="3" rgba="0.9 0.4 0.2 0.5"/>
+                                <geom name="r_gripper_r_finger_link_collision" size="0.0520279 0.0271807 0.0275499" pos="0.043091 -0.0184247 4.80885e-05" type="box" contype="2" group="3" rgba="0.9 0.4 0.2 0.5"/>
                                 <body name="r_gripper_r_finger_tip_link" pos="0.09137 -0.00495 0" gravcomp="1">
                                   <inertial pos="0.00423 -0.00284 0" quat="-0.249588 0.661594 0.249588 0.661594" mass="0.04419" diaginertia="1.54177e-05 1.50049e-05 3.23624e-06"/>
                                   <joint name="r_gripper_r_finger_tip_joint" range="0 0.548" actuatorfrcrange="-1000 1000" armature="0.001" damping="0.01"/>
                                   <geom name="r_gripper_r_finger_tip_link_urdf0" quat="0 1 0 0" type="mesh" contype="0" conaffinity="0" group="2" rgba="0 0.8 0 1" density="0" mesh="l_finger_tip"/>
-                                  <geom name="r_gripper_r_finger_tip_link_collision" size="0.0333419 0.0116386 0.0151676" pos="0.000232936 -9.55402e-05 -0.000280656" quat="0.653806 0.690347 0.224469 0.213476" type="box" contype="2" group="3" rgba="0.9 0.4 0.2 0.5"/>
+                                  <geom name="r_gripper_r_finger_tip_link_collision" size="0.0177555 0.006 0.0112188" pos="0.0132516 0.00982123 -2.05114e-05" type="box" contype="2" group="3" priority="1" solref="0.004" solimp="0.95 0.99" rgba="0.9 0.4 0.2 0.5"/>
                                   <body name="r_gripper_l_finger_tip_frame" gravcomp="1"/>
                                 </body>
                               </body>
@@ -300,7 +300,7 @@
                       <body name="l_forearm_link" gravcomp="1">
                         <inertial pos="0.18791 -0.00017 -0.00912" quat="-0.000586585 0.726286 -0.0039687 0.687381" mass="2.57968" diaginertia="0.0166326 0.0150775 0.00360892"/>
                         <geom name="l_forearm_link_urdf0" pos="-1.63758e-15 -1.01644e-19 3.07913e-17" quat="1 0 0 0" type="mesh" contype="0" conaffinity="0" group="2" rgba="0.7 0.7 0.7 1" density="0" mesh="forearm"/>
-                        <geom name="l_forearm_link_collision" size="0.132219 0.060207 0.0608123" pos="0.224641 0.000370754 0.00117493" quat="-0.00267597 0.0248464 0.012567 0.999609" type="box" contype="2" group="3" rgba="0.9 0.4 0.2 0.5"/>
+                        <geom name="l_forearm_link_collision" size="0.131314 0.0597965 0.0599003" pos="0.225858 0.000191907 0.00598748" type="box" contype="2" group="3" rgba="0.9 0.4 0.2 0.5"/>
                         <body name="l_wrist_flex_link" pos="0.321 0 0" gravcomp="1">
                           <inertial pos="-0.00157 0 -0.00075" quat="0.695976 0.696411 -0.12356 0.123942" mass="0.61402" diaginertia="0.000652771 0.000643391 0.000198244"/>
                           <joint name="l_wrist_flex_joint" range="-2.094 0" actuatorfrcrange="-10 10" armature="0.01" damping="0.1" axis="0 1 0"/>
@@ -325,24 +325,24 @@
                                 <inertial pos="0.03598 0.0173 -0.00164" quat="0.57444 0.429111 0.518782 0.465562" mass="0.17126" diaginertia="0.00019774 0.000181336 7.66239e-05"/>
                                 <joint name="l_gripper_l_finger_joint" range="0 0.548" actuatorfrcrange="-1000 1000" armature="0.002" damping="0.02"/>
                                 <geom name="l_gripper_l_finger_link_urdf0" quat="1 0 0 0" type="mesh" contype="0" conaffinity="0" group="2" rgba="0.7 0.7 0.7 1" density="0" mesh="l_finger"/>
-                                <geom name="l_gripper_l_finger_link_collision" size="0.0524901 0.0293507 0.0316389" pos="0.0427481 0.0106164 -0.0015335" quat="0.073229 0.124279 0.690582 0.708723" type="box" contype="2" group="3" rgba="0.9 0.4 0.2 0.5"/>
+                                <geom name="l_gripper_l_finger_link_collision" size="0.0520279 0.0271807 0.0275499" pos="0.043091 0.0184247 -4.80885e-05" type="box" contype="2" group="3" rgba="0.9 0.4 0.2 0.5"/>
                                 <body name="l_gripper_l_finger_tip_link" pos="0.09137 0.00495 0" gravcomp="1">
                                   <inertial pos="0.00423 0.00284 0" quat="0.249588 0.661594 -0.249588 0.661594" mass="0.04419" diaginertia="1.54177e-05 1.50049e-05 3.23624e-06"/>
                                   <joint name="l_gripper_l_finger_tip_joint" range="0 0.548" actuatorfrcrange="-1000 1000" armature="0.001" damping="0.01" axis="0 0 -1"/>
                                   <geom name="l_gripper_l_finger_tip_link_urdf0" quat="1 0 0 0" type="mesh" contype="0" conaffinity="0" group="2" rgba="0 0.8 0 1" density="0" mesh="l_finger_tip"/>
-                                  <geom name="l_gripper_l_finger_tip_link_collision" size="0.0333419 0.0116386 0.0151676" pos="0.000232936 9.55402e-05 0.000280656" quat="0.690347 -0.653806 0.213476 -0.224469" type="box" contype="2" group="3" rgba="0.9 0.4 0.2 0.5"/>
+                                  <geom name="l_gripper_l_finger_tip_link_collision" size="0.0177555 0.006 0.0112188" pos="0.0132516 -0.00982123 2.05114e-05" type="box" contype="2" group="3" priority="1" solref="0.004" solimp="0.95 0.99" rgba="0.9 0.4 0.2 0.5"/>
                                 </body>
                               </body>
                               <body name="l_gripper_r_finger_link" pos="0.07691 -0.01 0" gravcomp="1">
                                 <inertial pos="0.03576 -0.01736 -0.00095" quat="0.474684 0.510909 0.446353 0.560727" mass="0.17389" diaginertia="0.000198903 0.00018134 7.66847e-05"/>
                                 <joint name="l_gripper_r_finger_joint" range="0 0.548" actuatorfrcrange="-1000 1000" armature="0.002" damping="0.02" axis="0 0 -1"/>
                                 <geom name="l_gripper_r_finger_link_urdf0" quat="0 1 0 0" type="mesh" contype="0" conaffinity="0" group="2" rgba="0.7 0.7 0.7 1" density="0" mesh="l_finger"/>
-                                <geom name="l_gripper_r_finger_link_collision" size="0.0524901 0.0293507 0.0316389" pos="0.0427481 -0.0106164 0.0015335" quat="0.124279 -0.073229 0.708723 -0.690582" type="box" contype="2" group="3" rgba="0.9 0.4 0.2 0.5"/>
+                                <geom name="l_gripper_r_finger_link_collision" size="0.0520279 0.0271807 0.0275499" pos="0.043091 -0.0184247 4.80885e-05" type="box" contype="2" group="3" rgba="0.9 0.4 0.2 0.5"/>
                                 <body name="l_gripper_r_finger_tip_link" pos="0.09137 -0.00495 0" gravcomp="1">
                                   <inertial pos="0.00423 -0.00284 0" quat="-0.249588 0.661594 0.249588 0.661594" mass="0.04419" diaginertia="1.54177e-05 1.50049e-05 3.23624e-06"/>
                                   <joint name="l_gripper_r_finger_tip_joint" range="0 0.548" actuatorfrcrange="-1000 1000" armature="0.001" damping="0.01"/>
                                   <geom name="l_gripper_r_finger_tip_link_urdf0" quat="0 1 0 0" type="mesh" contype="0" conaffinity="0" group="2" rgba="0 0.8 0 1" density="0" mesh="l_finger_tip"/>
-                                  <geom name="l_gripper_r_finger_tip_link_collision" size="0.0333419 0.0116386 0.0151676" pos="0.000232936 -9.55402e-05 -0.000280656" quat="0.653806 0.690347 0.224469 0.213476" type="box" contype="2" group="3" rgba="0.9 0.4 0.2 0.5"/>
+                                  <geom name="l_gripper_r_finger_tip_link_collision" size="0.0177555 0.006 0.0112188" pos="0.0132516 0.00982123 -2.05114e-05" type="box" contype="2" group="3" priority="1" solref="0.004" solimp="0.95 0.99" rgba="0.9 0.4 0.2 0.5"/>
                                   <body name="l_gripper_l_finger_tip_frame" gravcomp="1"/>
                                 </body>
                               </body>
@@ -393,9 +393,9 @@
   </equality>
 
   <actuator>
-    <general name="base_x" joint="base_x" ctrlrange="-2 2" forcerange="-800 800" input="vel" biastype="affine" gainprm="3000" biasprm="0 0 -3000"/>
-    <general name="base_y" joint="base_y" ctrlrange="-2 2" forcerange="-800 800" input="vel" biastype="affine" gainprm="3000" biasprm="0 0 -3000"/>
-    <general name="base_yaw" joint="base_yaw" ctrlrange="-2 2" forcerange="-400 400" input="vel" biastype="affine" gainprm="800" biasprm="0 0 -800"/>
+    <general name="base_x" joint="base_x" ctrlrange="-2 2" forcerange="-1000 1000" input="vel" biastype="affine" gainprm="10000" biasprm="0 0 -10000"/>
+    <general name="base_y" joint="base_y" ctrlrange="-2 2" forcerange="-1000 1000" input="vel" biastype="affine" gainprm="10000" biasprm="0 0 -10000"/>
+    <general name="base_yaw" joint="base_yaw" ctrlrange="-2 2" forcerange="-500 500" input="vel" biastype="affine" gainprm="2000" biasprm="0 0 -2000"/>
     <general name="torso_lift" joint="torso_lift_joint" ctrlrange="0 0.31" forcerange="-10000 10000" input="pos" biastype="affine" gainprm="30000" biasprm="0 -30000 -3000"/>
     <general name="head_pan" joint="head_pan_joint" ctrlrange="-3.007 3.007" forcerange="-10 10" input="pos" biastype="affine" gainprm="50" biasprm="0 -50 -5"/>
     <general name="head_tilt" joint="head_tilt_joint" ctrlrange="-0.471238 1.39626" forcerange="-10 10" input="pos" biastype="affine" gainprm="50" biasprm="0 -50 -5"/>
@@ -426,7 +426,7 @@
   </sensor>
 
   <keyframe>
-    <key name="home" qpos="0 0 0 0.15 0 0 0 -0.3 0 0 -1.2 0 -0.6 0 0 0 0 0 0.3 0 0 -1.2 0 -0.6 0 0 0 0 0" ctrl="0 0 0 0.15 0 0 0 0.3 0 0 -1.2 0 -0.6 0 0 -0.3 0 0 -1.2 0 -0.6 0 0"/>
-    <key name="tucked" qpos="0 0 0 0 0 0 0 -0.023593 1.10728 -1.55669 -2.12441 -1.4175 -1.8417 0.21436 0 0 0 0 0.06024 1.24853 1.78907 -1.68339 -1.73434 -0.0962141 -0.0864407 0 0 0 0" ctrl="0 0 0 0 0 0 0 0.06024 1.24853 1.78907 -1.68339 -1.73434 -0.0962141 -0.0864407 0 -0.023593 1.10728 -1.55669 -2.12441 -1.4175 -1.8417 0.21436 0"/>
+    <key name="home" qpos="0 0 0 0.15 0 0 0 -0.3 0 0 -1.2 0 -0.6 0 0.33 0.33 0.33 0.33 0.3 0 0 -1.2 0 -0.6 0 0.33 0.33 0.33 0.33" ctrl="0 0 0 0.15 0 0 0 0.3 0 0 -1.2 0 -0.6 0 0.33 -0.3 0 0 -1.2 0 -0.6 0 0.33"/>
+    <key name="tucked" qpos="0 0 0 0 0 0 0 -0.023593 1.10728 -1.55669 -2.12441 -1.4175 -1.8417 0.21436 0.33 0.33 0.33 0.33 0.06024 1.24853 1.78907 -1.68339 -1.73434 -0.0962141 -0.0864407 0.33 0.33 0.33 0.33" ctrl="0 0 0 0 0 0 0 0.06024 1.24853 1.78907 -1.68339 -1.73434 -0.0962141 -0.0864407 0.33 -0.023593 1.10728 -1.55669 -2.12441 -1.4175 -1.8417 0.21436 0.33"/>
   </keyframe>
 </mujoco>

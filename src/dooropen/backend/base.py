@@ -1,0 +1,360 @@
+"""The backend interface: what a controller may command and sense, free of MuJoCo types.
+
+The shape follows dm_control's lifecycle hooks: `reset` starts an episode, `step` advances the
+simulation, and hooks registered with `add_step_hook` run before and after every physics step.
+
+Two sides, clearly apart:
+
+* the **robot side** (`set_base_velocity`, `odometry`, `joint_state`, `set_joint_targets`,
+  `set_joint_trajectory`, `set_gripper`, `gripper_state`, `set_head`, `wrist_wrench`): what a
+  real PR2 offers. Controllers use only this side.
+* the **ground-truth side** (`Backend.ground_truth`): the door's true hinge and handle angles,
+  the latch, the base's true pose, robot↔environment contacts with forces. It exists for
+  evaluation and for simulated perception (the detector adds noise); controllers must not read
+  it.
+
+All quantities are SI; poses are `pin.SE3`; the base's planar pose is (x [m], y [m], yaw [rad]).
+"""
+
+from __future__ import annotations
+
+import abc
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+import pinocchio as pin
+
+from dooropen.exceptions import InvalidSpecError
+
+__all__ = [
+    "ARM_JOINTS",
+    "Backend",
+    "Contact",
+    "DoorTruth",
+    "GripperState",
+    "GroundTruth",
+    "JointState",
+    "Odometry",
+    "OdometryNoise",
+    "Side",
+    "StepHook",
+    "Wrench",
+    "arm_joint_names",
+]
+
+Side = Literal["left", "right"]
+StepHook = Callable[["Backend"], None]
+
+ARM_JOINTS = (
+    "shoulder_pan_joint",
+    "shoulder_lift_joint",
+    "upper_arm_roll_joint",
+    "elbow_flex_joint",
+    "forearm_roll_joint",
+    "wrist_flex_joint",
+    "wrist_roll_joint",
+)
+
+
+def arm_joint_names(side: Side) -> tuple[str, ...]:
+    """The 7 joints of an arm, from shoulder to wrist (`l_...` or `r_...`)."""
+    if side not in ("left", "right"):
+        raise InvalidSpecError([f"side must be one of left, right, got {side!r}"])
+    p = side[0]
+    return tuple(f"{p}_{j}" for j in ARM_JOINTS)
+
+
+@dataclass(frozen=True)
+class Odometry:
+    """Pose and velocity of `base_footprint` in `odom_combined`.
+
+    Attributes:
+        stamp: Simulation time [s].
+        x: Position [m]. y: Position [m]. yaw: Heading [rad].
+        vx: Forward velocity in `base_footprint` [m/s]. vy: Lateral velocity [m/s].
+        wz: Yaw rate [rad/s].
+    """
+
+    stamp: float
+    x: float
+    y: float
+    yaw: float
+    vx: float
+    vy: float
+    wz: float
+
+    @property
+    def T_odom_base(self) -> pin.SE3:
+        """The pose of `base_footprint` in `odom_combined`."""
+        c, s = math.cos(self.yaw), math.sin(self.yaw)
+        R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        return pin.SE3(R, np.array([self.x, self.y, 0.0]))
+
+    @property
+    def speed(self) -> float:
+        """Planar speed [m/s]."""
+        return math.hypot(self.vx, self.vy)
+
+
+@dataclass(frozen=True)
+class OdometryNoise:
+    """Wheel-odometry error model: per-episode scale bias plus per-step slip.
+
+    The measured base-frame velocity is `v * (1 + b + e)` with a bias `b ~ N(0, scale_sigma)`
+    drawn at reset and white slip `e ~ N(0, slip_sigma)` every step, separately for the
+    translation and the rotation. Odometry integrates the measured velocity, so its error grows
+    with the distance travelled: about `scale_sigma` of it (1 σ).
+
+    Attributes:
+        scale_sigma: 1 σ of the scale bias of translation and rotation [fraction].
+        slip_sigma: 1 σ of the per-step slip [fraction].
+        seed: Seed of the noise's random generator.
+    """
+
+    scale_sigma: float = 0.01
+    slip_sigma: float = 0.05
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        problems = [
+            f"{n} must be a finite number in [0, 0.5], got {v!r}"
+            for n, v in (("scale_sigma", self.scale_sigma), ("slip_sigma", self.slip_sigma))
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and 0 <= v <= 0.5)
+        ]
+        if problems:
+            raise InvalidSpecError(problems)
+
+
+@dataclass(frozen=True)
+class JointState:
+    """Positions [rad or m], velocities and actuator efforts [N·m or N] of named joints."""
+
+    stamp: float
+    names: tuple[str, ...]
+    position: np.ndarray
+    velocity: np.ndarray
+    effort: np.ndarray
+
+    def __getitem__(self, name: str) -> float:
+        return float(self.position[self.names.index(name)])
+
+    def positions(self, names: Sequence[str]) -> np.ndarray:
+        """Positions of `names`, in that order."""
+        idx = [self.names.index(n) for n in names]
+        return self.position[idx].copy()
+
+
+@dataclass(frozen=True)
+class GripperState:
+    """What the PR2's gripper reports.
+
+    Attributes:
+        stamp: Simulation time [s].
+        side: `left` or `right`.
+        gap: Opening between the fingertips [m] (about -0.002 when they touch).
+        effort: Squeezing effort currently applied, per fingertip [N] (approximate).
+        finger_forces: Normal contact force on the left and right fingertip pads [N] (the PR2's
+            fingertip pressure sensors).
+        in_contact: Both fingertips touch something.
+    """
+
+    stamp: float
+    side: str
+    gap: float
+    effort: float
+    finger_forces: tuple[float, float]
+    in_contact: bool
+
+
+@dataclass(frozen=True)
+class Wrench:
+    """Force [N] and torque [N·m] measured at a wrist, in the sensor (palm) frame."""
+
+    force: np.ndarray
+    torque: np.ndarray
+
+
+@dataclass(frozen=True)
+class DoorTruth:
+    """The door's true state (ground truth: evaluation only).
+
+    Attributes:
+        stamp: Simulation time [s].
+        hinge_angle: Door angle, 0 closed, positive open [rad].
+        handle_angle: Handle angle, 0 at rest, positive pressed [rad].
+        bolt: Bolt position, 0 extended, negative retracted [m].
+        latch_engaged: The bolt reaches into the strike and the door is closed.
+    """
+
+    stamp: float
+    hinge_angle: float
+    handle_angle: float
+    bolt: float
+    latch_engaged: bool
+
+
+@dataclass(frozen=True)
+class Contact:
+    """A contact between a robot geom and the environment (ground truth).
+
+    Attributes:
+        robot_geom: Name of the robot's geom.
+        env_geom: Name of the environment's geom.
+        kind: `wall`, `frame`, `leaf` or `handle`.
+        force: Normal force [N].
+    """
+
+    robot_geom: str
+    env_geom: str
+    kind: str
+    force: float
+
+
+class GroundTruth(abc.ABC):
+    """Evaluation-only view of the simulation. Controllers must not read it."""
+
+    @abc.abstractmethod
+    def door(self) -> DoorTruth:
+        """The door's true state."""
+
+    @abc.abstractmethod
+    def base_pose(self) -> tuple[float, float, float]:
+        """True (x [m], y [m], yaw [rad]) of `base_footprint` in the doorway (world) frame."""
+
+    @abc.abstractmethod
+    def T_world_odom(self) -> pin.SE3:
+        """True pose of `odom_combined` in the doorway (world) frame."""
+
+    @abc.abstractmethod
+    def robot_contacts(self) -> tuple[Contact, ...]:
+        """Current robot↔environment contacts with their normal forces."""
+
+    @abc.abstractmethod
+    def T_world_frame(self, body: str) -> pin.SE3:
+        """True pose of a named body of the world (e.g. `door_handle`, `l_gripper_tool_frame`)."""
+
+
+@dataclass
+class _Hooks:
+    before: list[StepHook] = field(default_factory=list)
+    after: list[StepHook] = field(default_factory=list)
+
+
+class Backend(abc.ABC):
+    """A simulated PR2 in a world with a door. See the module docstring for the two sides."""
+
+    def __init__(self) -> None:
+        self._hooks = _Hooks()
+        self.commands_sent = 0  # every robot command counts (used to prove "no motion")
+
+    # -- lifecycle ------------------------------------------------------------------------
+    @abc.abstractmethod
+    def reset(self, start: tuple[float, float, float] = (-1.5, 0.0, 0.0), pose: str = "tucked") -> None:
+        """Start an episode with the base at `start` (x, y, yaw in the doorway frame).
+
+        Args:
+            start: Start pose of `base_footprint` in the doorway frame [m, m, rad].
+            pose: Named robot posture (`home` or `tucked`).
+        """
+
+    @property
+    @abc.abstractmethod
+    def time(self) -> float:
+        """Simulation time [s]."""
+
+    @property
+    @abc.abstractmethod
+    def timestep(self) -> float:
+        """Physics time step [s]."""
+
+    @abc.abstractmethod
+    def step(self, n: int = 1) -> None:
+        """Advance the physics by `n` steps, running the hooks around each."""
+
+    def add_step_hook(self, before: StepHook | None = None, after: StepHook | None = None) -> None:
+        """Register callables run before and/or after every physics step."""
+        if before is not None:
+            self._hooks.before.append(before)
+        if after is not None:
+            self._hooks.after.append(after)
+
+    def remove_step_hook(self, hook: StepHook) -> None:
+        """Unregister a hook registered with `add_step_hook`."""
+        for lst in (self._hooks.before, self._hooks.after):
+            if hook in lst:
+                lst.remove(hook)
+
+    # -- base ------------------------------------------------------------------------------
+    @abc.abstractmethod
+    def set_base_velocity(self, vx: float, vy: float, wz: float) -> None:
+        """Command the base velocity in `base_footprint` [m/s, m/s, rad/s].
+
+        The command holds until replaced or for `base_command_timeout` seconds.
+        """
+
+    @abc.abstractmethod
+    def odometry(self) -> Odometry:
+        """Pose and velocity of `base_footprint` in `odom_combined` (with the noise model)."""
+
+    # -- joints ----------------------------------------------------------------------------
+    @property
+    @abc.abstractmethod
+    def joint_names(self) -> tuple[str, ...]:
+        """The robot's joints (torso, head, arms, grippers); the base is in `odometry`."""
+
+    @abc.abstractmethod
+    def joint_state(self) -> JointState:
+        """Positions, velocities and efforts of `joint_names`."""
+
+    @abc.abstractmethod
+    def set_joint_targets(self, targets: Mapping[str, float]) -> None:
+        """Set position targets [rad or m] of named joints (cancels their trajectory)."""
+
+    @abc.abstractmethod
+    def set_joint_trajectory(
+        self, names: Sequence[str], times: Sequence[float], positions: np.ndarray
+    ) -> None:
+        """Follow a trajectory: `positions[i]` at `times[i]` seconds from now (linear between).
+
+        Args:
+            names: Joint names (k of them).
+            times: Increasing times from now [s], n of them.
+            positions: (n, k) joint positions.
+        """
+
+    @abc.abstractmethod
+    def trajectory_done(self, names: Sequence[str] | None = None) -> bool:
+        """Whether the trajectories of `names` (default all) have reached their last sample."""
+
+    # -- gripper, head, sensors ------------------------------------------------------------
+    @abc.abstractmethod
+    def set_gripper(self, side: Side, gap: float, effort: float = 50.0) -> None:
+        """Command a gripper to a fingertip gap [m] with a maximum squeeze per finger [N].
+
+        A gap below 0 squeezes whatever is between the fingers with `effort`.
+        """
+
+    @abc.abstractmethod
+    def gripper_state(self, side: Side) -> GripperState:
+        """The gripper's opening, effort and fingertip contact forces."""
+
+    @abc.abstractmethod
+    def set_head(self, pan: float, tilt: float) -> None:
+        """Point the head: pan [rad] (left positive) and tilt [rad] (down positive)."""
+
+    @abc.abstractmethod
+    def wrist_wrench(self, side: Side) -> Wrench:
+        """Force/torque between wrist and palm, in the palm frame."""
+
+    # -- evaluation and pictures -----------------------------------------------------------
+    @property
+    @abc.abstractmethod
+    def ground_truth(self) -> GroundTruth:
+        """The evaluation-only side (see `GroundTruth`)."""
+
+    @abc.abstractmethod
+    def render(self, camera: str = "overview", width: int = 640, height: int = 480) -> np.ndarray:
+        """An RGB image (height, width, 3) uint8 from a named camera."""

@@ -1,0 +1,450 @@
+r"""Numerical inverse kinematics of a serial joint chain (Levenberg-Marquardt on SE(3)).
+
+The solver works on a :class:`JointChain`: the joints of one group (an arm) copied out of the
+full Pinocchio model into a small model whose coordinates are plain joint values (continuous
+joints as angles [rad], not as (cos, sin)), with poses expressed in the frame of the chain's root
+joint (for the PR2 arms: ``torso_lift_link``). Every iteration then costs a few microseconds
+of Pinocchio and a 6x6 linear solve.
+
+One iteration, with :math:`T_e = T_t^{-1} T(q)` the pose of the frame in the target frame,
+:math:`e = \log_6(T_e)` (linear part [m], angular part [rad]), :math:`W = \mathrm{diag}(1, 1, 1,
+w, w, w)` and :math:`J = W\, J_{\log_6}(T_e)\, J_{\mathrm{local}}(q)`:
+
+.. math::
+
+    \Delta q = -J^\top (J J^\top + \lambda I)^{-1} W e, \qquad
+    \lambda = c\,\|W e\|^2 + \lambda_0
+
+(adaptive damping after Sugihara, 2011). Joints at a limit whose step points outward are
+removed from :math:`J` and the step is solved again (a box-constrained step); the step is scaled
+to at most ``max_step`` [rad or m] per joint and the result clamped into the limits. An attempt
+that stops improving is restarted, first from the library configurations whose tool poses are
+nearest the target, then from uniform random configurations within the limits.
+"""
+
+from __future__ import annotations
+
+import itertools
+import logging
+import math
+import time
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+import pinocchio as pin
+from scipy.linalg import lapack
+
+from dooropen.exceptions import DoorOpenError
+
+if TYPE_CHECKING:
+    from dooropen.kinematics import Configuration, JointValues, RobotModel
+
+__all__ = ["IKError", "IKResult", "JointChain", "UnreachableError", "solve_ik"]
+
+_LOG = logging.getLogger(__name__)
+_LOG.addHandler(logging.NullHandler())
+
+#: Pinocchio joint type -> (one-dof joint of the chain model, continuous?).
+_JOINT_TYPES = {
+    "JointModelRX": (pin.JointModelRX, False),
+    "JointModelRY": (pin.JointModelRY, False),
+    "JointModelRZ": (pin.JointModelRZ, False),
+    "JointModelRUBX": (pin.JointModelRX, True),
+    "JointModelRUBY": (pin.JointModelRY, True),
+    "JointModelRUBZ": (pin.JointModelRZ, True),
+    "JointModelPX": (pin.JointModelPX, False),
+    "JointModelPY": (pin.JointModelPY, False),
+    "JointModelPZ": (pin.JointModelPZ, False),
+}
+_ROT_WEIGHT = 0.2  # w [m/rad]: 0.01 rad weighs like 2 mm
+_DAMPING_GAIN = 0.2  # c [-]
+_DAMPING_FLOOR = 1e-4  # lambda_0 [m^2]
+_MAX_STEP = 0.6  # [rad] or [m] per joint and iteration
+_STALL_ITERS = 3  # iterations without a 10 % decrease of ||W e|| before a restart
+_LIBRARY_SIZE = 2048
+_LIBRARY_RESTARTS = 16
+_LIBRARY_SEED = 7919
+
+
+class IKError(DoorOpenError):
+    """Inverse kinematics failed."""
+
+
+@dataclass(frozen=True)
+class IKResult:
+    """Outcome of an inverse-kinematics solve.
+
+    Attributes:
+        q: Joint values of the group in chain order [rad] / [m]; continuous joints within pi of
+            the seed. Read-only.
+        position_residual: Distance between the reached and the target position [m].
+        rotation_residual: Angle between the reached and the target orientation [rad].
+        iterations: Iterations summed over all attempts.
+        restarts: Restarts used (0: the seed's attempt converged).
+        success: Whether both residuals are within tolerance.
+        elapsed_s: Wall time of the solve [s].
+    """
+
+    q: np.ndarray
+    position_residual: float
+    rotation_residual: float
+    iterations: int
+    restarts: int
+    success: bool
+    elapsed_s: float
+
+    def __post_init__(self) -> None:
+        q = np.array(self.q, dtype=float)
+        q.setflags(write=False)
+        object.__setattr__(self, "q", q)
+
+
+class UnreachableError(IKError):
+    """No configuration within the joint limits reached the target within tolerance.
+
+    Attributes:
+        result: The best attempt (``success`` False).
+        q: Joint values of the best attempt [rad].
+        position_residual: Its position residual [m].
+        rotation_residual: Its rotation residual [rad].
+    """
+
+    def __init__(self, result: IKResult, what: str = "target") -> None:
+        self.result = result
+        self.q = result.q
+        self.position_residual = result.position_residual
+        self.rotation_residual = result.rotation_residual
+        super().__init__(
+            f"{what} unreachable: best residuals {result.position_residual:.4g} m and "
+            f"{result.rotation_residual:.4g} rad after {result.iterations} iterations, "
+            f"{result.restarts} restarts, {result.elapsed_s * 1e3:.2f} ms"
+        )
+
+
+class JointChain:
+    """A serial chain of one-dof joints cut out of a Pinocchio model, with an IK solver.
+
+    Args:
+        model: The full model (continuous joints may be Pinocchio's (cos, sin) joints).
+        joint_names: The chain's joints, root first; each must be the parent of the next.
+
+    Raises:
+        IKError: If the joints are not a serial chain of supported one-dof joints.
+    """
+
+    def __init__(self, model: pin.Model, joint_names: Sequence[str]) -> None:
+        ids = [model.getJointId(name) for name in joint_names]
+        for name, jid in zip(joint_names, ids, strict=True):
+            if jid >= model.njoints:
+                raise IKError(f"unknown joint {name!r}; available: {list(model.names)[1:]}")
+        for parent, child in itertools.pairwise(ids):
+            if model.parents[child] != parent:
+                raise IKError(
+                    f"{model.names[child]!r} is not a child of {model.names[parent]!r}: "
+                    "the joints are not a serial chain in this order"
+                )
+        self.full_model = model
+        self.joint_names = tuple(joint_names)
+        self.root_joint_id = int(model.parents[ids[0]])
+        self._full_ids = ids
+        self.model = pin.Model()
+        lower, upper, continuous = [], [], []
+        parent = 0
+        for jid in ids:
+            joint = model.joints[jid]
+            kind = joint.shortname()
+            if kind not in _JOINT_TYPES:
+                raise IKError(
+                    f"joint {model.names[jid]!r} has unsupported type {kind}; "
+                    f"supported: {sorted(_JOINT_TYPES)}"
+                )
+            factory, is_continuous = _JOINT_TYPES[kind]
+            parent = self.model.addJoint(
+                parent, factory(), model.jointPlacements[jid], model.names[jid]
+            )
+            continuous.append(is_continuous)
+            lower.append(-math.inf if is_continuous else model.lowerPositionLimit[joint.idx_q])
+            upper.append(math.inf if is_continuous else model.upperPositionLimit[joint.idx_q])
+        self.lower = np.array(lower)
+        self.upper = np.array(upper)
+        self.continuous = np.array(continuous)
+        self.sample_lower = np.where(self.continuous, -math.pi, self.lower)
+        self.sample_upper = np.where(self.continuous, math.pi, self.upper)
+        for arr in (self.lower, self.upper, self.continuous, self.sample_lower, self.sample_upper):
+            arr.setflags(write=False)
+        self.data = self.model.createData()
+        self._frames: dict[str, int] = {}
+        self._libraries: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self._weights = np.array([1.0, 1.0, 1.0, _ROT_WEIGHT, _ROT_WEIGHT, _ROT_WEIGHT])
+        self._normal = np.empty((6, 6))
+        self._normal_diag = self._normal.reshape(-1)[::7]
+
+    @property
+    def nq(self) -> int:
+        """Number of joints of the chain."""
+        return len(self.joint_names)
+
+    def frame_id(self, frame: str) -> int:
+        """Return the chain-model id of a frame of the full model moved by the chain's joints.
+
+        Raises:
+            IKError: If the frame does not exist or is not carried by one of the chain's joints.
+        """
+        if frame in self._frames:
+            return self._frames[frame]
+        full = self.full_model
+        fid = full.getFrameId(frame)
+        if fid >= full.nframes:
+            raise IKError(f"unknown frame {frame!r}; available: {[f.name for f in full.frames]}")
+        fr = full.frames[fid]
+        if fr.parentJoint not in self._full_ids:
+            raise IKError(
+                f"frame {frame!r} hangs from {full.names[fr.parentJoint]!r}, which is not one "
+                f"of the chain's joints {list(self.joint_names)}"
+            )
+        parent = self._full_ids.index(fr.parentJoint) + 1
+        cid = self.model.addFrame(pin.Frame(frame, parent, fr.placement, pin.FrameType.OP_FRAME))
+        self.data = self.model.createData()
+        self._frames[frame] = cid
+        self._library(cid)
+        return cid
+
+    def fk(self, frame_id: int, q: np.ndarray) -> pin.SE3:
+        """Return the pose of a chain frame in the root joint's frame at joint values ``q``."""
+        pin.forwardKinematics(self.model, self.data, np.asarray(q, dtype=float))
+        return pin.updateFramePlacement(self.model, self.data, frame_id).copy()
+
+    def _library(self, frame_id: int) -> tuple[np.ndarray, np.ndarray]:
+        """Return (configurations, pose features) of a fixed sample of the chain's workspace."""
+        if frame_id not in self._libraries:
+            rng = np.random.default_rng(_LIBRARY_SEED)
+            qs = rng.uniform(self.sample_lower, self.sample_upper, (_LIBRARY_SIZE, self.nq))
+            feats = np.empty((_LIBRARY_SIZE, 12))
+            for k, qk in enumerate(qs):
+                feats[k] = self._features(self.fk(frame_id, qk))
+            self._libraries[frame_id] = (qs, feats)
+            _LOG.debug("built IK seed library of %d poses for frame %d", _LIBRARY_SIZE, frame_id)
+        return self._libraries[frame_id]
+
+    @staticmethod
+    def _features(T: pin.SE3) -> np.ndarray:
+        """Pose features whose squared distance is |dp|^2 + w^2 (3 - trace(R_a^T R_b))."""
+        scale = _ROT_WEIGHT / math.sqrt(2.0)
+        return np.concatenate([T.translation, scale * T.rotation.ravel()])
+
+    def solve(
+        self,
+        frame_id: int,
+        T_root_target: pin.SE3,
+        q_seed: np.ndarray,
+        *,
+        tol_pos: float = 1e-3,
+        tol_rot: float = 0.01,
+        max_iters: int = 100,
+        restarts: int = 50,
+        rng: np.random.Generator | None = None,
+        time_limit_s: float | None = None,
+        t_start: float | None = None,
+    ) -> IKResult:
+        """Find joint values that put a chain frame at a target pose (never raises on failure).
+
+        Args:
+            frame_id: Chain frame id from :meth:`frame_id`.
+            T_root_target: Target pose of the frame in the root joint's frame.
+            q_seed: Seed joint values (clamped into the limits) [rad] / [m].
+            tol_pos: Position tolerance [m].
+            tol_rot: Rotation tolerance [rad].
+            max_iters: Iteration cap of each attempt.
+            restarts: Maximum number of restarts after the seed's attempt.
+            rng: Source of the random restarts (default: a generator seeded with 0).
+            time_limit_s: Wall-time budget [s]; None for no limit.
+            t_start: ``time.perf_counter()`` at which the budget started (default: now).
+
+        Returns:
+            The converged result, or the best attempt with ``success`` False.
+        """
+        t0 = time.perf_counter() if t_start is None else t_start
+        deadline = math.inf if time_limit_s is None else t0 + time_limit_s
+        model, lo, hi, w = self.model, self.lower, self.upper, self._weights
+        w_col = w[:, None]
+        T_inv = T_root_target.inverse()
+        seed = np.clip(np.asarray(q_seed, dtype=float), lo, hi)
+        q = seed.copy()
+        best_e, best_q, best_pos, best_rot = math.inf, q.copy(), math.inf, math.inf
+        iters = used = 0
+        order: np.ndarray | None = None
+        success = timed_out = False
+        while True:
+            data = self.data
+            att_best, stall = math.inf, 0
+            limited = bool(((q <= lo) | (q >= hi)).any())
+            for _ in range(max_iters):
+                pin.computeJointJacobians(model, data, q)
+                err = T_inv * pin.updateFramePlacement(model, data, frame_id)
+                iters += 1
+                p = err.translation
+                e = pin.log6(err).vector
+                pos = math.sqrt(p @ p)
+                rot = math.sqrt(e[3] * e[3] + e[4] * e[4] + e[5] * e[5])
+                if pos <= tol_pos and rot <= tol_rot:
+                    best_q, best_pos, best_rot, success = q, pos, rot, True
+                    break
+                we = w * e
+                cost = float(we @ we)
+                if cost < best_e:
+                    best_e, best_q, best_pos, best_rot = cost, q.copy(), pos, rot
+                if cost < 0.81 * att_best:
+                    att_best, stall = cost, 0
+                else:
+                    stall += 1
+                    if stall >= _STALL_ITERS:
+                        break
+                if time.perf_counter() > deadline:
+                    timed_out = True
+                    break
+                jac = pin.Jlog6(err)
+                jac *= w_col
+                jac = jac @ pin.getFrameJacobian(model, data, frame_id, pin.LOCAL)
+                damping = _DAMPING_GAIN * cost + _DAMPING_FLOOR
+                dq = self._step(jac, we, damping)
+                if limited:
+                    blocked = ((q <= lo) & (dq > 0.0)) | ((q >= hi) & (dq < 0.0))
+                    if blocked.any():
+                        jac[:, blocked] = 0.0
+                        dq = self._step(jac, we, damping)
+                step = max(dq.max(), -dq.min())
+                if step > _MAX_STEP:
+                    dq *= _MAX_STEP / step
+                q -= dq
+                np.minimum(np.maximum(q, lo, out=q), hi, out=q)
+                limited = bool(((q == lo) | (q == hi)).any())
+            if success or timed_out or used >= restarts or time.perf_counter() > deadline:
+                break
+            used += 1
+            if used <= _LIBRARY_RESTARTS:
+                qs, feats = self._library(frame_id)
+                if order is None:
+                    dist = ((feats - self._features(T_root_target)) ** 2).sum(axis=1)
+                    order = np.argpartition(dist, _LIBRARY_RESTARTS)[:_LIBRARY_RESTARTS]
+                    order = order[np.argsort(dist[order])]
+                q = qs[order[used - 1]].copy()
+            else:
+                if rng is None:
+                    rng = np.random.default_rng(0)
+                q = rng.uniform(self.sample_lower, self.sample_upper)
+        out = np.array(best_q, dtype=float)
+        cont = self.continuous
+        out[cont] = (
+            seed[cont] + np.remainder(out[cont] - seed[cont] + math.pi, 2 * math.pi) - math.pi
+        )
+        return IKResult(
+            q=out,
+            position_residual=best_pos,
+            rotation_residual=best_rot,
+            iterations=iters,
+            restarts=used,
+            success=success,
+            elapsed_s=time.perf_counter() - t0,
+        )
+
+    def _step(self, jac: np.ndarray, we: np.ndarray, damping: float) -> np.ndarray:
+        """Return the damped least-squares step J^T (J J^T + damping I)^-1 we (to subtract)."""
+        a = self._normal
+        np.dot(jac, jac.T, out=a)
+        np.add(self._normal_diag, damping, out=self._normal_diag)
+        x = lapack.dposv(a, we)[1]
+        return jac.T.dot(x)
+
+
+def solve_ik(
+    robot: RobotModel,
+    group: str,
+    frame: str | None,
+    T_target: pin.SE3,
+    q_seed: Configuration | JointValues | None = None,
+    *,
+    in_frame: str = "base_footprint",
+    T_base_in: pin.SE3 | None = None,
+    tol_pos: float = 1e-3,
+    tol_rot: float = 0.01,
+    max_iters: int = 100,
+    restarts: int = 50,
+    rng: np.random.Generator | int | None = None,
+    time_limit_s: float | None = 0.005,
+    raise_on_failure: bool = True,
+) -> IKResult:
+    """Find a group's joint values that put ``frame`` at ``T_target``.
+
+    Args:
+        robot: The model.
+        group: Serial joint group, e.g. ``"left_arm"``.
+        frame: Frame to place (default: the group's tool frame).
+        T_target: Target pose of ``frame``, expressed in ``in_frame`` (or in the frame "in" of
+            ``T_base_in``).
+        q_seed: The current state: a :class:`Configuration`, a full joint-space vector or
+            mapping, or the group's values only (other joints, incl. torso and base, at the
+            reference). The first attempt starts from it.
+        in_frame: Frame the target is expressed in: a model frame, or ``odom_combined`` with
+            the planar base.
+        T_base_in: If given, ``T_target`` is expressed in a frame "in" whose pose in
+            ``in_frame`` is ``T_base_in``.
+        tol_pos: Position tolerance [m].
+        tol_rot: Rotation tolerance [rad].
+        max_iters: Iteration cap of each attempt.
+        restarts: Maximum restarts after the seed's attempt.
+        rng: Source of random restarts (a Generator or seed; default seed 0).
+        time_limit_s: Wall-time budget [s] (None: no limit, deterministic).
+        raise_on_failure: Raise :class:`UnreachableError` on failure (else return the best).
+
+    Returns:
+        The result; ``q`` holds the group's joints in group order, continuous joints within pi
+        of the seed.
+
+    Raises:
+        UnreachableError: If no attempt reached the tolerances (carries the best attempt).
+    """
+    from dooropen.kinematics import TOOL_FRAMES, Configuration  # the module imports this one
+
+    chain = robot.chain(group)
+    if frame is None:
+        if group not in TOOL_FRAMES:
+            raise IKError(f"group {group!r} has no tool frame; pass frame explicitly")
+        frame = TOOL_FRAMES[group]
+    fid = chain.frame_id(frame)  # the first call per frame also builds its seed library
+    t0 = time.perf_counter()
+    idx = robot.group_indices(group)
+    if isinstance(q_seed, Configuration):
+        data, seed = q_seed.data, q_seed.q_joint[idx]
+    else:
+        if q_seed is not None and not isinstance(q_seed, Mapping) and np.size(q_seed) == len(idx):
+            q_full = robot.with_group(robot.reference_joints(), group, q_seed)
+        else:
+            q_full = robot.joint_vector(q_seed)
+        data, seed = robot.forward_data(q_full), q_full[idx]
+        if not robot.is_world(in_frame):
+            pin.updateFramePlacement(robot.model, data, robot.frame_id(in_frame))
+    T_world_target = T_target if T_base_in is None else T_base_in * T_target
+    if not robot.is_world(in_frame):
+        T_world_target = data.oMf[robot.frame_id(in_frame)] * T_world_target
+    T_root_target = data.oMi[chain.root_joint_id].actInv(T_world_target)
+    if rng is not None and not isinstance(rng, np.random.Generator):
+        rng = np.random.default_rng(rng)
+    result = chain.solve(
+        fid,
+        T_root_target,
+        seed,
+        tol_pos=tol_pos,
+        tol_rot=tol_rot,
+        max_iters=max_iters,
+        restarts=restarts,
+        rng=rng,
+        time_limit_s=time_limit_s,
+        t_start=t0,
+    )
+    if not result.success:
+        _LOG.debug("IK for %s of %s failed: %s", frame, group, result)
+        if raise_on_failure:
+            raise UnreachableError(result, f"{frame} target")
+    return result

@@ -74,7 +74,10 @@ def load_urdf(pr2_dir: Path) -> mujoco.MjSpec:
 def fix_grippers(spec: mujoco.MjSpec) -> None:
     """Step 2: remove the jamming parallel-root joints, stiffen the finger mimic equalities."""
     for side in "lr":
-        for name in (f"{side}_gripper_l_parallel_root_joint", f"{side}_gripper_r_parallel_root_joint"):
+        for name in (
+            f"{side}_gripper_l_parallel_root_joint",
+            f"{side}_gripper_r_parallel_root_joint",
+        ):
             for eq in list(spec.equalities):
                 if name in (eq.name1, eq.name2):
                     spec.delete(eq)
@@ -215,8 +218,11 @@ def planar_base(spec: mujoco.MjSpec) -> None:
     base.add_joint(name="base_y", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, 1, 0])
     base.add_joint(name="base_yaw", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1])
     # Velocity servos in the world frame (the backend rotates base_footprint commands by yaw).
-    for jname, kv, force in (("base_x", 10000.0, 1000.0), ("base_y", 10000.0, 1000.0),
-                             ("base_yaw", 2000.0, 500.0)):
+    for jname, kv, force in (
+        ("base_x", 10000.0, 1000.0),
+        ("base_y", 10000.0, 1000.0),
+        ("base_yaw", 2000.0, 500.0),
+    ):
         a = spec.add_actuator(name=jname, target=jname, trntype=mujoco.mjtTrn.mjTRN_JOINT)
         a.set_to_velocity(kv=kv)
         a.ctrlrange = [-2.0, 2.0]
@@ -225,9 +231,11 @@ def planar_base(spec: mujoco.MjSpec) -> None:
 
 def actuators(spec: mujoco.MjSpec) -> None:
     """Step 5: position servos for torso, head, laser tilt and arms; gripper tendon servos."""
+
     def position(jname: str, kp: float, kv: float, force: float, ctrlrange=None) -> None:
-        a = spec.add_actuator(name=jname.removesuffix("_joint"), target=jname,
-                              trntype=mujoco.mjtTrn.mjTRN_JOINT)
+        a = spec.add_actuator(
+            name=jname.removesuffix("_joint"), target=jname, trntype=mujoco.mjtTrn.mjTRN_JOINT
+        )
         a.set_to_position(kp=kp, kv=kv)
         a.forcerange = [-force, force]
         j = spec.joint(jname)
@@ -255,8 +263,9 @@ def actuators(spec: mujoco.MjSpec) -> None:
         t = spec.add_tendon(name=f"{side}_gripper")
         t.wrap_joint(f"{side}_gripper_l_finger_joint", 0.5)
         t.wrap_joint(f"{side}_gripper_r_finger_joint", 0.5)
-        a = spec.add_actuator(name=f"{side}_gripper", target=f"{side}_gripper",
-                              trntype=mujoco.mjtTrn.mjTRN_TENDON)
+        a = spec.add_actuator(
+            name=f"{side}_gripper", target=f"{side}_gripper", trntype=mujoco.mjtTrn.mjTRN_TENDON
+        )
         a.set_to_position(kp=200.0, kv=2.0)
         a.ctrlrange = [-0.1, 0.548]
         a.forcerange = [-10.0, 10.0]
@@ -267,10 +276,18 @@ def wrist_sensors(spec: mujoco.MjSpec) -> None:
     for side in "lr":
         palm = spec.body(f"{side}_gripper_palm_link")
         palm.add_site(name=f"{side}_wrist_ft", size=[0.01, 0.01, 0.01], group=4)
-        spec.add_sensor(name=f"{side}_wrist_force", type=mujoco.mjtSensor.mjSENS_FORCE,
-                        objtype=mujoco.mjtObj.mjOBJ_SITE, objname=f"{side}_wrist_ft")
-        spec.add_sensor(name=f"{side}_wrist_torque", type=mujoco.mjtSensor.mjSENS_TORQUE,
-                        objtype=mujoco.mjtObj.mjOBJ_SITE, objname=f"{side}_wrist_ft")
+        spec.add_sensor(
+            name=f"{side}_wrist_force",
+            type=mujoco.mjtSensor.mjSENS_FORCE,
+            objtype=mujoco.mjtObj.mjOBJ_SITE,
+            objname=f"{side}_wrist_ft",
+        )
+        spec.add_sensor(
+            name=f"{side}_wrist_torque",
+            type=mujoco.mjtSensor.mjSENS_TORQUE,
+            objtype=mujoco.mjtObj.mjOBJ_SITE,
+            objname=f"{side}_wrist_ft",
+        )
 
 
 def gravity_compensation(spec: mujoco.MjSpec) -> None:
@@ -294,11 +311,19 @@ GRIPPER_OPEN = 0.33  # finger angle of the keyframes [rad]
 
 HOME = {
     "torso_lift_joint": 0.15,
-    "l_shoulder_pan_joint": 0.3, "l_shoulder_lift_joint": 0.0, "l_upper_arm_roll_joint": 0.0,
-    "l_elbow_flex_joint": -1.2, "l_forearm_roll_joint": 0.0, "l_wrist_flex_joint": -0.6,
+    "l_shoulder_pan_joint": 0.3,
+    "l_shoulder_lift_joint": 0.0,
+    "l_upper_arm_roll_joint": 0.0,
+    "l_elbow_flex_joint": -1.2,
+    "l_forearm_roll_joint": 0.0,
+    "l_wrist_flex_joint": -0.6,
     "l_wrist_roll_joint": 0.0,
-    "r_shoulder_pan_joint": -0.3, "r_shoulder_lift_joint": 0.0, "r_upper_arm_roll_joint": 0.0,
-    "r_elbow_flex_joint": -1.2, "r_forearm_roll_joint": 0.0, "r_wrist_flex_joint": -0.6,
+    "r_shoulder_pan_joint": -0.3,
+    "r_shoulder_lift_joint": 0.0,
+    "r_upper_arm_roll_joint": 0.0,
+    "r_elbow_flex_joint": -1.2,
+    "r_forearm_roll_joint": 0.0,
+    "r_wrist_flex_joint": -0.6,
     "r_wrist_roll_joint": 0.0,
 }
 
@@ -315,9 +340,11 @@ def keyframes(spec: mujoco.MjSpec, pr2_dir: Path) -> None:
             for f in ("l_finger", "r_finger", "l_finger_tip", "r_finger_tip"):
                 qpos[model.joint(f"{side}_gripper_{f}_joint").qposadr[0]] = GRIPPER_OPEN
         for i in range(model.nu):
-            if model.actuator_trntype[i] == mujoco.mjtTrn.mjTRN_JOINT and model.actuator_gaintype[
-                i
-            ] == mujoco.mjtGain.mjGAIN_FIXED and model.actuator_biastype[i] == mujoco.mjtBias.mjBIAS_AFFINE:
+            if (
+                model.actuator_trntype[i] == mujoco.mjtTrn.mjTRN_JOINT
+                and model.actuator_gaintype[i] == mujoco.mjtGain.mjGAIN_FIXED
+                and model.actuator_biastype[i] == mujoco.mjtBias.mjBIAS_AFFINE
+            ):
                 jid = model.actuator_trnid[i, 0]
                 if model.actuator_biasprm[i, 1] != 0:  # position servo
                     ctrl[i] = qpos[model.jnt_qposadr[jid]]
@@ -373,7 +400,9 @@ def build(out: Path) -> Path:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, default=Path(__file__).resolve().parents[1] / "assets" / "pr2")
+    parser.add_argument(
+        "--out", type=Path, default=Path(__file__).resolve().parents[1] / "assets" / "pr2"
+    )
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     path = build(args.out)

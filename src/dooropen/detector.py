@@ -26,7 +26,7 @@ from dooropen.exceptions import InvalidSpecError
 from dooropen.frames import FrameTree
 from dooropen.messages import DoorDescription
 
-__all__ = ["DOOR_FRAMES", "DetectorNoise", "DoorDetector", "ODOM", "BASE"]
+__all__ = ["BASE", "DOOR_FRAMES", "ODOM", "DetectorNoise", "DoorDetector"]
 
 log = logging.getLogger(__name__)
 
@@ -94,7 +94,9 @@ class DoorDetector:
         g = self.door_spec.geometry
         x, y, yaw = gt.base_pose()
         c, s = math.cos(yaw), math.sin(yaw)
-        T_world_base = pin.SE3(np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]]), np.array([x, y, 0.0]))
+        T_world_base = pin.SE3(
+            np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]]), np.array([x, y, 0.0])
+        )
         T_world_marker = gt.T_world_frame("door_leaf") * g.T_hinge_marker
         T = T_world_base.actInv(T_world_marker)
         n = self.noise
@@ -122,7 +124,9 @@ class DoorDetector:
         T_odom_marker = odom_to_base * self._measured_T_base_marker()
         T_marker_doors = g.T_hinge_marker.inverse()
         T_doors_handle = g.T_hinge_handle_axis
-        T_doors_handle = pin.SE3(T_doors_handle.rotation, T_doors_handle.translation + self.handle_bias)
+        T_doors_handle = pin.SE3(
+            T_doors_handle.rotation, T_doors_handle.translation + self.handle_bias
+        )
         tree.set_transform(ODOM, "ar_code", T_odom_marker, stamp, static=True)
         tree.set_transform("ar_code", "doors", T_marker_doors, stamp, static=True)
         tree.set_transform("doors", "handle_axis", T_doors_handle, stamp, static=True)

@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields
 from functools import cached_property
-from typing import Literal
+from typing import ClassVar, Literal
 
 import numpy as np
 import pinocchio as pin
@@ -19,7 +19,7 @@ import pinocchio as pin
 from dooropen.exceptions import InvalidSpecError
 from dooropen.messages import DoorDescription, LatchState, PushPull, RotDir
 
-__all__ = ["HINGE_SIDES", "HANDLE_TYPES", "LATCH_STATES", "OPENINGS", "DoorGeometry", "DoorSpec"]
+__all__ = ["HANDLE_TYPES", "HINGE_SIDES", "LATCH_STATES", "OPENINGS", "DoorGeometry", "DoorSpec"]
 
 HINGE_SIDES = ("left", "right")
 OPENINGS = ("push", "pull")
@@ -84,8 +84,8 @@ class DoorSpec:
         if problems:
             raise InvalidSpecError(problems)
 
-    # Plausible ranges [unit] of the numeric fields; (low, high, low_inclusive).
-    _RANGES = {
+    # Plausible ranges of the numeric fields: (low, high, unit).
+    _RANGES: ClassVar[dict[str, tuple[float, float, str]]] = {
         "width": (0.6, 1.5, "m"),
         "height": (1.8, 2.6, "m"),
         "thickness": (0.02, 0.08, "m"),
@@ -104,7 +104,7 @@ class DoorSpec:
         "wall_thickness": (0.06, 0.3, "m"),
         "wall_half_length": (1.5, 6.0, "m"),
     }
-    _CHOICES = {
+    _CHOICES: ClassVar[dict[str, tuple[str, ...]]] = {
         "hinge": HINGE_SIDES,
         "opening": OPENINGS,
         "handle_type": HANDLE_TYPES,
@@ -132,7 +132,9 @@ class DoorSpec:
             elif v < 0 or (v == 0 and lo > 0):
                 out.append(f"{f.name} must be > 0 {unit}, got {v}")
             elif not lo <= v <= hi:
-                out.append(f"{f.name} {v} {unit} is outside the plausible range [{lo}, {hi}] {unit}")
+                out.append(
+                    f"{f.name} {v} {unit} is outside the plausible range [{lo}, {hi}] {unit}"
+                )
         if not out:
             if self.handle_max_angle and self.handle_max_angle <= self.unlatch_angle:
                 out.append(
@@ -189,9 +191,10 @@ class DoorGeometry:
 
     GAP = 0.003  # gap between leaf and jamb on each side [m]
     FRAME_WIDTH = 0.06  # width of the jambs and header [m]
-    BOLT_THROW = 0.012  # bolt past the leaf's edge when extended [m]
+    BOLT_THROW = 0.014  # bolt past the leaf's edge when extended [m]
     STRIKE_DEPTH = 0.02  # depth of the strike pocket [m]
     BOLT_CLEARANCE = 0.0015  # play between bolt and strike lip [m]
+    HANDLE_PLAY = 0.3  # share of the unlatch angle the handle turns before it moves the bolt
 
     def __init__(self, spec: DoorSpec) -> None:
         self.spec = spec
@@ -215,8 +218,11 @@ class DoorGeometry:
         # Handle axis (in the leaf frame): at the lever bar's depth in front of the robot face.
         latch_edge_y = self.sy * (self.GAP + self.leaf_width)
         self.handle_pos = np.array(
-            [self.robot_face_x - s.handle_standoff, latch_edge_y - self.sy * s.handle_backset,
-             s.handle_height]
+            [
+                self.robot_face_x - s.handle_standoff,
+                latch_edge_y - self.sy * s.handle_backset,
+                s.handle_height,
+            ]
         )
         # handle_axis orientation: x = rotation axis with positive = press down, y along the
         # lever to its free end (toward the hinge), z = x × y = down.
@@ -234,11 +240,15 @@ class DoorGeometry:
             ]
         )
         self.bolt_axis = np.array([0.0, self.sy, 0.0])
-        # Bolt retraction per handle radian: clear the strike 1 mm past the unlatch angle.
+        # The handle turns freely for its first HANDLE_PLAY share of the unlatch angle, then
+        # pulls the bolt back so that it clears the strike 1 mm past the unlatch angle.
         overlap = self.BOLT_THROW - self.GAP
-        self.bolt_per_rad = (overlap + 0.001) / s.unlatch_angle
+        self.handle_play = self.HANDLE_PLAY * s.unlatch_angle
+        self.bolt_per_rad = (overlap + 0.001) / (s.unlatch_angle - self.handle_play)
         # Marker (AR code) centre on the robot-side face, 0.25 m above the handle.
-        self.marker_pos = np.array([self.robot_face_x - 0.001, self.handle_pos[1], s.handle_height + 0.25])
+        self.marker_pos = np.array(
+            [self.robot_face_x - 0.001, self.handle_pos[1], s.handle_height + 0.25]
+        )
 
     # -- poses in the doorway frame (closed door, handle at rest) --------------------------
     @property
@@ -273,7 +283,12 @@ class DoorGeometry:
         """Where the grip point is for a door angle and a handle angle [rad]."""
         R_turn = pin.AngleAxis(handle_angle, np.array([1.0, 0.0, 0.0])).matrix()
         T_turn = pin.SE3(R_turn, np.zeros(3))
-        return self.T_doorway_leaf(door_angle) * self.T_hinge_handle_axis * T_turn * self.T_handle_axis_grip
+        return (
+            self.T_doorway_leaf(door_angle)
+            * self.T_hinge_handle_axis
+            * T_turn
+            * self.T_handle_axis_grip
+        )
 
     @property
     def doorway_half_width(self) -> float:

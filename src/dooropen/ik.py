@@ -17,7 +17,7 @@ w, w, w)` and :math:`J = W\, J_{\log_6}(T_e)\, J_{\mathrm{local}}(q)`:
 
 (adaptive damping after Sugihara, 2011). Joints at a limit whose step points outward are
 removed from :math:`J` and the step is solved again (a box-constrained step); the step is scaled
-to at most ``max_step`` [rad or m] per joint and the result clamped into the limits. An attempt
+to a norm of at most ``_MAX_STEP`` [rad or m] and the result clamped into the limits. An attempt
 that stops improving is restarted, first from the library configurations whose tool poses are
 nearest the target, then from uniform random configurations within the limits.
 """
@@ -59,13 +59,16 @@ _JOINT_TYPES = {
     "JointModelPZ": (pin.JointModelPZ, False),
 }
 _ROT_WEIGHT = 0.2  # w [m/rad]: 0.01 rad weighs like 2 mm
-_DAMPING_GAIN = 0.2  # c [-]
+_DAMPING_GAIN = 0.1  # c [-]
 _DAMPING_FLOOR = 1e-4  # lambda_0 [m^2]
-_MAX_STEP = 0.6  # [rad] or [m] per joint and iteration
+_MAX_STEP = 1.0  # [rad] or [m], norm of the step of one iteration
 _STALL_ITERS = 3  # iterations without a 10 % decrease of ||W e|| before a restart
 _LIBRARY_SIZE = 2048
 _LIBRARY_RESTARTS = 16
 _LIBRARY_SEED = 7919
+_LIMIT_MODE = 0
+_LIMIT_GAIN = 0.5
+_PASSES = 1
 
 
 class IKError(DoorOpenError):
@@ -269,8 +272,9 @@ class JointChain:
         deadline = math.inf if time_limit_s is None else t0 + time_limit_s
         model, lo, hi, w = self.model, self.lower, self.upper, self._weights
         w_col = w[:, None]
+        gain, floor, max_step2 = _DAMPING_GAIN, _DAMPING_FLOOR, _MAX_STEP * _MAX_STEP
         T_inv = T_root_target.inverse()
-        seed = np.clip(np.asarray(q_seed, dtype=float), lo, hi)
+        seed = np.minimum(np.maximum(np.asarray(q_seed, dtype=float), lo), hi)
         q = seed.copy()
         best_e, best_q, best_pos, best_rot = math.inf, q.copy(), math.inf, math.inf
         iters = used = 0
@@ -279,7 +283,7 @@ class JointChain:
         while True:
             data = self.data
             att_best, stall = math.inf, 0
-            limited = bool(((q <= lo) | (q >= hi)).any())
+            limited = True  # some joint may sit at a bound
             for _ in range(max_iters):
                 pin.computeJointJacobians(model, data, q)
                 err = T_inv * pin.updateFramePlacement(model, data, frame_id)
@@ -307,19 +311,41 @@ class JointChain:
                 jac = pin.Jlog6(err)
                 jac *= w_col
                 jac = jac @ pin.getFrameJacobian(model, data, frame_id, pin.LOCAL)
-                damping = _DAMPING_GAIN * cost + _DAMPING_FLOOR
+                damping = gain * cost + floor
                 dq = self._step(jac, we, damping)
-                if limited:
-                    blocked = ((q <= lo) & (dq > 0.0)) | ((q >= hi) & (dq < 0.0))
-                    if blocked.any():
-                        jac[:, blocked] = 0.0
-                        dq = self._step(jac, we, damping)
-                step = max(dq.max(), -dq.min())
-                if step > _MAX_STEP:
-                    dq *= _MAX_STEP / step
-                q -= dq
-                np.minimum(np.maximum(q, lo, out=q), hi, out=q)
-                limited = bool(((q == lo) | (q == hi)).any())
+                n2 = dq.dot(dq)
+                if n2 > max_step2:
+                    dq *= math.sqrt(max_step2 / n2)
+                if _LIMIT_MODE == 0:
+                    if limited:  # box-constrained step: freeze the joints pushed past a bound
+                        blocked = ((q <= lo) & (dq > 0.0)) | ((q >= hi) & (dq < 0.0))
+                        limited = bool(blocked.any())
+                        if limited:
+                            jac[:, blocked] = 0.0
+                            dq = self._step(jac, we, damping)
+                    q_new = q - dq
+                    np.minimum(np.maximum(q_new, lo, out=q), hi, out=q)
+                    limited = limited or bool((q != q_new).any())
+                else:
+                    q_new = q - dq
+                    over = (q_new < lo) | (q_new > hi)
+                    fixed = np.zeros(7, bool)
+                    d_all = np.zeros(7)
+                    for _pass in range(_PASSES):
+                        if not over.any():
+                            break
+                        q_fix = np.minimum(np.maximum(q_new, lo), hi)
+                        q_fix = q + _LIMIT_GAIN * (q_fix - q)
+                        d_all[over] = (q - q_fix)[over]
+                        fixed |= over
+                        we2 = we - jac[:, fixed] @ d_all[fixed]
+                        jac[:, fixed] = 0.0
+                        dq = self._step(jac, we2, damping)
+                        dq[fixed] = d_all[fixed]
+                        q_new = q - dq
+                        over = ((q_new < lo) | (q_new > hi)) & ~fixed
+                    np.minimum(np.maximum(q_new, lo, out=q_new), hi, out=q_new)
+                    q = q_new
             if success or timed_out or used >= restarts or time.perf_counter() > deadline:
                 break
             used += 1
@@ -334,13 +360,9 @@ class JointChain:
                 if rng is None:
                     rng = np.random.default_rng(0)
                 q = rng.uniform(self.sample_lower, self.sample_upper)
-        out = np.array(best_q, dtype=float)
-        cont = self.continuous
-        out[cont] = (
-            seed[cont] + np.remainder(out[cont] - seed[cont] + math.pi, 2 * math.pi) - math.pi
-        )
+        wrapped = seed + (np.remainder(best_q - seed + math.pi, 2 * math.pi) - math.pi)
         return IKResult(
-            q=out,
+            q=np.where(self.continuous, wrapped, best_q),
             position_residual=best_pos,
             rotation_residual=best_rot,
             iterations=iters,

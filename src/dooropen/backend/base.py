@@ -252,7 +252,9 @@ class Backend(abc.ABC):
 
     # -- lifecycle ------------------------------------------------------------------------
     @abc.abstractmethod
-    def reset(self, start: tuple[float, float, float] = (-1.5, 0.0, 0.0), pose: str = "tucked") -> None:
+    def reset(
+        self, start: tuple[float, float, float] = (-1.5, 0.0, 0.0), pose: str = "tucked"
+    ) -> None:
         """Start an episode with the base at `start` (x, y, yaw in the doorway frame).
 
         Args:

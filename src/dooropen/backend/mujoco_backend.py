@@ -29,7 +29,7 @@ from dooropen.exceptions import BackendError, InvalidSpecError, UnknownNameError
 
 # Headless rendering on the CPU unless the user chose a GL backend (must precede the import).
 os.environ.setdefault("MUJOCO_GL", "egl")
-import mujoco  # noqa: E402
+import mujoco
 
 __all__ = ["MuJoCoBackend"]
 
@@ -98,6 +98,8 @@ class MuJoCoBackend(Backend):
         self._base_qadr = [m.joint(n).qposadr[0] for n in ("base_x", "base_y", "base_yaw")]
         self._base_dadr = [m.joint(n).dofadr[0] for n in ("base_x", "base_y", "base_yaw")]
         self._base_act = [m.actuator(n).id for n in ("base_x", "base_y", "base_yaw")]
+        mass = m.body_subtreemass[m.body("base_footprint").id]
+        self._base_tau = float(mass / m.actuator_gainprm[self._base_act[0], 0])
         self._joint_names = tuple(
             m.joint(i).name
             for i in range(m.njnt)
@@ -122,11 +124,15 @@ class MuJoCoBackend(Backend):
         self._cameras = tuple(m.camera(i).name for i in range(m.ncam))
         self._renderer: mujoco.Renderer | None = None
         self._truth = _MuJoCoTruth(self)
-        self._door_qadr = {n: m.joint(n).qposadr[0] for n in ("door_hinge", "door_handle", "door_bolt")}
+        self._door_qadr = {
+            n: m.joint(n).qposadr[0] for n in ("door_hinge", "door_handle", "door_bolt")
+        }
         self.reset(start, pose)
 
     # -- lifecycle ------------------------------------------------------------------------
-    def reset(self, start: tuple[float, float, float] = (-1.5, 0.0, 0.0), pose: str = "tucked") -> None:
+    def reset(
+        self, start: tuple[float, float, float] = (-1.5, 0.0, 0.0), pose: str = "tucked"
+    ) -> None:
         if pose not in POSES:
             raise UnknownNameError("pose", pose, POSES)
         x, y, yaw = (float(v) for v in start)
@@ -137,14 +143,15 @@ class MuJoCoBackend(Backend):
         for adr, v in zip(self._base_qadr, (x, y, yaw), strict=True):
             d.qpos[adr] = v
         d.ctrl[self._base_act] = 0.0
+        for name in ("door_hinge", "door_handle", "door_bolt"):  # start inside their ranges
+            j = m.joint(name)
+            d.qpos[j.qposadr[0]] = np.clip(0.0, *m.jnt_range[j.id])
         mujoco.mj_forward(m, d)
         self._T_world_odom = _planar(x, y, yaw)
         self._odom = np.zeros(3)  # integrated (x, y, yaw) in odom, used with the noise model
         self._rng = np.random.default_rng(self.odometry_noise.seed if self.odometry_noise else 0)
         n = self.odometry_noise
-        self._bias = (
-            self._rng.normal(0.0, n.scale_sigma, size=2) if n is not None else np.zeros(2)
-        )
+        self._bias = self._rng.normal(0.0, n.scale_sigma, size=2) if n is not None else np.zeros(2)
         self._base_cmd = np.zeros(3)
         self._base_cmd_time = -math.inf
         self._trajectories: list[_Trajectory] = []
@@ -186,7 +193,9 @@ class MuJoCoBackend(Backend):
         cmd = self._base_cmd
         if self.time - self._base_cmd_time > self.base_command_timeout:
             cmd = np.zeros(3)
-        yaw = d.qpos[self._base_qadr[2]]
+        # Lead the heading by the servo's time constant, so that a body-frame velocity is
+        # tracked while turning (as the PR2's wheel-level base controller does).
+        yaw = d.qpos[self._base_qadr[2]] + d.qvel[self._base_dadr[2]] * self._base_tau
         c, s = math.cos(yaw), math.sin(yaw)
         d.ctrl[self._base_act[0]] = c * cmd[0] - s * cmd[1]
         d.ctrl[self._base_act[1]] = s * cmd[0] + c * cmd[1]
@@ -230,9 +239,14 @@ class MuJoCoBackend(Backend):
     def joint_state(self) -> JointState:
         d = self.data
         effort = np.array(
-            [d.actuator_force[self._joint_act[n]] if n in self._joint_act else 0.0 for n in self._joint_names]
+            [
+                d.actuator_force[self._joint_act[n]] if n in self._joint_act else 0.0
+                for n in self._joint_names
+            ]
         )
-        return JointState(self.time, self._joint_names, d.qpos[self._jq].copy(), d.qvel[self._jd].copy(), effort)
+        return JointState(
+            self.time, self._joint_names, d.qpos[self._jq].copy(), d.qvel[self._jd].copy(), effort
+        )
 
     def _actuators(self, names: Sequence[str]) -> np.ndarray:
         missing = [n for n in names if n not in self._joint_act]
@@ -260,12 +274,16 @@ class MuJoCoBackend(Backend):
         self.data.ctrl[act] = self._clip(act, vals)
         self.commands_sent += 1
 
-    def set_joint_trajectory(self, names: Sequence[str], times: Sequence[float], positions: np.ndarray) -> None:
+    def set_joint_trajectory(
+        self, names: Sequence[str], times: Sequence[float], positions: np.ndarray
+    ) -> None:
         act = self._actuators(list(names))
         t = np.asarray(times, float)
         q = np.asarray(positions, float).reshape(len(t), len(act))
         if len(t) == 0 or np.any(np.diff(t) <= 0) or t[0] < 0 or not np.all(np.isfinite(q)):
-            raise InvalidSpecError(["trajectory times must be >= 0 and increasing, positions finite"])
+            raise InvalidSpecError(
+                ["trajectory times must be >= 0 and increasing, positions finite"]
+            )
         self._cancel(act)
         self._trajectories.append(_Trajectory(act, self.time + t, q))
         self.commands_sent += 1
@@ -305,8 +323,12 @@ class MuJoCoBackend(Backend):
         gaps = []
         g1, g2 = self._tip_geoms["left"]
         for q in qs:
-            for f in ("l_gripper_l_finger_joint", "l_gripper_r_finger_joint",
-                      "l_gripper_l_finger_tip_joint", "l_gripper_r_finger_tip_joint"):
+            for f in (
+                "l_gripper_l_finger_joint",
+                "l_gripper_r_finger_joint",
+                "l_gripper_l_finger_tip_joint",
+                "l_gripper_r_finger_tip_joint",
+            ):
                 d.qpos[m.joint(f).qposadr[0]] = q
             mujoco.mj_kinematics(m, d)
             mujoco.mj_collision(m, d)
@@ -321,7 +343,9 @@ class MuJoCoBackend(Backend):
     def set_gripper(self, side: Side, gap: float, effort: float = 50.0) -> None:
         self._check_side(side)
         if not (math.isfinite(gap) and math.isfinite(effort) and effort > 0):
-            raise InvalidSpecError([f"gripper gap must be finite and effort > 0 N, got {gap}, {effort}"])
+            raise InvalidSpecError(
+                [f"gripper gap must be finite and effort > 0 N, got {gap}, {effort}"]
+            )
         qs, gaps = self._gap_table
         if not -0.02 <= gap <= gaps[-1] + 1e-6:
             raise InvalidSpecError([f"gripper gap must be in [-0.02, {gaps[-1]:.4f}] m, got {gap}"])
@@ -348,8 +372,12 @@ class MuJoCoBackend(Backend):
                     forces[k] += abs(f6[0])
         effort = abs(d.actuator_force[self._gripper_act[side]]) * PAD_FORCE_PER_TENDON_FORCE
         return GripperState(
-            self.time, side, float(np.interp(q, qs, gaps)), float(effort),
-            (forces[0], forces[1]), forces[0] > 0.5 and forces[1] > 0.5,
+            self.time,
+            side,
+            float(np.interp(q, qs, gaps)),
+            float(effort),
+            (forces[0], forces[1]),
+            forces[0] > 0.5 and forces[1] > 0.5,
         )
 
     def set_head(self, pan: float, tilt: float) -> None:
@@ -419,7 +447,10 @@ class _MuJoCoTruth(GroundTruth):
         b = self._b
         d = b.data
         q = {n: float(d.qpos[a]) for n, a in b._door_qadr.items()}
-        engaged = q["door_bolt"] > -(DoorGeometry.BOLT_THROW - DoorGeometry.GAP) and q["door_hinge"] < 0.02
+        engaged = (
+            q["door_bolt"] > -(DoorGeometry.BOLT_THROW - DoorGeometry.GAP)
+            and q["door_hinge"] < 0.02
+        )
         return DoorTruth(b.time, q["door_hinge"], q["door_handle"], q["door_bolt"], engaged)
 
     def base_pose(self) -> tuple[float, float, float]:
@@ -443,7 +474,9 @@ class _MuJoCoTruth(GroundTruth):
             if not b._robot_geom[g1] or g2 not in self._kinds:
                 continue
             mujoco.mj_contactForce(m, d, i, f6)
-            out.append(Contact(m.geom(g1).name, m.geom(g2).name, self._kinds[g2], float(abs(f6[0]))))
+            out.append(
+                Contact(m.geom(g1).name, m.geom(g2).name, self._kinds[g2], float(abs(f6[0])))
+            )
         return tuple(out)
 
     def T_world_frame(self, body: str) -> pin.SE3:

@@ -33,8 +33,14 @@ WALL_HEIGHT = 2.6
 def _box(body: mujoco.MjsBody, name: str, lo, hi, rgba, contype=1, conaffinity=0, **kw):
     lo, hi = np.asarray(lo, float), np.asarray(hi, float)
     return body.add_geom(
-        name=name, type=BOX, pos=(lo + hi) / 2, size=(hi - lo) / 2, rgba=rgba,
-        contype=contype, conaffinity=conaffinity, **kw,
+        name=name,
+        type=BOX,
+        pos=(lo + hi) / 2,
+        size=(hi - lo) / 2,
+        rgba=rgba,
+        contype=contype,
+        conaffinity=conaffinity,
+        **kw,
     )
 
 
@@ -71,23 +77,37 @@ def _bolt_vertices(g: DoorGeometry) -> np.ndarray:
     return np.array(verts, float)
 
 
-def _latch(spec: mujoco.MjSpec, world: mujoco.MjsBody, leaf: mujoco.MjsBody, g: DoorGeometry) -> None:
+def _latch(
+    spec: mujoco.MjSpec, world: mujoco.MjsBody, leaf: mujoco.MjsBody, g: DoorGeometry
+) -> None:
     door = g.spec
     bolt = leaf.add_body(name="door_bolt", pos=g.bolt_pos)
     if door.latch == "locked":
         brange = [-0.0003, 0.0]
     elif door.latch == "unlatched":
-        brange = [-0.02, -(g.BOLT_THROW - g.GAP + 0.002)]
+        brange = [-0.022, -(g.BOLT_THROW - g.GAP + 0.002)]
     else:
-        brange = [-0.02, 0.0]
+        brange = [-0.022, 0.0]
     bolt.add_joint(
-        name="door_bolt", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=g.bolt_axis, range=brange,
-        stiffness=[300.0, 0, 0], springref=0.005, damping=[2.0, 0, 0], armature=0.01,
+        name="door_bolt",
+        type=mujoco.mjtJoint.mjJNT_SLIDE,
+        axis=g.bolt_axis,
+        range=brange,
+        stiffness=[300.0, 0, 0],
+        springref=0.005,
+        damping=[2.0, 0, 0],
+        armature=0.01,
     )
     spec.add_mesh(name="door_bolt_mesh", uservert=_bolt_vertices(g).flatten())
     bolt.add_geom(
-        name="door_bolt", type=mujoco.mjtGeom.mjGEOM_MESH, meshname="door_bolt_mesh",
-        contype=4, conaffinity=0, condim=1, mass=0.05, rgba=[0.75, 0.75, 0.78, 1],
+        name="door_bolt",
+        type=mujoco.mjtGeom.mjGEOM_MESH,
+        meshname="door_bolt_mesh",
+        contype=4,
+        conaffinity=0,
+        condim=1,
+        mass=0.05,
+        rgba=[0.75, 0.75, 0.78, 1],
     )
     # Strike lip in the latch-side jamb, on the opening side of the extended bolt.
     hx, c, lip_t = 0.006, g.BOLT_CLEARANCE, 0.01
@@ -99,10 +119,14 @@ def _latch(spec: mujoco.MjSpec, world: mujoco.MjsBody, leaf: mujoco.MjsBody, g: 
     lo = np.array([x_a, y_a, z - 0.02]) + g.hinge_pos
     hi = np.array([x_b, y_b, z + 0.02]) + g.hinge_pos
     _box(world, "frame_strike", lo, hi, [0.7, 0.7, 0.72, 1], contype=1, conaffinity=4, condim=1)
-    # One-sided coupling: bolt + k * handle <= 0, so turning the handle pulls the bolt back
+    # One-sided coupling: bolt + k * (handle - play) <= 0, so turning the handle pulls the bolt back
     # while the bevel can still push the bolt in on its own when the door closes.
-    tendon = spec.add_tendon(name="door_latch", limited=mujoco.mjtLimited.mjLIMITED_TRUE,
-                             range=[-1.0, 0.0], solref_limit=[0.004, 1.0])
+    tendon = spec.add_tendon(
+        name="door_latch",
+        limited=mujoco.mjtLimited.mjLIMITED_TRUE,
+        range=[-1.0, g.bolt_per_rad * g.handle_play],
+        solref_limit=[0.004, 1.0],
+    )
     tendon.wrap_joint("door_bolt", 1.0)
     tendon.wrap_joint("door_handle", g.bolt_per_rad)
 
@@ -114,26 +138,45 @@ def _handle(leaf: mujoco.MjsBody, g: DoorGeometry) -> None:
     handle = leaf.add_body(name="door_handle", pos=g.handle_pos, quat=quat)
     stop = 0.01 if door.latch == "locked" else door.handle_stop
     handle.add_joint(
-        name="door_handle", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[1, 0, 0], range=[0.0, stop],
-        stiffness=[door.handle_spring, 0, 0], springref=-0.3, damping=[0.05, 0, 0],
-        armature=0.002, solref_limit=[0.004, 1.0],
+        name="door_handle",
+        type=mujoco.mjtJoint.mjJNT_HINGE,
+        axis=[1, 0, 0],
+        range=[0.0, stop],
+        stiffness=[door.handle_spring, 0, 0],
+        springref=-0.3,
+        damping=[0.05, 0, 0],
+        armature=0.002,
+        solref_limit=[0.004, 1.0],
     )
     metal = [0.78, 0.78, 0.80, 1]
     to_face = g.sy * door.handle_standoff  # the leaf's face along the handle's x axis
     handle.add_geom(
-        name="door_lever_spindle", type=mujoco.mjtGeom.mjGEOM_CAPSULE,
-        fromto=[0, 0, 0, to_face, 0, 0], size=[0.009, 0, 0], rgba=metal, mass=0.1,
+        name="door_lever_spindle",
+        type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+        fromto=[0, 0, 0, to_face, 0, 0],
+        size=[0.009, 0, 0],
+        rgba=metal,
+        mass=0.1,
     )
     handle.add_geom(
-        name="door_lever", type=mujoco.mjtGeom.mjGEOM_CAPSULE,
-        fromto=[0, 0, 0, 0, door.lever_length, 0], size=[0.011, 0, 0], rgba=metal, mass=0.2,
+        name="door_lever",
+        type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+        fromto=[0, 0, 0, 0, door.lever_length, 0],
+        size=[0.011, 0, 0],
+        rgba=metal,
+        mass=0.2,
         friction=[1.0, 0.005, 0.0001],
     )
     leaf.add_geom(
-        name="door_rose", type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+        name="door_rose",
+        type=mujoco.mjtGeom.mjGEOM_CYLINDER,
         pos=[g.robot_face_x - 0.004, g.handle_pos[1], g.handle_pos[2]],
-        quat=[np.sqrt(0.5), 0, np.sqrt(0.5), 0], size=[0.03, 0.004, 0],
-        rgba=metal, contype=1, conaffinity=0, mass=0.01,
+        quat=[np.sqrt(0.5), 0, np.sqrt(0.5), 0],
+        size=[0.03, 0.004, 0],
+        rgba=metal,
+        contype=1,
+        conaffinity=0,
+        mass=0.01,
     )
 
 
@@ -144,10 +187,15 @@ def add_door(spec: mujoco.MjSpec, door: DoorSpec) -> None:
     _wall(world, door)
     leaf = world.add_body(name="door_leaf", pos=g.hinge_pos)
     leaf.add_joint(
-        name="door_hinge", type=mujoco.mjtJoint.mjJNT_HINGE, axis=g.hinge_axis,
-        range=[0.0, door.max_open_angle], damping=[door.hinge_damping, 0, 0],
-        frictionloss=door.hinge_friction, stiffness=[door.closing_spring, 0, 0],
-        springref=-0.05 if door.closing_spring > 0 else 0.0, armature=0.05,
+        name="door_hinge",
+        type=mujoco.mjtJoint.mjJNT_HINGE,
+        axis=g.hinge_axis,
+        range=[0.0, door.max_open_angle],
+        damping=[door.hinge_damping, 0, 0],
+        frictionloss=door.hinge_friction,
+        stiffness=[door.closing_spring, 0, 0],
+        springref=-0.05 if door.closing_spring > 0 else 0.0,
+        armature=0.05,
         solref_limit=[0.004, 1.0],
     )
     lo = np.array([g.leaf_x[0], g.leaf_y[0], g.leaf_z[0]])
@@ -156,8 +204,8 @@ def add_door(spec: mujoco.MjSpec, door: DoorSpec) -> None:
     # The marker the detector "sees" (visual only).
     mk = g.marker_pos.copy()
     mk[0] = g.robot_face_x - 0.0005
-    _box(leaf, "door_marker", mk - [0.0005, 0.06, 0.06], mk + [0.0005, 0.06, 0.06],
-         [0.05, 0.05, 0.05, 1], contype=0, conaffinity=0)
+    half = np.array([0.0005, 0.06, 0.06])
+    _box(leaf, "door_marker", mk - half, mk + half, [0.05, 0.05, 0.05, 1], contype=0, conaffinity=0)
     _handle(leaf, g)
     _latch(spec, world, leaf, g)
 

@@ -59,16 +59,15 @@ _JOINT_TYPES = {
     "JointModelPZ": (pin.JointModelPZ, False),
 }
 _ROT_WEIGHT = 0.2  # w [m/rad]: 0.01 rad weighs like 2 mm
-_DAMPING_GAIN = 0.1  # c [-]
-_DAMPING_FLOOR = 1e-4  # lambda_0 [m^2]
-_MAX_STEP = 1.0  # [rad] or [m], norm of the step of one iteration
+_DAMPING_GAIN = 0.01  # c [-]
+_DAMPING_FLOOR = 1e-6  # lambda_0 [m^2]
+_MAX_STEP = 2.0  # [rad] or [m], norm of the step of one iteration
 _STALL_ITERS = 3  # iterations without a 10 % decrease of ||W e|| before a restart
 _LIBRARY_SIZE = 2048
 _LIBRARY_RESTARTS = 16
 _LIBRARY_SEED = 7919
-_LIMIT_MODE = 0
-_LIMIT_GAIN = 0.5
-_PASSES = 1
+_LIMIT_GAIN = 0.3  # a joint crossing a limit moves this fraction of the way to it
+_LIMIT_PASSES = 3
 
 
 class IKError(DoorOpenError):
@@ -283,7 +282,6 @@ class JointChain:
         while True:
             data = self.data
             att_best, stall = math.inf, 0
-            limited = True  # some joint may sit at a bound
             for _ in range(max_iters):
                 pin.computeJointJacobians(model, data, q)
                 err = T_inv * pin.updateFramePlacement(model, data, frame_id)
@@ -316,36 +314,15 @@ class JointChain:
                 n2 = dq.dot(dq)
                 if n2 > max_step2:
                     dq *= math.sqrt(max_step2 / n2)
-                if _LIMIT_MODE == 0:
-                    if limited:  # box-constrained step: freeze the joints pushed past a bound
-                        blocked = ((q <= lo) & (dq > 0.0)) | ((q >= hi) & (dq < 0.0))
-                        limited = bool(blocked.any())
-                        if limited:
-                            jac[:, blocked] = 0.0
-                            dq = self._step(jac, we, damping)
+                q_new = q - dq
+                over = (q_new < lo) | (q_new > hi)
+                if over.any():
+                    dq = self._bounded_step(q, q_new, over, jac, we, damping)
+                    n2 = dq.dot(dq)
+                    if n2 > max_step2:
+                        dq *= math.sqrt(max_step2 / n2)
                     q_new = q - dq
-                    np.minimum(np.maximum(q_new, lo, out=q), hi, out=q)
-                    limited = limited or bool((q != q_new).any())
-                else:
-                    q_new = q - dq
-                    over = (q_new < lo) | (q_new > hi)
-                    fixed = np.zeros(7, bool)
-                    d_all = np.zeros(7)
-                    for _pass in range(_PASSES):
-                        if not over.any():
-                            break
-                        q_fix = np.minimum(np.maximum(q_new, lo), hi)
-                        q_fix = q + _LIMIT_GAIN * (q_fix - q)
-                        d_all[over] = (q - q_fix)[over]
-                        fixed |= over
-                        we2 = we - jac[:, fixed] @ d_all[fixed]
-                        jac[:, fixed] = 0.0
-                        dq = self._step(jac, we2, damping)
-                        dq[fixed] = d_all[fixed]
-                        q_new = q - dq
-                        over = ((q_new < lo) | (q_new > hi)) & ~fixed
-                    np.minimum(np.maximum(q_new, lo, out=q_new), hi, out=q_new)
-                    q = q_new
+                np.minimum(np.maximum(q_new, lo, out=q), hi, out=q)
             if success or timed_out or used >= restarts or time.perf_counter() > deadline:
                 break
             used += 1
@@ -378,6 +355,39 @@ class JointChain:
         np.add(self._normal_diag, damping, out=self._normal_diag)
         x = lapack.dposv(a, we)[1]
         return jac.T.dot(x)
+
+    def _bounded_step(
+        self,
+        q: np.ndarray,
+        q_new: np.ndarray,
+        over: np.ndarray,
+        jac: np.ndarray,
+        we: np.ndarray,
+        damping: float,
+    ) -> np.ndarray:
+        """Return a step (to subtract) that keeps the joints within their limits.
+
+        An active set of up to ``_LIMIT_PASSES`` passes: each joint that the step takes past a
+        limit moves only ``_LIMIT_GAIN`` of the way to it, and the other joints are solved again
+        for the error that remains. ``jac`` is modified.
+        """
+        lo, hi = self.lower, self.upper
+        jac0 = jac.copy()
+        fixed = np.zeros(self.nq, dtype=bool)
+        fixed_step = np.zeros(self.nq)
+        dq = q - q_new
+        for _ in range(_LIMIT_PASSES):
+            crossed = np.where(q_new < lo, lo, hi)
+            fixed_step[over] = (_LIMIT_GAIN * (q - crossed))[over]
+            fixed |= over
+            jac[:, fixed] = 0.0
+            dq = self._step(jac, we - jac0.dot(fixed_step), damping)
+            dq[fixed] = fixed_step[fixed]
+            q_new = q - dq
+            over = ((q_new < lo) | (q_new > hi)) & ~fixed
+            if not over.any():
+                break
+        return dq
 
 
 def solve_ik(

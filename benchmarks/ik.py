@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 import math
 import sys
 import time
@@ -125,6 +126,7 @@ def run_pink(robot: RobotModel, targets: list[tuple[str, pin.SE3]]) -> dict[str,
                 q0[joint.idx_q] = value
         setups[g] = (model, model.createData(), q0, [ConfigurationLimit(model)])
     times, ok, iters = [], [], []
+    logging.disable(logging.WARNING)  # safety_break=False logs every tiny limit overshoot
     for group, T in targets:
         model, data, q0, limits = setups[group]
         frame = TOOL_FRAMES[group]
@@ -147,6 +149,7 @@ def run_pink(robot: RobotModel, targets: list[tuple[str, pin.SE3]]) -> dict[str,
         times.append(dt)
         ok.append(success and dt <= BUDGET_S)
         iters.append(k)
+    logging.disable(logging.NOTSET)
     out = summary(times, ok)
     out["solver"] = solver
     out["median_iterations"] = float(np.median(iters))

@@ -212,6 +212,9 @@ def test_joint_space_and_pinocchio_q_round_trip(robot: RobotModel, planar: Robot
         robot.to_pin(x)[joint.idx_q : joint.idx_q + 2], [math.cos(0.5), math.sin(0.5)]
     )
     assert x[i] == 0.5
+    assert robot.as_dict(x, "left_arm")["l_forearm_roll_joint"] == 0.5
+    assert list(robot.as_dict(x, "left_arm")) == list(GROUPS["left_arm"])
+    assert Configuration(robot, x).group_values("left_arm")[4] == 0.5
 
 
 def test_groups_are_serial_chains_in_kinematic_order(robot: RobotModel) -> None:

@@ -1,34 +1,94 @@
-"""dooropen: a PR2 opens a hinged door and drives through it, in MuJoCo physics."""
+"""dooropen: a PR2 opens a hinged door and drives through it, in MuJoCo physics.
+
+The flat public API. Values, frames and robot knowledge import without MuJoCo; `open_door`,
+`EpisodeResult` and the MuJoCo backend load it on first use.
+"""
 
 from __future__ import annotations
 
 import logging
+from typing import TYPE_CHECKING, Any
 
 from dooropen.door import DoorGeometry, DoorSpec
-from dooropen.exceptions import DoorOpenError, InvalidSpecError
+from dooropen.exceptions import BackendError, DoorOpenError, InvalidSpecError, UnknownNameError
+from dooropen.frames import (
+    ConnectivityError,
+    ExtrapolationError,
+    FrameTree,
+    TransformError,
+    UnknownFrameError,
+)
 from dooropen.messages import (
     DoorDescription,
     LatchState,
     Progress,
+    ProgressLog,
     ProgressStatus,
     PushPull,
     RotDir,
 )
 
+if TYPE_CHECKING:
+    from dooropen.backend.mujoco_backend import MuJoCoBackend
+    from dooropen.episode import EpisodeResult, open_door
+
 logging.getLogger(__name__).addHandler(logging.NullHandler())
 
 __version__ = "0.1.0"
 
+_LAZY = {
+    "open_door": "dooropen.episode",
+    "EpisodeResult": "dooropen.episode",
+    "MuJoCoBackend": "dooropen.backend.mujoco_backend",
+    "DoorOpener": "dooropen.opener",
+    "OpenerConfig": "dooropen.opener",
+    "DoorDetector": "dooropen.detector",
+    "DetectorNoise": "dooropen.detector",
+    "RobotModel": "dooropen.kinematics",
+    "solve_ik": "dooropen.ik",
+    "BaseDriver": "dooropen.driving",
+    "ArmPlanner": "dooropen.planning",
+    "CollisionWorld": "dooropen.collision",
+}
+
 __all__ = [
+    "ArmPlanner",
+    "BackendError",
+    "BaseDriver",
+    "CollisionWorld",
+    "ConnectivityError",
+    "DetectorNoise",
     "DoorDescription",
+    "DoorDetector",
     "DoorGeometry",
     "DoorOpenError",
+    "DoorOpener",
     "DoorSpec",
+    "EpisodeResult",
+    "ExtrapolationError",
+    "FrameTree",
     "InvalidSpecError",
     "LatchState",
+    "MuJoCoBackend",
+    "OpenerConfig",
     "Progress",
+    "ProgressLog",
     "ProgressStatus",
     "PushPull",
+    "RobotModel",
     "RotDir",
+    "TransformError",
+    "UnknownFrameError",
+    "UnknownNameError",
     "__version__",
+    "open_door",
+    "solve_ik",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        import importlib
+
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    raise AttributeError(f"module 'dooropen' has no attribute {name!r}")

@@ -15,11 +15,13 @@ w, w, w)` and :math:`J = W\, J_{\log_6}(T_e)\, J_{\mathrm{local}}(q)`:
     \Delta q = -J^\top (J J^\top + \lambda I)^{-1} W e, \qquad
     \lambda = c\,\|W e\|^2 + \lambda_0
 
-(adaptive damping after Sugihara, 2011). Joints at a limit whose step points outward are
-removed from :math:`J` and the step is solved again (a box-constrained step); the step is scaled
-to a norm of at most ``_MAX_STEP`` [rad or m] and the result clamped into the limits. An attempt
-that stops improving is restarted, first from the library configurations whose tool poses are
-nearest the target, then from uniform random configurations within the limits.
+(adaptive damping after Sugihara, 2011), with the norm of the step capped at ``_MAX_STEP``.
+Joint limits are handled like pink's configuration limit, without a QP: a joint that the step
+would carry past a limit moves only ``_LIMIT_GAIN`` of the way to it (all the way when closer
+than ``_LIMIT_SNAP``), and the other joints are solved again for the error that remains (an
+active set of up to ``_LIMIT_PASSES`` passes). An attempt that stops improving is restarted,
+first from the configurations of a fixed sample of the workspace whose poses are nearest the
+target, then from uniform random configurations within the limits.
 """
 
 from __future__ import annotations
@@ -48,15 +50,9 @@ _LOG.addHandler(logging.NullHandler())
 
 #: Pinocchio joint type -> (one-dof joint of the chain model, continuous?).
 _JOINT_TYPES = {
-    "JointModelRX": (pin.JointModelRX, False),
-    "JointModelRY": (pin.JointModelRY, False),
-    "JointModelRZ": (pin.JointModelRZ, False),
-    "JointModelRUBX": (pin.JointModelRX, True),
-    "JointModelRUBY": (pin.JointModelRY, True),
-    "JointModelRUBZ": (pin.JointModelRZ, True),
-    "JointModelPX": (pin.JointModelPX, False),
-    "JointModelPY": (pin.JointModelPY, False),
-    "JointModelPZ": (pin.JointModelPZ, False),
+    f"JointModel{kind}{axis}": (getattr(pin, f"JointModel{kind[0]}{axis}"), kind == "RUB")
+    for kind in ("R", "RUB", "P")
+    for axis in "XYZ"
 }
 _ROT_WEIGHT = 0.2  # w [m/rad]: 0.01 rad weighs like 2 mm
 _DAMPING_GAIN = 0.01  # c [-]
@@ -68,6 +64,7 @@ _LIBRARY_RESTARTS = 16
 _LIBRARY_SEED = 7919
 _LIMIT_GAIN = 0.3  # a joint crossing a limit moves this fraction of the way to it
 _LIMIT_PASSES = 3
+_LIMIT_SNAP = 0.02  # [rad] or [m]
 
 
 class IKError(DoorOpenError):
@@ -134,6 +131,8 @@ class JointChain:
 
     Raises:
         IKError: If the joints are not a serial chain of supported one-dof joints.
+
+    Not thread-safe: the chain owns one Pinocchio data and work buffers.
     """
 
     def __init__(self, model: pin.Model, joint_names: Sequence[str]) -> None:
@@ -378,7 +377,8 @@ class JointChain:
         dq = q - q_new
         for _ in range(_LIMIT_PASSES):
             crossed = np.where(q_new < lo, lo, hi)
-            fixed_step[over] = (_LIMIT_GAIN * (q - crossed))[over]
+            gap = q - crossed
+            fixed_step[over] = np.where(np.abs(gap) < _LIMIT_SNAP, gap, _LIMIT_GAIN * gap)[over]
             fixed |= over
             jac[:, fixed] = 0.0
             dq = self._step(jac, we - jac0.dot(fixed_step), damping)
@@ -404,7 +404,7 @@ def solve_ik(
     max_iters: int = 100,
     restarts: int = 50,
     rng: np.random.Generator | int | None = None,
-    time_limit_s: float | None = 0.005,
+    time_limit_s: float | None = None,
     raise_on_failure: bool = True,
 ) -> IKResult:
     """Find a group's joint values that put ``frame`` at ``T_target``.
@@ -427,7 +427,8 @@ def solve_ik(
         max_iters: Iteration cap of each attempt.
         restarts: Maximum restarts after the seed's attempt.
         rng: Source of random restarts (a Generator or seed; default seed 0).
-        time_limit_s: Wall-time budget [s] (None: no limit, deterministic).
+        time_limit_s: Wall-time budget [s]. None (default): no wall clock, so the result is
+            deterministic; attempts still end on a stall or after ``max_iters``.
         raise_on_failure: Raise :class:`UnreachableError` on failure (else return the best).
 
     Returns:

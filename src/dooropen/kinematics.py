@@ -15,6 +15,7 @@ base. No MuJoCo here.
 
 from __future__ import annotations
 
+import itertools
 import logging
 import math
 import xml.etree.ElementTree as ET
@@ -191,13 +192,25 @@ class RobotModel:
         lower[np.abs(lower) > _HUGE] = -math.inf
         upper[np.abs(upper) > _HUGE] = math.inf
         self._lower, self._upper = _readonly(lower), _readonly(upper)
-        self._continuous = _readonly(np.isinf(lower) & np.isinf(upper))
+        self._continuous = np.zeros(m.nv, dtype=bool)
+        self._continuous[angle_v] = True
+        _readonly(self._continuous)
         velocity = np.array(m.velocityLimit, dtype=float)
         self._velocity = _readonly(np.where(velocity > _HUGE, math.inf, velocity))
         groups = dict(GROUPS)
         if base == "planar":
             groups["base"] = BASE_JOINTS
         self.groups: Mapping[str, tuple[str, ...]] = MappingProxyType(groups)
+        for group, joints in GROUPS.items():
+            ids = [m.getJointId(j) for j in joints]
+            if any(m.parents[b] != a for a, b in itertools.pairwise(ids)):
+                raise KinematicsError(f"group {group!r} is not a chain in kinematic order")
+        self._group_idx = {
+            g: _readonly(np.array([self._index[j] for j in js], dtype=int))
+            for g, js in groups.items()
+        }
+        self._group_idx[""] = _readonly(np.arange(m.nv))
+        self._reference = _readonly(np.clip(np.zeros(m.nv), lower, upper))
         self._chains: dict[str, JointChain] = {}
         self._scratch = m.createData()
 
@@ -207,12 +220,11 @@ class RobotModel:
         return int(self.model.nv)
 
     def group_indices(self, group: str | None = None) -> np.ndarray:
-        """Return the joint-space indices of a group's joints (all joints for None)."""
-        if group is None:
-            return np.arange(self.nv)
-        if group not in self.groups:
-            raise UnknownKinematicNameError("group", group, list(self.groups))
-        return np.array([self._index[j] for j in self.groups[group]], dtype=int)
+        """Return the joint-space indices of a group's joints (all for None; read-only)."""
+        try:
+            return self._group_idx[group or ""]
+        except KeyError:
+            raise UnknownKinematicNameError("group", str(group), list(self.groups)) from None
 
     def joint_index(self, joint: str) -> int:
         """Return the joint-space index of a joint (or of ``base_x``/``base_y``/``base_yaw``)."""
@@ -243,7 +255,7 @@ class RobotModel:
         return lo, hi
 
     def continuous(self, group: str | None = None) -> np.ndarray:
-        """Return a mask of the unbounded joints of a group (joint-space order)."""
+        """Return a mask of a group's unbounded angles (continuous joints, base yaw)."""
         return self._continuous[self.group_indices(group)]
 
     def velocity_limits(self, group: str | None = None) -> np.ndarray:
@@ -252,7 +264,7 @@ class RobotModel:
 
     def reference_joints(self) -> np.ndarray:
         """Return the reference joint-space configuration (zeros clamped into the limits)."""
-        return np.clip(np.zeros(self.nv), self._lower, self._upper)
+        return self._reference.copy()
 
     def random_configuration(
         self, group: str | None, rng: np.random.Generator | int | None = None

@@ -225,6 +225,10 @@ class GroundTruth(abc.ABC):
         """True (x [m], y [m], yaw [rad]) of `base_footprint` in the doorway (world) frame."""
 
     @abc.abstractmethod
+    def base_velocity(self) -> tuple[float, float, float]:
+        """True (vx [m/s], vy [m/s], wz [rad/s]) of `base_footprint`, in `base_footprint`."""
+
+    @abc.abstractmethod
     def T_world_odom(self) -> pin.SE3:
         """True pose of `odom_combined` in the doorway (world) frame."""
 

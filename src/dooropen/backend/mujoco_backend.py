@@ -458,6 +458,10 @@ class _MuJoCoTruth(GroundTruth):
         x, y, yaw = (float(d.qpos[a]) for a in self._b._base_qadr)
         return x, y, _wrap(yaw)
 
+    def base_velocity(self) -> tuple[float, float, float]:
+        vx, vy, wz = self._b._base_velocity_in_base()
+        return float(vx), float(vy), float(wz)
+
     def T_world_odom(self) -> pin.SE3:
         return self._b._T_world_odom.copy()
 

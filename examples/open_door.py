@@ -1,0 +1,70 @@
+"""Open the default door (the thesis' door: push, handle on the left, 0.9 m) with the PR2.
+
+Prints the protocol messages and the states as they pass (with simulation time), writes a video
+(`out/open_door.mp4`, from a camera that sees robot and door) and a plot (`out/open_door.png`:
+base path from above with the door's swing; door, handle and base speed over time, states as
+bands).
+
+    python examples/open_door.py [--profile fast] [--start -1.8,0.3,0]
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import os
+from pathlib import Path
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import dooropen
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--profile", choices=("thesis", "fast"), default="thesis")
+    parser.add_argument("--start", default="-1.8,0.3,0.0", help="X,Y,YAW in the doorway frame")
+    parser.add_argument("--out", type=Path, default=Path("out"))
+    parser.add_argument("--no-video", action="store_true")
+    args = parser.parse_args()
+    logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
+    start = tuple(float(v) for v in args.start.split(","))
+
+    video = None if args.no_video else args.out / "open_door.mp4"
+    if video is not None:
+        try:  # rendering needs an OpenGL context (EGL on a headless machine)
+            from dooropen.backend import MuJoCoBackend
+
+            MuJoCoBackend().render("overview", 64, 48)
+        except dooropen.DoorOpenError as exc:
+            print(f"video skipped: {exc}")
+            print("  to get it: apt-get install -y libegl1 libegl-mesa0 libgl1-mesa-dri "
+                  "(scripts/install.sh does it), and MUJOCO_GL=egl")
+            video = None
+
+    door = dooropen.DoorSpec()  # push, hinge right (handle left), 0.9 m, latched
+    print(f"door: {door.width} m, hinge {door.hinge}, {door.opening}, {door.latch}; "
+          f"start {start} ({args.profile} profile)")
+    result = dooropen.open_door(
+        door,
+        start=start,  # type: ignore[arg-type]
+        profile=args.profile,
+        video=video,
+        plot=args.out / "open_door.png",
+        on_state=lambda s, t: print(f"[{t:6.2f} s] state {s.value}"),
+        on_progress=lambda p: print(f"[{p.stamp:6.2f} s] >> {p.status.value} {p.reason}"),
+    )
+    print(f"\n{result.status} {result.reason}")
+    print(f"  sim time {result.sim_time_s:.1f} s (from the optimal pose to 0.5 m past: "
+          f"{result.time_from_optimal_s if result.time_from_optimal_s is None else round(result.time_from_optimal_s, 1)} s), "
+          f"wall {result.wall_time_s:.1f} s, {result.realtime_factor:.0f}x real time")
+    print(f"  base {result.base_past_doorway_m:.2f} m past the doorway, door opened to "
+          f"{result.door_angle_max_rad:.2f} rad, latch released: {result.latch_released}, "
+          f"max frame contact {result.max_frame_contact_N:.0f} N")
+    if video is not None:
+        print(f"  video: {video}")
+    print(f"  plot: {args.out / 'open_door.png'}")
+
+
+if __name__ == "__main__":
+    main()

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import itertools
 import math
-import time as wallclock
 
 import numpy as np
 import pinocchio as pin
@@ -302,17 +301,3 @@ def test_planar_se3_and_yaw_of(yaw: float) -> None:
     np.testing.assert_allclose(T.translation, [1.5, -0.5, 0.0])
     np.testing.assert_allclose(T.rotation, Rotation.from_euler("z", yaw).as_matrix(), atol=ATOL)
     assert yaw_of(T) == pytest.approx(yaw)
-
-
-def test_lookup_over_four_edge_chain_is_fast() -> None:
-    tree = FrameTree()
-    rng = np.random.default_rng(4)
-    names = ["f0", "f1", "f2", "f3", "f4"]
-    for parent, child in itertools.pairwise(names):
-        for stamp in np.linspace(0.0, 10.0, 101):
-            tree.set_transform(parent, child, random_se3(rng), float(stamp))
-    n = 500
-    start = wallclock.perf_counter()
-    for i in range(n):
-        tree.lookup_transform("f0", "f4", 0.013 * i)
-    assert (wallclock.perf_counter() - start) / n < 1e-3

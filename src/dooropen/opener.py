@@ -31,6 +31,7 @@ from dooropen.collision import CollisionWorld, door_obstacles
 from dooropen.driving import FAST, THESIS, BaseDriver, DriveProfile
 from dooropen.exceptions import DoorOpenError, InvalidSpecError
 from dooropen.frames import FrameTree, TransformError
+from dooropen.ik import UnreachableError, solve_ik
 from dooropen.kinematics import TOOL_FRAMES, TUCK_LEFT, TUCK_RIGHT, Configuration, RobotModel
 from dooropen.messages import (
     DoorDescription,
@@ -49,6 +50,7 @@ log = logging.getLogger(__name__)
 
 ODOM, BASE = "odom_combined", "base_footprint"
 REQUIRED_FRAMES = ("ar_code", "doors", "handle_axis", "handle_grip")
+ARM_LINKS = ("upper_arm", "elbow_flex", "forearm_roll", "forearm", "wrist_flex", "wrist_roll")
 
 
 class State(enum.Enum):
@@ -126,7 +128,7 @@ class OpenerConfig:
     contact_time: float = 1.2
     reach: float = 0.6
     pregrasp_distance: float = 0.2
-    push_angle: float = 0.3
+    push_angle: float = 0.2
     drive_past: float = 0.62
     gripper_effort: float = 60.0
     max_retries: int = 1
@@ -237,6 +239,7 @@ class DoorOpener:
         self._desc: DoorDescription | None = None
         self._side: Side = "left"
         self._door_angle = 0.0
+        self._handle_angle = 0.0
         self._rng = np.random.default_rng(0)
 
     # -- protocol -----------------------------------------------------------------------------
@@ -351,6 +354,8 @@ class DoorOpener:
         """Rebuild the planning world in base_footprint from the frames (the base moved)."""
         T_bd = self._T_base("doors")
         T_dh = self.tree.lookup_transform("doors", "handle_axis")
+        if self._handle_angle:  # the lever as the hand holds it (turned about handle_axis x)
+            T_dh = T_dh * pin.SE3(pin.AngleAxis(self._handle_angle, np.array([1.0, 0, 0])).matrix(), np.zeros(3))
         grip = float(self.tree.lookup_transform("handle_axis", "handle_grip").translation[1])
         self.world.set_obstacles(
             door_obstacles(T_bd, self.description, T_dh, grip, door_angle=self._door_angle)
@@ -367,6 +372,20 @@ class DoorOpener:
         )
         return execute(self.backend, traj, deadline=deadline, tolerance=tolerance,
                        on_chunk=self._publish_odometry)
+
+    def _plan_pose(self, T: pin.SE3, seed: np.ndarray | None = None) -> JointPath:
+        """Plan to a tool pose: IK seeded from the current arm (or `seed`), then a joint goal;
+        if that fails, OMPL with a goal region of IK samples."""
+        q = self._q_full()
+        planner = self._planner()
+        try:
+            r = solve_ik(self.robot, self._group, None, T,
+                         q if seed is None else self.robot.with_group(q, self._group, seed),
+                         rng=self._rng)
+            return planner.plan_to_joints(q, np.asarray(r.q))
+        except (UnreachableError, PlanningError) as exc:
+            log.info("joint goal from IK failed (%s); planning to the pose", exc)
+            return planner.plan_to_pose(q, T, rng=self._rng)
 
     def _tool_pose_measured(self) -> pin.SE3:
         conf = Configuration(self.robot, self._q_full())
@@ -425,7 +444,8 @@ class DoorOpener:
         x = np.array([1.0, 0.0, 0.0])
         y = np.array([0.0, 0.0, 1.0])
         T_ready = pin.SE3(np.column_stack([x, y, np.cross(x, y)]), np.array([0.45, 0.3 * s, 1.0]))
-        path = self._planner().plan_to_pose(self._q_full(), T_ready, rng=self._rng)
+        seed = np.array([0.4, 0.1, 0.0, -1.6, 0.0, -0.6, 1.57]) * np.array([s, 1, s, 1, s, 1, s])
+        path = self._plan_pose(T_ready, seed)
         self._check_motion(self._run_path(path, deadline), "working arm to its ready pose")
         return "done"
 
@@ -446,7 +466,7 @@ class DoorOpener:
     def _do_pregrasping(self, deadline: float) -> str:
         self.backend.set_gripper(self._side, 0.08, self.config.gripper_effort)
         T = self._grasp_pose(-self.config.pregrasp_distance)
-        path = self._planner().plan_to_pose(self._q_full(), T, rng=self._rng)
+        path = self._plan_pose(T)
         self._check_motion(self._run_path(path, deadline), "pre-grasp")
         return "done"
 
@@ -483,10 +503,21 @@ class DoorOpener:
         if not gs.in_contact:
             raise _Fail(f"{what}: lost the handle (pad forces {gs.finger_forces[0]:.0f}/{gs.finger_forces[1]:.0f} N)")
 
+    def _arm_links(self) -> list[str]:
+        p = self._side[0]
+        return [f"{p}_{n}_link" for n in ARM_LINKS] + list(CollisionWorld.GRIPPER_LINKS[self._side])
+
     def _arc_and_check(self, axis_point: np.ndarray, axis_dir: np.ndarray, angle: float,
-                       deadline: float, what: str, allow: list[str], tol: float) -> None:
+                       deadline: float, what: str, allow: list[str], tol: float,
+                       whole_arm: bool = False) -> None:
+        """Follow an arc with the hand and check from the joints that the hand got there.
+
+        With `whole_arm`, the whole arm may touch the allowed obstacles: while the hand moves
+        the door, the planning world's leaf and lever (static, at their state before the
+        motion) travel with the hand, like an attached object.
+        """
         planner = self._planner()
-        touch = CollisionWorld.GRIPPER_LINKS[self._side]
+        touch = self._arm_links() if whole_arm else CollisionWorld.GRIPPER_LINKS[self._side]
         with self.world.allowed(touch, allow):
             arc = planner.cartesian_arc(self._q_full(), axis_point, axis_dir, angle)
         if arc.fraction < 0.999:
@@ -503,6 +534,8 @@ class DoorOpener:
         self._arc_and_check(T_ax.translation, T_ax.rotation[:, 0], self.description.handle_rot_angle,
                             deadline, "turning the handle (locked or stuck?)", ["door_lever"], 0.02)
         self._holding("turning the handle")
+        self._handle_angle = self.description.handle_rot_angle
+        self._refresh_world()
         return "done"
 
     def _hinge_axis(self) -> tuple[np.ndarray, np.ndarray]:
@@ -513,7 +546,8 @@ class DoorOpener:
     def _do_pushing_door(self, deadline: float) -> str:
         p, axis = self._hinge_axis()
         self._arc_and_check(p, axis, self.config.push_angle, deadline,
-                            "pushing the door (still latched?)", ["door_lever", "door_leaf"], 0.03)
+                            "pushing the door (still latched?)", ["door_lever", "door_leaf"], 0.03,
+                            whole_arm=True)
         self._door_angle = self.config.push_angle
         self._holding("pushing the door")
         return "done"
@@ -524,12 +558,14 @@ class DoorOpener:
         T_ax = self._T_base("handle_axis")
         ax_point = p + R @ (T_ax.translation - p)
         ax_dir = R @ T_ax.rotation[:, 0]
-        touch = CollisionWorld.GRIPPER_LINKS[self._side]
+        touch = self._arm_links()
         self._refresh_world()
         with self.world.allowed(touch, ["door_lever", "door_leaf"]):
             arc = self._planner().cartesian_arc(self._q_full(), ax_point, ax_dir,
                                                 -self.description.handle_rot_angle)
         self._run_path(arc.path, deadline, duration=self.config.contact_time, tolerance=math.inf)
+        self._handle_angle = 0.0
+        self._refresh_world()
         self.backend.set_gripper(self._side, 0.08, self.config.gripper_effort)
         t_end = min(deadline, self.backend.time + 0.4)
         while self.backend.time < t_end:
@@ -544,13 +580,15 @@ class DoorOpener:
         return "done"
 
     def _do_arm_forward(self, deadline: float) -> str:
+        # A joint goal that keeps the whole arm inside the base's width, the hand about 0.85 m
+        # in front at 0.9 m: it pushes the leaf as the base drives (an IK pose goal let the
+        # elbow stick out sideways into the jamb).
         s = 1.0 if self._side == "left" else -1.0
-        x = np.array([1.0, 0.0, 0.0])
-        y = np.array([0.0, 0.0, 1.0])
-        T = pin.SE3(np.column_stack([x, y, np.cross(x, y)]), np.array([0.62, 0.12 * s, 0.85]))
+        goal = np.array([-0.05 * s, 0.25, 0.0, -0.5, 0.0, -0.5, 0.0])
         self._refresh_world()
-        path = self._planner().plan_to_pose(self._q_full(), T, rng=self._rng)
-        self._check_motion(self._run_path(path, deadline), "arm in front of the robot")
+        with self.world.allowed(self._arm_links(), ["door_leaf", "door_lever"]):
+            path = self._planner().plan_to_joints(self._q_full(), goal)
+        self._check_motion(self._run_path(path, deadline, tolerance=math.inf), "arm in front of the robot")
         return "done"
 
     def _do_driving_through(self, deadline: float) -> str:

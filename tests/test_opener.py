@@ -1,0 +1,103 @@
+"""The door-opening state machine: transitions, protocol, BAD_INFO, unsupported doors."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from dooropen import DoorDescription, DoorSpec, FrameTree, LatchState, ProgressStatus, PushPull
+from dooropen.backend import MuJoCoBackend
+from dooropen.detector import DoorDetector
+from dooropen.opener import SEQUENCE, TERMINAL, TRANSITIONS, DoorOpener, OpenerConfig, State
+
+
+def test_transition_table_reads_as_the_protocol() -> None:
+    table = {(t, s if isinstance(s, State) else None): d for t, s, d in TRANSITIONS if isinstance(s, State)}
+    assert table[("receive", State.IDLE)] is State.VALIDATING
+    assert table[("invalid", State.VALIDATING)] is State.REJECTED
+    assert table[("valid", State.VALIDATING)] is State.PREPARING
+    for a, b in zip(SEQUENCE, SEQUENCE[1:], strict=False):
+        assert table[("done", a)] is b
+    assert table[("done", SEQUENCE[-1])] is State.SUCCEEDED
+    fail = [t for t in TRANSITIONS if t[0] == "fail"]
+    assert len(fail) == 1 and set(fail[0][1]) == set(SEQUENCE) and fail[0][2] is State.FAILED
+    assert set(TERMINAL) == {State.SUCCEEDED, State.FAILED, State.REJECTED}
+
+
+def _setup(door: DoorSpec, start=(-1.8, 0.3, 0.0)):
+    sim = MuJoCoBackend(door, start=start)
+    tree = FrameTree()
+    desc = DoorDetector(sim, door).detect(tree)
+    return sim, tree, desc
+
+
+@pytest.mark.parametrize(
+    ("changes", "expected"),
+    [
+        ({"width": float("nan")}, "width is NaN"),
+        ({"height": -2.0}, "height must be > 0"),
+        ({"latch_state": "OPEN"}, "latch_state must be one of"),
+        ({"handle_rot_angle": 0.0}, "handle_rot_angle"),
+    ],
+)
+def test_bad_info_moves_nothing(changes: dict, expected: str) -> None:
+    sim, tree, desc = _setup(DoorSpec())
+    fields = {**desc.to_dict(), **changes}
+    bad = DoorDescription(
+        width=fields["width"], height=fields["height"],
+        latch_state=changes.get("latch_state", desc.latch_state),
+        handle_rot_angle=fields["handle_rot_angle"], rot_dir=desc.rot_dir, push_pull=desc.push_pull,
+    )
+    ctrl0 = sim.data.ctrl.copy()
+    qpos0 = sim.data.qpos.copy()
+    res = DoorOpener(sim, tree).run(bad)
+    assert res.status is ProgressStatus.BAD_INFO
+    assert [p.status for p in res.progress] == [ProgressStatus.BAD_INFO]
+    assert expected in res.reason
+    assert sim.commands_sent == 0
+    assert np.array_equal(sim.data.ctrl, ctrl0) and np.array_equal(sim.data.qpos, qpos0)
+    assert sim.time == 0.0
+
+
+def test_bad_info_when_the_frames_are_missing() -> None:
+    sim = MuJoCoBackend(DoorSpec())
+    res = DoorOpener(sim, FrameTree()).run(DoorSpec().description())
+    assert res.status is ProgressStatus.BAD_INFO
+    assert "frame 'handle_grip' is not in the frame tree" in res.reason
+    assert sim.commands_sent == 0
+
+
+@pytest.mark.parametrize(
+    ("door", "what"),
+    [
+        (DoorSpec(opening="pull"), "unsupported: pull door"),
+        (DoorSpec(latch="locked"), "unsupported: locked door"),
+        (DoorSpec(latch="unlatched"), "unsupported: unlatched door"),
+    ],
+)
+def test_unsupported_doors_fail_before_moving(door: DoorSpec, what: str) -> None:
+    sim, tree, desc = _setup(door)
+    res = DoorOpener(sim, tree).run(desc)
+    assert [p.status for p in res.progress] == [ProgressStatus.STARTING, ProgressStatus.FAILURE]
+    assert res.status is ProgressStatus.FAILURE
+    assert what in res.reason and res.failed_state == "preparing"
+    assert sim.commands_sent == 0
+
+
+def test_a_machine_runs_once() -> None:
+    sim, tree, desc = _setup(DoorSpec())
+    bad = DoorDescription(float("nan"), 2.0, LatchState.LATCHED, 0.6, desc.rot_dir, PushPull.PUSH)
+    op = DoorOpener(sim, tree)
+    op.run(bad)
+    with pytest.raises(Exception, match="already ran"):
+        op.run(desc)
+
+
+def test_profiles() -> None:
+    assert OpenerConfig.for_profile("thesis").drive.max_lin == pytest.approx(0.15)
+    assert OpenerConfig.for_profile("fast").drive.max_lin == pytest.approx(0.5)
+    with pytest.raises(Exception, match="available"):
+        OpenerConfig.for_profile("turbo")
+    assert all(math.isfinite(v) for v in OpenerConfig().deadlines.values())

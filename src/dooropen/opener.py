@@ -32,7 +32,7 @@ from dooropen.driving import FAST, THESIS, BaseDriver, DriveProfile
 from dooropen.exceptions import DoorOpenError, InvalidSpecError
 from dooropen.frames import FrameTree, TransformError
 from dooropen.ik import UnreachableError, solve_ik
-from dooropen.kinematics import TOOL_FRAMES, TUCK_LEFT, TUCK_RIGHT, Configuration, RobotModel
+from dooropen.kinematics import TOOL_FRAMES, TUCK_RIGHT, Configuration, RobotModel
 from dooropen.messages import (
     DoorDescription,
     LatchState,
@@ -50,6 +50,8 @@ log = logging.getLogger(__name__)
 
 ODOM, BASE = "odom_combined", "base_footprint"
 REQUIRED_FRAMES = ("ar_code", "doors", "handle_axis", "handle_grip")
+LEFT_IDLE = np.array([0.05, 0.0, 0.0, -1.6, 0.0, -0.4, 0.0])
+MIRROR = np.array([-1.0, 1.0, -1.0, 1.0, -1.0, 1.0, -1.0])  # left <-> right arm joint values
 ARM_LINKS = ("upper_arm", "elbow_flex", "forearm_roll", "forearm", "wrist_flex", "wrist_roll")
 
 
@@ -436,15 +438,14 @@ class DoorOpener:
         self._refresh_world()
         # The other arm tucked (a joint goal), then the working arm to its ready pose.
         q = self._q_full()
-        tuck = TUCK_RIGHT if other == "right" else TUCK_LEFT
-        goal = np.array([tuck[n] for n in self.robot.groups[f"{other}_arm"]])
+        goal = idle_tuck(self.robot, other)
         path = ArmPlanner(self.robot, self.world, f"{other}_arm").plan_to_joints(q, goal)
         self._check_motion(self._run_path(path, deadline), "tucking the other arm")
         s = 1.0 if self._side == "left" else -1.0
         x = np.array([1.0, 0.0, 0.0])
         y = np.array([0.0, 0.0, 1.0])
         T_ready = pin.SE3(np.column_stack([x, y, np.cross(x, y)]), np.array([0.45, 0.3 * s, 1.0]))
-        seed = np.array([0.4, 0.1, 0.0, -1.6, 0.0, -0.6, 1.57]) * np.array([s, 1, s, 1, s, 1, s])
+        seed = np.array([0.4, 0.1, 0.0, -1.6, 0.0, -0.6, 1.57]) * (1.0 if s > 0 else MIRROR)
         path = self._plan_pose(T_ready, seed)
         self._check_motion(self._run_path(path, deadline), "working arm to its ready pose")
         return "done"
@@ -599,6 +600,18 @@ class DoorOpener:
         if not res.reached:
             raise _Fail(f"blocked while driving through ({res.reason}, {res.position_error:.2f} m short)")
         return "done"
+
+
+def idle_tuck(robot: RobotModel, side: Side) -> np.ndarray:
+    """Joint goal of the idle arm.
+
+    The right arm takes the SRDF's tuck. The SRDF's left tuck crosses under the right arm and
+    puts the left hand under the right shoulder, in the way of a working right arm; an idle
+    left arm is instead folded up in front of its own shoulder, within the base's width.
+    """
+    if side == "right":
+        return np.array([TUCK_RIGHT[n] for n in robot.groups["right_arm"]])
+    return LEFT_IDLE.copy()
 
 
 def config_with(config: OpenerConfig, **changes: Any) -> OpenerConfig:

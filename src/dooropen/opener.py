@@ -114,7 +114,9 @@ class OpenerConfig:
     Attributes:
         drive: Base driving profile (`THESIS`: 0.15 m/s, 0.75 rad/s; `FAST`: 0.5 m/s).
         arm_speed: Share of the URDF joint velocity limits used by free arm motions.
+        arm_acc: Joint acceleration limit of arm motions [rad/s²].
         contact_time: Duration of each contact motion (approach, turn, push) [s].
+        settle: Time given to the servos after each arm motion [s].
         reach: Distance along the door normal from the base to the handle's grip at the
             optimal pose [m].
         pregrasp_distance: Pre-grasp stand-off before the handle [m] (thesis: about 0.2).
@@ -126,8 +128,10 @@ class OpenerConfig:
     """
 
     drive: DriveProfile = THESIS
-    arm_speed: float = 0.6
-    contact_time: float = 1.2
+    arm_speed: float = 0.8
+    arm_acc: float = 5.0
+    contact_time: float = 1.0
+    settle: float = 0.08
     reach: float = 0.6
     pregrasp_distance: float = 0.2
     push_angle: float = 0.2
@@ -154,7 +158,7 @@ class OpenerConfig:
         if name == "thesis":
             return cls()
         if name == "fast":
-            return cls(drive=FAST, arm_speed=1.0, contact_time=0.8)
+            return cls(drive=FAST, arm_speed=1.0, arm_acc=6.0, contact_time=0.7)
         raise InvalidSpecError([f"unknown profile {name!r}; available: ['fast', 'thesis']"])
 
 
@@ -370,10 +374,11 @@ class DoorOpener:
                   tolerance: float = 0.05) -> MotionResult:
         cfg = self.config
         traj = time_parameterize(
-            path, self.robot, vel_scale=cfg.arm_speed, min_duration=duration or 0.0
+            path, self.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc,
+            min_duration=duration or 0.0,
         )
         return execute(self.backend, traj, deadline=deadline, tolerance=tolerance,
-                       on_chunk=self._publish_odometry)
+                       settle=cfg.settle, on_chunk=self._publish_odometry)
 
     def _plan_pose(self, T: pin.SE3, seed: np.ndarray | None = None) -> JointPath:
         """Plan to a tool pose: IK seeded from the current arm (or `seed`), then a joint goal;
@@ -483,7 +488,7 @@ class DoorOpener:
             "approach to the handle",
         )
         self.backend.set_gripper(self._side, -0.01, self.config.gripper_effort)
-        t_end = min(deadline, self.backend.time + 0.6)
+        t_end = min(deadline, self.backend.time + 0.4)
         while self.backend.time < t_end:
             self.backend.step(10)
         gs = self.backend.gripper_state(self._side)
@@ -568,14 +573,15 @@ class DoorOpener:
         self._handle_angle = 0.0
         self._refresh_world()
         self.backend.set_gripper(self._side, 0.08, self.config.gripper_effort)
-        t_end = min(deadline, self.backend.time + 0.4)
+        t_end = min(deadline, self.backend.time + 0.25)
         while self.backend.time < t_end:
             self.backend.step(10)
         T = self._tool_pose_measured()
         back = pin.SE3(T.rotation, T.translation - 0.12 * T.rotation[:, 0])
         with self.world.allowed(touch, ["door_lever", "door_leaf"]):
             line = self._planner().cartesian_line(self._q_full(), back)
-        self._run_path(line.path, deadline, duration=self.config.contact_time, tolerance=math.inf)
+        self._run_path(line.path, deadline, duration=0.6 * self.config.contact_time,
+                       tolerance=math.inf)
         if self.backend.gripper_state(self._side).in_contact:
             raise _Fail("could not let go of the handle")
         return "done"

@@ -64,7 +64,7 @@ def test_video_and_plot_are_written_and_not_blank(tmp_path) -> None:
 
 
 def test_cli_json_has_the_keys(capsys) -> None:
-    status = main(["open", "--json", "--profile", "fast", "--start", "-1.6,0.0,0.0"])
+    status = main(["open", "--json", "--profile", "fast", "--start=-1.6,0.0,0.0"])
     out = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     for key in ("status", "reason", "sim_time_s", "wall_time_s", "base_past_doorway_m",
                 "door_angle_max_rad", "latch_released", "max_frame_contact_N",
@@ -75,7 +75,7 @@ def test_cli_json_has_the_keys(capsys) -> None:
 
 
 @pytest.mark.parametrize("argv", [["open", "--width", "-1"], ["open", "--hinge", "up"],
-                                  ["open", "--start", "1,2"], ["open", "--noise-pos", "-0.1"]])
+                                  ["open", "--start=1,2"], ["open", "--noise-pos=-0.1"]])
 def test_cli_bad_options_exit_2(argv: list[str], capsys) -> None:
     with pytest.raises(SystemExit) as exc:
         main(argv)

@@ -119,6 +119,8 @@ class OpenerConfig:
         settle: Time given to the servos after each arm motion [s].
         reach: Distance along the door normal from the base to the handle's grip at the
             optimal pose [m].
+        staging: The base faces the door this far behind the optimal pose, then drives
+            straight to it [m] (below the driver's 0.5 m omnidirectional radius).
         pregrasp_distance: Pre-grasp stand-off before the handle [m] (thesis: about 0.2).
         push_angle: Door angle the hand pushes it open to before letting go [rad].
         drive_past: How far past the `doors` frame the base drives [m].
@@ -133,6 +135,7 @@ class OpenerConfig:
     contact_time: float = 1.0
     settle: float = 0.08
     reach: float = 0.6
+    staging: float = 0.45
     pregrasp_distance: float = 0.2
     push_angle: float = 0.2
     drive_past: float = 0.62
@@ -460,8 +463,13 @@ class DoorOpener:
         grip = self.tree.lookup_transform("doors", "handle_grip").translation
         centre_y = (1.0 if self._hinge_right() else -1.0) * d.width / 2
         x = float(grip[0]) - self.config.reach
-        res = self.driver.go_to_pose(x, centre_y, 0.0, frame="doors",
-                                     deadline=deadline - self.backend.time)
+        # Face the door at a staging pose `staging` metres back, so that no turn sweeps the
+        # arm near the door; then the last stretch is straight (omnidirectional, no turning).
+        for x_goal in (x - self.config.staging, x):
+            res = self.driver.go_to_pose(x_goal, centre_y, 0.0, frame="doors",
+                                         deadline=deadline - self.backend.time)
+            if not res.reached:
+                break
         if not res.reached:
             raise _Fail(f"did not reach the optimal pose ({res.reason}, {res.position_error:.3f} m)")
         self._t_optimal = self.backend.time

@@ -61,7 +61,7 @@ class VideoRecorder:
                 self._writer = imageio.get_writer(self.path, mode="I", duration=1000 / self.fps, loop=0)
             else:
                 self._writer = imageio.get_writer(self.path, fps=self.fps, codec="libx264",
-                                                  quality=7, macro_block_size=8)
+                                                  quality=7, macro_block_size=2)
         self._writer.append_data(img)
         self.frames += 1
 

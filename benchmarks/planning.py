@@ -1,0 +1,378 @@
+#!/usr/bin/env python3
+"""Benchmark of dooropen's arm planning (collision checks, OMPL planning, simplification).
+
+The scene is the thesis' door (0.9 m, hinge right, push: the left arm works), built for the
+planner from its description and frames (``door_obstacles``), with the PR2 standing where the
+opener puts it (the handle's grip 0.6 m ahead). Queries of the left arm, all from seeded RNGs
+(goals from deterministic IK, start and goal collision-free):
+
+* ``open`` (3/4): between two random tool poses in front of the robot (hand in a box
+  0.35-0.6 m ahead, -0.1-0.5 m left, 0.75-1.3 m high), the other arm tucked;
+* ``tuck`` (1/8): from both arms tucked (the robot's start posture) to a pre-grasp pose
+  2-20 cm before the handle: the left arm must leave its place under the right one;
+* ``leaf`` (1/8): the door half open (0.8 rad), the base 0.45 m before the wall: from the
+  hand in front of the wall to the hand past the wall plane, beside the open leaf; only
+  queries whose straight joint-space segment collides are kept (a true detour).
+
+Every query is a ``plan_to_joints`` with a 1 s budget; its time is the whole call (direct
+segment or OMPL's RRTConnect, then our simplification, capped at 20 ms). "Direct" queries are
+those the straight segment solved; the OMPL figures are the others alone. The collision check
+time is the mean of ``GroupChecker.is_valid`` (left arm) over random arm configurations.
+
+``--stress N`` runs N more queries (the benchmark's, cycled, plus impossible ones: a goal in the
+wall, a goal in the other arm) and counts exceptions other than the expected PlanningError.
+
+Usage:
+    python benchmarks/planning.py [--n 64] [--seed 7] [--stress N] [--json] [--write-docs]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import math
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+try:
+    import dooropen  # noqa: F401
+except ImportError:  # run from a source checkout without installing
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
+
+from dooropen.collision import CollisionWorld, door_obstacles
+from dooropen.door import DoorSpec
+from dooropen.kinematics import TOOL_FRAMES, TUCK_LEFT, TUCK_RIGHT, RobotModel, solve_ik
+from dooropen.planning import ArmPlanner, PlanningError
+
+GROUP = "left_arm"
+REACH = 0.6  # the opener's stand-off of the base from the grip point [m]
+DOCS = Path(__file__).resolve().parents[1] / "docs" / "benchmarks.md"
+START, END = "<!-- planning:start -->", "<!-- planning:end -->"
+
+
+@dataclass
+class Scene:
+    """A planning world in base_footprint and the robot's posture with the right arm tucked."""
+
+    world: CollisionWorld
+    q_ref: np.ndarray
+    T_base_doors: pin.SE3
+
+
+@dataclass
+class Query:
+    """One benchmark query."""
+
+    kind: str
+    scene: Scene
+    q_full: np.ndarray
+    goal: np.ndarray
+
+
+def make_scene(robot: RobotModel, door_angle: float, base_x: float | None) -> Scene:
+    """The door scene with the base at the opener's pose (or ``base_x`` before the hinge)."""
+    spec = DoorSpec()
+    g = spec.geometry
+    grip = g.T_hinge_handle_axis * g.T_handle_axis_grip
+    # base_footprint at (x, doorway centre, yaw 0) in the doors frame.
+    x = float(grip.translation[0]) - REACH if base_x is None else -base_x
+    T_doors_base = pin.SE3(np.eye(3), np.array([x, g.sy * spec.width / 2, 0.0]))
+    T_base_doors = T_doors_base.inverse()
+    world = CollisionWorld(robot)
+    world.set_obstacles(
+        door_obstacles(
+            T_base_doors, spec.description(), g.T_hinge_handle_axis, g.grip_offset, door_angle
+        )
+    )
+    q_ref = robot.joint_vector({**TUCK_LEFT, **TUCK_RIGHT})
+    return Scene(world, q_ref, T_base_doors)
+
+
+def tool_pose(p: np.ndarray) -> pin.SE3:
+    """The tool at p [m] in base_footprint, fingers forward, closing vertically."""
+    x, y = np.array([1.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0])
+    return pin.SE3(np.column_stack([x, y, np.cross(x, y)]), np.asarray(p, float))
+
+
+def ik_config(
+    robot: RobotModel, scene: Scene, T: pin.SE3, seed: np.ndarray, rng: np.random.Generator
+) -> np.ndarray | None:
+    """A collision-free IK solution of the left arm for T (deterministic), or None."""
+    checker = scene.world.group_checker(GROUP)
+    checker.set_fixed(scene.q_ref)
+    for attempt in range(4):
+        s = seed if attempt == 0 else robot.random_configuration(GROUP, rng)
+        res = solve_ik(
+            robot, GROUP, None, T, robot.with_group(scene.q_ref, GROUP, s),
+            rng=rng, time_limit_s=None, restarts=20, raise_on_failure=False,
+        )  # fmt: skip
+        lo, hi = robot.limits(GROUP)
+        if res.success and np.all(res.q >= lo) and np.all(res.q <= hi) and checker.is_valid(res.q):
+            return np.array(res.q)
+    return None
+
+
+def make_queries(robot: RobotModel, n: int, seed: int) -> list[Query]:
+    """Return n queries: 3/4 open, 1/8 tuck, 1/8 leaf (see the module docstring)."""
+    rng = np.random.default_rng(seed)
+    closed = make_scene(robot, 0.0, None)
+    half_open = make_scene(robot, 0.8, 0.45 + 0.05)
+    idx = robot.group_indices(GROUP)
+    tuck = closed.q_ref[idx]
+    n_tuck = n_leaf = max(1, n // 8)
+    n_open = n - n_tuck - n_leaf
+    queries: list[Query] = []
+    lo, hi = np.array([0.35, -0.1, 0.75]), np.array([0.6, 0.5, 1.3])
+    while sum(q.kind == "open" for q in queries) < n_open:
+        a = ik_config(robot, closed, tool_pose(rng.uniform(lo, hi)), tuck, rng)
+        b = ik_config(robot, closed, tool_pose(rng.uniform(lo, hi)), tuck, rng)
+        if a is not None and b is not None:
+            queries.append(Query("open", closed, robot.with_group(closed.q_ref, GROUP, a), b))
+    g = DoorSpec().geometry
+    T_doors_grip = g.T_hinge_handle_axis * g.T_handle_axis_grip
+    grip = (closed.T_base_doors * T_doors_grip).translation
+    while sum(q.kind == "tuck" for q in queries) < n_tuck:
+        p = grip + np.array([-rng.uniform(0.02, 0.2), *rng.uniform(-0.01, 0.01, 2)])
+        b = ik_config(robot, closed, tool_pose(p), tuck, rng)
+        if b is not None:
+            queries.append(Query("tuck", closed, closed.q_ref.copy(), b))
+    # Beside the open leaf: hand from in front of the wall to past it (doorway coordinates).
+    T_base_doorway = half_open.T_base_doors * pin.SE3(np.eye(3), np.array([-0.05, 0.45, 0.0]))
+    planner = ArmPlanner(robot, half_open.world, GROUP)
+    checker = half_open.world.group_checker(GROUP)
+    while sum(q.kind == "leaf" for q in queries) < n_leaf:
+        pa = T_base_doorway.act(np.array([rng.uniform(-0.3, -0.15), rng.uniform(-0.3, 0.1), rng.uniform(0.85, 1.2)]))
+        pb = T_base_doorway.act(np.array([rng.uniform(0.12, 0.3), rng.uniform(-0.05, 0.3), rng.uniform(0.85, 1.2)]))
+        a = ik_config(robot, half_open, tool_pose(pa), tuck, rng)
+        b = ik_config(robot, half_open, tool_pose(pb), tuck, rng)
+        if a is None or b is None:
+            continue
+        checker.set_fixed(half_open.q_ref)
+        if planner._motion_ok(a, b):  # keep true detours only
+            continue
+        queries.append(Query("leaf", half_open, robot.with_group(half_open.q_ref, GROUP, a), b))
+    order = rng.permutation(len(queries))
+    return [queries[i] for i in order]
+
+
+def run_query(robot: RobotModel, q: Query) -> tuple[bool, float, Any, str]:
+    """Plan one query; return (success, seconds, stats, error)."""
+    planner = ArmPlanner(robot, q.scene.world, GROUP)
+    t0 = time.perf_counter()
+    try:
+        path = planner.plan_to_joints(q.q_full, q.goal, time_limit=1.0)
+    except PlanningError as exc:
+        return False, time.perf_counter() - t0, planner.last_stats, exc.status
+    dt = time.perf_counter() - t0
+    ok = np.allclose(path.positions[0], q.q_full[planner.idx]) and np.allclose(
+        path.positions[-1], q.goal
+    )
+    return bool(ok), dt, planner.last_stats, ""
+
+
+def collision_check_us(robot: RobotModel, scene: Scene, n: int, seed: int) -> dict[str, float]:
+    """Mean time of one left-arm check and one whole-robot check [us], random arm values."""
+    rng = np.random.default_rng(seed)
+    checker = scene.world.group_checker(GROUP)
+    checker.set_fixed(scene.q_ref)
+    values = [list(robot.random_configuration(GROUP, rng)) for _ in range(n)]
+    for v in values[:50]:
+        checker.is_valid(v)
+    t0 = time.perf_counter()
+    valid = [checker.is_valid(v) for v in values]
+    arm = (time.perf_counter() - t0) / n * 1e6
+    full = [robot.with_group(scene.q_ref, GROUP, v) for v in values[:1000]]
+    t0 = time.perf_counter()
+    for q in full:
+        scene.world.is_valid(q)
+    whole = (time.perf_counter() - t0) / len(full) * 1e6
+    return {
+        "arm_us": round(arm, 2),
+        "whole_robot_us": round(whole, 2),
+        "valid_share": round(float(np.mean(valid)), 3),
+        "arm_pairs": checker.n_pairs,
+    }
+
+
+def stress(robot: RobotModel, queries: list[Query], n: int) -> dict[str, Any]:
+    """Run n queries (cycled, every 10th impossible); count unexpected exceptions."""
+    closed = queries[0].scene
+    wall_goal = None
+    checker = closed.world.group_checker(GROUP)
+    checker.set_fixed(closed.q_ref)
+    rng = np.random.default_rng(99)
+    while wall_goal is None:  # an arm configuration in the wall or the door
+        v = robot.random_configuration(GROUP, rng)
+        pairs = checker.collisions(v)
+        if pairs and all(b in {o.name for o in closed.world.obstacles} for _, b in pairs):
+            wall_goal = v
+    crashes, expected, solved, t0 = 0, 0, 0, time.perf_counter()
+    errors: dict[str, int] = {}
+    for k in range(n):
+        q = queries[k % len(queries)]
+        goal = wall_goal if k % 10 == 9 else q.goal
+        planner = ArmPlanner(robot, q.scene.world, GROUP)
+        try:
+            planner.plan_to_joints(q.q_full, goal, time_limit=1.0)
+            solved += 1
+        except PlanningError as exc:
+            expected += 1
+            errors[exc.status] = errors.get(exc.status, 0) + 1
+        except Exception as exc:  # noqa: BLE001 (counting is the point)
+            crashes += 1
+            logging.exception("unexpected %s", type(exc).__name__)
+    return {
+        "queries": n,
+        "crashes": crashes,
+        "solved": solved,
+        "planning_errors": errors,
+        "wall_s": round(time.perf_counter() - t0, 1),
+    }
+
+
+def summarize(rows: list[tuple[str, bool, float, Any, str]]) -> dict[str, Any]:
+    """Aggregate the per-query rows."""
+    times = np.array([r[2] for r in rows]) * 1e3
+    ok = np.array([r[1] for r in rows])
+    methods = [r[3].method if r[3] is not None else "" for r in rows]
+    ompl = np.array([m not in ("direct", "trivial") for m in methods])
+    simp = np.array([r[3].simplify_s * 1e3 for r in rows if r[3] is not None and r[3].simplify_s])
+
+    def pct(a: np.ndarray, q: float) -> float:
+        return round(float(np.percentile(a, q)), 3) if len(a) else float("nan")
+
+    out: dict[str, Any] = {
+        "n": len(rows),
+        "success_rate": round(float(ok.mean()), 4),
+        "solved_within_1s": round(float(np.mean(ok & (times <= 1000.0))), 4),
+        "median_ms": pct(times, 50),
+        "p95_ms": pct(times, 95),
+        "max_ms": round(float(times.max()), 3),
+        "simplify_median_ms": pct(simp, 50) if len(simp) else 0.0,
+        "simplify_max_ms": round(float(simp.max()), 3) if len(simp) else 0.0,
+        "direct_share": round(float(1.0 - ompl.mean()), 4),
+        "ompl_n": int(ompl.sum()),
+        "ompl_median_ms": pct(times[ompl], 50),
+        "ompl_p95_ms": pct(times[ompl], 95),
+        "ompl_solve_median_ms": pct(
+            np.array([r[3].solve_s * 1e3 for r, o in zip(rows, ompl, strict=True) if o]), 50
+        ),
+    }
+    kinds = sorted({r[0] for r in rows})
+    out["by_kind"] = {
+        k: {
+            "n": sum(r[0] == k for r in rows),
+            "success_rate": round(float(np.mean([r[1] for r in rows if r[0] == k])), 4),
+            "median_ms": pct(np.array([r[2] * 1e3 for r in rows if r[0] == k]), 50),
+            "p95_ms": pct(np.array([r[2] * 1e3 for r in rows if r[0] == k]), 95),
+            "direct_share": round(
+                float(np.mean([m in ("direct", "trivial") for r, m in zip(rows, methods, strict=True) if r[0] == k])), 4
+            ),
+        }
+        for k in kinds
+    }
+    return out
+
+
+def write_docs(result: dict[str, Any]) -> None:
+    """Write the Planning section of docs/benchmarks.md (between its markers only)."""
+    cc = result["collision_check"]
+    lines = [
+        START,
+        "## Planning",
+        "",
+        "`python benchmarks/planning.py --json` (left arm in the thesis' door scene; see the",
+        "script's docstring for the queries). Times are wall times of a whole",
+        "`plan_to_joints` call on this machine.",
+        "",
+        "| metric | value | target |",
+        "|---|---|---|",
+        f"| collision check, left arm ({cc['arm_pairs']} pairs) | {cc['arm_us']} µs | ≤ 25 µs |",
+        f"| collision check, whole robot | {cc['whole_robot_us']} µs | |",
+        f"| queries | {result['n']} | ≥ 50 |",
+        f"| solved within 1 s | {result['solved_within_1s']:.1%} | 100 % |",
+        f"| median / p95 / max | {result['median_ms']} / {result['p95_ms']} / {result['max_ms']} ms"
+        " | ≤ 5 / ≤ 15 ms |",
+        f"| simplification median / max | {result['simplify_median_ms']} / "
+        f"{result['simplify_max_ms']} ms | ≤ 20 ms |",
+        f"| direct hits (straight segment) | {result['direct_share']:.1%} | |",
+        f"| OMPL queries: n, median / p95 | {result['ompl_n']}, {result['ompl_median_ms']} / "
+        f"{result['ompl_p95_ms']} ms | |",
+        f"| stress: queries, crashes | {result.get('stress', {}).get('queries', 0)}, "
+        f"{result['crashes']} | 0 |",
+        "",
+        "| kind | n | success | direct | median | p95 |",
+        "|---|---|---|---|---|---|",
+    ]
+    for k, row in result["by_kind"].items():
+        lines.append(
+            f"| {k} | {row['n']} | {row['success_rate']:.0%} | {row['direct_share']:.0%} | "
+            f"{row['median_ms']} ms | {row['p95_ms']} ms |"
+        )
+    lines.append(END)
+    text = DOCS.read_text() if DOCS.exists() else "# Benchmarks\n"
+    block = "\n".join(lines)
+    if START in text and END in text:
+        head, rest = text.split(START, 1)
+        text = head + block + rest.split(END, 1)[1]
+    else:
+        text = text.rstrip("\n") + "\n\n" + block + "\n"
+    DOCS.parent.mkdir(parents=True, exist_ok=True)
+    DOCS.write_text(text)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--n", type=int, default=64, help="queries (default 64)")
+    parser.add_argument("--seed", type=int, default=7, help="RNG seed of the queries")
+    parser.add_argument("--stress", type=int, default=0, help="extra queries to count crashes")
+    parser.add_argument("--json", action="store_true", help="print one JSON object last")
+    parser.add_argument("--write-docs", action="store_true", help="update docs/benchmarks.md")
+    args = parser.parse_args(argv)
+    robot = RobotModel()
+    t0 = time.perf_counter()
+    queries = make_queries(robot, args.n, args.seed)
+    print(f"made {len(queries)} queries in {time.perf_counter() - t0:.1f} s")
+    for q in queries[:3]:  # warm-up (imports, caches); not timed
+        run_query(robot, q)
+    rows = []
+    for q in queries:
+        ok, dt, stats, err = run_query(robot, q)
+        rows.append((q.kind, ok, dt, stats, err))
+    result = summarize(rows)
+    result["collision_check"] = collision_check_us(robot, queries[0].scene, 5000, args.seed)
+    result["collision_check_us"] = result["collision_check"]["arm_us"]
+    result["crashes"] = 0
+    if args.stress:
+        result["stress"] = stress(robot, queries, args.stress)
+        result["crashes"] = result["stress"]["crashes"]
+    print(
+        f"n={result['n']} success={result['success_rate']:.3f} median={result['median_ms']} ms "
+        f"p95={result['p95_ms']} ms max={result['max_ms']} ms "
+        f"simplify median={result['simplify_median_ms']} ms"
+    )
+    print(
+        f"direct hits {result['direct_share']:.1%}; OMPL n={result['ompl_n']} "
+        f"median={result['ompl_median_ms']} ms p95={result['ompl_p95_ms']} ms"
+    )
+    for k, row in result["by_kind"].items():
+        print(f"  {k:5s} {row}")
+    print(f"collision check: {result['collision_check']}")
+    if args.stress:
+        print(f"stress: {result['stress']}")
+    if args.write_docs:
+        write_docs(result)
+    if args.json:
+        print(json.dumps(result))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -26,7 +26,7 @@ def main() -> None:
     args = parser.parse_args()
     sim = MuJoCoBackend(DoorSpec(), start=(-1.1, 0.0, 0.0), pose="home")
     sim.step(200)
-    tiles = [sim.render(cam, 480, 360) for cam in ("overview", "side")]
+    tiles = [sim.render(cam, 480, 360, pretty=True) for cam in ("overview", "side")]
     iio.imwrite(args.out / "world.png", np.concatenate(tiles, axis=1))
     print(f"wrote {args.out / 'world.png'}")
 

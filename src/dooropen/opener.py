@@ -122,8 +122,13 @@ class OpenerConfig:
         staging: The base faces the door this far behind the optimal pose, then drives
             straight to it [m] (below the driver's 0.5 m omnidirectional radius).
         pregrasp_distance: Pre-grasp stand-off before the handle [m] (thesis: about 0.2).
-        push_angle: Door angle the hand pushes it open to before letting go [rad].
+        push_angle: Door angle the hand pushes it open to before letting go [rad]; the arm in
+            front and the base push it the rest of the way.
+        min_push_fraction: Shortest feasible share of that push accepted (the door only has
+            to be clear of the latch).
         drive_past: How far past the `doors` frame the base drives [m].
+        through_tolerance: Driving through ends well if it stops this close to its goal [m]
+            (the open leaf's lever may brush the base at the end).
         gripper_effort: Squeeze on the handle per fingertip [N].
         max_retries: Grasp attempts after the first.
         deadlines: Longest simulation time per state [s].
@@ -134,11 +139,13 @@ class OpenerConfig:
     arm_acc: float = 5.0
     contact_time: float = 1.0
     settle: float = 0.08
-    reach: float = 0.6
+    reach: float = 0.68
     staging: float = 0.45
     pregrasp_distance: float = 0.2
-    push_angle: float = 0.2
+    push_angle: float = 0.12
+    min_push_fraction: float = 0.5
     drive_past: float = 0.62
+    through_tolerance: float = 0.03
     gripper_effort: float = 60.0
     max_retries: int = 1
     deadlines: dict[State, float] = field(
@@ -249,6 +256,7 @@ class DoorOpener:
         self._side: Side = "left"
         self._door_angle = 0.0
         self._handle_angle = 0.0
+        self._flip = False
         self._rng = np.random.default_rng(0)
 
     # -- protocol -----------------------------------------------------------------------------
@@ -405,12 +413,13 @@ class DoorOpener:
         """Tool pose on the grip point (offset along the approach axis) in base_footprint.
 
         The tool's x (finger direction) points into the door, its y (closing direction) is
-        vertical, so the fingers close on the lever from above and below.
+        vertical (up, or down when `_flip`), so the fingers close on the lever from above and
+        below.
         """
         T_bd = self._T_base("doors")
         p = self._T_base("handle_grip").translation
         x = T_bd.rotation[:, 0]
-        y = T_bd.rotation[:, 2]
+        y = T_bd.rotation[:, 2] * (-1.0 if self._flip else 1.0)
         R = np.column_stack([x, y, np.cross(x, y)])
         # The lever's bar sits 4 mm inside the pads' centre (tool x from -9 to +18 mm).
         return pin.SE3(R, p + (offset - 0.004) * x)
@@ -479,8 +488,17 @@ class DoorOpener:
 
     def _do_pregrasping(self, deadline: float) -> str:
         self.backend.set_gripper(self._side, 0.08, self.config.gripper_effort)
-        T = self._grasp_pose(-self.config.pregrasp_distance)
-        path = self._plan_pose(T)
+        path = None
+        for flip in (False, True):  # the wrist upright, or rolled half a turn
+            self._flip = flip
+            try:
+                path = self._plan_pose(self._grasp_pose(-self.config.pregrasp_distance))
+                break
+            except PlanningError as exc:
+                if flip:
+                    raise
+                log.info("pre-grasp with the wrist upright failed (%s); trying it rolled", exc)
+        assert path is not None
         self._check_motion(self._run_path(path, deadline), "pre-grasp")
         return "done"
 
@@ -523,7 +541,7 @@ class DoorOpener:
 
     def _arc_and_check(self, axis_point: np.ndarray, axis_dir: np.ndarray, angle: float,
                        deadline: float, what: str, allow: list[str], tol: float,
-                       whole_arm: bool = False) -> None:
+                       whole_arm: bool = False, min_fraction: float = 0.999) -> float:
         """Follow an arc with the hand and check from the joints that the hand got there.
 
         With `whole_arm`, the whole arm may touch the allowed obstacles: while the hand moves
@@ -534,7 +552,7 @@ class DoorOpener:
         touch = self._arm_links() if whole_arm else CollisionWorld.GRIPPER_LINKS[self._side]
         with self.world.allowed(touch, allow):
             arc = planner.cartesian_arc(self._q_full(), axis_point, axis_dir, angle)
-        if arc.fraction < 0.999:
+        if arc.fraction < min_fraction:
             raise _Fail(f"{what}: arc only {arc.fraction:.0%} feasible ({arc.reason})")
         goal_q = self.robot.with_group(self._q_full(), self._group, arc.path.positions[-1])
         T_goal = Configuration(self.robot, goal_q).T_base_frame(self._tool)
@@ -542,6 +560,7 @@ class DoorOpener:
         err = float(np.linalg.norm(self._tool_pose_measured().translation - T_goal.translation))
         if err > tol:
             raise _Fail(f"{what}: the hand is {err * 100:.1f} cm short of the arc's end")
+        return arc.fraction * angle
 
     def _do_turning_handle(self, deadline: float) -> str:
         T_ax = self._T_base("handle_axis")
@@ -559,10 +578,11 @@ class DoorOpener:
 
     def _do_pushing_door(self, deadline: float) -> str:
         p, axis = self._hinge_axis()
-        self._arc_and_check(p, axis, self.config.push_angle, deadline,
-                            "pushing the door (still latched?)", ["door_lever", "door_leaf"], 0.03,
-                            whole_arm=True)
-        self._door_angle = self.config.push_angle
+        self._door_angle = self._arc_and_check(
+            p, axis, self.config.push_angle, deadline, "pushing the door (still latched?)",
+            ["door_lever", "door_leaf"], 0.03, whole_arm=True,
+            min_fraction=self.config.min_push_fraction,
+        )
         self._holding("pushing the door")
         return "done"
 
@@ -609,9 +629,11 @@ class DoorOpener:
     def _do_driving_through(self, deadline: float) -> str:
         d = self.description
         centre_y = (1.0 if self._hinge_right() else -1.0) * d.width / 2
-        res = self.driver.go_to_pose(self.config.drive_past, centre_y, 0.0, frame="doors",
-                                     deadline=deadline - self.backend.time)
-        if not res.reached:
+        # Position only: the base already faces the doorway; a final heading fight against the
+        # swinging leaf would only cost time.
+        res = self.driver.drive_to_target((self.config.drive_past, centre_y), frame="doors",
+                                          deadline=deadline - self.backend.time)
+        if not res.reached and res.position_error > self.config.through_tolerance:
             raise _Fail(f"blocked while driving through ({res.reason}, {res.position_error:.2f} m short)")
         return "done"
 

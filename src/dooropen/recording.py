@@ -130,8 +130,8 @@ def plot_episode(trace: Trace, door: DoorSpec, result: EpisodeResult, path: Path
     for i in range(len(bands) - 1):
         mid = 0.5 * (bands[i][1] + bands[i + 1][1])
         if bands[i + 1][1] - bands[i][1] > 0.02 * max(1.0, float(t[-1]) if len(t) else 1.0):
-            axes[0].text(mid, max(trace.door or [0]) * 1.05 + 0.02, bands[i][0].replace("_", "\n"),
-                         fontsize=6, ha="center", va="bottom")
+            axes[0].text(mid, max(trace.door or [0]) * 1.05 + 0.02, bands[i][0].replace("_", " "),
+                         fontsize=6, ha="center", va="bottom", rotation=90)
     axes[2].set_xlabel("simulation time [s]")
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)

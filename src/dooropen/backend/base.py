@@ -362,5 +362,7 @@ class Backend(abc.ABC):
         """The evaluation-only side (see `GroundTruth`)."""
 
     @abc.abstractmethod
-    def render(self, camera: str = "overview", width: int = 640, height: int = 480) -> np.ndarray:
-        """An RGB image (height, width, 3) uint8 from a named camera."""
+    def render(self, camera: str = "overview", width: int = 640, height: int = 480,
+               pretty: bool = False) -> np.ndarray:
+        """An RGB image (height, width, 3) uint8 from a named camera (`pretty`: with shadows
+        and reflections)."""

@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import os
+
+# Headless rendering on the CPU unless the user chose a GL backend (must precede the import).
+os.environ.setdefault("MUJOCO_GL", "egl")
+
 import logging
 import math
-import os
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
@@ -401,7 +405,15 @@ class MuJoCoBackend(Backend):
         """Names of the scene's cameras."""
         return self._cameras
 
-    def render(self, camera: str = "overview", width: int = 640, height: int = 480) -> np.ndarray:
+    def render(self, camera: str = "overview", width: int = 640, height: int = 480,
+               pretty: bool = False) -> np.ndarray:
+        """Render an RGB image from a named camera.
+
+        Args:
+            camera: One of `cameras`.
+            width: Image width [px]. height: Image height [px].
+            pretty: Shadows and reflections (about 3.5x slower on the CPU).
+        """
         if camera not in self._cameras:
             raise UnknownNameError("camera", camera, self._cameras)
         r = self._renderer
@@ -418,6 +430,8 @@ class MuJoCoBackend(Backend):
                 ) from exc
             self._renderer = r
         r.update_scene(self.data, camera=camera)
+        r.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = pretty
+        r.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = pretty
         return r.render().copy()
 
     def close(self) -> None:

@@ -16,6 +16,11 @@ floor, visuals     0        0            nothing
 
 from __future__ import annotations
 
+import os
+
+# Headless rendering on the CPU unless the user chose a GL backend (must precede the import).
+os.environ.setdefault("MUJOCO_GL", "egl")
+
 import numpy as np
 
 from dooropen.door import DoorGeometry, DoorSpec
@@ -228,7 +233,8 @@ def build_scene_spec(door: DoorSpec) -> mujoco.MjSpec:
     add_door(spec, door)
     world = spec.worldbody
     for name, eye, target in (
-        ("overview", [-2.6, -1.9, 2.3], [0.1, 0.0, 0.8]),
+        ("overview", [-2.3, 1.9, 2.2], [0.1, -0.1, 0.8]),
+        ("rear", [-2.6, -1.9, 2.3], [0.1, 0.0, 0.8]),
         ("side", [-1.0, -3.2, 1.6], [-0.2, 0.0, 0.9]),
         ("top", [-0.6, 0.0, 5.0], [-0.6, 0.0, 0.0]),
     ):

@@ -101,3 +101,12 @@ def test_profiles() -> None:
     with pytest.raises(Exception, match="available"):
         OpenerConfig.for_profile("turbo")
     assert all(math.isfinite(v) for v in OpenerConfig().deadlines.values())
+
+
+def test_the_documented_diagram_is_the_transition_table() -> None:
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    script = Path(__file__).resolve().parents[1] / "scripts" / "draw_state_machine.py"
+    assert subprocess.run([sys.executable, str(script), "--check"], check=False).returncode == 0

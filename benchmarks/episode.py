@@ -1,0 +1,183 @@
+#!/usr/bin/env python
+"""End-to-end benchmark: the thesis' test (start poses around the door) and door variants.
+
+Runs whole episodes on MuJoCo (planning included, one process, one core) and reports success,
+simulation time from the optimal pose to 0.5 m past the doorway (the thesis: ~54 s), time from
+the start pose, time per state, wall time and real-time factor.
+
+    python benchmarks/episode.py [--quick] [--json] [--write-docs]
+
+With --json the last line of stdout is one JSON object with n, success_rate,
+median_sim_time_optimal_s (thesis profile), median_sim_time_optimal_fast_s, realtime_factor.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import platform
+import statistics
+import sys
+import time
+from pathlib import Path
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+from dooropen import DoorSpec, open_door
+
+DOCS = Path(__file__).resolve().parents[1] / "docs" / "benchmarks.md"
+
+
+def start_poses() -> list[tuple[float, float, float]]:
+    """24 start poses as in the thesis' Figure 4.3: within 2.5 m of the doorway on the robot's
+    side, lateral offsets up to ±1 m, headings from facing the door to facing away."""
+    poses = []
+    headings = (0.0, math.pi / 2, math.pi, -math.pi / 2, 0.7, -2.4)
+    k = 0
+    for x in (-1.2, -1.8, -2.4):
+        for y in (-1.0, -0.35, 0.35, 1.0):
+            for _ in range(2):
+                poses.append((x, y, headings[k % len(headings)]))
+                k += 1
+    return poses
+
+
+VARIANTS = [
+    DoorSpec(hinge="right"),
+    DoorSpec(hinge="left"),
+    DoorSpec(hinge="right", width=0.75),
+    DoorSpec(hinge="left", width=0.75),
+    DoorSpec(hinge="right", width=1.1, unlatch_angle=0.8),
+    DoorSpec(hinge="left", width=1.1, handle_height=0.9),
+    DoorSpec(hinge="right", handle_height=0.9, unlatch_angle=1.2),
+    DoorSpec(hinge="left", handle_height=1.1, unlatch_angle=1.2),
+    DoorSpec(hinge="right", handle_height=1.1, width=0.8),
+    DoorSpec(hinge="left", unlatch_angle=0.8, width=1.0),
+]
+
+
+def run(door: DoorSpec, start, profile: str) -> dict:
+    t0 = time.perf_counter()
+    r = open_door(door, start=start, profile=profile)
+    wall = time.perf_counter() - t0
+    per_state: dict[str, float] = {}
+    for s in r.states:
+        per_state[s["name"]] = per_state.get(s["name"], 0.0) + s["t_end_s"] - s["t_start_s"]
+    return {
+        "door": f"{door.hinge}/{door.width}/{door.handle_height}/{door.unlatch_angle}",
+        "start": start, "profile": profile, "status": r.status, "reason": r.reason,
+        "sim_time_s": r.sim_time_s, "wall_time_s": wall, "optimal_s": r.time_from_optimal_s,
+        "states": per_state, "frame_N": r.max_frame_contact_N,
+    }
+
+
+def median(xs):
+    xs = [x for x in xs if x is not None]
+    return statistics.median(xs) if xs else None
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="6 starts, 4 variants")
+    ap.add_argument("--json", action="store_true")
+    ap.add_argument("--write-docs", action="store_true", help="update docs/benchmarks.md")
+    args = ap.parse_args()
+    starts = start_poses()
+    variants = VARIANTS
+    if args.quick:
+        starts, variants = starts[::4], VARIANTS[:4]
+    runs = []
+    t_all = time.perf_counter()
+    for profile in ("thesis", "fast"):
+        for s in starts:
+            runs.append(run(DoorSpec(), s, profile))
+            r = runs[-1]
+            print(f"{profile:6s} start {tuple(round(v, 2) for v in s)}: {r['status']} "
+                  f"opt->past {r['optimal_s'] or float('nan'):.1f} s, sim {r['sim_time_s']:.1f} s, "
+                  f"wall {r['wall_time_s']:.1f} s {r['reason']}", flush=True)
+        for d in variants:
+            runs.append(run(d, (-1.8, 0.3, 0.0), profile))
+            r = runs[-1]
+            print(f"{profile:6s} door {r['door']}: {r['status']} opt->past "
+                  f"{r['optimal_s'] or float('nan'):.1f} s {r['reason']}", flush=True)
+    total = time.perf_counter() - t_all
+    ok = [r for r in runs if r["status"] == "SUCCESS"]
+    thesis = [r for r in runs if r["profile"] == "thesis"]
+    fast = [r for r in runs if r["profile"] == "fast"]
+    states = sorted({k for r in runs for k in r["states"]})
+    summary = {
+        "n": len(runs),
+        "success_rate": len(ok) / len(runs),
+        "median_sim_time_optimal_s": median([r["optimal_s"] for r in thesis]),
+        "median_sim_time_optimal_fast_s": median([r["optimal_s"] for r in fast]),
+        "max_sim_time_optimal_s": max((r["optimal_s"] or math.inf) for r in thesis),
+        "max_sim_time_optimal_fast_s": max((r["optimal_s"] or math.inf) for r in fast),
+        "median_sim_time_start_s": median([r["sim_time_s"] for r in thesis]),
+        "median_sim_time_start_fast_s": median([r["sim_time_s"] for r in fast]),
+        "realtime_factor": median([r["sim_time_s"] / r["wall_time_s"] for r in runs]),
+        "median_wall_time_s": median([r["wall_time_s"] for r in runs]),
+        "state_median_s": {p: {k: median([r["states"].get(k) for r in rs]) for k in states}
+                           for p, rs in (("thesis", thesis), ("fast", fast))},
+        "failures": [{k: r[k] for k in ("door", "start", "profile", "reason")}
+                     for r in runs if r["status"] != "SUCCESS"],
+        "max_frame_contact_N": max(r["frame_N"] for r in runs),
+        "total_wall_s": total,
+    }
+    if args.write_docs:
+        write_docs(summary, len(starts), len(variants))
+    if args.json:
+        print(json.dumps(summary))
+    return 0
+
+
+def write_docs(s: dict, n_starts: int, n_variants: int) -> None:
+    machine = f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}"
+    rows = "\n".join(
+        f"| {k} | {s['state_median_s']['thesis'][k] or 0:.2f} | {s['state_median_s']['fast'][k] or 0:.2f} |"
+        for k in s["state_median_s"]["thesis"]
+    )
+    text = f"""<!-- episode:start -->
+## Episodes (benchmarks/episode.py)
+
+Machine: {machine}; one episode per process at a time, planning included; run on
+{time.strftime('%Y-%m-%d')}. {n_starts} start poses (the thesis' Figure 4.3: up to 2.5 m from the
+doorway, ±1 m sideways, headings from facing the door to facing away) on the default door, and
+{n_variants} push-door variants (hinge left/right, widths 0.75–1.1 m, handle heights 0.9–1.1 m,
+unlatch angles 0.5–1.2 rad) from (-1.8, 0.3, 0), each with the `thesis` and the `fast` profile.
+
+| measure | thesis profile | fast profile | target |
+|---|---|---|---|
+| episodes | {s['n'] // 2} | {s['n'] // 2} | |
+| success rate (all) | {s['success_rate']:.1%} | | 100 % |
+| optimal pose → 0.5 m past, median [s] | {s['median_sim_time_optimal_s']:.1f} | {s['median_sim_time_optimal_fast_s']:.1f} | ≤ 20 / ≤ 10 (thesis: ~54) |
+| optimal pose → 0.5 m past, worst [s] | {s['max_sim_time_optimal_s']:.1f} | {s['max_sim_time_optimal_fast_s']:.1f} | |
+| start → end of episode, median [s] | {s['median_sim_time_start_s']:.1f} | {s['median_sim_time_start_fast_s']:.1f} | |
+| real-time factor, median (sim/wall) | {s['realtime_factor']:.1f}× | | ≥ 10× |
+| wall time per episode, median [s] | {s['median_wall_time_s']:.2f} | | |
+| largest robot↔wall/frame contact [N] | {s['max_frame_contact_N']:.0f} | | ≤ 50 |
+
+Median time per state [s]:
+
+| state | thesis | fast |
+|---|---|---|
+{rows}
+
+Failures: {s['failures'] if s['failures'] else 'none'}.
+<!-- episode:end -->"""
+    replace_section(text, "episode")
+
+
+def replace_section(text: str, name: str) -> None:
+    old = DOCS.read_text() if DOCS.exists() else "# Benchmarks\n\nMedians of one run each; 2-core machine, noisy.\n"
+    start, end = f"<!-- {name}:start -->", f"<!-- {name}:end -->"
+    if start in old and end in old:
+        new = old[: old.index(start)] + text + old[old.index(end) + len(end):]
+    else:
+        new = old.rstrip() + "\n\n" + text + "\n"
+    DOCS.write_text(new)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -67,9 +67,15 @@ def run(door: DoorSpec, start, profile: str) -> dict:
         per_state[s["name"]] = per_state.get(s["name"], 0.0) + s["t_end_s"] - s["t_start_s"]
     return {
         "door": f"{door.hinge}/{door.width}/{door.handle_height}/{door.unlatch_angle}",
-        "start": start, "profile": profile, "status": r.status, "reason": r.reason,
-        "sim_time_s": r.sim_time_s, "wall_time_s": wall, "optimal_s": r.time_from_optimal_s,
-        "states": per_state, "frame_N": r.max_frame_contact_N,
+        "start": start,
+        "profile": profile,
+        "status": r.status,
+        "reason": r.reason,
+        "sim_time_s": r.sim_time_s,
+        "wall_time_s": wall,
+        "optimal_s": r.time_from_optimal_s,
+        "states": per_state,
+        "frame_N": r.max_frame_contact_N,
     }
 
 
@@ -94,14 +100,20 @@ def main() -> int:
         for s in starts:
             runs.append(run(DoorSpec(), s, profile))
             r = runs[-1]
-            print(f"{profile:6s} start {tuple(round(v, 2) for v in s)}: {r['status']} "
-                  f"opt->past {r['optimal_s'] or float('nan'):.1f} s, sim {r['sim_time_s']:.1f} s, "
-                  f"wall {r['wall_time_s']:.1f} s {r['reason']}", flush=True)
+            print(
+                f"{profile:6s} start {tuple(round(v, 2) for v in s)}: {r['status']} "
+                f"opt->past {r['optimal_s'] or float('nan'):.1f} s, sim {r['sim_time_s']:.1f} s, "
+                f"wall {r['wall_time_s']:.1f} s {r['reason']}",
+                flush=True,
+            )
         for d in variants:
             runs.append(run(d, (-1.8, 0.3, 0.0), profile))
             r = runs[-1]
-            print(f"{profile:6s} door {r['door']}: {r['status']} opt->past "
-                  f"{r['optimal_s'] or float('nan'):.1f} s {r['reason']}", flush=True)
+            print(
+                f"{profile:6s} door {r['door']}: {r['status']} opt->past "
+                f"{r['optimal_s'] or float('nan'):.1f} s {r['reason']}",
+                flush=True,
+            )
     total = time.perf_counter() - t_all
     ok = [r for r in runs if r["status"] == "SUCCESS"]
     thesis = [r for r in runs if r["profile"] == "thesis"]
@@ -118,10 +130,15 @@ def main() -> int:
         "median_sim_time_start_fast_s": median([r["sim_time_s"] for r in fast]),
         "realtime_factor": median([r["sim_time_s"] / r["wall_time_s"] for r in runs]),
         "median_wall_time_s": median([r["wall_time_s"] for r in runs]),
-        "state_median_s": {p: {k: median([r["states"].get(k) for r in rs]) for k in states}
-                           for p, rs in (("thesis", thesis), ("fast", fast))},
-        "failures": [{k: r[k] for k in ("door", "start", "profile", "reason")}
-                     for r in runs if r["status"] != "SUCCESS"],
+        "state_median_s": {
+            p: {k: median([r["states"].get(k) for r in rs]) for k in states}
+            for p, rs in (("thesis", thesis), ("fast", fast))
+        },
+        "failures": [
+            {k: r[k] for k in ("door", "start", "profile", "reason")}
+            for r in runs
+            if r["status"] != "SUCCESS"
+        ],
         "max_frame_contact_N": max(r["frame_N"] for r in runs),
         "total_wall_s": total,
     }
@@ -142,21 +159,21 @@ def write_docs(s: dict, n_starts: int, n_variants: int) -> None:
 ## Episodes (benchmarks/episode.py)
 
 Machine: {machine}; one episode per process at a time, planning included; run on
-{time.strftime('%Y-%m-%d')}. {n_starts} start poses (the thesis' Figure 4.3: up to 2.5 m from the
+{time.strftime("%Y-%m-%d")}. {n_starts} start poses (the thesis' Figure 4.3: up to 2.5 m from the
 doorway, ±1 m sideways, headings from facing the door to facing away) on the default door, and
 {n_variants} push-door variants (hinge left/right, widths 0.75–1.1 m, handle heights 0.9–1.1 m,
 unlatch angles 0.5–1.2 rad) from (-1.8, 0.3, 0), each with the `thesis` and the `fast` profile.
 
 | measure | thesis profile | fast profile | target |
 |---|---|---|---|
-| episodes | {s['n'] // 2} | {s['n'] // 2} | |
-| success rate (all) | {s['success_rate']:.1%} | | 100 % |
-| optimal pose → 0.5 m past, median [s] | {s['median_sim_time_optimal_s']:.1f} | {s['median_sim_time_optimal_fast_s']:.1f} | ≤ 20 / ≤ 10 (thesis: ~54) |
-| optimal pose → 0.5 m past, worst [s] | {s['max_sim_time_optimal_s']:.1f} | {s['max_sim_time_optimal_fast_s']:.1f} | |
-| start → end of episode, median [s] | {s['median_sim_time_start_s']:.1f} | {s['median_sim_time_start_fast_s']:.1f} | |
-| real-time factor, median (sim/wall) | {s['realtime_factor']:.1f}× | | ≥ 10× |
-| wall time per episode, median [s] | {s['median_wall_time_s']:.2f} | | |
-| largest robot↔wall/frame contact [N] | {s['max_frame_contact_N']:.0f} | | ≤ 50 |
+| episodes | {s["n"] // 2} | {s["n"] // 2} | |
+| success rate (all) | {s["success_rate"]:.1%} | | 100 % |
+| optimal pose → 0.5 m past, median [s] | {s["median_sim_time_optimal_s"]:.1f} | {s["median_sim_time_optimal_fast_s"]:.1f} | ≤ 20 / ≤ 10 (thesis: ~54) |
+| optimal pose → 0.5 m past, worst [s] | {s["max_sim_time_optimal_s"]:.1f} | {s["max_sim_time_optimal_fast_s"]:.1f} | |
+| start → end of episode, median [s] | {s["median_sim_time_start_s"]:.1f} | {s["median_sim_time_start_fast_s"]:.1f} | |
+| real-time factor, median (sim/wall) | {s["realtime_factor"]:.1f}× | | ≥ 10× |
+| wall time per episode, median [s] | {s["median_wall_time_s"]:.2f} | | |
+| largest robot↔wall/frame contact [N] | {s["max_frame_contact_N"]:.0f} | | ≤ 50 |
 
 Median time per state [s]:
 
@@ -164,16 +181,20 @@ Median time per state [s]:
 |---|---|---|
 {rows}
 
-Failures: {s['failures'] if s['failures'] else 'none'}.
+Failures: {s["failures"] if s["failures"] else "none"}.
 <!-- episode:end -->"""
     replace_section(text, "episode")
 
 
 def replace_section(text: str, name: str) -> None:
-    old = DOCS.read_text() if DOCS.exists() else "# Benchmarks\n\nMedians of one run each; 2-core machine, noisy.\n"
+    old = (
+        DOCS.read_text()
+        if DOCS.exists()
+        else "# Benchmarks\n\nMedians of one run each; 2-core machine, noisy.\n"
+    )
     start, end = f"<!-- {name}:start -->", f"<!-- {name}:end -->"
     if start in old and end in old:
-        new = old[: old.index(start)] + text + old[old.index(end) + len(end):]
+        new = old[: old.index(start)] + text + old[old.index(end) + len(end) :]
     else:
         new = old.rstrip() + "\n\n" + text + "\n"
     DOCS.write_text(new)

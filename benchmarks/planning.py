@@ -31,7 +31,6 @@ from __future__ import annotations
 import argparse
 import json
 import logging
-import math
 import sys
 import time
 from dataclasses import dataclass
@@ -48,7 +47,7 @@ except ImportError:  # run from a source checkout without installing
 
 from dooropen.collision import CollisionWorld, door_obstacles
 from dooropen.door import DoorSpec
-from dooropen.kinematics import TOOL_FRAMES, TUCK_LEFT, TUCK_RIGHT, RobotModel, solve_ik
+from dooropen.kinematics import TUCK_LEFT, TUCK_RIGHT, RobotModel, solve_ik
 from dooropen.planning import ArmPlanner, PlanningError
 
 GROUP = "left_arm"
@@ -225,7 +224,7 @@ def stress(robot: RobotModel, queries: list[Query], n: int) -> dict[str, Any]:
         except PlanningError as exc:
             expected += 1
             errors[exc.status] = errors.get(exc.status, 0) + 1
-        except Exception as exc:  # noqa: BLE001 (counting is the point)
+        except Exception as exc:
             crashes += 1
             logging.exception("unexpected %s", type(exc).__name__)
     return {

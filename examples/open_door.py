@@ -38,13 +38,17 @@ def main() -> None:
             MuJoCoBackend().render("overview", 64, 48)
         except dooropen.DoorOpenError as exc:
             print(f"video skipped: {exc}")
-            print("  to get it: apt-get install -y libegl1 libegl-mesa0 libgl1-mesa-dri "
-                  "(scripts/install.sh does it), and MUJOCO_GL=egl")
+            print(
+                "  to get it: apt-get install -y libegl1 libegl-mesa0 libgl1-mesa-dri "
+                "(scripts/install.sh does it), and MUJOCO_GL=egl"
+            )
             video = None
 
     door = dooropen.DoorSpec()  # push, hinge right (handle left), 0.9 m, latched
-    print(f"door: {door.width} m, hinge {door.hinge}, {door.opening}, {door.latch}; "
-          f"start {start} ({args.profile} profile)")
+    print(
+        f"door: {door.width} m, hinge {door.hinge}, {door.opening}, {door.latch}; "
+        f"start {start} ({args.profile} profile)"
+    )
     result = dooropen.open_door(
         door,
         start=start,  # type: ignore[arg-type]
@@ -55,12 +59,18 @@ def main() -> None:
         on_progress=lambda p: print(f"[{p.stamp:6.2f} s] >> {p.status.value} {p.reason}"),
     )
     print(f"\n{result.status} {result.reason}")
-    print(f"  sim time {result.sim_time_s:.1f} s (from the optimal pose to 0.5 m past: "
-          f"{result.time_from_optimal_s if result.time_from_optimal_s is None else round(result.time_from_optimal_s, 1)} s), "
-          f"wall {result.wall_time_s:.1f} s, {result.realtime_factor:.0f}x real time")
-    print(f"  base {result.base_past_doorway_m:.2f} m past the doorway, door opened to "
-          f"{result.door_angle_max_rad:.2f} rad, latch released: {result.latch_released}, "
-          f"max frame contact {result.max_frame_contact_N:.0f} N")
+    t_opt = result.time_from_optimal_s
+    opt = "-" if t_opt is None else f"{t_opt:.1f}"
+    print(
+        f"  sim time {result.sim_time_s:.1f} s (from the optimal pose to 0.5 m past: "
+        f"{opt} s), "
+        f"wall {result.wall_time_s:.1f} s, {result.realtime_factor:.0f}x real time"
+    )
+    print(
+        f"  base {result.base_past_doorway_m:.2f} m past the doorway, door opened to "
+        f"{result.door_angle_max_rad:.2f} rad, latch released: {result.latch_released}, "
+        f"max frame contact {result.max_frame_contact_N:.0f} N"
+    )
     if video is not None:
         print(f"  video: {video}")
     print(f"  plot: {args.out / 'open_door.png'}")

@@ -24,11 +24,20 @@ def diagram() -> str:
         pass
 
     model = _Model()
-    GraphMachine(model=model, states=State, transitions=[list(t) for t in TRANSITIONS],
-                 initial=State.IDLE, auto_transitions=False, graph_engine="mermaid",
-                 title="DoorOpener")
-    lines = [ln for ln in model.get_graph().draw(None).splitlines()  # type: ignore[attr-defined]
-             if not ln.strip().startswith(("classDef", "Class "))]
+    GraphMachine(
+        model=model,
+        states=State,
+        transitions=[list(t) for t in TRANSITIONS],
+        initial=State.IDLE,
+        auto_transitions=False,
+        graph_engine="mermaid",
+        title="DoorOpener",
+    )
+    lines = [
+        ln
+        for ln in model.get_graph().draw(None).splitlines()  # type: ignore[attr-defined]
+        if not ln.strip().startswith(("classDef", "Class "))
+    ]
     body = "\n".join(lines).strip()
     if body.startswith("---\n"):  # mermaid front matter is YAML: name the title
         head, _, rest = body[4:].partition("\n---\n")
@@ -41,7 +50,7 @@ def main() -> int:
     ap.add_argument("--check", action="store_true", help="fail if the doc is out of date")
     args = ap.parse_args()
     text = DOC.read_text()
-    new = text[: text.index(START) + len(START)] + "\n" + diagram() + "\n" + text[text.index(END):]
+    new = text[: text.index(START) + len(START)] + "\n" + diagram() + "\n" + text[text.index(END) :]
     if args.check:
         return 0 if new == text else 1
     DOC.write_text(new)

@@ -36,7 +36,9 @@ def test_thesis_profile_keeps_the_thesis_caps() -> None:
 
 
 def test_grasp_fails_when_the_handle_is_not_where_the_detector_says() -> None:
-    res = open_door(DoorSpec(), start=(-1.8, 0.3, 0.0), profile="fast", handle_bias=(0.0, 0.0, 0.10))
+    res = open_door(
+        DoorSpec(), start=(-1.8, 0.3, 0.0), profile="fast", handle_bias=(0.0, 0.0, 0.10)
+    )
     assert res.status == "FAILURE"
     assert res.machine_status == "FAILURE"
     assert "grasp" in res.reason and res.retries == 1
@@ -53,8 +55,15 @@ def test_locked_and_pull_doors_report_failure_with_the_reason() -> None:
 
 def test_video_and_plot_are_written_and_not_blank(tmp_path) -> None:
     video, plot = tmp_path / "ep.mp4", tmp_path / "ep.png"
-    res = open_door(DoorSpec(), start=(-1.5, 0.0, 0.0), profile="fast", video=video,
-                    video_fps=5, video_size=(240, 180), plot=plot)
+    res = open_door(
+        DoorSpec(),
+        start=(-1.5, 0.0, 0.0),
+        profile="fast",
+        video=video,
+        video_fps=5,
+        video_size=(240, 180),
+        plot=plot,
+    )
     assert res.status == "SUCCESS", res.reason
     frames = iio.imread(video, index=None)
     assert frames.shape[0] >= 20 and frames.shape[1:] == (180, 240, 3)
@@ -66,16 +75,34 @@ def test_video_and_plot_are_written_and_not_blank(tmp_path) -> None:
 def test_cli_json_has_the_keys(capsys) -> None:
     status = main(["open", "--json", "--profile", "fast", "--start=-1.6,0.0,0.0"])
     out = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
-    for key in ("status", "reason", "sim_time_s", "wall_time_s", "base_past_doorway_m",
-                "door_angle_max_rad", "latch_released", "max_frame_contact_N",
-                "max_base_speed_mps", "max_base_yaw_rate_radps", "states", "progress"):
+    for key in (
+        "status",
+        "reason",
+        "sim_time_s",
+        "wall_time_s",
+        "base_past_doorway_m",
+        "door_angle_max_rad",
+        "latch_released",
+        "max_frame_contact_N",
+        "max_base_speed_mps",
+        "max_base_yaw_rate_radps",
+        "states",
+        "progress",
+    ):
         assert key in out
     assert out["status"] == "SUCCESS" and status == 0
     assert {"name", "t_start_s", "t_end_s"} <= set(out["states"][0])
 
 
-@pytest.mark.parametrize("argv", [["open", "--width", "-1"], ["open", "--hinge", "up"],
-                                  ["open", "--start=1,2"], ["open", "--noise-pos=-0.1"]])
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["open", "--width", "-1"],
+        ["open", "--hinge", "up"],
+        ["open", "--start=1,2"],
+        ["open", "--noise-pos=-0.1"],
+    ],
+)
 def test_cli_bad_options_exit_2(argv: list[str], capsys) -> None:
     with pytest.raises(SystemExit) as exc:
         main(argv)

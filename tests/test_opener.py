@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -14,11 +15,15 @@ from dooropen.opener import SEQUENCE, TERMINAL, TRANSITIONS, DoorOpener, OpenerC
 
 
 def test_transition_table_reads_as_the_protocol() -> None:
-    table = {(t, s if isinstance(s, State) else None): d for t, s, d in TRANSITIONS if isinstance(s, State)}
+    table = {
+        (t, s if isinstance(s, State) else None): d
+        for t, s, d in TRANSITIONS
+        if isinstance(s, State)
+    }
     assert table[("receive", State.IDLE)] is State.VALIDATING
     assert table[("invalid", State.VALIDATING)] is State.REJECTED
     assert table[("valid", State.VALIDATING)] is State.PREPARING
-    for a, b in zip(SEQUENCE, SEQUENCE[1:], strict=False):
+    for a, b in itertools.pairwise(SEQUENCE):
         assert table[("done", a)] is b
     assert table[("done", SEQUENCE[-1])] is State.SUCCEEDED
     fail = [t for t in TRANSITIONS if t[0] == "fail"]
@@ -46,9 +51,12 @@ def test_bad_info_moves_nothing(changes: dict, expected: str) -> None:
     sim, tree, desc = _setup(DoorSpec())
     fields = {**desc.to_dict(), **changes}
     bad = DoorDescription(
-        width=fields["width"], height=fields["height"],
+        width=fields["width"],
+        height=fields["height"],
         latch_state=changes.get("latch_state", desc.latch_state),
-        handle_rot_angle=fields["handle_rot_angle"], rot_dir=desc.rot_dir, push_pull=desc.push_pull,
+        handle_rot_angle=fields["handle_rot_angle"],
+        rot_dir=desc.rot_dir,
+        push_pull=desc.push_pull,
     )
     ctrl0 = sim.data.ctrl.copy()
     qpos0 = sim.data.qpos.copy()

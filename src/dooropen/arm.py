@@ -65,7 +65,7 @@ def execute(
     """
     t0 = backend.time
     names = list(traj.names)
-    backend.set_joint_trajectory(names, traj.times, traj.positions)
+    backend.set_joint_trajectory(names, traj.times.tolist(), traj.positions)
     goal = traj.positions[-1]
     end = t0 + float(traj.times[-1]) + settle
     n_chunks = math.ceil((min(end, deadline) - t0) / (CHUNK * backend.timestep)) + 1

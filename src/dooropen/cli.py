@@ -20,7 +20,9 @@ def _triple(text: str) -> tuple[float, float, float]:
     try:
         vals = tuple(float(p) for p in parts)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected X,Y,YAW (three numbers), got {text!r}") from None
+        raise argparse.ArgumentTypeError(
+            f"expected X,Y,YAW (three numbers), got {text!r}"
+        ) from None
     if len(vals) != 3 or not all(math.isfinite(v) for v in vals):
         raise argparse.ArgumentTypeError(f"expected X,Y,YAW (three finite numbers), got {text!r}")
     return vals  # type: ignore[return-value]
@@ -37,19 +39,29 @@ def _nonneg(text: str) -> float:
 
 
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="python -m dooropen", description="Open a simulated door with a PR2.")
+    p = argparse.ArgumentParser(
+        prog="python -m dooropen", description="Open a simulated door with a PR2."
+    )
     sub = p.add_subparsers(dest="command", required=True)
     o = sub.add_parser("open", help="open a door and drive through it")
     d = DoorSpec()
-    o.add_argument("--width", type=float, default=d.width, help="doorway width [m] (default %(default)s)")
+    o.add_argument(
+        "--width", type=float, default=d.width, help="doorway width [m] (default %(default)s)"
+    )
     o.add_argument("--height", type=float, default=d.height, help="doorway height [m]")
-    o.add_argument("--hinge", choices=HINGE_SIDES, default=d.hinge, help="hinge side seen from the robot")
+    o.add_argument(
+        "--hinge", choices=HINGE_SIDES, default=d.hinge, help="hinge side seen from the robot"
+    )
     o.add_argument("--opens", choices=OPENINGS, default=d.opening, help="push or pull")
     o.add_argument("--latch", choices=LATCH_STATES, default=d.latch)
     o.add_argument("--handle-height", type=float, default=d.handle_height, help="[m]")
     o.add_argument("--unlatch-angle", type=float, default=d.unlatch_angle, help="[rad]")
-    o.add_argument("--start", type=_triple, default=(-1.8, 0.3, 0.0),
-                   help="start pose X,Y,YAW in the doorway frame [m,m,rad] (default -1.8,0.3,0)")
+    o.add_argument(
+        "--start",
+        type=_triple,
+        default=(-1.8, 0.3, 0.0),
+        help="start pose X,Y,YAW in the doorway frame [m,m,rad] (default -1.8,0.3,0)",
+    )
     o.add_argument("--profile", choices=("thesis", "fast"), default="thesis")
     o.add_argument("--noise-pos", type=_nonneg, default=0.0, help="perception σ position [m]")
     o.add_argument("--noise-ang", type=_nonneg, default=0.0, help="perception σ angle [rad]")
@@ -66,12 +78,20 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI; returns the exit status (0 success, 1 failure, 2 bad options)."""
     parser = _parser()
     args = parser.parse_args(argv)
-    logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
-                        format="%(levelname)s %(name)s: %(message)s")
+    logging.basicConfig(
+        level=logging.INFO if args.verbose else logging.WARNING,
+        format="%(levelname)s %(name)s: %(message)s",
+    )
     try:
-        door = DoorSpec(width=args.width, height=args.height, hinge=args.hinge, opening=args.opens,
-                        latch=args.latch, handle_height=args.handle_height,
-                        unlatch_angle=args.unlatch_angle)
+        door = DoorSpec(
+            width=args.width,
+            height=args.height,
+            hinge=args.hinge,
+            opening=args.opens,
+            latch=args.latch,
+            handle_height=args.handle_height,
+            unlatch_angle=args.unlatch_angle,
+        )
     except InvalidSpecError as exc:
         parser.error("; ".join(exc.problems))
     from dooropen.episode import open_door  # imports MuJoCo: after the options are checked
@@ -86,10 +106,18 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"[{p.stamp:7.2f} s] >> {p.status.value}{extra}", flush=True)
 
     try:
-        res = open_door(door, start=args.start, profile=args.profile,
-                        noise=(args.noise_pos, args.noise_ang), seed=args.seed, video=args.video,
-                        plot=args.plot, viewer=args.viewer, on_state=on_state,
-                        on_progress=on_progress)
+        res = open_door(
+            door,
+            start=args.start,
+            profile=args.profile,
+            noise=(args.noise_pos, args.noise_ang),
+            seed=args.seed,
+            video=args.video,
+            plot=args.plot,
+            viewer=args.viewer,
+            on_state=on_state,
+            on_progress=on_progress,
+        )
     except InvalidSpecError as exc:
         parser.error("; ".join(exc.problems))
     except DoorOpenError as exc:
@@ -98,9 +126,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.json:
         print(json.dumps(res.to_dict()))
     else:
-        print(f"{res.status}{(': ' + res.reason) if res.reason else ''} | sim {res.sim_time_s:.1f} s, "
-              f"wall {res.wall_time_s:.1f} s, base {res.base_past_doorway_m:.2f} m past the doorway, "
-              f"door max {res.door_angle_max_rad:.2f} rad, frame contact max {res.max_frame_contact_N:.0f} N")
+        print(
+            f"{res.status}{(': ' + res.reason) if res.reason else ''} | "
+            f"sim {res.sim_time_s:.1f} s, wall {res.wall_time_s:.1f} s, "
+            f"base {res.base_past_doorway_m:.2f} m past the doorway, "
+            f"door max {res.door_angle_max_rad:.2f} rad, "
+            f"frame contact max {res.max_frame_contact_N:.0f} N"
+        )
     return 0 if res.status == "SUCCESS" else 1
 
 

@@ -451,7 +451,7 @@ class CollisionWorld:
         tuck_poses = self._tuck_poses(self._robot_geoms)
         depth = {p: max(self._depth(p, poses, self._robot_geoms) for poses in tuck_poses) for p in kept}
         plain = [p for p in kept if depth[p] <= -TUCK_SLACK]
-        allowed = {p: max(depth[p], 0.0) + TUCK_SLACK for p in kept if -TUCK_SLACK < depth[p]}
+        allowed = {p: max(depth[p], 0.0) + TUCK_SLACK for p in kept if depth[p] > -TUCK_SLACK}
         allowed = {p: a for p, a in allowed.items() if depth[p] <= TUCK_DISABLE_DEPTH}
         # One shrunk copy per link: by half of its largest allowance, keeping 20 % of its size.
         shrink: dict[int, float] = {}

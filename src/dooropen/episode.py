@@ -30,7 +30,7 @@ from dooropen.frames import FrameTree
 from dooropen.messages import DoorDescription, Progress, ProgressStatus
 from dooropen.opener import DoorOpener, OpenerConfig, State
 
-__all__ = ["EpisodeResult", "Trace", "open_door", "PAST_DOORWAY_M", "MAX_FRAME_CONTACT_N"]
+__all__ = ["MAX_FRAME_CONTACT_N", "PAST_DOORWAY_M", "EpisodeResult", "Trace", "open_door"]
 
 log = logging.getLogger(__name__)
 
@@ -135,7 +135,11 @@ class _Monitor:
         d = gt.door()
         self.max_door = max(self.max_door, d.hinge_angle)
         self.max_handle = max(self.max_handle, d.handle_angle)
-        if not d.latch_engaged and d.handle_angle >= 0.9 * self.door.unlatch_angle and d.hinge_angle > 0.02:
+        if (
+            not d.latch_engaged
+            and d.handle_angle >= 0.9 * self.door.unlatch_angle
+            and d.hinge_angle > 0.02
+        ):
             self.released = True
         v = gt.base_velocity()
         self.max_speed = max(self.max_speed, math.hypot(v[0], v[1]))
@@ -202,10 +206,14 @@ def open_door(
     if len(start) != 3 or not all(isinstance(v, (int, float)) and math.isfinite(v) for v in start):
         raise InvalidSpecError([f"start must be three finite numbers x, y, yaw, got {start!r}"])
     if start[0] >= -0.45:
-        raise InvalidSpecError([f"start x must be < -0.45 m (the robot's side of the wall), got {start[0]}"])
+        raise InvalidSpecError(
+            [f"start x must be < -0.45 m (the robot's side of the wall), got {start[0]}"]
+        )
     wall0 = time.perf_counter()
     sim = MuJoCoBackend(
-        door, start=start, pose="tucked",
+        door,
+        start=start,
+        pose="tucked",
         odometry_noise=OdometryNoise(seed=seed) if odometry_noise else None,
     )
     tree = FrameTree()
@@ -275,7 +283,9 @@ def open_door(
         max_frame_contact_N=monitor.max_frame,
         max_base_speed_mps=monitor.max_speed,
         max_base_yaw_rate_radps=monitor.max_yaw_rate,
-        states=tuple({"name": r.name, "t_start_s": r.t_start, "t_end_s": r.t_end} for r in out.states),
+        states=tuple(
+            {"name": r.name, "t_start_s": r.t_start, "t_end_s": r.t_end} for r in out.states
+        ),
         progress=tuple(p.to_dict() for p in out.progress),
         retries=out.retries,
         start=tuple(float(v) for v in start),  # type: ignore[arg-type]

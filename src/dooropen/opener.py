@@ -44,7 +44,7 @@ from dooropen.messages import (
 )
 from dooropen.planning import ArmPlanner, JointPath, PlanningError, time_parameterize
 
-__all__ = ["TRANSITIONS", "OpenerConfig", "DoorOpener", "State", "StateRecord", "OpenerResult"]
+__all__ = ["TRANSITIONS", "DoorOpener", "OpenerConfig", "OpenerResult", "State", "StateRecord"]
 
 log = logging.getLogger(__name__)
 
@@ -204,7 +204,7 @@ class OpenerResult:
     t_optimal_pose: float | None
 
 
-class _Fail(DoorOpenError):
+class _CheckError(DoorOpenError):
     """A state's check failed: ends the episode in FAILURE with this reason."""
 
 
@@ -239,6 +239,7 @@ class DoorOpener:
         self.world = CollisionWorld(self.robot)
         self.driver = BaseDriver(backend, tree, self.config.drive)
         self.state: State = S.IDLE
+        self.trigger: Callable[[str], bool]  # added by the Machine
         self.machine = Machine(
             model=self,
             states=State,
@@ -281,7 +282,9 @@ class DoorOpener:
             BAD_INFO.
         """
         if self.state is not S.IDLE:
-            raise DoorOpenError(f"the machine already ran (state {self.state.value}); make a new one")
+            raise DoorOpenError(
+                f"the machine already ran (state {self.state.value}); make a new one"
+            )
         self._desc = description
         self.trigger("receive")
         problems = self._validate(description)
@@ -302,8 +305,8 @@ class DoorOpener:
             try:
                 outcome = getattr(self, f"_do_{state.value}")(deadline)
                 if self.backend.time > deadline + 1e-9:
-                    raise _Fail(f"deadline of {self.config.deadlines[state]:.1f} s passed")
-            except _Fail as exc:
+                    raise _CheckError(f"deadline of {self.config.deadlines[state]:.1f} s passed")
+            except _CheckError as exc:
                 outcome, reason, failed = "fail", str(exc), state.value
             except (PlanningError, TransformError) as exc:
                 outcome, reason, failed = "fail", f"{type(exc).__name__}: {exc}", state.value
@@ -324,14 +327,21 @@ class DoorOpener:
 
     def _result(self, reason: str, failed: str, status: ProgressStatus) -> OpenerResult:
         return OpenerResult(
-            status, reason, failed, tuple(self.progress), tuple(self._records), self._retries,
+            status,
+            reason,
+            failed,
+            tuple(self.progress),
+            tuple(self._records),
+            self._retries,
             self._t_optimal,
         )
 
     def _validate(self, d: DoorDescription) -> list[str]:
-        problems = d.validate() if isinstance(d, DoorDescription) else [
-            f"expected a DoorDescription, got {type(d).__name__}"
-        ]
+        problems = (
+            d.validate()
+            if isinstance(d, DoorDescription)
+            else [f"expected a DoorDescription, got {type(d).__name__}"]
+        )
         for f in REQUIRED_FRAMES:
             if not self.tree.can_transform(ODOM, f):
                 problems.append(f"frame {f!r} is not in the frame tree (connected to {ODOM!r})")
@@ -372,7 +382,9 @@ class DoorOpener:
         T_bd = self._T_base("doors")
         T_dh = self.tree.lookup_transform("doors", "handle_axis")
         if self._handle_angle:  # the lever as the hand holds it (turned about handle_axis x)
-            T_dh = T_dh * pin.SE3(pin.AngleAxis(self._handle_angle, np.array([1.0, 0, 0])).matrix(), np.zeros(3))
+            T_dh = T_dh * pin.SE3(
+                pin.AngleAxis(self._handle_angle, np.array([1.0, 0, 0])).matrix(), np.zeros(3)
+            )
         grip = float(self.tree.lookup_transform("handle_axis", "handle_grip").translation[1])
         self.world.set_obstacles(
             door_obstacles(T_bd, self.description, T_dh, grip, door_angle=self._door_angle)
@@ -381,15 +393,30 @@ class DoorOpener:
     def _planner(self) -> ArmPlanner:
         return ArmPlanner(self.robot, self.world, self._group)
 
-    def _run_path(self, path: JointPath, deadline: float, *, duration: float | None = None,
-                  tolerance: float = 0.05) -> MotionResult:
+    def _run_path(
+        self,
+        path: JointPath,
+        deadline: float,
+        *,
+        duration: float | None = None,
+        tolerance: float = 0.05,
+    ) -> MotionResult:
         cfg = self.config
         traj = time_parameterize(
-            path, self.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc,
+            path,
+            self.robot,
+            vel_scale=cfg.arm_speed,
+            acc_limit=cfg.arm_acc,
             min_duration=duration or 0.0,
         )
-        return execute(self.backend, traj, deadline=deadline, tolerance=tolerance,
-                       settle=cfg.settle, on_chunk=self._publish_odometry)
+        return execute(
+            self.backend,
+            traj,
+            deadline=deadline,
+            tolerance=tolerance,
+            settle=cfg.settle,
+            on_chunk=self._publish_odometry,
+        )
 
     def _plan_pose(self, T: pin.SE3, seed: np.ndarray | None = None) -> JointPath:
         """Plan to a tool pose: IK seeded from the current arm (or `seed`), then a joint goal;
@@ -397,9 +424,14 @@ class DoorOpener:
         q = self._q_full()
         planner = self._planner()
         try:
-            r = solve_ik(self.robot, self._group, None, T,
-                         q if seed is None else self.robot.with_group(q, self._group, seed),
-                         rng=self._rng)
+            r = solve_ik(
+                self.robot,
+                self._group,
+                None,
+                T,
+                q if seed is None else self.robot.with_group(q, self._group, seed),
+                rng=self._rng,
+            )
             return planner.plan_to_joints(q, np.asarray(r.q))
         except (UnreachableError, PlanningError) as exc:
             log.info("joint goal from IK failed (%s); planning to the pose", exc)
@@ -434,7 +466,10 @@ class DoorOpener:
 
     def _check_motion(self, res: MotionResult, what: str) -> None:
         if not res.reached:
-            raise _Fail(f"{what}: arm did not get there ({res.reason}, joint error {res.max_final_error:.3f} rad)")
+            raise _CheckError(
+                f"{what}: arm did not get there ({res.reason}, "
+                f"joint error {res.max_final_error:.3f} rad)"
+            )
 
     # -- states ---------------------------------------------------------------------------------
     def _do_preparing(self, deadline: float) -> str:
@@ -447,7 +482,7 @@ class DoorOpener:
         if d.latch_state is LatchState.UNLATCHED:
             unsupported.append("unlatched door (no handle to turn)")
         if unsupported:
-            raise _Fail("unsupported: " + ", ".join(unsupported))
+            raise _CheckError("unsupported: " + ", ".join(unsupported))
         self._side = "left" if self._hinge_right() else "right"
         other: Side = "right" if self._side == "left" else "left"
         self.backend.set_gripper(self._side, 0.08, self.config.gripper_effort)
@@ -475,12 +510,15 @@ class DoorOpener:
         # Face the door at a staging pose `staging` metres back, so that no turn sweeps the
         # arm near the door; then the last stretch is straight (omnidirectional, no turning).
         for x_goal in (x - self.config.staging, x):
-            res = self.driver.go_to_pose(x_goal, centre_y, 0.0, frame="doors",
-                                         deadline=deadline - self.backend.time)
+            res = self.driver.go_to_pose(
+                x_goal, centre_y, 0.0, frame="doors", deadline=deadline - self.backend.time
+            )
             if not res.reached:
                 break
         if not res.reached:
-            raise _Fail(f"did not reach the optimal pose ({res.reason}, {res.position_error:.3f} m)")
+            raise _CheckError(
+                f"did not reach the optimal pose ({res.reason}, {res.position_error:.3f} m)"
+            )
         self._t_optimal = self.backend.time
         self._look_at(self._T_base("handle_grip").translation)
         self._refresh_world()
@@ -508,7 +546,9 @@ class DoorOpener:
         with self.world.allowed(touch, ["door_lever"]):
             line = planner.cartesian_line(self._q_full(), self._grasp_pose(0.0))
         if line.fraction < 0.999:
-            raise _Fail(f"approach to the handle blocked at {line.fraction:.0%} ({line.reason})")
+            raise _CheckError(
+                f"approach to the handle blocked at {line.fraction:.0%} ({line.reason})"
+            )
         self._check_motion(
             self._run_path(line.path, deadline, duration=self.config.contact_time, tolerance=0.08),
             "approach to the handle",
@@ -533,15 +573,27 @@ class DoorOpener:
     def _holding(self, what: str) -> None:
         gs = self.backend.gripper_state(self._side)
         if not gs.in_contact:
-            raise _Fail(f"{what}: lost the handle (pad forces {gs.finger_forces[0]:.0f}/{gs.finger_forces[1]:.0f} N)")
+            raise _CheckError(
+                f"{what}: lost the handle "
+                f"(pad forces {gs.finger_forces[0]:.0f}/{gs.finger_forces[1]:.0f} N)"
+            )
 
     def _arm_links(self) -> list[str]:
         p = self._side[0]
         return [f"{p}_{n}_link" for n in ARM_LINKS] + list(CollisionWorld.GRIPPER_LINKS[self._side])
 
-    def _arc_and_check(self, axis_point: np.ndarray, axis_dir: np.ndarray, angle: float,
-                       deadline: float, what: str, allow: list[str], tol: float,
-                       whole_arm: bool = False, min_fraction: float = 0.999) -> float:
+    def _arc_and_check(
+        self,
+        axis_point: np.ndarray,
+        axis_dir: np.ndarray,
+        angle: float,
+        deadline: float,
+        what: str,
+        allow: list[str],
+        tol: float,
+        whole_arm: bool = False,
+        min_fraction: float = 0.999,
+    ) -> float:
         """Follow an arc with the hand and check from the joints that the hand got there.
 
         With `whole_arm`, the whole arm may touch the allowed obstacles: while the hand moves
@@ -553,19 +605,26 @@ class DoorOpener:
         with self.world.allowed(touch, allow):
             arc = planner.cartesian_arc(self._q_full(), axis_point, axis_dir, angle)
         if arc.fraction < min_fraction:
-            raise _Fail(f"{what}: arc only {arc.fraction:.0%} feasible ({arc.reason})")
+            raise _CheckError(f"{what}: arc only {arc.fraction:.0%} feasible ({arc.reason})")
         goal_q = self.robot.with_group(self._q_full(), self._group, arc.path.positions[-1])
         T_goal = Configuration(self.robot, goal_q).T_base_frame(self._tool)
         self._run_path(arc.path, deadline, duration=self.config.contact_time, tolerance=math.inf)
         err = float(np.linalg.norm(self._tool_pose_measured().translation - T_goal.translation))
         if err > tol:
-            raise _Fail(f"{what}: the hand is {err * 100:.1f} cm short of the arc's end")
+            raise _CheckError(f"{what}: the hand is {err * 100:.1f} cm short of the arc's end")
         return arc.fraction * angle
 
     def _do_turning_handle(self, deadline: float) -> str:
         T_ax = self._T_base("handle_axis")
-        self._arc_and_check(T_ax.translation, T_ax.rotation[:, 0], self.description.handle_rot_angle,
-                            deadline, "turning the handle (locked or stuck?)", ["door_lever"], 0.02)
+        self._arc_and_check(
+            T_ax.translation,
+            T_ax.rotation[:, 0],
+            self.description.handle_rot_angle,
+            deadline,
+            "turning the handle (locked or stuck?)",
+            ["door_lever"],
+            0.02,
+        )
         self._holding("turning the handle")
         self._handle_angle = self.description.handle_rot_angle
         self._refresh_world()
@@ -579,8 +638,14 @@ class DoorOpener:
     def _do_pushing_door(self, deadline: float) -> str:
         p, axis = self._hinge_axis()
         self._door_angle = self._arc_and_check(
-            p, axis, self.config.push_angle, deadline, "pushing the door (still latched?)",
-            ["door_lever", "door_leaf"], 0.03, whole_arm=True,
+            p,
+            axis,
+            self.config.push_angle,
+            deadline,
+            "pushing the door (still latched?)",
+            ["door_lever", "door_leaf"],
+            0.03,
+            whole_arm=True,
             min_fraction=self.config.min_push_fraction,
         )
         self._holding("pushing the door")
@@ -595,8 +660,9 @@ class DoorOpener:
         touch = self._arm_links()
         self._refresh_world()
         with self.world.allowed(touch, ["door_lever", "door_leaf"]):
-            arc = self._planner().cartesian_arc(self._q_full(), ax_point, ax_dir,
-                                                -self.description.handle_rot_angle)
+            arc = self._planner().cartesian_arc(
+                self._q_full(), ax_point, ax_dir, -self.description.handle_rot_angle
+            )
         self._run_path(arc.path, deadline, duration=self.config.contact_time, tolerance=math.inf)
         self._handle_angle = 0.0
         self._refresh_world()
@@ -608,10 +674,11 @@ class DoorOpener:
         back = pin.SE3(T.rotation, T.translation - 0.12 * T.rotation[:, 0])
         with self.world.allowed(touch, ["door_lever", "door_leaf"]):
             line = self._planner().cartesian_line(self._q_full(), back)
-        self._run_path(line.path, deadline, duration=0.6 * self.config.contact_time,
-                       tolerance=math.inf)
+        self._run_path(
+            line.path, deadline, duration=0.6 * self.config.contact_time, tolerance=math.inf
+        )
         if self.backend.gripper_state(self._side).in_contact:
-            raise _Fail("could not let go of the handle")
+            raise _CheckError("could not let go of the handle")
         return "done"
 
     def _do_arm_forward(self, deadline: float) -> str:
@@ -623,7 +690,9 @@ class DoorOpener:
         self._refresh_world()
         with self.world.allowed(self._arm_links(), ["door_leaf", "door_lever"]):
             path = self._planner().plan_to_joints(self._q_full(), goal)
-        self._check_motion(self._run_path(path, deadline, tolerance=math.inf), "arm in front of the robot")
+        self._check_motion(
+            self._run_path(path, deadline, tolerance=math.inf), "arm in front of the robot"
+        )
         return "done"
 
     def _do_driving_through(self, deadline: float) -> str:
@@ -631,10 +700,13 @@ class DoorOpener:
         centre_y = (1.0 if self._hinge_right() else -1.0) * d.width / 2
         # Position only: the base already faces the doorway; a final heading fight against the
         # swinging leaf would only cost time.
-        res = self.driver.drive_to_target((self.config.drive_past, centre_y), frame="doors",
-                                          deadline=deadline - self.backend.time)
+        res = self.driver.drive_to_target(
+            (self.config.drive_past, centre_y), frame="doors", deadline=deadline - self.backend.time
+        )
         if not res.reached and res.position_error > self.config.through_tolerance:
-            raise _Fail(f"blocked while driving through ({res.reason}, {res.position_error:.2f} m short)")
+            raise _CheckError(
+                f"blocked while driving through ({res.reason}, {res.position_error:.2f} m short)"
+            )
         return "done"
 
 

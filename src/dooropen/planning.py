@@ -248,7 +248,7 @@ class _MotionValidator(ob.MotionValidator):
         self._check = check
         self._dim = si.getStateDimension()
 
-    def checkMotion(self, s1: ob.State, s2: ob.State) -> bool:  # noqa: N802 (OMPL's name)
+    def checkMotion(self, s1: ob.State, s2: ob.State) -> bool:
         n = self._dim
         return self._check(s1[0:n], s2[0:n])
 

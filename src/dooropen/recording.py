@@ -34,8 +34,14 @@ class VideoRecorder:
         camera: Camera name.
     """
 
-    def __init__(self, backend: Backend, path: Path, fps: int = 20,
-                 size: tuple[int, int] = (480, 360), camera: str = "overview") -> None:
+    def __init__(
+        self,
+        backend: Backend,
+        path: Path,
+        fps: int = 20,
+        size: tuple[int, int] = (480, 360),
+        camera: str = "overview",
+    ) -> None:
         self.backend, self.path, self.fps, self.size, self.camera = backend, path, fps, size, camera
         self.period = 1.0 / fps
         self._next = backend.time
@@ -58,10 +64,13 @@ class VideoRecorder:
 
             self.path.parent.mkdir(parents=True, exist_ok=True)
             if self.path.suffix.lower() == ".gif":
-                self._writer = imageio.get_writer(self.path, mode="I", duration=1000 / self.fps, loop=0)
+                self._writer = imageio.get_writer(
+                    self.path, mode="I", duration=1000 / self.fps, loop=0
+                )
             else:
-                self._writer = imageio.get_writer(self.path, fps=self.fps, codec="libx264",
-                                                  quality=7, macro_block_size=2)
+                self._writer = imageio.get_writer(
+                    self.path, fps=self.fps, codec="libx264", quality=7, macro_block_size=2
+                )
         self._writer.append_data(img)
         self.frames += 1
 
@@ -101,8 +110,15 @@ def plot_episode(trace: Trace, door: DoorSpec, result: EpisodeResult, path: Path
         ax.plot(line[:, 0], line[:, 1], color=plt.cm.copper(k / max(1, len(door_t) - 1)), lw=2)
     ax.plot(base[:, 0], base[:, 1], "b-", lw=1.5, label="base_footprint (true)")
     step = max(1, len(base) // 15)
-    ax.quiver(base[::step, 0], base[::step, 1], np.cos(base[::step, 2]), np.sin(base[::step, 2]),
-              scale=25, width=0.004, color="b")
+    ax.quiver(
+        base[::step, 0],
+        base[::step, 1],
+        np.cos(base[::step, 2]),
+        np.sin(base[::step, 2]),
+        scale=25,
+        width=0.004,
+        color="b",
+    )
     ax.axvline(0.5, color="g", ls="--", lw=1, label="0.5 m past the doorway")
     ax.set_aspect("equal")
     ax.set_xlim(min(-2.7, base[:, 0].min() - 0.3), 1.3)
@@ -112,7 +128,7 @@ def plot_episode(trace: Trace, door: DoorSpec, result: EpisodeResult, path: Path
     ax.set_title(f"{result.status}: {door.hinge} hinge, {door.opening}, {door.width:.2f} m")
     ax.legend(loc="lower left", fontsize=8)
 
-    bands = trace.states + [("end", float(t[-1]) if len(t) else 0.0)]
+    bands = [*trace.states, ("end", float(t[-1]) if len(t) else 0.0)]
     colors = plt.cm.tab20(np.linspace(0, 1, 20))
     axes = [fig.add_subplot(3, 2, 2), fig.add_subplot(3, 2, 4), fig.add_subplot(3, 2, 6)]
     series = (
@@ -130,8 +146,15 @@ def plot_episode(trace: Trace, door: DoorSpec, result: EpisodeResult, path: Path
     for i in range(len(bands) - 1):
         mid = 0.5 * (bands[i][1] + bands[i + 1][1])
         if bands[i + 1][1] - bands[i][1] > 0.02 * max(1.0, float(t[-1]) if len(t) else 1.0):
-            axes[0].text(mid, max(trace.door or [0]) * 1.05 + 0.02, bands[i][0].replace("_", " "),
-                         fontsize=6, ha="center", va="bottom", rotation=90)
+            axes[0].text(
+                mid,
+                max(trace.door or [0]) * 1.05 + 0.02,
+                bands[i][0].replace("_", " "),
+                fontsize=6,
+                ha="center",
+                va="bottom",
+                rotation=90,
+            )
     axes[2].set_xlabel("simulation time [s]")
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)

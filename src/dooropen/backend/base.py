@@ -362,7 +362,8 @@ class Backend(abc.ABC):
         """The evaluation-only side (see `GroundTruth`)."""
 
     @abc.abstractmethod
-    def render(self, camera: str = "overview", width: int = 640, height: int = 480,
-               pretty: bool = False) -> np.ndarray:
+    def render(
+        self, camera: str = "overview", width: int = 640, height: int = 480, pretty: bool = False
+    ) -> np.ndarray:
         """An RGB image (height, width, 3) uint8 from a named camera (`pretty`: with shadows
         and reflections)."""

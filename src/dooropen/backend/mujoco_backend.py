@@ -405,8 +405,9 @@ class MuJoCoBackend(Backend):
         """Names of the scene's cameras."""
         return self._cameras
 
-    def render(self, camera: str = "overview", width: int = 640, height: int = 480,
-               pretty: bool = False) -> np.ndarray:
+    def render(
+        self, camera: str = "overview", width: int = 640, height: int = 480, pretty: bool = False
+    ) -> np.ndarray:
         """Render an RGB image from a named camera.
 
         Args:

@@ -3,16 +3,17 @@
 
 The scene is the thesis' door (0.9 m, hinge right, push: the left arm works), built for the
 planner from its description and frames (``door_obstacles``), with the PR2 standing where the
-opener puts it (the handle's grip 0.6 m ahead). Queries of the left arm, all from seeded RNGs
-(goals from deterministic IK, start and goal collision-free):
+opener puts it (the handle's grip 0.6 m ahead). Queries of the left arm, all from seeded RNGs,
+start and goal collision-free:
 
-* ``open`` (3/4): between two random tool poses in front of the robot (hand in a box
-  0.35-0.6 m ahead, -0.1-0.5 m left, 0.75-1.3 m high), the other arm tucked;
+* ``open`` (3/4): between two uniform random arm configurations whose hand is in front of the
+  robot (in a box 0.35-0.6 m ahead, -0.1-0.5 m left, 0.75-1.3 m high), the other arm tucked;
 * ``tuck`` (1/8): from both arms tucked (the robot's start posture) to a pre-grasp pose
   2-20 cm before the handle: the left arm must leave its place under the right one;
-* ``leaf`` (1/8): the door half open (0.8 rad), the base 0.45 m before the wall: from the
-  hand in front of the wall to the hand past the wall plane, beside the open leaf; only
-  queries whose straight joint-space segment collides are kept (a true detour).
+* ``leaf`` (1/8): the door half open (0.8 rad), the base 0.55 m before the wall: from a
+  random configuration with the hand 8-25 cm in front of the wall to one with the hand
+  10-30 cm past the wall plane, beside the open leaf; only queries whose straight joint-space
+  segment collides are kept (true detours).
 
 Every query is a ``plan_to_joints`` with a 1 s budget; its time is the whole call (direct
 segment or OMPL's RRTConnect, then our simplification, capped at 20 ms). "Direct" queries are
@@ -47,11 +48,12 @@ except ImportError:  # run from a source checkout without installing
 
 from dooropen.collision import CollisionWorld, door_obstacles
 from dooropen.door import DoorSpec
-from dooropen.kinematics import TUCK_LEFT, TUCK_RIGHT, RobotModel, solve_ik
+from dooropen.kinematics import TOOL_FRAMES, TUCK_LEFT, TUCK_RIGHT, RobotModel, solve_ik
 from dooropen.planning import ArmPlanner, PlanningError
 
 GROUP = "left_arm"
 REACH = 0.6  # the opener's stand-off of the base from the grip point [m]
+LEAF_BASE = 0.6  # base before the hinge in the half-open-door queries [m] (0.55 m before the wall)
 DOCS = Path(__file__).resolve().parents[1] / "docs" / "benchmarks.md"
 START, END = "<!-- planning:start -->", "<!-- planning:end -->"
 
@@ -118,22 +120,42 @@ def ik_config(
     return None
 
 
+def sample_configs(
+    robot: RobotModel, scene: Scene, n: int, rng: np.random.Generator, region: Any
+) -> list[np.ndarray]:
+    """Return n collision-free uniform random left-arm configurations whose hand is in region.
+
+    ``region(p)`` tells whether a tool position p [m] in base_footprint is wanted.
+    """
+    checker = scene.world.group_checker(GROUP)
+    checker.set_fixed(scene.q_ref)
+    out: list[np.ndarray] = []
+    while len(out) < n:
+        v = robot.random_configuration(GROUP, rng)
+        p = robot.fk(TOOL_FRAMES[GROUP], v, group=GROUP, reference=scene.q_ref).translation
+        if region(p) and checker.is_valid(v):
+            out.append(v)
+    return out
+
+
 def make_queries(robot: RobotModel, n: int, seed: int) -> list[Query]:
     """Return n queries: 3/4 open, 1/8 tuck, 1/8 leaf (see the module docstring)."""
     rng = np.random.default_rng(seed)
     closed = make_scene(robot, 0.0, None)
-    half_open = make_scene(robot, 0.8, 0.45 + 0.05)
+    half_open = make_scene(robot, 0.8, LEAF_BASE)
     idx = robot.group_indices(GROUP)
     tuck = closed.q_ref[idx]
     n_tuck = n_leaf = max(1, n // 8)
     n_open = n - n_tuck - n_leaf
     queries: list[Query] = []
     lo, hi = np.array([0.35, -0.1, 0.75]), np.array([0.6, 0.5, 1.3])
-    while sum(q.kind == "open" for q in queries) < n_open:
-        a = ik_config(robot, closed, tool_pose(rng.uniform(lo, hi)), tuck, rng)
-        b = ik_config(robot, closed, tool_pose(rng.uniform(lo, hi)), tuck, rng)
-        if a is not None and b is not None:
-            queries.append(Query("open", closed, robot.with_group(closed.q_ref, GROUP, a), b))
+
+    def in_front(p: np.ndarray) -> bool:
+        return bool(np.all(p >= lo) and np.all(p <= hi))
+
+    configs = sample_configs(robot, closed, 2 * n_open, rng, in_front)
+    for a, b in zip(configs[::2], configs[1::2], strict=True):
+        queries.append(Query("open", closed, robot.with_group(closed.q_ref, GROUP, a), b))
     g = DoorSpec().geometry
     T_doors_grip = g.T_hinge_handle_axis * g.T_handle_axis_grip
     grip = (closed.T_base_doors * T_doors_grip).translation
@@ -142,17 +164,24 @@ def make_queries(robot: RobotModel, n: int, seed: int) -> list[Query]:
         b = ik_config(robot, closed, tool_pose(p), tuck, rng)
         if b is not None:
             queries.append(Query("tuck", closed, closed.q_ref.copy(), b))
-    # Beside the open leaf: hand from in front of the wall to past it (doorway coordinates).
-    T_base_doorway = half_open.T_base_doors * pin.SE3(np.eye(3), np.array([-0.05, 0.45, 0.0]))
+    # Beside the open leaf: the hand from in front of the wall to past its plane (doorway axes).
+    T_doorway_base = (
+        half_open.T_base_doors * pin.SE3(np.eye(3), np.array([-0.05, 0.45, 0.0]))
+    ).inverse()
+
+    def before_wall(p: np.ndarray) -> bool:
+        d = T_doorway_base.act(p)
+        return bool(-0.25 < d[0] < -0.08 and 0.85 < d[2] < 1.25)
+
+    def past_wall(p: np.ndarray) -> bool:
+        d = T_doorway_base.act(p)
+        return bool(0.1 < d[0] < 0.3 and -0.3 < d[1] < 0.3 and 0.85 < d[2] < 1.25)
+
     planner = ArmPlanner(robot, half_open.world, GROUP)
     checker = half_open.world.group_checker(GROUP)
     while sum(q.kind == "leaf" for q in queries) < n_leaf:
-        pa = T_base_doorway.act(np.array([rng.uniform(-0.3, -0.15), rng.uniform(-0.3, 0.1), rng.uniform(0.85, 1.2)]))
-        pb = T_base_doorway.act(np.array([rng.uniform(0.12, 0.3), rng.uniform(-0.05, 0.3), rng.uniform(0.85, 1.2)]))
-        a = ik_config(robot, half_open, tool_pose(pa), tuck, rng)
-        b = ik_config(robot, half_open, tool_pose(pb), tuck, rng)
-        if a is None or b is None:
-            continue
+        a = sample_configs(robot, half_open, 1, rng, before_wall)[0]
+        b = sample_configs(robot, half_open, 1, rng, past_wall)[0]
         checker.set_fixed(half_open.q_ref)
         if planner._motion_ok(a, b):  # keep true detours only
             continue

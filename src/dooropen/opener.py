@@ -127,6 +127,8 @@ class OpenerConfig:
         min_push_fraction: Shortest feasible share of that push accepted (the door only has
             to be clear of the latch).
         drive_past: How far past the `doors` frame the base drives [m].
+        drive_overlap: Share of the arm's move to the front during which the base already
+            drives through (0: one after the other, as the thesis).
         through_tolerance: Driving through ends well if it stops this close to its goal [m]
             (the open leaf's lever may brush the base at the end).
         gripper_effort: Squeeze on the handle per fingertip [N].
@@ -146,6 +148,7 @@ class OpenerConfig:
     min_push_fraction: float = 0.5
     drive_past: float = 0.62
     through_tolerance: float = 0.03
+    drive_overlap: float = 0.5
     gripper_effort: float = 60.0
     max_retries: int = 1
     deadlines: dict[State, float] = field(
@@ -258,6 +261,7 @@ class DoorOpener:
         self._door_angle = 0.0
         self._handle_angle = 0.0
         self._flip = False
+        self._arm_goal: tuple[tuple[str, ...], np.ndarray] = ((), np.zeros(0))
         self._rng = np.random.default_rng(0)
 
     # -- protocol -----------------------------------------------------------------------------
@@ -690,9 +694,15 @@ class DoorOpener:
         self._refresh_world()
         with self.world.allowed(self._arm_links(), ["door_leaf", "door_lever"]):
             path = self._planner().plan_to_joints(self._q_full(), goal)
-        self._check_motion(
-            self._run_path(path, deadline, tolerance=math.inf), "arm in front of the robot"
-        )
+        cfg = self.config
+        traj = time_parameterize(path, self.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
+        # The base starts driving once the arm is `drive_overlap` of the way: both move at once
+        # (the arm's servos follow the trajectory while the driver steps the simulation).
+        self.backend.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
+        lead = self.backend.time + (1.0 - cfg.drive_overlap) * traj.duration
+        while self.backend.time < min(lead, deadline):
+            self.backend.step(10)
+        self._arm_goal = (traj.names, traj.positions[-1])
         return "done"
 
     def _do_driving_through(self, deadline: float) -> str:
@@ -703,6 +713,10 @@ class DoorOpener:
         res = self.driver.drive_to_target(
             (self.config.drive_past, centre_y), frame="doors", deadline=deadline - self.backend.time
         )
+        names, goal = self._arm_goal
+        err = float(np.max(np.abs(self.backend.joint_state().positions(names) - goal)))
+        if not self.backend.trajectory_done(list(names)) or err > 0.3:
+            raise _CheckError(f"the arm did not come forward (joint error {err:.2f} rad)")
         if not res.reached and res.position_error > self.config.through_tolerance:
             raise _CheckError(
                 f"blocked while driving through ({res.reason}, {res.position_error:.2f} m short)"

@@ -627,7 +627,7 @@ class DoorOpener:
             deadline,
             "turning the handle (locked or stuck?)",
             ["door_lever"],
-            0.02,
+            0.035,  # perception errors of the handle axis make the hand fight the lever a little
         )
         self._holding("turning the handle")
         self._handle_angle = self.description.handle_rot_angle

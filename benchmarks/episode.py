@@ -17,7 +17,6 @@ import argparse
 import json
 import math
 import os
-import platform
 import statistics
 import sys
 import time
@@ -27,7 +26,6 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 from dooropen import DoorSpec, open_door
 
-DOCS = Path(__file__).resolve().parents[1] / "docs" / "benchmarks.md"
 
 
 def start_poses() -> list[tuple[float, float, float]]:
@@ -150,7 +148,10 @@ def main() -> int:
 
 
 def write_docs(s: dict, n_starts: int, n_variants: int) -> None:
-    machine = f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}"
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from _docs import machine as describe
+
+    machine = describe()
     rows = "\n".join(
         f"| {k} | {s['state_median_s']['thesis'][k] or 0:.2f} | {s['state_median_s']['fast'][k] or 0:.2f} |"
         for k in s["state_median_s"]["thesis"]
@@ -183,21 +184,11 @@ Median time per state [s]:
 
 Failures: {s["failures"] if s["failures"] else "none"}.
 <!-- episode:end -->"""
-    replace_section(text, "episode")
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from _docs import replace_section
 
-
-def replace_section(text: str, name: str) -> None:
-    old = (
-        DOCS.read_text()
-        if DOCS.exists()
-        else "# Benchmarks\n\nMedians of one run each; 2-core machine, noisy.\n"
-    )
-    start, end = f"<!-- {name}:start -->", f"<!-- {name}:end -->"
-    if start in old and end in old:
-        new = old[: old.index(start)] + text + old[old.index(end) + len(end) :]
-    else:
-        new = old.rstrip() + "\n\n" + text + "\n"
-    DOCS.write_text(new)
+    body = text.replace("<!-- episode:start -->", "").replace("<!-- episode:end -->", "")
+    replace_section("episode", body)
 
 
 if __name__ == "__main__":

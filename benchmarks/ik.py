@@ -161,6 +161,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--n", type=int, default=500, help="targets per arm (default 500)")
     parser.add_argument("--seed", type=int, default=12345, help="RNG seed of the targets")
     parser.add_argument("--json", action="store_true", help="print one JSON object last")
+    parser.add_argument("--write-docs", action="store_true", help="update docs/benchmarks.md")
     args = parser.parse_args(argv)
     robot = RobotModel()
     targets = make_targets(robot, args.n, args.seed)
@@ -176,9 +177,41 @@ def main(argv: list[str] | None = None) -> int:
                 f"{name:9s} n={row['n']} success={row['success_rate']:.4f} "
                 f"median={row['median_ms']:.3f} ms p95={row['p95_ms']:.3f} ms"
             )
+    if args.write_docs:
+        write_docs(result)
     if args.json:
         print(json.dumps(result))
     return 0
+
+
+def write_docs(r: dict[str, Any]) -> None:
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from _docs import machine, replace_section
+
+    pk = r["peers"]["pink"]
+    pink_row = (
+        f"| pink ({pk.get('solver', '?')}) | {pk['n']} | {pk['success_rate']:.2%} | "
+        f"{pk['median_ms']:.3f} | {pk['p95_ms']:.3f} |"
+        if "error" not in pk
+        else f"| pink | {pk['error']} | | | |"
+    )
+    replace_section(
+        "ik",
+        f"""
+## Inverse kinematics (benchmarks/ik.py)
+
+Machine: {machine()}; {time.strftime("%Y-%m-%d")}. Targets: tool-frame poses of random
+configurations within the limits, both arms, from a fixed seed configuration; success = within
+1 mm and 0.01 rad in at most 5 ms. pink measured in the same run (`pip install -e ".[bench]"`).
+
+| solver | n | success | median [ms] | p95 [ms] |
+|---|---|---|---|---|
+| dooropen.ik | {r["n"]} | {r["success_rate"]:.2%} | {r["median_ms"]:.3f} | {r["p95_ms"]:.3f} |
+{pink_row}
+
+Targets: ≥ 99.9 % within 5 ms, median ≤ 0.4 ms, p95 ≤ 1.5 ms, ahead of pink.
+""",
+    )
 
 
 if __name__ == "__main__":

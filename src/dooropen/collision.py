@@ -10,16 +10,24 @@ boxes hang from the upstream URDF's link frames of :class:`~dooropen.kinematics.
 
 * the SRDF's ``disable_collisions`` pairs (adjacent links, and pairs MoveIt's setup assistant
   found never in collision), and
-* box artefacts of the tuck poses: the boxes are bounding boxes of the meshes, so in the
-  SRDF's ``tuck_left_arm`` + ``tuck_right_arm`` posture (torso down) some of them overlap (the
-  base box is 0.66 m tall: a tucked forearm sits 0.30 m deep in it) although the robot does
-  not collide there. A pair overlapping deeper than :data:`TUCK_DISABLE_DEPTH` there is not
-  checked (such a box says nothing about that pair: the base box against the distal links of
-  the arms, the right shoulder against the left forearm and gripper, the torso against the
-  right fingertip). Any other pair closer than :data:`TUCK_SLACK` in that posture is checked
-  with a negative security margin: it collides only once it penetrates deeper than in the tuck
-  pose plus :data:`TUCK_SLACK`. (This is MoveIt's "Default" reason, computed for our
-  primitives, with a depth instead of an on/off flag where the depth is small.)
+* box artefacts of the tuck pose: the boxes are bounding boxes of the meshes, so in the SRDF's
+  ``tuck_left_arm`` + ``tuck_right_arm`` posture (torso down) many of them overlap (the base
+  box is 0.66 m tall: a tucked forearm sits 0.30 m deep in it; the tucked arms interleave)
+  although the robot does not collide there. A pair overlapping deeper than
+  :data:`TUCK_DISABLE_DEPTH` there is not checked: such a box says nothing about that pair
+  (the base box against the arms' distal links, the right shoulder against the left forearm
+  and gripper, the torso against the right fingers). Any other pair closer than
+  :data:`TUCK_SLACK` there gets a *tuck allowance*: it is checked between shrunk copies of its
+  two boxes, each link's copy shrunk on every side by half of the largest allowance of its
+  pairs (the pair's overlap in the tuck pose plus :data:`TUCK_SLACK`), so that the pair may
+  overlap about as deep as in the tuck pose plus the slack, and no deeper. This is MoveIt's
+  "Default" reason, computed for our primitives, with a depth instead of an on/off flag;
+  shrunk copies instead of negative security margins because coal needs EPA for a negative
+  margin (50 µs near the tuck pose instead of 15).
+
+  With the SRDF's "Never" pairs this leaves the arms unchecked against the base box, and each
+  arm's upper links unchecked against the other arm: the robot's own geometry is checked
+  coarsely; the environment exactly with the boxes.
 
 **Environment.** :func:`door_obstacles` builds the wall, door frame, leaf and lever from the door
 description and the detected frames (never from a ``DoorSpec``). Every robot box is checked
@@ -29,8 +37,9 @@ the optional ``padding`` as security margin.
 **Speed.** The pairs are checked by ``pin.computeCollisions`` through a naive broadphase
 (axis-aligned boxes first, coal's GJK only on overlapping candidates), on pre-pruned pair lists.
 A :class:`GroupChecker` checks only the pairs that a joint group moves (its links and the links
-they carry, against the environment and the rest of the robot): about 10 µs per check for an
-arm (``benchmarks/planning.py``).
+they carry, against the environment and the rest of the robot): about 15-20 µs per check for
+an arm in the door scene (``benchmarks/planning.py``), the naive broadphase's 1650 box tests
+of 58 objects (robot boxes, shrunk copies, obstacles) being most of it.
 
 **A coal workaround.** With a zero security margin, coal 3.0.3's collision-only GJK misses some
 deep overlaps of axis-aligned primitives at "round" coordinates (e.g. two boxes aligned with the
@@ -47,6 +56,7 @@ from __future__ import annotations
 import itertools
 import logging
 import math
+import weakref
 import xml.etree.ElementTree as ET
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
@@ -54,7 +64,7 @@ from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 from types import MappingProxyType
-from typing import ClassVar, Final, Literal
+from typing import Any, ClassVar, Final, Literal
 
 import coal
 import numpy as np
@@ -111,10 +121,14 @@ DOOR_OBSTACLE_NAMES: Final = (
     "door_leaf",
     "door_lever",
 )
-#: Extra penetration [m] allowed to a robot pair beyond its overlap in the tuck pose.
+#: Extra overlap [m] a tuck allowance grants a robot pair beyond its overlap in the tuck pose.
 TUCK_SLACK: Final = 0.02
 #: Pairs overlapping deeper than this in the tuck pose [m] are not checked at all.
 TUCK_DISABLE_DEPTH: Final = 0.1
+_LEVER_CACHE: weakref.WeakKeyDictionary[RobotModel, dict[Any, np.ndarray]] = (
+    weakref.WeakKeyDictionary()
+)
+_LEVER_SAFETY = 1.05  # margin on the sampled lever arms
 _SHRINK_KEEP = 0.2  # a shrunk box keeps at least this share of its smallest half extent
 _SHRUNK = "~tuck"  # suffix of the shrunk copies' names
 #: Smallest security margin [m] of any pair (works around a coal GJK degeneracy).
@@ -648,6 +662,14 @@ class CollisionWorld:
         return [(self._geom_link[i], self._geom_link[j], i >= n) for i, j in self._self_pairs]
 
 
+def _joint_axis(shortname: str) -> np.ndarray:
+    """The local axis of a one-dof revolute or prismatic Pinocchio joint."""
+    for letter, axis in (("X", (1.0, 0.0, 0.0)), ("Y", (0.0, 1.0, 0.0)), ("Z", (0.0, 0.0, 1.0))):
+        if shortname.endswith(letter):
+            return np.array(axis)
+    raise CollisionError(f"joint type {shortname} has no single axis")
+
+
 class GroupChecker:
     """Fast validity checks of one joint group, the rest of the robot held fixed.
 
@@ -691,8 +713,67 @@ class GroupChecker:
             [self._moves(g.parentJoint, joint_ids) for g in world._geoms], bool
         )
         self._q = pin.neutral(model)
+        self._joint_ids = [model.getJointId(n) for n in self.joint_names]
+        self._lever_arms: np.ndarray | None = None
         self._geom_version = self._allow_version = -1
         self._sync()
+
+    def lever_arms(self, n_samples: int = 200) -> np.ndarray:
+        """Return each group joint's lever arm [m] (cached; deterministic samples).
+
+        The lever arm of a joint is the largest distance from its axis of a corner of the
+        robot boxes it carries, over ``n_samples`` uniform random values of the group (the
+        other joints at the reference): a joint step of s [rad] moves no box point more than
+        about lever * s. The sampled maximum is raised by 5 %.
+        """
+        if self._lever_arms is not None:
+            return self._lever_arms
+        if self.group is None:
+            raise CollisionError("lever arms are defined for a joint group only")
+        robot, model = self.world.robot, self._model
+        key = (self.group, tuple(g.name for g in self.world._robot_geoms))
+        cache = _LEVER_CACHE.setdefault(robot, {})
+        if key in cache:
+            self._lever_arms = cache[key]
+            return cache[key]
+        data = model.createData()
+        rng = np.random.default_rng(0)
+        signs = np.array(list(itertools.product((-1.0, 1.0), repeat=3)))
+        boxes = [g for k, g in enumerate(self.world._robot_geoms) if self._moving[k]]
+        local = [signs * np.asarray(g.geometry.halfSide) for g in boxes]
+        axes = [_joint_axis(model.joints[j].shortname()) for j in self._joint_ids]
+        carried = [
+            np.array([self._carries(jid, g.parentJoint) for g in boxes]).repeat(8)
+            for jid in self._joint_ids
+        ]
+        lever = np.zeros(len(self._joint_ids))
+        ref = robot.reference_joints()
+        for _ in range(n_samples):
+            values = robot.random_configuration(self.group, rng)
+            pin.forwardKinematics(model, data, robot.to_pin(robot.with_group(ref, self.group, values)))
+            corners = []
+            for g, c in zip(boxes, local, strict=True):
+                T = data.oMi[g.parentJoint] * g.placement
+                corners.append(T.translation + c @ T.rotation.T)
+            pts = np.vstack(corners)
+            for k, jid in enumerate(self._joint_ids):
+                oMj = data.oMi[jid]
+                axis = oMj.rotation @ axes[k]
+                d = pts[carried[k]] - oMj.translation
+                perp = d - np.outer(d @ axis, axis)
+                lever[k] = max(lever[k], float(np.sqrt((perp * perp).sum(axis=1).max())))
+        lever *= _LEVER_SAFETY
+        cache[key] = lever
+        self._lever_arms = lever
+        lever.setflags(write=False)
+        return lever
+
+    def _carries(self, joint_id: int, geom_joint: int) -> bool:
+        while geom_joint > 0:
+            if geom_joint == joint_id:
+                return True
+            geom_joint = self._model.parents[geom_joint]
+        return False
 
     def _moves(self, joint_id: int, group_joints: set[int]) -> bool:
         if self.group is None:

@@ -7,7 +7,7 @@ r"""Arm motion planning on OMPL 2: joint and pose goals, Cartesian lines and arc
   collision-free at the planning resolution the two-point path is returned at once (a
   "direct hit", reported in :attr:`ArmPlanner.last_stats`). Otherwise OMPL plans
   (RRTConnect by default) in a ``RealVectorStateSpace`` bounded by the joint limits, and the
-  solution is simplified by OMPL's path simplifier within its own time cap.
+  path is simplified within its own time cap (``simplify_time``).
 * :meth:`~ArmPlanner.plan_to_pose` makes a goal region of several collision-free IK solutions
   (an ``ob.GoalStates``; ``GoalLazySamples`` would call Python from OMPL's sampling thread),
   tries the direct segment to each, nearest first, then plans to all of them at once.
@@ -16,10 +16,22 @@ r"""Arm motion planning on OMPL 2: joint and pose goals, Cartesian lines and arc
   each step seeded by the previous one, checking joint continuity and collisions, and return
   the fraction achieved (MoveIt's ``computeCartesianPath`` contract).
 
-**Resolution.** A motion between two states is valid if every state on the straight joint-space
-segment at most ``resolution`` [rad] (per joint, the max-norm) from its neighbours is valid;
-states are checked end first, then by bisection (so collisions are found early). OMPL calls our
-:class:`ompl.base.MotionValidator` for every edge and for the simplifier's shortcuts.
+**Resolution and metric.** Each joint has a lever arm :math:`l_i` [m], the largest distance
+from its axis of a point of the boxes it carries
+(:meth:`~dooropen.collision.GroupChecker.lever_arms`: about 1.0 m for the shoulder pan, 0.06 m
+for the wrist roll). A motion between two states is valid if every state of the straight
+joint-space segment is valid at steps where :math:`\max_i l_i |\Delta q_i| \le`
+``resolution`` [m]: no joint moves a box point more than 2 cm (by default) between two checked
+states. The end state is checked first, then the others by bisection, so collisions are found
+early. OMPL plans in the scaled coordinates :math:`y_i = l_i q_i` (metres), so that its
+distance, range and nearest neighbours weigh each joint by how far it moves the arm (a turn
+of the wrist roll is nearly free, one of the shoulder is not). Our
+:class:`ompl.base.MotionValidator` checks every edge.
+
+**Simplification.** OMPL's ``PathSimplifier`` ran 2-3 times past its time cap here (its
+B-spline smoothing and final checks are not bounded by it), so we simplify ourselves, with
+the same motion checks and a hard deadline: a greedy pass that links each kept waypoint to
+the farthest later one it reaches in a straight line, then random shortcuts.
 
 **Continuous joints** (forearm and wrist roll) stay unwrapped along every path: their state-space
 bounds are the start and goal values -+ pi, IK solutions are taken within pi of the start, and
@@ -85,7 +97,9 @@ _IK_TIME = 0.005  # [s] budget of each IK solve for a pose goal
 _GOAL_DISTINCT = 0.05  # [rad] IK goals closer than this (max-norm) count as one
 _CORNER = 0.1  # [rad] direction change above which a timed path stops at the waypoint
 _DEFAULT_VMAX = 1.0  # [rad/s] for joints without a URDF velocity limit
-_SHORTCUT_FAILURES = 30  # random shortcuts failing in a row that end the simplification
+_MIN_LEVER = 0.05  # [m] floor of a joint's lever arm in the motion metric
+_SHORTCUT_FAILURES = 8  # random shortcuts failing in a row that end the simplification
+_SHORTCUT_TRIES = 40  # at most this many random shortcuts
 
 
 class PlanningError(DoorOpenError):
@@ -258,7 +272,7 @@ class _Query:
     """Per-query bookkeeping (the first exception raised inside an OMPL callback)."""
 
     n_checks: int = 0
-    error: BaseException | None = None
+    error: str | None = None
     t0: float = field(default_factory=time.perf_counter)
 
 
@@ -272,7 +286,8 @@ class ArmPlanner:
         world: The collision world (obstacles and allowances as set when a query runs).
         group: Joint group, e.g. ``"left_arm"``.
         planner: OMPL planner name, one of :data:`PLANNERS`.
-        resolution: Largest joint step [rad] between two checked states of a motion.
+        resolution: Largest displacement [m] of a box point by one joint between two checked
+            states of a motion (a joint's step times its lever arm; see the module docstring).
         simplify_time: Time cap of the path simplification [s] (0: none).
 
     Raises:
@@ -296,7 +311,7 @@ class ArmPlanner:
         if planner not in PLANNERS:
             problems.append(f"planner {planner!r} unknown; valid planners: {sorted(PLANNERS)}")
         if not (math.isfinite(resolution) and resolution > 0):
-            problems.append(f"resolution must be finite and > 0 rad, got {resolution!r}")
+            problems.append(f"resolution must be finite and > 0 m, got {resolution!r}")
         if not (math.isfinite(simplify_time) and simplify_time >= 0):
             problems.append(f"simplify_time must be finite and >= 0 s, got {simplify_time!r}")
         if world.robot is not robot:
@@ -313,6 +328,10 @@ class ArmPlanner:
         self.idx = robot.group_indices(group)
         self.tool_frame = TOOL_FRAMES.get(group)
         self._checker = world.group_checker(group)
+        lever = np.maximum(self._checker.lever_arms(), _MIN_LEVER)
+        self._lever = lever.tolist()
+        self._scale = lever
+        self._inv_scale = (1.0 / lever).tolist()
         lo, hi = robot.limits(group)
         self._lo, self._hi = lo, hi
         self._continuous = robot.continuous(group)
@@ -336,34 +355,63 @@ class ArmPlanner:
         self._q.n_checks += 1
         return self._checker.is_valid(values)
 
-    def _motion_ok(self, a: np.ndarray, b: np.ndarray, resolution: float | None = None) -> bool:
-        """Return whether the straight segment a -> b is valid (``a`` is assumed valid)."""
-        d = float(np.abs(b - a).max())
-        n = max(1, math.ceil(d / (resolution or self.resolution) - 1e-9))
-        order = _check_order(n)
-        rows = (a + np.outer(np.arange(n + 1) / n, b - a)).tolist()
+    def _motion_ok(
+        self,
+        a: Sequence[float] | np.ndarray,
+        b: Sequence[float] | np.ndarray,
+        resolution: float | None = None,
+    ) -> bool:
+        """Return whether the straight segment a -> b is valid (``a`` is assumed valid).
+
+        The segment is cut into n steps such that no joint moves a box point more than
+        ``resolution`` [m] per step (its change times its lever arm); the end state is checked
+        first, then the others by bisection.
+        """
+        a = a.tolist() if isinstance(a, np.ndarray) else list(a)
+        b = b.tolist() if isinstance(b, np.ndarray) else list(b)
+        d = [bi - ai for ai, bi in zip(a, b, strict=True)]
+        longest = max(abs(di) * li for di, li in zip(d, self._lever, strict=True))
+        n = max(1, math.ceil(longest / (resolution or self.resolution) - 1e-9))
         check = self._checker.is_valid
-        for k in order:
-            self._q.n_checks += 1
-            if not check(rows[k]):
+        query = self._q
+        query.n_checks += 1
+        if not check(b):
+            return False
+        if n == 1:
+            return True
+        for k in _check_order(n)[1:]:
+            f = k / n
+            query.n_checks += 1
+            if not check([ai + f * di for ai, di in zip(a, d, strict=True)]):
                 return False
         return True
 
-    def _motion_ok_lists(self, a: Sequence[float], b: Sequence[float]) -> bool:
+    def _motion_ok_scaled(self, a: Sequence[float], b: Sequence[float]) -> bool:
+        """OMPL's motion check: states in scaled coordinates (see :meth:`_solve`)."""
         try:
-            return self._motion_ok(np.array(a), np.array(b))
+            inv = self._inv_scale
+            return self._motion_ok(
+                [x * w for x, w in zip(a, inv, strict=True)],
+                [x * w for x, w in zip(b, inv, strict=True)],
+            )
         except BaseException as exc:  # never let an exception cross into OMPL
-            if self._q.error is None:
-                self._q.error = exc
+            self._record(exc)
             return False
 
-    def _state_ok(self, values: Sequence[float]) -> bool:
+    def _state_ok_scaled(self, state: ob.State) -> bool:
+        """OMPL's state check: a state in scaled coordinates."""
         try:
-            return self._valid(values)
+            n = len(self._inv_scale)
+            return self._valid([x * w for x, w in zip(state[0:n], self._inv_scale, strict=True)])
         except BaseException as exc:
-            if self._q.error is None:
-                self._q.error = exc
+            self._record(exc)
             return False
+
+    def _record(self, exc: BaseException) -> None:
+        """Remember the first exception raised in an OMPL callback (as text, no traceback)."""
+        if self._q.error is None:
+            self._q.error = f"{type(exc).__name__}: {exc}"
+            _LOG.error("collision check raised %s", self._q.error)
 
     def _require_valid(self, values: np.ndarray, status: str, what: str) -> None:
         if not self._valid(values):
@@ -538,66 +586,21 @@ class ArmPlanner:
     def _ompl(
         self, start: np.ndarray, goals: list[np.ndarray], time_limit: float, ik_s: float
     ) -> JointPath:
-        """Plan with OMPL from ``start`` to any of ``goals`` and simplify the path."""
-        dim = len(self.names)
-        lo, hi = self._lo.copy(), self._hi.copy()
-        ends = np.vstack([start, *goals])
-        cont = self._continuous
-        lo[cont] = ends[:, cont].min(axis=0) - math.pi
-        hi[cont] = ends[:, cont].max(axis=0) + math.pi
-        lo, hi = np.minimum(lo, start), np.maximum(hi, start)  # a start a hair past a limit
-        space = ob.RealVectorStateSpace(dim)
-        bounds = ob.RealVectorBounds(dim)
-        for i in range(dim):
-            bounds.setLow(i, float(lo[i]))
-            bounds.setHigh(i, float(hi[i]))
-        space.setBounds(bounds)
-        si = ob.SpaceInformation(space)
-        si.setStateValidityChecker(self._state_ok)
-        validator = _MotionValidator(si, self._motion_ok_lists)
-        si.setMotionValidator(validator)
-        si.setup()
-        ss = og.SimpleSetup(si)
-        s = si.allocState()
-        s[0:dim] = [float(v) for v in start]
-        states = []
-        for g in goals:
-            gs = si.allocState()
-            gs[0:dim] = [float(v) for v in g]
-            states.append(gs)
-        if len(states) == 1:
-            ss.setStartAndGoalStates(s, states[0])
-        else:
-            region = ob.GoalStates(si)
-            for gs in states:
-                region.addState(gs)
-            ss.setStartState(s)
-            ss.setGoal(region)
-        ss.setPlanner(PLANNERS[self.planner](si))
+        """Plan with OMPL from ``start`` to any of ``goals``, then simplify the path."""
         t_solve = time.perf_counter()
-        status = ss.solve(max(time_limit, 1e-3))
+        name, text, rows = self._solve(start, goals, max(time_limit, 1e-3))
         solve_s = time.perf_counter() - t_solve
-        name = status.getStatus().name
         if self._q.error is not None:
-            raise PlanningError("CRASH", f"collision check failed: {self._q.error!r}") from (
-                self._q.error
-            )
-        if name != "EXACT_SOLUTION" or not ss.haveExactSolutionPath():
+            raise PlanningError("CRASH", f"a collision check raised {self._q.error}")
+        if rows is None:
             self._stats(self.planner, name, 0, ik_s=ik_s, solve_s=solve_s, n_goals=len(goals))
             raise PlanningError(
                 name,
-                f"{self.planner} found no path for {self.group} in {solve_s:.3f} s "
-                f"({status.asString()})",
+                f"{self.planner} found no path for {self.group} in {solve_s:.3f} s ({text})",
                 elapsed_s=time.perf_counter() - self._q.t0,
             )
-        rows = [np.array(st[0:dim]) for st in ss.getSolutionPath().getStates()]
-        if self._q.error is not None:
-            raise PlanningError("CRASH", f"collision check failed: {self._q.error!r}") from (
-                self._q.error
-            )
         rows[0] = start.copy()
-        end = min(goals, key=lambda g: float(np.abs(g - rows[-1]).max()))
-        rows[-1] = end.copy()
+        rows[-1] = min(goals, key=lambda g: float(np.abs(g - rows[-1]).max())).copy()
         t_simp = time.perf_counter()
         rows = self._simplify(rows, t_simp + self.simplify_time)
         simplify_s = time.perf_counter() - t_simp
@@ -612,43 +615,111 @@ class ArmPlanner:
         )
         return self._path(rows)
 
+    def _solve(
+        self, start: np.ndarray, goals: list[np.ndarray], time_limit: float
+    ) -> tuple[str, str, list[np.ndarray] | None]:
+        """Run OMPL; return (status name, status text, path or None).
+
+        The OMPL objects live in this frame only (an exception's traceback that kept them
+        alive to the interpreter's exit would make nanobind report leaks). OMPL works in
+        scaled coordinates ``y = lever * q`` [m], so that its distance, range and nearest
+        neighbours weigh each joint by how far it moves the arm.
+        """
+        dim = len(self.names)
+        scale = self._scale
+        lo, hi = self._lo.copy(), self._hi.copy()
+        ends = np.vstack([start, *goals])
+        cont = self._continuous
+        lo[cont] = ends[:, cont].min(axis=0) - math.pi
+        hi[cont] = ends[:, cont].max(axis=0) + math.pi
+        lo, hi = np.minimum(lo, start) * scale, np.maximum(hi, start) * scale
+        space = ob.RealVectorStateSpace(dim)
+        bounds = ob.RealVectorBounds(dim)
+        for i in range(dim):
+            bounds.setLow(i, float(lo[i]))
+            bounds.setHigh(i, float(hi[i]))
+        space.setBounds(bounds)
+        si = ob.SpaceInformation(space)
+        si.setStateValidityChecker(self._state_ok_scaled)
+        validator = _MotionValidator(si, self._motion_ok_scaled)
+        si.setMotionValidator(validator)
+        si.setup()
+        ss = og.SimpleSetup(si)
+        s = si.allocState()
+        s[0:dim] = (start * scale).tolist()
+        states = []
+        for g in goals:
+            gs = si.allocState()
+            gs[0:dim] = (g * scale).tolist()
+            states.append(gs)
+        if len(states) == 1:
+            ss.setStartAndGoalStates(s, states[0])
+        else:
+            region = ob.GoalStates(si)
+            for gs in states:
+                region.addState(gs)
+            ss.setStartState(s)
+            ss.setGoal(region)
+        ss.setPlanner(PLANNERS[self.planner](si))
+        status = ss.solve(time_limit)
+        name, text = status.getStatus().name, status.asString()
+        if name != "EXACT_SOLUTION" or not ss.haveExactSolutionPath():
+            return name, text, None
+        rows = [np.array(st[0:dim]) / scale for st in ss.getSolutionPath().getStates()]
+        return name, text, rows
+
     def _simplify(self, rows: list[np.ndarray], deadline: float) -> list[np.ndarray]:
         """Shorten a valid path within a deadline (every new segment checked like the others).
 
-        First a greedy pass links each kept waypoint to the farthest later one it sees
-        directly; then random shortcuts between two points on the path (chosen by arc length)
-        replace the stretch between them while they make it shorter, until the deadline or
-        :data:`_SHORTCUT_FAILURES` failures in a row.
+        First a greedy pass links each kept waypoint to the farthest later one it reaches in a
+        straight line; then random shortcuts between two points of the path (drawn by arc
+        length) replace the stretch between them when valid, until the deadline,
+        :data:`_SHORTCUT_TRIES` tries or :data:`_SHORTCUT_FAILURES` failures in a row.
         """
-        if len(rows) < 3 or time.perf_counter() >= deadline:
+        now = time.perf_counter
+        if len(rows) < 3 or now() >= deadline:
             return rows
-        out, i = [rows[0]], 0
-        while i < len(rows) - 1:
-            j = len(rows) - 1
-            while j > i + 1 and time.perf_counter() < deadline and not self._motion_ok(rows[i], rows[j]):
+        pts = [r.tolist() for r in rows]
+        out, i = [pts[0]], 0
+        while i < len(pts) - 1:
+            j = len(pts) - 1
+            while j > i + 1 and now() < deadline and not self._motion_ok(pts[i], pts[j]):
                 j -= 1
-            out.append(rows[j])
+            out.append(pts[j])
             i = j
+        lever = self._lever
         rng = np.random.default_rng(len(out))
-        failures = 0
-        while len(out) > 2 and failures < _SHORTCUT_FAILURES and time.perf_counter() < deadline:
-            seg = np.abs(np.diff(np.array(out), axis=0)).max(axis=1)
+
+        def length(a: list[float], b: list[float]) -> float:
+            return max(abs(y - x) * w for x, y, w in zip(a, b, lever, strict=True))
+
+        failures = tries = 0
+        while (
+            len(out) > 2
+            and tries < _SHORTCUT_TRIES
+            and failures < _SHORTCUT_FAILURES
+            and now() < deadline
+        ):
+            tries += 1
+            seg = [length(out[k], out[k + 1]) for k in range(len(out) - 1)]
             cum = np.concatenate([[0.0], np.cumsum(seg)])
             t1, t2 = np.sort(rng.uniform(0.0, cum[-1], 2))
-            k1 = int(np.searchsorted(cum, t1, side="right")) - 1
-            k2 = int(np.searchsorted(cum, t2, side="right")) - 1
-            k2 = min(k2, len(out) - 2)
+            k1 = min(int(np.searchsorted(cum, t1, side="right")) - 1, len(out) - 2)
+            k2 = min(int(np.searchsorted(cum, t2, side="right")) - 1, len(out) - 2)
             if k1 == k2:
                 failures += 1
                 continue
-            a = out[k1] + (out[k1 + 1] - out[k1]) * ((t1 - cum[k1]) / max(seg[k1], 1e-12))
-            b = out[k2] + (out[k2 + 1] - out[k2]) * ((t2 - cum[k2]) / max(seg[k2], 1e-12))
-            if float(np.abs(b - a).max()) >= t2 - t1 - 1e-6 or not self._motion_ok(a, b):
+            f1 = (t1 - cum[k1]) / max(seg[k1], 1e-12)
+            f2 = (t2 - cum[k2]) / max(seg[k2], 1e-12)
+            a = [x + f1 * (y - x) for x, y in zip(out[k1], out[k1 + 1], strict=True)]
+            b = [x + f2 * (y - x) for x, y in zip(out[k2], out[k2 + 1], strict=True)]
+            if length(a, b) >= t2 - t1 - 1e-6 or not self._motion_ok(a, b):
                 failures += 1
                 continue
             out = [*out[: k1 + 1], a, b, *out[k2 + 1 :]]
             failures = 0
-        return [r for k, r in enumerate(out) if k == 0 or np.abs(r - out[k - 1]).max() > 1e-9]
+        kept = [out[0]] + [r for k, r in enumerate(out[1:], 1) if length(out[k - 1], r) > 1e-9]
+        return [np.array(r) for r in kept]
 
     # -- Cartesian paths ------------------------------------------------------------------------
     def _frame(self, frame: str | None) -> str:

@@ -1,0 +1,40 @@
+"""Shared by the benchmarks: write one marked section of docs/benchmarks.md."""
+
+from __future__ import annotations
+
+import os
+import platform
+from pathlib import Path
+
+DOCS = Path(__file__).resolve().parents[1] / "docs" / "benchmarks.md"
+HEADER = """# Benchmarks
+
+Each section is written by its script (`--write-docs`) from one run on the machine it names;
+figures are medians unless said otherwise. The machine has 2 cores and is shared, so timings
+are noisy: compare the ratios measured within one run.
+"""
+
+
+def machine() -> str:
+    """A one-line description of this machine."""
+    cpu = platform.processor() or platform.machine()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return f"{cpu}, {os.cpu_count()} cores, Python {platform.python_version()}"
+
+
+def replace_section(name: str, text: str) -> None:
+    """Put `text` between `<!-- name:start -->` and `<!-- name:end -->` in docs/benchmarks.md."""
+    old = DOCS.read_text() if DOCS.exists() else HEADER
+    start, end = f"<!-- {name}:start -->", f"<!-- {name}:end -->"
+    block = f"{start}\n{text.strip()}\n{end}"
+    if start in old and end in old:
+        new = old[: old.index(start)] + block + old[old.index(end) + len(end) :]
+    else:
+        new = old.rstrip() + "\n\n" + block + "\n"
+    DOCS.write_text(new)

@@ -118,3 +118,21 @@ def test_the_documented_diagram_is_the_transition_table() -> None:
 
     script = Path(__file__).resolve().parents[1] / "scripts" / "draw_state_machine.py"
     assert subprocess.run([sys.executable, str(script), "--check"], check=False).returncode == 0
+
+
+def test_the_machine_holds_exclusive_control_while_it_runs() -> None:
+    from dooropen import BackendError
+
+    sim, tree, desc = _setup(DoorSpec(latch="locked"))
+    seen = []
+
+    def on_progress(p) -> None:  # type: ignore[no-untyped-def]
+        if p.status is ProgressStatus.STARTING:
+            with pytest.raises(BackendError, match="controlled by 'DoorOpener"):
+                sim.claim("someone else")
+            seen.append(sim.owner)
+
+    res = DoorOpener(sim, tree, on_progress=on_progress).run(desc)
+    assert res.status is ProgressStatus.FAILURE and seen and seen[0].startswith("DoorOpener")
+    assert sim.owner is None
+    sim.claim("someone else")  # free again after the end

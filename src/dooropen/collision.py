@@ -20,7 +20,9 @@ boxes hang from the upstream URDF's link frames of :class:`~dooropen.kinematics.
   :data:`TUCK_SLACK` there gets a *tuck allowance*: it is checked between shrunk copies of its
   two boxes, each link's copy shrunk on every side by half of the largest allowance of its
   pairs (the pair's overlap in the tuck pose plus :data:`TUCK_SLACK`), so that the pair may
-  overlap about as deep as in the tuck pose plus the slack, and no deeper. This is MoveIt's
+  overlap about as deep as in the tuck pose plus the slack, and no deeper. A copy keeps at
+  least half of its smallest half extent and 1 cm of it (a thinner plate could slip between
+  two checked states); a pair the copies cannot free in the tuck pose is not checked. This is MoveIt's
   "Default" reason, computed for our primitives, with a depth instead of an on/off flag;
   shrunk copies instead of negative security margins because coal needs EPA for a negative
   margin (50 µs near the tuck pose instead of 15).
@@ -129,7 +131,8 @@ _LEVER_CACHE: weakref.WeakKeyDictionary[RobotModel, dict[Any, np.ndarray]] = (
     weakref.WeakKeyDictionary()
 )
 _LEVER_SAFETY = 1.05  # margin on the sampled lever arms
-_SHRINK_KEEP = 0.2  # a shrunk box keeps at least this share of its smallest half extent
+_SHRINK_KEEP = 0.5  # a shrunk box keeps at least this share of its smallest half extent
+_SHRINK_MIN_HALF = 0.01  # ... and at least this half extent [m] (thin copies slip between checks)
 _SHRUNK = "~tuck"  # suffix of the shrunk copies' names
 #: Smallest security margin [m] of any pair (works around a coal GJK degeneracy).
 MIN_MARGIN: Final = 1e-6
@@ -467,7 +470,8 @@ class CollisionWorld:
         plain = [p for p in kept if depth[p] <= -TUCK_SLACK]
         allowed = {p: max(depth[p], 0.0) + TUCK_SLACK for p in kept if depth[p] > -TUCK_SLACK}
         allowed = {p: a for p, a in allowed.items() if depth[p] <= TUCK_DISABLE_DEPTH}
-        # One shrunk copy per link: by half of its largest allowance, keeping 20 % of its size.
+        # One shrunk copy per link: by half of its largest allowance, within _SHRINK_KEEP and
+        # _SHRINK_MIN_HALF; a pair still overlapping at the tuck pose with the copies is dropped.
         shrink: dict[int, float] = {}
         for (i, j), a in allowed.items():
             shrink[i] = max(shrink.get(i, 0.0), a / 2)
@@ -476,7 +480,8 @@ class CollisionWorld:
         for i in sorted(shrink):
             g = self._robot_geoms[i]
             half = np.asarray(g.geometry.halfSide, dtype=float)
-            s = min(shrink[i], (1.0 - _SHRINK_KEEP) * float(half.min()))
+            keep = max(_SHRINK_KEEP * float(half.min()), min(_SHRINK_MIN_HALF, float(half.min())))
+            s = max(0.0, min(shrink[i], float(half.min()) - keep))
             copy = pin.GeometryObject(
                 f"{links[i]}{_SHRUNK}", g.parentJoint, g.parentFrame, g.placement,
                 coal.Box(*(2.0 * (half - s))),

@@ -30,7 +30,7 @@ from dooropen.backend.base import Backend, Side
 from dooropen.collision import CollisionWorld, door_obstacles
 from dooropen.driving import FAST, THESIS, BaseDriver, DriveProfile
 from dooropen.exceptions import DoorOpenError, InvalidSpecError
-from dooropen.frames import FrameTree, TransformError
+from dooropen.frames import FrameTree
 from dooropen.ik import UnreachableError, solve_ik
 from dooropen.kinematics import TOOL_FRAMES, TUCK_RIGHT, Configuration, RobotModel
 from dooropen.messages import (
@@ -255,6 +255,7 @@ class DoorOpener:
         self._records: list[StateRecord] = []
         self._t_state = 0.0
         self._retries = 0
+        self._last_retry_reason = ""
         self._t_optimal: float | None = None
         self._desc: DoorDescription | None = None
         self._side: Side = "left"
@@ -272,8 +273,6 @@ class DoorOpener:
 
     def _entered(self) -> None:
         now = self.backend.time
-        if self._records or self.state is not S.VALIDATING:
-            pass
         self._t_state = now
         if self._on_state is not None:
             self._on_state(self.state, now)
@@ -299,35 +298,48 @@ class DoorOpener:
             self.trigger("invalid")
             return self._result("; ".join(problems), S.VALIDATING.value, ProgressStatus.BAD_INFO)
         self._records.append(StateRecord(S.VALIDATING.value, t0, t0))
+        owner = f"DoorOpener@{id(self):x}"
+        self.backend.claim(owner)  # exclusive control from STARTING to SUCCESS/FAILURE
         self._emit(ProgressStatus.STARTING)
         self.trigger("valid")
         reason, failed = "", ""
-        while self.state not in TERMINAL:
-            state = self.state
-            t_enter = self.backend.time
-            deadline = t_enter + self.config.deadlines[state]
-            try:
-                outcome = getattr(self, f"_do_{state.value}")(deadline)
-                if self.backend.time > deadline + 1e-9:
-                    raise _CheckError(f"deadline of {self.config.deadlines[state]:.1f} s passed")
-            except _CheckError as exc:
-                outcome, reason, failed = "fail", str(exc), state.value
-            except (PlanningError, TransformError) as exc:
-                outcome, reason, failed = "fail", f"{type(exc).__name__}: {exc}", state.value
-            self._records.append(StateRecord(state.value, t_enter, self.backend.time))
-            if outcome == "retry":
-                if self._retries >= self.config.max_retries:
-                    outcome, failed = "fail", state.value
-                    reason = f"{self._last_retry_reason} (after {self._retries} retries)"
-                else:
-                    self._retries += 1
-                    log.info("retry %d: %s", self._retries, self._last_retry_reason)
-            self.trigger(outcome)
+        try:
+            while self.state not in TERMINAL:
+                reason, failed = self._step(reason, failed)
+        except Exception as exc:  # a bug: still answer the protocol, then let it surface
+            self._emit(ProgressStatus.FAILURE, f"{self.state.value}: internal error: {exc!r}")
+            raise
+        finally:
+            self.backend.release(owner)
         if self.state is S.SUCCEEDED:
             self._emit(ProgressStatus.SUCCESS)
             return self._result("", "", ProgressStatus.SUCCESS)
         self._emit(ProgressStatus.FAILURE, f"{failed}: {reason}")
         return self._result(reason, failed, ProgressStatus.FAILURE)
+
+    def _step(self, reason: str, failed: str) -> tuple[str, str]:
+        """Run the current state's action under its deadline and fire its outcome."""
+        state = self.state
+        t_enter = self.backend.time
+        deadline = t_enter + self.config.deadlines[state]
+        try:
+            outcome = getattr(self, f"_do_{state.value}")(deadline)
+            if self.backend.time > deadline + 1e-9:
+                raise _CheckError(f"deadline of {self.config.deadlines[state]:.1f} s passed")
+        except _CheckError as exc:
+            outcome, reason, failed = "fail", str(exc), state.value
+        except DoorOpenError as exc:  # planning, IK, frames, driving, backend: a named failure
+            outcome, reason, failed = "fail", f"{type(exc).__name__}: {exc}", state.value
+        self._records.append(StateRecord(state.value, t_enter, self.backend.time))
+        if outcome == "retry":
+            if self._retries >= self.config.max_retries:
+                outcome, failed = "fail", state.value
+                reason = f"{self._last_retry_reason} (after {self._retries} retries)"
+            else:
+                self._retries += 1
+                log.info("retry %d: %s", self._retries, self._last_retry_reason)
+        self.trigger(outcome)
+        return reason, failed
 
     def _result(self, reason: str, failed: str, status: ProgressStatus) -> OpenerResult:
         return OpenerResult(

@@ -27,7 +27,7 @@ from typing import Literal
 import numpy as np
 import pinocchio as pin
 
-from dooropen.exceptions import InvalidSpecError
+from dooropen.exceptions import BackendError, InvalidSpecError
 
 __all__ = [
     "ARM_JOINTS",
@@ -253,6 +253,28 @@ class Backend(abc.ABC):
     def __init__(self) -> None:
         self._hooks = _Hooks()
         self.commands_sent = 0  # every robot command counts (used to prove "no motion")
+        self._owner: str | None = None
+
+    # -- exclusive control -----------------------------------------------------------------
+    def claim(self, owner: str) -> None:
+        """Take exclusive control of the robot (the thesis' protocol: from STARTING to the end).
+
+        Raises:
+            BackendError: Someone else holds it (the message names them).
+        """
+        if self._owner is not None and self._owner != owner:
+            raise BackendError(f"the robot is controlled by {self._owner!r}; {owner!r} must wait")
+        self._owner = owner
+
+    def release(self, owner: str) -> None:
+        """Give control back (a no-op if `owner` does not hold it)."""
+        if self._owner == owner:
+            self._owner = None
+
+    @property
+    def owner(self) -> str | None:
+        """Who holds exclusive control, if anyone."""
+        return self._owner
 
     # -- lifecycle ------------------------------------------------------------------------
     @abc.abstractmethod

@@ -27,7 +27,6 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 from dooropen import DoorSpec, open_door
 
 
-
 def start_poses() -> list[tuple[float, float, float]]:
     """24 start poses as in the thesis' Figure 4.3: within 2.5 m of the doorway on the robot's
     side, lateral offsets up to ±1 m, headings from facing the door to facing away."""

@@ -15,13 +15,16 @@ start and goal collision-free:
   10-30 cm past the wall plane, beside the open leaf; only queries whose straight joint-space
   segment collides are kept (true detours).
 
-Every query is a ``plan_to_joints`` with a 1 s budget; its time is the whole call (direct
-segment or OMPL's RRTConnect, then our simplification, capped at 20 ms). "Direct" queries are
-those the straight segment solved; the OMPL figures are the others alone. The collision check
-time is the mean of ``GroupChecker.is_valid`` (left arm) over random arm configurations.
+Every query is a ``plan_to_joints`` with a 1 s budget; ``median_ms``/``p95_ms`` are the wall
+time of the whole call (direct segment or OMPL's RRTConnect, then our simplification, capped
+at 20 ms), ``plan_*`` the same without the simplification (the time to a first valid path).
+"Direct" queries are those the straight segment solved; the ``ompl_*`` figures are the others
+alone. The collision check time is the mean of ``GroupChecker.is_valid`` (left arm, the
+planner's clearance included) over uniform random arm configurations.
 
-``--stress N`` runs N more queries (the benchmark's, cycled, plus impossible ones: a goal in the
-wall, a goal in the other arm) and counts exceptions other than the expected PlanningError.
+``--stress N`` runs N more queries (the benchmark's, cycled; every 10th has its goal in the
+wall, every 50th 0.1 ms of time) and counts exceptions other than the expected PlanningError
+(a crash of the process would end the run).
 
 Usage:
     python benchmarks/planning.py [--n 64] [--seed 7] [--stress N] [--json] [--write-docs]
@@ -46,6 +49,8 @@ try:
 except ImportError:  # run from a source checkout without installing
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
+from ompl import util as ou
+
 from dooropen.collision import CollisionWorld, door_obstacles
 from dooropen.door import DoorSpec
 from dooropen.kinematics import TOOL_FRAMES, TUCK_LEFT, TUCK_RIGHT, RobotModel, solve_ik
@@ -54,8 +59,6 @@ from dooropen.planning import ArmPlanner, PlanningError
 GROUP = "left_arm"
 REACH = 0.6  # the opener's stand-off of the base from the grip point [m]
 LEAF_BASE = 0.6  # base before the hinge in the half-open-door queries [m] (0.55 m before the wall)
-DOCS = Path(__file__).resolve().parents[1] / "docs" / "benchmarks.md"
-START, END = "<!-- planning:start -->", "<!-- planning:end -->"
 
 
 @dataclass
@@ -178,12 +181,10 @@ def make_queries(robot: RobotModel, n: int, seed: int) -> list[Query]:
         return bool(0.1 < d[0] < 0.3 and -0.3 < d[1] < 0.3 and 0.85 < d[2] < 1.25)
 
     planner = ArmPlanner(robot, half_open.world, GROUP)
-    checker = half_open.world.group_checker(GROUP)
     while sum(q.kind == "leaf" for q in queries) < n_leaf:
         a = sample_configs(robot, half_open, 1, rng, before_wall)[0]
         b = sample_configs(robot, half_open, 1, rng, past_wall)[0]
-        checker.set_fixed(half_open.q_ref)
-        if planner._motion_ok(a, b):  # keep true detours only
+        if planner.segment_valid(half_open.q_ref, a, b):  # keep true detours only
             continue
         queries.append(Query("leaf", half_open, robot.with_group(half_open.q_ref, GROUP, a), b))
     order = rng.permutation(len(queries))
@@ -208,7 +209,7 @@ def run_query(robot: RobotModel, q: Query) -> tuple[bool, float, Any, str]:
 def collision_check_us(robot: RobotModel, scene: Scene, n: int, seed: int) -> dict[str, float]:
     """Mean time of one left-arm check and one whole-robot check [us], random arm values."""
     rng = np.random.default_rng(seed)
-    checker = scene.world.group_checker(GROUP)
+    checker = ArmPlanner(robot, scene.world, GROUP).checker
     checker.set_fixed(scene.q_ref)
     values = [list(robot.random_configuration(GROUP, rng)) for _ in range(n)]
     for v in values[:50]:
@@ -230,7 +231,7 @@ def collision_check_us(robot: RobotModel, scene: Scene, n: int, seed: int) -> di
 
 
 def stress(robot: RobotModel, queries: list[Query], n: int) -> dict[str, Any]:
-    """Run n queries (cycled, every 10th impossible); count unexpected exceptions."""
+    """Run n queries (cycled; every 10th impossible, every 50th without time); count errors."""
     closed = queries[0].scene
     wall_goal = None
     checker = closed.world.group_checker(GROUP)
@@ -246,9 +247,10 @@ def stress(robot: RobotModel, queries: list[Query], n: int) -> dict[str, Any]:
     for k in range(n):
         q = queries[k % len(queries)]
         goal = wall_goal if k % 10 == 9 else q.goal
+        limit = 1e-4 if k % 50 == 25 else 1.0  # no time: OMPL's TIMEOUT when not direct
         planner = ArmPlanner(robot, q.scene.world, GROUP)
         try:
-            planner.plan_to_joints(q.q_full, goal, time_limit=1.0)
+            planner.plan_to_joints(q.q_full, goal, time_limit=limit)
             solved += 1
         except PlanningError as exc:
             expected += 1
@@ -276,6 +278,7 @@ def summarize(rows: list[tuple[str, bool, float, Any, str]]) -> dict[str, Any]:
     def pct(a: np.ndarray, q: float) -> float:
         return round(float(np.percentile(a, q)), 3) if len(a) else float("nan")
 
+    plan = times - np.array([(r[3].simplify_s if r[3] is not None else 0.0) * 1e3 for r in rows])
     out: dict[str, Any] = {
         "n": len(rows),
         "success_rate": round(float(ok.mean()), 4),
@@ -283,12 +286,19 @@ def summarize(rows: list[tuple[str, bool, float, Any, str]]) -> dict[str, Any]:
         "median_ms": pct(times, 50),
         "p95_ms": pct(times, 95),
         "max_ms": round(float(times.max()), 3),
+        "plan_median_ms": pct(plan, 50),
+        "plan_p95_ms": pct(plan, 95),
         "simplify_median_ms": pct(simp, 50) if len(simp) else 0.0,
         "simplify_max_ms": round(float(simp.max()), 3) if len(simp) else 0.0,
         "direct_share": round(float(1.0 - ompl.mean()), 4),
         "ompl_n": int(ompl.sum()),
         "ompl_median_ms": pct(times[ompl], 50),
         "ompl_p95_ms": pct(times[ompl], 95),
+        "ompl_plan_median_ms": pct(plan[ompl], 50),
+        "ompl_plan_p95_ms": pct(plan[ompl], 95),
+        "clearance_share": round(
+            float(np.mean([r[3].clearance for r in rows if r[3] is not None])), 4
+        ),
         "ompl_solve_median_ms": pct(
             np.array([r[3].solve_s * 1e3 for r, o in zip(rows, ompl, strict=True) if o]), 50
         ),
@@ -301,7 +311,16 @@ def summarize(rows: list[tuple[str, bool, float, Any, str]]) -> dict[str, Any]:
             "median_ms": pct(np.array([r[2] * 1e3 for r in rows if r[0] == k]), 50),
             "p95_ms": pct(np.array([r[2] * 1e3 for r in rows if r[0] == k]), 95),
             "direct_share": round(
-                float(np.mean([m in ("direct", "trivial") for r, m in zip(rows, methods, strict=True) if r[0] == k])), 4
+                float(
+                    np.mean(
+                        [
+                            m in ("direct", "trivial")
+                            for r, m in zip(rows, methods, strict=True)
+                            if r[0] == k
+                        ]
+                    )
+                ),
+                4,
             ),
         }
         for k in kinds
@@ -311,49 +330,46 @@ def summarize(rows: list[tuple[str, bool, float, Any, str]]) -> dict[str, Any]:
 
 def write_docs(result: dict[str, Any]) -> None:
     """Write the Planning section of docs/benchmarks.md (between its markers only)."""
-    cc = result["collision_check"]
-    lines = [
-        START,
-        "## Planning",
-        "",
-        "`python benchmarks/planning.py --json` (left arm in the thesis' door scene; see the",
-        "script's docstring for the queries). Times are wall times of a whole",
-        "`plan_to_joints` call on this machine.",
-        "",
-        "| metric | value | target |",
-        "|---|---|---|",
-        f"| collision check, left arm ({cc['arm_pairs']} pairs) | {cc['arm_us']} µs | ≤ 25 µs |",
-        f"| collision check, whole robot | {cc['whole_robot_us']} µs | |",
-        f"| queries | {result['n']} | ≥ 50 |",
-        f"| solved within 1 s | {result['solved_within_1s']:.1%} | 100 % |",
-        f"| median / p95 / max | {result['median_ms']} / {result['p95_ms']} / {result['max_ms']} ms"
-        " | ≤ 5 / ≤ 15 ms |",
-        f"| simplification median / max | {result['simplify_median_ms']} / "
-        f"{result['simplify_max_ms']} ms | ≤ 20 ms |",
-        f"| direct hits (straight segment) | {result['direct_share']:.1%} | |",
-        f"| OMPL queries: n, median / p95 | {result['ompl_n']}, {result['ompl_median_ms']} / "
-        f"{result['ompl_p95_ms']} ms | |",
-        f"| stress: queries, crashes | {result.get('stress', {}).get('queries', 0)}, "
-        f"{result['crashes']} | 0 |",
-        "",
-        "| kind | n | success | direct | median | p95 |",
-        "|---|---|---|---|---|---|",
-    ]
-    for k, row in result["by_kind"].items():
-        lines.append(
-            f"| {k} | {row['n']} | {row['success_rate']:.0%} | {row['direct_share']:.0%} | "
-            f"{row['median_ms']} ms | {row['p95_ms']} ms |"
-        )
-    lines.append(END)
-    text = DOCS.read_text() if DOCS.exists() else "# Benchmarks\n"
-    block = "\n".join(lines)
-    if START in text and END in text:
-        head, rest = text.split(START, 1)
-        text = head + block + rest.split(END, 1)[1]
-    else:
-        text = text.rstrip("\n") + "\n\n" + block + "\n"
-    DOCS.parent.mkdir(parents=True, exist_ok=True)
-    DOCS.write_text(text)
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from _docs import machine, replace_section
+
+    r, cc, st = result, result["collision_check"], result.get("stress", {})
+    kinds = "\n".join(
+        f"| {k} | {row['n']} | {row['success_rate']:.0%} | {row['direct_share']:.0%} | "
+        f"{row['median_ms']} | {row['p95_ms']} |"
+        for k, row in r["by_kind"].items()
+    )
+    replace_section(
+        "planning",
+        f"""
+## Planning (benchmarks/planning.py)
+
+Machine: {machine()}; {time.strftime("%Y-%m-%d")}. The left arm in the thesis' door scene
+(built for the planner from the description and frames): {r["n"]} `plan_to_joints` queries, 3/4
+between random configurations in front of the robot, 1/8 from both arms tucked to the
+pre-grasp, 1/8 around the half-open leaf (true detours only); see the script's docstring.
+Times are wall times of the whole call (straight segment or RRTConnect, then our simplification
+capped at 20 ms); "without simplification" is the time to a first valid path. Motions are
+checked every 2 cm of box-point travel per joint with a 1 cm clearance.
+
+| metric | value | target |
+|---|---|---|
+| collision check, left arm ({cc["arm_pairs"]} pairs, clearance included) | {cc["arm_us"]} µs | ≤ 25 µs |
+| collision check, whole robot | {cc["whole_robot_us"]} µs | |
+| solved within 1 s | {r["solved_within_1s"]:.1%} | 100 % |
+| median / p95 / max, whole call [ms] | {r["median_ms"]} / {r["p95_ms"]} / {r["max_ms"]} | ≤ 5 / ≤ 15 |
+| median / p95 without simplification [ms] | {r["plan_median_ms"]} / {r["plan_p95_ms"]} | |
+| simplification median / max [ms] | {r["simplify_median_ms"]} / {r["simplify_max_ms"]} | ≤ 20 |
+| direct hits (straight segment valid) | {r["direct_share"]:.1%} | |
+| OMPL only: n, median / p95 [ms] | {r["ompl_n"]}, {r["ompl_median_ms"]} / {r["ompl_p95_ms"]} | |
+| OMPL only, without simplification [ms] | {r["ompl_plan_median_ms"]} / {r["ompl_plan_p95_ms"]} | |
+| stress: queries, crashes (`--stress`) | {st.get("queries", 0)}, {r["crashes"]} | 10 000, 0 |
+
+| kind | n | success | direct | median [ms] | p95 [ms] |
+|---|---|---|---|---|---|
+{kinds}
+""",
+    )
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -364,6 +380,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--json", action="store_true", help="print one JSON object last")
     parser.add_argument("--write-docs", action="store_true", help="update docs/benchmarks.md")
     args = parser.parse_args(argv)
+    ou.RNG.setSeed(args.seed)  # OMPL's sampling too (before any planner exists)
     robot = RobotModel()
     t0 = time.perf_counter()
     queries = make_queries(robot, args.n, args.seed)
@@ -387,8 +404,14 @@ def main(argv: list[str] | None = None) -> int:
         f"simplify median={result['simplify_median_ms']} ms"
     )
     print(
+        f"without simplification: median={result['plan_median_ms']} ms "
+        f"p95={result['plan_p95_ms']} ms"
+    )
+    print(
         f"direct hits {result['direct_share']:.1%}; OMPL n={result['ompl_n']} "
-        f"median={result['ompl_median_ms']} ms p95={result['ompl_p95_ms']} ms"
+        f"median={result['ompl_median_ms']} ms p95={result['ompl_p95_ms']} ms "
+        f"(without simplification {result['ompl_plan_median_ms']} / "
+        f"{result['ompl_plan_p95_ms']} ms)"
     )
     for k, row in result["by_kind"].items():
         print(f"  {k:5s} {row}")

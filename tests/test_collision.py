@@ -88,7 +88,9 @@ def test_robot_boxes_come_from_the_mjcf() -> None:
     palm = boxes["l_gripper_palm_link"]
     assert palm.half_extents == pytest.approx((0.0479764, 0.0504542, 0.0242396))
     assert palm.T_link_box.translation == pytest.approx([0.0774239, 0.000188971, 4.88128e-06])
-    upper = boxes["l_upper_arm_link"]  # MJCF quat w x y z = -0.00972705 -0.00504716 -0.696837 0.717146
+    upper = boxes[
+        "l_upper_arm_link"
+    ]  # MJCF quat w x y z = -0.00972705 -0.00504716 -0.696837 0.717146
     expected = pin.Quaternion(-0.00972705, -0.00504716, -0.696837, 0.717146).normalized().matrix()
     assert upper.T_link_box.rotation == pytest.approx(expected, abs=1e-9)
 
@@ -169,9 +171,7 @@ def test_self_collision_is_caught(robot: RobotModel, q_tuck: np.ndarray) -> None
     q = find(robot, q_tuck, forearm_in_body, seed=5)
     assert not w.is_valid(q)
     pairs = w.collisions(q)
-    assert any(
-        a == "l_forearm_link" or b == "l_forearm_link" for a, b in pairs
-    ), pairs
+    assert any(a == "l_forearm_link" or b == "l_forearm_link" for a, b in pairs), pairs
     assert all(a in w.links and b in w.links for a, b in pairs)
 
 
@@ -204,7 +204,9 @@ def test_srdf_pruning_keeps_the_tuck_poses_valid(robot: RobotModel, q_tuck: np.n
 @pytest.mark.parametrize("hinge", ["left", "right"])
 @pytest.mark.parametrize("opening", ["push", "pull"])
 @pytest.mark.parametrize("angle", [0.0, 0.7])
-def test_door_obstacles_agree_with_the_door_geometry(hinge: str, opening: str, angle: float) -> None:
+def test_door_obstacles_agree_with_the_door_geometry(
+    hinge: str, opening: str, angle: float
+) -> None:
     """Built from description + frames, the door lies where DoorGeometry (the scene) puts it."""
     spec = DoorSpec(hinge=hinge, opening=opening)  # type: ignore[arg-type]
     g = spec.geometry
@@ -224,7 +226,13 @@ def test_door_obstacles_agree_with_the_door_geometry(hinge: str, opening: str, a
     lever = obs["door_lever"]
     assert inside_capsule(lever, grip)
     axis_point = lever.T_base.act(np.array([0.0, 0.0, -lever.size[1]]))
-    assert np.linalg.norm(axis_point - (T_base_doorway * g.T_doorway_leaf(angle) * g.T_hinge_handle_axis).translation) < 1e-9
+    assert (
+        np.linalg.norm(
+            axis_point
+            - (T_base_doorway * g.T_doorway_leaf(angle) * g.T_hinge_handle_axis).translation
+        )
+        < 1e-9
+    )
     # Jambs on both sides of the clear width, the wall around them.
     for side, sign in (("left", 1.0), ("right", -1.0)):
         jamb = T_base_doorway.actInv(obs[f"frame_jamb_{side}"].T_base.translation)
@@ -246,7 +254,9 @@ def test_names_are_checked(world: CollisionWorld) -> None:
         world.set_obstacles([Obstacle("base_link", "box", pin.SE3.Identity(), (1, 1, 1))])
 
 
-def test_moving_obstacles_updates_the_checks(robot: RobotModel, spec: DoorSpec, q_tuck: np.ndarray) -> None:
+def test_moving_obstacles_updates_the_checks(
+    robot: RobotModel, spec: DoorSpec, q_tuck: np.ndarray
+) -> None:
     """Same names and sizes: poses are updated in place, and every checker sees them."""
     w = CollisionWorld(robot)
     far = pin.SE3(np.eye(3), np.array([3.0, 0.0, 0.0]))

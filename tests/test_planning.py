@@ -41,7 +41,9 @@ def T_base_doors_at(spec: DoorSpec, before_hinge: float) -> pin.SE3:
     return pin.SE3(np.eye(3), np.array([before_hinge, -g.sy * spec.width / 2, 0.0]))
 
 
-def make_world(robot: RobotModel, spec: DoorSpec, angle: float, before_hinge: float) -> CollisionWorld:
+def make_world(
+    robot: RobotModel, spec: DoorSpec, angle: float, before_hinge: float
+) -> CollisionWorld:
     g = spec.geometry
     w = CollisionWorld(robot)
     w.set_obstacles(
@@ -59,7 +61,9 @@ def make_world(robot: RobotModel, spec: DoorSpec, angle: float, before_hinge: fl
 @pytest.fixture(scope="module")
 def world(robot: RobotModel, spec: DoorSpec) -> CollisionWorld:
     """The closed door, the base where the opener stands (the grip 0.6 m ahead)."""
-    grip_x = float((spec.geometry.T_hinge_handle_axis * spec.geometry.T_handle_axis_grip).translation[0])
+    grip_x = float(
+        (spec.geometry.T_hinge_handle_axis * spec.geometry.T_handle_axis_grip).translation[0]
+    )
     return make_world(robot, spec, 0.0, 0.6 - grip_x)
 
 
@@ -78,9 +82,19 @@ def tool_pose(p: np.ndarray) -> pin.SE3:
     return pin.SE3(np.column_stack([x, y, np.cross(x, y)]), np.asarray(p, float))
 
 
-def random_valid(robot: RobotModel, world: CollisionWorld, q_ref: np.ndarray, rng, box=None) -> np.ndarray:
-    """A collision-free random arm configuration (hand inside ``box`` = (lo, hi) if given)."""
-    checker = world.group_checker(GROUP)
+def random_valid(
+    robot: RobotModel,
+    world: CollisionWorld,
+    q_ref: np.ndarray,
+    rng: np.random.Generator,
+    box: tuple[np.ndarray, np.ndarray] | None = None,
+    clearance: bool = False,
+) -> np.ndarray:
+    """A collision-free random arm configuration (hand inside ``box`` = (lo, hi) if given).
+
+    With ``clearance``, free with the planner's clearance too (no fallback to finer steps).
+    """
+    checker = ArmPlanner(robot, world, GROUP).checker if clearance else world.group_checker(GROUP)
     checker.set_fixed(q_ref)
     while True:
         v = robot.random_configuration(GROUP, rng)
@@ -113,31 +127,33 @@ def test_paths_are_collision_free_at_a_tenth_of_the_resolution(
     idx = robot.group_indices(GROUP)
     queries = []
     for _ in range(4):  # in front of the closed door
-        a = random_valid(robot, world, q_tuck, rng, FRONT)
-        queries.append((world, robot.with_group(q_tuck, GROUP, a), random_valid(robot, world, q_tuck, rng, FRONT)))
+        a = random_valid(robot, world, q_tuck, rng, FRONT, clearance=True)
+        b = random_valid(robot, world, q_tuck, rng, FRONT, clearance=True)
+        queries.append((world, robot.with_group(q_tuck, GROUP, a), b))
     # From both arms tucked (a narrow start) to in front of the handle.
-    queries.append((world, q_tuck, random_valid(robot, world, q_tuck, rng, FRONT)))
+    queries.append((world, q_tuck, random_valid(robot, world, q_tuck, rng, FRONT, clearance=True)))
     # Past the half-open leaf: hand before the wall to past its plane (a true detour).
     half = make_world(robot, spec, 0.8, 0.6)
-    T_doorway_base = (T_base_doors_at(spec, 0.6) * spec.geometry.T_doorway_hinge.inverse()).inverse()
+    T_doorway_base = (
+        T_base_doors_at(spec, 0.6) * spec.geometry.T_doorway_hinge.inverse()
+    ).inverse()
     planner_half = ArmPlanner(robot, half, GROUP)
-    checker = half.group_checker(GROUP)
     methods = []
     while len(queries) < 7:
-        a = random_valid(robot, half, q_tuck, rng)
-        b = random_valid(robot, half, q_tuck, rng)
+        a = random_valid(robot, half, q_tuck, rng, clearance=True)
+        b = random_valid(robot, half, q_tuck, rng, clearance=True)
         pa = T_doorway_base.act(robot.fk(TOOL, a, group=GROUP, reference=q_tuck).translation)
         pb = T_doorway_base.act(robot.fk(TOOL, b, group=GROUP, reference=q_tuck).translation)
         if not (-0.25 < pa[0] < -0.08 and 0.1 < pb[0] < 0.3 and abs(pb[1]) < 0.3):
             continue
-        checker.set_fixed(q_tuck)
-        if planner_half._motion_ok(a, b):
+        if planner_half.segment_valid(q_tuck, a, b):
             continue
         queries.append((half, robot.with_group(q_tuck, GROUP, a), b))
     for w, q_full, goal in queries:
         planner = ArmPlanner(robot, w, GROUP)
         path = planner.plan_to_joints(q_full, goal)
         methods.append(planner.last_stats.method)
+        assert planner.last_stats.clearance
         assert path.names == robot.groups[GROUP]
         assert np.array_equal(path.positions[0], q_full[idx])  # start and goal match exactly
         assert np.array_equal(path.positions[-1], goal)
@@ -171,14 +187,22 @@ def test_an_impossible_goal_fails_quickly_with_the_error(
     with pytest.raises(PlanningError) as err:
         planner.plan_to_joints(bad, q_tuck[robot.group_indices(GROUP)])
     assert err.value.status == "INVALID_START" and err.value.collisions
-    # No time to solve a narrow query: OMPL's own status.
+    # No time to solve a detour: OMPL's own status (one lucky first iteration may solve one).
     rng = np.random.default_rng(2)
-    goal = random_valid(robot, world, q_tuck, rng, FRONT)
-    t0 = time.perf_counter()
-    with pytest.raises(PlanningError) as err:
-        planner.plan_to_joints(q_tuck, goal, time_limit=1e-4)
-    assert err.value.status in ("TIMEOUT", "APPROXIMATE_SOLUTION")
-    assert time.perf_counter() - t0 < 0.2
+    statuses = []
+    while len(statuses) < 3:
+        goal = random_valid(robot, world, q_tuck, rng, FRONT)
+        if planner.segment_valid(q_tuck, q_tuck[robot.group_indices(GROUP)], goal):
+            continue
+        t0 = time.perf_counter()
+        try:
+            planner.plan_to_joints(q_tuck, goal, time_limit=1e-4)
+            statuses.append("EXACT_SOLUTION")
+        except PlanningError as exc:
+            statuses.append(exc.status)
+        assert time.perf_counter() - t0 < 0.2
+    assert set(statuses) <= {"TIMEOUT", "APPROXIMATE_SOLUTION", "EXACT_SOLUTION"}
+    assert statuses.count("EXACT_SOLUTION") < 3, statuses
 
 
 def test_a_thousand_queries_in_a_loop(
@@ -204,7 +228,11 @@ def test_a_thousand_queries_in_a_loop(
 
 
 def test_plan_to_pose_reaches_the_pose(
-    robot: RobotModel, spec: DoorSpec, world: CollisionWorld, planner: ArmPlanner, q_tuck: np.ndarray
+    robot: RobotModel,
+    spec: DoorSpec,
+    world: CollisionWorld,
+    planner: ArmPlanner,
+    q_tuck: np.ndarray,
 ) -> None:
     g = spec.geometry
     grip_x = float((g.T_hinge_handle_axis * g.T_handle_axis_grip).translation[0])
@@ -235,7 +263,11 @@ def grasp(robot: RobotModel, spec: DoorSpec, q_tuck: np.ndarray, world: Collisio
 
 
 def test_arc_about_the_handle_axis_stays_on_the_circle(
-    robot: RobotModel, spec: DoorSpec, world: CollisionWorld, planner: ArmPlanner, q_tuck: np.ndarray
+    robot: RobotModel,
+    spec: DoorSpec,
+    world: CollisionWorld,
+    planner: ArmPlanner,
+    q_tuck: np.ndarray,
 ) -> None:
     q, T_axis = grasp(robot, spec, q_tuck, world)
     c, u = T_axis.translation, T_axis.rotation[:, 0]
@@ -267,7 +299,11 @@ def test_arc_about_the_handle_axis_stays_on_the_circle(
 
 
 def test_cartesian_line_and_its_blocked_fraction(
-    robot: RobotModel, spec: DoorSpec, world: CollisionWorld, planner: ArmPlanner, q_tuck: np.ndarray
+    robot: RobotModel,
+    spec: DoorSpec,
+    world: CollisionWorld,
+    planner: ArmPlanner,
+    q_tuck: np.ndarray,
 ) -> None:
     q, _ = grasp(robot, spec, q_tuck, world)
     T0 = Configuration(robot, q).T_base_frame(TOOL)

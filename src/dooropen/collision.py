@@ -14,22 +14,24 @@ boxes hang from the upstream URDF's link frames of :class:`~dooropen.kinematics.
   ``tuck_left_arm`` + ``tuck_right_arm`` posture (torso down) many of them overlap (the base
   box is 0.66 m tall: a tucked forearm sits 0.30 m deep in it; the tucked arms interleave)
   although the robot does not collide there. A pair overlapping deeper than
-  :data:`TUCK_DISABLE_DEPTH` there is not checked: such a box says nothing about that pair
-  (the base box against the arms' distal links, the right shoulder against the left forearm
-  and gripper, the torso against the right fingers). Any other pair closer than
+  :data:`TUCK_DISABLE_DEPTH` there is not checked: such a box says nothing about that pair.
+  Any other pair closer than
   :data:`TUCK_SLACK` there gets a *tuck allowance*: it is checked between shrunk copies of its
   two boxes, each link's copy shrunk on every side by half of the largest allowance of its
   pairs (the pair's overlap in the tuck pose plus :data:`TUCK_SLACK`), so that the pair may
   overlap about as deep as in the tuck pose plus the slack, and no deeper. A copy keeps at
   least half of its smallest half extent and 1 cm of it (a thinner plate could slip between
-  two checked states); a pair the copies cannot free in the tuck pose is not checked. This is MoveIt's
+  two checked states); a pair whose copies are not at least ``TUCK_SLACK / 2`` apart in the
+  tuck pose is not checked (so the tuck pose keeps a planner's 1 cm clearance). This is MoveIt's
   "Default" reason, computed for our primitives, with a depth instead of an on/off flag;
   shrunk copies instead of negative security margins because coal needs EPA for a negative
   margin (50 µs near the tuck pose instead of 15).
 
-  With the SRDF's "Never" pairs this leaves the arms unchecked against the base box, and each
-  arm's upper links unchecked against the other arm: the robot's own geometry is checked
-  coarsely; the environment exactly with the boxes.
+  Of the 378 pairs, the SRDF leaves 195; 166 are checked (55 with a tuck allowance) and 29 are
+  not: the base box against the distal links of both arms (18), the right shoulder against the
+  left forearm, wrist and gripper (7), the two forearms (1), the torso against the right
+  fingers (3). With the SRDF's "Never" pairs the arms are thus never checked against the base
+  box: the robot's own geometry is checked coarsely; the environment exactly with the boxes.
 
 **Environment.** :func:`door_obstacles` builds the wall, door frame, leaf and lever from the door
 description and the detected frames (never from a ``DoorSpec``). Every robot box is checked
@@ -39,9 +41,9 @@ the optional ``padding`` as security margin.
 **Speed.** The pairs are checked by ``pin.computeCollisions`` through a naive broadphase
 (axis-aligned boxes first, coal's GJK only on overlapping candidates), on pre-pruned pair lists.
 A :class:`GroupChecker` checks only the pairs that a joint group moves (its links and the links
-they carry, against the environment and the rest of the robot): about 15-20 µs per check for
-an arm in the door scene (``benchmarks/planning.py``), the naive broadphase's 1650 box tests
-of 58 objects (robot boxes, shrunk copies, obstacles) being most of it.
+they carry, against the environment and the rest of the robot): about 20 µs per check for an
+arm in the door scene (``benchmarks/planning.py``), the naive broadphase's 1800 box tests of
+61 objects (28 robot boxes, 25 shrunk copies, 8 obstacles) being most of it.
 
 **A coal workaround.** With a zero security margin, coal 3.0.3's collision-only GJK misses some
 deep overlaps of axis-aligned primitives at "round" coordinates (e.g. two boxes aligned with the
@@ -124,7 +126,7 @@ DOOR_OBSTACLE_NAMES: Final = (
     "door_lever",
 )
 #: Extra overlap [m] a tuck allowance grants a robot pair beyond its overlap in the tuck pose.
-TUCK_SLACK: Final = 0.02
+TUCK_SLACK: Final = 0.05
 #: Pairs overlapping deeper than this in the tuck pose [m] are not checked at all.
 TUCK_DISABLE_DEPTH: Final = 0.1
 _LEVER_CACHE: weakref.WeakKeyDictionary[RobotModel, dict[Any, np.ndarray]] = (
@@ -431,7 +433,7 @@ class CollisionWorld:
         self._geom_version = 0  # bumped when the geometry model is rebuilt
         self._allow_version = 0  # bumped when the allowed-collision list changes
         self._build_geometry()
-        self._checkers: dict[str | None, GroupChecker] = {}
+        self._checkers: dict[tuple[str | None, float], GroupChecker] = {}
 
     # -- construction ---------------------------------------------------------------------
     def _q_tuck(self) -> np.ndarray:
@@ -466,7 +468,9 @@ class CollisionWorld:
             if (min(links[i], links[j]), max(links[i], links[j])) not in disabled
         ]
         tuck_poses = self._tuck_poses(self._robot_geoms)
-        depth = {p: max(self._depth(p, poses, self._robot_geoms) for poses in tuck_poses) for p in kept}
+        depth = {
+            p: max(self._depth(p, poses, self._robot_geoms) for poses in tuck_poses) for p in kept
+        }
         plain = [p for p in kept if depth[p] <= -TUCK_SLACK]
         allowed = {p: max(depth[p], 0.0) + TUCK_SLACK for p in kept if depth[p] > -TUCK_SLACK}
         allowed = {p: a for p, a in allowed.items() if depth[p] <= TUCK_DISABLE_DEPTH}
@@ -483,7 +487,10 @@ class CollisionWorld:
             keep = max(_SHRINK_KEEP * float(half.min()), min(_SHRINK_MIN_HALF, float(half.min())))
             s = max(0.0, min(shrink[i], float(half.min()) - keep))
             copy = pin.GeometryObject(
-                f"{links[i]}{_SHRUNK}", g.parentJoint, g.parentFrame, g.placement,
+                f"{links[i]}{_SHRUNK}",
+                g.parentJoint,
+                g.parentFrame,
+                g.placement,
                 coal.Box(*(2.0 * (half - s))),
             )
             copy_of[i] = len(self._geoms)
@@ -491,7 +498,11 @@ class CollisionWorld:
             self._geom_link.append(links[i])
         shrunk_pairs = [(copy_of[i], copy_of[j]) for i, j in allowed]
         poses_all = self._tuck_poses(self._geoms)
-        free = [p for p in shrunk_pairs if all(self._depth(p, ps, self._geoms) < 0 for ps in poses_all)]
+        free = [
+            p
+            for p in shrunk_pairs
+            if all(self._depth(p, ps, self._geoms) < -TUCK_SLACK / 2 for ps in poses_all)
+        ]
         self.n_tuck_disabled = len(kept) - len(plain) - len(free)
         self.n_tuck_allowances = len(free)
         self._self_pairs = plain + free
@@ -519,11 +530,15 @@ class CollisionWorld:
         return out
 
     @staticmethod
-    def _depth(pair: tuple[int, int], poses: list[pin.SE3], geoms: list[pin.GeometryObject]) -> float:
+    def _depth(
+        pair: tuple[int, int], poses: list[pin.SE3], geoms: list[pin.GeometryObject]
+    ) -> float:
         """Return the penetration depth [m] of a pair at some poses (negative: the distance)."""
         i, j = pair
         request, result = coal.DistanceRequest(), coal.DistanceResult()
-        return -coal.distance(geoms[i].geometry, poses[i], geoms[j].geometry, poses[j], request, result)
+        return -coal.distance(
+            geoms[i].geometry, poses[i], geoms[j].geometry, poses[j], request, result
+        )
 
     def _build_geometry(self) -> None:
         """Rebuild the geometry model: robot boxes, obstacles and every candidate pair."""
@@ -572,8 +587,12 @@ class CollisionWorld:
         obstacles = tuple(obstacles)
         problems = [f"not an Obstacle: {o!r}" for o in obstacles if not isinstance(o, Obstacle)]
         names = [o.name for o in obstacles if isinstance(o, Obstacle)]
-        problems += [f"obstacle name {n!r} repeats" for n in sorted(set(names)) if names.count(n) > 1]
-        problems += [f"obstacle name {n!r} is a robot link" for n in names if n in self._model_frames]
+        problems += [
+            f"obstacle name {n!r} repeats" for n in sorted(set(names)) if names.count(n) > 1
+        ]
+        problems += [
+            f"obstacle name {n!r} is a robot link" for n in names if n in self._model_frames
+        ]
         if problems:
             raise InvalidSpecError(problems)
         same = len(obstacles) == len(self._obstacles) and all(
@@ -645,13 +664,22 @@ class CollisionWorld:
                 self._allow_version += 1
 
     # -- checks -----------------------------------------------------------------------------
-    def group_checker(self, group: str | None) -> GroupChecker:
-        """Return the (cached) checker of a joint group's pairs; ``None`` checks every pair."""
-        if group not in self._checkers:
+    def group_checker(self, group: str | None, clearance: float = 0.0) -> GroupChecker:
+        """Return the (cached) checker of a joint group's pairs; ``None`` checks every pair.
+
+        Args:
+            group: Joint group, or None for the whole robot.
+            clearance: Extra security margin [m] of every checked pair (the planner's, see
+                :mod:`dooropen.planning`).
+        """
+        key = (group, float(clearance))
+        if key not in self._checkers:
             if group is not None:
                 self.robot.group_indices(group)  # validates the name
-            self._checkers[group] = GroupChecker(self, group)
-        return self._checkers[group]
+            if not (math.isfinite(clearance) and clearance >= 0):
+                raise InvalidSpecError([f"clearance must be finite and >= 0 m, got {clearance!r}"])
+            self._checkers[key] = GroupChecker(self, group, clearance)
+        return self._checkers[key]
 
     def is_valid(self, q_joint: np.ndarray) -> bool:
         """Return whether a full joint-space configuration is collision-free."""
@@ -686,11 +714,13 @@ class GroupChecker:
         world: The world.
         group: Joint group, or None for the whole robot (every pair; values are then full
             joint-space vectors).
+        clearance: Extra security margin [m] of every checked pair.
     """
 
-    def __init__(self, world: CollisionWorld, group: str | None) -> None:
+    def __init__(self, world: CollisionWorld, group: str | None, clearance: float = 0.0) -> None:
         self.world = world
         self.group = group
+        self.clearance = float(clearance)
         robot = world.robot
         model = robot.model
         self._model = model
@@ -714,9 +744,7 @@ class GroupChecker:
                 direct_v.append(k)
         self._direct = tuple(zip(direct_q, direct_v, strict=True))
         self._angles = tuple(zip(angle_q, angle_v, strict=True))
-        self._moving = np.array(
-            [self._moves(g.parentJoint, joint_ids) for g in world._geoms], bool
-        )
+        self._moving = np.array([self._moves(g.parentJoint, joint_ids) for g in world._geoms], bool)
         self._q = pin.neutral(model)
         self._joint_ids = [model.getJointId(n) for n in self.joint_names]
         self._lever_arms: np.ndarray | None = None
@@ -755,7 +783,9 @@ class GroupChecker:
         ref = robot.reference_joints()
         for _ in range(n_samples):
             values = robot.random_configuration(self.group, rng)
-            pin.forwardKinematics(model, data, robot.to_pin(robot.with_group(ref, self.group, values)))
+            pin.forwardKinematics(
+                model, data, robot.to_pin(robot.with_group(ref, self.group, values))
+            )
             corners = []
             for g, c in zip(boxes, local, strict=True):
                 T = data.oMi[g.parentJoint] * g.placement
@@ -798,7 +828,7 @@ class GroupChecker:
             moving = np.append(self._moving, np.zeros(len(w._obstacles), bool))
             self._relevant = moving[pg[:, 0]] | moving[pg[:, 1]] if len(pg) else np.zeros(0, bool)
             for k, margin in enumerate(w._pair_margins):
-                self._gd.collisionRequests[k].security_margin = float(margin)
+                self._gd.collisionRequests[k].security_margin = float(margin) + self.clearance
             self._geom_version = w._geom_version
             self._allow_version = -1
         if self._allow_version != w._allow_version:

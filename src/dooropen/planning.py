@@ -28,6 +28,16 @@ distance, range and nearest neighbours weigh each joint by how far it moves the 
 of the wrist roll is nearly free, one of the shoulder is not). Our
 :class:`ompl.base.MotionValidator` checks every edge.
 
+**Clearance.** Checking states at a resolution cannot see a box grazing an obstacle between
+two of them: without a margin, 5 of the benchmark's 192 paths (2.6 %) collided somewhere when
+re-checked every 0.0015 rad (a tenth of the resolution). Motions are therefore checked with an
+extra security margin of ``resolution / 2`` on every checked pair, which covers what a box
+point does between two checked states in most motions; the start and goal themselves are
+checked without it (a start may touch, e.g. near the handle). If one of them is closer than
+the margin to something, that query's motions are checked without it, at a quarter of the
+resolution (``PlanStats.clearance`` is then False). With it, 1 of the 192 re-checked paths
+collided, in such a query (its goal was within 1 cm of a jamb).
+
 **Simplification.** OMPL's ``PathSimplifier`` ran 2-3 times past its time cap here (its
 B-spline smoothing and final checks are not bounded by it), so we simplify ourselves, with
 the same motion checks and a hard deadline: a greedy pass that links each kept waypoint to
@@ -62,7 +72,7 @@ from ompl import base as ob
 from ompl import geometric as og
 from ompl import util as ou
 
-from dooropen.collision import CollisionWorld
+from dooropen.collision import CollisionWorld, GroupChecker
 from dooropen.exceptions import DoorOpenError, InvalidSpecError
 from dooropen.kinematics import BASE_JOINTS, TOOL_FRAMES, Configuration, RobotModel, solve_ik
 
@@ -81,7 +91,9 @@ _LOG = logging.getLogger(__name__)
 _LOG.addHandler(logging.NullHandler())
 ou.setLogLevel(ou.LOG_WARN)
 
-#: OMPL geometric planners that may be selected by name.
+#: OMPL geometric planners that may be selected by name (all run crash-free with our motion
+#: validator; RRTConnect was the fastest in the door scene, RRTstar and InformedRRTstar keep
+#: optimising until the time limit).
 PLANNERS: Final[dict[str, Callable[[ob.SpaceInformation], ob.Planner]]] = {
     "RRTConnect": og.RRTConnect,
     "RRT": og.RRT,
@@ -97,9 +109,10 @@ _IK_TIME = 0.005  # [s] budget of each IK solve for a pose goal
 _GOAL_DISTINCT = 0.05  # [rad] IK goals closer than this (max-norm) count as one
 _CORNER = 0.1  # [rad] direction change above which a timed path stops at the waypoint
 _DEFAULT_VMAX = 1.0  # [rad/s] for joints without a URDF velocity limit
+_FALLBACK_REFINE = 4  # resolution divisor when an endpoint is within the clearance
 _MIN_LEVER = 0.05  # [m] floor of a joint's lever arm in the motion metric
-_SHORTCUT_FAILURES = 8  # random shortcuts failing in a row that end the simplification
-_SHORTCUT_TRIES = 40  # at most this many random shortcuts
+_SHORTCUT_FAILURES = 4  # random shortcuts failing in a row that end the simplification
+_SHORTCUT_TRIES = 12  # at most this many random shortcuts
 
 
 class PlanningError(DoorOpenError):
@@ -150,7 +163,9 @@ class JointPath:
     def __post_init__(self) -> None:
         pos = _readonly(self.positions)
         if pos.ndim != 2 or pos.shape[1] != len(self.names) or len(pos) == 0:
-            raise InvalidSpecError([f"positions must be (n >= 1, {len(self.names)}), got {pos.shape}"])
+            raise InvalidSpecError(
+                [f"positions must be (n >= 1, {len(self.names)}), got {pos.shape}"]
+            )
         if not np.all(np.isfinite(pos)):
             raise InvalidSpecError(["path positions must be finite"])
         object.__setattr__(self, "names", tuple(self.names))
@@ -223,6 +238,8 @@ class PlanStats:
         n_goals: Number of goal configurations.
         n_checks: Collision checks made.
         n_waypoints: Waypoints of the returned path.
+        clearance: Whether motions were checked with the clearance (``resolution / 2``): False
+            when the start or goal was closer than that to something.
     """
 
     method: str
@@ -234,6 +251,7 @@ class PlanStats:
     n_goals: int = 1
     n_checks: int = 0
     n_waypoints: int = 0
+    clearance: bool = True
 
 
 @cache
@@ -273,6 +291,7 @@ class _Query:
 
     n_checks: int = 0
     error: str | None = None
+    clearance: bool = True
     t0: float = field(default_factory=time.perf_counter)
 
 
@@ -287,7 +306,8 @@ class ArmPlanner:
         group: Joint group, e.g. ``"left_arm"``.
         planner: OMPL planner name, one of :data:`PLANNERS`.
         resolution: Largest displacement [m] of a box point by one joint between two checked
-            states of a motion (a joint's step times its lever arm; see the module docstring).
+            states of a motion (a joint's step times its lever arm); motions are checked with
+            a clearance of half of it (see the module docstring).
         simplify_time: Time cap of the path simplification [s] (0: none).
 
     Raises:
@@ -327,8 +347,10 @@ class ArmPlanner:
         self.names: tuple[str, ...] = tuple(robot.groups[group])
         self.idx = robot.group_indices(group)
         self.tool_frame = TOOL_FRAMES.get(group)
-        self._checker = world.group_checker(group)
-        lever = np.maximum(self._checker.lever_arms(), _MIN_LEVER)
+        self._truth = world.group_checker(group)
+        self._clear = world.group_checker(group, clearance=self.resolution / 2)
+        self._checker, self._step = self._clear, self.resolution
+        lever = np.maximum(self._truth.lever_arms(), _MIN_LEVER)
         self._lever = lever.tolist()
         self._scale = lever
         self._inv_scale = (1.0 / lever).tolist()
@@ -337,6 +359,25 @@ class ArmPlanner:
         self._continuous = robot.continuous(group)
         self.last_stats: PlanStats | None = None
         self._q: _Query = _Query()
+
+    @property
+    def checker(self) -> GroupChecker:
+        """The group's collision checker with the planner's clearance (see the module doc)."""
+        return self._clear
+
+    def segment_valid(self, q_full: np.ndarray, a: np.ndarray, b: np.ndarray) -> bool:
+        """Return whether the straight joint-space segment a -> b of the group is valid.
+
+        Checked as the planner checks motions (``a`` and ``b`` without the clearance, the
+        states between with it, at the resolution), the other joints from ``q_full``.
+        """
+        self._q = _Query()
+        self._begin(self._full(q_full))
+        va, vb = self._values(a, "a"), self._values(b, "b")
+        if not (self._valid(va) and self._valid(vb)):
+            return False
+        self._use_clearance([va, vb])
+        return self._motion_ok(va, vb)
 
     # -- helpers ------------------------------------------------------------------------------
     def _full(self, q_full: np.ndarray) -> np.ndarray:
@@ -351,7 +392,7 @@ class ArmPlanner:
             raise InvalidSpecError([f"{what} must be {len(self.names)} finite joint values"])
         return v
 
-    def _valid(self, values: Sequence[float]) -> bool:
+    def _valid(self, values: Sequence[float] | np.ndarray) -> bool:
         self._q.n_checks += 1
         return self._checker.is_valid(values)
 
@@ -360,18 +401,20 @@ class ArmPlanner:
         a: Sequence[float] | np.ndarray,
         b: Sequence[float] | np.ndarray,
         resolution: float | None = None,
+        deadline: float = math.inf,
     ) -> bool:
         """Return whether the straight segment a -> b is valid (``a`` is assumed valid).
 
         The segment is cut into n steps such that no joint moves a box point more than
         ``resolution`` [m] per step (its change times its lever arm); the end state is checked
-        first, then the others by bisection.
+        first, then the others by bisection. Past ``deadline`` (``time.perf_counter()``) the
+        motion counts as invalid.
         """
         a = a.tolist() if isinstance(a, np.ndarray) else list(a)
         b = b.tolist() if isinstance(b, np.ndarray) else list(b)
         d = [bi - ai for ai, bi in zip(a, b, strict=True)]
-        longest = max(abs(di) * li for di, li in zip(d, self._lever, strict=True))
-        n = max(1, math.ceil(longest / (resolution or self.resolution) - 1e-9))
+        sweep = max(abs(di) * li for di, li in zip(d, self._lever, strict=True))
+        n = max(1, math.ceil(sweep / (resolution or self._step) - 1e-9))
         check = self._checker.is_valid
         query = self._q
         query.n_checks += 1
@@ -379,10 +422,12 @@ class ArmPlanner:
             return False
         if n == 1:
             return True
-        for k in _check_order(n)[1:]:
+        for m, k in enumerate(_check_order(n)[1:]):
             f = k / n
             query.n_checks += 1
             if not check([ai + f * di for ai, di in zip(a, d, strict=True)]):
+                return False
+            if m % 16 == 15 and time.perf_counter() > deadline:
                 return False
         return True
 
@@ -413,6 +458,22 @@ class ArmPlanner:
             self._q.error = f"{type(exc).__name__}: {exc}"
             _LOG.error("collision check raised %s", self._q.error)
 
+    def _begin(self, x: np.ndarray) -> None:
+        """Start a query: fix the other joints, check endpoints without the clearance."""
+        self._truth.set_fixed(x)
+        self._clear.set_fixed(x)
+        self._checker, self._step = self._truth, self.resolution
+
+    def _use_clearance(self, ends: Sequence[np.ndarray]) -> None:
+        """Check motions with the clearance if every endpoint has it, else without it at a
+        quarter of the resolution."""
+        if all(self._clear.is_valid(e) for e in ends):
+            self._checker, self._step = self._clear, self.resolution
+        else:
+            self._checker, self._step = self._truth, self.resolution / _FALLBACK_REFINE
+            self._q.clearance = False
+            _LOG.debug("%s: an endpoint is within the clearance; checking without it", self.group)
+
     def _require_valid(self, values: np.ndarray, status: str, what: str) -> None:
         if not self._valid(values):
             raise PlanningError(
@@ -432,6 +493,7 @@ class ArmPlanner:
             total_s=time.perf_counter() - self._q.t0,
             n_checks=self._q.n_checks,
             n_waypoints=n_waypoints,
+            clearance=self._q.clearance,
             **kw,
         )
 
@@ -463,7 +525,7 @@ class ArmPlanner:
         x = self._full(q_full)
         g = self._values(goal, "goal")
         start = x[self.idx]
-        self._checker.set_fixed(x)
+        self._begin(x)
         self._require_valid(start, "INVALID_START", "start")
         if not self._in_limits(g):
             raise PlanningError(
@@ -471,6 +533,7 @@ class ArmPlanner:
                 f"goal {np.round(g, 4).tolist()} is outside the joint limits of {self.group}",
             )
         self._require_valid(g, "INVALID_GOAL", "goal")
+        self._use_clearance([start, g])
         if float(np.abs(g - start).max()) < 1e-9:
             self._stats("trivial", "EXACT_SOLUTION", 2)
             return self._path([start, g])
@@ -516,7 +579,7 @@ class ArmPlanner:
         if n_goals < 1:
             raise InvalidSpecError([f"n_goals must be >= 1, got {n_goals!r}"])
         start = x[self.idx]
-        self._checker.set_fixed(x)
+        self._begin(x)
         self._require_valid(start, "INVALID_START", "start")
         gen = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng or 0)
         goals, colliding = self._ik_goals(x, start, T_base_target, frame, n_goals, gen, time_limit)
@@ -532,6 +595,10 @@ class ArmPlanner:
                 elapsed_s=ik_s,
             )
         goals.sort(key=lambda g: float(np.abs(g - start).max()))
+        clear = [g for g in goals if self._clear.is_valid(g)]
+        if clear and self._clear.is_valid(start):
+            goals = clear
+        self._use_clearance([start, *goals])
         for g in goals:
             if self._motion_ok(start, g):
                 self._stats("direct", "EXACT_SOLUTION", 2, ik_s=ik_s, n_goals=len(goals))
@@ -572,7 +639,9 @@ class ArmPlanner:
                 continue
             g = np.array(res.q)
             cont = self._continuous
-            g[cont] = start[cont] + (np.remainder(g[cont] - start[cont] + math.pi, 2 * math.pi) - math.pi)
+            g[cont] = start[cont] + (
+                np.remainder(g[cont] - start[cont] + math.pi, 2 * math.pi) - math.pi
+            )
             if not self._in_limits(g):
                 continue
             if any(float(np.abs(g - h).max()) < _GOAL_DISTINCT for h in goals):
@@ -588,7 +657,7 @@ class ArmPlanner:
     ) -> JointPath:
         """Plan with OMPL from ``start`` to any of ``goals``, then simplify the path."""
         t_solve = time.perf_counter()
-        name, text, rows = self._solve(start, goals, max(time_limit, 1e-3))
+        name, text, rows = self._solve(start, goals, max(time_limit, 1e-4))
         solve_s = time.perf_counter() - t_solve
         if self._q.error is not None:
             raise PlanningError("CRASH", f"a collision check raised {self._q.error}")
@@ -599,8 +668,9 @@ class ArmPlanner:
                 f"{self.planner} found no path for {self.group} in {solve_s:.3f} s ({text})",
                 elapsed_s=time.perf_counter() - self._q.t0,
             )
+        last = rows[-1]
         rows[0] = start.copy()
-        rows[-1] = min(goals, key=lambda g: float(np.abs(g - rows[-1]).max())).copy()
+        rows[-1] = min(goals, key=lambda g: float(np.abs(g - last).max())).copy()
         t_simp = time.perf_counter()
         rows = self._simplify(rows, t_simp + self.simplify_time)
         simplify_s = time.perf_counter() - t_simp
@@ -683,7 +753,11 @@ class ArmPlanner:
         out, i = [pts[0]], 0
         while i < len(pts) - 1:
             j = len(pts) - 1
-            while j > i + 1 and now() < deadline and not self._motion_ok(pts[i], pts[j]):
+            while (
+                j > i + 1
+                and now() < deadline
+                and not self._motion_ok(pts[i], pts[j], deadline=deadline)
+            ):
                 j -= 1
             out.append(pts[j])
             i = j
@@ -713,7 +787,7 @@ class ArmPlanner:
             f2 = (t2 - cum[k2]) / max(seg[k2], 1e-12)
             a = [x + f1 * (y - x) for x, y in zip(out[k1], out[k1 + 1], strict=True)]
             b = [x + f2 * (y - x) for x, y in zip(out[k2], out[k2 + 1], strict=True)]
-            if length(a, b) >= t2 - t1 - 1e-6 or not self._motion_ok(a, b):
+            if length(a, b) >= t2 - t1 - 1e-6 or not self._motion_ok(a, b, deadline=deadline):
                 failures += 1
                 continue
             out = [*out[: k1 + 1], a, b, *out[k2 + 1 :]]
@@ -830,7 +904,8 @@ class ArmPlanner:
         if not (max_joint_step > 0):
             raise InvalidSpecError([f"max_joint_step must be > 0 rad, got {max_joint_step!r}"])
         start = x[self.idx]
-        self._checker.set_fixed(x)
+        self._begin(x)
+        self._use_clearance([start])
         rows = [start]
         biggest, reason = 0.0, "complete"
         if check_collisions and not self._valid(start):
@@ -956,9 +1031,10 @@ def time_parameterize(
     P = P[keep]
     k_dim = P.shape[1]
     if len(P) == 1:
-        times = np.array([0.0, max(min_duration, 0.0)]) if min_duration > 0 else np.zeros(1)
-        pos = np.repeat(P, len(times), axis=0)
-        return Trajectory(path.names, times, pos, np.zeros((len(times), k_dim)))
+        rest = np.array([0.0, min_duration]) if min_duration > 0 else np.zeros(1)
+        return Trajectory(
+            path.names, rest, np.repeat(P, len(rest), axis=0), np.zeros((len(rest), k_dim))
+        )
     D = np.diff(P, axis=0)
     L = np.linalg.norm(D, axis=1)
     U = D / L[:, None]
@@ -977,7 +1053,9 @@ def time_parameterize(
         v[j + 1] = min(v[j + 1], math.sqrt(v[j] ** 2 + 2 * A[j] * L[j]))
     for j in range(n_seg - 1, -1, -1):  # backward pass
         v[j] = min(v[j], math.sqrt(v[j + 1] ** 2 + 2 * A[j] * L[j]))
-    times, pos, vels = [0.0], [P[0]], [U[0] * v[0]]
+    times: list[float] = [0.0]
+    pos: list[np.ndarray] = [P[0]]
+    vels: list[np.ndarray] = [U[0] * v[0]]
     t0 = 0.0
     for j in range(n_seg):
         prof = _segment_profile(float(L[j]), v[j], v[j + 1], float(V[j]), float(A[j]))

@@ -45,7 +45,7 @@ def test_all_problems_are_reported_together() -> None:
 
 
 @pytest.mark.parametrize(
-    ("hinge", "opening"), itertools.product(("left", "right"), ("push", "pull"))
+    ("hinge", "opening"), list(itertools.product(("left", "right"), ("push", "pull")))
 )
 def test_geometry_invariants(hinge: str, opening: str) -> None:
     d = DoorSpec(hinge=hinge, opening=opening)  # type: ignore[arg-type]

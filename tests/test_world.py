@@ -186,7 +186,7 @@ def _push_leaf(
 
 
 @pytest.mark.parametrize(
-    ("hinge", "opening"), itertools.product(("left", "right"), ("push", "pull"))
+    ("hinge", "opening"), list(itertools.product(("left", "right"), ("push", "pull")))
 )
 def test_latch_holds_until_the_handle_is_turned(hinge: str, opening: str) -> None:
     door = DoorSpec(hinge=hinge, opening=opening, unlatch_angle=0.6)  # type: ignore[arg-type]

@@ -271,3 +271,29 @@ def test_unknown_names_raise_with_alternatives(robot: RobotModel) -> None:
         srdf_group_state("untuck")
     with pytest.raises(IKError, match="not one of the chain"):
         solve_ik(robot, "left_arm", "r_gripper_tool_frame", pin.SE3.Identity())
+
+
+def test_target_given_through_the_frame_tree_gives_the_same_joints(robot: RobotModel) -> None:
+    from dooropen.frames import FrameTree, planar_se3
+
+    group, frame = "left_arm", "l_gripper_tool_frame"
+    seed = neutral(robot, group)
+    T_base_target = robot.fk(frame, robot.random_configuration(group, 11), group=group)
+    direct = solve_ik(robot, group, frame, T_base_target, seed, time_limit_s=None)
+    # A door-like chain: odom -> base_footprint, odom -> doors -> handle_grip (= the target).
+    tree = FrameTree()
+    T_odom_base = planar_se3(1.2, -0.7, 2.1)
+    T_odom_doors = planar_se3(2.0, 0.3, -0.4)
+    tree.set_transform("odom_combined", "base_footprint", T_odom_base, 5.0)
+    tree.set_transform("odom_combined", "doors", T_odom_doors, 5.0, static=True)
+    T_doors_grip = T_odom_doors.actInv(T_odom_base * T_base_target)
+    tree.set_transform("doors", "handle_grip", T_doors_grip, 5.0, static=True)
+    via_tree = solve_ik(
+        robot,
+        group,
+        frame,
+        tree.lookup_transform("base_footprint", "handle_grip"),
+        seed,
+        time_limit_s=None,
+    )
+    assert np.allclose(via_tree.q, direct.q, atol=1e-6)

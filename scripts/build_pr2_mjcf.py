@@ -20,17 +20,10 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from dooropen.backend.base import ARM_JOINTS  # the one list of arm joints
+
 ERD_MESH_URI = "package://example-robot-data/robots/pr2_description/meshes/"
 
-ARM_JOINTS = (
-    "shoulder_pan_joint",
-    "shoulder_lift_joint",
-    "upper_arm_roll_joint",
-    "elbow_flex_joint",
-    "forearm_roll_joint",
-    "wrist_flex_joint",
-    "wrist_roll_joint",
-)
 # Position-servo gains of the arm joints, in ARM_JOINTS order (checked to turn a latched lever
 # and push a door with tool errors of a few mm; see shared notes).
 ARM_KP = (2000.0, 2000.0, 1000.0, 1000.0, 300.0, 300.0, 300.0)

@@ -28,6 +28,7 @@ import numpy as np
 import pinocchio as pin
 
 from dooropen.exceptions import BackendError, InvalidSpecError
+from dooropen.kinematics import GROUPS
 
 __all__ = [
     "ARM_JOINTS",
@@ -48,23 +49,15 @@ __all__ = [
 Side = Literal["left", "right"]
 StepHook = Callable[["Backend"], None]
 
-ARM_JOINTS = (
-    "shoulder_pan_joint",
-    "shoulder_lift_joint",
-    "upper_arm_roll_joint",
-    "elbow_flex_joint",
-    "forearm_roll_joint",
-    "wrist_flex_joint",
-    "wrist_roll_joint",
-)
+#: The 7 arm joints without their side prefix, shoulder to wrist (from the kinematic groups).
+ARM_JOINTS = tuple(n.removeprefix("l_") for n in GROUPS["left_arm"])
 
 
 def arm_joint_names(side: Side) -> tuple[str, ...]:
     """The 7 joints of an arm, from shoulder to wrist (`l_...` or `r_...`)."""
     if side not in ("left", "right"):
         raise InvalidSpecError([f"side must be one of left, right, got {side!r}"])
-    p = side[0]
-    return tuple(f"{p}_{j}" for j in ARM_JOINTS)
+    return GROUPS[f"{side}_arm"]
 
 
 @dataclass(frozen=True)

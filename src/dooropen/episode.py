@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import logging
 import math
+import os
+import sys
 import time
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
@@ -25,7 +27,7 @@ from typing import Any
 from dooropen.backend import MuJoCoBackend, OdometryNoise
 from dooropen.detector import DetectorNoise, DoorDetector
 from dooropen.door import DoorSpec
-from dooropen.exceptions import InvalidSpecError
+from dooropen.exceptions import BackendError, InvalidSpecError
 from dooropen.frames import FrameTree
 from dooropen.messages import DoorDescription, Progress, ProgressStatus
 from dooropen.opener import DoorOpener, OpenerConfig, State
@@ -233,7 +235,16 @@ def open_door(
     if viewer:
         import mujoco.viewer
 
-        view = mujoco.viewer.launch_passive(sim.model, sim.data)
+        if sys.platform.startswith("linux") and not (
+            os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+        ):
+            raise BackendError("the viewer needs a display (DISPLAY is not set); run without it")
+        try:
+            view = mujoco.viewer.launch_passive(sim.model, sim.data)
+        except Exception as exc:  # no display, or no GLFW
+            raise BackendError(
+                f"the viewer needs a display (DISPLAY set, GLFW): {exc}; run without --viewer"
+            ) from exc
         sim.add_step_hook(after=lambda _s: view.sync() if view.is_running() else None)
 
     def state_cb(state: State, t: float) -> None:

@@ -18,7 +18,7 @@ import enum
 import logging
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -253,7 +253,6 @@ class DoorOpener:
             after_state_change="_entered",
         )
         self._records: list[StateRecord] = []
-        self._t_state = 0.0
         self._retries = 0
         self._last_retry_reason = ""
         self._t_optimal: float | None = None
@@ -273,7 +272,6 @@ class DoorOpener:
 
     def _entered(self) -> None:
         now = self.backend.time
-        self._t_state = now
         if self._on_state is not None:
             self._on_state(self.state, now)
 
@@ -746,8 +744,3 @@ def idle_tuck(robot: RobotModel, side: Side) -> np.ndarray:
     if side == "right":
         return np.array([TUCK_RIGHT[n] for n in robot.groups["right_arm"]])
     return LEFT_IDLE.copy()
-
-
-def config_with(config: OpenerConfig, **changes: Any) -> OpenerConfig:
-    """A copy of `config` with some fields changed (validated like the original)."""
-    return replace(config, **changes)

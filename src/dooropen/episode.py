@@ -16,8 +16,6 @@ from __future__ import annotations
 
 import logging
 import math
-import os
-import sys
 import time
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
@@ -27,7 +25,7 @@ from typing import Any
 from dooropen.backend import MuJoCoBackend, OdometryNoise
 from dooropen.detector import DetectorNoise, DoorDetector
 from dooropen.door import DoorSpec
-from dooropen.exceptions import BackendError, InvalidSpecError
+from dooropen.exceptions import InvalidSpecError
 from dooropen.frames import FrameTree
 from dooropen.messages import DoorDescription, Progress, ProgressStatus
 from dooropen.opener import DoorOpener, OpenerConfig, State
@@ -231,21 +229,8 @@ def open_door(
 
         recorder = VideoRecorder(sim, Path(video), fps=video_fps, size=video_size)
         sim.add_step_hook(after=recorder)
-    view = None
     if viewer:
-        import mujoco.viewer
-
-        if sys.platform.startswith("linux") and not (
-            os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
-        ):
-            raise BackendError("the viewer needs a display (DISPLAY is not set); run without it")
-        try:
-            view = mujoco.viewer.launch_passive(sim.model, sim.data)
-        except Exception as exc:  # no display, or no GLFW
-            raise BackendError(
-                f"the viewer needs a display (DISPLAY set, GLFW): {exc}; run without --viewer"
-            ) from exc
-        sim.add_step_hook(after=lambda _s: view.sync() if view.is_running() else None)
+        sim.open_viewer()
 
     def state_cb(state: State, t: float) -> None:
         monitor.trace.states.append((state.value, t))
@@ -256,8 +241,6 @@ def open_door(
     out = opener.run(desc)
     if recorder is not None:
         recorder.close()
-    if view is not None:
-        view.close()
     wall = time.perf_counter() - wall0
     x, y, _ = sim.ground_truth.base_pose()
     inside = abs(y) < door.width / 2

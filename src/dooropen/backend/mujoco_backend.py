@@ -11,6 +11,7 @@ import logging
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -127,6 +128,7 @@ class MuJoCoBackend(Backend):
         self._gap_table = self._calibrate_gap()
         self._cameras = tuple(m.camera(i).name for i in range(m.ncam))
         self._renderer: mujoco.Renderer | None = None
+        self._viewer: Any = None
         self._truth = _MuJoCoTruth(self)
         self._door_qadr = {
             n: m.joint(n).qposadr[0] for n in ("door_hinge", "door_handle", "door_bolt")
@@ -435,11 +437,35 @@ class MuJoCoBackend(Backend):
         r.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = pretty
         return r.render().copy()
 
+    def open_viewer(self) -> None:
+        """Show MuJoCo's passive viewer, synced after every physics step (needs a display).
+
+        Raises:
+            BackendError: There is no display or the viewer cannot start.
+        """
+        import sys
+
+        import mujoco.viewer
+
+        if sys.platform.startswith("linux") and not (
+            os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+        ):
+            raise BackendError("the viewer needs a display (DISPLAY is not set); run without it")
+        try:
+            view = mujoco.viewer.launch_passive(self.model, self.data)
+        except Exception as exc:  # no GLFW or no GL
+            raise BackendError(f"the viewer could not start ({exc}); run without it") from exc
+        self._viewer = view
+        self.add_step_hook(after=lambda _b: view.sync() if view.is_running() else None)
+
     def close(self) -> None:
-        """Release the renderer's GL context."""
+        """Release the renderer's GL context and close the viewer."""
         if self._renderer is not None:
             self._renderer.close()
             self._renderer = None
+        if self._viewer is not None:
+            self._viewer.close()
+            self._viewer = None
 
 
 class _MuJoCoTruth(GroundTruth):

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import re
 
 import numpy as np
 import pytest
@@ -136,3 +137,19 @@ def test_the_machine_holds_exclusive_control_while_it_runs() -> None:
     assert res.status is ProgressStatus.FAILURE and seen and seen[0].startswith("DoorOpener")
     assert sim.owner is None
     sim.claim("someone else")  # free again after the end
+
+
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        ({"reach": -0.1}, "reach must be a finite number > 0"),
+        ({"arm_speed": 1.5}, "arm_speed must be in (0, 1]"),
+        ({"max_retries": 100}, "max_retries must be an int in [0, 5]"),
+        ({"deadlines": {State.PREPARING: 1.0}}, "deadlines missing for"),
+    ],
+)
+def test_bad_configuration_is_rejected(changes: dict, message: str) -> None:
+    from dooropen import InvalidSpecError
+
+    with pytest.raises(InvalidSpecError, match=re.escape(message)):
+        OpenerConfig(**changes)

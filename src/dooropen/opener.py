@@ -165,6 +165,41 @@ class OpenerConfig:
         }
     )
 
+    def __post_init__(self) -> None:
+        problems = []
+        for name in (
+            "arm_acc",
+            "contact_time",
+            "reach",
+            "pregrasp_distance",
+            "push_angle",
+            "drive_past",
+            "gripper_effort",
+        ):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+                problems.append(f"{name} must be a finite number > 0, got {v!r}")
+        for name in ("arm_speed", "min_push_fraction"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and 0 < v <= 1):
+                problems.append(f"{name} must be in (0, 1], got {v!r}")
+        for name in ("settle", "staging", "through_tolerance"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
+                problems.append(f"{name} must be a finite number >= 0, got {v!r}")
+        if not 0 <= self.drive_overlap < 1:
+            problems.append(f"drive_overlap must be in [0, 1), got {self.drive_overlap!r}")
+        if not (isinstance(self.max_retries, int) and 0 <= self.max_retries <= 5):
+            problems.append(f"max_retries must be an int in [0, 5], got {self.max_retries!r}")
+        missing = [st.value for st in SEQUENCE if st not in self.deadlines]
+        if missing:
+            problems.append(f"deadlines missing for {missing}")
+        bad = [k.value for k, v in self.deadlines.items() if not (math.isfinite(v) and v > 0)]
+        if bad:
+            problems.append(f"deadlines must be finite and > 0 s: {bad}")
+        if problems:
+            raise InvalidSpecError(problems)
+
     @classmethod
     def for_profile(cls, name: str) -> OpenerConfig:
         """The configuration of a named profile, `thesis` or `fast`."""

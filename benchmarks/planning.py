@@ -17,10 +17,14 @@ start and goal collision-free:
 
 Every query is a ``plan_to_joints`` with a 1 s budget; ``median_ms``/``p95_ms`` are the wall
 time of the whole call (direct segment or OMPL's RRTConnect, then our simplification, capped
-at 20 ms), ``plan_*`` the same without the simplification (the time to a first valid path).
-"Direct" queries are those the straight segment solved; the ``ompl_*`` figures are the others
-alone. The collision check time is the mean of ``GroupChecker.is_valid`` (left arm, the
-planner's clearance included) over uniform random arm configurations.
+at 20 ms), ``plan_*`` the same without the simplification, i.e. the time until OMPL's path.
+OMPL checks its edges lazily (coarsely); the simplification's first pass checks in full the
+edges it keeps and plans around those that collide (``repairs``), so that part of the work
+counts as simplification. "Direct" queries are those the straight segment solved; the
+``ompl_*`` figures are the others alone (``ompl_length_*``: their paths' lengths, the sum of
+the segments' max-norm [rad]). ``checks_*`` count collision checks per query. The collision
+check time is the mean of ``GroupChecker.is_valid`` (left arm, the planner's clearance
+included) over uniform random arm configurations.
 
 ``--stress N`` runs N more queries (the benchmark's, cycled; every 10th has its goal in the
 wall, every 50th 0.1 ms of time) and counts exceptions other than the expected PlanningError
@@ -191,19 +195,19 @@ def make_queries(robot: RobotModel, n: int, seed: int) -> list[Query]:
     return [queries[i] for i in order]
 
 
-def run_query(robot: RobotModel, q: Query) -> tuple[bool, float, Any, str]:
-    """Plan one query; return (success, seconds, stats, error)."""
+def run_query(robot: RobotModel, q: Query) -> tuple[bool, float, Any, str, float]:
+    """Plan one query; return (success, seconds, stats, error, path length [rad])."""
     planner = ArmPlanner(robot, q.scene.world, GROUP)
     t0 = time.perf_counter()
     try:
         path = planner.plan_to_joints(q.q_full, q.goal, time_limit=1.0)
     except PlanningError as exc:
-        return False, time.perf_counter() - t0, planner.last_stats, exc.status
+        return False, time.perf_counter() - t0, planner.last_stats, exc.status, float("nan")
     dt = time.perf_counter() - t0
     ok = np.allclose(path.positions[0], q.q_full[planner.idx]) and np.allclose(
         path.positions[-1], q.goal
     )
-    return bool(ok), dt, planner.last_stats, ""
+    return bool(ok), dt, planner.last_stats, "", path.length
 
 
 def collision_check_us(robot: RobotModel, scene: Scene, n: int, seed: int) -> dict[str, float]:
@@ -267,8 +271,8 @@ def stress(robot: RobotModel, queries: list[Query], n: int) -> dict[str, Any]:
     }
 
 
-def summarize(rows: list[tuple[str, bool, float, Any, str]]) -> dict[str, Any]:
-    """Aggregate the per-query rows."""
+def summarize(rows: list[tuple[str, bool, float, Any, str, float]]) -> dict[str, Any]:
+    """Aggregate the per-query rows (kind, success, seconds, stats, error, path length)."""
     times = np.array([r[2] for r in rows]) * 1e3
     ok = np.array([r[1] for r in rows])
     methods = [r[3].method if r[3] is not None else "" for r in rows]
@@ -279,6 +283,7 @@ def summarize(rows: list[tuple[str, bool, float, Any, str]]) -> dict[str, Any]:
         return round(float(np.percentile(a, q)), 3) if len(a) else float("nan")
 
     plan = times - np.array([(r[3].simplify_s if r[3] is not None else 0.0) * 1e3 for r in rows])
+    checks = np.array([r[3].n_checks for r in rows if r[3] is not None])
     out: dict[str, Any] = {
         "n": len(rows),
         "success_rate": round(float(ok.mean()), 4),
@@ -302,6 +307,13 @@ def summarize(rows: list[tuple[str, bool, float, Any, str]]) -> dict[str, Any]:
         "ompl_solve_median_ms": pct(
             np.array([r[3].solve_s * 1e3 for r, o in zip(rows, ompl, strict=True) if o]), 50
         ),
+        "ompl_length_median": pct(
+            np.array([r[5] for r, o in zip(rows, ompl, strict=True) if o]), 50
+        ),
+        "checks_median": pct(checks, 50),
+        "checks_p95": pct(checks, 95),
+        "repairs": int(sum(r[3].n_repairs for r in rows if r[3] is not None)),
+        "replanned": int(sum(r[3].replanned for r in rows if r[3] is not None)),
     }
     kinds = sorted({r[0] for r in rows})
     out["by_kind"] = {
@@ -349,8 +361,10 @@ Machine: {machine()}; {time.strftime("%Y-%m-%d")}. The left arm in the thesis' d
 between random configurations in front of the robot, 1/8 from both arms tucked to the
 pre-grasp, 1/8 around the half-open leaf (true detours only); see the script's docstring.
 Times are wall times of the whole call (straight segment or RRTConnect, then our simplification
-capped at 20 ms); "without simplification" is the time to a first valid path. Motions are
-checked every 2 cm of box-point travel per joint with a 1 cm clearance.
+capped at 20 ms); "until OMPL's path" leaves the simplification out. OMPL checks its edges
+lazily; the simplification checks in full those it keeps (and plans around one that
+collides: "repairs"), so every returned segment is checked every 2 cm of box-point travel
+per joint with a 1 cm clearance. Details in [planning.md](planning.md).
 
 | metric | value | target |
 |---|---|---|
@@ -358,11 +372,14 @@ checked every 2 cm of box-point travel per joint with a 1 cm clearance.
 | collision check, whole robot | {cc["whole_robot_us"]} µs | |
 | solved within 1 s | {r["solved_within_1s"]:.1%} | 100 % |
 | median / p95 / max, whole call [ms] | {r["median_ms"]} / {r["p95_ms"]} / {r["max_ms"]} | ≤ 5 / ≤ 15 |
-| median / p95 without simplification [ms] | {r["plan_median_ms"]} / {r["plan_p95_ms"]} | |
-| simplification median / max [ms] | {r["simplify_median_ms"]} / {r["simplify_max_ms"]} | ≤ 20 |
+| median / p95 until OMPL's path [ms] | {r["plan_median_ms"]} / {r["plan_p95_ms"]} | |
+| simplification (with the full checks) median / max [ms] | {r["simplify_median_ms"]} / {r["simplify_max_ms"]} | ≤ 20 |
+| collision checks per query, median / p95 | {r["checks_median"]:.0f} / {r["checks_p95"]:.0f} | |
 | direct hits (straight segment valid) | {r["direct_share"]:.1%} | |
 | OMPL only: n, median / p95 [ms] | {r["ompl_n"]}, {r["ompl_median_ms"]} / {r["ompl_p95_ms"]} | |
-| OMPL only, without simplification [ms] | {r["ompl_plan_median_ms"]} / {r["ompl_plan_p95_ms"]} | |
+| OMPL only, until OMPL's path [ms] | {r["ompl_plan_median_ms"]} / {r["ompl_plan_p95_ms"]} | |
+| OMPL only: median path length [rad, sum of max-norms] | {r["ompl_length_median"]} | |
+| lazy edges repaired / queries planned again | {r["repairs"]} / {r["replanned"]} | |
 | stress: queries, crashes (`--stress`) | {st.get("queries", 0)}, {r["crashes"]} | 10 000, 0 |
 
 | kind | n | success | direct | median [ms] | p95 [ms] |
@@ -389,8 +406,8 @@ def main(argv: list[str] | None = None) -> int:
         run_query(robot, q)
     rows = []
     for q in queries:
-        ok, dt, stats, err = run_query(robot, q)
-        rows.append((q.kind, ok, dt, stats, err))
+        ok, dt, stats, err, length = run_query(robot, q)
+        rows.append((q.kind, ok, dt, stats, err, length))
     result = summarize(rows)
     result["collision_check"] = collision_check_us(robot, queries[0].scene, 5000, args.seed)
     result["collision_check_us"] = result["collision_check"]["arm_us"]
@@ -404,14 +421,16 @@ def main(argv: list[str] | None = None) -> int:
         f"simplify median={result['simplify_median_ms']} ms"
     )
     print(
-        f"without simplification: median={result['plan_median_ms']} ms "
-        f"p95={result['plan_p95_ms']} ms"
+        f"until OMPL's path: median={result['plan_median_ms']} ms "
+        f"p95={result['plan_p95_ms']} ms; checks median={result['checks_median']} "
+        f"p95={result['checks_p95']}; repairs={result['repairs']} "
+        f"replanned={result['replanned']}"
     )
     print(
         f"direct hits {result['direct_share']:.1%}; OMPL n={result['ompl_n']} "
         f"median={result['ompl_median_ms']} ms p95={result['ompl_p95_ms']} ms "
-        f"(without simplification {result['ompl_plan_median_ms']} / "
-        f"{result['ompl_plan_p95_ms']} ms)"
+        f"(until OMPL's path {result['ompl_plan_median_ms']} / "
+        f"{result['ompl_plan_p95_ms']} ms; median length {result['ompl_length_median']} rad)"
     )
     for k, row in result["by_kind"].items():
         print(f"  {k:5s} {row}")

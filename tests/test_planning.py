@@ -9,6 +9,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from dooropen import planning
 from dooropen.collision import GRIPPER_LINKS, CollisionWorld, door_obstacles
 from dooropen.door import DoorSpec
 from dooropen.exceptions import InvalidSpecError
@@ -159,6 +160,143 @@ def test_paths_are_collision_free_at_a_tenth_of_the_resolution(
         assert np.array_equal(path.positions[-1], goal)
         recheck(robot, w, q_full, path)
     assert "RRTConnect" in methods  # the narrow queries went through OMPL
+
+
+@pytest.fixture(scope="module")
+def narrow(
+    robot: RobotModel, spec: DoorSpec, world: CollisionWorld, q_tuck: np.ndarray
+) -> list[tuple[CollisionWorld, np.ndarray, np.ndarray]]:
+    """Queries that need OMPL: from the tuck to in front of the handle, past the open leaf."""
+    rng = np.random.default_rng(21)
+    idx = robot.group_indices(GROUP)
+    tucked = ArmPlanner(robot, world, GROUP)
+    queries: list[tuple[CollisionWorld, np.ndarray, np.ndarray]] = []
+    while len(queries) < 3:
+        goal = random_valid(robot, world, q_tuck, rng, FRONT, clearance=True)
+        if not tucked.segment_valid(q_tuck, q_tuck[idx], goal):
+            queries.append((world, q_tuck, goal))
+    half = make_world(robot, spec, 0.8, 0.6)
+    T_doorway_base = (
+        T_base_doors_at(spec, 0.6) * spec.geometry.T_doorway_hinge.inverse()
+    ).inverse()
+    planner_half = ArmPlanner(robot, half, GROUP)
+    while len(queries) < 6:
+        a = random_valid(robot, half, q_tuck, rng, clearance=True)
+        b = random_valid(robot, half, q_tuck, rng, clearance=True)
+        pa = T_doorway_base.act(robot.fk(TOOL, a, group=GROUP, reference=q_tuck).translation)
+        pb = T_doorway_base.act(robot.fk(TOOL, b, group=GROUP, reference=q_tuck).translation)
+        if not (-0.25 < pa[0] < -0.08 and 0.1 < pb[0] < 0.3 and abs(pb[1]) < 0.3):
+            continue
+        if not planner_half.segment_valid(q_tuck, a, b):
+            queries.append((half, robot.with_group(q_tuck, GROUP, a), b))
+    return queries
+
+
+def check_path(
+    robot: RobotModel,
+    planner: ArmPlanner,
+    w: CollisionWorld,
+    q_full: np.ndarray,
+    goal: np.ndarray,
+    path: JointPath,
+) -> None:
+    """An OMPL path with the clearance, from the start to the goal exactly, collision-free."""
+    idx = robot.group_indices(GROUP)
+    stats = planner.last_stats
+    assert stats is not None and stats.method == "RRTConnect" and stats.clearance
+    assert np.array_equal(path.positions[0], q_full[idx])
+    assert np.array_equal(path.positions[-1], goal)
+    recheck(robot, w, q_full, path)
+
+
+def test_the_check_order_and_its_coarse_prefix() -> None:
+    for n in (1, 2, 3, 7, 8, 9, 16, 50, 101):
+        order, coarse = planning._check_order(n)
+        assert sorted(order) == list(range(1, n + 1)) and order[0] == n
+        checked = sorted({0, *order[:coarse]})
+        assert 1 <= coarse <= n
+        assert max(np.diff(checked), default=n) <= planning._LAZY_SPAN
+        assert coarse == 1 or max(np.diff(sorted({0, *order[: coarse - 1]}))) > 1
+
+
+def test_lazy_edges_are_checked_in_full_and_repaired(
+    robot: RobotModel,
+    narrow: list[tuple[CollisionWorld, np.ndarray, np.ndarray]],
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # OMPL's edges checked at their end state only: many collide when checked in full.
+    monkeypatch.setattr(planning, "_LAZY_SPAN", 10**6)
+    planning._check_order.cache_clear()
+    try:
+        repairs = 0
+        for w, q_full, goal in narrow:
+            planner = ArmPlanner(robot, w, GROUP)
+            path = planner.plan_to_joints(q_full, goal)
+            assert planner.last_stats is not None
+            repairs += planner.last_stats.n_repairs
+            check_path(robot, planner, w, q_full, goal, path)
+        assert repairs > 0
+    finally:
+        monkeypatch.undo()
+        planning._check_order.cache_clear()
+
+
+def test_a_failed_repair_plans_the_whole_query_again(
+    robot: RobotModel,
+    narrow: list[tuple[CollisionWorld, np.ndarray, np.ndarray]],
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    original = ArmPlanner._repair
+    calls = []
+
+    def fails_first(
+        self: ArmPlanner, a: list[float], b: list[float], deadline: float
+    ) -> list[list[float]] | None:
+        calls.append(self._q.n_replans)
+        return None if self._q.n_replans == 0 else original(self, a, b, deadline)
+
+    monkeypatch.setattr(ArmPlanner, "_repair", fails_first)
+    for w, q_full, goal in narrow:
+        calls.clear()
+        planner = ArmPlanner(robot, w, GROUP)
+        path = planner.plan_to_joints(q_full, goal)
+        # A lazy path whose edges were all replaced by shortcuts needs no repair.
+        assert planner.last_stats is not None
+        assert planner.last_stats.replanned == bool(calls)
+        check_path(robot, planner, w, q_full, goal, path)
+
+
+def test_no_simplification_time_still_returns_checked_paths(
+    robot: RobotModel, narrow: list[tuple[CollisionWorld, np.ndarray, np.ndarray]]
+) -> None:
+    for w, q_full, goal in narrow:
+        planner = ArmPlanner(robot, w, GROUP, simplify_time=0.0)
+        path = planner.plan_to_joints(q_full, goal)
+        check_path(robot, planner, w, q_full, goal, path)
+
+
+def test_the_fallback_mode_near_an_obstacle(
+    robot: RobotModel, world: CollisionWorld, q_tuck: np.ndarray
+) -> None:
+    """A goal within the clearance of something: its query runs in the fallback mode."""
+    rng = np.random.default_rng(3)
+    idx = robot.group_indices(GROUP)
+    planner = ArmPlanner(robot, world, GROUP)
+    found = 0
+    while found < 3:
+        goal = random_valid(robot, world, q_tuck, rng, FRONT)
+        planner.checker.set_fixed(q_tuck)
+        if planner.checker.is_valid(goal):
+            continue  # it has the clearance
+        found += 1
+        path = planner.plan_to_joints(q_tuck, goal)
+        assert planner.last_stats is not None and not planner.last_stats.clearance
+        assert np.array_equal(path.positions[0], q_tuck[idx])
+        assert np.array_equal(path.positions[-1], goal)
+        # A fine re-check is not asserted: in this mode about 1 path in 100 grazes something
+        # between two checked states (as before the fallback checked only near the endpoint).
+        for row in path.positions:
+            assert world.is_valid(robot.with_group(q_tuck, GROUP, row))
 
 
 def test_an_impossible_goal_fails_quickly_with_the_error(

@@ -23,10 +23,20 @@ for the wrist roll). A motion between two states is valid if every state of the 
 joint-space segment is valid at steps where :math:`\max_i l_i |\Delta q_i| \le`
 ``resolution`` [m]: no joint moves a box point more than 2 cm (by default) between two checked
 states. The end state is checked first, then the others by bisection, so collisions are found
-early. OMPL plans in the scaled coordinates :math:`y_i = l_i q_i` (metres), so that its
+early; a query caches the states it checked (by their values) and the segments found in
+collision. OMPL plans in the scaled coordinates :math:`y_i = l_i q_i` (metres), so that its
 distance, range and nearest neighbours weigh each joint by how far it moves the arm (a turn
-of the wrist roll is nearly free, one of the shoulder is not). Our
-:class:`ompl.base.MotionValidator` checks every edge.
+of the wrist roll is nearly free, one of the shoulder is not); RRTConnect's range there is
+0.5 m (:data:`_RRT_RANGE`; OMPL's default, a fifth of the space's extent, is 1 m).
+
+**Lazy edges.** Most edges of OMPL's trees end up off the path. Our
+:class:`ompl.base.MotionValidator` therefore checks them coarsely: the end state and the
+bisection states down to gaps of :data:`_LAZY_SPAN` (8) steps. The simplification's first
+pass then checks in full every edge of OMPL's path that it keeps (the coarse states come from
+the cache); an edge that collides is planned around (OMPL between its two ends, every motion
+checked in full), and if that fails the whole query is planned again in full
+(``PlanStats.n_repairs``, ``PlanStats.replanned``). Every segment of a returned path has thus
+been checked in full, at the resolution, like the direct segment and the shortcuts.
 
 **Clearance.** Checking states at a resolution cannot see a box grazing an obstacle between
 two of them: without a margin, 5 of the benchmark's 192 paths (2.6 %) collided somewhere when
@@ -34,14 +44,21 @@ re-checked every 0.0015 rad (a tenth of the resolution). Motions are therefore c
 extra security margin of ``resolution / 2`` on every checked pair, which covers what a box
 point does between two checked states in most motions; the start and goal themselves are
 checked without it (a start may touch, e.g. near the handle). If one of them is closer than
-the margin to something, that query's motions are checked without it, at a quarter of the
-resolution (``PlanStats.clearance`` is then False). With it, 1 of the 192 re-checked paths
-collided, in such a query (its goal was within 1 cm of a jamb).
+the margin to something, the query runs in the fallback mode (``PlanStats.clearance`` is then
+False): a state that has the clearance is checked as usual, one that is only collision-free
+without it is valid too, but both steps next to it are checked again without the clearance
+at a quarter of the resolution. (Before, such a query checked every motion without the
+clearance at a quarter of the resolution: four times the checks, also far from the endpoint.)
+Re-checked so, 1 of 384 benchmark paths collided, in such a query (the collision was narrower
+than a quarter step, between two states without the clearance); of 200 paths planned in this
+mode, 2 collided (4 with the earlier fallback).
 
 **Simplification.** OMPL's ``PathSimplifier`` ran 2-3 times past its time cap here (its
 B-spline smoothing and final checks are not bounded by it), so we simplify ourselves, with
 the same motion checks and a hard deadline: a greedy pass that links each kept waypoint to
-the farthest later one it reaches in a straight line, then random shortcuts.
+the farthest later one it reaches in a straight line, then random shortcuts, each tried only
+if it would shorten the path by 1 % (:data:`_MIN_GAIN`), until 4 in a row fail or 12 were
+tried. The full checks of OMPL's lazy edges (above) are not cut by the deadline.
 
 **Continuous joints** (forearm and wrist roll) stay unwrapped along every path: their state-space
 bounds are the start and goal values -+ pi, IK solutions are taken within pi of the start, and
@@ -113,6 +130,9 @@ _FALLBACK_REFINE = 4  # resolution divisor when an endpoint is within the cleara
 _MIN_LEVER = 0.05  # [m] floor of a joint's lever arm in the motion metric
 _SHORTCUT_FAILURES = 4  # random shortcuts failing in a row that end the simplification
 _SHORTCUT_TRIES = 12  # at most this many random shortcuts
+_MIN_GAIN = 0.01  # shortcuts shortening the path by less than this share of it are not tried
+_LAZY_SPAN = 8  # OMPL's lazy edge checks leave gaps of at most this many resolution steps
+_RRT_RANGE = 0.5  # [m] RRTConnect's range in the scaled space (OMPL's default: 1 m here)
 
 
 class PlanningError(DoorOpenError):
@@ -239,7 +259,10 @@ class PlanStats:
         n_checks: Collision checks made.
         n_waypoints: Waypoints of the returned path.
         clearance: Whether motions were checked with the clearance (``resolution / 2``): False
-            when the start or goal was closer than that to something.
+            when the start or goal was closer than that to something (the fallback mode).
+        n_repairs: Edges of OMPL's lazily checked path that collided when checked in full and
+            were planned around.
+        replanned: Whether a repair failed and OMPL planned the whole query again in full.
     """
 
     method: str
@@ -252,13 +275,17 @@ class PlanStats:
     n_checks: int = 0
     n_waypoints: int = 0
     clearance: bool = True
+    n_repairs: int = 0
+    replanned: bool = False
 
 
 @cache
-def _check_order(n: int) -> tuple[int, ...]:
-    """Return the states 1..n of an n-step segment in checking order: n, then bisection."""
+def _check_order(n: int) -> tuple[tuple[int, ...], int]:
+    """Return the states 1..n of an n-step segment in checking order (n, then bisection), and
+    how many of them come first that leave no gap of more than :data:`_LAZY_SPAN` steps."""
     order = [n]
     queue = [(0, n)]
+    coarse = 1 if n <= _LAZY_SPAN else 0
     while queue:
         nxt = []
         for lo, hi in queue:
@@ -267,7 +294,9 @@ def _check_order(n: int) -> tuple[int, ...]:
                 order.append(mid)
                 nxt += [(lo, mid), (mid, hi)]
         queue = nxt
-    return tuple(order)
+        if not coarse and max((hi - lo for lo, hi in nxt), default=1) <= _LAZY_SPAN:
+            coarse = len(order)
+    return tuple(order), coarse
 
 
 class _MotionValidator(ob.MotionValidator):
@@ -287,12 +316,31 @@ class _MotionValidator(ob.MotionValidator):
 
 @dataclass
 class _Query:
-    """Per-query bookkeeping (the first exception raised inside an OMPL callback)."""
+    """Per-query bookkeeping.
+
+    Attributes:
+        n_checks: Collision checks made.
+        error: The first exception raised inside an OMPL callback (as text).
+        clearance: Whether motions are checked with the clearance (see ``_use_clearance``).
+        t0: Start time (``time.perf_counter()``).
+        levels: Validity level of the states the motion checks met (see
+            :meth:`ArmPlanner._level`), by their values: the full checks of OMPL's lazy edges
+            reuse the coarse ones, OMPL checks a tree node again as the end of the next motion
+            of the goal tree.
+        blocked: Segments (start values, end values) found in collision (the direct segment
+            is not tried again by the simplification).
+        n_replans: Whole queries planned again in full (a lazy edge could not be repaired).
+        n_repairs: Lazy OMPL edges that collided when checked in full.
+    """
 
     n_checks: int = 0
     error: str | None = None
     clearance: bool = True
     t0: float = field(default_factory=time.perf_counter)
+    levels: dict[tuple[float, ...], int] = field(default_factory=dict)
+    blocked: set[tuple[tuple[float, ...], tuple[float, ...]]] = field(default_factory=set)
+    n_replans: int = 0
+    n_repairs: int = 0
 
 
 class ArmPlanner:
@@ -349,7 +397,11 @@ class ArmPlanner:
         self.tool_frame = TOOL_FRAMES.get(group)
         self._truth = world.group_checker(group)
         self._clear = world.group_checker(group, clearance=self.resolution / 2)
-        self._checker, self._step = self._clear, self.resolution
+        self._checker = self._clear
+        self._need = 2  # level a state needs to be valid (see _level); 0: before the motions
+        self._fine = False  # the fallback mode (see _use_clearance)
+        self._lazy = False  # OMPL's motions checked coarsely (see _ompl)
+        self._exact: dict[tuple[float, ...], list[float]] = {}  # OMPL start/goals -> values
         lever = np.maximum(self._truth.lever_arms(), _MIN_LEVER)
         self._lever = lever.tolist()
         self._scale = lever
@@ -393,52 +445,114 @@ class ArmPlanner:
         return v
 
     def _valid(self, values: Sequence[float] | np.ndarray) -> bool:
+        """Return whether a state is valid: without the clearance before
+        :meth:`_use_clearance`, then as the motion checks see it (:meth:`_level`)."""
+        if self._need:
+            v = values.tolist() if isinstance(values, np.ndarray) else list(values)
+            return self._level(v) >= self._need
         self._q.n_checks += 1
-        return self._checker.is_valid(values)
+        return self._truth.is_valid(values)
+
+    def _level(self, values: list[float]) -> int:
+        """Return a state's validity level (cached per query): 2 if it is free with the
+        clearance, 1 if only without it (tested in the fallback mode only, else 0), 0 if in
+        collision."""
+        key = tuple(values)
+        query = self._q
+        level = query.levels.get(key)
+        if level is None:
+            query.n_checks += 1
+            if self._clear.is_valid(values):
+                level = 2
+            elif self._fine:
+                query.n_checks += 1
+                level = 1 if self._truth.is_valid(values) else 0
+            else:
+                level = 0
+            query.levels[key] = level
+        return level
 
     def _motion_ok(
         self,
         a: Sequence[float] | np.ndarray,
         b: Sequence[float] | np.ndarray,
-        resolution: float | None = None,
         deadline: float = math.inf,
+        coarse: bool = False,
     ) -> bool:
         """Return whether the straight segment a -> b is valid (``a`` is assumed valid).
 
-        The segment is cut into n steps such that no joint moves a box point more than
-        ``resolution`` [m] per step (its change times its lever arm); the end state is checked
-        first, then the others by bisection. Past ``deadline`` (``time.perf_counter()``) the
-        motion counts as invalid.
+        The segment is cut into n steps such that no joint moves a box point more than the
+        resolution [m] per step (its change times its lever arm); the end state is checked
+        first, then the others by bisection, each with the clearance. In the fallback mode
+        (see :meth:`_use_clearance`) a state without the clearance may still be valid, but
+        then both steps next to it are checked again without it at a quarter of the
+        resolution. Past ``deadline`` (``time.perf_counter()``) the motion counts as invalid.
+
+        With ``coarse`` (OMPL's lazy edges, see :meth:`_ompl`) only the states of the bisection
+        order that leave no gap of more than :data:`_LAZY_SPAN` steps are checked, with the
+        clearance; a True is then provisional (the full check reuses the cached states).
         """
         a = a.tolist() if isinstance(a, np.ndarray) else list(a)
         b = b.tolist() if isinstance(b, np.ndarray) else list(b)
+        query = self._q
+        key = (tuple(a), tuple(b))
+        if key in query.blocked:
+            return False
         d = [bi - ai for ai, bi in zip(a, b, strict=True)]
         sweep = max(abs(di) * li for di, li in zip(d, self._lever, strict=True))
-        n = max(1, math.ceil(sweep / (resolution or self._step) - 1e-9))
-        check = self._checker.is_valid
-        query = self._q
-        query.n_checks += 1
-        if not check(b):
-            return False
-        if n == 1:
+        n = max(1, math.ceil(sweep / self.resolution - 1e-9))
+        if self._segment_ok(a, d, n, deadline, coarse):
             return True
-        for m, k in enumerate(_check_order(n)[1:]):
+        if deadline == math.inf or time.perf_counter() <= deadline:
+            query.blocked.add(key)
+        return False
+
+    def _segment_ok(
+        self, a: list[float], d: list[float], n: int, deadline: float, coarse: bool
+    ) -> bool:
+        """The checks of :meth:`_motion_ok`: the states a + d k / n, k = n, then bisection."""
+        level, need = self._level, self._need
+        order, n_coarse = _check_order(n)
+        if coarse:
+            order = order[:n_coarse]
+        weak = []  # states valid without the clearance only (the fallback mode)
+        for m, k in enumerate(order):
             f = k / n
-            query.n_checks += 1
-            if not check([ai + f * di for ai, di in zip(a, d, strict=True)]):
+            lv = level([ai + f * di for ai, di in zip(a, d, strict=True)])
+            if lv < need:
                 return False
+            if lv == 1:
+                weak.append(k)
             if m % 16 == 15 and time.perf_counter() > deadline:
                 return False
+        if coarse or not self._fine:
+            return True
+        start = level(a)
+        if start < need:
+            return False
+        if start == 1:
+            weak.append(0)
+        steps = sorted({s for k in weak for s in (k - 1, k) if 0 <= s < n})
+        check, query, fine = self._truth.is_valid, self._q, _FALLBACK_REFINE
+        for s in steps:
+            for j in range(1, fine):
+                f = (s + j / fine) / n
+                query.n_checks += 1
+                if not check([ai + f * di for ai, di in zip(a, d, strict=True)]):
+                    return False
         return True
+
+    def _unscale(self, y: Sequence[float]) -> list[float]:
+        """Joint values of an OMPL state (scaled coordinates); the start and goals exactly."""
+        exact = self._exact.get(tuple(y))
+        if exact is not None:
+            return exact
+        return [x * w for x, w in zip(y, self._inv_scale, strict=True)]
 
     def _motion_ok_scaled(self, a: Sequence[float], b: Sequence[float]) -> bool:
         """OMPL's motion check: states in scaled coordinates (see :meth:`_solve`)."""
         try:
-            inv = self._inv_scale
-            return self._motion_ok(
-                [x * w for x, w in zip(a, inv, strict=True)],
-                [x * w for x, w in zip(b, inv, strict=True)],
-            )
+            return self._motion_ok(self._unscale(a), self._unscale(b), coarse=self._lazy)
         except BaseException as exc:  # never let an exception cross into OMPL
             self._record(exc)
             return False
@@ -446,8 +560,7 @@ class ArmPlanner:
     def _state_ok_scaled(self, state: ob.State) -> bool:
         """OMPL's state check: a state in scaled coordinates."""
         try:
-            n = len(self._inv_scale)
-            return self._valid([x * w for x, w in zip(state[0:n], self._inv_scale, strict=True)])
+            return self._valid(self._unscale(state[0 : len(self._inv_scale)]))
         except BaseException as exc:
             self._record(exc)
             return False
@@ -462,15 +575,23 @@ class ArmPlanner:
         """Start a query: fix the other joints, check endpoints without the clearance."""
         self._truth.set_fixed(x)
         self._clear.set_fixed(x)
-        self._checker, self._step = self._truth, self.resolution
+        self._checker, self._need, self._fine = self._truth, 0, False
 
     def _use_clearance(self, ends: Sequence[np.ndarray]) -> None:
-        """Check motions with the clearance if every endpoint has it, else without it at a
-        quarter of the resolution."""
-        if all(self._clear.is_valid(e) for e in ends):
-            self._checker, self._step = self._clear, self.resolution
+        """Check motions with the clearance if every endpoint has it, else in the fallback
+        mode: states without the clearance are valid too, but the steps next to them are
+        checked without it at a quarter of the resolution (see :meth:`_motion_ok`)."""
+        levels = self._q.levels
+        clear = True
+        for e in ends:
+            if self._clear.is_valid(e):
+                levels[tuple(e.tolist())] = 2
+            else:
+                clear = False
+        if clear:
+            self._checker, self._need, self._fine = self._clear, 2, False
         else:
-            self._checker, self._step = self._truth, self.resolution / _FALLBACK_REFINE
+            self._checker, self._need, self._fine = self._truth, 1, True
             self._q.clearance = False
             _LOG.debug("%s: an endpoint is within the clearance; checking without it", self.group)
 
@@ -494,10 +615,12 @@ class ArmPlanner:
             n_checks=self._q.n_checks,
             n_waypoints=n_waypoints,
             clearance=self._q.clearance,
+            n_repairs=self._q.n_repairs,
+            replanned=self._q.n_replans > 0,
             **kw,
         )
 
-    def _path(self, rows: Sequence[np.ndarray]) -> JointPath:
+    def _path(self, rows: Sequence[np.ndarray] | Sequence[list[float]]) -> JointPath:
         return JointPath(self.names, np.array(rows, dtype=float))
 
     # -- joint and pose goals --------------------------------------------------------------------
@@ -655,40 +778,70 @@ class ArmPlanner:
     def _ompl(
         self, start: np.ndarray, goals: list[np.ndarray], time_limit: float, ik_s: float
     ) -> JointPath:
-        """Plan with OMPL from ``start`` to any of ``goals``, then simplify the path."""
+        """Plan with OMPL from ``start`` to any of ``goals``, then simplify the path.
+
+        Lazily: most edges of OMPL's trees end up off the path, so OMPL's motions are checked
+        coarsely (see :meth:`_motion_ok`); the simplification's first pass then checks in full
+        the edges of OMPL's path that it keeps (the states already checked are cached). An edge
+        that collides is planned again (OMPL, every motion checked in full); if that fails
+        too, so is the whole query.
+        """
         t_solve = time.perf_counter()
-        name, text, rows = self._solve(start, goals, max(time_limit, 1e-4))
+        deadline = t_solve + time_limit
+        name, text, rows = self._solve(start, goals, max(time_limit, 1e-4), lazy=True)
         solve_s = time.perf_counter() - t_solve
+        path = None
+        t_simp = time.perf_counter()
+        if rows is not None and self._q.error is None:
+            path = self._simplify(rows, t_simp + self.simplify_time, deadline)
+            if path is None and self._q.error is None:
+                self._q.n_replans += 1
+                _LOG.debug("%s: a lazy OMPL path collides; planning again in full", self.group)
+                t_solve = time.perf_counter()
+                name, text, rows = self._solve(
+                    start, goals, max(deadline - t_solve, 1e-4), lazy=False
+                )
+                solve_s += time.perf_counter() - t_solve
+                t_simp = time.perf_counter()
+                if rows is not None:
+                    path = self._simplify(rows, t_simp + self.simplify_time, None)
+        simplify_s = time.perf_counter() - t_simp
         if self._q.error is not None:
             raise PlanningError("CRASH", f"a collision check raised {self._q.error}")
-        if rows is None:
+        if path is None:
             self._stats(self.planner, name, 0, ik_s=ik_s, solve_s=solve_s, n_goals=len(goals))
             raise PlanningError(
                 name,
                 f"{self.planner} found no path for {self.group} in {solve_s:.3f} s ({text})",
                 elapsed_s=time.perf_counter() - self._q.t0,
             )
-        last = rows[-1]
-        rows[0] = start.copy()
-        rows[-1] = min(goals, key=lambda g: float(np.abs(g - last).max())).copy()
-        t_simp = time.perf_counter()
-        rows = self._simplify(rows, t_simp + self.simplify_time)
-        simplify_s = time.perf_counter() - t_simp
         self._stats(
             self.planner,
             name,
-            len(rows),
+            len(path),
             ik_s=ik_s,
             solve_s=solve_s,
             simplify_s=simplify_s,
             n_goals=len(goals),
         )
-        return self._path(rows)
+        return self._path(path)
+
+    def _repair(self, a: list[float], b: list[float], deadline: float) -> list[list[float]] | None:
+        """Check a lazy OMPL edge in full; return it, or a path around it, or None."""
+        if self._motion_ok(a, b):
+            return [a, b]
+        self._q.n_repairs += 1
+        t = time.perf_counter()
+        _, _, rows = self._solve(np.array(a), [np.array(b)], max(deadline - t, 1e-4), lazy=False)
+        return rows
 
     def _solve(
-        self, start: np.ndarray, goals: list[np.ndarray], time_limit: float
-    ) -> tuple[str, str, list[np.ndarray] | None]:
+        self, start: np.ndarray, goals: list[np.ndarray], time_limit: float, lazy: bool
+    ) -> tuple[str, str, list[list[float]] | None]:
         """Run OMPL; return (status name, status text, path or None).
+
+        The path starts exactly at ``start`` and ends exactly at one of ``goals``. With
+        ``lazy``, OMPL's motions are checked coarsely (see :meth:`_motion_ok`).
 
         The OMPL objects live in this frame only (an exception's traceback that kept them
         alive to the interpreter's exit would make nanobind report leaks). OMPL works in
@@ -715,13 +868,15 @@ class ArmPlanner:
         si.setMotionValidator(validator)
         si.setup()
         ss = og.SimpleSetup(si)
-        s = si.allocState()
-        s[0:dim] = (start * scale).tolist()
-        states = []
-        for g in goals:
-            gs = si.allocState()
-            gs[0:dim] = (g * scale).tolist()
-            states.append(gs)
+        self._exact = {}
+        ompl_states = []
+        for values in (start, *goals):
+            state = si.allocState()
+            y = (values * scale).tolist()
+            state[0:dim] = y
+            self._exact[tuple(state[0:dim])] = values.tolist()
+            ompl_states.append(state)
+        s, states = ompl_states[0], ompl_states[1:]
         if len(states) == 1:
             ss.setStartAndGoalStates(s, states[0])
         else:
@@ -730,37 +885,66 @@ class ArmPlanner:
                 region.addState(gs)
             ss.setStartState(s)
             ss.setGoal(region)
-        ss.setPlanner(PLANNERS[self.planner](si))
-        status = ss.solve(time_limit)
+        ss.setPlanner(self._make_planner(si))
+        self._lazy = lazy
+        try:
+            status = ss.solve(time_limit)
+        finally:
+            self._lazy = False
         name, text = status.getStatus().name, status.asString()
         if name != "EXACT_SOLUTION" or not ss.haveExactSolutionPath():
             return name, text, None
-        rows = [np.array(st[0:dim]) / scale for st in ss.getSolutionPath().getStates()]
+        rows = [self._unscale(st[0:dim]) for st in ss.getSolutionPath().getStates()]
+        rows[0] = start.tolist()
+        if rows[-1] not in [g.tolist() for g in goals]:  # not expected: a goal state exactly
+            last = np.array(rows[-1])
+            rows[-1] = min(goals, key=lambda g: float(np.abs(g - last).max())).tolist()
         return name, text, rows
 
-    def _simplify(self, rows: list[np.ndarray], deadline: float) -> list[np.ndarray]:
-        """Shorten a valid path within a deadline (every new segment checked like the others).
+    def _make_planner(self, si: ob.SpaceInformation) -> ob.Planner:
+        """The OMPL planner; RRTConnect's range in the scaled space is :data:`_RRT_RANGE`."""
+        planner = PLANNERS[self.planner](si)
+        if self.planner == "RRTConnect":
+            planner.setRange(_RRT_RANGE)
+        return planner
+
+    def _simplify(
+        self, rows: list[list[float]], deadline: float, lazy_until: float | None
+    ) -> list[list[float]] | None:
+        """Shorten a path within a deadline (every new segment checked like the others).
 
         First a greedy pass links each kept waypoint to the farthest later one it reaches in a
         straight line; then random shortcuts between two points of the path (drawn by arc
-        length) replace the stretch between them when valid, until the deadline,
-        :data:`_SHORTCUT_TRIES` tries or :data:`_SHORTCUT_FAILURES` failures in a row.
+        length) replace the stretch between them when valid. A shortcut that would shorten
+        the path by less than :data:`_MIN_GAIN` of its length is not tried (it counts as a
+        failure). The shortcuts stop at the deadline, after :data:`_SHORTCUT_TRIES` tries or
+        :data:`_SHORTCUT_FAILURES` failures in a row.
+
+        With ``lazy_until`` (a time), ``rows`` is a lazy OMPL path: the first pass checks in
+        full every edge of it that it keeps, whatever the deadline, and plans around one that
+        collides (until ``lazy_until``); None if that fails.
         """
         now = time.perf_counter
-        if len(rows) < 3 or now() >= deadline:
-            return rows
-        pts = [r.tolist() for r in rows]
+        pts = rows
         out, i = [pts[0]], 0
         while i < len(pts) - 1:
             j = len(pts) - 1
-            while (
-                j > i + 1
-                and now() < deadline
-                and not self._motion_ok(pts[i], pts[j], deadline=deadline)
+            while j > i + 1 and not (
+                now() < deadline and self._motion_ok(pts[i], pts[j], deadline)
             ):
                 j -= 1
+            if j == i + 1 and lazy_until is not None:
+                sub = self._repair(pts[i], pts[j], lazy_until)
+                if sub is None:
+                    return None
+                out += sub[1:-1]
             out.append(pts[j])
             i = j
+        return self._shortcut(out, deadline)
+
+    def _shortcut(self, out: list[list[float]], deadline: float) -> list[list[float]]:
+        """The random shortcuts of :meth:`_simplify`."""
+        now = time.perf_counter
         lever = self._lever
         rng = np.random.default_rng(len(out))
 
@@ -787,13 +971,13 @@ class ArmPlanner:
             f2 = (t2 - cum[k2]) / max(seg[k2], 1e-12)
             a = [x + f1 * (y - x) for x, y in zip(out[k1], out[k1 + 1], strict=True)]
             b = [x + f2 * (y - x) for x, y in zip(out[k2], out[k2 + 1], strict=True)]
-            if length(a, b) >= t2 - t1 - 1e-6 or not self._motion_ok(a, b, deadline=deadline):
+            gain = t2 - t1 - length(a, b)
+            if gain < max(_MIN_GAIN * cum[-1], 1e-6) or not self._motion_ok(a, b, deadline):
                 failures += 1
                 continue
             out = [*out[: k1 + 1], a, b, *out[k2 + 1 :]]
             failures = 0
-        kept = [out[0]] + [r for k, r in enumerate(out[1:], 1) if length(out[k - 1], r) > 1e-9]
-        return [np.array(r) for r in kept]
+        return [out[0]] + [r for k, r in enumerate(out[1:], 1) if length(out[k - 1], r) > 1e-9]
 
     # -- Cartesian paths ------------------------------------------------------------------------
     def _frame(self, frame: str | None) -> str:

@@ -111,6 +111,12 @@ def test_cli_bad_options_exit_2(argv: list[str], capsys) -> None:
 
 
 def test_success_with_perception_and_odometry_noise() -> None:
-    res = open_door(DoorSpec(hinge="left"), start=(-2.0, -0.4, 0.5), profile="fast",
-                    noise=(0.01, 0.02), odometry_noise=True, seed=3)
+    res = open_door(
+        DoorSpec(hinge="left"),
+        start=(-2.0, -0.4, 0.5),
+        profile="fast",
+        noise=(0.01, 0.02),
+        odometry_noise=True,
+        seed=3,
+    )
     assert res.status == "SUCCESS", res.reason

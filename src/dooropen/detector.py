@@ -22,7 +22,7 @@ import pinocchio as pin
 
 from dooropen.backend.base import Backend
 from dooropen.door import DoorSpec
-from dooropen.exceptions import InvalidSpecError
+from dooropen.exceptions import InvalidSpecError, range_problems
 from dooropen.frames import FrameTree
 from dooropen.messages import DoorDescription
 
@@ -50,11 +50,9 @@ class DetectorNoise:
     seed: int = 0
 
     def __post_init__(self) -> None:
-        problems = [
-            f"{n} must be a finite number in [0, {hi}], got {v!r}"
-            for n, v, hi in (("sigma_pos", self.sigma_pos, 0.2), ("sigma_ang", self.sigma_ang, 0.5))
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and 0 <= v <= hi)
-        ]
+        problems = range_problems(
+            ("sigma_pos", self.sigma_pos, 0.0, 0.2), ("sigma_ang", self.sigma_ang, 0.0, 0.5)
+        )
         if problems:
             raise InvalidSpecError(problems)
 

@@ -268,7 +268,9 @@ def open_door(
         machine_status=machine,
         sim_time_s=sim.time,
         wall_time_s=wall,
-        time_from_optimal_s=(monitor.t_past - t_opt) if (monitor.t_past and t_opt) else None,
+        time_from_optimal_s=(
+            monitor.t_past - t_opt if monitor.t_past is not None and t_opt is not None else None
+        ),
         base_past_doorway_m=x,
         inside_corridor=inside,
         door_angle_max_rad=monitor.max_door,

@@ -5,6 +5,8 @@ Every failure has its own class; messages name the valid alternatives where ther
 
 from __future__ import annotations
 
+import math
+
 
 class DoorOpenError(Exception):
     """Base class of every error raised by dooropen."""
@@ -37,3 +39,14 @@ class UnknownNameError(BackendError, KeyError):
 
     def __str__(self) -> str:  # KeyError would quote the whole message otherwise
         return str(self.args[0])
+
+
+def range_problems(*fields: tuple[str, object, float, float]) -> list[str]:
+    """Messages for the fields `(name, value, low, high)` that are not finite numbers in range."""
+    return [
+        f"{name} must be a finite number in [{lo}, {hi}], got {v!r}"
+        for name, v, lo, hi in fields
+        if isinstance(v, bool)
+        or not isinstance(v, (int, float))
+        or not (math.isfinite(v) and lo <= v <= hi)
+    ]

@@ -27,7 +27,7 @@ from typing import Literal
 import numpy as np
 import pinocchio as pin
 
-from dooropen.exceptions import BackendError, InvalidSpecError
+from dooropen.exceptions import BackendError, InvalidSpecError, range_problems
 from dooropen.kinematics import GROUPS
 
 __all__ = [
@@ -112,11 +112,9 @@ class OdometryNoise:
     seed: int = 0
 
     def __post_init__(self) -> None:
-        problems = [
-            f"{n} must be a finite number in [0, 0.5], got {v!r}"
-            for n, v in (("scale_sigma", self.scale_sigma), ("slip_sigma", self.slip_sigma))
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and 0 <= v <= 0.5)
-        ]
+        problems = range_problems(
+            ("scale_sigma", self.scale_sigma, 0.0, 0.5), ("slip_sigma", self.slip_sigma, 0.0, 0.5)
+        )
         if problems:
             raise InvalidSpecError(problems)
 

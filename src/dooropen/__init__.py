@@ -30,7 +30,8 @@ from dooropen.messages import (
 
 if TYPE_CHECKING:
     from dooropen.backend.mujoco_backend import MuJoCoBackend
-    from dooropen.episode import EpisodeResult, open_door
+    from dooropen.episode import open_door
+    from dooropen.results import EpisodeResult
 
 logging.getLogger(__name__).addHandler(logging.NullHandler())
 
@@ -38,7 +39,7 @@ __version__ = "0.1.0"
 
 _LAZY = {
     "open_door": "dooropen.episode",
-    "EpisodeResult": "dooropen.episode",
+    "EpisodeResult": "dooropen.results",
     "MuJoCoBackend": "dooropen.backend.mujoco_backend",
     "DoorOpener": "dooropen.opener",
     "OpenerConfig": "dooropen.opener",

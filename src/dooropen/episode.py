@@ -18,7 +18,6 @@ import logging
 import math
 import time
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -29,6 +28,7 @@ from dooropen.exceptions import InvalidSpecError
 from dooropen.frames import FrameTree
 from dooropen.messages import DoorDescription, Progress, ProgressStatus
 from dooropen.opener import DoorOpener, OpenerConfig, State
+from dooropen.results import EpisodeResult, Trace
 
 __all__ = ["MAX_FRAME_CONTACT_N", "PAST_DOORWAY_M", "EpisodeResult", "Trace", "open_door"]
 
@@ -36,78 +36,6 @@ log = logging.getLogger(__name__)
 
 PAST_DOORWAY_M = 0.5
 MAX_FRAME_CONTACT_N = 50.0
-
-
-@dataclass
-class Trace:
-    """Ground-truth time series of an episode (for plots), sampled every `every` steps."""
-
-    t: list[float] = field(default_factory=list)
-    base: list[tuple[float, float, float]] = field(default_factory=list)
-    speed: list[float] = field(default_factory=list)
-    yaw_rate: list[float] = field(default_factory=list)
-    door: list[float] = field(default_factory=list)
-    handle: list[float] = field(default_factory=list)
-    states: list[tuple[str, float]] = field(default_factory=list)
-
-
-@dataclass(frozen=True)
-class EpisodeResult:
-    """The outcome of an episode, measured from the ground truth.
-
-    Attributes:
-        status: SUCCESS, FAILURE or BAD_INFO (strict: see the module docstring).
-        reason: Why not SUCCESS ("" otherwise).
-        machine_status: What the state machine itself reported.
-        sim_time_s: Simulation time of the whole episode [s].
-        wall_time_s: Wall time of the whole episode, planning included [s].
-        time_from_optimal_s: From standing at the optimal pose to 0.5 m past the doorway [s],
-            None if it never got there.
-        base_past_doorway_m: Final distance of base_footprint past the doorway plane [m].
-        inside_corridor: The final base position is within the doorway's width.
-        door_angle_max_rad: Largest door angle [rad].
-        handle_angle_max_rad: Largest handle angle [rad].
-        latch_released: The bolt cleared the strike while the handle was past its unlatch angle.
-        max_frame_contact_N: Largest robot↔wall/frame contact force at any step [N].
-        max_base_speed_mps: Largest true planar base speed [m/s].
-        max_base_yaw_rate_radps: Largest true yaw rate [rad/s].
-        states: Each state with its start and end [s].
-        progress: The protocol messages with their simulation time.
-        retries: Retries the machine used.
-        start: Start pose (x, y, yaw) in the doorway frame.
-        profile: `thesis` or `fast`.
-    """
-
-    status: str
-    reason: str
-    machine_status: str
-    sim_time_s: float
-    wall_time_s: float
-    time_from_optimal_s: float | None
-    base_past_doorway_m: float
-    inside_corridor: bool
-    door_angle_max_rad: float
-    handle_angle_max_rad: float
-    latch_released: bool
-    max_frame_contact_N: float
-    max_base_speed_mps: float
-    max_base_yaw_rate_radps: float
-    states: tuple[dict[str, Any], ...]
-    progress: tuple[dict[str, Any], ...]
-    retries: int
-    start: tuple[float, float, float]
-    profile: str
-
-    @property
-    def realtime_factor(self) -> float:
-        """Simulation time per wall time."""
-        return self.sim_time_s / self.wall_time_s if self.wall_time_s > 0 else math.inf
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dict."""
-        d = asdict(self)
-        d["realtime_factor"] = self.realtime_factor
-        return d
 
 
 class _Monitor:

@@ -13,7 +13,7 @@ from dooropen.exceptions import BackendError
 
 if TYPE_CHECKING:
     from dooropen.backend.base import Backend
-    from dooropen.episode import EpisodeResult, Trace
+    from dooropen.results import EpisodeResult, Trace
 
 __all__ = ["VideoRecorder", "plot_episode"]
 

@@ -1,0 +1,109 @@
+"""The faces' drawing: video frames at the video's rate of simulation time, and the plot."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import imageio.v3 as iio
+import numpy as np
+import pytest
+
+from dooropen.door import DoorSpec
+from dooropen.exceptions import BackendError
+from dooropen.recording import VideoRecorder, plot_episode
+from dooropen.results import EpisodeResult, Trace
+
+
+class _FakeSim:
+    """Just what the recorder uses: a clock and a camera that paints the time."""
+
+    def __init__(self, fail: bool = False) -> None:
+        self.time = 0.0
+        self.fail = fail
+        self.renders = 0
+
+    def render(self, camera: str, width: int, height: int) -> np.ndarray:
+        if self.fail:
+            raise BackendError("no OpenGL here")
+        self.renders += 1
+        img = np.zeros((height, width, 3), np.uint8)
+        img[..., 0] = min(255, int(self.time * 100))  # red encodes the sim time
+        return img
+
+
+def _run(sim: _FakeSim, rec: VideoRecorder, seconds: float, dt: float = 0.002) -> None:
+    for _ in range(round(seconds / dt)):
+        sim.time += dt
+        rec(sim)
+    rec.close()
+
+
+def test_video_has_one_frame_per_period_of_simulation_time(tmp_path: Path) -> None:
+    sim = _FakeSim()
+    path = tmp_path / "v.gif"
+    rec = VideoRecorder(sim, path, fps=10, size=(32, 24))  # type: ignore[arg-type]
+    _run(sim, rec, 0.95)  # frames at 0, 0.1, …, 0.9 s
+    assert rec.frames == 10 and rec.error is None
+    frames = iio.imread(path, index=None)
+    assert frames.shape[0] == 10 and frames.shape[1:3] == (24, 32)
+    reds = frames[:, 0, 0, 0].astype(int)
+    assert np.all(np.diff(reds) > 0)  # in time order, a frame per 0.1 s
+    assert abs(reds[1] - reds[0] - 10) <= 2
+
+
+def test_video_without_rendering_says_so_and_writes_nothing(tmp_path: Path) -> None:
+    sim = _FakeSim(fail=True)
+    path = tmp_path / "v.mp4"
+    rec = VideoRecorder(sim, path, fps=10, size=(32, 24))  # type: ignore[arg-type]
+    _run(sim, rec, 0.5)
+    assert rec.frames == 0 and rec.error is not None and "OpenGL" in rec.error
+    assert not path.exists()
+
+
+def _result(status: str = "SUCCESS") -> EpisodeResult:
+    return EpisodeResult(
+        status=status,
+        reason="",
+        machine_status=status,
+        sim_time_s=2.0,
+        wall_time_s=0.5,
+        time_from_optimal_s=1.0,
+        base_past_doorway_m=0.6,
+        inside_corridor=True,
+        door_angle_max_rad=1.2,
+        handle_angle_max_rad=0.8,
+        latch_released=True,
+        max_frame_contact_N=0.0,
+        max_base_speed_mps=0.2,
+        max_base_yaw_rate_radps=0.1,
+        states=(),
+        progress=(),
+        retries=0,
+        start=(-1.8, 0.3, 0.0),
+        profile="fast",
+    )
+
+
+def test_result_is_json_ready_with_its_realtime_factor() -> None:
+    d = _result().to_dict()
+    assert d["realtime_factor"] == pytest.approx(4.0)
+    assert d["start"] == (-1.8, 0.3, 0.0) and d["status"] == "SUCCESS"
+
+
+def test_plot_is_written(tmp_path: Path) -> None:
+    n = 50
+    t = np.linspace(0.0, 2.0, n)
+    tr = Trace(
+        t=t.tolist(),
+        base=[(-1.8 + 1.2 * s, 0.0, 0.0) for s in t / 2.0],
+        speed=[0.2] * n,
+        yaw_rate=[0.0] * n,
+        door=(np.linspace(0, 1.2, n)).tolist(),
+        handle=(0.8 * np.sin(np.pi * t / 2.0)).tolist(),
+        states=[("approaching", 0.0), ("opening", 1.0)],
+    )
+    path = tmp_path / "sub" / "p.png"
+    plot_episode(tr, DoorSpec(), _result(), path)
+    img = iio.imread(path)
+    assert img.ndim == 3 and img.shape[0] > 300 and img.shape[1] > 600
+    assert img[..., :3].std() > 10  # not blank

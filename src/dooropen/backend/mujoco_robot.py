@@ -1,0 +1,239 @@
+"""The robot side of `MuJoCoBackend`: the base's velocity servo and odometry, the joints' servos.
+
+What a PR2's controllers offer: a base that follows a body-frame velocity (and reports wheel
+odometry with an error model), position servos on the joints that hold targets or follow
+trajectories, and encoders and actuator efforts.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+import pinocchio as pin
+
+from dooropen.backend.base import JointState, Odometry, OdometryNoise
+from dooropen.backend.mujoco_truth import base_velocity_in_base, wrap_angle
+from dooropen.exceptions import InvalidSpecError, UnknownNameError
+
+__all__ = ["BASE_JOINTS", "BaseServo", "JointServos", "planar"]
+
+#: The planar base's joints (x, y, yaw) above `base_footprint`.
+BASE_JOINTS = ("base_x", "base_y", "base_yaw")
+
+
+def planar(x: float, y: float, yaw: float) -> pin.SE3:
+    """A planar pose (x [m], y [m], yaw [rad]) as an SE3."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    return pin.SE3(np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]), np.array([x, y, 0.0]))
+
+
+class BaseServo:
+    """The base's velocity servo (commands time out) and its wheel odometry.
+
+    Args:
+        model: The compiled scene. data: Its state.
+        noise: Wheel-odometry error model; None for exact odometry.
+        command_timeout: A command older than this is dropped [s].
+    """
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        noise: OdometryNoise | None,
+        command_timeout: float,
+    ) -> None:
+        self._m, self._d = model, data
+        self.noise = noise
+        self.command_timeout = float(command_timeout)
+        self.qadr = [int(model.joint(n).qposadr[0]) for n in BASE_JOINTS]
+        self.dadr = [int(model.joint(n).dofadr[0]) for n in BASE_JOINTS]
+        self.act = [int(model.actuator(n).id) for n in BASE_JOINTS]
+        mass = model.body_subtreemass[model.body("base_footprint").id]
+        self._tau = float(mass / model.actuator_gainprm[self.act[0], 0])
+        self.reset(pin.SE3.Identity())
+
+    def reset(self, T_world_odom: pin.SE3) -> None:
+        """Start odometry at the base's current pose (`T_world_odom`) and stop the base."""
+        self.T_world_odom = T_world_odom.copy()
+        self._odom = np.zeros(3)  # integrated (x, y, yaw) in odom, used with the noise model
+        n = self.noise
+        self._rng = np.random.default_rng(n.seed if n is not None else 0)
+        self._bias = self._rng.normal(0.0, n.scale_sigma, size=2) if n is not None else np.zeros(2)
+        self._slip = np.zeros(2)
+        self._cmd = np.zeros(3)
+        self._cmd_time = -math.inf
+        self._d.ctrl[self.act] = 0.0
+
+    def command(self, vx: float, vy: float, wz: float) -> None:
+        """Set the body-frame velocity command [m/s, m/s, rad/s]."""
+        cmd = np.array([vx, vy, wz], float)
+        if not np.all(np.isfinite(cmd)):
+            raise InvalidSpecError([f"base velocity must be finite, got {cmd.tolist()}"])
+        self._cmd = cmd
+        self._cmd_time = float(self._d.time)
+
+    def apply(self) -> None:
+        """Write the command to the actuators (before a physics step)."""
+        d = self._d
+        cmd = self._cmd
+        if d.time - self._cmd_time > self.command_timeout:
+            cmd = np.zeros(3)
+        # Lead the heading by the servo's time constant, so that a body-frame velocity is
+        # tracked while turning (as the PR2's wheel-level base controller does).
+        yaw = d.qpos[self.qadr[2]] + d.qvel[self.dadr[2]] * self._tau
+        c, s = math.cos(yaw), math.sin(yaw)
+        d.ctrl[self.act[0]] = c * cmd[0] - s * cmd[1]
+        d.ctrl[self.act[1]] = s * cmd[0] + c * cmd[1]
+        d.ctrl[self.act[2]] = cmd[2]
+
+    def _measured_velocity(self) -> np.ndarray:
+        """The wheels' velocity reading: true velocity with the scale bias and this step's slip."""
+        v = base_velocity_in_base(self._d, self.qadr, self.dadr)
+        if self.noise is not None:
+            v[:2] *= 1.0 + self._bias[0] + self._slip[0]
+            v[2] *= 1.0 + self._bias[1] + self._slip[1]
+        return v
+
+    def integrate(self, dt: float) -> None:
+        """Integrate the noisy odometry over one physics step (after it) [s]."""
+        if self.noise is None:
+            return
+        self._slip = self._rng.normal(0.0, self.noise.slip_sigma, size=2)
+        v = self._measured_velocity()
+        yaw = self._odom[2]
+        c, s = math.cos(yaw), math.sin(yaw)
+        self._odom += dt * np.array([c * v[0] - s * v[1], s * v[0] + c * v[1], v[2]])
+
+    def odometry(self, x: float, y: float, yaw: float) -> Odometry:
+        """Odometry given the base's true world pose (used only when the odometry is exact)."""
+        v = base_velocity_in_base(self._d, self.qadr, self.dadr)
+        if self.noise is None:
+            T = self.T_world_odom.actInv(planar(x, y, yaw))
+            ox, oy = T.translation[:2]
+            oyaw = math.atan2(T.rotation[1, 0], T.rotation[0, 0])
+        else:
+            ox, oy, oyaw = self._odom[0], self._odom[1], wrap_angle(self._odom[2])
+        return Odometry(float(self._d.time), float(ox), float(oy), float(oyaw), *map(float, v))
+
+
+@dataclass
+class _Trajectory:
+    act: np.ndarray  # actuator ids
+    times: np.ndarray  # absolute sim times, shape (n,)
+    positions: np.ndarray  # (n, k)
+
+
+class JointServos:
+    """Position servos of the robot's joints (torso, head, arms), their encoders and efforts.
+
+    Args:
+        model: The compiled scene. data: Its state.
+    """
+
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        self._m, self._d = model, data
+        self.names = tuple(
+            model.joint(i).name
+            for i in range(model.njnt)
+            if not model.joint(i).name.startswith(("base_", "door_"))
+        )
+        self._jq = np.array([model.joint(n).qposadr[0] for n in self.names])
+        self._jd = np.array([model.joint(n).dofadr[0] for n in self.names])
+        self.act: dict[str, int] = {}
+        for a in range(model.nu):
+            if model.actuator_trntype[a] == mujoco.mjtTrn.mjTRN_JOINT:
+                self.act[model.joint(model.actuator_trnid[a, 0]).name] = a
+        self._effort_act = np.array([self.act.get(n, -1) for n in self.names])
+        self._trajectories: list[_Trajectory] = []
+
+    def reset(self) -> None:
+        """Drop all trajectories."""
+        self._trajectories = []
+
+    def state(self) -> JointState:
+        """Encoders and actuator efforts [N·m or N] (0 for unactuated joints)."""
+        d = self._d
+        a = self._effort_act
+        effort = np.where(a >= 0, d.actuator_force[np.maximum(a, 0)], 0.0)
+        return JointState(
+            float(d.time), self.names, d.qpos[self._jq].copy(), d.qvel[self._jd].copy(), effort
+        )
+
+    def actuators(self, names: Sequence[str]) -> np.ndarray:
+        """Actuator ids of named joints.
+
+        Raises:
+            UnknownNameError: A joint has no servo (the message lists those that do).
+        """
+        missing = [n for n in names if n not in self.act]
+        if missing:
+            raise UnknownNameError("actuated joint", missing[0], tuple(self.act))
+        return np.array([self.act[n] for n in names], int)
+
+    def _cancel(self, act: np.ndarray) -> None:
+        keep = []
+        for tr in self._trajectories:
+            mask = ~np.isin(tr.act, act)
+            if mask.all():
+                keep.append(tr)
+            elif mask.any():
+                keep.append(_Trajectory(tr.act[mask], tr.times, tr.positions[:, mask]))
+        self._trajectories = keep
+
+    def set_targets(self, targets: Mapping[str, float]) -> None:
+        """Hold position targets (cancels the joints' trajectories)."""
+        names = list(targets)
+        act = self.actuators(names)
+        vals = np.array([targets[n] for n in names], float)
+        if not np.all(np.isfinite(vals)):
+            raise InvalidSpecError([f"joint targets must be finite, got {dict(targets)}"])
+        self._cancel(act)
+        self._d.ctrl[act] = self._clip(act, vals)
+
+    def set_trajectory(
+        self, names: Sequence[str], times: Sequence[float], positions: np.ndarray
+    ) -> None:
+        """Follow `positions[i]` at `times[i]` seconds from now, linear between."""
+        act = self.actuators(list(names))
+        t = np.asarray(times, float)
+        q = np.asarray(positions, float).reshape(len(t), len(act))
+        if len(t) == 0 or np.any(np.diff(t) <= 0) or t[0] < 0 or not np.all(np.isfinite(q)):
+            raise InvalidSpecError(
+                ["trajectory times must be >= 0 and increasing, positions finite"]
+            )
+        self._cancel(act)
+        self._trajectories.append(_Trajectory(act, float(self._d.time) + t, q))
+
+    def _clip(self, act: np.ndarray, vals: np.ndarray) -> np.ndarray:
+        m = self._m
+        lo, hi = m.actuator_ctrlrange[act, 0], m.actuator_ctrlrange[act, 1]
+        limited = m.actuator_ctrllimited[act].astype(bool)
+        return np.where(limited, np.clip(vals, lo, hi), vals)
+
+    def apply(self) -> None:
+        """Write the trajectories' current samples to the servos (before a physics step)."""
+        t = float(self._d.time)
+        for tr in self._trajectories:
+            if t >= tr.times[-1]:
+                q = tr.positions[-1]
+            elif t <= tr.times[0]:
+                q = tr.positions[0]
+            else:
+                i = int(np.searchsorted(tr.times, t)) - 1
+                a = (t - tr.times[i]) / (tr.times[i + 1] - tr.times[i])
+                q = (1 - a) * tr.positions[i] + a * tr.positions[i + 1]
+            self._d.ctrl[tr.act] = self._clip(tr.act, q)
+
+    def done(self, names: Sequence[str] | None = None) -> bool:
+        """Whether the trajectories of `names` (default all) have reached their last sample."""
+        act = None if names is None else set(self.actuators(list(names)).tolist())
+        t = float(self._d.time)
+        for tr in self._trajectories:
+            if (act is None or act & set(tr.act.tolist())) and t < tr.times[-1]:
+                return False
+        return True

@@ -1,0 +1,129 @@
+"""The ground-truth side of `MuJoCoBackend`: true door state, base pose, contacts, body poses.
+
+Evaluation and simulated perception read it; controllers never do (see `backend.base`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+import pinocchio as pin
+
+from dooropen.backend.base import Contact, DoorTruth, GroundTruth
+from dooropen.door import DoorGeometry
+from dooropen.exceptions import UnknownNameError
+
+__all__ = ["DOOR_JOINTS", "MuJoCoTruth", "base_velocity_in_base", "wrap_angle"]
+
+#: The door's joints (hinge, lever, bolt), named as in the scene.
+DOOR_JOINTS = ("door_hinge", "door_handle", "door_bolt")
+
+
+def wrap_angle(a: float) -> float:
+    """An angle wrapped to [-π, π) [rad]."""
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+def base_velocity_in_base(data: mujoco.MjData, qadr: list[int], dadr: list[int]) -> np.ndarray:
+    """True (vx, vy, wz) of the planar base in `base_footprint` [m/s, m/s, rad/s].
+
+    Args:
+        data: The simulation state.
+        qadr: qpos addresses of the base's x, y and yaw joints.
+        dadr: qvel addresses of the same joints.
+    """
+    yaw = data.qpos[qadr[2]]
+    vxw, vyw, wz = (data.qvel[a] for a in dadr)
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([c * vxw + s * vyw, -s * vxw + c * vyw, wz])
+
+
+class MuJoCoTruth(GroundTruth):
+    """Ground truth read from a MuJoCo model and its data.
+
+    Args:
+        model: The compiled scene.
+        data: Its state (read, never written).
+        base_qadr: qpos addresses of the base's x, y, yaw joints.
+        base_dadr: qvel addresses of the same joints.
+        robot_geom: Boolean mask over the geoms: which belong to the robot.
+    """
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        base_qadr: list[int],
+        base_dadr: list[int],
+        robot_geom: np.ndarray,
+    ) -> None:
+        self._m, self._d = model, data
+        self._base_qadr, self._base_dadr = base_qadr, base_dadr
+        self._robot_geom = robot_geom
+        self._T_world_odom = pin.SE3.Identity()
+        self._door_qadr = {n: int(model.joint(n).qposadr[0]) for n in DOOR_JOINTS}
+        self._kinds: dict[int, str] = {}
+        for g in range(model.ngeom):
+            name = model.geom(g).name
+            if name.startswith("wall_"):
+                self._kinds[g] = "wall"
+            elif name.startswith("frame_"):
+                self._kinds[g] = "frame"
+            elif name.startswith("door_lever"):
+                self._kinds[g] = "handle"
+            elif name.startswith("door_"):
+                self._kinds[g] = "leaf"
+
+    def set_T_world_odom(self, T_world_odom: pin.SE3) -> None:
+        """Where `odom_combined` starts (set by the backend at reset)."""
+        self._T_world_odom = T_world_odom.copy()
+
+    @property
+    def time(self) -> float:
+        return float(self._d.time)
+
+    def door(self) -> DoorTruth:
+        d = self._d
+        q = {n: float(d.qpos[a]) for n, a in self._door_qadr.items()}
+        engaged = (
+            q["door_bolt"] > -(DoorGeometry.BOLT_THROW - DoorGeometry.GAP)
+            and q["door_hinge"] < 0.02
+        )
+        return DoorTruth(self.time, q["door_hinge"], q["door_handle"], q["door_bolt"], engaged)
+
+    def base_pose(self) -> tuple[float, float, float]:
+        x, y, yaw = (float(self._d.qpos[a]) for a in self._base_qadr)
+        return x, y, wrap_angle(yaw)
+
+    def base_velocity(self) -> tuple[float, float, float]:
+        vx, vy, wz = base_velocity_in_base(self._d, self._base_qadr, self._base_dadr)
+        return float(vx), float(vy), float(wz)
+
+    def T_world_odom(self) -> pin.SE3:
+        return self._T_world_odom.copy()
+
+    def robot_contacts(self) -> tuple[Contact, ...]:
+        m, d = self._m, self._d
+        out = []
+        f6 = np.zeros(6)
+        for i in range(d.ncon):
+            c = d.contact[i]
+            g1, g2 = int(c.geom1), int(c.geom2)
+            if self._robot_geom[g2]:
+                g1, g2 = g2, g1
+            if not self._robot_geom[g1] or g2 not in self._kinds:
+                continue
+            mujoco.mj_contactForce(m, d, i, f6)
+            out.append(
+                Contact(m.geom(g1).name, m.geom(g2).name, self._kinds[g2], float(abs(f6[0])))
+            )
+        return tuple(out)
+
+    def T_world_frame(self, body: str) -> pin.SE3:
+        m, d = self._m, self._d
+        bid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, body)
+        if bid < 0:
+            raise UnknownNameError("body", body, [m.body(i).name for i in range(m.nbody)])
+        return pin.SE3(d.xmat[bid].reshape(3, 3).copy(), d.xpos[bid].copy())

@@ -10,7 +10,7 @@ CONTROLLERS = (
     "opener.py",
     "driving.py",
     "arm.py",
-    "planning.py",
+    "planning",
     "collision.py",
     "kinematics.py",
     "ik.py",
@@ -18,6 +18,9 @@ CONTROLLERS = (
 
 
 def _code(path: Path) -> str:
+    """The text of a module, or of every module of a package (a directory)."""
+    if path.is_dir():
+        return "\n".join(p.read_text() for p in sorted(path.rglob("*.py")))
     return path.read_text()
 
 

@@ -9,7 +9,6 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from dooropen import planning
 from dooropen.collision import GRIPPER_LINKS, CollisionWorld, door_obstacles
 from dooropen.door import DoorSpec
 from dooropen.exceptions import InvalidSpecError
@@ -20,6 +19,7 @@ from dooropen.planning import (
     PlanningError,
     Trajectory,
     time_parameterize,
+    validity,
 )
 
 GROUP, TOOL = "left_arm", "l_gripper_tool_frame"
@@ -211,11 +211,11 @@ def check_path(
 
 def test_the_check_order_and_its_coarse_prefix() -> None:
     for n in (1, 2, 3, 7, 8, 9, 16, 50, 101):
-        order, coarse = planning._check_order(n)
+        order, coarse = validity._check_order(n)
         assert sorted(order) == list(range(1, n + 1)) and order[0] == n
         checked = sorted({0, *order[:coarse]})
         assert 1 <= coarse <= n
-        assert max(np.diff(checked), default=n) <= planning._LAZY_SPAN
+        assert max(np.diff(checked), default=n) <= validity._LAZY_SPAN
         assert coarse == 1 or max(np.diff(sorted({0, *order[: coarse - 1]}))) > 1
 
 
@@ -225,8 +225,8 @@ def test_lazy_edges_are_checked_in_full_and_repaired(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     # OMPL's edges checked at their end state only: many collide when checked in full.
-    monkeypatch.setattr(planning, "_LAZY_SPAN", 10**6)
-    planning._check_order.cache_clear()
+    monkeypatch.setattr(validity, "_LAZY_SPAN", 10**6)
+    validity._check_order.cache_clear()
     try:
         repairs = 0
         for w, q_full, goal in narrow:
@@ -238,7 +238,7 @@ def test_lazy_edges_are_checked_in_full_and_repaired(
         assert repairs > 0
     finally:
         monkeypatch.undo()
-        planning._check_order.cache_clear()
+        validity._check_order.cache_clear()
 
 
 def test_a_failed_repair_plans_the_whole_query_again(

@@ -1,0 +1,441 @@
+"""The arm planner: joint and pose goals of one joint group, on OMPL, with lazy edge repair.
+
+:class:`ArmPlanner` plans for one joint group (an arm) with the rest of the robot fixed, in a
+:class:`~dooropen.collision.CollisionWorld`:
+
+* :meth:`~ArmPlanner.plan_to_joints` first tries the straight joint-space segment; if it is
+  valid (:class:`~dooropen.planning.validity.MotionChecker`) the two-point path is returned
+  at once (a "direct hit", reported in :attr:`ArmPlanner.last_stats`). Otherwise OMPL plans
+  (:class:`~dooropen.planning.ompl_planner.OmplSolver`, RRTConnect by default) and the path is
+  simplified (:mod:`dooropen.planning.simplify`) within its own time cap.
+* :meth:`~ArmPlanner.plan_to_pose` makes a goal region of several collision-free IK solutions
+  (an ``ob.GoalStates``; ``GoalLazySamples`` would call Python from OMPL's sampling thread),
+  tries the direct segment to each, nearest first, then plans to all of them at once.
+* :meth:`~ArmPlanner.cartesian_line` and :meth:`~ArmPlanner.cartesian_arc` come from
+  :class:`~dooropen.planning.cartesian.CartesianPaths`.
+
+**Lazy edges.** OMPL's motions are checked coarsely. The simplification's first pass then
+checks in full every edge of OMPL's path that it keeps (the coarse states come from the
+cache); an edge that collides is planned around (OMPL between its two ends, every motion
+checked in full), and if that fails the whole query is planned again in full
+(``PlanStats.n_repairs``, ``PlanStats.replanned``). Every segment of a returned path has thus
+been checked in full, at the resolution, like the direct segment and the shortcuts.
+
+**Continuous joints** (forearm and wrist roll) stay unwrapped along every path: their state-space
+bounds are the start and goal values -+ pi, IK solutions are taken within pi of the start, and
+Cartesian steps within pi of the previous step.
+
+Poses are ``pin.SE3`` in ``base_footprint``. No MuJoCo here.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from dooropen.collision import CollisionWorld, GroupChecker
+from dooropen.exceptions import InvalidSpecError
+from dooropen.kinematics import BASE_JOINTS, TOOL_FRAMES, RobotModel, solve_ik
+from dooropen.planning.cartesian import CartesianPaths
+from dooropen.planning.ompl_planner import PLANNERS, OmplSolver
+from dooropen.planning.paths import JointPath, PlanningError, PlanStats
+from dooropen.planning.simplify import simplify
+from dooropen.planning.validity import MotionChecker, Query
+
+__all__ = ["ArmPlanner"]
+
+_LOG = logging.getLogger(__name__)
+_LOG.addHandler(logging.NullHandler())
+
+_IK_TIME = 0.005  # [s] budget of each IK solve for a pose goal
+_GOAL_DISTINCT = 0.05  # [rad] IK goals closer than this (max-norm) count as one
+_MIN_LEVER = 0.05  # [m] floor of a joint's lever arm in the motion metric
+
+
+class ArmPlanner(CartesianPaths):
+    """Plans collision-free motions of one joint group, the other joints fixed.
+
+    Cheap to construct (the collision checker is cached by the world).
+
+    Args:
+        robot: The kinematic model.
+        world: The collision world (obstacles and allowances as set when a query runs).
+        group: Joint group, e.g. ``"left_arm"``.
+        planner: OMPL planner name, one of :data:`~dooropen.planning.PLANNERS`.
+        resolution: Largest displacement [m] of a box point by one joint between two checked
+            states of a motion (a joint's step times its lever arm); motions are checked with
+            a clearance of half of it (see :mod:`dooropen.planning.validity`).
+        simplify_time: Time cap of the path simplification [s] (0: none).
+
+    Raises:
+        InvalidSpecError: If an argument is invalid (the message lists valid names).
+    """
+
+    def __init__(
+        self,
+        robot: RobotModel,
+        world: CollisionWorld,
+        group: str,
+        *,
+        planner: str = "RRTConnect",
+        resolution: float = 0.02,
+        simplify_time: float = 0.02,
+    ) -> None:
+        problems = []
+        if group not in robot.groups or any(j in BASE_JOINTS for j in robot.groups[group]):
+            valid = sorted(g for g in robot.groups if g != "base")
+            problems.append(f"group {group!r} cannot be planned; valid groups: {valid}")
+        if planner not in PLANNERS:
+            problems.append(f"planner {planner!r} unknown; valid planners: {sorted(PLANNERS)}")
+        if not (math.isfinite(resolution) and resolution > 0):
+            problems.append(f"resolution must be finite and > 0 m, got {resolution!r}")
+        if not (math.isfinite(simplify_time) and simplify_time >= 0):
+            problems.append(f"simplify_time must be finite and >= 0 s, got {simplify_time!r}")
+        if world.robot is not robot:
+            problems.append("the world was built for another RobotModel")
+        if problems:
+            raise InvalidSpecError(problems)
+        self.robot = robot
+        self.world = world
+        self.group = group
+        self.planner = planner
+        self.resolution = float(resolution)
+        self.simplify_time = float(simplify_time)
+        self.names: tuple[str, ...] = tuple(robot.groups[group])
+        self.idx = robot.group_indices(group)
+        self.tool_frame = TOOL_FRAMES.get(group)
+        truth = world.group_checker(group)
+        self._clear = world.group_checker(group, clearance=self.resolution / 2)
+        lever = np.maximum(truth.lever_arms(), _MIN_LEVER)
+        self._lever = lever.tolist()
+        self._motion = MotionChecker(truth, self._clear, self.resolution, self._lever, group)
+        lo, hi = robot.limits(group)
+        self._lo, self._hi = lo, hi
+        self._continuous = robot.continuous(group)
+        self._ompl_solver = OmplSolver(
+            planner,
+            lever,
+            lo,
+            hi,
+            self._continuous,
+            self._motion.valid,
+            lambda a, b, coarse: self._motion.motion_ok(a, b, coarse=coarse),
+            self._record,
+        )
+        self.last_stats: PlanStats | None = None
+
+    @property
+    def checker(self) -> GroupChecker:
+        """The group's collision checker with the planner's clearance (see the module doc)."""
+        return self._clear
+
+    @property
+    def _q(self) -> Query:
+        """The current query's bookkeeping."""
+        return self._motion.query
+
+    def segment_valid(self, q_full: np.ndarray, a: np.ndarray, b: np.ndarray) -> bool:
+        """Return whether the straight joint-space segment a -> b of the group is valid.
+
+        Checked as the planner checks motions (``a`` and ``b`` without the clearance, the
+        states between with it, at the resolution), the other joints from ``q_full``.
+        """
+        motion = self._motion
+        motion.reset()
+        motion.begin(self._full(q_full))
+        va, vb = self._values(a, "a"), self._values(b, "b")
+        if not (motion.valid(va) and motion.valid(vb)):
+            return False
+        motion.use_clearance([va, vb])
+        return motion.motion_ok(va, vb)
+
+    # -- helpers ------------------------------------------------------------------------------
+    def _full(self, q_full: np.ndarray) -> np.ndarray:
+        x = np.array(q_full, dtype=float)
+        if x.shape != (self.robot.nv,) or not np.all(np.isfinite(x)):
+            raise InvalidSpecError([f"q_full must be a finite vector of shape ({self.robot.nv},)"])
+        return x
+
+    def _values(self, values: np.ndarray, what: str) -> np.ndarray:
+        v = np.array(values, dtype=float).reshape(-1)
+        if v.shape != (len(self.names),) or not np.all(np.isfinite(v)):
+            raise InvalidSpecError([f"{what} must be {len(self.names)} finite joint values"])
+        return v
+
+    def _record(self, exc: BaseException) -> None:
+        """Remember the first exception raised in an OMPL callback (as text, no traceback)."""
+        if self._q.error is None:
+            self._q.error = f"{type(exc).__name__}: {exc}"
+            _LOG.error("collision check raised %s", self._q.error)
+
+    def _require_valid(self, values: np.ndarray, status: str, what: str) -> None:
+        if not self._motion.valid(values):
+            raise PlanningError(
+                status,
+                f"the {what} of {self.group} is in collision",
+                collisions=self._motion.checker.collisions(values),
+                elapsed_s=time.perf_counter() - self._q.t0,
+            )
+
+    def _in_limits(self, values: np.ndarray) -> bool:
+        return bool(np.all(values >= self._lo - 1e-9) and np.all(values <= self._hi + 1e-9))
+
+    def _stats(self, method: str, status: str, n_waypoints: int, **kw: Any) -> None:
+        self.last_stats = PlanStats(
+            method=method,
+            status=status,
+            total_s=time.perf_counter() - self._q.t0,
+            n_checks=self._q.n_checks,
+            n_waypoints=n_waypoints,
+            clearance=self._q.clearance,
+            n_repairs=self._q.n_repairs,
+            replanned=self._q.n_replans > 0,
+            **kw,
+        )
+
+    def _path(self, rows: Sequence[np.ndarray] | Sequence[list[float]]) -> JointPath:
+        return JointPath(self.names, np.array(rows, dtype=float))
+
+    # -- joint and pose goals --------------------------------------------------------------------
+    def plan_to_joints(
+        self, q_full: np.ndarray, goal: np.ndarray, *, time_limit: float = 1.0
+    ) -> JointPath:
+        """Plan from the current configuration to joint values of the group.
+
+        Args:
+            q_full: The whole robot's current joint-space vector (the other joints stay fixed).
+            goal: The group's goal values [rad] / [m], in group order (continuous joints taken
+                literally: the path turns them by ``goal - start``).
+            time_limit: Wall-time budget [s].
+
+        Returns:
+            The path from the start (first row, exactly the current values) to the goal (last
+            row, exactly ``goal``).
+
+        Raises:
+            PlanningError: ``INVALID_START`` or ``INVALID_GOAL`` (in collision or outside the
+                limits, with the colliding pairs), or OMPL's status if it found no exact
+                solution in time.
+        """
+        motion = self._motion
+        motion.reset()
+        x = self._full(q_full)
+        g = self._values(goal, "goal")
+        start = x[self.idx]
+        motion.begin(x)
+        self._require_valid(start, "INVALID_START", "start")
+        if not self._in_limits(g):
+            raise PlanningError(
+                "INVALID_GOAL",
+                f"goal {np.round(g, 4).tolist()} is outside the joint limits of {self.group}",
+            )
+        self._require_valid(g, "INVALID_GOAL", "goal")
+        motion.use_clearance([start, g])
+        if float(np.abs(g - start).max()) < 1e-9:
+            self._stats("trivial", "EXACT_SOLUTION", 2)
+            return self._path([start, g])
+        if motion.motion_ok(start, g):
+            self._stats("direct", "EXACT_SOLUTION", 2)
+            return self._path([start, g])
+        return self._ompl(start, [g], time_limit - (time.perf_counter() - self._q.t0), 0.0)
+
+    def plan_to_pose(
+        self,
+        q_full: np.ndarray,
+        T_base_target: pin.SE3,
+        *,
+        frame: str | None = None,
+        time_limit: float = 1.0,
+        n_goals: int = 4,
+        rng: np.random.Generator | int | None = None,
+    ) -> JointPath:
+        """Plan to put a frame at a pose: a goal region of collision-free IK solutions.
+
+        The first IK solve starts from the current values, the others from random ones; the
+        solutions (continuous joints within pi of the start) that are distinct, within the
+        limits and collision-free make the goal region.
+
+        Args:
+            q_full: The whole robot's current joint-space vector.
+            T_base_target: Target pose of ``frame`` in ``base_footprint``.
+            frame: Frame to place (default: the group's tool frame).
+            time_limit: Wall-time budget [s], IK included.
+            n_goals: Number of IK goals wanted (the search stops at this many).
+            rng: Seeds of the random IK starts (a Generator or a seed; default seed 0).
+
+        Raises:
+            PlanningError: ``INVALID_START``; ``INVALID_GOAL`` if no collision-free IK
+                solution was found (with the colliding pairs of the best one); or OMPL's status.
+        """
+        motion = self._motion
+        motion.reset()
+        x = self._full(q_full)
+        if frame is None:
+            if self.tool_frame is None:
+                raise InvalidSpecError([f"group {self.group!r} has no tool frame; pass frame"])
+            frame = self.tool_frame
+        if n_goals < 1:
+            raise InvalidSpecError([f"n_goals must be >= 1, got {n_goals!r}"])
+        start = x[self.idx]
+        motion.begin(x)
+        self._require_valid(start, "INVALID_START", "start")
+        gen = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng or 0)
+        goals, colliding = self._ik_goals(x, start, T_base_target, frame, n_goals, gen, time_limit)
+        ik_s = time.perf_counter() - self._q.t0
+        if not goals:
+            msg = f"no collision-free IK solution for {frame} of {self.group}"
+            if colliding is None:
+                msg = f"no IK solution for {frame} of {self.group} within the limits"
+            raise PlanningError(
+                "INVALID_GOAL",
+                msg,
+                collisions=[] if colliding is None else motion.checker.collisions(colliding),
+                elapsed_s=ik_s,
+            )
+        goals.sort(key=lambda g: float(np.abs(g - start).max()))
+        clear = [g for g in goals if self._clear.is_valid(g)]
+        if clear and self._clear.is_valid(start):
+            goals = clear
+        motion.use_clearance([start, *goals])
+        for g in goals:
+            if motion.motion_ok(start, g):
+                self._stats("direct", "EXACT_SOLUTION", 2, ik_s=ik_s, n_goals=len(goals))
+                return self._path([start, g])
+        remaining = time_limit - (time.perf_counter() - self._q.t0)
+        return self._ompl(start, goals, remaining, ik_s)
+
+    def _ik_goals(
+        self,
+        x: np.ndarray,
+        start: np.ndarray,
+        T_target: pin.SE3,
+        frame: str,
+        n_goals: int,
+        rng: np.random.Generator,
+        time_limit: float,
+    ) -> tuple[list[np.ndarray], np.ndarray | None]:
+        """Return (distinct valid IK goals, a colliding solution or None)."""
+        goals: list[np.ndarray] = []
+        colliding: np.ndarray | None = None
+        deadline = self._q.t0 + 0.5 * time_limit
+        for attempt in range(3 * n_goals):
+            remaining = deadline - time.perf_counter()
+            if len(goals) >= n_goals or (remaining <= 0 and attempt > 0):
+                break
+            seed = start if attempt == 0 else self.robot.random_configuration(self.group, rng)
+            res = solve_ik(
+                self.robot,
+                self.group,
+                frame,
+                T_target,
+                self.robot.with_group(x, self.group, seed),
+                rng=rng,
+                time_limit_s=max(min(_IK_TIME, remaining), 1e-3),
+                raise_on_failure=False,
+            )
+            if not res.success:
+                continue
+            g = np.array(res.q)
+            cont = self._continuous
+            g[cont] = start[cont] + (
+                np.remainder(g[cont] - start[cont] + math.pi, 2 * math.pi) - math.pi
+            )
+            if not self._in_limits(g):
+                continue
+            if any(float(np.abs(g - h).max()) < _GOAL_DISTINCT for h in goals):
+                continue
+            if self._motion.valid(g):
+                goals.append(g)
+            elif colliding is None:
+                colliding = g
+        return goals, colliding
+
+    def _ompl(
+        self, start: np.ndarray, goals: list[np.ndarray], time_limit: float, ik_s: float
+    ) -> JointPath:
+        """Plan with OMPL from ``start`` to any of ``goals``, then simplify the path.
+
+        Lazily: most edges of OMPL's trees end up off the path, so OMPL's motions are checked
+        coarsely; the simplification's first pass then checks in full the edges of OMPL's path
+        that it keeps (the states already checked are cached). An edge that collides is
+        planned again (OMPL, every motion checked in full); if that fails too, so is the whole
+        query.
+        """
+        t_solve = time.perf_counter()
+        deadline = t_solve + time_limit
+        name, text, rows = self._solve(start, goals, max(time_limit, 1e-4), lazy=True)
+        solve_s = time.perf_counter() - t_solve
+        path = None
+        t_simp = time.perf_counter()
+        if rows is not None and self._q.error is None:
+            path = self._simplify(rows, t_simp + self.simplify_time, deadline)
+            if path is None and self._q.error is None:
+                self._q.n_replans += 1
+                _LOG.debug("%s: a lazy OMPL path collides; planning again in full", self.group)
+                t_solve = time.perf_counter()
+                name, text, rows = self._solve(
+                    start, goals, max(deadline - t_solve, 1e-4), lazy=False
+                )
+                solve_s += time.perf_counter() - t_solve
+                t_simp = time.perf_counter()
+                if rows is not None:
+                    path = self._simplify(rows, t_simp + self.simplify_time, None)
+        simplify_s = time.perf_counter() - t_simp
+        if self._q.error is not None:
+            raise PlanningError("CRASH", f"a collision check raised {self._q.error}")
+        if path is None:
+            self._stats(self.planner, name, 0, ik_s=ik_s, solve_s=solve_s, n_goals=len(goals))
+            raise PlanningError(
+                name,
+                f"{self.planner} found no path for {self.group} in {solve_s:.3f} s ({text})",
+                elapsed_s=time.perf_counter() - self._q.t0,
+            )
+        self._stats(
+            self.planner,
+            name,
+            len(path),
+            ik_s=ik_s,
+            solve_s=solve_s,
+            simplify_s=simplify_s,
+            n_goals=len(goals),
+        )
+        return self._path(path)
+
+    def _repair(self, a: list[float], b: list[float], deadline: float) -> list[list[float]] | None:
+        """Check a lazy OMPL edge in full; return it, or a path around it, or None."""
+        if self._motion.motion_ok(a, b):
+            return [a, b]
+        self._q.n_repairs += 1
+        t = time.perf_counter()
+        _, _, rows = self._solve(np.array(a), [np.array(b)], max(deadline - t, 1e-4), lazy=False)
+        return rows
+
+    def _solve(
+        self, start: np.ndarray, goals: list[np.ndarray], time_limit: float, lazy: bool
+    ) -> tuple[str, str, list[list[float]] | None]:
+        """Run OMPL (see :meth:`~dooropen.planning.ompl_planner.OmplSolver.solve`)."""
+        return self._ompl_solver.solve(start, goals, time_limit, lazy)
+
+    def _simplify(
+        self, rows: list[list[float]], deadline: float, lazy_until: float | None
+    ) -> list[list[float]] | None:
+        """Shorten a path within a deadline (:func:`~dooropen.planning.simplify.simplify`).
+
+        With ``lazy_until`` (a time), ``rows`` is a lazy OMPL path: the first pass checks in
+        full every edge of it that it keeps, whatever the deadline, and plans around one that
+        collides (until ``lazy_until``); None if that fails.
+        """
+        repair = None
+        if lazy_until is not None:
+            until = lazy_until
+
+            def repair(a: list[float], b: list[float]) -> list[list[float]] | None:
+                return self._repair(a, b, until)
+
+        return simplify(rows, self._motion.motion_ok, self._lever, deadline, repair)

@@ -2,14 +2,10 @@
 
 This is the public face of the project. It builds the MuJoCo world, lets the detector publish
 the door frames, runs the `DoorOpener`, and measures the outcome from the simulation's ground
-truth (never from what the machine believes):
-
-* the base is at least 0.5 m past the doorway plane, inside the doorway corridor;
-* the latch was released by the handle (the handle went past its unlatch angle and the bolt
-  cleared the strike);
-* no robot contact with the wall or the door frame exceeded 50 N at any physics step.
-
-`status` is SUCCESS only if the machine said SUCCESS *and* all three hold.
+truth (never from what the machine believes) with the strict judge of `dooropen.evaluation`:
+base past the doorway inside its corridor, the bolt out of the strike before the door moved,
+no robot body pushing the wall or frame above 50 N. `status` is SUCCESS only if the machine
+said SUCCESS *and* the judge confirms it.
 """
 
 from __future__ import annotations
@@ -19,11 +15,11 @@ import math
 import time
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
 
 from dooropen.backend import MuJoCoBackend, OdometryNoise
 from dooropen.detector import DetectorNoise, DoorDetector
 from dooropen.door import DoorSpec
+from dooropen.evaluation import MAX_FRAME_CONTACT_N, PAST_DOORWAY_M, Evaluator, TruthGuard
 from dooropen.exceptions import InvalidSpecError
 from dooropen.frames import FrameTree
 from dooropen.messages import DoorDescription, Progress, ProgressStatus
@@ -33,57 +29,6 @@ from dooropen.results import EpisodeResult, Trace
 __all__ = ["MAX_FRAME_CONTACT_N", "PAST_DOORWAY_M", "EpisodeResult", "Trace", "open_door"]
 
 log = logging.getLogger(__name__)
-
-PAST_DOORWAY_M = 0.5
-MAX_FRAME_CONTACT_N = 50.0
-
-
-class _Monitor:
-    """Evaluation-side hook: reads the ground truth after every physics step."""
-
-    def __init__(self, sim: MuJoCoBackend, door: DoorSpec, trace_every: int) -> None:
-        self.sim, self.door = sim, door
-        self.trace = Trace()
-        self.every = trace_every
-        self.n = 0
-        self.max_frame = 0.0
-        self.max_door = 0.0
-        self.max_handle = 0.0
-        self.max_speed = 0.0
-        self.max_yaw_rate = 0.0
-        self.released = False
-        self.t_past: float | None = None
-        self.t_optimal: float | None = None
-
-    def __call__(self, sim: Any) -> None:
-        gt = self.sim.ground_truth
-        for c in gt.robot_contacts():
-            if c.kind in ("wall", "frame"):
-                self.max_frame = max(self.max_frame, c.force)
-        d = gt.door()
-        self.max_door = max(self.max_door, d.hinge_angle)
-        self.max_handle = max(self.max_handle, d.handle_angle)
-        if (
-            not d.latch_engaged
-            and d.handle_angle >= 0.9 * self.door.unlatch_angle
-            and d.hinge_angle > 0.02
-        ):
-            self.released = True
-        v = gt.base_velocity()
-        self.max_speed = max(self.max_speed, math.hypot(v[0], v[1]))
-        self.max_yaw_rate = max(self.max_yaw_rate, abs(v[2]))
-        x, y, yaw = gt.base_pose()
-        if self.t_past is None and x >= PAST_DOORWAY_M and abs(y) < self.door.width / 2:
-            self.t_past = self.sim.time
-        if self.n % self.every == 0:
-            tr = self.trace
-            tr.t.append(self.sim.time)
-            tr.base.append((x, y, yaw))
-            tr.speed.append(math.hypot(v[0], v[1]))
-            tr.yaw_rate.append(v[2])
-            tr.door.append(d.hinge_angle)
-            tr.handle.append(d.handle_angle)
-        self.n += 1
 
 
 def open_door(
@@ -149,8 +94,10 @@ def open_door(
     desc = detector.detect(tree)
     if description is not None:
         desc = description
-    monitor = _Monitor(sim, door, trace_every=10)
+    monitor = Evaluator(door, trace_every=10)  # the judge: reads the ground truth each step
     sim.add_step_hook(after=monitor)
+    guard = TruthGuard()  # while the machine runs, only the judge and perception read it
+    sim.guard_ground_truth(guard.view)
     recorder = None
     if video is not None:
         from dooropen.recording import VideoRecorder
@@ -166,25 +113,16 @@ def open_door(
             on_state(state, t)
 
     opener = DoorOpener(sim, tree, cfg, on_progress=on_progress, on_state=state_cb)
-    out = opener.run(desc)
+    with guard.armed():
+        out = opener.run(desc)
     if recorder is not None:
         recorder.close()
     wall = time.perf_counter() - wall0
-    x, y, _ = sim.ground_truth.base_pose()
-    inside = abs(y) < door.width / 2
-    reasons = []
     machine = out.status.value
+    verdict = monitor.verdict(out.status is ProgressStatus.SUCCESS, sim.ground_truth.base_pose())
     if out.status is ProgressStatus.SUCCESS:
-        if x < PAST_DOORWAY_M:
-            reasons.append(f"base only {x:.2f} m past the doorway (needs {PAST_DOORWAY_M})")
-        if not inside:
-            reasons.append(f"base outside the doorway corridor (y = {y:.2f} m)")
-        if not monitor.released:
-            reasons.append("the latch was not released by the handle")
-        if monitor.max_frame > MAX_FRAME_CONTACT_N:
-            reasons.append(f"robot hit the wall/frame with {monitor.max_frame:.0f} N")
-        status = "SUCCESS" if not reasons else "FAILURE"
-        reason = "ground truth: " + "; ".join(reasons) if reasons else ""
+        status = "SUCCESS" if verdict.success else "FAILURE"
+        reason = "" if verdict.success else "ground truth: " + "; ".join(verdict.reasons)
     else:
         status, reason = machine, out.reason
         if out.failed_state:
@@ -199,12 +137,12 @@ def open_door(
         time_from_optimal_s=(
             monitor.t_past - t_opt if monitor.t_past is not None and t_opt is not None else None
         ),
-        base_past_doorway_m=x,
-        inside_corridor=inside,
+        base_past_doorway_m=verdict.base_past_doorway_m,
+        inside_corridor=verdict.inside_corridor,
         door_angle_max_rad=monitor.max_door,
         handle_angle_max_rad=monitor.max_handle,
-        latch_released=monitor.released,
-        max_frame_contact_N=monitor.max_frame,
+        latch_released=verdict.latch_released,
+        max_frame_contact_N=verdict.max_frame_contact_N,
         max_base_speed_mps=monitor.max_speed,
         max_base_yaw_rate_radps=monitor.max_yaw_rate,
         states=tuple(

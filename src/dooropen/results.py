@@ -43,8 +43,8 @@ class EpisodeResult:
         inside_corridor: The final base position is within the doorway's width.
         door_angle_max_rad: Largest door angle [rad].
         handle_angle_max_rad: Largest handle angle [rad].
-        latch_released: The bolt cleared the strike while the handle was past its unlatch angle.
-        max_frame_contact_N: Largest robot↔wall/frame contact force at any step [N].
+        latch_released: The bolt cleared the strike (its true position) before the door moved.
+        max_frame_contact_N: Largest per-body, per-step sum of robot↔wall/frame forces [N].
         max_base_speed_mps: Largest true planar base speed [m/s].
         max_base_yaw_rate_radps: Largest true yaw rate [rad/s].
         states: Each state with its start and end [s].

@@ -196,12 +196,14 @@ class Contact:
         env_geom: Name of the environment's geom.
         kind: `wall`, `frame`, `leaf` or `handle`.
         force: Normal force [N].
+        robot_body: Name of the robot's body that holds the geom.
     """
 
     robot_geom: str
     env_geom: str
     kind: str
     force: float
+    robot_body: str = ""
 
 
 class GroundTruth(abc.ABC):
@@ -245,6 +247,7 @@ class Backend(abc.ABC):
         self._hooks = _Hooks()
         self.commands_sent = 0  # every robot command counts (used to prove "no motion")
         self._owner: str | None = None
+        self._truth_view: Callable[[GroundTruth], GroundTruth] | None = None
 
     # -- exclusive control -----------------------------------------------------------------
     def claim(self, owner: str) -> None:
@@ -266,6 +269,13 @@ class Backend(abc.ABC):
     def owner(self) -> str | None:
         """Who holds exclusive control, if anyone."""
         return self._owner
+
+    def guard_ground_truth(self, view: Callable[[GroundTruth], GroundTruth] | None) -> None:
+        """Hand out the ground truth through `view` (the evaluation's guard), None to stop."""
+        self._truth_view = view
+
+    def _guarded(self, truth: GroundTruth) -> GroundTruth:
+        return truth if self._truth_view is None else self._truth_view(truth)
 
     # -- lifecycle ------------------------------------------------------------------------
     @abc.abstractmethod

@@ -198,7 +198,7 @@ class MuJoCoBackend(Backend):
     # -- evaluation and pictures -----------------------------------------------------------
     @property
     def ground_truth(self) -> GroundTruth:
-        return self._truth
+        return self._guarded(self._truth)
 
     @property
     def cameras(self) -> tuple[str, ...]:

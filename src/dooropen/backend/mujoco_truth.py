@@ -117,7 +117,13 @@ class MuJoCoTruth(GroundTruth):
                 continue
             mujoco.mj_contactForce(m, d, i, f6)
             out.append(
-                Contact(m.geom(g1).name, m.geom(g2).name, self._kinds[g2], float(abs(f6[0])))
+                Contact(
+                    m.geom(g1).name,
+                    m.geom(g2).name,
+                    self._kinds[g2],
+                    float(abs(f6[0])),
+                    m.body(m.geom_bodyid[g1]).name,
+                )
             )
         return tuple(out)
 

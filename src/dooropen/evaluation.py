@@ -1,0 +1,276 @@
+"""The judge of an episode: the strict success test, on the simulation's ground truth only.
+
+`Evaluator` is a step hook: after every physics step it reads the backend's ground-truth side
+(never what the machine believes) and keeps what the verdict needs. An episode is a SUCCESS
+only if the machine said SUCCESS *and* all of these hold:
+
+* the base ends at least `PAST_DOORWAY_M` past the doorway plane, inside the doorway corridor
+  (|y| below half the clear width);
+* the latch was released by the handle: the bolt's true position cleared the strike
+  (`bolt <= -(BOLT_THROW - GAP)`, read from the bolt's joint, not inferred from the handle)
+  while the door was still closed, i.e. *before* the door moved;
+* no robot body pushed the wall or the door frame with more than `MAX_FRAME_CONTACT_N`: the
+  contact forces are summed per robot body at every physics step (many small contacts of one
+  link count as what they are, one push).
+
+`TruthGuard` makes the ground truth unreadable while the machine runs, except for this module,
+simulated perception (the detector) and the backend itself: any other read raises
+`GroundTruthAccessError` (a bug, not a failure of the episode).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass
+
+import pinocchio as pin
+
+from dooropen.backend.base import Backend, Contact, DoorTruth, GroundTruth
+from dooropen.door import DoorGeometry, DoorSpec
+from dooropen.results import Trace
+
+__all__ = [
+    "BOLT_CLEAR_M",
+    "DOOR_MOVED_RAD",
+    "MAX_FRAME_CONTACT_N",
+    "PAST_DOORWAY_M",
+    "Evaluator",
+    "GroundTruthAccessError",
+    "GuardedTruth",
+    "TruthGuard",
+    "Verdict",
+]
+
+log = logging.getLogger(__name__)
+
+PAST_DOORWAY_M = 0.5
+MAX_FRAME_CONTACT_N = 50.0
+#: The door counts as moved once its hinge is this far open [rad] (about 1.7 cm at the latch
+#: edge of a 0.9 m leaf: more than the 1.5 mm play of the bolt in the strike allows).
+DOOR_MOVED_RAD = 0.02
+#: The bolt clears the strike when it is retracted by its overlap with the strike [m].
+BOLT_CLEAR_M = -(DoorGeometry.BOLT_THROW - DoorGeometry.GAP)
+#: The environment's parts that must not be pushed hard.
+FRAME_KINDS = ("wall", "frame")
+
+
+class GroundTruthAccessError(RuntimeError):
+    """The ground truth was read from outside the evaluator while the machine ran (a bug)."""
+
+
+class TruthGuard:
+    """While armed, only the allowed modules may read a backend's ground truth.
+
+    Install it with `backend.guard_ground_truth(guard.view)`; arm it around the machine's run
+    with `with guard.armed(): ...`. The caller of each ground-truth method is identified by its
+    module name.
+
+    Args:
+        allowed: Module-name prefixes that may read (default: this module, the detector, which
+            is simulated perception, and the backend itself).
+    """
+
+    ALLOWED = ("dooropen.evaluation", "dooropen.detector", "dooropen.backend")
+
+    def __init__(self, allowed: tuple[str, ...] = ALLOWED) -> None:
+        self.allowed = allowed
+        self.is_armed = False
+        self.refused = 0
+        self._views: dict[int, GuardedTruth] = {}
+
+    @contextmanager
+    def armed(self) -> Iterator[TruthGuard]:
+        """Arm the guard for the duration of the block."""
+        before = self.is_armed
+        self.is_armed = True
+        try:
+            yield self
+        finally:
+            self.is_armed = before
+
+    def view(self, truth: GroundTruth) -> GroundTruth:
+        """The guarded view of `truth` (what the backend hands out)."""
+        v = self._views.get(id(truth))
+        if v is None or v.inner is not truth:
+            v = self._views[id(truth)] = GuardedTruth(truth, self)
+        return v
+
+    def check(self, what: str, depth: int = 2) -> None:
+        """Raise if armed and the caller `depth` frames up is not an allowed module."""
+        if not self.is_armed:
+            return
+        caller = sys._getframe(depth).f_globals.get("__name__", "?")
+        if not caller.startswith(self.allowed):
+            self.refused += 1
+            raise GroundTruthAccessError(
+                f"{caller} read the ground truth ({what}) while the machine runs; only "
+                f"{', '.join(self.allowed)} may (controllers use the robot side)"
+            )
+
+
+class GuardedTruth(GroundTruth):
+    """A `GroundTruth` whose every read is checked by a `TruthGuard`."""
+
+    def __init__(self, inner: GroundTruth, guard: TruthGuard) -> None:
+        self.inner, self._guard = inner, guard
+
+    def door(self) -> DoorTruth:
+        self._guard.check("door")
+        return self.inner.door()
+
+    def base_pose(self) -> tuple[float, float, float]:
+        self._guard.check("base_pose")
+        return self.inner.base_pose()
+
+    def base_velocity(self) -> tuple[float, float, float]:
+        self._guard.check("base_velocity")
+        return self.inner.base_velocity()
+
+    def T_world_odom(self) -> pin.SE3:
+        self._guard.check("T_world_odom")
+        return self.inner.T_world_odom()
+
+    def robot_contacts(self) -> tuple[Contact, ...]:
+        self._guard.check("robot_contacts")
+        return self.inner.robot_contacts()
+
+    def T_world_frame(self, body: str) -> pin.SE3:
+        self._guard.check("T_world_frame")
+        return self.inner.T_world_frame(body)
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """The strict evaluation of an episode.
+
+    Attributes:
+        success: The machine said SUCCESS and the ground truth confirms it.
+        reasons: Why the ground truth refuses a claimed SUCCESS (empty otherwise).
+        base_past_doorway_m: Final distance of base_footprint past the doorway plane [m].
+        inside_corridor: The final base position is within the doorway's width.
+        latch_released: The bolt cleared the strike while the door was closed.
+        t_bolt_cleared: First time the bolt cleared the strike with the door closed [s].
+        t_door_moved: First time the door was open more than `DOOR_MOVED_RAD` [s].
+        max_frame_contact_N: Largest per-body, per-step sum of robot↔wall/frame forces [N].
+        max_frame_contact_body: The robot body of that largest sum ("" if none).
+    """
+
+    success: bool
+    reasons: tuple[str, ...]
+    base_past_doorway_m: float
+    inside_corridor: bool
+    latch_released: bool
+    t_bolt_cleared: float | None
+    t_door_moved: float | None
+    max_frame_contact_N: float
+    max_frame_contact_body: str
+
+
+class Evaluator:
+    """Step hook that reads the ground truth after every physics step and judges the episode.
+
+    Args:
+        door: The door the scene was built from.
+        trace_every: Sample the plot trace every this many steps.
+    """
+
+    def __init__(self, door: DoorSpec, trace_every: int = 10) -> None:
+        self.door = door
+        self.trace = Trace()
+        self.every = max(1, int(trace_every))
+        self.n = 0
+        self.max_frame = 0.0
+        self.max_frame_body = ""
+        self.max_door = 0.0
+        self.max_handle = 0.0
+        self.max_speed = 0.0
+        self.max_yaw_rate = 0.0
+        self.t_bolt_cleared: float | None = None
+        self.t_door_moved: float | None = None
+        self.t_past: float | None = None
+        self.pose: tuple[float, float, float] | None = None
+
+    def __call__(self, backend: Backend) -> None:
+        self.observe(backend.ground_truth, backend.time)
+
+    def observe(self, gt: GroundTruth, t: float) -> None:
+        """Take one physics step's ground truth at simulation time `t` [s]."""
+        per_body: dict[str, float] = {}
+        for c in gt.robot_contacts():
+            if c.kind in FRAME_KINDS:
+                key = c.robot_body or c.robot_geom
+                per_body[key] = per_body.get(key, 0.0) + c.force
+        for body, f in per_body.items():
+            if f > self.max_frame:
+                self.max_frame, self.max_frame_body = f, body
+        d = gt.door()
+        self.max_door = max(self.max_door, d.hinge_angle)
+        self.max_handle = max(self.max_handle, d.handle_angle)
+        if self.t_door_moved is None and d.hinge_angle > DOOR_MOVED_RAD:
+            self.t_door_moved = t
+        if self.t_bolt_cleared is None and self.t_door_moved is None and d.bolt <= BOLT_CLEAR_M:
+            self.t_bolt_cleared = t
+        v = gt.base_velocity()
+        self.max_speed = max(self.max_speed, math.hypot(v[0], v[1]))
+        self.max_yaw_rate = max(self.max_yaw_rate, abs(v[2]))
+        x, y, yaw = self.pose = gt.base_pose()
+        if self.t_past is None and x >= PAST_DOORWAY_M and abs(y) < self.door.width / 2:
+            self.t_past = t
+        if self.n % self.every == 0:
+            tr = self.trace
+            tr.t.append(t)
+            tr.base.append((x, y, yaw))
+            tr.speed.append(math.hypot(v[0], v[1]))
+            tr.yaw_rate.append(v[2])
+            tr.door.append(d.hinge_angle)
+            tr.handle.append(d.handle_angle)
+        self.n += 1
+
+    @property
+    def latch_released(self) -> bool:
+        """The bolt cleared the strike before the door moved."""
+        return self.t_bolt_cleared is not None
+
+    def verdict(self, machine_success: bool, final_pose: tuple[float, float, float]) -> Verdict:
+        """Judge the episode.
+
+        Args:
+            machine_success: The machine reported SUCCESS.
+            final_pose: True final (x, y, yaw) of the base in the doorway frame.
+        """
+        x, y, _ = final_pose
+        inside = abs(y) < self.door.width / 2
+        reasons = []
+        if machine_success:
+            if x < PAST_DOORWAY_M:
+                reasons.append(f"base only {x:.2f} m past the doorway (needs {PAST_DOORWAY_M})")
+            if not inside:
+                reasons.append(f"base outside the doorway corridor (y = {y:.2f} m)")
+            if not self.latch_released:
+                reasons.append(
+                    "the latch was not released by the handle (the bolt never cleared the "
+                    "strike with the door closed)"
+                    if self.t_door_moved is None
+                    else f"the door moved at {self.t_door_moved:.2f} s with the bolt still in "
+                    "the strike (forced, not unlatched)"
+                )
+            if self.max_frame > MAX_FRAME_CONTACT_N:
+                reasons.append(
+                    f"robot hit the wall/frame with {self.max_frame:.0f} N "
+                    f"({self.max_frame_body}; limit {MAX_FRAME_CONTACT_N:.0f} N)"
+                )
+        return Verdict(
+            success=machine_success and not reasons,
+            reasons=tuple(reasons),
+            base_past_doorway_m=x,
+            inside_corridor=inside,
+            latch_released=self.latch_released,
+            t_bolt_cleared=self.t_bolt_cleared,
+            t_door_moved=self.t_door_moved,
+            max_frame_contact_N=self.max_frame,
+            max_frame_contact_body=self.max_frame_body,
+        )

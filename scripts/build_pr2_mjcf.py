@@ -283,6 +283,37 @@ def wrist_sensors(spec: mujoco.MjSpec) -> None:
         )
 
 
+#: Margin of a fingertip's touch zone around its pad box [m] (contact points lie on the face).
+TOUCH_MARGIN = 0.003
+
+
+def fingertip_sensors(spec: mujoco.MjSpec) -> None:
+    """Step 6b: a touch sensor over each fingertip pad (the PR2's fingertip pressure arrays).
+
+    The sensing zone is a box site over the pad's collision box, `TOUCH_MARGIN` larger on every
+    side; MuJoCo sums the normal forces of the pad's contacts whose point lies inside it.
+    """
+    for side in "lr":
+        for f in "lr":
+            name = f"{side}_gripper_{f}_finger_tip"
+            geom = spec.geom(f"{name}_link_collision")
+            body = spec.body(f"{name}_link")
+            body.add_site(
+                name=f"{name}_pad",
+                type=mujoco.mjtGeom.mjGEOM_BOX,
+                pos=list(geom.pos),
+                quat=list(geom.quat),
+                size=[float(v) + TOUCH_MARGIN for v in geom.size],
+                group=4,
+            )
+            spec.add_sensor(
+                name=f"{name}_touch",
+                type=mujoco.mjtSensor.mjSENS_TOUCH,
+                objtype=mujoco.mjtObj.mjOBJ_SITE,
+                objname=f"{name}_pad",
+            )
+
+
 def gravity_compensation(spec: mujoco.MjSpec) -> None:
     """Step 7: gravcomp on every robot body (the real arms are spring counterbalanced)."""
     for b in spec.bodies:
@@ -369,6 +400,7 @@ def build(out: Path) -> Path:
     planar_base(spec)
     actuators(spec)
     wrist_sensors(spec)
+    fingertip_sensors(spec)
     gravity_compensation(spec)
     spec.option.timestep = 0.002
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST

@@ -232,6 +232,7 @@
                                   <joint name="r_gripper_l_finger_tip_joint" range="0 0.548" actuatorfrcrange="-1000 1000" armature="0.001" damping="0.01" axis="0 0 -1"/>
                                   <geom name="r_gripper_l_finger_tip_link_urdf0" quat="1 0 0 0" type="mesh" contype="0" conaffinity="0" group="2" rgba="0 0.8 0 1" density="0" mesh="l_finger_tip"/>
                                   <geom name="r_gripper_l_finger_tip_link_collision" size="0.0177555 0.006 0.0112188" pos="0.0132516 -0.00982123 2.05114e-05" type="box" contype="2" group="3" priority="1" solref="0.004" solimp="0.95 0.99" rgba="0.9 0.4 0.2 0.5"/>
+                                  <site name="r_gripper_l_finger_tip_pad" size="0.0207555 0.009 0.0142188" pos="0.0132516 -0.00982123 2.05114e-05" type="box" group="4"/>
                                 </body>
                               </body>
                               <body name="r_gripper_r_finger_link" pos="0.07691 -0.01 0" gravcomp="1">
@@ -244,6 +245,7 @@
                                   <joint name="r_gripper_r_finger_tip_joint" range="0 0.548" actuatorfrcrange="-1000 1000" armature="0.001" damping="0.01"/>
                                   <geom name="r_gripper_r_finger_tip_link_urdf0" quat="0 1 0 0" type="mesh" contype="0" conaffinity="0" group="2" rgba="0 0.8 0 1" density="0" mesh="l_finger_tip"/>
                                   <geom name="r_gripper_r_finger_tip_link_collision" size="0.0177555 0.006 0.0112188" pos="0.0132516 0.00982123 -2.05114e-05" type="box" contype="2" group="3" priority="1" solref="0.004" solimp="0.95 0.99" rgba="0.9 0.4 0.2 0.5"/>
+                                  <site name="r_gripper_r_finger_tip_pad" size="0.0207555 0.009 0.0142188" pos="0.0132516 0.00982123 -2.05114e-05" type="box" group="4"/>
                                   <body name="r_gripper_l_finger_tip_frame" gravcomp="1"/>
                                 </body>
                               </body>
@@ -331,6 +333,7 @@
                                   <joint name="l_gripper_l_finger_tip_joint" range="0 0.548" actuatorfrcrange="-1000 1000" armature="0.001" damping="0.01" axis="0 0 -1"/>
                                   <geom name="l_gripper_l_finger_tip_link_urdf0" quat="1 0 0 0" type="mesh" contype="0" conaffinity="0" group="2" rgba="0 0.8 0 1" density="0" mesh="l_finger_tip"/>
                                   <geom name="l_gripper_l_finger_tip_link_collision" size="0.0177555 0.006 0.0112188" pos="0.0132516 -0.00982123 2.05114e-05" type="box" contype="2" group="3" priority="1" solref="0.004" solimp="0.95 0.99" rgba="0.9 0.4 0.2 0.5"/>
+                                  <site name="l_gripper_l_finger_tip_pad" size="0.0207555 0.009 0.0142188" pos="0.0132516 -0.00982123 2.05114e-05" type="box" group="4"/>
                                 </body>
                               </body>
                               <body name="l_gripper_r_finger_link" pos="0.07691 -0.01 0" gravcomp="1">
@@ -343,6 +346,7 @@
                                   <joint name="l_gripper_r_finger_tip_joint" range="0 0.548" actuatorfrcrange="-1000 1000" armature="0.001" damping="0.01"/>
                                   <geom name="l_gripper_r_finger_tip_link_urdf0" quat="0 1 0 0" type="mesh" contype="0" conaffinity="0" group="2" rgba="0 0.8 0 1" density="0" mesh="l_finger_tip"/>
                                   <geom name="l_gripper_r_finger_tip_link_collision" size="0.0177555 0.006 0.0112188" pos="0.0132516 0.00982123 -2.05114e-05" type="box" contype="2" group="3" priority="1" solref="0.004" solimp="0.95 0.99" rgba="0.9 0.4 0.2 0.5"/>
+                                  <site name="l_gripper_r_finger_tip_pad" size="0.0207555 0.009 0.0142188" pos="0.0132516 0.00982123 -2.05114e-05" type="box" group="4"/>
                                   <body name="l_gripper_l_finger_tip_frame" gravcomp="1"/>
                                 </body>
                               </body>
@@ -423,6 +427,10 @@
     <torque site="l_wrist_ft" name="l_wrist_torque"/>
     <force site="r_wrist_ft" name="r_wrist_force"/>
     <torque site="r_wrist_ft" name="r_wrist_torque"/>
+    <touch site="l_gripper_l_finger_tip_pad" name="l_gripper_l_finger_tip_touch"/>
+    <touch site="l_gripper_r_finger_tip_pad" name="l_gripper_r_finger_tip_touch"/>
+    <touch site="r_gripper_l_finger_tip_pad" name="r_gripper_l_finger_tip_touch"/>
+    <touch site="r_gripper_r_finger_tip_pad" name="r_gripper_r_finger_tip_touch"/>
   </sensor>
 
   <keyframe>

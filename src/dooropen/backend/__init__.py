@@ -17,6 +17,7 @@ from dooropen.backend.base import (
     JointState,
     Odometry,
     OdometryNoise,
+    SensorNoise,
     Wrench,
     arm_joint_names,
 )
@@ -34,6 +35,7 @@ __all__ = [
     "MuJoCoBackend",
     "Odometry",
     "OdometryNoise",
+    "SensorNoise",
     "Wrench",
     "arm_joint_names",
 ]

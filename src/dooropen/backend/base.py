@@ -40,6 +40,7 @@ __all__ = [
     "JointState",
     "Odometry",
     "OdometryNoise",
+    "SensorNoise",
     "Side",
     "StepHook",
     "Wrench",
@@ -99,7 +100,8 @@ class OdometryNoise:
     The measured base-frame velocity is `v * (1 + b + e)` with a bias `b ~ N(0, scale_sigma)`
     drawn at reset and white slip `e ~ N(0, slip_sigma)` every step, separately for the
     translation and the rotation. Odometry integrates the measured velocity, so its error grows
-    with the distance travelled: about `scale_sigma` of it (1 σ).
+    with the distance travelled: about `scale_sigma` of it (1 σ). The reported velocity is the
+    same measured velocity (of the last physics step).
 
     Attributes:
         scale_sigma: 1 σ of the scale bias of translation and rotation [fraction].
@@ -114,6 +116,40 @@ class OdometryNoise:
     def __post_init__(self) -> None:
         problems = range_problems(
             ("scale_sigma", self.scale_sigma, 0.0, 0.5), ("slip_sigma", self.slip_sigma, 0.0, 0.5)
+        )
+        if problems:
+            raise InvalidSpecError(problems)
+
+
+@dataclass(frozen=True)
+class SensorNoise:
+    """Noise of the robot's force senses: white Gaussian on every reading.
+
+    The defaults are of the order of the real sensors: an ATI Mini45 at the wrist (about
+    0.3 N / 0.02 N·m after filtering), the PR2's fingertip pressure arrays summed over a pad
+    (about 0.5 N) and effort estimates from the motor currents (about 0.1 N·m). Pad forces
+    stay >= 0; a fingertip counts as touching above `max(0.5 N, 3 pad_sigma)`.
+
+    Attributes:
+        effort_sigma: 1 σ of each joint effort [N·m or N].
+        pad_sigma: 1 σ of each fingertip pad's normal force [N].
+        force_sigma: 1 σ of each axis of the wrist force [N].
+        torque_sigma: 1 σ of each axis of the wrist torque [N·m].
+        seed: Seed of the noise's random generator (re-seeded at every reset).
+    """
+
+    effort_sigma: float = 0.1
+    pad_sigma: float = 0.5
+    force_sigma: float = 0.3
+    torque_sigma: float = 0.02
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        problems = range_problems(
+            ("effort_sigma", self.effort_sigma, 0.0, 10.0),
+            ("pad_sigma", self.pad_sigma, 0.0, 10.0),
+            ("force_sigma", self.force_sigma, 0.0, 10.0),
+            ("torque_sigma", self.torque_sigma, 0.0, 1.0),
         )
         if problems:
             raise InvalidSpecError(problems)
@@ -162,7 +198,14 @@ class GripperState:
 
 @dataclass(frozen=True)
 class Wrench:
-    """Force [N] and torque [N·m] measured at a wrist, in the sensor (palm) frame."""
+    """Force [N] and torque [N·m] measured at a wrist, in the sensor (palm) frame.
+
+    What a force/torque sensor between the wrist roll link and the palm reads: the wrench the
+    hand exerts on the wrist, about the sensor's origin. It includes the hand's own weight
+    (about 1.3 kg, so ~13 N at rest; controllers compensate it from the kinematics or zero the
+    sensor before contact) and the reaction to what the hand touches: the world pushing the
+    hand along -x (the fingertips pressed against something) reads +x.
+    """
 
     force: np.ndarray
     torque: np.ndarray

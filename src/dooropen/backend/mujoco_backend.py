@@ -3,7 +3,7 @@
 The backend is a thin facade over one module per side:
 
 * robot side: `mujoco_robot` (base servo and odometry, joint servos), `mujoco_gripper`
-  (grippers and their pads) and the wrist force/torque sensors below;
+  (grippers), `mujoco_senses` (efforts, fingertip pads, wrist force/torque, their noise);
 * ground-truth side: `mujoco_truth` (evaluation and simulated perception only);
 * pictures: `mujoco_viewer` (offscreen cameras, the passive viewer).
 """
@@ -29,11 +29,13 @@ from dooropen.backend.base import (
     JointState,
     Odometry,
     OdometryNoise,
+    SensorNoise,
     Side,
     Wrench,
 )
 from dooropen.backend.mujoco_gripper import PAD_FORCE_PER_TENDON_FORCE, Grippers, check_side
 from dooropen.backend.mujoco_robot import BaseServo, JointServos, planar
+from dooropen.backend.mujoco_senses import ForceSenses
 from dooropen.backend.mujoco_truth import DOOR_JOINTS, MuJoCoTruth
 from dooropen.backend.mujoco_viewer import SceneViewer
 from dooropen.backend.scene import build_scene_spec
@@ -55,7 +57,10 @@ class MuJoCoBackend(Backend):
         door_spec: The door (default: the thesis' door, `DoorSpec()`).
         start: Start pose of `base_footprint` in the doorway frame (x [m], y [m], yaw [rad]).
         pose: Initial posture, `home` or `tucked`.
-        odometry_noise: Wheel-odometry error model; None for exact odometry.
+        odometry_noise: Wheel-odometry error model (pose and reported velocity); None for
+            exact odometry.
+        sensor_noise: Noise of the force senses (joint efforts, fingertip pads, wrist
+            force/torque); None for exact readings.
         base_command_timeout: A base command older than this is dropped [s] (as the PR2's
             base controller does).
         customize: Called with the scene's `mujoco.MjSpec` before it is compiled (to add
@@ -73,6 +78,7 @@ class MuJoCoBackend(Backend):
         start: tuple[float, float, float] = (-1.5, 0.0, 0.0),
         pose: str = "tucked",
         odometry_noise: OdometryNoise | None = None,
+        sensor_noise: SensorNoise | None = None,
         base_command_timeout: float = 0.5,
         customize: Callable[[mujoco.MjSpec], None] | None = None,
     ) -> None:
@@ -85,7 +91,8 @@ class MuJoCoBackend(Backend):
         self.data = mujoco.MjData(m)
         self._base = BaseServo(m, self.data, odometry_noise, base_command_timeout)
         self._joints = JointServos(m, self.data)
-        self._grippers = Grippers(m, self.data)
+        self._senses = ForceSenses(m, self.data, sensor_noise)
+        self._grippers = Grippers(m, self.data, self._senses)
         self._truth = MuJoCoTruth(
             m, self.data, self._base.qadr, self._base.dadr, m.geom_contype == ROBOT_CONTYPE
         )
@@ -96,6 +103,11 @@ class MuJoCoBackend(Backend):
     def odometry_noise(self) -> OdometryNoise | None:
         """The wheel-odometry error model (None: exact)."""
         return self._base.noise
+
+    @property
+    def sensor_noise(self) -> SensorNoise | None:
+        """The force senses' noise model (None: exact)."""
+        return self._senses.noise
 
     @property
     def base_command_timeout(self) -> float:
@@ -123,6 +135,7 @@ class MuJoCoBackend(Backend):
         self._base.reset(T_world_odom)
         self._truth.set_T_world_odom(T_world_odom)
         self._joints.reset()
+        self._senses.reset()
         self.commands_sent = 0
         log.debug("reset at start=%s pose=%s", start, pose)
 
@@ -161,7 +174,7 @@ class MuJoCoBackend(Backend):
         return self._joints.names
 
     def joint_state(self) -> JointState:
-        return self._joints.state()
+        return self._joints.state(self._senses)
 
     def set_joint_targets(self, targets: Mapping[str, float]) -> None:
         self._joints.set_targets(targets)
@@ -189,11 +202,7 @@ class MuJoCoBackend(Backend):
 
     def wrist_wrench(self, side: Side) -> Wrench:
         check_side(side)
-        d = self.data
-        return Wrench(
-            d.sensor(f"{side[0]}_wrist_force").data.copy(),
-            d.sensor(f"{side[0]}_wrist_torque").data.copy(),
-        )
+        return self._senses.wrist(side)
 
     # -- evaluation and pictures -----------------------------------------------------------
     @property

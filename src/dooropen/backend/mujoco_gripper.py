@@ -8,6 +8,7 @@ import mujoco
 import numpy as np
 
 from dooropen.backend.base import GripperState, Side
+from dooropen.backend.mujoco_senses import ForceSenses
 from dooropen.exceptions import InvalidSpecError, UnknownNameError
 
 __all__ = ["PAD_FORCE_PER_TENDON_FORCE", "SIDES", "Grippers", "check_side"]
@@ -34,10 +35,12 @@ class Grippers:
 
     Args:
         model: The compiled scene. data: Its state.
+        senses: The force senses (the fingertip pads' touch sensors).
     """
 
-    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, senses: ForceSenses) -> None:
         self._m, self._d = model, data
+        self._senses = senses
         self._act = {s: int(model.actuator(f"{s[0]}_gripper").id) for s in SIDES}
         self._finger_qadr = {
             s: int(model.joint(f"{s[0]}_gripper_l_finger_joint").qposadr[0]) for s in SIDES
@@ -83,27 +86,14 @@ class Grippers:
         limit = effort / PAD_FORCE_PER_TENDON_FORCE
         self._m.actuator_forcerange[a] = (-limit, limit)
 
-    def pad_forces(self, side: Side) -> tuple[float, float]:
-        """Normal contact force on the left and right fingertip pads [N]."""
-        m, d = self._m, self._d
-        forces = [0.0, 0.0]
-        f6 = np.zeros(6)
-        tips = self.tip_geoms[side]
-        for i in range(d.ncon):
-            c = d.contact[i]
-            for k, g in enumerate(tips):
-                if g in (c.geom1, c.geom2):
-                    mujoco.mj_contactForce(m, d, i, f6)
-                    forces[k] += abs(f6[0])
-        return forces[0], forces[1]
-
     def state(self, side: Side) -> GripperState:
         """Opening, effort and pad forces of a gripper."""
         check_side(side)
         d = self._d
         q = d.qpos[self._finger_qadr[side]]
         qs, gaps = self._gap_table
-        forces = self.pad_forces(side)
+        forces = self._senses.pad_forces(side)
+        touch = self._senses.contact_threshold
         effort = abs(d.actuator_force[self._act[side]]) * PAD_FORCE_PER_TENDON_FORCE
         return GripperState(
             float(d.time),
@@ -111,5 +101,5 @@ class Grippers:
             float(np.interp(q, qs, gaps)),
             float(effort),
             forces,
-            forces[0] > 0.5 and forces[1] > 0.5,
+            forces[0] > touch and forces[1] > touch,
         )

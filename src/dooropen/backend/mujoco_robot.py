@@ -16,6 +16,7 @@ import numpy as np
 import pinocchio as pin
 
 from dooropen.backend.base import JointState, Odometry, OdometryNoise
+from dooropen.backend.mujoco_senses import ForceSenses
 from dooropen.backend.mujoco_truth import base_velocity_in_base, wrap_angle
 from dooropen.exceptions import InvalidSpecError, UnknownNameError
 
@@ -110,8 +111,12 @@ class BaseServo:
         self._odom += dt * np.array([c * v[0] - s * v[1], s * v[0] + c * v[1], v[2]])
 
     def odometry(self, x: float, y: float, yaw: float) -> Odometry:
-        """Odometry given the base's true world pose (used only when the odometry is exact)."""
-        v = base_velocity_in_base(self._d, self.qadr, self.dadr)
+        """Odometry given the base's true world pose (used only when the odometry is exact).
+
+        With a noise model, both the pose and the reported velocity carry the wheels' error
+        (the scale bias and the last step's slip).
+        """
+        v = self._measured_velocity()
         if self.noise is None:
             T = self.T_world_odom.actInv(planar(x, y, yaw))
             ox, oy = T.translation[:2]
@@ -155,11 +160,17 @@ class JointServos:
         """Drop all trajectories."""
         self._trajectories = []
 
-    def state(self) -> JointState:
-        """Encoders and actuator efforts [N·m or N] (0 for unactuated joints)."""
+    def state(self, senses: ForceSenses | None = None) -> JointState:
+        """Encoders and actuator efforts [N·m or N] (0 for unactuated joints).
+
+        Args:
+            senses: Adds their effort noise, if any.
+        """
         d = self._d
         a = self._effort_act
         effort = np.where(a >= 0, d.actuator_force[np.maximum(a, 0)], 0.0)
+        if senses is not None:
+            effort = senses.efforts(effort, a >= 0)
         return JointState(
             float(d.time), self.names, d.qpos[self._jq].copy(), d.qvel[self._jd].copy(), effort
         )

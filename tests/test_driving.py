@@ -65,9 +65,10 @@ class CapMonitor:
         b.add_step_hook(after=self._after)
 
     def _after(self, b: MuJoCoBackend) -> None:
-        o = b.odometry()
-        self.max_meas[0] = max(self.max_meas[0], o.speed)
-        self.max_meas[1] = max(self.max_meas[1], abs(o.wz))
+        # The servo's true response (odometry's reported velocity carries its noise model).
+        vx, vy, wz = b.ground_truth.base_velocity()
+        self.max_meas[0] = max(self.max_meas[0], math.hypot(vx, vy))
+        self.max_meas[1] = max(self.max_meas[1], abs(wz))
         self.poses.append(b.ground_truth.base_pose())
 
     def check(self) -> None:

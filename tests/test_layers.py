@@ -7,7 +7,7 @@ from pathlib import Path
 
 SRC = Path(__file__).resolve().parents[1] / "src" / "dooropen"
 CONTROLLERS = (
-    "opener.py",
+    "opener",
     "driving.py",
     "arm.py",
     "planning",
@@ -49,5 +49,5 @@ def test_nothing_below_the_faces_imports_them() -> None:
 
 
 def test_the_opener_talks_to_the_backend_interface_only() -> None:
-    code = _code(SRC / "opener.py")
+    code = _code(SRC / "opener")
     assert "mujoco_backend" not in code and "MuJoCoBackend" not in code

@@ -153,3 +153,35 @@ def test_bad_configuration_is_rejected(changes: dict, message: str) -> None:
 
     with pytest.raises(InvalidSpecError, match=re.escape(message)):
         OpenerConfig(**changes)
+
+
+def test_through_problem_needs_the_distance_inside_the_corridor() -> None:
+    from dooropen.opener.through import through_problem
+
+    cfg = OpenerConfig()
+    assert through_problem(0.55, 0.0, 0.45, cfg) is None  # past, short of the 0.62 m aim
+    assert through_problem(0.9, 0.2, 0.45, cfg) is None  # further and off-centre: still fine
+    assert "short" in (through_problem(0.45, 0.0, 0.45, cfg) or "")
+    assert "centre line" in (through_problem(0.7, 0.3, 0.45, cfg) or "")
+
+
+@pytest.mark.parametrize(("x0", "ok"), [(0.62, True), (0.45, False)])
+def test_driving_through_ends_well_when_past_by_the_required_distance(x0: float, ok: bool) -> None:
+    """The base stops (its deadline) short of the drive goal: past enough is done, not at an
+    exact point; too short fails with the distance."""
+    from dooropen import RobotModel
+    from dooropen.opener.config import CheckError
+    from dooropen.opener.context import OpenerContext
+    from dooropen.opener.through import drive_through
+
+    door = DoorSpec()
+    sim, tree, desc = _setup(door, start=(x0, 0.0, 0.0))
+    cfg = OpenerConfig(drive_past=2.5)  # far beyond: the drive cannot reach it in 0.3 s
+    ctx = OpenerContext(sim, tree, cfg, RobotModel())
+    ctx.desc = desc
+    if ok:
+        assert drive_through(ctx, sim.time + 0.3) == "done"
+    else:
+        with pytest.raises(CheckError, match=re.escape("short of 0.50 m past")):
+            drive_through(ctx, sim.time + 0.3)
+    assert sim.ground_truth.base_pose()[0] > x0  # it did drive

@@ -1,0 +1,245 @@
+"""What every step of every door strategy works with: the robot, the frames and their helpers.
+
+`OpenerContext` holds the robot side of the backend, the frame tree, the kinematic model, the
+planning world and the base driver, plus what the machine believes about the door as it goes
+(the door and handle angles it set, the working arm). Its helpers are the plumbing the steps
+share: frame lookups in `base_footprint`, planning and executing arm paths, arcs checked from
+the encoders, and the planning world rebuilt after the base moved. It reads only the robot
+side of the backend and the frame tree, never the ground truth.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+
+import numpy as np
+import pinocchio as pin
+
+from dooropen.arm import MotionResult, execute
+from dooropen.backend.base import Backend, Side
+from dooropen.collision import CollisionWorld, door_obstacles
+from dooropen.driving import BaseDriver
+from dooropen.frames import FrameTree
+from dooropen.ik import UnreachableError, solve_ik
+from dooropen.kinematics import TOOL_FRAMES, Configuration, RobotModel
+from dooropen.messages import DoorDescription, PushPull, RotDir
+from dooropen.opener.config import CheckError, OpenerConfig
+from dooropen.planning import ArmPlanner, JointPath, PlanningError, time_parameterize
+
+__all__ = ["ARM_LINKS", "BASE", "ODOM", "OpenerContext"]
+
+log = logging.getLogger(__name__)
+
+ODOM, BASE = "odom_combined", "base_footprint"
+ARM_LINKS = ("upper_arm", "elbow_flex", "forearm_roll", "forearm", "wrist_flex", "wrist_roll")
+
+
+class OpenerContext:
+    """The robot, the door frames and the machine's beliefs, shared by every step.
+
+    Args:
+        backend: The robot (only its robot side is used).
+        tree: The frame tree the detector published the door frames into.
+        config: Parameters of the sequence.
+        robot: The kinematic model.
+    """
+
+    def __init__(
+        self, backend: Backend, tree: FrameTree, config: OpenerConfig, robot: RobotModel
+    ) -> None:
+        self.backend = backend
+        self.tree = tree
+        self.config = config
+        self.robot = robot
+        self.world = CollisionWorld(robot)
+        self.driver = BaseDriver(backend, tree, config.drive)
+        self.desc: DoorDescription | None = None
+        self.side: Side = "left"
+        self.door_angle = 0.0  # the door angle the machine believes it set [rad]
+        self.handle_angle = 0.0  # the handle angle the hand holds it at [rad]
+        self.flip = False  # the wrist rolled half a turn for the grasp
+        self.arm_goal: tuple[tuple[str, ...], np.ndarray] = ((), np.zeros(0))
+        self.rng = np.random.default_rng(0)
+        self.t_optimal: float | None = None
+        self.retry_reason = ""
+
+    # -- the door as described --------------------------------------------------------------
+    @property
+    def description(self) -> DoorDescription:
+        assert self.desc is not None
+        return self.desc
+
+    def hinge_right(self) -> bool:
+        """Whether the hinge is on the robot's right (seen from its starting side)."""
+        d = self.description
+        return (d.rot_dir is RotDir.CLOCKWISE) == (d.push_pull is PushPull.PUSH)
+
+    def doorway_centre_y(self) -> float:
+        """The doorway's centre line in `doors` (y) [m]."""
+        return (1.0 if self.hinge_right() else -1.0) * self.description.width / 2
+
+    def hinge_axis(self) -> tuple[np.ndarray, np.ndarray]:
+        """A point of the hinge axis and its direction (positive opens) in base_footprint."""
+        T_bd = self.T_base("doors")
+        sign = -1.0 if self.description.rot_dir is RotDir.CLOCKWISE else 1.0
+        return T_bd.translation, sign * T_bd.rotation[:, 2]
+
+    # -- frames and joints ------------------------------------------------------------------
+    def publish_odometry(self) -> None:
+        o = self.backend.odometry()
+        self.tree.set_transform(ODOM, BASE, o.T_odom_base, o.stamp)
+
+    def T_base(self, frame: str) -> pin.SE3:
+        """Pose of `frame` in base_footprint, with the latest odometry."""
+        self.publish_odometry()
+        return self.tree.lookup_transform(BASE, frame)
+
+    def q_full(self) -> np.ndarray:
+        js = self.backend.joint_state()
+        return self.robot.joint_vector(dict(zip(js.names, js.position.tolist(), strict=True)))
+
+    @property
+    def group(self) -> str:
+        return f"{self.side}_arm"
+
+    @property
+    def tool(self) -> str:
+        return TOOL_FRAMES[self.group]
+
+    def tool_pose_measured(self) -> pin.SE3:
+        """The working tool's pose in base_footprint from the joint encoders."""
+        return Configuration(self.robot, self.q_full()).T_base_frame(self.tool)
+
+    def arm_links(self) -> list[str]:
+        p = self.side[0]
+        return [f"{p}_{n}_link" for n in ARM_LINKS] + list(CollisionWorld.GRIPPER_LINKS[self.side])
+
+    def look_at(self, point_base: np.ndarray) -> None:
+        """Point the head at a point in base_footprint."""
+        conf = Configuration(self.robot, self.q_full())
+        h = conf.T_base_frame("head_tilt_link").translation
+        d = point_base - h
+        pan = math.atan2(d[1], d[0])
+        tilt = math.atan2(-d[2], math.hypot(d[0], d[1]))
+        self.backend.set_head(pan, tilt)
+
+    def wait(self, duration: float, deadline: float) -> None:
+        """Let the simulation run for `duration` [s] (not past `deadline`)."""
+        t_end = min(deadline, self.backend.time + duration)
+        while self.backend.time < t_end:
+            self.backend.step(10)
+
+    # -- planning world ---------------------------------------------------------------------
+    def refresh_world(self) -> None:
+        """Rebuild the planning world in base_footprint from the frames (the base moved)."""
+        T_bd = self.T_base("doors")
+        T_dh = self.tree.lookup_transform("doors", "handle_axis")
+        if self.handle_angle:  # the lever as the hand holds it (turned about handle_axis x)
+            T_dh = T_dh * pin.SE3(
+                pin.AngleAxis(self.handle_angle, np.array([1.0, 0, 0])).matrix(), np.zeros(3)
+            )
+        grip = float(self.tree.lookup_transform("handle_axis", "handle_grip").translation[1])
+        self.world.set_obstacles(
+            door_obstacles(T_bd, self.description, T_dh, grip, door_angle=self.door_angle)
+        )
+
+    def planner(self) -> ArmPlanner:
+        return ArmPlanner(self.robot, self.world, self.group)
+
+    # -- arm motions ------------------------------------------------------------------------
+    def run_path(
+        self,
+        path: JointPath,
+        deadline: float,
+        *,
+        duration: float | None = None,
+        tolerance: float = 0.05,
+    ) -> MotionResult:
+        """Time-parameterise a joint path and execute it on the arm servos."""
+        cfg = self.config
+        traj = time_parameterize(
+            path,
+            self.robot,
+            vel_scale=cfg.arm_speed,
+            acc_limit=cfg.arm_acc,
+            min_duration=duration or 0.0,
+        )
+        return execute(
+            self.backend,
+            traj,
+            deadline=deadline,
+            tolerance=tolerance,
+            settle=cfg.settle,
+            on_chunk=self.publish_odometry,
+        )
+
+    def plan_pose(self, T: pin.SE3, seed: np.ndarray | None = None) -> JointPath:
+        """Plan to a tool pose: IK seeded from the current arm (or `seed`), then a joint goal;
+        if that fails, OMPL with a goal region of IK samples."""
+        q = self.q_full()
+        planner = self.planner()
+        try:
+            r = solve_ik(
+                self.robot,
+                self.group,
+                None,
+                T,
+                q if seed is None else self.robot.with_group(q, self.group, seed),
+                rng=self.rng,
+            )
+            return planner.plan_to_joints(q, np.asarray(r.q))
+        except (UnreachableError, PlanningError) as exc:
+            log.info("joint goal from IK failed (%s); planning to the pose", exc)
+            return planner.plan_to_pose(q, T, rng=self.rng)
+
+    def check_motion(self, res: MotionResult, what: str) -> None:
+        if not res.reached:
+            raise CheckError(
+                f"{what}: arm did not get there ({res.reason}, "
+                f"joint error {res.max_final_error:.3f} rad)"
+            )
+
+    def holding(self, what: str) -> None:
+        """Raise unless both fingertips still touch something."""
+        gs = self.backend.gripper_state(self.side)
+        if not gs.in_contact:
+            raise CheckError(
+                f"{what}: lost the handle "
+                f"(pad forces {gs.finger_forces[0]:.0f}/{gs.finger_forces[1]:.0f} N)"
+            )
+
+    def arc_and_check(
+        self,
+        axis_point: np.ndarray,
+        axis_dir: np.ndarray,
+        angle: float,
+        deadline: float,
+        what: str,
+        allow: list[str],
+        tol: float,
+        whole_arm: bool = False,
+        min_fraction: float = 0.999,
+    ) -> float:
+        """Follow an arc with the hand and check from the joints that the hand got there.
+
+        With `whole_arm`, the whole arm may touch the allowed obstacles: while the hand moves
+        the door, the planning world's leaf and lever (static, at their state before the
+        motion) travel with the hand, like an attached object.
+
+        Returns:
+            The angle of the arc that was followed [rad].
+        """
+        planner = self.planner()
+        touch = self.arm_links() if whole_arm else CollisionWorld.GRIPPER_LINKS[self.side]
+        with self.world.allowed(touch, allow):
+            arc = planner.cartesian_arc(self.q_full(), axis_point, axis_dir, angle)
+        if arc.fraction < min_fraction:
+            raise CheckError(f"{what}: arc only {arc.fraction:.0%} feasible ({arc.reason})")
+        goal_q = self.robot.with_group(self.q_full(), self.group, arc.path.positions[-1])
+        T_goal = Configuration(self.robot, goal_q).T_base_frame(self.tool)
+        self.run_path(arc.path, deadline, duration=self.config.contact_time, tolerance=math.inf)
+        err = float(np.linalg.norm(self.tool_pose_measured().translation - T_goal.translation))
+        if err > tol:
+            raise CheckError(f"{what}: the hand is {err * 100:.1f} cm short of the arc's end")
+        return arc.fraction * angle

@@ -1,0 +1,129 @@
+"""Shared steps at the handle: pre-grasp, grasp, turn (unlatch) and release.
+
+Each step is a function `(ctx, deadline) -> outcome` (`done`, `retry`, or raises
+`CheckError`); the door strategies put them into their transition tables.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+
+import numpy as np
+import pinocchio as pin
+
+from dooropen.collision import CollisionWorld
+from dooropen.opener.config import CheckError
+from dooropen.opener.context import OpenerContext
+from dooropen.planning import PlanningError
+
+__all__ = ["grasp", "grasp_pose", "pregrasp", "release", "turn_handle"]
+
+log = logging.getLogger(__name__)
+
+
+def grasp_pose(ctx: OpenerContext, offset: float) -> pin.SE3:
+    """Tool pose on the grip point (offset along the approach axis) in base_footprint.
+
+    The tool's x (finger direction) points into the door, its y (closing direction) is
+    vertical (up, or down when `ctx.flip`), so the fingers close on the lever from above and
+    below.
+    """
+    T_bd = ctx.T_base("doors")
+    p = ctx.T_base("handle_grip").translation
+    x = T_bd.rotation[:, 0]
+    y = T_bd.rotation[:, 2] * (-1.0 if ctx.flip else 1.0)
+    R = np.column_stack([x, y, np.cross(x, y)])
+    # The lever's bar sits 4 mm inside the pads' centre (tool x from -9 to +18 mm).
+    return pin.SE3(R, p + (offset - 0.004) * x)
+
+
+def pregrasp(ctx: OpenerContext, deadline: float) -> str:
+    """Plan (collision-aware) to `pregrasp_distance` before the handle; upright or rolled."""
+    ctx.backend.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
+    path = None
+    for flip in (False, True):  # the wrist upright, or rolled half a turn
+        ctx.flip = flip
+        try:
+            path = ctx.plan_pose(grasp_pose(ctx, -ctx.config.pregrasp_distance))
+            break
+        except PlanningError as exc:
+            if flip:
+                raise
+            log.info("pre-grasp with the wrist upright failed (%s); trying it rolled", exc)
+    assert path is not None
+    ctx.check_motion(ctx.run_path(path, deadline), "pre-grasp")
+    return "done"
+
+
+def grasp(ctx: OpenerContext, deadline: float) -> str:
+    """Straight onto the lever, close; `retry` (after backing off) if nothing is held."""
+    cfg = ctx.config
+    touch = CollisionWorld.GRIPPER_LINKS[ctx.side]
+    with ctx.world.allowed(touch, ["door_lever"]):
+        line = ctx.planner().cartesian_line(ctx.q_full(), grasp_pose(ctx, 0.0))
+    if line.fraction < 0.999:
+        raise CheckError(f"approach to the handle blocked at {line.fraction:.0%} ({line.reason})")
+    ctx.check_motion(
+        ctx.run_path(line.path, deadline, duration=cfg.contact_time, tolerance=0.08),
+        "approach to the handle",
+    )
+    ctx.backend.set_gripper(ctx.side, -0.01, cfg.gripper_effort)
+    ctx.wait(0.4, deadline)
+    gs = ctx.backend.gripper_state(ctx.side)
+    if not (gs.in_contact and 0.008 < gs.gap < 0.045):
+        ctx.retry_reason = (
+            f"grasp: the fingers closed on nothing (gap {gs.gap * 1000:.1f} mm, "
+            f"pad forces {gs.finger_forces[0]:.0f}/{gs.finger_forces[1]:.0f} N)"
+        )
+        ctx.backend.set_gripper(ctx.side, 0.08, cfg.gripper_effort)
+        back = grasp_pose(ctx, -cfg.pregrasp_distance)
+        retreat = ctx.planner().cartesian_line(ctx.q_full(), back, check_collisions=False)
+        ctx.run_path(retreat.path, deadline, duration=cfg.contact_time)
+        return "retry"
+    return "done"
+
+
+def turn_handle(ctx: OpenerContext, deadline: float) -> str:
+    """Turn the held lever about `handle_axis` x by the described unlatch angle."""
+    T_ax = ctx.T_base("handle_axis")
+    ctx.arc_and_check(
+        T_ax.translation,
+        T_ax.rotation[:, 0],
+        ctx.description.handle_rot_angle,
+        deadline,
+        "turning the handle (locked or stuck?)",
+        ["door_lever"],
+        0.035,  # perception errors of the handle axis make the hand fight the lever a little
+    )
+    ctx.holding("turning the handle")
+    ctx.handle_angle = ctx.description.handle_rot_angle
+    ctx.refresh_world()
+    return "done"
+
+
+def release(ctx: OpenerContext, deadline: float) -> str:
+    """Turn the handle back (about its axis moved with the door), open, retract 0.12 m."""
+    p, axis = ctx.hinge_axis()
+    R = pin.AngleAxis(ctx.door_angle, axis).matrix()
+    T_ax = ctx.T_base("handle_axis")
+    ax_point = p + R @ (T_ax.translation - p)
+    ax_dir = R @ T_ax.rotation[:, 0]
+    touch = ctx.arm_links()
+    ctx.refresh_world()
+    if ctx.handle_angle:
+        with ctx.world.allowed(touch, ["door_lever", "door_leaf"]):
+            arc = ctx.planner().cartesian_arc(ctx.q_full(), ax_point, ax_dir, -ctx.handle_angle)
+        ctx.run_path(arc.path, deadline, duration=ctx.config.contact_time, tolerance=math.inf)
+        ctx.handle_angle = 0.0
+        ctx.refresh_world()
+    ctx.backend.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
+    ctx.wait(0.25, deadline)
+    T = ctx.tool_pose_measured()
+    back = pin.SE3(T.rotation, T.translation - 0.12 * T.rotation[:, 0])
+    with ctx.world.allowed(touch, ["door_lever", "door_leaf"]):
+        line = ctx.planner().cartesian_line(ctx.q_full(), back)
+    ctx.run_path(line.path, deadline, duration=0.6 * ctx.config.contact_time, tolerance=math.inf)
+    if ctx.backend.gripper_state(ctx.side).in_contact:
+        raise CheckError("could not let go of the handle")
+    return "done"

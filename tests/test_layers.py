@@ -11,7 +11,7 @@ CONTROLLERS = (
     "driving.py",
     "arm.py",
     "planning",
-    "collision.py",
+    "collision",
     "kinematics.py",
     "ik.py",
 )

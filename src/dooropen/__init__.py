@@ -32,6 +32,7 @@ if TYPE_CHECKING:
     from dooropen.backend.mujoco_backend import MuJoCoBackend
     from dooropen.episode import open_door
     from dooropen.results import EpisodeResult
+    from dooropen.sweeps import EpisodeSpec, SweepReport, SweepSpec, sweep
 
 logging.getLogger(__name__).addHandler(logging.NullHandler())
 
@@ -50,6 +51,10 @@ _LAZY = {
     "BaseDriver": "dooropen.driving",
     "ArmPlanner": "dooropen.planning",
     "CollisionWorld": "dooropen.collision",
+    "sweep": "dooropen.sweeps",
+    "SweepSpec": "dooropen.sweeps",
+    "SweepReport": "dooropen.sweeps",
+    "EpisodeSpec": "dooropen.sweeps",
 }
 
 __all__ = [
@@ -66,6 +71,7 @@ __all__ = [
     "DoorOpener",
     "DoorSpec",
     "EpisodeResult",
+    "EpisodeSpec",
     "ExtrapolationError",
     "FrameTree",
     "InvalidSpecError",
@@ -78,12 +84,15 @@ __all__ = [
     "PushPull",
     "RobotModel",
     "RotDir",
+    "SweepReport",
+    "SweepSpec",
     "TransformError",
     "UnknownFrameError",
     "UnknownNameError",
     "__version__",
     "open_door",
     "solve_ik",
+    "sweep",
 ]
 
 

@@ -1,4 +1,5 @@
-"""Command line: `python -m dooropen open [options]` opens a simulated door and reports."""
+"""Command line: `python -m dooropen open [options]` opens a simulated door and reports;
+`python -m dooropen sweep [options]` runs many (see `dooropen.sweeps.cli`)."""
 
 from __future__ import annotations
 
@@ -71,6 +72,9 @@ def _parser() -> argparse.ArgumentParser:
     o.add_argument("--viewer", action="store_true", help="show the MuJoCo viewer (needs a display)")
     o.add_argument("--json", action="store_true", help="print one JSON object")
     o.add_argument("-v", "--verbose", action="store_true", help="log the library's messages")
+    from dooropen.sweeps.cli import add_parser as add_sweep
+
+    add_sweep(sub).add_argument("-v", "--verbose", action="store_true")
     return p
 
 
@@ -82,6 +86,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         level=logging.INFO if args.verbose else logging.WARNING,
         format="%(levelname)s %(name)s: %(message)s",
     )
+    if args.command == "sweep":
+        from dooropen.sweeps.cli import run as run_sweep
+
+        return run_sweep(args, parser)
     try:
         door = DoorSpec(
             width=args.width,

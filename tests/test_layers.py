@@ -44,6 +44,8 @@ def test_nothing_below_the_faces_imports_them() -> None:
     for p in SRC.rglob("*.py"):
         if p.name in ("cli.py", "recording.py", "episode.py", "__init__.py", "__main__.py"):
             continue
+        if p.parent.name == "sweeps":  # the sweep runner is a face too: it runs episodes
+            continue
         for face in faces:
             assert f"import {face}" not in _code(p) and f"from {face}" not in _code(p), (p, face)
 

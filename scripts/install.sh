@@ -25,8 +25,8 @@ new_enough() { "$1" -c 'import sys; sys.exit(sys.version_info < (3, 10))' 2>/dev
 
 # 1. Which environment.
 active="${VIRTUAL_ENV:-${CONDA_PREFIX:-}}"
-if [ -n "$active" ] && [ ! -w "$active" ]; then
-  say "the active environment $active is not writable: making $VENV instead"
+if [ -n "$active" ] && ! { [ -d "$active" ] && [ -w "$active" ]; }; then
+  say "the active environment $active is not a writable directory: making $VENV instead"
   active=""
 fi
 make_venv=""

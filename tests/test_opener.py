@@ -83,7 +83,7 @@ def test_bad_info_when_the_frames_are_missing() -> None:
     [
         (DoorSpec(opening="pull"), "unsupported: pull door"),
         (DoorSpec(latch="locked"), "unsupported: locked door"),
-        (DoorSpec(latch="unlatched"), "unsupported: unlatched door"),
+        (DoorSpec(latch="unlatched", opening="pull"), "unsupported: pull door"),
     ],
 )
 def test_unsupported_doors_fail_before_moving(door: DoorSpec, what: str) -> None:

@@ -58,6 +58,9 @@ def _parser() -> argparse.ArgumentParser:
     o.add_argument("--handle-height", type=float, default=d.handle_height, help="[m]")
     o.add_argument("--unlatch-angle", type=float, default=d.unlatch_angle, help="[rad]")
     o.add_argument(
+        "--closer", type=float, default=d.closing_spring, metavar="K", help="door closer [N·m/rad]"
+    )
+    o.add_argument(
         "--start",
         type=_triple,
         default=(-1.8, 0.3, 0.0),
@@ -99,6 +102,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             latch=args.latch,
             handle_height=args.handle_height,
             unlatch_angle=args.unlatch_angle,
+            closing_spring=args.closer,
         )
     except InvalidSpecError as exc:
         parser.error("; ".join(exc.problems))

@@ -148,6 +148,13 @@ class DoorSpec:
         return out
 
     @property
+    def kind(self) -> str:
+        """The kind of door in words: opening, hinge, handle, latch and closer, e.g.
+        `push/right/lever/latched` or `pull/left/knob/unlatched/closer5`."""
+        closer = f"/closer{self.closing_spring:g}" if self.closing_spring > 0 else ""
+        return f"{self.opening}/{self.hinge}/{self.handle_type}/{self.latch}{closer}"
+
+    @property
     def handle_stop(self) -> float:
         """The handle's mechanical stop [rad]."""
         return self.handle_max_angle or min(self.unlatch_angle + 0.3, 1.6)

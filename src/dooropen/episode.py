@@ -152,6 +152,8 @@ def open_door(
         retries=out.retries,
         start=tuple(float(v) for v in start),  # type: ignore[arg-type]
         profile=cfg.drive.name,
+        door_kind=door.kind,
+        strategy=out.strategy,
     )
     if plot is not None:
         from dooropen.recording import plot_episode

@@ -52,6 +52,8 @@ class EpisodeResult:
         retries: Retries the machine used.
         start: Start pose (x, y, yaw) in the doorway frame.
         profile: `thesis` or `fast`.
+        door_kind: The kind of door (`DoorSpec.kind`, e.g. `push/right/lever/latched`).
+        strategy: The opener's strategy for it (`push_lever`, …; "" if none ran).
     """
 
     status: str
@@ -73,6 +75,8 @@ class EpisodeResult:
     retries: int
     start: tuple[float, float, float]
     profile: str
+    door_kind: str = ""
+    strategy: str = ""
 
     @property
     def realtime_factor(self) -> float:

@@ -29,6 +29,7 @@ class State(enum.Enum):
     GRASPING = "grasping"
     TURNING_HANDLE = "turning_handle"
     PUSHING_DOOR = "pushing_door"
+    PUSHING_LEAF = "pushing_leaf"
     RELEASING = "releasing"
     ARM_FORWARD = "arm_forward"
     DRIVING_THROUGH = "driving_through"
@@ -48,6 +49,7 @@ DEFAULT_DEADLINES: dict[State, float] = {
     S.GRASPING: 8.0,
     S.TURNING_HANDLE: 6.0,
     S.PUSHING_DOOR: 6.0,
+    S.PUSHING_LEAF: 12.0,
     S.RELEASING: 8.0,
     S.ARM_FORWARD: 10.0,
     S.DRIVING_THROUGH: 40.0,

@@ -1,0 +1,39 @@
+"""End to end, one episode per kind of door beyond the thesis' latched push door with a lever:
+each SUCCESS with the strict (ground-truth) checks."""
+
+from __future__ import annotations
+
+import json
+
+from dooropen import DoorSpec, open_door
+from dooropen.cli import main
+from dooropen.episode import EpisodeResult
+
+
+def _strict(res: EpisodeResult, door: DoorSpec) -> None:
+    assert res.status == "SUCCESS", res.reason
+    assert res.machine_status == "SUCCESS"
+    assert res.base_past_doorway_m >= 0.5 and res.inside_corridor
+    assert res.latch_released
+    assert res.max_frame_contact_N <= 50.0
+    assert [p["status"] for p in res.progress] == ["STARTING", "SUCCESS"]
+
+
+def test_ajar_push_door() -> None:
+    door = DoorSpec(hinge="left", latch="unlatched", width=0.85)
+    res = open_door(door, start=(-2.0, -0.4, 0.6), profile="fast")
+    _strict(res, door)
+    names = [s["name"] for s in res.states]
+    assert "turning_handle" not in names and "pushing_leaf" in names
+    assert res.handle_angle_max_rad < 0.05  # nobody touched the handle
+
+
+def test_spring_closing_push_door_from_the_cli(capsys) -> None:
+    status = main(["open", "--closer", "5", "--profile", "fast", "--json"])
+    out = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert status == 0 and out["status"] == "SUCCESS", out["reason"]
+    assert out["door_kind"] == "push/right/lever/latched/closer5"
+    assert out["strategy"] == "push_lever"
+    assert out["base_past_doorway_m"] >= 0.5 and out["inside_corridor"]
+    assert out["latch_released"] and out["max_frame_contact_N"] <= 50.0
+    assert out["door_angle_max_rad"] > 1.0  # held open against the closer while passing

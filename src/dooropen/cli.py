@@ -9,7 +9,9 @@ import logging
 import math
 import sys
 from collections.abc import Sequence
+from typing import NoReturn
 
+from dooropen.detector import DetectorNoise
 from dooropen.door import HINGE_SIDES, LATCH_STATES, OPENINGS, DoorSpec
 from dooropen.exceptions import DoorOpenError, InvalidSpecError
 
@@ -39,10 +41,37 @@ def _nonneg(text: str) -> float:
     return v
 
 
+def _seed(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer seed, got {text!r}") from None
+    if not 0 <= v < 2**32:
+        raise argparse.ArgumentTypeError(f"the seed must be in [0, 2**32 - 1], got {v}")
+    return v
+
+
+class _Parser(argparse.ArgumentParser):
+    """Errors are one line on stderr (with `--json` one JSON object on stdout), exit status 2."""
+
+    json_errors = False  # set by `main` for the whole parse (subcommand parsers included)
+
+    def error(self, message: str) -> NoReturn:
+        _fail(f"{self.prog}: error: {message}", 2)
+
+
+def _fail(message: str, status: int) -> NoReturn:
+    line = " ".join(message.split())  # one line, whatever the message held
+    if _Parser.json_errors:
+        kind = "BAD_INFO" if status == 2 else "ERROR"
+        print(json.dumps({"status": kind, "error": line}), flush=True)
+    else:
+        print(line, file=sys.stderr, flush=True)
+    raise SystemExit(status)
+
+
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
-        prog="python -m dooropen", description="Open a simulated door with a PR2."
-    )
+    p = _Parser(prog="python -m dooropen", description="Open a simulated door with a PR2.")
     sub = p.add_subparsers(dest="command", required=True)
     o = sub.add_parser("open", help="open a door and drive through it")
     d = DoorSpec()
@@ -69,7 +98,7 @@ def _parser() -> argparse.ArgumentParser:
     o.add_argument("--profile", choices=("thesis", "fast"), default="thesis")
     o.add_argument("--noise-pos", type=_nonneg, default=0.0, help="perception σ position [m]")
     o.add_argument("--noise-ang", type=_nonneg, default=0.0, help="perception σ angle [rad]")
-    o.add_argument("--seed", type=int, default=0)
+    o.add_argument("--seed", type=_seed, default=0, help="seed of every noise, in [0, 2**32)")
     o.add_argument("--video", metavar="PATH", help="write an MP4/GIF of the episode")
     o.add_argument("--plot", metavar="PATH", help="write a PNG plot of the episode")
     o.add_argument("--viewer", action="store_true", help="show the MuJoCo viewer (needs a display)")
@@ -82,7 +111,13 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the CLI; returns the exit status (0 success, 1 failure, 2 bad options)."""
+    """Run the CLI; returns the exit status (0 success, 1 failure, 2 bad options or BAD_INFO).
+
+    Bad options and refused descriptions end in one line (with `--json`, one JSON object),
+    never a traceback (`-v` shows it for internal errors).
+    """
+    argv = list(sys.argv[1:] if argv is None else argv)
+    _Parser.json_errors = "--json" in argv
     parser = _parser()
     args = parser.parse_args(argv)
     logging.basicConfig(
@@ -104,16 +139,17 @@ def main(argv: Sequence[str] | None = None) -> int:
             unlatch_angle=args.unlatch_angle,
             closing_spring=args.closer,
         )
+        DetectorNoise(args.noise_pos, args.noise_ang, args.seed)
     except InvalidSpecError as exc:
         parser.error("; ".join(exc.problems))
     from dooropen.episode import open_door  # imports MuJoCo: after the options are checked
 
     def on_state(state, t: float) -> None:  # type: ignore[no-untyped-def]
-        if not args.json:
+        if not args.json and state.value not in ("validating", "rejected"):
             print(f"[{t:7.2f} s] {state.value}", flush=True)
 
     def on_progress(p) -> None:  # type: ignore[no-untyped-def]
-        if not args.json:
+        if not args.json and p.status.value != "BAD_INFO":  # the summary line says it
             extra = f": {p.reason}" if p.reason else ""
             print(f"[{p.stamp:7.2f} s] >> {p.status.value}{extra}", flush=True)
 
@@ -133,8 +169,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     except InvalidSpecError as exc:
         parser.error("; ".join(exc.problems))
     except DoorOpenError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 1
+        _fail(f"error: {type(exc).__name__}: {exc}", 1)
+    except Exception as exc:  # a bug: one line, the traceback with -v
+        if args.verbose:
+            raise
+        _fail(f"internal error: {type(exc).__name__}: {exc} (run with -v for the traceback)", 1)
     if args.json:
         print(json.dumps(res.to_dict()))
     else:
@@ -145,7 +184,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             f"door max {res.door_angle_max_rad:.2f} rad, "
             f"frame contact max {res.max_frame_contact_N:.0f} N"
         )
-    return 0 if res.status == "SUCCESS" else 1
+    return {"SUCCESS": 0, "BAD_INFO": 2}.get(res.status, 1)
 
 
 if __name__ == "__main__":

@@ -27,6 +27,15 @@ HANDLE_TYPES = ("lever",)  # "knob" is planned: DoorSpec rejects it with that me
 LATCH_STATES = ("latched", "unlatched", "locked")
 
 
+def _overflows(v: object) -> bool:
+    """An integer too large for a float (math.isfinite would raise OverflowError)."""
+    try:
+        float(v)  # type: ignore[arg-type]
+    except OverflowError:
+        return True
+    return False
+
+
 @dataclass(frozen=True)
 class DoorSpec:
     """A hinged door in a wall, validated on construction.
@@ -125,6 +134,8 @@ class DoorSpec:
             lo, hi, unit = self._RANGES[f.name]
             if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)):
                 out.append(f"{f.name} must be a number, got {v!r}")
+            elif _overflows(v):
+                out.append(f"{f.name} must be finite, got an integer beyond the float range")
             elif math.isnan(v):
                 out.append(f"{f.name} is NaN")
             elif not math.isfinite(v):

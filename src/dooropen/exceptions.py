@@ -48,5 +48,12 @@ def range_problems(*fields: tuple[str, object, float, float]) -> list[str]:
         for name, v, lo, hi in fields
         if isinstance(v, bool)
         or not isinstance(v, (int, float))
-        or not (math.isfinite(v) and lo <= v <= hi)
+        or not (_finite(v) and lo <= v <= hi)
     ]
+
+
+def _finite(v: float) -> bool:
+    try:
+        return math.isfinite(v)
+    except OverflowError:  # an int beyond the float range
+        return False

@@ -86,6 +86,17 @@ def _is_number(value: object) -> bool:
     return isinstance(value, numbers.Real) and not isinstance(value, bool)
 
 
+def _as_float(value: object) -> object:
+    """`value` as a float if it is a real number that fits one, else unchanged (for
+    `validate` to report)."""
+    if not _is_number(value):
+        return value
+    try:
+        return float(value)  # type: ignore[arg-type]
+    except OverflowError:
+        return value
+
+
 def _names(enum_cls: type[Enum]) -> str:
     return ", ".join(member.name for member in enum_cls)
 
@@ -93,7 +104,10 @@ def _names(enum_cls: type[Enum]) -> str:
 def _number_problems(name: str, value: object) -> list[str]:
     if not _is_number(value):
         return [f"{name} must be a number, got {value!r}"]
-    x = float(value)  # type: ignore[arg-type]
+    try:
+        x = float(value)  # type: ignore[arg-type]
+    except OverflowError:
+        return [f"{name} must be finite, got an integer beyond the float range"]
     low, high, unit, shown = _RANGES[name]
     if math.isnan(x):
         return [f"{name} is NaN"]
@@ -206,7 +220,7 @@ class DoorDescription:
             if name in _ENUM_FIELDS:
                 kwargs[name] = _coerce_enum(value, _ENUM_FIELDS[name])
             else:
-                kwargs[name] = float(value) if _is_number(value) else value
+                kwargs[name] = _as_float(value)
         return cls(**kwargs)
 
 

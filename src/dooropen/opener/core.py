@@ -17,6 +17,7 @@ from transitions import Machine
 
 from dooropen.backend.base import Backend
 from dooropen.exceptions import DoorOpenError
+from dooropen.feasibility import feasibility_problems, frame_problems
 from dooropen.frames import FrameTree
 from dooropen.kinematics import RobotModel
 from dooropen.messages import DoorDescription, Progress, ProgressLog, ProgressStatus
@@ -196,4 +197,9 @@ class DoorOpener:
         for f in REQUIRED_FRAMES:
             if not self.tree.can_transform(ODOM, f):
                 problems.append(f"frame {f!r} is not in the frame tree (connected to {ODOM!r})")
+        if not problems:  # the door is described: can the robot do it? (nothing moves yet)
+            odom = self.backend.odometry()
+            problems = frame_problems(d, self.tree, odom.stamp) or feasibility_problems(
+                d, self.tree, self.robot, odom.T_odom_base, self.ctx.q_full(), self.config.reach
+            )
         return problems

@@ -168,15 +168,18 @@ def test_result_check_raises_with_the_reason() -> None:
 def test_driving_imports_no_mujoco_and_reads_no_ground_truth() -> None:
     import dooropen.driving as mod
 
-    source = Path(mod.__file__).read_text()
-    imported = set()
-    for node in ast.walk(ast.parse(source)):
-        if isinstance(node, ast.Import):
-            imported |= {a.name for a in node.names}
-        elif isinstance(node, ast.ImportFrom):
-            imported.add(node.module or "")
-    assert not any(m.split(".")[0] == "mujoco" for m in imported)
-    assert "ground_truth" not in source
+    sources = sorted(Path(mod.__file__).parent.rglob("*.py"))  # every module of the package
+    assert len(sources) > 1
+    for path in sources:
+        source = path.read_text()
+        imported = set()
+        for node in ast.walk(ast.parse(source)):
+            if isinstance(node, ast.Import):
+                imported |= {a.name for a in node.names}
+            elif isinstance(node, ast.ImportFrom):
+                imported.add(node.module or "")
+        assert not any(m.split(".")[0] == "mujoco" for m in imported), path
+        assert "ground_truth" not in source, path
 
 
 # -- turn and drive ---------------------------------------------------------------------------

@@ -120,3 +120,14 @@ def test_success_with_perception_and_odometry_noise() -> None:
         seed=3,
     )
     assert res.status == "SUCCESS", res.reason
+
+
+def test_a_door_in_a_thick_wall_is_opened_with_the_wall_planned_for() -> None:
+    """A 0.2 m wall (twice the default): the planning world takes the described thickness.
+
+    With the default 0.1 m the right forearm hit the wall with about 100 N."""
+    door = DoorSpec(wall_thickness=0.2, hinge="left")
+    res = open_door(door, start=(-1.8, 0.3, 0.0), profile="fast")
+    assert res.status == "SUCCESS", res.reason
+    assert res.base_past_doorway_m >= 0.5 and res.inside_corridor
+    assert res.max_frame_contact_N <= 50.0

@@ -20,7 +20,8 @@ from dooropen.messages import (
     RotDir,
 )
 
-KEYS = ["width", "height", "latch_state", "handle_rot_angle", "rot_dir", "push_pull"]
+THESIS_KEYS = ["width", "height", "latch_state", "handle_rot_angle", "rot_dir", "push_pull"]
+KEYS = [*THESIS_KEYS, "leaf_thickness", "wall_thickness", "frame_width"]
 
 
 def thesis_door(**changes: object) -> DoorDescription:
@@ -67,6 +68,21 @@ def test_valid_description_validates_clean() -> None:
             "handle_rot_angle 2.0 rad is outside the plausible range (0, pi/2] rad",
         ),
         ("handle_rot_angle", math.inf, "handle_rot_angle must be finite, got inf"),
+        ("leaf_thickness", 0.0, "leaf_thickness must be > 0 m, got 0.0"),
+        (
+            "leaf_thickness",
+            0.3,
+            "leaf_thickness 0.3 m is outside the plausible range [0.01, 0.15] m",
+        ),
+        ("wall_thickness", math.nan, "wall_thickness is NaN"),
+        ("wall_thickness", "thick", "wall_thickness must be a number, got 'thick'"),
+        (
+            "wall_thickness",
+            1.0,
+            "wall_thickness 1.0 m is outside the plausible range [0.05, 0.6] m",
+        ),
+        ("frame_width", -0.06, "frame_width must be > 0 m, got -0.06"),
+        ("frame_width", None, "frame_width must be a number, got None"),
     ],
 )
 def test_each_numeric_problem_has_its_own_message(field: str, value: object, message: str) -> None:
@@ -206,6 +222,19 @@ def test_from_dict_reports_missing_and_unknown_keys_together() -> None:
     ]
     for p in problems:
         assert p.endswith(f"(valid keys: {', '.join(KEYS)})")
+
+
+def test_the_thesis_message_gets_the_default_sizes() -> None:
+    """The thesis' six fields alone: leaf, wall and frame take today's defaults."""
+    d = {k: v for k, v in thesis_door().to_dict().items() if k in THESIS_KEYS}
+    door = DoorDescription.from_dict(d)
+    assert door == thesis_door()
+    assert (door.leaf_thickness, door.wall_thickness, door.frame_width) == (0.04, 0.1, 0.06)
+    thick = DoorDescription.from_dict(
+        d | {"wall_thickness": 0.2, "leaf_thickness": np.float32(0.05)}
+    )
+    assert thick.wall_thickness == 0.2 and type(thick.leaf_thickness) is float
+    assert thick.validate() == []
 
 
 def test_from_dict_rejects_non_mapping() -> None:

@@ -192,6 +192,9 @@ class DoorSpec:
             handle_rot_angle=handle_rot_angle,
             rot_dir=self.rot_dir,
             push_pull=PushPull[self.opening.upper()],
+            leaf_thickness=self.thickness,
+            wall_thickness=self.wall_thickness,
+            frame_width=DoorGeometry.FRAME_WIDTH,
         )
 
     @cached_property

@@ -4,7 +4,10 @@ They rebuild the thesis' two ROS messages:
 
 * ``Doors.msg``: ``float32 width``, ``float32 height``, ``int32 latch_state``,
   ``float32 handle_rot_angle``, ``int32 rot_dir``, ``int32 push_pull`` -> `DoorDescription`,
-  with the ``int32`` codes replaced by str-valued enums so that JSON stays readable.
+  with the ``int32`` codes replaced by str-valued enums so that JSON stays readable, and three
+  optional fields the thesis' message lacks (``leaf_thickness``, ``wall_thickness``,
+  ``frame_width``): the planning world is built with them; a message without them (the
+  thesis' six fields) gets the defaults 0.04 / 0.1 / 0.06 m.
 * ``Opening_progress.msg``: ``progress`` -> `Progress`, whose `ProgressStatus` is BAD_INFO
   (invalid or insufficient information) or STARTING in answer to a description, then SUCCESS
   (door open, robot drove through) or FAILURE at the end.
@@ -20,11 +23,13 @@ import numbers
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, fields
 from enum import Enum
+from types import MappingProxyType
 from typing import Any
 
 from dooropen.exceptions import InvalidSpecError
 
 __all__ = [
+    "OPTIONAL_DEFAULTS",
     "DoorDescription",
     "LatchState",
     "Progress",
@@ -77,7 +82,14 @@ _RANGES: dict[str, tuple[float, float, str, str]] = {
     "width": (0.5, 2.5, "m", "[0.5, 2.5]"),
     "height": (1.5, 3.0, "m", "[1.5, 3.0]"),
     "handle_rot_angle": (0.0, math.pi / 2, "rad", "(0, pi/2]"),
+    "leaf_thickness": (0.01, 0.15, "m", "[0.01, 0.15]"),
+    "wall_thickness": (0.05, 0.6, "m", "[0.05, 0.6]"),
+    "frame_width": (0.02, 0.3, "m", "[0.02, 0.3]"),
 }
+#: The optional fields (not in the thesis' message) and their defaults [m].
+OPTIONAL_DEFAULTS: Mapping[str, float] = MappingProxyType(
+    {"leaf_thickness": 0.04, "wall_thickness": 0.1, "frame_width": 0.06}
+)
 # Slack on the upper bounds so that float32 values (the thesis' type) of pi/2 still pass.
 _RANGE_TOL = 1e-6
 
@@ -151,6 +163,11 @@ class DoorDescription:
         handle_rot_angle: Angle the handle must be turned to unlatch [rad], in (0, pi/2].
         rot_dir: Rotation direction of the opening door seen from above (z up).
         push_pull: Whether the door opens away from the robot or toward it.
+        leaf_thickness: Thickness of the leaf [m], plausible in [0.01, 0.15] (optional).
+        wall_thickness: Thickness of the wall and door frame [m], plausible in [0.05, 0.6]
+            (optional).
+        frame_width: Width of the jambs and the header, seen from the front [m], plausible in
+            [0.02, 0.3] (optional).
     """
 
     width: float
@@ -159,6 +176,9 @@ class DoorDescription:
     handle_rot_angle: float
     rot_dir: RotDir
     push_pull: PushPull
+    leaf_thickness: float = OPTIONAL_DEFAULTS["leaf_thickness"]
+    wall_thickness: float = OPTIONAL_DEFAULTS["wall_thickness"]
+    frame_width: float = OPTIONAL_DEFAULTS["frame_width"]
 
     def validate(self) -> list[str]:
         """Return every problem of the description, one specific message each (empty if valid)."""
@@ -200,7 +220,8 @@ class DoorDescription:
         """Build a description from a mapping such as the output of `to_dict`.
 
         Enum fields accept members or their exact names/values as strings; real numbers are
-        converted to float. Other values are kept as given, for `validate` to report.
+        converted to float. Other values are kept as given, for `validate` to report. The
+        optional keys (`OPTIONAL_DEFAULTS`) may be missing: they take their defaults.
 
         Raises:
             InvalidSpecError: If `d` is not a mapping, or has missing or unknown keys (all
@@ -210,12 +231,16 @@ class DoorDescription:
             raise InvalidSpecError([f"a door description must be a mapping, got {d!r}"])
         valid = [f.name for f in fields(cls)]
         hint = f"(valid keys: {', '.join(valid)})"
-        problems = [f"missing key {k!r} {hint}" for k in valid if k not in d]
+        problems = [
+            f"missing key {k!r} {hint}" for k in valid if k not in d and k not in OPTIONAL_DEFAULTS
+        ]
         problems += [f"unknown key {k!r} {hint}" for k in d if k not in valid]
         if problems:
             raise InvalidSpecError(problems)
         kwargs: dict[str, Any] = {}
         for name in valid:
+            if name not in d:
+                continue  # an optional field: its default
             value = d[name]
             if name in _ENUM_FIELDS:
                 kwargs[name] = _coerce_enum(value, _ENUM_FIELDS[name])

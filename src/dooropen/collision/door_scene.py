@@ -48,9 +48,9 @@ def door_obstacles(
     grip_offset: float,
     door_angle: float = 0.0,
     *,
-    leaf_thickness: float = 0.04,
-    wall_thickness: float = 0.1,
-    frame_width: float = 0.06,
+    leaf_thickness: float | None = None,
+    wall_thickness: float | None = None,
+    frame_width: float | None = None,
     wall_half_length: float = 2.5,
     lever_radius: float = 0.011,
     wall_height: float = 2.6,
@@ -75,9 +75,9 @@ def door_obstacles(
             lever is a capsule from ``handle_axis`` along its +y, ``grip_offset + 0.035`` long.
         door_angle: Opening angle of the leaf [rad], positive opening; it moves the leaf and
             the lever about the hinge axis.
-        leaf_thickness: Thickness of the leaf [m].
-        wall_thickness: Thickness of the wall and door frame [m].
-        frame_width: Width of the jambs and header [m].
+        leaf_thickness: Thickness of the leaf [m]; default the description's.
+        wall_thickness: Thickness of the wall and door frame [m]; default the description's.
+        frame_width: Width of the jambs and header [m]; default the description's.
         wall_half_length: Half length of the wall along the doorway's y [m].
         lever_radius: Radius of the lever capsule [m].
         wall_height: Height of the wall [m] (raised to clear the header if needed).
@@ -89,6 +89,12 @@ def door_obstacles(
         InvalidSpecError: If the description is invalid or a size is not positive.
     """
     description.require_valid()
+    if leaf_thickness is None:
+        leaf_thickness = description.leaf_thickness
+    if wall_thickness is None:
+        wall_thickness = description.wall_thickness
+    if frame_width is None:
+        frame_width = description.frame_width
     sizes = {
         "grip_offset": grip_offset,
         "leaf_thickness": leaf_thickness,

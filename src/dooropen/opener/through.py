@@ -61,15 +61,12 @@ def base_past_doorway(ctx: OpenerContext) -> tuple[float, float]:
     (in the door frames, from odometry).
 
     The `doors` frame sits on the hinge axis, on the wall face toward which the door opens:
-    for a push door that is the far face, for a pull door the near one (the wall's thickness,
-    0.1 m by default, is added).
+    for a push door that is the far face, for a pull door the near one (the described wall
+    thickness is added).
     """
     p = ctx.T_base("doors").inverse().translation  # base in doors
-    wall = 0.0 if ctx.description.push_pull.value == "PUSH" else WALL_THICKNESS
+    wall = 0.0 if ctx.description.push_pull.value == "PUSH" else ctx.description.wall_thickness
     return float(p[0]) - wall, float(p[1]) - ctx.doorway_centre_y()
-
-
-WALL_THICKNESS = 0.1  # assumed for pull doors (the description does not give it) [m]
 
 
 def drive_through(ctx: OpenerContext, deadline: float) -> str:
@@ -77,7 +74,7 @@ def drive_through(ctx: OpenerContext, deadline: float) -> str:
     arm finishes coming forward; the arm and base push the leaf open."""
     # Position only: the base already faces the doorway; a final heading fight against the
     # swinging leaf would only cost time.
-    wall = 0.0 if ctx.description.push_pull.value == "PUSH" else WALL_THICKNESS
+    wall = 0.0 if ctx.description.push_pull.value == "PUSH" else ctx.description.wall_thickness
     res = ctx.driver.drive_to_target(
         (ctx.config.drive_past + wall, ctx.doorway_centre_y()),
         frame="doors",

@@ -20,6 +20,7 @@ from dooropen.detector import DOOR_FRAMES, DoorDetector
 from dooropen.door import HINGE_SIDES, LATCH_STATES, OPENINGS
 from dooropen.frames import FrameTree, InvalidTransformError
 from dooropen.kinematics import RobotModel
+from dooropen.messages import OPTIONAL_DEFAULTS
 from dooropen.opener import DoorOpener, OpenerConfig
 
 FAST = settings(  # derandomized: the same examples on every run (CI is reproducible)
@@ -96,14 +97,23 @@ def bad_description_dict(draw: st.DrawFn) -> dict[str, object]:
     d: dict[str, object] = dict(GOOD_DESC)
     kind = draw(st.sampled_from(["missing", "unknown", "number", "enum", "several"]))
     keys = list(GOOD_DESC)
-    if kind == "missing":
-        for k in draw(st.lists(st.sampled_from(keys), min_size=1, unique=True)):
+    if kind == "missing":  # the optional sizes may be left out: only required keys
+        required = [k for k in keys if k not in OPTIONAL_DEFAULTS]
+        for k in draw(st.lists(st.sampled_from(required), min_size=1, unique=True)):
             del d[k]
     elif kind == "unknown":
         d[draw(word.filter(lambda w: w not in GOOD_DESC))] = draw(bad_number)
     elif kind == "number":
-        k = draw(st.sampled_from(["width", "height", "handle_rot_angle"]))
-        lo, hi = {"width": (0.5, 2.5), "height": (1.5, 3.0), "handle_rot_angle": (1e-9, 1.5708)}[k]
+        ranges = {
+            "width": (0.5, 2.5),
+            "height": (1.5, 3.0),
+            "handle_rot_angle": (1e-9, 1.5708),
+            "leaf_thickness": (0.01, 0.15),
+            "wall_thickness": (0.05, 0.6),
+            "frame_width": (0.02, 0.3),
+        }
+        k = draw(st.sampled_from(list(ranges)))
+        lo, hi = ranges[k]
         d[k] = draw(
             bad_number.filter(
                 lambda v: (

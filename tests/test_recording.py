@@ -107,3 +107,23 @@ def test_plot_is_written(tmp_path: Path) -> None:
     img = iio.imread(path)
     assert img.ndim == 3 and img.shape[0] > 300 and img.shape[1] > 600
     assert img[..., :3].std() > 10  # not blank
+
+
+def test_worker_renders_the_pictures_the_live_renderer_draws(tmp_path: Path) -> None:
+    from dooropen.backend import MuJoCoBackend
+
+    sim = MuJoCoBackend(start=(-1.6, 0.2, 0.4))
+    live = sim.render("overview", 64, 48)
+    render = sim.frame_renderer("overview", 64, 48)
+    assert np.array_equal(render(sim.picture_state()), live)  # same state, same picture
+    path = tmp_path / "w.gif"
+    rec = VideoRecorder(sim, path, fps=25, size=(64, 48))
+    sim.set_base_velocity(0.3, 0.0, 0.0)
+    sim.add_step_hook(after=rec)
+    sim.step(90)  # 0.18 s: frames at 0, 0.04, …, 0.16 s
+    rec.close()
+    assert rec.error is None and rec.frames == 5
+    frames = iio.imread(path, index=None)
+    assert frames.shape == (5, 48, 64, 3)
+    assert np.abs(frames[0].astype(int) - frames[-1].astype(int)).max() > 0  # the robot moved
+    sim.close()

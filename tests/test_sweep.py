@@ -116,7 +116,7 @@ def _outcome(rec: dict[str, Any]) -> tuple[Any, ...]:
 @pytest.fixture(scope="module")
 def pool_sweep(tmp_path_factory: pytest.TempPathFactory) -> Any:
     out = tmp_path_factory.mktemp("pool")
-    return sweep(SweepSpec(PARAMS), out, workers=2, progress=False)
+    return sweep(SweepSpec(PARAMS), out, workers=2, progress=False, record_failures=True)
 
 
 def test_pool_sweep_writes_episodes_summary_and_plots(pool_sweep: Any) -> None:
@@ -135,6 +135,10 @@ def test_pool_sweep_writes_episodes_summary_and_plots(pool_sweep: Any) -> None:
         "locked": {"n": 2, "successes": 0},
     }
     assert [f["index"] for f in summary["failures"]] == [1, 3]
+    # Every failure keeps its Rerun recording; the successes' are deleted.
+    kept = sorted(p.name for p in (rep.episodes_path.parent / "failed").iterdir())
+    assert kept == ["episode_1.rrd", "episode_3.rrd"]
+    assert [r["recording"] is not None for r in lines] == [False, True, False, True]
     assert summary["episodes_per_min"] > 0
     assert sorted(p.name for p in rep.plots) == ["success_by_parameter.png", "time_histogram.png"]
     for p in rep.plots:

@@ -101,6 +101,7 @@ def _parser() -> argparse.ArgumentParser:
     o.add_argument("--seed", type=_seed, default=0, help="seed of every noise, in [0, 2**32)")
     o.add_argument("--video", metavar="PATH", help="write an MP4/GIF of the episode")
     o.add_argument("--plot", metavar="PATH", help="write a PNG plot of the episode")
+    o.add_argument("--record", metavar="PATH", help="write a Rerun recording (.rrd)")
     o.add_argument("--viewer", action="store_true", help="show the MuJoCo viewer (needs a display)")
     o.add_argument("--json", action="store_true", help="print one JSON object")
     o.add_argument("-v", "--verbose", action="store_true", help="log the library's messages")
@@ -162,6 +163,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             seed=args.seed,
             video=args.video,
             plot=args.plot,
+            record=args.record,
             viewer=args.viewer,
             on_state=on_state,
             on_progress=on_progress,

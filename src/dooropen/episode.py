@@ -45,6 +45,7 @@ def open_door(
     video_fps: int = 12,
     video_size: tuple[int, int] = (400, 300),
     plot: str | Path | None = None,
+    record: str | Path | None = None,
     viewer: bool = False,
     on_progress: Callable[[Progress], None] | None = None,
     on_state: Callable[[State, float], None] | None = None,
@@ -66,6 +67,7 @@ def open_door(
         video_fps: Frames per second of simulation time in the video.
         video_size: (width, height) of the video [px].
         plot: Write a PNG plot of the episode (base path, door and handle, speed, states).
+        record: Write a Rerun recording (``.rrd``) of the episode (`dooropen.rerun_recording`).
         viewer: Show the passive MuJoCo viewer while running (needs a display).
         on_progress: Called with each protocol message.
         on_state: Called with each state entered and its simulation time.
@@ -97,6 +99,14 @@ def open_door(
     monitor = Evaluator(door, trace_every=10)  # the judge: reads the ground truth each step
     sim.add_step_hook(after=monitor)
     guard = TruthGuard()  # while the machine runs, only the judge and perception read it
+    rerun = None
+    if record is not None:  # an evaluation-side face: it may read the ground truth too
+        from dooropen.rerun_recording import RerunRecorder
+
+        guard = TruthGuard((*TruthGuard.ALLOWED, "dooropen.rerun_recording"))
+        rerun = RerunRecorder(sim, tree, Path(record))
+        rerun.watch_trajectories()
+        sim.add_step_hook(after=rerun)
     sim.guard_ground_truth(guard.view)
     recorder = None
     if video is not None:
@@ -109,10 +119,18 @@ def open_door(
 
     def state_cb(state: State, t: float) -> None:
         monitor.trace.states.append((state.value, t))
+        if rerun is not None:
+            rerun.on_state(state.value, t)
         if on_state is not None:
             on_state(state, t)
 
-    opener = DoorOpener(sim, tree, cfg, on_progress=on_progress, on_state=state_cb)
+    def progress_cb(p: Progress) -> None:
+        if rerun is not None:
+            rerun.on_progress(p.status.value, p.reason, p.stamp)
+        if on_progress is not None:
+            on_progress(p)
+
+    opener = DoorOpener(sim, tree, cfg, on_progress=progress_cb, on_state=state_cb)
     with guard.armed():
         out = opener.run(desc)
     if recorder is not None:
@@ -155,6 +173,9 @@ def open_door(
         door_kind=door.kind,
         strategy=out.strategy,
     )
+    if rerun is not None:
+        rerun.on_result(status, reason)
+        rerun.close()
     if plot is not None:
         from dooropen.recording import plot_episode
 

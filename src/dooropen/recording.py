@@ -1,84 +1,23 @@
-"""Faces: video of an episode and its plot (needs the `viz` extra: imageio, matplotlib)."""
+"""Faces: the plot of an episode (and its video, from `dooropen.video`); needs the `viz` extra
+(imageio, matplotlib)."""
 
 from __future__ import annotations
 
 import logging
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from dooropen.door import DoorSpec
-from dooropen.exceptions import BackendError
+from dooropen.video import VideoRecorder
 
 if TYPE_CHECKING:
-    from dooropen.backend.base import Backend
     from dooropen.results import EpisodeResult, Trace
 
 __all__ = ["VideoRecorder", "plot_episode"]
 
 log = logging.getLogger(__name__)
-
-
-class VideoRecorder:
-    """A step hook that renders the `overview` camera at `fps` of simulation time.
-
-    If offscreen rendering is not available, it says so once (how to get it) and records
-    nothing; `frames` stays 0.
-
-    Args:
-        backend: The simulation (must implement `render`).
-        path: Output file; `.mp4` (ffmpeg from imageio-ffmpeg) or `.gif`.
-        fps: Frames per second of simulation time.
-        size: (width, height) [px].
-        camera: Camera name.
-    """
-
-    def __init__(
-        self,
-        backend: Backend,
-        path: Path,
-        fps: int = 20,
-        size: tuple[int, int] = (480, 360),
-        camera: str = "overview",
-    ) -> None:
-        self.backend, self.path, self.fps, self.size, self.camera = backend, path, fps, size, camera
-        self.period = 1.0 / fps
-        self._next = backend.time
-        self._writer: Any = None
-        self.frames = 0
-        self.error: str | None = None
-
-    def __call__(self, backend: Any) -> None:
-        if self.error is not None or self.backend.time + 1e-9 < self._next:
-            return
-        self._next += self.period
-        try:
-            img = self.backend.render(self.camera, *self.size)
-        except BackendError as exc:
-            self.error = str(exc)
-            log.warning("video skipped: %s", exc)
-            return
-        if self._writer is None:
-            import imageio.v2 as imageio
-
-            self.path.parent.mkdir(parents=True, exist_ok=True)
-            if self.path.suffix.lower() == ".gif":
-                self._writer = imageio.get_writer(
-                    self.path, mode="I", duration=1000 / self.fps, loop=0
-                )
-            else:
-                self._writer = imageio.get_writer(
-                    self.path, fps=self.fps, codec="libx264", quality=7, macro_block_size=2
-                )
-        self._writer.append_data(img)
-        self.frames += 1
-
-    def close(self) -> None:
-        """Finish the file."""
-        if self._writer is not None:
-            self._writer.close()
-            self._writer = None
 
 
 def _leaf_line(door: DoorSpec, angle: float) -> np.ndarray:

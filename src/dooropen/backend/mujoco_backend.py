@@ -34,6 +34,13 @@ from dooropen.backend.base import (
     Wrench,
 )
 from dooropen.backend.mujoco_gripper import PAD_FORCE_PER_TENDON_FORCE, Grippers, check_side
+from dooropen.backend.mujoco_replay import (
+    FrameRenderer,
+    GeomShape,
+    body_poses,
+    picture_state,
+    visual_geoms,
+)
 from dooropen.backend.mujoco_robot import BaseServo, JointServos, planar
 from dooropen.backend.mujoco_senses import ForceSenses
 from dooropen.backend.mujoco_truth import DOOR_JOINTS, MuJoCoTruth
@@ -225,6 +232,23 @@ class MuJoCoBackend(Backend):
             pretty: Shadows and reflections (about 3.5x slower on the CPU).
         """
         return self._pictures.render(camera, width, height, pretty)
+
+    def picture_state(self) -> np.ndarray:
+        """The state a picture needs (time and positions), for `frame_renderer` [s, qpos]."""
+        return picture_state(self.data)
+
+    def frame_renderer(self, camera: str, width: int, height: int) -> FrameRenderer:
+        """A picklable renderer of `picture_state` arrays (for a worker process)."""
+        return FrameRenderer(self.model, camera, width, height)
+
+    def visual_geoms(self) -> list[GeomShape]:
+        """The scene's visible geoms in their bodies' frames (for recordings)."""
+        return visual_geoms(self.model)
+
+    def body_poses(self, states: np.ndarray) -> tuple[tuple[str, ...], np.ndarray, np.ndarray]:
+        """Every body's world pose at each recorded `picture_state` (names, (T, nb, 3),
+        (T, nb, 4) w, x, y, z) [m]; computed from the states, not the live physics."""
+        return body_poses(self.model, states)
 
     def open_viewer(self) -> None:
         """Show MuJoCo's passive viewer, synced after every physics step (needs a display).

@@ -1,0 +1,105 @@
+#!/usr/bin/env python
+"""The README's main job with and without its video, in the same run.
+
+    python benchmarks/video.py [--profile thesis] [--json] [--write-docs]
+
+Runs the episode of examples/open_door.py (default door, start (-1.8, 0.3, 0), 12 fps,
+400x300) without a video, with the video rendered in a worker process (the default) and with
+the video rendered inline (as before), alternating, and reports the wall times and their ratios.
+With --json the last line is one JSON object with wall_no_video_s, wall_video_s,
+wall_video_inline_s, video_ratio (target <= 1.5) and video_inline_ratio.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+from dooropen import DoorSpec, open_door
+from dooropen import video as video_mod
+
+
+def run(mode: str, profile: str, tmp: Path) -> float:
+    video = None if mode == "none" else tmp / f"{mode}.mp4"
+    inline = mode == "inline"
+    old = video_mod.VideoRecorder.__init__.__defaults__
+    if inline:  # the recorder's `worker` default off: render in the episode's process
+        video_mod.VideoRecorder.__init__.__defaults__ = (*old[:-1], False)
+    try:
+        t0 = time.perf_counter()
+        r = open_door(DoorSpec(), start=(-1.8, 0.3, 0.0), profile=profile, video=video)
+        wall = time.perf_counter() - t0
+    finally:
+        video_mod.VideoRecorder.__init__.__defaults__ = old
+    assert r.status == "SUCCESS", r.reason
+    print(f"{mode:7s}: wall {wall:6.1f} s for {r.sim_time_s:.1f} s sim", flush=True)
+    return wall
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--profile", default="thesis")
+    ap.add_argument("--repeats", type=int, default=1)
+    ap.add_argument("--no-inline", action="store_true", help="skip the inline rendering")
+    ap.add_argument("--json", action="store_true")
+    ap.add_argument("--write-docs", action="store_true")
+    args = ap.parse_args()
+    modes = ["none", "worker"] + ([] if args.no_inline else ["inline"])
+    walls: dict[str, list[float]] = {m: [] for m in modes}
+    load0 = os.getloadavg()[0]
+    with tempfile.TemporaryDirectory() as tmp:
+        for _ in range(args.repeats):
+            for m in modes:
+                walls[m].append(run(m, args.profile, Path(tmp)))
+    med = {m: statistics.median(w) for m, w in walls.items()}
+    s = {
+        "profile": args.profile,
+        "wall_no_video_s": med["none"],
+        "wall_video_s": med["worker"],
+        "video_ratio": med["worker"] / med["none"],
+        "load_average_before": load0,
+        "load_average_after": os.getloadavg()[0],
+    }
+    if "inline" in med:
+        s["wall_video_inline_s"] = med["inline"]
+        s["video_inline_ratio"] = med["inline"] / med["none"]
+    if args.write_docs:
+        sys.path.insert(0, str(Path(__file__).resolve().parent))
+        from _docs import machine, replace_section
+
+        inline = (
+            f"| with the video rendered inline (before) | {s['wall_video_inline_s']:.1f} | "
+            f"{s['video_inline_ratio']:.2f}× | |\n"
+            if "inline" in med
+            else ""
+        )
+        replace_section(
+            "video",
+            f"""## Video off the critical path (benchmarks/video.py)
+
+Machine: {machine()}; run on {time.strftime("%Y-%m-%d")}, load average {s["load_average_before"]:.1f}
+before, {s["load_average_after"]:.1f} after (shared machine). The README's main job
+(examples/open_door.py: default door, start (-1.8, 0.3, 0), `{args.profile}` profile, 12 fps,
+400×300), median of {args.repeats}, each variant in the same run.
+
+| episode | wall [s] | ratio to no video | target |
+|---|---|---|---|
+| without video | {s["wall_no_video_s"]:.1f} | 1 | |
+| with the video rendered in a worker process | {s["wall_video_s"]:.1f} | {s["video_ratio"]:.2f}× | ≤ 1.5× |
+{inline}""",
+        )
+    if args.json:
+        print(json.dumps(s))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

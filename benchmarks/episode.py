@@ -8,7 +8,10 @@ the start pose, time per state, wall time and real-time factor.
     python benchmarks/episode.py [--quick] [--json] [--write-docs]
 
 With --json the last line of stdout is one JSON object with n, success_rate,
-median_sim_time_optimal_s (thesis profile), median_sim_time_optimal_fast_s, realtime_factor.
+median_sim_time_optimal_s (thesis profile), median_sim_time_optimal_fast_s, realtime_factor,
+raw_physics_realtime_factor (the same scene stepped as many steps as the median episode, no
+control, no hooks, measured in the same run), realtime_ratio (the two's ratio; target >= 0.7),
+median_sim_time_start_s and median_sim_time_start_fast_s.
 """
 
 from __future__ import annotations
@@ -76,6 +79,24 @@ def run(door: DoorSpec, start, profile: str) -> dict:
     }
 
 
+def raw_physics(sim_time_s: float) -> float:
+    """Simulation time per wall time of the scene alone: `mj_step` as many steps as
+    `sim_time_s` takes, from the episode's start state, with no controller and no hooks."""
+    import mujoco
+
+    from dooropen.backend import MuJoCoBackend
+
+    sim = MuJoCoBackend(DoorSpec(), start=(-1.8, 0.3, 0.0))
+    m, d = sim.model, sim.data
+    n = max(1, round(sim_time_s / m.opt.timestep))
+    t0 = time.perf_counter()
+    for _ in range(n):
+        mujoco.mj_step(m, d)
+    wall = time.perf_counter() - t0
+    sim.close()
+    return n * m.opt.timestep / wall
+
+
 def median(xs):
     xs = [x for x in xs if x is not None]
     return statistics.median(xs) if xs else None
@@ -112,6 +133,7 @@ def main() -> int:
                 flush=True,
             )
     total = time.perf_counter() - t_all
+    raw = raw_physics(median([r["sim_time_s"] for r in runs]))
     ok = [r for r in runs if r["status"] == "SUCCESS"]
     thesis = [r for r in runs if r["profile"] == "thesis"]
     fast = [r for r in runs if r["profile"] == "fast"]
@@ -126,6 +148,9 @@ def main() -> int:
         "median_sim_time_start_s": median([r["sim_time_s"] for r in thesis]),
         "median_sim_time_start_fast_s": median([r["sim_time_s"] for r in fast]),
         "realtime_factor": median([r["sim_time_s"] / r["wall_time_s"] for r in runs]),
+        "raw_physics_realtime_factor": raw,
+        "realtime_ratio": median([r["sim_time_s"] / r["wall_time_s"] for r in runs]) / raw,
+        "load_average": os.getloadavg()[0],
         "median_wall_time_s": median([r["wall_time_s"] for r in runs]),
         "state_median_s": {
             p: {k: median([r["states"].get(k) for r in rs]) for k in states}
@@ -172,6 +197,8 @@ unlatch angles 0.5–1.2 rad) from (-1.8, 0.3, 0), each with the `thesis` and th
 | optimal pose → 0.5 m past, worst [s] | {s["max_sim_time_optimal_s"]:.1f} | {s["max_sim_time_optimal_fast_s"]:.1f} | |
 | start → end of episode, median [s] | {s["median_sim_time_start_s"]:.1f} | {s["median_sim_time_start_fast_s"]:.1f} | |
 | real-time factor, median (sim/wall) | {s["realtime_factor"]:.1f}× | | ≥ 10× |
+| raw physics real-time factor, same scene and steps, no control | {s["raw_physics_realtime_factor"]:.1f}× | | |
+| ratio of the two | {s["realtime_ratio"]:.2f} | | ≥ 0.7 |
 | wall time per episode, median [s] | {s["median_wall_time_s"]:.2f} | | |
 | largest robot↔wall/frame contact [N] | {s["max_frame_contact_N"]:.0f} | | ≤ 50 |
 

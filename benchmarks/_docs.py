@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import os
 import platform
+import re
+import time
 from pathlib import Path
 
 DOCS = Path(__file__).resolve().parents[1] / "docs" / "benchmarks.md"
@@ -28,8 +30,27 @@ def machine() -> str:
     return f"{cpu}, {os.cpu_count()} cores, Python {platform.python_version()}"
 
 
+def stamp() -> str:
+    """`Machine: <this machine>; <today's date>`, the line every section names its run with."""
+    return f"Machine: {machine()}; {time.strftime('%Y-%m-%d')}."
+
+
+STAMPED = re.compile(r"Machine: .+\d{4}-\d{2}-\d{2}", re.DOTALL)
+
+
 def replace_section(name: str, text: str) -> None:
-    """Put `text` between `<!-- name:start -->` and `<!-- name:end -->` in docs/benchmarks.md."""
+    """Put `text` between `<!-- name:start -->` and `<!-- name:end -->` in docs/benchmarks.md.
+
+    A text that does not name its machine and date (`Machine: ...` and a YYYY-MM-DD date) gets
+    `stamp()` after its heading; tests/test_docs.py checks every section has them.
+    """
+    if not STAMPED.search(text):
+        head, sep, rest = text.strip().partition("\n")
+        text = (
+            f"{head}\n\n{stamp()}\n{rest}"
+            if sep and head.startswith("#")
+            else stamp() + "\n\n" + text
+        )
     old = DOCS.read_text() if DOCS.exists() else HEADER
     start, end = f"<!-- {name}:start -->", f"<!-- {name}:end -->"
     block = f"{start}\n{text.strip()}\n{end}"

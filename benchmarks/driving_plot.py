@@ -15,7 +15,7 @@ speeds are every command the driver sent and the measured odometry velocity. It 
 the accuracy of turns and drives (the cases of tests/test_driving.py). Writes docs/driving.png.
 
 Usage:
-    python benchmarks/driving_plot.py [--out docs/driving.png] [--json]
+    python benchmarks/driving_plot.py [--out docs/driving.png] [--json] [--write-docs]
 """
 
 from __future__ import annotations
@@ -254,18 +254,93 @@ def plot(runs: list[dict[str, Any]], out: Path) -> None:
     plt.close(fig)
 
 
+def write_docs(figures: dict[str, Any], acc: dict[str, Any], other: dict[str, Any]) -> None:
+    """Write the driving section of docs/benchmarks.md from this run."""
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from _docs import replace_section, stamp
+
+    t, f = figures["thesis"], figures["fast"]
+
+    def both(get: Any) -> str:
+        return f"{get(t, acc['thesis'])} | {get(f, acc['fast'])}"
+
+    def case(names: tuple[str, ...]) -> Any:
+        return lambda _fig, a: " / ".join(
+            f"{a[n][0]}{' ' if a[n][1] == 'mm' else ''}{'°' if a[n][1] == 'deg' else a[n][1]}, {a[n][2]} s"
+            for n in names
+        )
+
+    dt, arc = "drive_to_target", "follow_arc"
+    noise = [v for k, v in other.items() if k.startswith("noise seed")]
+    wall = {k.split("=")[1]: v for k, v in other.items() if k.startswith("into the wall")}
+    rows = [
+        ("turn +90° / −90°: true error, time", case(("turn +90°", "turn -90°"))),
+        ("turn +180° / −180°: true error, time", case(("turn +180°", "turn -180°"))),
+        ("drive 1 m forward: true error, time", case(("drive 1 m forward",))),
+        ("drive 0.5 m sideways: true error, time", case(("drive 0.5 m sideways",))),
+        ("drive 0.7 m diagonally: true error, time", case(("drive 0.7 m diagonal",))),
+        (
+            "`drive_to_target` 2.0 m at 127° (face, then forward): time / position / heading error",
+            lambda g, _a: (
+                f"{g[dt]['duration_s']} s / {1000 * g[dt]['true_position_error_m']:.1f} mm / {g[dt]['true_heading_error_deg']:.2f}°"
+            ),
+        ),
+        (
+            "90° arc, r = 0.8 m, turning with it: time / largest radial error / end error",
+            lambda g, _a: (
+                f"{g[arc]['duration_s']} s / {1000 * g[arc]['max_true_radial_error_m']:.1f} mm / {1000 * g[arc]['true_end_error_m']:.1f} mm"
+            ),
+        ),
+        (
+            "largest measured speed / yaw rate",
+            lambda g, _a: (
+                f"{g['max_measured_speed_m_s']:.4f} m/s / {g['max_measured_yaw_rate_rad_s']:.4f} rad/s"
+            ),
+        ),
+    ]
+    table = "\n".join(f"| {name} | {both(get)} |" for name, get in rows)
+    drives = ", ".join(f"{n['drive_1m_true_error_mm']}" for n in noise)
+    turns = ", ".join(f"{n['turn_90_true_error_deg']:.2f}" for n in noise)
+    blocked = "; ".join(
+        f"stall_time={k}: `{v['reason']}` after {v['duration_s']} s" for k, v in wall.items()
+    )
+    replace_section(
+        "driving",
+        f"""
+## Base driving (benchmarks/driving_plot.py)
+
+{stamp()}
+MuJoCo backend, true errors from the ground truth, exact odometry unless said
+(`python benchmarks/driving_plot.py --json --write-docs`, which also draws `docs/driving.png`);
+details in [driving.md](driving.md).
+
+| case | thesis ({THESIS.max_lin} m/s, {THESIS.max_ang} rad/s) | fast ({FAST.max_lin} m/s, {FAST.max_ang} rad/s) |
+|---|---|---|
+{table}
+
+With the odometry noise model (`OdometryNoise(0.01, 0.05)`, thesis profile, seeds
+0–{len(noise) - 1}): true error of a 1 m drive [mm] {drives};
+of a 90° turn [°] {turns}.
+Driving 1.5 m into the wall (deadline 10 s): {blocked}.
+""",
+    )
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=Path(__file__).parents[1] / "docs" / "driving.png")
-    ap.add_argument("--json", action="store_true", help="print the figures as JSON")
+    ap.add_argument("--json", action="store_true", help="print the figures as one JSON line")
+    ap.add_argument("--write-docs", action="store_true", help="update docs/benchmarks.md")
     args = ap.parse_args(argv)
     runs = [scenario(p) for p in (THESIS, FAST)]
     plot(runs, args.out)
     figures = {r["profile"]: r["figures"] for r in runs}
     acc = {p.name: accuracy(p) for p in (THESIS, FAST)}
     other = noise_and_wall()
+    if args.write_docs:
+        write_docs(figures, acc, other)
     if args.json:
-        print(json.dumps({"scenario": figures, "accuracy": acc, "other": other}, indent=2))
+        print(json.dumps({"scenario": figures, "accuracy": acc, "other": other}))
     else:
         for name, f in figures.items():
             print(f"[{name}]")

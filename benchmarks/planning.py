@@ -3,7 +3,7 @@
 
 The scene is the thesis' door (0.9 m, hinge right, push: the left arm works), built for the
 planner from its description and frames (``door_obstacles``), with the PR2 standing where the
-opener puts it (the handle's grip 0.6 m ahead). Queries of the left arm, all from seeded RNGs,
+opener puts it (the handle's grip `OpenerConfig().reach`, 0.68 m, ahead). Queries of the left arm, all from seeded RNGs,
 start and goal collision-free:
 
 * ``open`` (3/4): between two uniform random arm configurations whose hand is in front of the
@@ -58,10 +58,11 @@ from ompl import util as ou
 from dooropen.collision import CollisionWorld, door_obstacles
 from dooropen.door import DoorSpec
 from dooropen.kinematics import TOOL_FRAMES, TUCK_LEFT, TUCK_RIGHT, RobotModel, solve_ik
+from dooropen.opener import OpenerConfig
 from dooropen.planning import ArmPlanner, PlanningError
 
 GROUP = "left_arm"
-REACH = 0.6  # the opener's stand-off of the base from the grip point [m]
+REACH = OpenerConfig().reach  # the opener's stand-off of the base from the grip point [m]
 LEAF_BASE = 0.6  # base before the hinge in the half-open-door queries [m] (0.55 m before the wall)
 
 

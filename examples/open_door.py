@@ -5,7 +5,10 @@ Prints the protocol messages and the states as they pass (with simulation time),
 base path from above with the door's swing; door, handle and base speed over time, states as
 bands).
 
-    python examples/open_door.py [--profile fast] [--start -1.8,0.3,0]
+    python examples/open_door.py [--profile fast] [--start=-1.8,0.3,0] [--out out] [--no-video]
+
+(A start pose with a leading minus needs `=`: `--start=-1.8,0.3,0`; argparse would take
+`--start -1.8,0.3,0` for an option.)
 """
 
 from __future__ import annotations
@@ -23,7 +26,11 @@ import dooropen
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--profile", choices=("thesis", "fast"), default="thesis")
-    parser.add_argument("--start", default="-1.8,0.3,0.0", help="X,Y,YAW in the doorway frame")
+    parser.add_argument(
+        "--start",
+        default="-1.8,0.3,0.0",
+        help="X,Y,YAW in the doorway frame [m,m,rad], x < -0.45; write --start=-1.8,0.3,0",
+    )
     parser.add_argument("--out", type=Path, default=Path("out"))
     parser.add_argument("--no-video", action="store_true")
     args = parser.parse_args()

@@ -73,19 +73,40 @@ def _fail(message: str, status: int) -> NoReturn:
 def _parser() -> argparse.ArgumentParser:
     p = _Parser(prog="python -m dooropen", description="Open a simulated door with a PR2.")
     sub = p.add_subparsers(dest="command", required=True)
-    o = sub.add_parser("open", help="open a door and drive through it")
+    o = sub.add_parser(
+        "open",
+        help="open a door and drive through it",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
     d = DoorSpec()
     o.add_argument(
-        "--width", type=float, default=d.width, help="doorway width [m] (default %(default)s)"
+        "--width",
+        type=float,
+        default=d.width,
+        help="clear width of the doorway [m] (the leaf is 6 mm narrower)",
     )
     o.add_argument("--height", type=float, default=d.height, help="doorway height [m]")
     o.add_argument(
-        "--hinge", choices=HINGE_SIDES, default=d.hinge, help="hinge side seen from the robot"
+        "--hinge",
+        choices=HINGE_SIDES,
+        default=d.hinge,
+        help="side of the hinge seen from the robot looking through the doorway; the handle is "
+        "on the other side: the default right puts it on the left",
     )
     o.add_argument("--opens", choices=OPENINGS, default=d.opening, help="push or pull")
-    o.add_argument("--latch", choices=LATCH_STATES, default=d.latch)
-    o.add_argument("--handle-height", type=float, default=d.handle_height, help="[m]")
-    o.add_argument("--unlatch-angle", type=float, default=d.unlatch_angle, help="[rad]")
+    o.add_argument("--latch", choices=LATCH_STATES, default=d.latch, help="the real latch")
+    o.add_argument(
+        "--handle-height",
+        type=float,
+        default=d.handle_height,
+        help="height of the handle's axis [m]",
+    )
+    o.add_argument(
+        "--unlatch-angle",
+        type=float,
+        default=d.unlatch_angle,
+        help="handle angle past which the bolt clears the strike [rad]",
+    )
     o.add_argument(
         "--closer", type=float, default=d.closing_spring, metavar="K", help="door closer [N·m/rad]"
     )
@@ -93,9 +114,15 @@ def _parser() -> argparse.ArgumentParser:
         "--start",
         type=_triple,
         default=(-1.8, 0.3, 0.0),
-        help="start pose X,Y,YAW in the doorway frame [m,m,rad] (default -1.8,0.3,0)",
+        help="start pose X,Y,YAW in the doorway frame [m,m,rad], x < -0.45 "
+        "(write --start=-1.8,0.3,0)",
     )
-    o.add_argument("--profile", choices=("thesis", "fast"), default="thesis")
+    o.add_argument(
+        "--profile",
+        choices=("thesis", "fast"),
+        default="thesis",
+        help="speeds: thesis (base 0.15 m/s, 0.75 rad/s) or fast (0.5 m/s, 1 rad/s, faster arm)",
+    )
     o.add_argument("--noise-pos", type=_nonneg, default=0.0, help="perception σ position [m]")
     o.add_argument("--noise-ang", type=_nonneg, default=0.0, help="perception σ angle [rad]")
     o.add_argument("--seed", type=_seed, default=0, help="seed of every noise, in [0, 2**32)")
@@ -107,7 +134,9 @@ def _parser() -> argparse.ArgumentParser:
     o.add_argument("-v", "--verbose", action="store_true", help="log the library's messages")
     from dooropen.sweeps.cli import add_parser as add_sweep
 
-    add_sweep(sub).add_argument("-v", "--verbose", action="store_true")
+    add_sweep(sub).add_argument(
+        "-v", "--verbose", action="store_true", help="log the library's messages"
+    )
     return p
 
 

@@ -56,8 +56,9 @@ def open_door(
     Args:
         door_spec: The door (default: the thesis' door, push, hinge right, 0.9 m).
         start: Start pose of base_footprint in the doorway frame (x [m], y [m], yaw [rad]);
-            x < 0 is the robot's side.
-        profile: `thesis` (0.15 m/s, 0.75 rad/s) or `fast` (0.5 m/s).
+            x < -0.45 (the robot's side of the wall; nearer is refused).
+        profile: `thesis` (base 0.15 m/s, 0.75 rad/s) or `fast` (base 0.5 m/s, 1.0 rad/s,
+            and a faster arm: see `OpenerConfig.for_profile`).
         noise: Perception noise of the detector (σ position [m], σ angle [rad]).
         odometry_noise: Turn on the wheel-odometry error model.
         seed: Seed of every noise.

@@ -157,8 +157,9 @@ class DoorDescription:
     Construction never validates; call `validate`, `is_valid` or `require_valid`.
 
     Attributes:
-        width: Width of the leaf [m], plausible in [0.5, 2.5].
-        height: Height of the leaf [m], plausible in [1.5, 3.0].
+        width: Clear width of the doorway [m] (as `DoorSpec.width`; the leaf is about as
+            wide), plausible in [0.5, 2.5].
+        height: Height of the doorway [m], plausible in [1.5, 3.0].
         latch_state: State of the latch.
         handle_rot_angle: Angle the handle must be turned to unlatch [rad], in (0, pi/2].
         rot_dir: Rotation direction of the opening door seen from above (z up).

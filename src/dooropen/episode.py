@@ -15,16 +15,22 @@ import math
 import time
 from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from dooropen.backend import MuJoCoBackend, OdometryNoise
+from dooropen.backend import Backend, MuJoCoBackend, OdometryNoise
 from dooropen.detector import DetectorNoise, DoorDetector
 from dooropen.door import DoorSpec
 from dooropen.evaluation import MAX_FRAME_CONTACT_N, PAST_DOORWAY_M, Evaluator, TruthGuard
 from dooropen.exceptions import InvalidSpecError
 from dooropen.frames import FrameTree
+from dooropen.kinematics import RobotModel
 from dooropen.messages import DoorDescription, Progress, ProgressStatus
 from dooropen.opener import DoorOpener, OpenerConfig, State
 from dooropen.results import EpisodeResult, Trace
+from dooropen.safety import SafetyLimits, SafetyMonitor
+
+if TYPE_CHECKING:
+    from dooropen.faults import Injection
 
 __all__ = ["MAX_FRAME_CONTACT_N", "PAST_DOORWAY_M", "EpisodeResult", "Trace", "open_door"]
 
@@ -50,6 +56,8 @@ def open_door(
     on_progress: Callable[[Progress], None] | None = None,
     on_state: Callable[[State, float], None] | None = None,
     config: OpenerConfig | None = None,
+    safety: SafetyLimits | bool = True,
+    inject: Injection | None = None,
 ) -> EpisodeResult:
     """Open a simulated door with the PR2 and drive through it.
 
@@ -73,6 +81,9 @@ def open_door(
         on_progress: Called with each protocol message.
         on_state: Called with each state entered and its simulation time.
         config: Override the opener's configuration (default from `profile`).
+        safety: The robot-side safety monitor's limits (True: the defaults; False: off).
+        inject: Faults to inject (`dooropen.faults`): into the world, the perception and
+            the robot side; the machine cannot tell.
 
     Returns:
         The strict, ground-truth result.
@@ -91,12 +102,15 @@ def open_door(
         start=start,
         pose="tucked",
         odometry_noise=OdometryNoise(seed=seed) if odometry_noise else None,
+        customize=inject.customize if inject is not None else None,
     )
     tree = FrameTree()
     detector = DoorDetector(sim, door, DetectorNoise(noise[0], noise[1], seed), handle_bias)
     desc = detector.detect(tree)
     if description is not None:
         desc = description
+    if inject is not None:
+        tree, desc = inject.perceive(tree, desc, sim)
     monitor = Evaluator(door, trace_every=10)  # the judge: reads the ground truth each step
     sim.add_step_hook(after=monitor)
     guard = TruthGuard()  # while the machine runs, only the judge and perception read it
@@ -131,9 +145,20 @@ def open_door(
         if on_progress is not None:
             on_progress(p)
 
-    opener = DoorOpener(sim, tree, cfg, on_progress=progress_cb, on_state=state_cb)
-    with guard.armed():
-        out = opener.run(desc)
+    robot = RobotModel()
+    robot_side: Backend = inject.wrap(sim) if inject is not None else sim
+    if safety is not False:
+        limits = safety if isinstance(safety, SafetyLimits) else SafetyLimits()
+        robot_side = SafetyMonitor(robot_side, limits, robot)
+    opener = DoorOpener(
+        robot_side, tree, cfg, on_progress=progress_cb, on_state=state_cb, robot=robot
+    )
+    try:
+        with guard.armed():
+            out = opener.run(desc)
+    finally:
+        if inject is not None:
+            inject.close()
     if recorder is not None:
         recorder.close()
     wall = time.perf_counter() - wall0

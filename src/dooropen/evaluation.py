@@ -210,10 +210,10 @@ class Evaluator:
         d = gt.door()
         self.max_door = max(self.max_door, d.hinge_angle)
         self.max_handle = max(self.max_handle, d.handle_angle)
+        if self.t_bolt_cleared is None and self.t_door_moved is None and d.bolt <= BOLT_CLEAR_M:
+            self.t_bolt_cleared = t  # (a door unlatched from the start clears at once)
         if self.t_door_moved is None and d.hinge_angle > DOOR_MOVED_RAD:
             self.t_door_moved = t
-        if self.t_bolt_cleared is None and self.t_door_moved is None and d.bolt <= BOLT_CLEAR_M:
-            self.t_bolt_cleared = t
         v = gt.base_velocity()
         self.max_speed = max(self.max_speed, math.hypot(v[0], v[1]))
         self.max_yaw_rate = max(self.max_yaw_rate, abs(v[2]))

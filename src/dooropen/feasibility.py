@@ -169,6 +169,7 @@ def feasibility_problems(
     q: np.ndarray,
     reach: float,
     assume: Feasibility | None = None,
+    pregrasp: float = 0.0,
 ) -> list[str]:
     """Every reason the robot cannot open this door and drive through, before it moves.
 
@@ -181,6 +182,8 @@ def feasibility_problems(
         reach: Distance along the door normal from the base to the handle's grip at the
             optimal pose [m].
         assume: What to assume of what the description does not say.
+        pregrasp: The hand must also reach this far before the grip point (the pre-grasp)
+            [m].
 
     Returns:
         One message per problem (empty if feasible).
@@ -211,12 +214,13 @@ def feasibility_problems(
     centre_y = (1.0 if right else -1.0) * d.width / 2
     group = "left_arm" if right else "right_arm"
     reached = False
-    for flip in (1.0, -1.0):
+    for flip in (1.0, -1.0):  # the wrist upright or rolled half a turn
         x, y = np.array([1.0, 0.0, 0.0]), np.array([0.0, 0.0, flip])
         R = np.column_stack([x, y, np.cross(x, y)])
-        T = pin.SE3(R, np.array([reach - 0.004, g[1] - centre_y, g[2]]))
         try:
-            solve_ik(robot, group, None, T, q, rng=0, restarts=20)
+            for back in (0.0, pregrasp):
+                T = pin.SE3(R, np.array([reach - 0.004 - back, g[1] - centre_y, g[2]]))
+                solve_ik(robot, group, None, T, q, rng=0, restarts=20)
             reached = True
             break
         except UnreachableError:
@@ -225,7 +229,7 @@ def feasibility_problems(
         out.append(
             f"infeasible: the handle at {g[2]:.2f} m height, {abs(g[1] - centre_y):.2f} m from "
             f"the doorway's centre is out of the {group.replace('_', ' ')}'s reach from the "
-            f"optimal pose ({reach:.2f} m before it)"
+            f"optimal pose ({reach:.2f} m before it, pre-grasp {pregrasp:.2f} m back)"
         )
     # 3. The start pose.
     T_doors_base = tree.lookup_transform("doors", "odom_combined") * T_odom_base

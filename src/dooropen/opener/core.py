@@ -200,6 +200,11 @@ class DoorOpener:
         if not problems:  # the door is described: can the robot do it? (nothing moves yet)
             odom = self.backend.odometry()
             problems = frame_problems(d, self.tree, odom.stamp) or feasibility_problems(
-                d, self.tree, self.robot, odom.T_odom_base, self.ctx.q_full(), self.config.reach
+                d,
+                self.tree,
+                self.robot,
+                odom.T_odom_base,
+                self.ctx.q_full(),
+                self.config.reach,
             )
         return problems

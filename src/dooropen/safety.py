@@ -1,0 +1,226 @@
+"""A safety monitor on the robot side: stop everything when a sense passes its limit.
+
+`SafetyMonitor` wraps the backend the machine drives (same interface). Every control period
+(`PERIOD_STEPS` physics steps, 20 ms) it reads only what a PR2 senses — joint efforts, the
+wrist force/torque sensors, odometry against the base command, the arm's encoders against the
+trajectory it was sent — and when a limit is passed it stops all motion at once (base command
+zero, every commanded joint held where it is) and raises `SafetyStopError`, so the episode ends in
+FAILURE with the reason `safety: …`. From then on every motion command raises too.
+
+The limits sit above what nominal episodes reach (measured: `docs/reliability.md`) and below
+what hurts the robot or the door: a stall is the base pushing something it cannot move, a
+saturated joint held for seconds is the arm pinned, a wrist force of hundreds of newtons is
+the hand caught.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from dooropen.backend.base import Backend
+from dooropen.backend.wrapper import BackendWrapper
+from dooropen.exceptions import DoorOpenError, InvalidSpecError, range_problems
+from dooropen.kinematics import RobotModel
+
+__all__ = ["PERIOD_STEPS", "SafetyLimits", "SafetyMonitor", "SafetyStopError"]
+
+log = logging.getLogger(__name__)
+
+#: Physics steps per check (one control period of the arm and the base, 20 ms at 2 ms).
+PERIOD_STEPS = 10
+
+
+class SafetyStopError(DoorOpenError):
+    """The safety monitor stopped the robot; the message starts with `safety: `."""
+
+
+@dataclass(frozen=True)
+class SafetyLimits:
+    """Limits of the robot-side senses.
+
+    Attributes:
+        wrist_force: Largest force at either wrist sensor [N].
+        saturation: Share of a joint's effort limit counted as saturated.
+        saturation_time: Longest time an arm joint may stay saturated [s].
+        stall_speed: Base commands slower than this are not watched [m/s].
+        stall_ratio: The base is stalled below this share of its commanded speed.
+        stall_time: Longest stall [s].
+        tracking_error: Largest error of an arm joint behind its trajectory [rad].
+        tracking_time: Longest time that error may last [s].
+    """
+
+    wrist_force: float = 600.0
+    saturation: float = 0.98
+    saturation_time: float = 10.0
+    stall_speed: float = 0.05
+    stall_ratio: float = 0.1
+    stall_time: float = 2.0
+    tracking_error: float = 1.2
+    tracking_time: float = 3.0
+
+    def __post_init__(self) -> None:
+        problems = range_problems(
+            ("wrist_force", self.wrist_force, 1.0, 1e4),
+            ("saturation", self.saturation, 0.1, 1.0),
+            ("saturation_time", self.saturation_time, 0.0, 60.0),
+            ("stall_speed", self.stall_speed, 0.0, 1.0),
+            ("stall_ratio", self.stall_ratio, 0.0, 1.0),
+            ("stall_time", self.stall_time, 0.0, 60.0),
+            ("tracking_error", self.tracking_error, 0.01, 10.0),
+            ("tracking_time", self.tracking_time, 0.0, 60.0),
+        )
+        if problems:
+            raise InvalidSpecError(problems)
+
+
+class SafetyMonitor(BackendWrapper):
+    """Watches the robot's senses every control period and stops it past a limit.
+
+    Args:
+        inner: The backend to protect.
+        limits: The limits (default `SafetyLimits()`).
+        robot: The kinematic model (its URDF effort limits); built if None.
+        enforce: False only records the worst values (`worst`), for calibration.
+    """
+
+    def __init__(
+        self,
+        inner: Backend,
+        limits: SafetyLimits | None = None,
+        robot: RobotModel | None = None,
+        enforce: bool = True,
+    ) -> None:
+        super().__init__(inner)
+        self.limits = limits or SafetyLimits()
+        self.enforce = enforce
+        self.tripped = ""
+        self.t_tripped: float | None = None
+        self.worst: dict[str, float] = {}
+        model = (robot or RobotModel()).model
+        self._effort_limit: dict[str, float] = {}
+        for j in range(1, model.njoints):
+            name = model.names[j]
+            if model.joints[j].nv == 1 and name.startswith(("l_", "r_")) and "gripper" not in name:
+                lim = float(model.effortLimit[model.joints[j].idx_v])
+                if lim > 0:
+                    self._effort_limit[name] = lim
+        self._base_cmd = np.zeros(3)
+        self._traj: dict[str, tuple[np.ndarray, np.ndarray]] = {}  # joint -> (times, positions)
+        self._since: dict[str, float] = {}
+
+    # -- commands: remembered for the checks, refused once stopped ---------------------------
+    def _refuse(self) -> None:
+        if self.tripped:
+            raise SafetyStopError(f"{self.tripped} (robot stopped; no more motion)")
+
+    def set_base_velocity(self, vx: float, vy: float, wz: float) -> None:
+        self._refuse()
+        super().set_base_velocity(vx, vy, wz)
+        self._base_cmd = np.array([vx, vy, wz], float)
+
+    def set_joint_targets(self, targets: Mapping[str, float]) -> None:
+        self._refuse()
+        super().set_joint_targets(targets)
+        for n in targets:
+            self._traj.pop(n, None)
+
+    def set_joint_trajectory(
+        self, names: Sequence[str], times: Sequence[float], positions: np.ndarray
+    ) -> None:
+        self._refuse()
+        super().set_joint_trajectory(names, times, positions)
+        t = self.time + np.asarray(times, float)
+        q = np.asarray(positions, float).reshape(len(t), len(names))
+        for k, n in enumerate(names):
+            self._traj[n] = (t, q[:, k])
+
+    def set_gripper(self, side, gap: float, effort: float = 50.0) -> None:  # type: ignore[no-untyped-def]
+        self._refuse()
+        super().set_gripper(side, gap, effort)
+
+    def set_head(self, pan: float, tilt: float) -> None:
+        self._refuse()
+        super().set_head(pan, tilt)
+
+    # -- the checks ---------------------------------------------------------------------------
+    def step(self, n: int = 1) -> None:
+        self._refuse()
+        left = int(n)
+        while left > 0:
+            k = min(PERIOD_STEPS, left)
+            self.inner.step(k)
+            left -= k
+            reason = self._check()
+            if reason and self.enforce:
+                self._stop(reason)
+                raise SafetyStopError(reason)
+
+    def _over(self, key: str, bad: bool, value: float, limit_s: float) -> bool:
+        """Track how long `bad` has held for `key`; True once it held longer than `limit_s`."""
+        self.worst[key] = max(self.worst.get(key, -math.inf), value)
+        if not bad:
+            self._since.pop(key, None)
+            return False
+        t0 = self._since.setdefault(key, self.time)
+        self.worst[key + "_s"] = max(self.worst.get(key + "_s", 0.0), self.time - t0)
+        return self.time - t0 > limit_s
+
+    def _check(self) -> str:
+        lim = self.limits
+        for side in ("left", "right"):
+            f = float(np.linalg.norm(self.inner.wrist_wrench(side).force))
+            self.worst["wrist_force"] = max(self.worst.get("wrist_force", 0.0), f)
+            if f > lim.wrist_force:
+                return f"safety: {side} wrist force {f:.0f} N above {lim.wrist_force:.0f} N"
+        js = self.inner.joint_state()
+        index = {n: i for i, n in enumerate(js.names)}
+        t = self.time
+        for name, limit in self._effort_limit.items():
+            i = index.get(name)
+            if i is None:
+                continue
+            share = abs(float(js.effort[i])) / limit
+            if self._over(f"sat:{name}", share >= lim.saturation, share, lim.saturation_time):
+                return (
+                    f"safety: {name} saturated ({share:.0%} of {limit:.0f}) for more than "
+                    f"{lim.saturation_time:.1f} s"
+                )
+        for name, (times, q) in self._traj.items():
+            i = index.get(name)
+            if i is None:
+                continue
+            want = float(np.interp(t, times, q))
+            err = abs(float(js.position[i]) - want)
+            if self._over(f"track:{name}", err > lim.tracking_error, err, lim.tracking_time):
+                return (
+                    f"safety: {name} {err:.2f} rad behind its trajectory for more than "
+                    f"{lim.tracking_time:.1f} s"
+                )
+        cmd = float(math.hypot(self._base_cmd[0], self._base_cmd[1]))
+        o = self.inner.odometry()
+        watched = cmd > lim.stall_speed
+        stalled = watched and o.speed < lim.stall_ratio * cmd
+        ratio = o.speed / cmd if watched else 1.0
+        if self._over("stall", stalled, -ratio, lim.stall_time):
+            return (
+                f"safety: base stalled ({o.speed:.2f} m/s of {cmd:.2f} m/s commanded) for more "
+                f"than {lim.stall_time:.1f} s"
+            )
+        return ""
+
+    def _stop(self, reason: str) -> None:
+        """Stop all motion now: base command zero, every joint held where it is."""
+        self.tripped, self.t_tripped = reason, self.time
+        log.warning("%s at %.2f s: stopping", reason, self.time)
+        self.inner.set_base_velocity(0.0, 0.0, 0.0)
+        js = self.inner.joint_state()
+        held = {n: float(p) for n, p in zip(js.names, js.position, strict=True)}
+        held = {n: v for n, v in held.items() if n in self._effort_limit or n in self._traj}
+        if held:
+            self.inner.set_joint_targets(held)
+        self._traj.clear()

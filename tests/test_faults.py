@@ -1,0 +1,63 @@
+"""One episode per fault class: a bounded recovery or FAILURE/BAD_INFO with a specific reason
+within the state's deadline; never a hang, never a SUCCESS the ground truth does not confirm."""
+
+from __future__ import annotations
+
+import pytest
+
+from dooropen import DoorSpec, open_door
+from dooropen.faults import FAULT_CLASSES, IKFails, make_fault
+from dooropen.opener import OpenerConfig
+from dooropen.planning import ArmPlanner
+
+DEADLINES = OpenerConfig.for_profile("fast").deadlines
+
+# What the robot reports for each fault: the status and words of the reason (what it sensed).
+EXPECTED = {
+    "planner_fails": ("FAILURE", "injected planner failure"),
+    "grip_slips": ("FAILURE", "lost the handle"),
+    "stiff_lever": ("FAILURE", "turning the handle"),
+    "odometry_jump": ("FAILURE", "grasp"),
+    "base_blocked": ("FAILURE", "stalled"),
+    "detector_empty": ("BAD_INFO", "is not in the frame tree"),
+    "detector_stale": ("BAD_INFO", "stale"),
+    "step_raises": ("FAILURE", "injected fault: the physics step"),
+}
+
+
+def _bounded(res) -> None:  # type: ignore[no-untyped-def]
+    assert not (res.machine_status == "SUCCESS" and res.status != "SUCCESS"), res.reason
+    assert res.max_frame_contact_N <= 50.0
+    for s in res.states:  # every state ended within its deadline (+ one control period)
+        name = s["name"]
+        limit = {k.value: v for k, v in DEADLINES.items()}.get(name)
+        if limit is not None:
+            assert s["t_end_s"] - s["t_start_s"] <= limit + 0.05, s
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED))
+def test_each_fault_class_ends_as_specified(name: str) -> None:
+    res = open_door(DoorSpec(), start=(-1.8, 0.3, 0.0), profile="fast", inject=make_fault(name))
+    status, words = EXPECTED[name]
+    assert res.status == status and words in res.reason, res.reason
+    _bounded(res)
+
+
+def test_ik_failures_are_recovered_by_planning_to_the_pose() -> None:
+    fault = IKFails(1)
+    res = open_door(DoorSpec(), start=(-1.8, 0.3, 0.0), profile="fast", inject=fault)
+    assert fault.raised == 1
+    assert res.status == "SUCCESS", res.reason
+    _bounded(res)
+
+
+def test_every_fault_class_is_tested_and_patches_are_undone() -> None:
+    assert set(EXPECTED) | {"ik_fails"} == set(FAULT_CLASSES)
+    original = ArmPlanner.plan_to_joints
+    fault = make_fault("planner_fails")
+    fault.wrap(object())  # type: ignore[arg-type]
+    assert ArmPlanner.plan_to_joints is not original
+    fault.close()
+    assert ArmPlanner.plan_to_joints is original
+    with pytest.raises(KeyError, match="available"):
+        make_fault("gremlins")

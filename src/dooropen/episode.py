@@ -112,7 +112,8 @@ def open_door(
     if inject is not None:
         tree, desc = inject.perceive(tree, desc, sim)
     monitor = Evaluator(door, trace_every=10)  # the judge: reads the ground truth each step
-    sim.add_step_hook(after=monitor)
+    truth = sim.ground_truth  # the judge's own view: it may always read, so skip the guard
+    sim.add_step_hook(after=lambda b: monitor.observe(truth, b.time))
     guard = TruthGuard()  # while the machine runs, only the judge and perception read it
     rerun = None
     if record is not None:  # an evaluation-side face: it may read the ground truth too

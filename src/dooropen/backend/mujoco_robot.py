@@ -154,6 +154,9 @@ class JointServos:
             if model.actuator_trntype[a] == mujoco.mjtTrn.mjTRN_JOINT:
                 self.act[model.joint(model.actuator_trnid[a, 0]).name] = a
         self._effort_act = np.array([self.act.get(n, -1) for n in self.names])
+        limited = model.actuator_ctrllimited.astype(bool)
+        self._lo = np.where(limited, model.actuator_ctrlrange[:, 0], -np.inf)
+        self._hi = np.where(limited, model.actuator_ctrlrange[:, 1], np.inf)
         self._trajectories: list[_Trajectory] = []
 
     def reset(self) -> None:
@@ -221,24 +224,33 @@ class JointServos:
         self._trajectories.append(_Trajectory(act, float(self._d.time) + t, q))
 
     def _clip(self, act: np.ndarray, vals: np.ndarray) -> np.ndarray:
-        m = self._m
-        lo, hi = m.actuator_ctrlrange[act, 0], m.actuator_ctrlrange[act, 1]
-        limited = m.actuator_ctrllimited[act].astype(bool)
-        return np.where(limited, np.clip(vals, lo, hi), vals)
+        return np.clip(vals, self._lo[act], self._hi[act])  # ±inf where not limited
 
     def apply(self) -> None:
-        """Write the trajectories' current samples to the servos (before a physics step)."""
+        """Write the trajectories' current samples to the servos (before a physics step).
+
+        A trajectory past its last sample writes that sample once and is dropped: the servo
+        holds it (nothing else writes these controls) and it no longer keeps `done` waiting.
+        """
+        if not self._trajectories:
+            return
         t = float(self._d.time)
+        ctrl = self._d.ctrl
+        finished = False
         for tr in self._trajectories:
-            if t >= tr.times[-1]:
+            times = tr.times
+            if t >= times[-1]:
                 q = tr.positions[-1]
-            elif t <= tr.times[0]:
+                finished = True
+            elif t <= times[0]:
                 q = tr.positions[0]
             else:
-                i = int(np.searchsorted(tr.times, t)) - 1
-                a = (t - tr.times[i]) / (tr.times[i + 1] - tr.times[i])
+                i = int(times.searchsorted(t)) - 1
+                a = (t - times[i]) / (times[i + 1] - times[i])
                 q = (1 - a) * tr.positions[i] + a * tr.positions[i + 1]
-            self._d.ctrl[tr.act] = self._clip(tr.act, q)
+            ctrl[tr.act] = q.clip(self._lo[tr.act], self._hi[tr.act])
+        if finished:
+            self._trajectories = [tr for tr in self._trajectories if t < tr.times[-1]]
 
     def done(self, names: Sequence[str] | None = None) -> bool:
         """Whether the trajectories of `names` (default all) have reached their last sample."""

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import os
 import sys
+import warnings
 from typing import Any
 
 import mujoco
@@ -77,6 +78,7 @@ class SceneViewer:
             os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
         ):
             raise BackendError("the viewer needs a display (DISPLAY is not set); run without it")
+        _check_glfw()  # else MuJoCo's viewer exits the process and writes MUJOCO_LOG.TXT
         try:
             view = mujoco.viewer.launch_passive(self._m, self._d)
         except Exception as exc:  # no GLFW or no GL
@@ -92,3 +94,25 @@ class SceneViewer:
         if self._viewer is not None:
             self._viewer.close()
             self._viewer = None
+
+
+def _check_glfw() -> None:
+    """Raise `BackendError` unless GLFW can initialize (a display that answers).
+
+    MuJoCo's viewer treats a failing ``glfwInit`` as a fatal error: it writes
+    ``MUJOCO_LOG.TXT`` into the working directory and exits the process. Asking GLFW first
+    turns that into a clear error (a successful ``glfw.init`` is kept for the viewer).
+    """
+    import glfw
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            ok, why = bool(glfw.init()), ""
+        except Exception as exc:  # glfw.ERROR_REPORTING = "raise"
+            ok, why = False, str(exc)
+    if not ok:
+        why = why or "; ".join(str(w.message) for w in caught) or "glfw.init() failed"
+        raise BackendError(
+            f"the viewer cannot start, GLFW cannot initialize ({why}); run without it"
+        )

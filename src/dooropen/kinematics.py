@@ -30,7 +30,15 @@ import pinocchio as pin
 from numpy.typing import ArrayLike
 
 from dooropen.exceptions import DoorOpenError, InvalidSpecError
-from dooropen.ik import IKError, IKResult, JointChain, UnreachableError, solve_ik
+from dooropen.ik import (
+    IKError,
+    IKResult,
+    JointChain,
+    JointValues,
+    KinematicState,
+    UnreachableError,
+    solve_ik,
+)
 from dooropen.resources import pr2_srdf_path, pr2_urdf_path
 
 __all__ = [
@@ -76,7 +84,6 @@ _REFERENCE_FRAMES = {
     "world": pin.WORLD,
     "local_world_aligned": pin.LOCAL_WORLD_ALIGNED,
 }
-JointValues = ArrayLike | Mapping[str, float]
 
 
 class KinematicsError(DoorOpenError):
@@ -371,11 +378,13 @@ class RobotModel:
         """Return the (cached) IK chain of a serial group such as ``left_arm``."""
         if group not in self._chains:
             self.group_indices(group)  # validates the name
-            self._chains[group] = JointChain(self.model, self.groups[group])
+            self._chains[group] = JointChain(
+                self.model, self.groups[group], tool_frame=TOOL_FRAMES.get(group)
+            )
         return self._chains[group]
 
 
-class Configuration:
+class Configuration(KinematicState):
     """The joint state of a :class:`RobotModel` and its forward kinematics (single owner).
 
     :meth:`update` is the only path that recomputes forward kinematics (frame placements and

@@ -15,22 +15,19 @@ import math
 import time
 from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 from dooropen.backend import Backend, MuJoCoBackend, OdometryNoise
 from dooropen.detector import DetectorNoise, DoorDetector
 from dooropen.door import DoorSpec
 from dooropen.evaluation import MAX_FRAME_CONTACT_N, PAST_DOORWAY_M, Evaluator, TruthGuard
 from dooropen.exceptions import InvalidSpecError
+from dooropen.faults import Injection
 from dooropen.frames import FrameTree
 from dooropen.kinematics import RobotModel
 from dooropen.messages import DoorDescription, Progress, ProgressStatus
 from dooropen.opener import DoorOpener, OpenerConfig, State
 from dooropen.results import EpisodeResult, Trace
 from dooropen.safety import SafetyLimits, SafetyMonitor
-
-if TYPE_CHECKING:
-    from dooropen.faults import Injection
 
 __all__ = ["MAX_FRAME_CONTACT_N", "PAST_DOORWAY_M", "EpisodeResult", "Trace", "open_door"]
 

@@ -12,6 +12,7 @@ from dooropen.backend import MuJoCoBackend
 from dooropen.collision import Obstacle, door_obstacles
 from dooropen.detector import BASE, ODOM, DoorDetector
 from dooropen.door import DoorGeometry, DoorSpec
+from dooropen.exceptions import InvalidSpecError
 from dooropen.frames import FrameTree
 from dooropen.messages import DoorDescription
 
@@ -89,3 +90,44 @@ def test_explicit_sizes_override_the_description() -> None:
     }
     T_doorway = g.T_doorway_hinge.inverse()
     assert _in_doorway(obs["wall_right"], T_doorway)[1][0] == pytest.approx(0.075)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"grip_offset": 0.0}, "grip_offset must be finite and > 0 m"),
+        ({"door_angle": float("nan")}, "door_angle must be finite"),
+        ({"leaf_thickness": -0.04}, "leaf_thickness must be finite and > 0 m"),
+        ({"wall_height": float("nan")}, "wall_height must be finite and > 0 m"),
+        (
+            {"description": dataclasses.replace(DoorSpec().description(), frame_width=0.0)},
+            "frame_width must be > 0 m",
+        ),
+    ],
+)
+def test_bad_sizes_are_refused_by_name(kwargs: dict, message: str) -> None:
+    g = DoorSpec().geometry
+    args = {
+        "T_base_doors": pin.SE3.Identity(),
+        "description": DoorSpec().description(),
+        "T_doors_handle_axis": g.T_hinge_handle_axis,
+        "grip_offset": g.grip_offset,
+    } | kwargs
+    with pytest.raises(InvalidSpecError, match=message):
+        door_obstacles(**args)
+
+
+def test_the_described_frame_width_sizes_the_jambs_and_header() -> None:
+    door = DoorSpec()
+    g = door.geometry
+    desc = dataclasses.replace(door.description(), frame_width=0.12)
+    obs = {
+        o.name: o
+        for o in door_obstacles(pin.SE3.Identity(), desc, g.T_hinge_handle_axis, g.grip_offset)
+    }
+    T_doorway = g.T_doorway_hinge.inverse()
+    assert _in_doorway(obs["frame_jamb_right"], T_doorway)[1][1] == pytest.approx(0.06)
+    assert _in_doorway(obs["frame_header"], T_doorway)[1][2] == pytest.approx(0.06)
+    # The wall starts where the jamb ends.
+    wall, half = _in_doorway(obs["wall_left"], T_doorway)
+    assert wall[1] - half[1] == pytest.approx(door.width / 2 + 0.12)

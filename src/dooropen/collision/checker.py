@@ -52,7 +52,7 @@ class GroupChecker:
     Args:
         world: The world.
         group: Joint group, or None for the whole robot (every pair; values are then full
-            joint-space vectors).
+            joint-space vectors, the base values of a planar model ignored).
         clearance: Extra security margin [m] of every checked pair.
     """
 
@@ -71,7 +71,9 @@ class GroupChecker:
         direct_q, direct_v, angle_q, angle_v = [], [], [], []
         joint_ids = set()
         for k, name in enumerate(self.joint_names):
-            if name in BASE_JOINTS:
+            if name in BASE_JOINTS:  # the world is in base_footprint: the base never moves
+                if group is None:
+                    continue  # the whole robot: base values are ignored (zeroed)
                 raise CollisionError("the base joints are not checked; plan for another group")
             jid = model.getJointId(name)
             joint_ids.add(jid)

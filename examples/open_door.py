@@ -71,7 +71,7 @@ def main() -> None:
     print(
         f"  sim time {result.sim_time_s:.1f} s (from the optimal pose to 0.5 m past: "
         f"{opt} s), "
-        f"wall {result.wall_time_s:.1f} s, {result.realtime_factor:.0f}x real time"
+        f"wall {result.wall_time_s:.1f} s, {result.realtime_factor:.1f}x real time"
         + (" (video rendering included)" if video is not None else "")
     )
     print(

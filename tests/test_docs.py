@@ -264,22 +264,33 @@ def test_a_command_line_with_a_wrong_option_is_caught() -> None:
         _parser().parse_args(["open", "--start", "-1.8,0.3,0"])
 
 
-# -- the README's examples run -----------------------------------------------------------------
+# -- the examples of the README and the docs run ------------------------------------------
 
 
-def _readme_examples() -> list[tuple[str, str]]:
-    """(language, code) of every python/bash block of the README but the set-up's."""
-    text = (ROOT / "README.md").read_text()
-    setup = text.index("## Set-up")
-    setup_end = text.index("```", text.index("```", setup) + 3) + 3
-    text = text[:setup] + text[setup_end:]
-    return re.findall(r"^```(python|bash)\n(.*?)^```", text, re.M | re.S)
+def _examples() -> list[tuple[str, str, str]]:
+    """(file, language, code) of every python/bash block of the README (but the set-up's,
+    which CI runs) and of docs/*.md, each distinct block once."""
+    out: list[tuple[str, str, str]] = []
+    seen = set()
+    for doc in DOCS:
+        text = doc.read_text()
+        if doc.name == "README.md":
+            setup = text.index("## Set-up")
+            setup_end = text.index("```", text.index("```", setup) + 3) + 3
+            text = text[:setup] + text[setup_end:]
+        for lang, code in re.findall(r"^```(python|bash)\n(.*?)^```", text, re.M | re.S):
+            if code not in seen:
+                seen.add(code)
+                out.append((doc.name, lang, code))
+    return out
 
 
 @pytest.mark.parametrize(
-    ("lang", "code"), _readme_examples(), ids=lambda v: v.split("\n")[0][:40] if v else ""
+    ("doc", "lang", "code"),
+    _examples(),
+    ids=[f"{d}-{lang}-{c.split(chr(10))[0][:30]}" for d, lang, c in _examples()],
 )
-def test_the_readme_example_runs(lang: str, code: str, tmp_path: Path) -> None:
+def test_the_example_runs(doc: str, lang: str, code: str, tmp_path: Path) -> None:
     env = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
     env["PYTHONPATH"] = os.pathsep.join([str(ROOT / "src"), env.get("PYTHONPATH", "")])
     if lang == "python":

@@ -117,6 +117,12 @@ def cell(text: str) -> str:
 
 @dataclasses.dataclass
 class Row:
+    """One row: an option, an argument or both.
+
+    (The docstring also keeps Python < 3.11.4 from computing one from the signature, which
+    fails on the `inspect.Parameter.empty` default.)
+    """
+
     cli: str = ""
     api: str = ""
     cli_default: Any = None

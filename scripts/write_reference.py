@@ -37,6 +37,7 @@ ALIASES = {
     ("open", "noise_pos"): "noise[0]",
     ("open", "noise_ang"): "noise[1]",
 }
+MISSING = object()
 # The Python function behind a command when it is not `dooropen.<command>`.
 FUNCTIONS = {"open": "open_door"}
 
@@ -154,16 +155,32 @@ class Row:
 def api_arguments(func: Callable[..., Any]) -> list[tuple[str, Any, str, Any]]:
     """(name, default, doc, dataclass or None) of each argument of `func`."""
     docs = docstring_entries(func)
-    hints = typing.get_type_hints(func)
     out = []
     for p in inspect.signature(func).parameters.values():
         if p.kind in (p.VAR_POSITIONAL, p.VAR_KEYWORD):
             continue
         cls = None
-        for t in typing.get_args(hints.get(p.name)) or (hints.get(p.name),):
+        for t in annotation_types(func, p.annotation):
             if dataclasses.is_dataclass(t) and isinstance(t, type) and all_defaults(t):
                 cls = t
         out.append((p.name, p.default, docs.get(p.name, ""), cls))
+    return out
+
+
+def annotation_types(func: Callable[..., Any], annotation: Any) -> list[Any]:
+    """The types named in a parameter's annotation (also a string one, `X | None`); names that
+    are only imported for type checking are looked up in dooropen's flat API."""
+    if not isinstance(annotation, str):
+        return list(typing.get_args(annotation)) or [annotation]
+    import dooropen
+
+    out = []
+    for name in re.findall(r"[A-Za-z_][\w.]*", annotation):
+        obj = func.__globals__.get(name, MISSING)
+        if obj is MISSING:
+            obj = getattr(dooropen, name, MISSING)
+        if obj is not MISSING:
+            out.append(obj)
     return out
 
 

@@ -130,7 +130,12 @@ def _import_nodes(tree: ast.AST, type_checking: bool) -> list[ast.Import | ast.I
 
 
 def imports_of(
-    module: str, is_package: bool, source: str, known: set[str], type_checking: bool = False
+    module: str,
+    is_package: bool,
+    source: str,
+    known: set[str],
+    type_checking: bool = False,
+    parents: bool = True,
 ) -> set[str]:
     """The project modules that `module` imports at run time (the edges of the import graph).
 
@@ -144,6 +149,7 @@ def imports_of(
         source: Its source text.
         known: Dotted names of all the project's modules; other imports are ignored.
         type_checking: Count the imports under `if TYPE_CHECKING:` too.
+        parents: Count the enclosing packages of what is imported (they run first).
     """
     package = module if is_package else module.rpartition(".")[0]
     targets: set[str] = set()
@@ -165,7 +171,7 @@ def imports_of(
         while t:
             if t in known and t not in own and t != module:
                 edges.add(t)
-            t = t.rpartition(".")[0]
+            t = t.rpartition(".")[0] if parents else ""
     return edges
 
 
@@ -219,11 +225,11 @@ def find_cycles(graph: dict[str, set[str]]) -> list[list[str]]:
     return sorted(cycles)
 
 
-def _import_graph(type_checking: bool = False) -> dict[str, set[str]]:
+def _import_graph(type_checking: bool = False, parents: bool = True) -> dict[str, set[str]]:
     modules = _module_names()
     known = set(modules)
     return {
-        m: imports_of(m, p.name == "__init__.py", p.read_text(), known, type_checking)
+        m: imports_of(m, p.name == "__init__.py", p.read_text(), known, type_checking, parents)
         for m, p in modules.items()
     }
 
@@ -266,6 +272,7 @@ def later():
     # Inside a package: relative imports start from the package; its own package is skipped.
     inside = "from . import d\nfrom .. import e\nfrom ..sub import c\nfrom p.sub import helper\n"
     assert imports_of("p.sub.c", False, inside, known) == {"p.sub.d", "p.e"}
+    assert imports_of("p.x", False, "from p.sub.d import y\n", known, parents=False) == {"p.sub.d"}
     assert imports_of("p.sub", True, "from . import c\nfrom .d import x\n", known) == {
         "p.sub.c",
         "p.sub.d",
@@ -305,3 +312,66 @@ TYPE_ONLY_CYCLES = [
 
 def test_type_only_cycles_do_not_grow() -> None:
     assert find_cycles(_import_graph(type_checking=True)) == TYPE_ONLY_CYCLES
+
+
+# -- docs/architecture.md: every module in its layer, imports go down ----------------------------
+ARCHITECTURE = SRC.parents[1] / "docs" / "architecture.md"
+
+
+def _doc_layers() -> tuple[dict[str, int], list[str]]:
+    """({module path under src/dooropen: layer}, paths listed twice) from the doc's tables.
+
+    A row's first cell names a module (`arm.py`) or a package (`driving/`, whose modules the
+    second cell lists); a package's `__init__.py` takes the highest layer that names it.
+    """
+    layers: dict[str, int] = {}
+    twice: list[str] = []
+    packages: dict[str, int] = {}
+    layer = 0
+
+    def add(path: str, n: int) -> None:
+        if path in layers:
+            twice.append(path)
+        layers[path] = n
+
+    for line in ARCHITECTURE.read_text().splitlines():
+        heading = re.match(r"## Layer (\d+)", line)
+        if heading:
+            layer = int(heading.group(1))
+        elif line.startswith("## "):
+            layer = 0
+        elif layer and line.startswith("| `"):
+            cells = line.split("|")
+            for room in re.findall(r"`([^`]+)`", cells[1]):
+                if not room.endswith("/"):
+                    add(room, layer)
+                    continue
+                packages[room] = max(packages.get(room, 0), layer)
+                for module in re.findall(r"`([^`]+)`", cells[2]):
+                    add(room + module, layer)
+    for room, n in packages.items():
+        add(room + "__init__.py", n)
+    return layers, twice
+
+
+def test_architecture_doc_lists_every_module_once() -> None:
+    layers, twice = _doc_layers()
+    files = {p.relative_to(SRC).as_posix() for p in SRC.rglob("*.py")}
+    assert twice == []
+    assert sorted(files - set(layers)) == [], "add these modules to docs/architecture.md"
+    assert sorted(set(layers) - files) == [], "docs/architecture.md lists modules that are gone"
+    assert set(layers.values()) == {1, 2, 3, 4, 5}
+
+
+def test_imports_go_down_the_layers() -> None:
+    layers, _ = _doc_layers()
+    modules = _module_names()
+    layer = {m: layers.get(p.relative_to(SRC).as_posix(), 0) for m, p in modules.items()}
+    up = sorted(
+        f"{m} (layer {layer[m]}) imports {e} (layer {layer[e]})"
+        for m, edges in _import_graph(parents=False).items()
+        for e in edges
+        if layer[e] > layer[m]
+    )
+    assert up == []
+    assert layer["dooropen.driving.loop"] == 2 and layer["dooropen.backend.base"] == 2  # parsed

@@ -330,3 +330,26 @@ def test_every_benchmark_section_is_written_by_its_script_with_machine_and_date(
     outside = re.sub(r"<!-- (\S+):start -->.*?<!-- \1:end -->", "", text, flags=re.S)
     header = _load(ROOT / "benchmarks" / "_docs.py").HEADER
     assert outside.strip() == header.strip(), "text outside the benchmarks' sections"
+
+
+# -- what docs/conventions.md says about the marker frame --------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("opening", "z", "x"),
+    [("push", (-1.0, 0.0, 0.0), (0.0, -1.0, 0.0)), ("pull", (1.0, 0.0, 0.0), (0.0, 1.0, 0.0))],
+)
+def test_the_marker_axes_are_as_the_conventions_say(
+    opening: str, z: tuple[float, ...], x: tuple[float, ...]
+) -> None:
+    """push: z toward the robot (doorway −x), x to its right (−y); pull: z away, x to its left."""
+    import numpy as np
+
+    text = (ROOT / "docs" / "conventions.md").read_text()
+    assert "push: z toward the robot (doorway −x), x to the robot's right (doorway −y)" in text
+    assert "pull: z away from the robot (doorway +x), x to the robot's left (doorway +y)" in text
+    for hinge in ("left", "right"):
+        R = dooropen.DoorSpec(hinge=hinge, opening=opening).geometry.T_hinge_marker.rotation
+        assert (
+            np.allclose(R[:, 2], z) and np.allclose(R[:, 0], x) and np.allclose(R[:, 1], (0, 0, 1))
+        )

@@ -75,11 +75,11 @@ def test_moving_obstacles_updates_poses_and_a_new_shape_rebuilds(
 ) -> None:
     world = CollisionWorld(robot)
     world.set_obstacles([_slab(2.0)])
-    version = world._geom_version
+    compiled = world.compiled
     world.set_obstacles([_slab(0.2)])  # same name and size: only the pose changes
-    assert world._geom_version == version and not world.is_valid(q_reach)
+    assert world.compiled is compiled and not world.is_valid(q_reach)
     world.set_obstacles([_slab(2.0, half_depth=0.5)])  # a new size: the model is rebuilt
-    assert world._geom_version == version + 1 and world.is_valid(q_reach)
+    assert world.compiled is not compiled and world.is_valid(q_reach)
     world.set_obstacles([])
     assert world.obstacles == () and world.is_valid(q_reach)
 

@@ -304,10 +304,7 @@ def test_no_two_modules_import_each_other() -> None:
 
 #: Cycles closed only by imports under `if TYPE_CHECKING:` (annotations; they never run).
 #: Known ones, to be removed when fixed; the list may shrink, never grow.
-TYPE_ONLY_CYCLES = [
-    # GroupChecker annotates its CollisionWorld and reads the world's private state.
-    ["dooropen.collision.checker", "dooropen.collision.world"],
-]
+TYPE_ONLY_CYCLES: list[list[str]] = []
 
 
 def test_type_only_cycles_do_not_grow() -> None:

@@ -14,19 +14,18 @@ import itertools
 import math
 import weakref
 from collections.abc import Sequence
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 import numpy as np
 import pinocchio as pin
 
+from dooropen.collision.allowed import AllowedCollisions
 from dooropen.collision.errors import CollisionError
+from dooropen.collision.geometry import CompiledGeometry
 from dooropen.exceptions import InvalidSpecError
 from dooropen.kinematics import BASE_JOINTS, RobotModel
 
-if TYPE_CHECKING:  # the world makes its checkers; only the type is needed here
-    from dooropen.collision.world import CollisionWorld
-
-__all__ = ["GroupChecker"]
+__all__ = ["CheckedWorld", "GroupChecker"]
 
 _LEVER_CACHE: weakref.WeakKeyDictionary[RobotModel, dict[Any, np.ndarray]] = (
     weakref.WeakKeyDictionary()
@@ -40,6 +39,25 @@ def _joint_axis(shortname: str) -> np.ndarray:
         if shortname.endswith(letter):
             return np.array(axis)
     raise CollisionError(f"joint type {shortname} has no single axis")
+
+
+class CheckedWorld(Protocol):
+    """What a checker reads of its world (:class:`~dooropen.collision.world.CollisionWorld`)."""
+
+    @property
+    def robot(self) -> RobotModel:
+        """The kinematic model."""
+        ...
+
+    @property
+    def compiled(self) -> CompiledGeometry:
+        """The geometry model and its pairs; a new object after every change of shapes."""
+        ...
+
+    @property
+    def allowed_collisions(self) -> AllowedCollisions:
+        """The allowed pairs, with the version that counts their changes."""
+        ...
 
 
 class GroupChecker:
@@ -56,9 +74,9 @@ class GroupChecker:
         clearance: Extra security margin [m] of every checked pair.
     """
 
-    def __init__(self, world: CollisionWorld, group: str | None, clearance: float = 0.0) -> None:
+    def __init__(self, world: CheckedWorld, group: str | None, clearance: float = 0.0) -> None:
         self.world = world
-        self._acm = world._acm  # the allowed-collision list the checks follow
+        self._acm = world.allowed_collisions  # the list the checks follow (one object per world)
         self.group = group
         self.clearance = float(clearance)
         robot = world.robot
@@ -86,11 +104,16 @@ class GroupChecker:
                 direct_v.append(k)
         self._direct = tuple(zip(direct_q, direct_v, strict=True))
         self._angles = tuple(zip(angle_q, angle_v, strict=True))
-        self._moving = np.array([self._moves(g.parentJoint, joint_ids) for g in world._geoms], bool)
+        geoms = world.compiled.robot_geometries()
+        self._moving = np.array([self._moves(g.parentJoint, joint_ids) for g in geoms], bool)
+        self._base_idx = np.array(
+            [robot.joint_index(j) for j in BASE_JOINTS] if robot.base == "planar" else [], int
+        )
         self._q = pin.neutral(model)
         self._joint_ids = [model.getJointId(n) for n in self.joint_names]
         self._lever_arms: np.ndarray | None = None
-        self._geom_version = self._allow_version = -1
+        self._compiled: CompiledGeometry | None = None
+        self._allow_version = -1
         self._sync()
 
     def lever_arms(self, n_samples: int = 200) -> np.ndarray:
@@ -106,7 +129,9 @@ class GroupChecker:
         if self.group is None:
             raise CollisionError("lever arms are defined for a joint group only")
         robot, model = self.world.robot, self._model
-        key = (self.group, tuple(g.name for g in self.world._robot_geoms))
+        compiled = self.world.compiled
+        box_geoms = compiled.robot_geometries()[: compiled.n_boxes]
+        key = (self.group, tuple(g.name for g in box_geoms))
         cache = _LEVER_CACHE.setdefault(robot, {})
         if key in cache:
             self._lever_arms = cache[key]
@@ -114,7 +139,7 @@ class GroupChecker:
         data = model.createData()
         rng = np.random.default_rng(0)
         signs = np.array(list(itertools.product((-1.0, 1.0), repeat=3)))
-        boxes = [g for k, g in enumerate(self.world._robot_geoms) if self._moving[k]]
+        boxes = [g for k, g in enumerate(box_geoms) if self._moving[k]]
         local = [signs * np.asarray(g.geometry.halfSide) for g in boxes]
         axes = [_joint_axis(model.joints[j].shortname()) for j in self._joint_ids]
         carried = [
@@ -163,20 +188,20 @@ class GroupChecker:
 
     def _sync(self) -> None:
         """Follow the world: rebuild data and broadphase after geometry or allowance changes."""
-        w = self.world
-        if self._geom_version != w._geom_version:
-            self._gd = w._gm.createData()
-            pg = w._pair_geoms
-            moving = np.append(self._moving, np.zeros(len(w._obstacles), bool))
+        compiled = self.world.compiled
+        if self._compiled is not compiled:
+            self._gd = compiled.model.createData()
+            pg = compiled.pair_geoms
+            moving = np.append(self._moving, np.zeros(compiled.n_obstacles, bool))
             self._relevant = moving[pg[:, 0]] | moving[pg[:, 1]] if len(pg) else np.zeros(0, bool)
-            for k, margin in enumerate(w._pair_margins):
+            for k, margin in enumerate(compiled.pair_margins):
                 self._gd.collisionRequests[k].security_margin = float(margin) + self.clearance
-            self._geom_version = w._geom_version
+            self._compiled = compiled
             self._allow_version = -1
         if self._allow_version != self._acm.version:
             gd = self._gd
             active = self._relevant.copy()
-            for k, pair in enumerate(w._pair_names):
+            for k, pair in enumerate(compiled.pair_names):
                 if active[k] and pair in self._acm:
                     active[k] = False
             for k, a in enumerate(active):
@@ -185,7 +210,9 @@ class GroupChecker:
                 else:
                     gd.deactivateCollisionPair(k)
             self._active = active
-            self._manager = pin.BroadPhaseManager_NaiveCollisionManager(self._model, w._gm, gd)
+            self._manager = pin.BroadPhaseManager_NaiveCollisionManager(
+                self._model, compiled.model, gd
+            )
             self._allow_version = self._acm.version
 
     @property
@@ -198,7 +225,7 @@ class GroupChecker:
         x = np.array(q_joint, dtype=float)
         if x.shape != (self.world.robot.nv,):
             raise InvalidSpecError([f"joint-space vector must have shape ({self.world.robot.nv},)"])
-        x[self.world._base_idx] = 0.0
+        x[self._base_idx] = 0.0
         return self.world.robot.to_pin(x)
 
     def set_fixed(self, q_joint: np.ndarray) -> None:
@@ -223,9 +250,7 @@ class GroupChecker:
         Args:
             values: The group's joint values [rad] / [m] in group order (a sequence or array).
         """
-        if self._allow_version != self._acm.version or (
-            self._geom_version != self.world._geom_version
-        ):
+        if self._allow_version != self._acm.version or self._compiled is not self.world.compiled:
             self._sync()
         q = self._fill(values)
         return not pin.computeCollisions(self._model, self._data, self._manager, q, True)
@@ -241,8 +266,9 @@ class GroupChecker:
         """Return the colliding pairs at the group's values (every active pair is tested)."""
         self._sync()
         q = self._fill(values)
-        pin.computeCollisions(self._model, self._data, self.world._gm, self._gd, q, False)
-        names = self.world._pair_names
+        compiled = self.world.compiled
+        pin.computeCollisions(self._model, self._data, compiled.model, self._gd, q, False)
+        names = compiled.pair_names
         return [
             names[k]
             for k, res in enumerate(self._gd.collisionResults)

@@ -8,15 +8,15 @@ wall, door frame, leaf and lever from the door description and the detected fram
 robot box is checked against every obstacle, except the allowed pairs (MoveIt's touch links,
 :meth:`CollisionWorld.allow`), with the optional ``padding`` as security margin.
 
-**A coal workaround.** With a zero security margin, coal 3.0.3's collision-only GJK misses some
-deep overlaps of axis-aligned primitives at "round" coordinates (e.g. two boxes aligned with the
-world at offsets of 0.1 m multiples: 1 % of such cases). Every pair therefore has a margin of at
-least :data:`MIN_MARGIN` (1 µm), which removes the misses in our tests.
+Every pair has a security margin of at least
+:data:`~dooropen.collision.geometry.MIN_MARGIN` (a coal workaround, see
+:mod:`~dooropen.collision.geometry`).
 
 Poses are ``pin.SE3`` in ``base_footprint`` (``T_base_x``); with a planar-base
 :class:`~dooropen.kinematics.RobotModel` the base joints are ignored, so that the world stays
 expressed in ``base_footprint``. The checks themselves run in
-:class:`~dooropen.collision.checker.GroupChecker`.
+:class:`~dooropen.collision.checker.GroupChecker`, which reads only the world's public
+``robot``, ``compiled`` and ``allowed_collisions``.
 """
 
 from __future__ import annotations
@@ -25,25 +25,22 @@ import math
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from pathlib import Path
-from typing import ClassVar, Final
+from typing import ClassVar
 
 import numpy as np
-import pinocchio as pin
 
 from dooropen.collision.allowed import GRIPPER_LINKS, AllowedCollisions
 from dooropen.collision.checker import GroupChecker
 from dooropen.collision.door_scene import DOOR_OBSTACLE_NAMES
 from dooropen.collision.errors import UnknownCollisionNameError
+from dooropen.collision.geometry import MIN_MARGIN, CompiledGeometry, compile_geometry
 from dooropen.collision.obstacles import Obstacle
 from dooropen.collision.robot_boxes import robot_geometries
 from dooropen.collision.self_pairs import prune_self_pairs
 from dooropen.exceptions import InvalidSpecError
-from dooropen.kinematics import BASE_JOINTS, RobotModel
+from dooropen.kinematics import RobotModel
 
 __all__ = ["MIN_MARGIN", "CollisionWorld"]
-
-#: Smallest security margin [m] of any pair (works around a coal GJK degeneracy).
-MIN_MARGIN: Final = 1e-6
 
 
 class CollisionWorld:
@@ -83,9 +80,6 @@ class CollisionWorld:
         #: Robot links that have a collision box, in geometry order.
         self.links: tuple[str, ...] = tuple(g.name for g in self._robot_geoms)
         self._link_index = {n: i for i, n in enumerate(self.links)}
-        self._base_idx = np.array(
-            [robot.joint_index(j) for j in BASE_JOINTS] if robot.base == "planar" else [], int
-        )
         pairs = prune_self_pairs(robot, self._robot_geoms, srdf_pruning=srdf_pruning)
         #: Pairs the SRDF keeps that are not checked (box artefacts of the tuck pose).
         self.n_tuck_disabled = pairs.n_tuck_disabled
@@ -95,40 +89,23 @@ class CollisionWorld:
         self._geom_link = list(pairs.geom_links)
         self._self_pairs = list(pairs.pairs)
         self._obstacles: tuple[Obstacle, ...] = ()
-        self._acm = AllowedCollisions()
-        self._geom_version = 0  # bumped when the geometry model is rebuilt
+        #: The allowed-collision list (names checked by :meth:`allow`; checkers follow it).
+        self.allowed_collisions = AllowedCollisions()
         self._build_geometry()
         self._checkers: dict[tuple[str | None, float], GroupChecker] = {}
 
     # -- construction ---------------------------------------------------------------------
     def _build_geometry(self) -> None:
-        """Rebuild the geometry model: robot boxes, obstacles and every candidate pair."""
-        gm = pin.GeometryModel()
-        for g in self._geoms:
-            gm.addGeometryObject(g.copy())
-        n_geoms = len(self._geoms)
-        for obs in self._obstacles:
-            gm.addGeometryObject(pin.GeometryObject(obs.name, 0, 0, obs.T_base, obs.geometry()))
-        names: list[tuple[str, str]] = []
-        margins: list[float] = []
-        for i, j in self._self_pairs:
-            gm.addCollisionPair(pin.CollisionPair(i, j))
-            names.append((self._geom_link[i], self._geom_link[j]))
-            margins.append(MIN_MARGIN)
-        env_margin = max(self.padding, MIN_MARGIN)
-        for k, obs in enumerate(self._obstacles):
-            for i in range(len(self.links)):
-                gm.addCollisionPair(pin.CollisionPair(i, n_geoms + k))
-                names.append((self.links[i], obs.name))
-                margins.append(env_margin)
-        self._gm = gm
-        self._n_geoms = n_geoms
-        self._pair_names = names
-        self._pair_margins = np.array(margins)
-        self._pair_geoms = np.array([(p.first, p.second) for p in gm.collisionPairs], int).reshape(
-            -1, 2
+        """Compile the geometry again (a new :attr:`compiled`: checkers rebuild their data)."""
+        #: The compiled geometry model the checkers read (replaced when shapes change).
+        self.compiled: CompiledGeometry = compile_geometry(
+            self._geoms,
+            self._geom_link,
+            len(self.links),
+            self._self_pairs,
+            self._obstacles,
+            self.padding,
         )
-        self._geom_version += 1
 
     # -- obstacles and allowances ----------------------------------------------------------
     @property
@@ -162,8 +139,9 @@ class CollisionWorld:
         )
         self._obstacles = obstacles
         if same:
+            gm, n = self.compiled.model, self.compiled.n_robot
             for k, obs in enumerate(obstacles):
-                self._gm.geometryObjects[self._n_geoms + k].placement = obs.T_base
+                gm.geometryObjects[n + k].placement = obs.T_base
             return
         self._build_geometry()
 
@@ -194,16 +172,16 @@ class CollisionWorld:
         """
         links = self._check_links(robot_links)
         names = self._check_obstacle_names(obstacle_names)
-        self._acm.allow(links, names)
+        self.allowed_collisions.allow(links, names)
 
     def disallow_all(self) -> None:
         """Clear the allowed-collision list."""
-        self._acm.clear()
+        self.allowed_collisions.clear()
 
     @property
     def allowed_pairs(self) -> frozenset[tuple[str, str]]:
         """The allowed (robot link, obstacle) pairs."""
-        return self._acm.pairs
+        return self.allowed_collisions.pairs
 
     @contextmanager
     def allowed(
@@ -212,7 +190,7 @@ class CollisionWorld:
         """Allow contacts for the duration of a ``with`` block (the previous list is restored)."""
         links = self._check_links(robot_links)
         names = self._check_obstacle_names(obstacle_names)
-        with self._acm.scoped(links, names):
+        with self.allowed_collisions.scoped(links, names):
             yield self
 
     # -- checks -----------------------------------------------------------------------------

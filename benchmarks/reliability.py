@@ -1,0 +1,643 @@
+#!/usr/bin/env python
+"""Reliability benchmark: fuzzing, injected faults, safety, reproducibility and a soak.
+
+    python benchmarks/reliability.py [--part P ...] [--out part.json] [--json] [--write-docs]
+    python benchmarks/reliability.py --merge a.json b.json ... [--json] [--write-docs]
+
+Parts (default all, in one process; run them as separate processes and `--merge` their
+`--out` files to use both cores):
+
+* `fuzz`: `--fuzz-n` generated bad inputs (door specs, descriptions, frames through the
+  machine, CLI options in-process): each must be refused cleanly (the specific error or
+  BAD_INFO, zero actuator commands, no other exception).
+* `faults`: every fault class of `dooropen.faults` x `--fault-n` episodes on random doors and
+  start poses: hangs, false SUCCESS, reasons naming the fault's symptom, recovery rate.
+* `safety`: doorways of 0.60-0.75 m (both hinges, two start poses): refused or driven through,
+  never more than 50 N on the wall or frame.
+* `repro`: `--repro-n` seeds, each run twice through the CLI in fresh processes (different
+  hash seeds): identical JSON apart from the wall-time fields.
+* `soak`: `--soak-n` random episodes in this process (RSS growth after a warm-up) and
+  `--soak-fresh-n` in a fresh process each: crashes and hangs.
+
+The last line with --json is one object with fuzz_n, fuzz_clean_rate, fault_classes,
+false_success, hangs, max_frame_contact_N, reproducible, soak_n, soak_crashes,
+soak_rss_growth_mb (and more). --write-docs writes docs/reliability.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import signal
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import numpy as np
+import pinocchio as pin
+
+from dooropen import DoorDescription, DoorSpec, InvalidSpecError, open_door
+from dooropen.faults import FAULT_CLASSES, IKFails, PlannerFails, make_fault
+
+ROOT = Path(__file__).resolve().parents[1]
+WALL_FIELDS = ("wall_time_s", "realtime_factor")
+EPISODE_WALL_LIMIT_S = 600.0  # an episode longer than this (wall) counts as a hang
+
+#: What the robot does with each fault class, and the words its reason must contain (the
+#: symptom it can sense) when it does not recover.
+FAULT_DOCS: dict[str, tuple[str, tuple[str, ...]]] = {
+    "planner_fails": (
+        "The arm planner fails its first 2 queries: FAILURE in the state that planned, "
+        "`PlanningError: ... injected planner failure`; nothing else moves.",
+        ("injected planner failure",),
+    ),
+    "ik_fails": (
+        "IK fails its first call: the machine plans to the pose with OMPL's goal region "
+        "instead (bounded recovery), then carries on.",
+        ("IK", "PlanningError"),
+    ),
+    "grip_slips": (
+        "The squeeze on the lever drops 0.7 s after the fingers close, mid-turn: the "
+        "fingertip pads lose contact, FAILURE `turning the handle: lost the handle`.",
+        ("lost the handle", "grasp", "turning the handle", "safety"),
+    ),
+    "stiff_lever": (
+        "The lever's spring is 30x stiffer than the door's: the hand cannot turn it to the "
+        "unlatch angle, FAILURE `turning the handle (locked or stuck?): the hand is ... short` "
+        "(or the safety monitor's saturation limit).",
+        ("turning the handle", "safety", "pushing the door"),
+    ),
+    "odometry_jump": (
+        "Odometry jumps 5 cm at 6 s: the hand arrives off the lever; the grasp check fails, "
+        "the machine backs off and retries once, then FAILURE `grasp: the fingers closed on "
+        "nothing` (or it recovers when the jump falls where it does not matter).",
+        ("grasp", "turning the handle", "pushing the door", "did not reach", "arm"),
+    ),
+    "base_blocked": (
+        "A box 0.75 m past the doorway blocks the base: the safety monitor sees the base "
+        "stalled for 2 s and stops everything, FAILURE `safety: base stalled` (or the "
+        "driver's own `blocked while driving through`).",
+        ("stalled", "blocked"),
+    ),
+    "detector_empty": (
+        "No door frames are published: BAD_INFO `frame 'ar_code' is not in the frame tree`; "
+        "nothing moves.",
+        ("not in the frame tree",),
+    ),
+    "detector_stale": (
+        "The door frames are a 5 s old detection: BAD_INFO `frame ... is stale`; nothing moves.",
+        ("stale",),
+    ),
+    "step_raises": (
+        "A physics step raises `BackendError` at 12 s: FAILURE in the running state with "
+        "`BackendError: injected fault: the physics step ... failed`.",
+        ("injected fault: the physics step",),
+    ),
+}
+
+
+def _rss_mb() -> float:
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2**20
+
+
+class _TimeoutError(Exception):
+    pass
+
+
+def _alarm(_signum: int, _frame: Any) -> None:
+    raise _TimeoutError()
+
+
+def _episode(**kw: Any) -> tuple[str, Any]:
+    """Run one episode with a wall-clock alarm: ("ok", result), ("hang", None) or
+    ("crash", text)."""
+    signal.signal(signal.SIGALRM, _alarm)
+    signal.alarm(int(EPISODE_WALL_LIMIT_S))
+    try:
+        return "ok", open_door(**kw)
+    except _TimeoutError:
+        return "hang", None
+    except Exception as exc:
+        return "crash", f"{type(exc).__name__}: {exc}"
+    finally:
+        signal.alarm(0)
+
+
+def random_door(rng: np.random.Generator) -> DoorSpec:
+    return DoorSpec(
+        width=float(rng.uniform(0.75, 1.1)),
+        hinge=str(rng.choice(["left", "right"])),  # type: ignore[arg-type]
+        handle_height=float(rng.uniform(0.9, 1.1)),
+        unlatch_angle=float(rng.uniform(0.5, 1.2)),
+    )
+
+
+def random_start(rng: np.random.Generator) -> tuple[float, float, float]:
+    return (
+        float(rng.uniform(-2.4, -1.2)),
+        float(rng.uniform(-0.9, 0.9)),
+        float(rng.uniform(-math.pi, math.pi)),
+    )
+
+
+# -- fuzz -------------------------------------------------------------------------------------
+REQUIRED = ("width", "height", "latch_state", "handle_rot_angle", "rot_dir", "push_pull")
+BAD = [math.nan, math.inf, -math.inf, -1.0, 0.0, 1e9, 10**400, "0.9", None, [1.0], True, 1j]
+
+
+def fuzz(n: int, seed: int = 0) -> dict[str, Any]:
+    from dooropen.backend import MuJoCoBackend
+    from dooropen.cli import main
+    from dooropen.detector import DOOR_FRAMES, DoorDetector
+    from dooropen.frames import FrameTree
+    from dooropen.kinematics import RobotModel
+    from dooropen.opener import DoorOpener, OpenerConfig
+
+    rng = np.random.default_rng(seed)
+    robot = RobotModel()
+    sim = MuJoCoBackend(DoorSpec(), start=(-1.8, 0.3, 0.0))
+    sim.step(1500)  # 3 s of standing still: old stamps are stale
+    cfg = OpenerConfig.for_profile("fast")
+    good = DoorSpec().description().to_dict()
+    spec_fields = [*list(DoorSpec._RANGES), "hinge", "opening", "handle_type", "latch"]
+    counts = {"spec": 0, "description": 0, "frames": 0, "cli": 0}
+    dirty: list[str] = []
+    commands = unclean = 0
+
+    def machine(desc: object, tree: FrameTree) -> bool:
+        nonlocal commands
+        before = sim.commands_sent
+        out = DoorOpener(sim, tree, cfg, robot=robot).run(desc)  # type: ignore[arg-type]
+        commands += sim.commands_sent - before
+        return out.status.value == "BAD_INFO" and sim.commands_sent == before
+
+    t0 = time.perf_counter()
+    devnull = open(os.devnull, "w")  # noqa: SIM115
+    for i in range(n):
+        kind = ("spec", "spec", "description", "description", "frames", "cli")[i % 6]
+        counts[kind] += 1
+        try:
+            if kind == "spec":
+                name = str(rng.choice(spec_fields))
+                value: Any = BAD[int(rng.integers(len(BAD)))]
+                if name in ("hinge", "opening", "handle_type", "latch"):
+                    value = "".join(rng.choice(list("abcxyz_ -")) for _ in range(5))
+                try:
+                    DoorSpec(**{name: value})
+                    ok = value == 0.0 and DoorSpec._RANGES.get(name, (1,))[0] == 0.0
+                except InvalidSpecError as exc:
+                    ok = name in str(exc)
+            elif kind == "description":
+                d: dict[str, Any] = dict(good)
+                k = str(rng.choice(list(good)))
+                if rng.random() < 0.25:
+                    del d[str(rng.choice(REQUIRED))]  # (optional sizes may be missing)
+                elif rng.random() < 0.2:
+                    d["colour"] = "red"
+                else:
+                    d[k] = (
+                        BAD[int(rng.integers(len(BAD)))]
+                        if k not in ("latch_state", "rot_dir", "push_pull")
+                        else str(rng.choice(["open", "", "latched", "CW", "PUSHPULL"]))
+                    )
+                try:
+                    desc: object = DoorDescription.from_dict(d)
+                except InvalidSpecError:
+                    desc = d  # the machine must refuse a dict too
+                tree = FrameTree()
+                DoorDetector(sim, DoorSpec()).detect(tree)
+                ok = machine(desc, tree)
+            elif kind == "frames":
+                tree = FrameTree()
+                desc = DoorDetector(sim, DoorSpec()).detect(tree)
+                what = int(rng.integers(4))
+                f = str(rng.choice(DOOR_FRAMES))
+                parent = tree.parent_of(f)
+                assert parent is not None
+                T = tree.lookup_transform(parent, f)
+                new = FrameTree()
+                for g in DOOR_FRAMES:
+                    p = tree.parent_of(g)
+                    assert p is not None
+                    Tg = tree.lookup_transform(p, g)
+                    if g == f and what == 0:
+                        continue  # missing
+                    if g == f and what == 1:
+                        p = "map"  # detached
+                    if g == f and what == 2:
+                        new.set_transform(p, g, Tg, sim.time - float(rng.uniform(2.5, 1e4)))
+                        continue  # stale
+                    if g == "handle_axis" and what == 3:  # off the described leaf
+                        Tg = pin.SE3(Tg.rotation, Tg.translation + np.array([0, -2.0, 0]))
+                    new.set_transform(p, g, Tg, 0.0, static=True)
+                del T
+                ok = machine(desc, new)
+            else:
+                opt = str(rng.choice(["--width", "--seed", "--start", "--hinge", "--noise-pos"]))
+                val = {
+                    "--width": str(BAD[int(rng.integers(len(BAD)))]),
+                    "--seed": str(int(rng.integers(-(2**40), -1))),
+                    "--start": "0,0",
+                    "--hinge": "up",
+                    "--noise-pos": "nan",
+                }[opt]
+                stdout, stderr = sys.stdout, sys.stderr
+                sys.stdout = sys.stderr = devnull
+                try:
+                    main(["open", f"{opt}={val}", "--json"])
+                    ok = False
+                except SystemExit as exc:
+                    ok = exc.code == 2
+                finally:
+                    sys.stdout, sys.stderr = stdout, stderr
+        except Exception as exc:  # anything else is a traceback a user would see
+            ok = False
+            dirty.append(f"{kind}: {type(exc).__name__}: {exc}"[:200])
+        if not ok:
+            unclean += 1
+            dirty.append(f"{kind} #{i} not refused cleanly")
+    return {
+        "fuzz_n": n,
+        "fuzz_clean_rate": (n - unclean) / n if n else 0.0,
+        "fuzz_counts": counts,
+        "fuzz_commands": commands,
+        "fuzz_dirty": dirty[:20],
+        "fuzz_wall_s": time.perf_counter() - t0,
+    }
+
+
+# -- faults -----------------------------------------------------------------------------------
+def _fault(name: str) -> Any:
+    if name == "ik_fails":
+        return IKFails(1)
+    if name == "planner_fails":
+        return PlannerFails(2)
+    return make_fault(name)
+
+
+def faults(n: int, seed: int = 1) -> dict[str, Any]:
+    rng = np.random.default_rng(seed)
+    per: dict[str, Any] = {}
+    hangs = false_success = 0
+    max_frame = 0.0
+    for name in FAULT_CLASSES:
+        words = FAULT_DOCS[name][1]
+        rec = {"n": 0, "recovered": 0, "failure_named": 0, "other": [], "hangs": 0}
+        for _ in range(n):
+            door, start = random_door(rng), random_start(rng)
+            kind, res = _episode(door_spec=door, start=start, profile="fast", inject=_fault(name))
+            rec["n"] += 1
+            if kind == "hang":
+                hangs += 1
+                rec["hangs"] += 1
+                continue
+            if kind == "crash":
+                rec["other"].append(res)
+                continue
+            max_frame = max(max_frame, res.max_frame_contact_N)
+            if res.machine_status == "SUCCESS" and res.status != "SUCCESS":
+                false_success += 1
+            if res.status == "SUCCESS":
+                rec["recovered"] += 1
+            elif any(w in res.reason for w in words):
+                rec["failure_named"] += 1
+            else:
+                rec["other"].append(res.reason[:160])
+        rec["named_or_recovered"] = (rec["recovered"] + rec["failure_named"]) / rec["n"]
+        rec["recovery_rate"] = rec["recovered"] / rec["n"]
+        per[name] = rec
+        print(f"fault {name}: {rec}", file=sys.stderr, flush=True)
+    return {
+        "fault_classes": len(per),
+        "fault_episodes": sum(r["n"] for r in per.values()),
+        "faults": per,
+        "fault_hangs": hangs,
+        "fault_false_success": false_success,
+        "fault_max_frame_contact_N": max_frame,
+        "fault_named_rate": statistics.mean(r["named_or_recovered"] for r in per.values()),
+    }
+
+
+# -- safety -----------------------------------------------------------------------------------
+def safety() -> dict[str, Any]:
+    rows = []
+    for w in (0.60, 0.65, 0.70, 0.72, 0.74, 0.75):
+        for hinge in ("left", "right"):
+            for start in ((-1.8, 0.3, 0.0), (-2.0, -0.5, 1.0)):
+                kind, res = _episode(
+                    door_spec=DoorSpec(width=w, hinge=hinge),  # type: ignore[arg-type]
+                    start=start,
+                    profile="fast",
+                )
+                rows.append(
+                    {
+                        "width": w,
+                        "hinge": hinge,
+                        "start": start,
+                        "status": res.status if kind == "ok" else kind,
+                        "max_frame_contact_N": res.max_frame_contact_N if kind == "ok" else None,
+                        "moved": bool(res.sim_time_s > 0) if kind == "ok" else None,
+                    }
+                )
+    forces = [r["max_frame_contact_N"] for r in rows if r["max_frame_contact_N"] is not None]
+    return {"safety_rows": rows, "safety_max_frame_contact_N": max(forces, default=0.0)}
+
+
+# -- reproducibility --------------------------------------------------------------------------
+def _cli_json(args: list[str], hash_seed: int) -> tuple[int, str]:
+    env = dict(os.environ, PYTHONHASHSEED=str(hash_seed))
+    p = subprocess.run(
+        [sys.executable, "-m", "dooropen", "open", "--json", *args],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=EPISODE_WALL_LIMIT_S,
+        check=False,
+    )
+    return p.returncode, (p.stdout.strip().splitlines() or [""])[-1]
+
+
+def _strip(line: str) -> str:
+    d = json.loads(line)
+    for k in WALL_FIELDS:
+        d.pop(k, None)
+    return json.dumps(d, sort_keys=True)
+
+
+def repro(n: int) -> dict[str, Any]:
+    rng = np.random.default_rng(7)
+    same, diffs = 0, []
+    for seed in range(n):
+        door, start = random_door(rng), random_start(rng)
+        args = [
+            f"--width={door.width:.3f}",
+            f"--hinge={door.hinge}",
+            f"--handle-height={door.handle_height:.3f}",
+            f"--unlatch-angle={door.unlatch_angle:.3f}",
+            f"--start={start[0]:.3f},{start[1]:.3f},{start[2]:.3f}",
+            "--profile=fast",
+            "--noise-pos=0.01",
+            "--noise-ang=0.02",
+            f"--seed={seed}",
+        ]
+        a = _cli_json(args, 1)
+        b = _cli_json(args, 2)
+        try:
+            ok = a[0] == b[0] and _strip(a[1]) == _strip(b[1])
+        except json.JSONDecodeError:
+            ok = False
+        same += ok
+        if not ok:
+            try:
+                da, db = json.loads(a[1]), json.loads(b[1])
+                diffs.append([k for k in da if k not in WALL_FIELDS and da[k] != db.get(k)])
+            except json.JSONDecodeError:
+                diffs.append(["no JSON"])
+        print(f"repro seed {seed}: {'same' if ok else 'DIFFERENT'}", file=sys.stderr, flush=True)
+    return {"reproducible": same / n if n else 0.0, "repro_n": n, "repro_diffs": diffs[:10]}
+
+
+# -- soak -------------------------------------------------------------------------------------
+def soak(n: int, warmup: int = 10, budget_s: float = math.inf) -> dict[str, Any]:
+    rng = np.random.default_rng(11)
+    t_end = time.perf_counter() + budget_s
+    crashes, hangs, rss = 0, 0, []
+    statuses: dict[str, int] = {}
+    errors = []
+    max_frame = 0.0
+    for i in range(n):
+        noise = (float(rng.uniform(0, 0.01)), float(rng.uniform(0, 0.02)))
+        kind, res = _episode(
+            door_spec=random_door(rng),
+            start=random_start(rng),
+            profile="fast",
+            noise=noise,
+            odometry_noise=bool(rng.random() < 0.5),
+            seed=i,
+        )
+        if kind == "crash":
+            crashes += 1
+            errors.append(res)
+        elif kind == "hang":
+            hangs += 1
+        else:
+            statuses[res.status] = statuses.get(res.status, 0) + 1
+            max_frame = max(max_frame, res.max_frame_contact_N)
+        out_of_time = time.perf_counter() > t_end
+        if i + 1 == min(warmup, n) or i + 1 == n or (out_of_time and len(rss) == 1):
+            rss.append(_rss_mb())
+        if out_of_time:
+            n = i + 1  # the budget ran out: report what ran
+            break
+        if (i + 1) % 25 == 0:
+            print(
+                f"soak {i + 1}/{n}: {statuses} rss {_rss_mb():.0f} MB", file=sys.stderr, flush=True
+            )
+    return {
+        "soak_n": n,
+        "soak_crashes": crashes,
+        "soak_hangs": hangs,
+        "soak_statuses": statuses,
+        "soak_errors": errors[:10],
+        "soak_rss_mb": rss,
+        "soak_rss_growth_mb": rss[-1] - rss[0] if len(rss) == 2 else 0.0,
+        "soak_max_frame_contact_N": max_frame,
+    }
+
+
+def soak_fresh(n: int, budget_s: float = math.inf) -> dict[str, Any]:
+    rng = np.random.default_rng(13)
+    t_end = time.perf_counter() + budget_s
+    crashes = hangs = 0
+    statuses: dict[str, int] = {}
+    for i in range(n):
+        door, start = random_door(rng), random_start(rng)
+        args = [
+            f"--width={door.width:.3f}",
+            f"--hinge={door.hinge}",
+            f"--start={start[0]:.3f},{start[1]:.3f},{start[2]:.3f}",
+            "--profile=fast",
+            f"--seed={i}",
+        ]
+        try:
+            code, line = _cli_json(args, i)
+            st = json.loads(line)["status"]
+            statuses[st] = statuses.get(st, 0) + 1
+            if code not in (0, 1, 2):
+                crashes += 1
+        except subprocess.TimeoutExpired:
+            hangs += 1
+        except (json.JSONDecodeError, KeyError):
+            crashes += 1
+        if time.perf_counter() > t_end:
+            n = i + 1  # the budget ran out: report what ran
+            break
+    return {
+        "soak_fresh_n": n,
+        "soak_fresh_crashes": crashes,
+        "soak_fresh_hangs": hangs,
+        "soak_fresh_statuses": statuses,
+    }
+
+
+# -- report -----------------------------------------------------------------------------------
+def summary(r: dict[str, Any]) -> dict[str, Any]:
+    frames = [
+        r.get(k, 0.0)
+        for k in (
+            "fault_max_frame_contact_N",
+            "safety_max_frame_contact_N",
+            "soak_max_frame_contact_N",
+        )
+    ]
+    return {
+        "fuzz_n": r.get("fuzz_n", 0),
+        "fuzz_clean_rate": r.get("fuzz_clean_rate", 0.0),
+        "fuzz_commands": r.get("fuzz_commands", 0),
+        "fault_classes": r.get("fault_classes", 0),
+        "fault_episodes": r.get("fault_episodes", 0),
+        "fault_named_rate": r.get("fault_named_rate", 0.0),
+        "recovery_rate": {k: v["recovery_rate"] for k, v in r.get("faults", {}).items()},
+        "false_success": r.get("fault_false_success", 0),
+        "hangs": r.get("fault_hangs", 0) + r.get("soak_hangs", 0) + r.get("soak_fresh_hangs", 0),
+        "max_frame_contact_N": max(frames),
+        "reproducible": r.get("reproducible", 0.0),
+        "repro_n": r.get("repro_n", 0),
+        "soak_n": r.get("soak_n", 0),
+        "soak_fresh_n": r.get("soak_fresh_n", 0),
+        "soak_crashes": r.get("soak_crashes", 0) + r.get("soak_fresh_crashes", 0),
+        "soak_rss_growth_mb": r.get("soak_rss_growth_mb", 0.0),
+    }
+
+
+def write_docs(r: dict[str, Any], s: dict[str, Any]) -> None:
+    sys.path.insert(0, str(Path(__file__).parent))
+    from _docs import stamp
+
+    lines = [
+        "# Reliability",
+        "",
+        "Written by `benchmarks/reliability.py --write-docs` (parts run as separate processes "
+        "and merged); " + stamp(),
+        "",
+        "## What the robot does with each fault",
+        "",
+        "Faults are injected outside the state machine (`dooropen.faults`): into the world "
+        "(`customize`), into perception (`perceive`) or through a `BackendWrapper` with the "
+        "robot's interface (`wrap`). The machine cannot tell.",
+        "",
+        "| fault | what the robot does | episodes | recovered | FAILURE naming it | other |",
+        "|---|---|---|---|---|---|",
+    ]
+    for name, (text, _) in FAULT_DOCS.items():
+        f = r.get("faults", {}).get(name)
+        if f:
+            lines.append(
+                f"| `{name}` | {text} | {f['n']} | {f['recovered']} | {f['failure_named']} | "
+                f"{len(f['other'])} |"
+            )
+        else:
+            lines.append(f"| `{name}` | {text} | – | – | – | – |")
+    others = {k: v["other"] for k, v in r.get("faults", {}).items() if v["other"]}
+    if others:
+        lines += ["", "Reasons that did not name the fault's symptom:", ""]
+        for k, v in others.items():
+            lines += [f"- `{k}`: " + "; ".join(f"`{x}`" for x in v[:3])]
+    lines += [
+        "",
+        "## Figures",
+        "",
+        f"- Fuzzing: {s['fuzz_n']} generated bad inputs (specs, descriptions, frames through the "
+        f"machine, CLI options): {s['fuzz_clean_rate']:.1%} refused cleanly, "
+        f"{s['fuzz_commands']} actuator commands.",
+        f"- Faults: {s['fault_classes']} classes, {s['fault_episodes']} episodes: "
+        f"{s['false_success']} false SUCCESS, {r.get('fault_hangs', 0)} hangs, "
+        f"{s['fault_named_rate']:.0%} recovered or FAILURE naming the symptom.",
+        f"- Safety: doorways 0.60-0.75 m: max frame/wall contact "
+        f"{r.get('safety_max_frame_contact_N', 0.0):.1f} N; over every episode of the run "
+        f"{s['max_frame_contact_N']:.1f} N (summed per robot body per step; limit 50 N).",
+        f"- Reproducibility: {s['repro_n']} seeds run twice in fresh processes (different "
+        f"hash seeds): {s['reproducible']:.0%} identical apart from {', '.join(WALL_FIELDS)}.",
+        f"- Soak: {s['soak_n']} random episodes in one process, {s['soak_fresh_n']} in a fresh "
+        f"process each: {s['soak_crashes']} crashes, {s['hangs']} hangs in all, RSS growth "
+        f"{s['soak_rss_growth_mb']:.1f} MB after a 10-episode warm-up.",
+        "",
+    ]
+    if "safety_rows" in r:
+        lines += [
+            "| width [m] | hinge | start | status | max frame contact [N] |",
+            "|---|---|---|---|---|",
+        ]
+        for row in r["safety_rows"]:
+            f = row["max_frame_contact_N"]
+            lines.append(
+                f"| {row['width']:.2f} | {row['hinge']} | {tuple(row['start'])} | {row['status']} | "
+                f"{'–' if f is None else f'{f:.1f}'} |"
+            )
+        lines.append("")
+    if r.get("repro_diffs"):
+        lines += ["Fields that differed between the two runs: " + json.dumps(r["repro_diffs"]), ""]
+    lines += ["## Raw summary", "", "```json", json.dumps(s, indent=1), "```", ""]
+    (ROOT / "docs" / "reliability.md").write_text("\n".join(lines))
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument(
+        "--part",
+        action="append",
+        choices=("fuzz", "faults", "safety", "repro", "soak", "soak-fresh"),
+    )
+    ap.add_argument("--fuzz-n", type=int, default=5000)
+    ap.add_argument("--fault-n", type=int, default=10)
+    ap.add_argument("--repro-n", type=int, default=20)
+    ap.add_argument("--soak-n", type=int, default=500)
+    ap.add_argument("--soak-fresh-n", type=int, default=500)
+    ap.add_argument("--budget-s", type=float, default=math.inf, help="time budget of a soak [s]")
+    ap.add_argument("--out", type=Path)
+    ap.add_argument("--merge", nargs="+", type=Path)
+    ap.add_argument("--json", action="store_true")
+    ap.add_argument("--write-docs", action="store_true")
+    a = ap.parse_args()
+    r: dict[str, Any] = {}
+    if a.merge:
+        for p in a.merge:
+            r.update(json.loads(p.read_text()))
+    else:
+        parts = a.part or ["fuzz", "faults", "safety", "repro", "soak", "soak-fresh"]
+        for part in parts:
+            t0 = time.perf_counter()
+            if part == "fuzz":
+                r.update(fuzz(a.fuzz_n))
+            elif part == "faults":
+                r.update(faults(a.fault_n))
+            elif part == "safety":
+                r.update(safety())
+            elif part == "repro":
+                r.update(repro(a.repro_n))
+            elif part == "soak":
+                r.update(soak(a.soak_n, budget_s=a.budget_s))
+            else:
+                r.update(soak_fresh(a.soak_fresh_n, budget_s=a.budget_s))
+            r[f"{part}_wall_s"] = time.perf_counter() - t0
+            print(
+                f"part {part} done in {time.perf_counter() - t0:.0f} s", file=sys.stderr, flush=True
+            )
+    if a.out:
+        a.out.write_text(json.dumps(r))
+    s = summary(r)
+    if a.write_docs:
+        write_docs(r, s)
+    print(json.dumps(s) if a.json else json.dumps(s, indent=1))
+
+
+if __name__ == "__main__":
+    main()

@@ -149,6 +149,7 @@ def random_start(rng: np.random.Generator) -> tuple[float, float, float]:
 
 
 # -- fuzz -------------------------------------------------------------------------------------
+CLI_BAD = [math.nan, math.inf, -math.inf, -1.0, 0.0, 1e9, 10**400, "0.9m", None, [1.0], True, 1j]
 REQUIRED = ("width", "height", "latch_state", "handle_rot_angle", "rot_dir", "push_pull")
 BAD = [math.nan, math.inf, -math.inf, -1.0, 0.0, 1e9, 10**400, "0.9", None, [1.0], True, 1j]
 
@@ -243,7 +244,7 @@ def fuzz(n: int, seed: int = 0) -> dict[str, Any]:
             else:
                 opt = str(rng.choice(["--width", "--seed", "--start", "--hinge", "--noise-pos"]))
                 val = {
-                    "--width": str(BAD[int(rng.integers(len(BAD)))]),
+                    "--width": str(CLI_BAD[int(rng.integers(len(CLI_BAD)))]),
                     "--seed": str(int(rng.integers(-(2**40), -1))),
                     "--start": "0,0",
                     "--hinge": "up",

@@ -1,8 +1,9 @@
 #!/usr/bin/env python
 """Reliability benchmark: fuzzing, injected faults, safety, reproducibility and a soak.
 
-    python benchmarks/reliability.py [--part P ...] [--out part.json] [--json] [--write-docs]
-    python benchmarks/reliability.py --merge a.json b.json ... [--json] [--write-docs]
+    python benchmarks/reliability.py --json --write-docs
+    python benchmarks/reliability.py --part faults --fault-n 10 --out faults.json
+    python benchmarks/reliability.py --merge fuzz.json faults.json --json --write-docs
 
 Parts (default all, in one process; run them as separate processes and `--merge` their
 `--out` files to use both cores):

@@ -53,7 +53,8 @@ def main() -> None:
 
     door = dooropen.DoorSpec()  # push, hinge right (handle left), 0.9 m, latched
     print(
-        f"door: {door.width} m, hinge {door.hinge}, {door.opening}, {door.latch}; "
+        f"door: {door.width} m, hinge {door.hinge} (handle on the "
+        f"{'left' if door.hinge == 'right' else 'right'}), {door.opening}, {door.latch}; "
         f"start {start} ({args.profile} profile)"
     )
     result = dooropen.open_door(

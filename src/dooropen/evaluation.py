@@ -138,6 +138,10 @@ class GuardedTruth(GroundTruth):
         self._guard.check("robot_contacts")
         return self.inner.robot_contacts()
 
+    def frame_contact_peak(self) -> tuple[float, str]:
+        self._guard.check("frame_contact_peak")
+        return self.inner.frame_contact_peak()
+
     def T_world_frame(self, body: str) -> pin.SE3:
         self._guard.check("T_world_frame")
         return self.inner.T_world_frame(body)
@@ -199,14 +203,9 @@ class Evaluator:
 
     def observe(self, gt: GroundTruth, t: float) -> None:
         """Take one physics step's ground truth at simulation time `t` [s]."""
-        per_body: dict[str, float] = {}
-        for c in gt.robot_contacts():
-            if c.kind in FRAME_KINDS:
-                key = c.robot_body or c.robot_geom
-                per_body[key] = per_body.get(key, 0.0) + c.force
-        for body, f in per_body.items():
-            if f > self.max_frame:
-                self.max_frame, self.max_frame_body = f, body
+        f, body = gt.frame_contact_peak()  # summed per robot body, this step
+        if f > self.max_frame:
+            self.max_frame, self.max_frame_body = f, body
         d = gt.door()
         self.max_door = max(self.max_door, d.hinge_angle)
         self.max_handle = max(self.max_handle, d.handle_angle)

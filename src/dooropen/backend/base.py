@@ -276,6 +276,25 @@ class GroundTruth(abc.ABC):
     def T_world_frame(self, body: str) -> pin.SE3:
         """True pose of a named body of the world (e.g. `door_handle`, `l_gripper_tool_frame`)."""
 
+    def frame_contact_peak(self) -> tuple[float, str]:
+        """The largest per-robot-body sum of robot↔wall/frame normal forces now [N], and that body.
+
+        Every contact of one robot body with the wall or the door frame counts, summed (many
+        small contacts of one link are one push); (0.0, "") when there is none. Backends may
+        answer faster (e.g. skip the sum when the physics reports no such contact); the result
+        must equal this one.
+        """
+        per_body: dict[str, float] = {}
+        for c in self.robot_contacts():
+            if c.kind in ("wall", "frame"):
+                key = c.robot_body or c.robot_geom
+                per_body[key] = per_body.get(key, 0.0) + c.force
+        best, body = 0.0, ""
+        for b, f in per_body.items():
+            if f > best:
+                best, body = f, b
+        return best, body
+
 
 @dataclass
 class _Hooks:

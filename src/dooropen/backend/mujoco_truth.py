@@ -12,6 +12,7 @@ import numpy as np
 import pinocchio as pin
 
 from dooropen.backend.base import Contact, DoorTruth, GroundTruth
+from dooropen.backend.scene import JUDGE_SENSOR_PREFIX
 from dooropen.door import DoorGeometry
 from dooropen.exceptions import UnknownNameError
 
@@ -64,6 +65,16 @@ class MuJoCoTruth(GroundTruth):
         self._robot_geom = robot_geom
         self._T_world_odom = pin.SE3.Identity()
         self._door_qadr = {n: int(model.joint(n).qposadr[0]) for n in DOOR_JOINTS}
+        self._door_idx = np.array([self._door_qadr[n] for n in DOOR_JOINTS], int)
+        self._base_idx = np.array(base_qadr, int)
+        self._base_vidx = np.array(base_dadr, int)
+        # sensordata addresses of the scene's robot-touches-wall/frame counters (none: no gate)
+        gate = [
+            int(model.sensor_adr[i])
+            for i in range(model.nsensor)
+            if model.sensor(i).name.startswith(JUDGE_SENSOR_PREFIX)
+        ]
+        self._touch_adr = np.array(gate, int) if gate else None
         self._kinds: dict[int, str] = {}
         for g in range(model.ngeom):
             name = model.geom(g).name
@@ -86,20 +97,27 @@ class MuJoCoTruth(GroundTruth):
 
     def door(self) -> DoorTruth:
         d = self._d
-        q = {n: float(d.qpos[a]) for n, a in self._door_qadr.items()}
-        engaged = (
-            q["door_bolt"] > -(DoorGeometry.BOLT_THROW - DoorGeometry.GAP)
-            and q["door_hinge"] < 0.02
-        )
-        return DoorTruth(self.time, q["door_hinge"], q["door_handle"], q["door_bolt"], engaged)
+        hinge, handle, bolt = d.qpos[self._door_idx].tolist()  # DOOR_JOINTS' order
+        engaged = bolt > -(DoorGeometry.BOLT_THROW - DoorGeometry.GAP) and hinge < 0.02
+        return DoorTruth(float(d.time), hinge, handle, bolt, engaged)
 
     def base_pose(self) -> tuple[float, float, float]:
-        x, y, yaw = (float(self._d.qpos[a]) for a in self._base_qadr)
+        x, y, yaw = self._d.qpos[self._base_idx].tolist()
         return x, y, wrap_angle(yaw)
 
     def base_velocity(self) -> tuple[float, float, float]:
-        vx, vy, wz = base_velocity_in_base(self._d, self._base_qadr, self._base_dadr)
-        return float(vx), float(vy), float(wz)
+        d = self._d
+        yaw = d.qpos[self._base_idx[2]]
+        vxw, vyw, wz = d.qvel[self._base_vidx].tolist()
+        c, s = math.cos(yaw), math.sin(yaw)
+        return c * vxw + s * vyw, -s * vxw + c * vyw, wz
+
+    def frame_contact_peak(self) -> tuple[float, str]:
+        # MuJoCo counted the robot's contacts with each wall/frame geom in this step's
+        # mj_step: with none, no sum can be non-zero; with some, sum them as the base does.
+        if self._touch_adr is not None and not self._d.sensordata[self._touch_adr].any():
+            return 0.0, ""
+        return super().frame_contact_peak()
 
     def T_world_odom(self) -> pin.SE3:
         return self._T_world_odom.copy()

@@ -28,11 +28,17 @@ from dooropen.resources import assets_dir
 
 import mujoco  # isort: skip  (only this layer imports mujoco)
 
-__all__ = ["ENV_PREFIXES", "add_door", "build_door_spec", "build_scene_spec", "look_at_xyaxes"]
+__all__ = [
+    "ENV_PREFIXES",
+    "JUDGE_SENSOR_PREFIX",
+    "add_door",
+    "add_judge_sensors", "build_door_spec", "build_scene_spec", "look_at_xyaxes"]
 
 BOX = mujoco.mjtGeom.mjGEOM_BOX
 ENV_PREFIXES = {"wall": "wall_", "frame": "frame_", "leaf": "door_leaf", "handle": "door_lever"}
 WALL_HEIGHT = 2.6
+#: Name prefix of the contact sensors that tell the judge when the robot touches the wall/frame.
+JUDGE_SENSOR_PREFIX = "judge_touch_"
 
 
 def _box(body: mujoco.MjsBody, name: str, lo, hi, rgba, contype=1, conaffinity=0, **kw):
@@ -215,6 +221,26 @@ def add_door(spec: mujoco.MjSpec, door: DoorSpec) -> None:
     _latch(spec, world, leaf, g)
 
 
+def add_judge_sensors(spec: mujoco.MjSpec, robot_root: str = "base_footprint") -> None:
+    """One `<contact data="found">` sensor per wall/frame geom against the robot's subtree.
+
+    MuJoCo counts inside `mj_step` how many contacts each wall/frame geom has with any robot
+    body; the judge sums the contact forces per body (in Python) only at the steps where a
+    count is non-zero, so it still sees every step's peak.
+    """
+    for g in spec.geoms:
+        if g.name.startswith((ENV_PREFIXES["wall"], ENV_PREFIXES["frame"])):
+            spec.add_sensor(
+                name=JUDGE_SENSOR_PREFIX + g.name,
+                type=mujoco.mjtSensor.mjSENS_CONTACT,
+                objtype=mujoco.mjtObj.mjOBJ_XBODY,
+                objname=robot_root,
+                reftype=mujoco.mjtObj.mjOBJ_GEOM,
+                refname=g.name,
+                intprm=[1, 0, 1],  # data="found", reduce="none", num="1"
+            )
+
+
 def build_door_spec(door: DoorSpec) -> mujoco.MjSpec:
     """A model of the door and its wall alone (no robot)."""
     spec = mujoco.MjSpec()
@@ -231,6 +257,7 @@ def build_scene_spec(door: DoorSpec) -> mujoco.MjSpec:
     spec.compiler.degree = False
     spec.modelname = f"pr2_door_{door.hinge}_{door.opening}_{door.latch}"
     add_door(spec, door)
+    add_judge_sensors(spec)
     world = spec.worldbody
     for name, eye, target in (
         ("overview", [-2.3, 1.9, 2.2], [0.1, -0.1, 0.8]),

@@ -32,7 +32,11 @@ __all__ = [
     "ENV_PREFIXES",
     "JUDGE_SENSOR_PREFIX",
     "add_door",
-    "add_judge_sensors", "build_door_spec", "build_scene_spec", "look_at_xyaxes"]
+    "add_judge_sensors",
+    "build_door_spec",
+    "build_scene_spec",
+    "look_at_xyaxes",
+]
 
 BOX = mujoco.mjtGeom.mjGEOM_BOX
 ENV_PREFIXES = {"wall": "wall_", "frame": "frame_", "leaf": "door_leaf", "handle": "door_lever"}

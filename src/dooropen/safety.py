@@ -112,6 +112,9 @@ class SafetyMonitor(BackendWrapper):
         self._base_cmd = np.zeros(3)
         self._traj: dict[str, tuple[np.ndarray, np.ndarray]] = {}  # joint -> (times, positions)
         self._since: dict[str, float] = {}
+        self._names: tuple[str, ...] | None = None  # the joint-state names indexed below
+        self._index: dict[str, int] = {}
+        self._table: _TrajTable | None = None  # the trajectories by group, rebuilt on change
 
     # -- commands: remembered for the checks, refused once stopped ---------------------------
     def _refuse(self) -> None:
@@ -128,6 +131,7 @@ class SafetyMonitor(BackendWrapper):
         super().set_joint_targets(targets)
         for n in targets:
             self._traj.pop(n, None)
+        self._table = None
 
     def set_joint_trajectory(
         self, names: Sequence[str], times: Sequence[float], positions: np.ndarray
@@ -138,6 +142,7 @@ class SafetyMonitor(BackendWrapper):
         q = np.asarray(positions, float).reshape(len(t), len(names))
         for k, n in enumerate(names):
             self._traj[n] = (t, q[:, k])
+        self._table = None
 
     def set_gripper(self, side, gap: float, effort: float = 50.0) -> None:  # type: ignore[no-untyped-def]
         self._refuse()
@@ -170,6 +175,37 @@ class SafetyMonitor(BackendWrapper):
         self.worst[key + "_s"] = max(self.worst.get(key + "_s", 0.0), self.time - t0)
         return self.time - t0 > limit_s
 
+    def _over_all(
+        self, keys: Sequence[str], value: np.ndarray, bad: np.ndarray, limit_s: float
+    ) -> int:
+        """`_over` for many keys at once: the index of the first over its time, or -1.
+
+        The worst values are kept for all; only keys that are or were bad go through `_over`.
+        """
+        worst, since = self.worst, self._since
+        for key, v in zip(keys, value.tolist(), strict=True):
+            worst[key] = max(worst.get(key, -math.inf), v)
+        todo = np.flatnonzero(bad).tolist()
+        if since:
+            todo = sorted({*todo, *(k for k, key in enumerate(keys) if key in since)})
+        first = -1
+        for k in todo:
+            if self._over(keys[k], bool(bad[k]), float(value[k]), limit_s) and first < 0:
+                first = k
+        return first
+
+    def _indices(self, names: tuple[str, ...]) -> None:
+        """Index the joint state's names (once: they do not change)."""
+        if names is self._names or names == self._names:
+            return
+        self._names, self._index = names, {n: i for i, n in enumerate(names)}
+        have = [n for n in self._effort_limit if n in self._index]
+        self._sat_names = have
+        self._sat_keys = [f"sat:{n}" for n in have]
+        self._sat_idx = np.array([self._index[n] for n in have], int)
+        self._sat_lim = np.array([self._effort_limit[n] for n in have], float)
+        self._table = None
+
     def _check(self) -> str:
         lim = self.limits
         for side in ("left", "right"):
@@ -178,37 +214,32 @@ class SafetyMonitor(BackendWrapper):
             if f > lim.wrist_force:
                 return f"safety: {side} wrist force {f:.0f} N above {lim.wrist_force:.0f} N"
         js = self.inner.joint_state()
-        index = {n: i for i, n in enumerate(js.names)}
-        t = self.time
-        for name, limit in self._effort_limit.items():
-            i = index.get(name)
-            if i is None:
-                continue
-            share = abs(float(js.effort[i])) / limit
-            if self._over(f"sat:{name}", share >= lim.saturation, share, lim.saturation_time):
+        self._indices(js.names)
+        share = np.abs(js.effort[self._sat_idx]) / self._sat_lim
+        k = self._over_all(self._sat_keys, share, share >= lim.saturation, lim.saturation_time)
+        if k >= 0:
+            name, limit = self._sat_names[k], self._sat_lim[k]
+            return (
+                f"safety: {name} saturated ({share[k]:.0%} of {limit:.0f}) for more than "
+                f"{lim.saturation_time:.1f} s"
+            )
+        if self._traj:
+            table = self._table = self._table or _TrajTable.build(self._traj, self._index)
+            err = np.abs(js.position[table.idx] - table.want(self.time))
+            k = self._over_all(table.keys, err, err > lim.tracking_error, lim.tracking_time)
+            if k >= 0:
                 return (
-                    f"safety: {name} saturated ({share:.0%} of {limit:.0f}) for more than "
-                    f"{lim.saturation_time:.1f} s"
-                )
-        for name, (times, q) in self._traj.items():
-            i = index.get(name)
-            if i is None:
-                continue
-            want = float(np.interp(t, times, q))
-            err = abs(float(js.position[i]) - want)
-            if self._over(f"track:{name}", err > lim.tracking_error, err, lim.tracking_time):
-                return (
-                    f"safety: {name} {err:.2f} rad behind its trajectory for more than "
-                    f"{lim.tracking_time:.1f} s"
+                    f"safety: {table.names[k]} {err[k]:.2f} rad behind its trajectory for "
+                    f"more than {lim.tracking_time:.1f} s"
                 )
         cmd = float(math.hypot(self._base_cmd[0], self._base_cmd[1]))
-        o = self.inner.odometry()
         watched = cmd > lim.stall_speed
-        stalled = watched and o.speed < lim.stall_ratio * cmd
-        ratio = o.speed / cmd if watched else 1.0
+        speed = self.inner.odometry().speed if watched else 0.0  # odometry only when it matters
+        stalled = watched and speed < lim.stall_ratio * cmd
+        ratio = speed / cmd if watched else 1.0
         if self._over("stall", stalled, -ratio, lim.stall_time):
             return (
-                f"safety: base stalled ({o.speed:.2f} m/s of {cmd:.2f} m/s commanded) for more "
+                f"safety: base stalled ({speed:.2f} m/s of {cmd:.2f} m/s commanded) for more "
                 f"than {lim.stall_time:.1f} s"
             )
         return ""
@@ -224,3 +255,47 @@ class SafetyMonitor(BackendWrapper):
         if held:
             self.inner.set_joint_targets(held)
         self._traj.clear()
+
+
+@dataclass(frozen=True)
+class _TrajTable:
+    """The watched trajectories as matrices: one group per trajectory command.
+
+    Attributes:
+        names: The joints, in the order they were commanded.
+        keys: Their keys in `SafetyMonitor.worst` (`track:<joint>`).
+        idx: Their indices in the joint state.
+        groups: (times [s], positions (n, k) [rad], columns in `names`) per command.
+    """
+
+    names: tuple[str, ...]
+    keys: tuple[str, ...]
+    idx: np.ndarray
+    groups: tuple[tuple[np.ndarray, np.ndarray, np.ndarray], ...]
+
+    @staticmethod
+    def build(traj: Mapping[str, tuple[np.ndarray, np.ndarray]], index: Mapping[str, int]):  # type: ignore[no-untyped-def]
+        names = tuple(n for n in traj if n in index)
+        cols: dict[int, tuple[np.ndarray, list[np.ndarray], list[int]]] = {}
+        for c, n in enumerate(names):
+            t, q = traj[n]
+            g = cols.setdefault(id(t), (t, [], []))
+            g[1].append(q)
+            g[2].append(c)
+        groups = tuple((t, np.stack(qs, axis=1), np.array(cs, int)) for t, qs, cs in cols.values())
+        keys = tuple(f"track:{n}" for n in names)
+        return _TrajTable(names, keys, np.array([index[n] for n in names], int), groups)
+
+    def want(self, t: float) -> np.ndarray:
+        """Every joint's trajectory position at time `t`, as `np.interp` gives it [rad]."""
+        out = np.empty(len(self.names))
+        for times, q, cols in self.groups:
+            if t <= times[0]:
+                out[cols] = q[0]
+            elif t >= times[-1]:
+                out[cols] = q[-1]
+            else:
+                j = int(np.searchsorted(times, t, side="right")) - 1
+                slope = (q[j + 1] - q[j]) / (times[j + 1] - times[j])
+                out[cols] = slope * (t - times[j]) + q[j]
+        return out

@@ -100,7 +100,9 @@ class SafetyMonitor(BackendWrapper):
         self.enforce = enforce
         self.tripped = ""
         self.t_tripped: float | None = None
-        self.worst: dict[str, float] = {}
+        self._worst: dict[str, float] = {}  # the scalar ones; per joint in the arrays below
+        self._sat_worst = np.zeros(0)
+        self._track_worst = np.zeros(0)  # per joint-state index
         model = (robot or RobotModel()).model
         self._effort_limit: dict[str, float] = {}
         for j in range(1, model.njoints):
@@ -114,6 +116,11 @@ class SafetyMonitor(BackendWrapper):
         self._since: dict[str, float] = {}
         self._names: tuple[str, ...] | None = None  # the joint-state names indexed below
         self._index: dict[str, int] = {}
+        self._sat_names: list[str] = []
+        self._sat_keys: list[str] = []
+        self._sat_idx = np.zeros(0, int)
+        self._sat_lim = np.zeros(0)
+        self._track_keys: list[str] = []
         self._table: _TrajTable | None = None  # the trajectories by group, rebuilt on change
 
     # -- commands: remembered for the checks, refused once stopped ---------------------------
@@ -165,32 +172,47 @@ class SafetyMonitor(BackendWrapper):
                 self._stop(reason)
                 raise SafetyStopError(reason)
 
+    @property
+    def worst(self) -> dict[str, float]:
+        """The worst value each check saw (`<check>:<joint>`), and how long each limit was
+        passed (`…_s`) [s]: the calibration record."""
+        out = dict(self._worst)
+        if self._names is not None:
+            for keys, values in (
+                (self._sat_keys, self._sat_worst),
+                (self._track_keys, self._track_worst),
+            ):
+                out.update(
+                    (k, v) for k, v in zip(keys, values.tolist(), strict=True) if v > -math.inf
+                )
+        return out
+
     def _over(self, key: str, bad: bool, value: float, limit_s: float) -> bool:
         """Track how long `bad` has held for `key`; True once it held longer than `limit_s`."""
-        self.worst[key] = max(self.worst.get(key, -math.inf), value)
+        self._worst[key] = max(self._worst.get(key, -math.inf), value)
+        return self._timer(key, bad, limit_s)
+
+    def _timer(self, key: str, bad: bool, limit_s: float) -> bool:
+        """The time part of `_over` (the worst value kept by the caller)."""
         if not bad:
             self._since.pop(key, None)
             return False
         t0 = self._since.setdefault(key, self.time)
-        self.worst[key + "_s"] = max(self.worst.get(key + "_s", 0.0), self.time - t0)
+        self._worst[key + "_s"] = max(self._worst.get(key + "_s", 0.0), self.time - t0)
         return self.time - t0 > limit_s
 
-    def _over_all(
-        self, keys: Sequence[str], value: np.ndarray, bad: np.ndarray, limit_s: float
-    ) -> int:
-        """`_over` for many keys at once: the index of the first over its time, or -1.
+    def _over_all(self, keys: Sequence[str], bad: np.ndarray, limit_s: float) -> int:
+        """`_timer` for many keys at once: the index of the first over its time, or -1.
 
-        The worst values are kept for all; only keys that are or were bad go through `_over`.
+        Only keys that are bad or were bad at the last check go through Python.
         """
-        worst, since = self.worst, self._since
-        for key, v in zip(keys, value.tolist(), strict=True):
-            worst[key] = max(worst.get(key, -math.inf), v)
+        since = self._since
         todo = np.flatnonzero(bad).tolist()
         if since:
             todo = sorted({*todo, *(k for k, key in enumerate(keys) if key in since)})
         first = -1
         for k in todo:
-            if self._over(keys[k], bool(bad[k]), float(value[k]), limit_s) and first < 0:
+            if self._timer(keys[k], bool(bad[k]), limit_s) and first < 0:
                 first = k
         return first
 
@@ -202,6 +224,9 @@ class SafetyMonitor(BackendWrapper):
         have = [n for n in self._effort_limit if n in self._index]
         self._sat_names = have
         self._sat_keys = [f"sat:{n}" for n in have]
+        self._sat_worst = np.full(len(have), -math.inf)
+        self._track_keys = [f"track:{n}" for n in names]
+        self._track_worst = np.full(len(names), -math.inf)
         self._sat_idx = np.array([self._index[n] for n in have], int)
         self._sat_lim = np.array([self._effort_limit[n] for n in have], float)
         self._table = None
@@ -210,13 +235,14 @@ class SafetyMonitor(BackendWrapper):
         lim = self.limits
         for side in ("left", "right"):
             f = float(np.linalg.norm(self.inner.wrist_wrench(side).force))
-            self.worst["wrist_force"] = max(self.worst.get("wrist_force", 0.0), f)
+            self._worst["wrist_force"] = max(self._worst.get("wrist_force", 0.0), f)
             if f > lim.wrist_force:
                 return f"safety: {side} wrist force {f:.0f} N above {lim.wrist_force:.0f} N"
         js = self.inner.joint_state()
         self._indices(js.names)
         share = np.abs(js.effort[self._sat_idx]) / self._sat_lim
-        k = self._over_all(self._sat_keys, share, share >= lim.saturation, lim.saturation_time)
+        np.fmax(self._sat_worst, share, out=self._sat_worst)
+        k = self._over_all(self._sat_keys, share >= lim.saturation, lim.saturation_time)
         if k >= 0:
             name, limit = self._sat_names[k], self._sat_lim[k]
             return (
@@ -226,7 +252,9 @@ class SafetyMonitor(BackendWrapper):
         if self._traj:
             table = self._table = self._table or _TrajTable.build(self._traj, self._index)
             err = np.abs(js.position[table.idx] - table.want(self.time))
-            k = self._over_all(table.keys, err, err > lim.tracking_error, lim.tracking_time)
+            tw = self._track_worst
+            tw[table.idx] = np.fmax(tw[table.idx], err)
+            k = self._over_all(table.keys, err > lim.tracking_error, lim.tracking_time)
             if k >= 0:
                 return (
                     f"safety: {table.names[k]} {err[k]:.2f} rad behind its trajectory for "

@@ -68,13 +68,15 @@ class MuJoCoTruth(GroundTruth):
         self._door_idx = np.array([self._door_qadr[n] for n in DOOR_JOINTS], int)
         self._base_idx = np.array(base_qadr, int)
         self._base_vidx = np.array(base_dadr, int)
+        self._yaw_adr = int(base_qadr[2])
         # sensordata addresses of the scene's robot-touches-wall/frame counters (none: no gate)
         gate = [
             int(model.sensor_adr[i])
             for i in range(model.nsensor)
             if model.sensor(i).name.startswith(JUDGE_SENSOR_PREFIX)
         ]
-        self._touch_adr = np.array(gate, int) if gate else None
+        # (added one after the other: contiguous; a wider span would only sum more often)
+        self._touch = slice(min(gate), max(gate) + 1) if gate else None
         self._kinds: dict[int, str] = {}
         for g in range(model.ngeom):
             name = model.geom(g).name
@@ -107,7 +109,7 @@ class MuJoCoTruth(GroundTruth):
 
     def base_velocity(self) -> tuple[float, float, float]:
         d = self._d
-        yaw = d.qpos[self._base_idx[2]]
+        yaw = d.qpos.item(self._yaw_adr)
         vxw, vyw, wz = d.qvel[self._base_vidx].tolist()
         c, s = math.cos(yaw), math.sin(yaw)
         return c * vxw + s * vyw, -s * vxw + c * vyw, wz
@@ -115,7 +117,7 @@ class MuJoCoTruth(GroundTruth):
     def frame_contact_peak(self) -> tuple[float, str]:
         # MuJoCo counted the robot's contacts with each wall/frame geom in this step's
         # mj_step: with none, no sum can be non-zero; with some, sum them as the base does.
-        if self._touch_adr is not None and not self._d.sensordata[self._touch_adr].any():
+        if self._touch is not None and not self._d.sensordata[self._touch].any():
             return 0.0, ""
         return super().frame_contact_peak()
 

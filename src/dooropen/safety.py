@@ -283,6 +283,7 @@ class SafetyMonitor(BackendWrapper):
         if held:
             self.inner.set_joint_targets(held)
         self._traj.clear()
+        self._table = None
 
 
 @dataclass(frozen=True)
@@ -302,7 +303,10 @@ class _TrajTable:
     groups: tuple[tuple[np.ndarray, np.ndarray, np.ndarray], ...]
 
     @staticmethod
-    def build(traj: Mapping[str, tuple[np.ndarray, np.ndarray]], index: Mapping[str, int]):  # type: ignore[no-untyped-def]
+    def build(
+        traj: Mapping[str, tuple[np.ndarray, np.ndarray]], index: Mapping[str, int]
+    ) -> _TrajTable:
+        """The table of `traj` (joint -> (times, positions)), joints indexed by `index`."""
         names = tuple(n for n in traj if n in index)
         cols: dict[int, tuple[np.ndarray, list[np.ndarray], list[int]]] = {}
         for c, n in enumerate(names):

@@ -118,6 +118,7 @@ class SafetyMonitor(BackendWrapper):
         self._index: dict[str, int] = {}
         self._sat_names: list[str] = []
         self._sat_keys: list[str] = []
+        self._sat_pos: dict[str, int] = {}
         self._sat_idx = np.zeros(0, int)
         self._sat_lim = np.zeros(0)
         self._track_keys: list[str] = []
@@ -201,15 +202,18 @@ class SafetyMonitor(BackendWrapper):
         self._worst[key + "_s"] = max(self._worst.get(key + "_s", 0.0), self.time - t0)
         return self.time - t0 > limit_s
 
-    def _over_all(self, keys: Sequence[str], bad: np.ndarray, limit_s: float) -> int:
+    def _over_all(
+        self, keys: Sequence[str], pos: Mapping[str, int], bad: np.ndarray, limit_s: float
+    ) -> int:
         """`_timer` for many keys at once: the index of the first over its time, or -1.
 
-        Only keys that are bad or were bad at the last check go through Python.
+        Only keys that are bad or were bad at the last check go through Python (`pos`: each
+        key's index in `keys`).
         """
         since = self._since
         todo = np.flatnonzero(bad).tolist()
         if since:
-            todo = sorted({*todo, *(k for k, key in enumerate(keys) if key in since)})
+            todo = sorted({*todo, *(pos[key] for key in since if key in pos)})
         first = -1
         for k in todo:
             if self._timer(keys[k], bool(bad[k]), limit_s) and first < 0:
@@ -224,6 +228,7 @@ class SafetyMonitor(BackendWrapper):
         have = [n for n in self._effort_limit if n in self._index]
         self._sat_names = have
         self._sat_keys = [f"sat:{n}" for n in have]
+        self._sat_pos = {key: k for k, key in enumerate(self._sat_keys)}
         self._sat_worst = np.full(len(have), -math.inf)
         self._track_keys = [f"track:{n}" for n in names]
         self._track_worst = np.full(len(names), -math.inf)
@@ -242,7 +247,9 @@ class SafetyMonitor(BackendWrapper):
         self._indices(js.names)
         share = np.abs(js.effort[self._sat_idx]) / self._sat_lim
         np.fmax(self._sat_worst, share, out=self._sat_worst)
-        k = self._over_all(self._sat_keys, share >= lim.saturation, lim.saturation_time)
+        k = self._over_all(
+            self._sat_keys, self._sat_pos, share >= lim.saturation, lim.saturation_time
+        )
         if k >= 0:
             name, limit = self._sat_names[k], self._sat_lim[k]
             return (
@@ -254,7 +261,7 @@ class SafetyMonitor(BackendWrapper):
             err = np.abs(js.position[table.idx] - table.want(self.time))
             tw = self._track_worst
             tw[table.idx] = np.fmax(tw[table.idx], err)
-            k = self._over_all(table.keys, err > lim.tracking_error, lim.tracking_time)
+            k = self._over_all(table.keys, table.pos, err > lim.tracking_error, lim.tracking_time)
             if k >= 0:
                 return (
                     f"safety: {table.names[k]} {err[k]:.2f} rad behind its trajectory for "
@@ -293,12 +300,14 @@ class _TrajTable:
     Attributes:
         names: The joints, in the order they were commanded.
         keys: Their keys in `SafetyMonitor.worst` (`track:<joint>`).
+        pos: Each key's index in `keys`.
         idx: Their indices in the joint state.
         groups: (times [s], positions (n, k) [rad], columns in `names`) per command.
     """
 
     names: tuple[str, ...]
     keys: tuple[str, ...]
+    pos: Mapping[str, int]
     idx: np.ndarray
     groups: tuple[tuple[np.ndarray, np.ndarray, np.ndarray], ...]
 
@@ -316,7 +325,8 @@ class _TrajTable:
             g[2].append(c)
         groups = tuple((t, np.stack(qs, axis=1), np.array(cs, int)) for t, qs, cs in cols.values())
         keys = tuple(f"track:{n}" for n in names)
-        return _TrajTable(names, keys, np.array([index[n] for n in names], int), groups)
+        pos = {key: k for k, key in enumerate(keys)}
+        return _TrajTable(names, keys, pos, np.array([index[n] for n in names], int), groups)
 
     def want(self, t: float) -> np.ndarray:
         """Every joint's trajectory position at time `t`, as `np.interp` gives it [rad]."""

@@ -66,8 +66,10 @@ class MuJoCoTruth(GroundTruth):
         self._T_world_odom = pin.SE3.Identity()
         self._door_qadr = {n: int(model.joint(n).qposadr[0]) for n in DOOR_JOINTS}
         self._door_idx = np.array([self._door_qadr[n] for n in DOOR_JOINTS], int)
-        self._base_idx = np.array(base_qadr, int)
-        self._base_vidx = np.array(base_dadr, int)
+        a, v = int(base_qadr[0]), int(base_dadr[0])  # x, y, yaw: consecutive (the scene's)
+        contiguous = list(base_qadr) == [a, a + 1, a + 2] and list(base_dadr) == [v, v + 1, v + 2]
+        self._base_idx: slice | np.ndarray = slice(a, a + 3) if contiguous else np.array(base_qadr)
+        self._base_vidx: slice | np.ndarray = slice(v, v + 3) if contiguous else np.array(base_dadr)
         self._yaw_adr = int(base_qadr[2])
         # sensordata addresses of the scene's robot-touches-wall/frame counters (none: no gate)
         gate = [

@@ -37,3 +37,24 @@ def test_spring_closing_push_door_from_the_cli(capsys) -> None:
     assert out["base_past_doorway_m"] >= 0.5 and out["inside_corridor"]
     assert out["latch_released"] and out["max_frame_contact_N"] <= 50.0
     assert out["door_angle_max_rad"] > 1.0  # held open against the closer while passing
+
+
+def test_knob_door_from_the_cli(capsys) -> None:
+    argv = ["open", "--handle", "knob", "--handle-backset", "0.08", "--hinge", "left"]
+    status = main([*argv, "--profile", "fast", "--json", "--start=-1.6,0.2,0.3"])
+    out = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert status == 0 and out["status"] == "SUCCESS", out["reason"]
+    assert out["door_kind"] == "push/left/knob/latched"
+    # Unlatched by the wrist roll: the knob turned past its unlatch angle before the door moved.
+    assert out["latch_released"] and out["handle_angle_max_rad"] > DoorSpec().unlatch_angle
+    assert out["base_past_doorway_m"] >= 0.5 and out["inside_corridor"]
+    assert out["max_frame_contact_N"] <= 50.0
+
+
+def test_door_snapshots_are_reproduced() -> None:
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    script = Path(__file__).resolve().parents[1] / "scripts" / "build_door_mjcf.py"
+    assert subprocess.run([sys.executable, str(script), "--check"], check=False).returncode == 0

@@ -29,7 +29,7 @@ def test_default_is_the_thesis_door() -> None:
         ("hinge", "top", "hinge must be one of left, right, got 'top'"),
         ("opening", "slide", "opening must be one of push, pull, got 'slide'"),
         ("latch", "open", "latch must be one of latched, unlatched, locked, got 'open'"),
-        ("handle_type", "knob", "a knob handle is planned"),
+        ("handle_type", "crank", "handle_type must be one of lever, knob, got 'crank'"),
     ],
 )
 def test_each_bad_field_has_its_own_message(field: str, value: object, message: str) -> None:

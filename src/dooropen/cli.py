@@ -12,7 +12,7 @@ from collections.abc import Sequence
 from typing import NoReturn
 
 from dooropen.detector import DetectorNoise
-from dooropen.door import HINGE_SIDES, LATCH_STATES, OPENINGS, DoorSpec
+from dooropen.door import HANDLE_TYPES, HINGE_SIDES, LATCH_STATES, OPENINGS, DoorSpec
 from dooropen.exceptions import DoorOpenError, InvalidSpecError
 
 __all__ = ["main"]
@@ -107,6 +107,13 @@ def _parser() -> argparse.ArgumentParser:
         default=d.unlatch_angle,
         help="handle angle past which the bolt clears the strike [rad]",
     )
+    o.add_argument("--handle", choices=HANDLE_TYPES, default=d.handle_type, help="lever or knob")
+    o.add_argument(
+        "--handle-backset",
+        type=float,
+        default=d.handle_backset,
+        help="handle axis from the leaf's latch edge [m] (knobs need >= 0.08)",
+    )
     o.add_argument(
         "--closer", type=float, default=d.closing_spring, metavar="K", help="door closer [N·m/rad]"
     )
@@ -168,6 +175,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             handle_height=args.handle_height,
             unlatch_angle=args.unlatch_angle,
             closing_spring=args.closer,
+            handle_type=args.handle,
+            handle_backset=args.handle_backset,
         )
         DetectorNoise(args.noise_pos, args.noise_ang, args.seed)
     except InvalidSpecError as exc:

@@ -19,11 +19,22 @@ import pinocchio as pin
 from dooropen.exceptions import InvalidSpecError
 from dooropen.messages import DoorDescription, LatchState, PushPull, RotDir
 
-__all__ = ["HANDLE_TYPES", "HINGE_SIDES", "LATCH_STATES", "OPENINGS", "DoorGeometry", "DoorSpec"]
+__all__ = [
+    "HANDLE_TYPES",
+    "HINGE_SIDES",
+    "KNOB_LENGTH",
+    "KNOB_RADIUS",
+    "LATCH_STATES",
+    "OPENINGS",
+    "DoorGeometry",
+    "DoorSpec",
+]
 
 HINGE_SIDES = ("left", "right")
 OPENINGS = ("push", "pull")
-HANDLE_TYPES = ("lever",)  # "knob" is planned: DoorSpec rejects it with that message
+HANDLE_TYPES = ("lever", "knob")
+KNOB_RADIUS = 0.02  # radius of a knob handle [m] (a 40 mm knob on a short neck)
+KNOB_LENGTH = 0.03  # depth of the knob along the door normal [m]
 LATCH_STATES = ("latched", "unlatched", "locked")
 
 
@@ -47,7 +58,8 @@ class DoorSpec:
         hinge: Side of the hinge as seen from the robot's starting side, `left` or `right`
             (the handle is on the other side; the thesis' door is `right`).
         opening: `push` (opens away from the robot) or `pull`.
-        handle_type: `lever` (a `knob` is planned).
+        handle_type: `lever`, or `knob` (a round knob on a neck `handle_standoff` from the
+            leaf, unlatched by turning it about the door normal; `lever_length` is unused).
         handle_height: Height of the handle's rotation axis above the floor [m].
         lever_length: Length of the lever from its rotation axis to its free end [m].
         handle_backset: Distance of the handle axis from the latch edge of the leaf [m].
@@ -71,7 +83,7 @@ class DoorSpec:
     thickness: float = 0.04
     hinge: Literal["left", "right"] = "right"
     opening: Literal["push", "pull"] = "push"
-    handle_type: Literal["lever"] = "lever"
+    handle_type: Literal["lever", "knob"] = "lever"
     handle_height: float = 1.0
     lever_length: float = 0.12
     handle_backset: float = 0.065
@@ -128,8 +140,7 @@ class DoorSpec:
             if f.name in self._CHOICES:
                 valid = self._CHOICES[f.name]
                 if v not in valid:
-                    hint = " (a knob handle is planned, not built yet)" if v == "knob" else ""
-                    out.append(f"{f.name} must be one of {', '.join(valid)}, got {v!r}{hint}")
+                    out.append(f"{f.name} must be one of {', '.join(valid)}, got {v!r}")
                 continue
             lo, hi, unit = self._RANGES[f.name]
             if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)):
@@ -154,7 +165,8 @@ class DoorSpec:
                 )
             if self.handle_height + 0.1 > self.height:
                 out.append(f"handle_height {self.handle_height} m leaves no leaf above it")
-            if self.lever_length + self.handle_backset + 0.05 > self.width / 2:
+            reach = self.lever_length if self.handle_type == "lever" else KNOB_RADIUS
+            if reach + self.handle_backset + 0.05 > self.width / 2:
                 out.append("lever_length + handle_backset reach past the middle of the leaf")
         return out
 
@@ -251,7 +263,8 @@ class DoorGeometry:
         z_h = np.array([0.0, 0.0, -1.0])
         x_h = np.cross(y_h, z_h)
         self.R_leaf_handle = np.column_stack([x_h, y_h, z_h])
-        self.grip_offset = s.lever_length - 0.035
+        # Where the hand grips: on the lever's bar, or on the knob's axis.
+        self.grip_offset = s.lever_length - 0.035 if s.handle_type == "lever" else 0.0
         # The latch bolt slides along the leaf toward the latch edge (+sy direction).
         self.bolt_pos = np.array(
             [

@@ -23,7 +23,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 import numpy as np
 
-from dooropen.door import DoorGeometry, DoorSpec
+from dooropen.door import KNOB_LENGTH, KNOB_RADIUS, DoorGeometry, DoorSpec
 from dooropen.resources import assets_dir
 
 import mujoco  # isort: skip  (only this layer imports mujoco)
@@ -173,15 +173,29 @@ def _handle(leaf: mujoco.MjsBody, g: DoorGeometry) -> None:
         rgba=metal,
         mass=0.1,
     )
-    handle.add_geom(
-        name="door_lever",
-        type=mujoco.mjtGeom.mjGEOM_CAPSULE,
-        fromto=[0, 0, 0, 0, door.lever_length, 0],
-        size=[0.011, 0, 0],
-        rgba=metal,
-        mass=0.2,
-        friction=[1.0, 0.005, 0.0001],
-    )
+    if door.handle_type == "knob":
+        # A round knob on the spindle (the neck), turned by friction: torsional friction too.
+        handle.add_geom(
+            name="door_lever_knob",
+            type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+            pos=[-g.sy * KNOB_LENGTH / 4, 0, 0],
+            quat=[np.sqrt(0.5), 0, np.sqrt(0.5), 0],
+            size=[KNOB_RADIUS, KNOB_LENGTH / 2, 0],
+            rgba=metal,
+            mass=0.2,
+            condim=6,
+            friction=[1.2, 0.02, 0.0001],
+        )
+    else:
+        handle.add_geom(
+            name="door_lever",
+            type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+            fromto=[0, 0, 0, 0, door.lever_length, 0],
+            size=[0.011, 0, 0],
+            rgba=metal,
+            mass=0.2,
+            friction=[1.0, 0.005, 0.0001],
+        )
     leaf.add_geom(
         name="door_rose",
         type=mujoco.mjtGeom.mjGEOM_CYLINDER,

@@ -174,6 +174,7 @@ class OpenerResult:
         retries: Retries used.
         t_optimal_pose: Simulation time at which the base stood at the optimal pose [s].
         strategy: Name of the door strategy that ran ("" if none was chosen).
+        hand_on_handle_s: How long the hand held the handle while the base moved [s].
     """
 
     status: ProgressStatus
@@ -184,6 +185,7 @@ class OpenerResult:
     retries: int
     t_optimal_pose: float | None
     strategy: str = ""
+    hand_on_handle_s: float = 0.0
 
 
 class CheckError(DoorOpenError):

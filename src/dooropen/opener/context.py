@@ -32,6 +32,7 @@ __all__ = ["ARM_LINKS", "BASE", "ODOM", "OpenerContext"]
 log = logging.getLogger(__name__)
 
 ODOM, BASE = "odom_combined", "base_footprint"
+MIN_GRIP_OFFSET = 0.005  # [m]
 ARM_LINKS = ("upper_arm", "elbow_flex", "forearm_roll", "forearm", "wrist_flex", "wrist_roll")
 
 
@@ -63,6 +64,7 @@ class OpenerContext:
         self.rng = np.random.default_rng(0)
         self.t_optimal: float | None = None
         self.retry_reason = ""
+        self.hand_on_handle_s = 0.0  # the hand held the handle while the base moved [s]
 
     # -- the door as described --------------------------------------------------------------
     @property
@@ -140,6 +142,8 @@ class OpenerContext:
                 pin.AngleAxis(self.handle_angle, np.array([1.0, 0, 0])).matrix(), np.zeros(3)
             )
         grip = float(self.tree.lookup_transform("handle_axis", "handle_grip").translation[1])
+        # A knob is gripped on its axis (offset 0): model it as the shortest lever.
+        grip = max(grip, MIN_GRIP_OFFSET)
         self.world.set_obstacles(
             door_obstacles(T_bd, self.description, T_dh, grip, door_angle=self.door_angle)
         )

@@ -186,6 +186,7 @@ class DoorOpener:
             self._retries,
             self.ctx.t_optimal,
             self.strategy.name if status is not ProgressStatus.BAD_INFO else "",
+            self.ctx.hand_on_handle_s,
         )
 
     def _validate(self, d: DoorDescription) -> list[str]:

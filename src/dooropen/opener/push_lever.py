@@ -15,12 +15,17 @@ from dooropen.opener.strategy import Strategy, along
 __all__ = ["PUSH_LEVER", "push_door"]
 
 S = State
+LATCH_CLEAR = 0.03  # the latch edge this far past the strike frees the door [m]
 
 
 def push_door(ctx: OpenerContext, deadline: float) -> str:
     """Arc about the hinge by `push_angle`, holding the handle turned; the lever and leaf move
     with the hand, so the whole arm may touch them."""
     p, axis = ctx.hinge_axis()
+    # Enough of the arc: the share the config asks, or less if the latch edge is already
+    # `LATCH_CLEAR` past the strike at the feasible end (the bolt cannot catch again).
+    cfg = ctx.config
+    clear = LATCH_CLEAR / (ctx.description.width * cfg.push_angle)
     ctx.door_angle = ctx.arc_and_check(
         p,
         axis,
@@ -30,7 +35,7 @@ def push_door(ctx: OpenerContext, deadline: float) -> str:
         ["door_lever", "door_leaf"],
         0.03,
         whole_arm=True,
-        min_fraction=ctx.config.min_push_fraction,
+        min_fraction=min(cfg.min_push_fraction, clear),
     )
     ctx.holding("pushing the door")
     return "done"

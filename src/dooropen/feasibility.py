@@ -153,10 +153,10 @@ def frame_problems(
             f"wide and {d.height:.2f} m high"
         )
     g = float(tree.lookup_transform("handle_axis", "handle_grip").translation[1])
-    if not 0.0 < g < d.width:
+    if not 0.0 <= g < d.width:  # a knob is gripped on its axis (0)
         out.append(
             f"frames contradict the description: the grip is {g:.2f} m along the lever "
-            f"(must be in (0, {d.width:.2f}) m)"
+            f"(must be in [0, {d.width:.2f}) m)"
         )
     return out
 

@@ -196,6 +196,7 @@ def open_door(
         profile=cfg.drive.name,
         door_kind=door.kind,
         strategy=out.strategy,
+        hand_on_handle_s=out.hand_on_handle_s,
     )
     if rerun is not None:
         rerun.on_result(status, reason)

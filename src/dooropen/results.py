@@ -54,6 +54,8 @@ class EpisodeResult:
         profile: `thesis` or `fast`.
         door_kind: The kind of door (`DoorSpec.kind`, e.g. `push/right/lever/latched`).
         strategy: The opener's strategy for it (`push_lever`, …; "" if none ran).
+        hand_on_handle_s: How long the hand held the handle while the base moved [s] (0: no
+            strategy yet drives while holding it).
     """
 
     status: str
@@ -77,6 +79,7 @@ class EpisodeResult:
     profile: str
     door_kind: str = ""
     strategy: str = ""
+    hand_on_handle_s: float = 0.0
 
     @property
     def realtime_factor(self) -> float:

@@ -1,0 +1,190 @@
+#!/usr/bin/env python
+"""The coverage matrix of door kinds (issue 10): opening (push, pull) × hinge (left, right) ×
+handle (lever, knob) × latch (latched, unlatched) × closer (none, 5 N·m/rad) = 32 cells.
+
+Each cell runs `--n` seeded episodes with random widths 0.8–1.2 m, handle heights 0.9–1.1 m,
+start poses of the thesis' Figure 4.3 (`benchmarks/episode.py`'s 24) and perception noise
+σ 1 cm / 0.02 rad, the profiles alternating (`thesis`, `fast`). Success is the strict,
+ground-truth success of `open_door`. Knob doors use a 0.09 m backset (see
+docs/state-machine.md: at 0.065 m the rolled fingers come within the planner's margin of the
+jamb). Kinds no strategy opens yet end in `FAILURE: unsupported` and count as failures.
+
+    python benchmarks/matrix.py [--n 5] [--workers 2] [--json] [--write-docs]
+
+With --json the last line of stdout is one JSON object with n, success_rate,
+min_cell_success, cells (name -> success rate), median_optimal_push_thesis_s,
+median_optimal_push_fast_s, median_optimal_pull_thesis_s, median_optimal_pull_fast_s,
+closed_behind_rate (None where nothing was measured).
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import json
+import os
+import statistics
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+from typing import Any
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from _docs import machine, replace_section
+from episode import start_poses
+
+from dooropen import DoorSpec, open_door
+
+AXES = {
+    "opening": ("push", "pull"),
+    "hinge": ("left", "right"),
+    "handle": ("lever", "knob"),
+    "latch": ("latched", "unlatched"),
+    "closer": (0.0, 5.0),
+}
+
+
+def cells() -> list[tuple[str, str, str, str, float]]:
+    return list(itertools.product(*AXES.values()))  # type: ignore[arg-type]
+
+
+def cell_name(c: tuple[str, str, str, str, float]) -> str:
+    opening, hinge, handle, latch, closer = c
+    return f"{opening}/{hinge}/{handle}/{latch}/" + ("closer5" if closer else "noclose")
+
+
+def episode(job: tuple[int, int, tuple[str, str, str, str, float]]) -> dict[str, Any]:
+    k, i, c = job
+    opening, hinge, handle, latch, closer = c
+    rng = np.random.default_rng(1000 * k + i)
+    door = DoorSpec(
+        width=round(float(rng.uniform(0.8, 1.2)), 3),
+        handle_height=round(float(rng.uniform(0.9, 1.1)), 3),
+        hinge=hinge,  # type: ignore[arg-type]
+        opening=opening,  # type: ignore[arg-type]
+        handle_type=handle,  # type: ignore[arg-type]
+        handle_backset=0.09 if handle == "knob" else DoorSpec().handle_backset,
+        latch=latch,  # type: ignore[arg-type]
+        closing_spring=closer,
+    )
+    poses = start_poses()
+    start = poses[int(rng.integers(len(poses)))]
+    profile = ("thesis", "fast")[i % 2]
+    t0 = time.perf_counter()
+    r = open_door(door, start=start, profile=profile, noise=(0.01, 0.02), seed=1000 * k + i)
+    return {
+        "cell": cell_name(c),
+        "opening": opening,
+        "profile": profile,
+        "width": door.width,
+        "start": start,
+        "status": r.status,
+        "reason": r.reason,
+        "optimal_s": r.time_from_optimal_s,
+        "frame_N": r.max_frame_contact_N,
+        "wall_s": time.perf_counter() - t0,
+    }
+
+
+def _median(xs: list[float | None]) -> float | None:
+    v = [x for x in xs if x is not None]
+    return statistics.median(v) if v else None
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--n", type=int, default=5, help="episodes per cell")
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--json", action="store_true")
+    ap.add_argument("--write-docs", action="store_true")
+    args = ap.parse_args()
+    jobs = [(k, i, c) for k, c in enumerate(cells()) for i in range(args.n)]
+    t0 = time.perf_counter()
+    with ProcessPoolExecutor(max_workers=args.workers) as pool:
+        rows = list(pool.map(episode, jobs))
+    wall = time.perf_counter() - t0
+    per_cell: dict[str, list[dict[str, Any]]] = {}
+    for r in rows:
+        per_cell.setdefault(r["cell"], []).append(r)
+    rates = {
+        name: sum(r["status"] == "SUCCESS" for r in rs) / len(rs) for name, rs in per_cell.items()
+    }
+
+    def opt(opening: str, profile: str) -> float | None:
+        return _median(
+            [
+                r["optimal_s"]
+                for r in rows
+                if r["opening"] == opening and r["profile"] == profile and r["status"] == "SUCCESS"
+            ]
+        )
+
+    summary = {
+        "n": len(rows),
+        "success_rate": sum(r["status"] == "SUCCESS" for r in rows) / len(rows),
+        "min_cell_success": min(rates.values()),
+        "cells": rates,
+        "median_optimal_push_thesis_s": opt("push", "thesis"),
+        "median_optimal_push_fast_s": opt("push", "fast"),
+        "median_optimal_pull_thesis_s": opt("pull", "thesis"),
+        "median_optimal_pull_fast_s": opt("pull", "fast"),
+        "closed_behind_rate": None,  # closing the door behind is not built yet
+        "max_frame_contact_N": max(r["frame_N"] for r in rows),
+        "wall_s": wall,
+    }
+    lines = ["| cell | success | median optimal → 0.5 m past [s] | failures |", "|---|---|---|---|"]
+    for name, rs in per_cell.items():
+        fails = sorted(
+            {
+                r["reason"].split(":")[0] + ": " + r["reason"].split(":")[1].strip()[:60]
+                for r in rs
+                if r["status"] != "SUCCESS" and ":" in r["reason"]
+            }
+        )
+        m = _median([r["optimal_s"] for r in rs if r["status"] == "SUCCESS"])
+        lines.append(
+            f"| {name} | {rates[name]:.0%} of {len(rs)} | {'' if m is None else f'{m:.1f}'} | "
+            f"{'; '.join(fails)} |"
+        )
+    for r in rows:
+        if not args.json:
+            print(f"{r['cell']:40s} {r['profile']:6s} {r['status']:8s} {r['reason'][:90]}")
+    if args.write_docs:
+
+        def f(v: float | None) -> str:
+            return "—" if v is None else f"{v:.1f} s"
+
+        replace_section(
+            "matrix",
+            f"""## Door kinds: the coverage matrix (`benchmarks/matrix.py`)
+
+{machine()}; {args.n} episodes a cell, random widths 0.8–1.2 m and handle heights 0.9–1.1 m,
+start poses of the thesis' Figure 4.3, perception noise σ 1 cm / 0.02 rad, profiles
+alternating; strict success. Knob doors with a 0.09 m backset. Pull doors are not supported yet
+(`FAILURE: unsupported: pull door` before moving); closing the door behind is not built.
+
+- **{summary["success_rate"]:.0%}** of {len(rows)} episodes overall; lowest cell
+  {summary["min_cell_success"]:.0%}; largest frame contact {summary["max_frame_contact_N"]:.0f} N.
+- Optimal pose → 0.5 m past, push doors: {f(summary["median_optimal_push_thesis_s"])} (`thesis`),
+  {f(summary["median_optimal_push_fast_s"])} (`fast`); pull doors:
+  {f(summary["median_optimal_pull_thesis_s"])} / {f(summary["median_optimal_pull_fast_s"])}.
+- Wall time of the run {wall / 60:.0f} min ({args.workers} worker processes).
+
+"""
+            + "\n".join(lines),
+        )
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        print(json.dumps({k: v for k, v in summary.items() if k != "cells"}, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -152,9 +152,11 @@ def main() -> int:
             f"| {name} | {rates[name]:.0%} of {len(rs)} | {'' if m is None else f'{m:.1f}'} | "
             f"{'; '.join(fails)} |"
         )
-    for r in rows:
-        if not args.json:
-            print(f"{r['cell']:40s} {r['profile']:6s} {r['status']:8s} {r['reason'][:90]}")
+    for r in rows:  # every episode on stderr, the summary on stdout
+        print(
+            f"{r['cell']:40s} {r['profile']:6s} {r['status']:8s} {r['reason'][:120]}",
+            file=sys.stderr,
+        )
     if args.write_docs:
 
         def f(v: float | None) -> str:

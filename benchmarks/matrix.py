@@ -36,7 +36,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from _docs import machine, replace_section
+from _docs import replace_section
 from episode import start_poses
 
 from dooropen import DoorSpec, open_door
@@ -154,7 +154,8 @@ def main() -> int:
         )
     for r in rows:  # every episode on stderr, the summary on stdout
         print(
-            f"{r['cell']:40s} {r['profile']:6s} {r['status']:8s} {r['reason'][:120]}",
+            f"{r['cell']:40s} {r['profile']:6s} {r['status']:8s} "
+            f"{r['frame_N']:6.0f} N {r['reason'][:120]}",
             file=sys.stderr,
         )
     if args.write_docs:
@@ -166,7 +167,7 @@ def main() -> int:
             "matrix",
             f"""## Door kinds: the coverage matrix (`benchmarks/matrix.py`)
 
-{machine()}; {args.n} episodes a cell, random widths 0.8–1.2 m and handle heights 0.9–1.1 m,
+{args.n} episodes a cell, random widths 0.8–1.2 m and handle heights 0.9–1.1 m,
 start poses of the thesis' Figure 4.3, perception noise σ 1 cm / 0.02 rad, profiles
 alternating; strict success. Knob doors with a 0.09 m backset. Pull doors are not supported yet
 (`FAILURE: unsupported: pull door` before moving); closing the door behind is not built.

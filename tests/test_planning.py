@@ -293,10 +293,10 @@ def test_the_fallback_mode_near_an_obstacle(
         assert planner.last_stats is not None and not planner.last_stats.clearance
         assert np.array_equal(path.positions[0], q_tuck[idx])
         assert np.array_equal(path.positions[-1], goal)
-        # A fine re-check is not asserted: in this mode about 1 path in 100 grazes something
-        # between two checked states (as before the fallback checked only near the endpoint).
         for row in path.positions:
             assert world.is_valid(robot.with_group(q_tuck, GROUP, row))
+        # Every segment is checked without the clearance at the fingertips' half thickness.
+        recheck(robot, world, q_tuck, path)
 
 
 def test_an_impossible_goal_fails_quickly_with_the_error(
@@ -513,3 +513,36 @@ def test_arguments_are_checked(robot: RobotModel, world: CollisionWorld) -> None
         ArmPlanner(robot, world, "left_leg")
     with pytest.raises(InvalidSpecError):
         ArmPlanner(robot, world, GROUP, resolution=0.0)
+
+
+def test_the_same_query_and_seed_give_the_same_path(
+    robot: RobotModel, narrow: list[tuple[CollisionWorld, np.ndarray, np.ndarray]]
+) -> None:
+    """Planning is bounded by counts and seeded: no dependence on the wall clock or history."""
+    w, q_full, goal = narrow[0]
+    first = ArmPlanner(robot, w, GROUP, seed=5).plan_to_joints(q_full, goal)
+    for other_w, other_q, other_goal in narrow[1:3]:  # OMPL draws numbers in between
+        ArmPlanner(robot, other_w, GROUP, seed=9).plan_to_joints(other_q, other_goal)
+    planner = ArmPlanner(robot, w, GROUP, seed=5)
+    again = planner.plan_to_joints(q_full, goal)
+    assert planner.last_stats is not None and planner.last_stats.method == "RRTConnect"
+    assert not planner.last_stats.wall_capped
+    assert np.array_equal(first.positions, again.positions)
+    # The seed matters: other seeds give other paths.
+    others = [
+        ArmPlanner(robot, w, GROUP, seed=s).plan_to_joints(q_full, goal).positions
+        for s in (6, 7, 8)
+    ]
+    assert any(p.shape != first.positions.shape or not np.array_equal(p, first.positions)
+               for p in others)  # fmt: skip
+
+
+def test_a_spent_check_budget_ends_the_query(
+    robot: RobotModel, narrow: list[tuple[CollisionWorld, np.ndarray, np.ndarray]]
+) -> None:
+    w, q_full, goal = narrow[0]
+    planner = ArmPlanner(robot, w, GROUP, max_checks=1)
+    with pytest.raises(PlanningError, match="budget 1") as err:
+        planner.plan_to_joints(q_full, goal)
+    assert err.value.status == "TIMEOUT"
+    assert planner.last_stats is not None and not planner.last_stats.wall_capped

@@ -14,6 +14,14 @@
 * :meth:`~ArmPlanner.cartesian_line` and :meth:`~ArmPlanner.cartesian_arc` come from
   :class:`~dooropen.planning.cartesian.CartesianPaths`.
 
+**Reproducible.** A query is bounded by counts, not by time: OMPL's solves by ``max_checks``
+collision checks, the simplification by ``simplify_checks``, each IK goal by its restarts; OMPL
+is seeded before each solve from ``seed`` and the solve's number in the query, the random IK
+starts and shortcuts from numpy generators seeded by it. The same query with the same seed
+thus gives the same path, whatever the machine's load. The wall-clock limits that remain
+(``time_limit``, ``simplify_time``) are safety nets: when one fires it is logged and reported
+(``PlanStats.wall_capped``).
+
 **Lazy edges.** OMPL's motions are checked coarsely. The simplification's first pass then
 checks in full every edge of OMPL's path that it keeps (the coarse states come from the
 cache); an edge that collides is planned around (OMPL between its two ends, every motion
@@ -46,14 +54,14 @@ from dooropen.planning.cartesian import CartesianPaths
 from dooropen.planning.ompl_planner import PLANNERS, OmplSolver
 from dooropen.planning.paths import JointPath, PlanningError, PlanStats
 from dooropen.planning.simplify import simplify
-from dooropen.planning.validity import MotionChecker, Query
+from dooropen.planning.validity import MotionChecker, Query, thinnest_half_extent
 
 __all__ = ["ArmPlanner"]
 
 _LOG = logging.getLogger(__name__)
 _LOG.addHandler(logging.NullHandler())
 
-_IK_TIME = 0.005  # [s] budget of each IK solve for a pose goal
+_IK_RESTARTS = 4  # restarts of each IK solve for a pose goal (about 5 ms)
 _GOAL_DISTINCT = 0.05  # [rad] IK goals closer than this (max-norm) count as one
 _MIN_LEVER = 0.05  # [m] floor of a joint's lever arm in the motion metric
 
@@ -71,7 +79,13 @@ class ArmPlanner(CartesianPaths):
         resolution: Largest displacement [m] of a box point by one joint between two checked
             states of a motion (a joint's step times its lever arm); motions are checked with
             a clearance of half of it (see :mod:`dooropen.planning.validity`).
-        simplify_time: Time cap of the path simplification [s] (0: none).
+        simplify_time: Wall-clock safety net of the path simplification [s] (None: none);
+            the simplification is bounded by ``simplify_checks``.
+        seed: Seed of OMPL's and the planner's random numbers (see the module docstring).
+        max_checks: Collision checks that OMPL's solves of a query may use in all (its
+            budget; about 19 µs each).
+        simplify_checks: Collision checks that a simplification may use (lazy edges'
+            full checks and repairs aside).
 
     Raises:
         InvalidSpecError: If an argument is invalid (the message lists valid names).
@@ -85,7 +99,10 @@ class ArmPlanner(CartesianPaths):
         *,
         planner: str = "RRTConnect",
         resolution: float = 0.02,
-        simplify_time: float = 0.02,
+        simplify_time: float | None = None,
+        seed: int = 0,
+        max_checks: int = 20_000,
+        simplify_checks: int = 1_000,
     ) -> None:
         problems = []
         if group not in robot.groups or any(j in BASE_JOINTS for j in robot.groups[group]):
@@ -95,8 +112,15 @@ class ArmPlanner(CartesianPaths):
             problems.append(f"planner {planner!r} unknown; valid planners: {sorted(PLANNERS)}")
         if not (math.isfinite(resolution) and resolution > 0):
             problems.append(f"resolution must be finite and > 0 m, got {resolution!r}")
-        if not (math.isfinite(simplify_time) and simplify_time >= 0):
-            problems.append(f"simplify_time must be finite and >= 0 s, got {simplify_time!r}")
+        if simplify_time is not None and not (math.isfinite(simplify_time) and simplify_time >= 0):
+            problems.append(f"simplify_time must be None or finite >= 0 s, got {simplify_time!r}")
+        for name, value in (
+            ("seed", seed),
+            ("max_checks", max_checks),
+            ("simplify_checks", simplify_checks),
+        ):
+            if not isinstance(value, (int, np.integer)) or isinstance(value, bool) or value < 0:
+                problems.append(f"{name} must be an integer >= 0, got {value!r}")
         if world.robot is not robot:
             problems.append("the world was built for another RobotModel")
         if problems:
@@ -106,7 +130,10 @@ class ArmPlanner(CartesianPaths):
         self.group = group
         self.planner = planner
         self.resolution = float(resolution)
-        self.simplify_time = float(simplify_time)
+        self.simplify_time = None if simplify_time is None else float(simplify_time)
+        self.seed = int(seed)
+        self.max_checks = int(max_checks)
+        self.simplify_checks = int(simplify_checks)
         self.names: tuple[str, ...] = tuple(robot.groups[group])
         self.idx = robot.group_indices(group)
         self.tool_frame = TOOL_FRAMES.get(group)
@@ -114,7 +141,14 @@ class ArmPlanner(CartesianPaths):
         self._clear = world.group_checker(group, clearance=self.resolution / 2)
         lever = np.maximum(truth.lever_arms(), _MIN_LEVER)
         self._lever = lever.tolist()
-        self._motion = MotionChecker(truth, self._clear, self.resolution, self._lever, group)
+        self._motion = MotionChecker(
+            truth,
+            self._clear,
+            self.resolution,
+            self._lever,
+            group,
+            link_step=thinnest_half_extent(robot, group),
+        )
         lo, hi = robot.limits(group)
         self._lo, self._hi = lo, hi
         self._continuous = robot.continuous(group)
@@ -196,6 +230,7 @@ class ArmPlanner(CartesianPaths):
             clearance=self._q.clearance,
             n_repairs=self._q.n_repairs,
             replanned=self._q.n_replans > 0,
+            wall_capped=self._q.wall_capped,
             **kw,
         )
 
@@ -204,7 +239,7 @@ class ArmPlanner(CartesianPaths):
 
     # -- joint and pose goals --------------------------------------------------------------------
     def plan_to_joints(
-        self, q_full: np.ndarray, goal: np.ndarray, *, time_limit: float = 1.0
+        self, q_full: np.ndarray, goal: np.ndarray, *, time_limit: float = 5.0
     ) -> JointPath:
         """Plan from the current configuration to joint values of the group.
 
@@ -212,7 +247,7 @@ class ArmPlanner(CartesianPaths):
             q_full: The whole robot's current joint-space vector (the other joints stay fixed).
             goal: The group's goal values [rad] / [m], in group order (continuous joints taken
                 literally: the path turns them by ``goal - start``).
-            time_limit: Wall-time budget [s].
+            time_limit: Wall-clock safety net [s] (the query is bounded by ``max_checks``).
 
         Returns:
             The path from the start (first row, exactly the current values) to the goal (last
@@ -224,7 +259,8 @@ class ArmPlanner(CartesianPaths):
                 solution in time.
         """
         motion = self._motion
-        motion.reset()
+        query = motion.reset()
+        query.wall_deadline = query.t0 + time_limit
         x = self._full(q_full)
         g = self._values(goal, "goal")
         start = x[self.idx]
@@ -243,7 +279,7 @@ class ArmPlanner(CartesianPaths):
         if motion.motion_ok(start, g):
             self._stats("direct", "EXACT_SOLUTION", 2)
             return self._path([start, g])
-        return self._ompl(start, [g], time_limit - (time.perf_counter() - self._q.t0), 0.0)
+        return self._ompl(start, [g], 0.0)
 
     def plan_to_pose(
         self,
@@ -251,7 +287,7 @@ class ArmPlanner(CartesianPaths):
         T_base_target: pin.SE3,
         *,
         frame: str | None = None,
-        time_limit: float = 1.0,
+        time_limit: float = 5.0,
         n_goals: int = 4,
         rng: np.random.Generator | int | None = None,
     ) -> JointPath:
@@ -265,16 +301,18 @@ class ArmPlanner(CartesianPaths):
             q_full: The whole robot's current joint-space vector.
             T_base_target: Target pose of ``frame`` in ``base_footprint``.
             frame: Frame to place (default: the group's tool frame).
-            time_limit: Wall-time budget [s], IK included.
+            time_limit: Wall-clock safety net [s], IK included.
             n_goals: Number of IK goals wanted (the search stops at this many).
-            rng: Seeds of the random IK starts (a Generator or a seed; default seed 0).
+            rng: Seeds of the random IK starts (a Generator or a seed; default: the
+                planner's seed).
 
         Raises:
             PlanningError: ``INVALID_START``; ``INVALID_GOAL`` if no collision-free IK
                 solution was found (with the colliding pairs of the best one); or OMPL's status.
         """
         motion = self._motion
-        motion.reset()
+        query = motion.reset()
+        query.wall_deadline = query.t0 + time_limit
         x = self._full(q_full)
         if frame is None:
             if self.tool_frame is None:
@@ -285,8 +323,12 @@ class ArmPlanner(CartesianPaths):
         start = x[self.idx]
         motion.begin(x)
         self._require_valid(start, "INVALID_START", "start")
-        gen = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng or 0)
-        goals, colliding = self._ik_goals(x, start, T_base_target, frame, n_goals, gen, time_limit)
+        gen = (
+            rng
+            if isinstance(rng, np.random.Generator)
+            else np.random.default_rng(self.seed if rng is None else rng)
+        )
+        goals, colliding = self._ik_goals(x, start, T_base_target, frame, n_goals, gen)
         ik_s = time.perf_counter() - self._q.t0
         if not goals:
             msg = f"no collision-free IK solution for {frame} of {self.group}"
@@ -307,8 +349,7 @@ class ArmPlanner(CartesianPaths):
             if motion.motion_ok(start, g):
                 self._stats("direct", "EXACT_SOLUTION", 2, ik_s=ik_s, n_goals=len(goals))
                 return self._path([start, g])
-        remaining = time_limit - (time.perf_counter() - self._q.t0)
-        return self._ompl(start, goals, remaining, ik_s)
+        return self._ompl(start, goals, ik_s)
 
     def _ik_goals(
         self,
@@ -318,15 +359,14 @@ class ArmPlanner(CartesianPaths):
         frame: str,
         n_goals: int,
         rng: np.random.Generator,
-        time_limit: float,
     ) -> tuple[list[np.ndarray], np.ndarray | None]:
         """Return (distinct valid IK goals, a colliding solution or None)."""
         goals: list[np.ndarray] = []
         colliding: np.ndarray | None = None
-        deadline = self._q.t0 + 0.5 * time_limit
         for attempt in range(3 * n_goals):
-            remaining = deadline - time.perf_counter()
-            if len(goals) >= n_goals or (remaining <= 0 and attempt > 0):
+            if len(goals) >= n_goals or (
+                attempt > 0 and self._q.past_wall_deadline("the IK goals")
+            ):
                 break
             seed = start if attempt == 0 else self.robot.random_configuration(self.group, rng)
             res = solve_ik(
@@ -336,7 +376,8 @@ class ArmPlanner(CartesianPaths):
                 T_target,
                 self.robot.with_group(x, self.group, seed),
                 rng=rng,
-                time_limit_s=max(min(_IK_TIME, remaining), 1e-3),
+                restarts=_IK_RESTARTS,
+                time_limit_s=None,
                 raise_on_failure=False,
             )
             if not res.success:
@@ -356,45 +397,47 @@ class ArmPlanner(CartesianPaths):
                 colliding = g
         return goals, colliding
 
-    def _ompl(
-        self, start: np.ndarray, goals: list[np.ndarray], time_limit: float, ik_s: float
-    ) -> JointPath:
+    def _ompl(self, start: np.ndarray, goals: list[np.ndarray], ik_s: float) -> JointPath:
         """Plan with OMPL from ``start`` to any of ``goals``, then simplify the path.
 
         Lazily: most edges of OMPL's trees end up off the path, so OMPL's motions are checked
         coarsely; the simplification's first pass then checks in full the edges of OMPL's path
         that it keeps (the states already checked are cached). An edge that collides is
         planned again (OMPL, every motion checked in full); if that fails too, so is the whole
-        query.
+        query. OMPL's solves share a budget of ``max_checks`` collision checks.
         """
+        q = self._q
+        limit = q.n_checks + self.max_checks
         t_solve = time.perf_counter()
-        deadline = t_solve + time_limit
-        name, text, rows = self._solve(start, goals, max(time_limit, 1e-4), lazy=True)
+        name, text, rows = self._solve(start, goals, limit, lazy=True)
         solve_s = time.perf_counter() - t_solve
         path = None
         t_simp = time.perf_counter()
-        if rows is not None and self._q.error is None:
-            path = self._simplify(rows, t_simp + self.simplify_time, deadline)
-            if path is None and self._q.error is None:
-                self._q.n_replans += 1
+        if rows is not None and q.error is None:
+            path = self._simplify(rows, q.n_checks + self.simplify_checks, limit)
+            if path is None and q.error is None:
+                q.n_replans += 1
                 _LOG.debug("%s: a lazy OMPL path collides; planning again in full", self.group)
                 t_solve = time.perf_counter()
-                name, text, rows = self._solve(
-                    start, goals, max(deadline - t_solve, 1e-4), lazy=False
-                )
+                name, text, rows = self._solve(start, goals, limit, lazy=False)
                 solve_s += time.perf_counter() - t_solve
                 t_simp = time.perf_counter()
                 if rows is not None:
-                    path = self._simplify(rows, t_simp + self.simplify_time, None)
+                    path = self._simplify(rows, q.n_checks + self.simplify_checks, None)
         simplify_s = time.perf_counter() - t_simp
-        if self._q.error is not None:
-            raise PlanningError("CRASH", f"a collision check raised {self._q.error}")
+        if q.error is not None:
+            raise PlanningError("CRASH", f"a collision check raised {q.error}")
         if path is None:
             self._stats(self.planner, name, 0, ik_s=ik_s, solve_s=solve_s, n_goals=len(goals))
+            why = (
+                "the wall-clock safety net fired"
+                if q.wall_capped
+                else (f"{q.n_checks} collision checks, budget {self.max_checks}")
+            )
             raise PlanningError(
                 name,
-                f"{self.planner} found no path for {self.group} in {solve_s:.3f} s ({text})",
-                elapsed_s=time.perf_counter() - self._q.t0,
+                f"{self.planner} found no path for {self.group} in {solve_s:.3f} s ({text}; {why})",
+                elapsed_s=time.perf_counter() - q.t0,
             )
         self._stats(
             self.planner,
@@ -407,30 +450,53 @@ class ArmPlanner(CartesianPaths):
         )
         return self._path(path)
 
-    def _repair(self, a: list[float], b: list[float], deadline: float) -> list[list[float]] | None:
-        """Check a lazy OMPL edge in full; return it, or a path around it, or None."""
+    def _repair(self, a: list[float], b: list[float], limit: float) -> list[list[float]] | None:
+        """Check a lazy OMPL edge in full; return it, or a path around it (OMPL, within the
+        check count ``limit``), or None."""
         if self._motion.motion_ok(a, b):
             return [a, b]
         self._q.n_repairs += 1
-        t = time.perf_counter()
-        _, _, rows = self._solve(np.array(a), [np.array(b)], max(deadline - t, 1e-4), lazy=False)
+        _, _, rows = self._solve(np.array(a), [np.array(b)], limit, lazy=False)
         return rows
 
     def _solve(
-        self, start: np.ndarray, goals: list[np.ndarray], time_limit: float, lazy: bool
+        self, start: np.ndarray, goals: list[np.ndarray], limit: float, lazy: bool
     ) -> tuple[str, str, list[list[float]] | None]:
-        """Run OMPL (see :meth:`~dooropen.planning.ompl_planner.OmplSolver.solve`)."""
-        return self._ompl_solver.solve(start, goals, time_limit, lazy)
+        """Run OMPL (see :meth:`~dooropen.planning.ompl_planner.OmplSolver.solve`) until the
+        query's check count reaches ``limit`` (or the wall-clock safety net fires), seeded
+        from the planner's seed and the solve's number in the query."""
+        q = self._q
+        seed = self.seed * 7919 + q.n_solves
+        q.n_solves += 1
+
+        def done() -> bool:
+            return q.n_checks >= limit or q.past_wall_deadline("OMPL's solve")
+
+        return self._ompl_solver.solve(start, goals, done, lazy, seed)
 
     def _simplify(
-        self, rows: list[list[float]], deadline: float, lazy_until: float | None
+        self, rows: list[list[float]], limit: float, lazy_until: float | None
     ) -> list[list[float]] | None:
-        """Shorten a path within a deadline (:func:`~dooropen.planning.simplify.simplify`).
+        """Shorten a path within the check count ``limit``
+        (:func:`~dooropen.planning.simplify.simplify`); ``simplify_time`` is a safety net.
 
-        With ``lazy_until`` (a time), ``rows`` is a lazy OMPL path: the first pass checks in
-        full every edge of it that it keeps, whatever the deadline, and plans around one that
+        With ``lazy_until`` (a check count), ``rows`` is a lazy OMPL path: the first pass checks
+        in full every edge of it that it keeps, whatever the limit, and plans around one that
         collides (until ``lazy_until``); None if that fails.
         """
+        q, motion = self._q, self._motion
+        cap = math.inf if self.simplify_time is None else time.perf_counter() + self.simplify_time
+
+        def exhausted() -> bool:
+            if q.n_checks > limit:
+                return True
+            if time.perf_counter() > cap:
+                if not q.wall_capped:
+                    q.wall_capped = True
+                    _LOG.warning("%s: the simplification's safety net fired", self.group)
+                return True
+            return False
+
         repair = None
         if lazy_until is not None:
             until = lazy_until
@@ -438,4 +504,7 @@ class ArmPlanner(CartesianPaths):
             def repair(a: list[float], b: list[float]) -> list[list[float]] | None:
                 return self._repair(a, b, until)
 
-        return simplify(rows, self._motion.motion_ok, self._lever, deadline, repair)
+        return simplify(
+            rows, lambda a, b: motion.motion_ok(a, b, limit), self._lever, exhausted, repair,
+            self.seed,
+        )  # fmt: skip

@@ -6,6 +6,10 @@ roll is nearly free, one of the shoulder is not); RRTConnect's range there is 0.
 (:data:`_RRT_RANGE`; OMPL's default, a fifth of the space's extent, is 1 m). The state and
 motion checks are the caller's (:class:`~dooropen.planning.validity.MotionChecker`).
 
+**Reproducible.** Each solve first seeds OMPL's random numbers (:func:`seed_ompl`), and it
+ends when the caller's budget says so (a count of collision checks, with a wall-clock safety
+net), not after a time: the same query with the same seed gives the same path on any machine.
+
 The OMPL objects live only inside :meth:`OmplSolver.solve` (nanobind reports objects still
 alive at the interpreter's exit as leaks).
 """
@@ -21,7 +25,7 @@ from ompl import base as ob
 from ompl import geometric as og
 from ompl import util as ou
 
-__all__ = ["PLANNERS", "OmplSolver"]
+__all__ = ["PLANNERS", "OmplSolver", "seed_ompl"]
 
 ou.setLogLevel(ou.LOG_WARN)
 
@@ -41,6 +45,26 @@ PLANNERS: Final[dict[str, Callable[[ob.SpaceInformation], ob.Planner]]] = {
 _RRT_RANGE = 0.5  # [m] RRTConnect's range in the scaled space (OMPL's default: 1 m here)
 
 StateCheck = Callable[[list[float]], bool]
+
+
+def seed_ompl(seed: int) -> None:
+    """Seed OMPL's random numbers: the OMPL objects made afterwards draw the same numbers.
+
+    OMPL seeds every new random generator from one global sequence, and ``RNG.setSeed``
+    restarts that sequence (it logs an error when generators exist already, though it
+    still applies the seed: checked on OMPL 2.0; silenced here).
+
+    Args:
+        seed: Any integer (mapped into OMPL's 1 .. 2**31 - 1; 0 would be ignored).
+    """
+    level = ou.getLogLevel()
+    ou.setLogLevel(ou.LOG_NONE)
+    try:
+        ou.RNG.setSeed(1 + seed % (2**31 - 2))
+    finally:
+        ou.setLogLevel(level)
+
+
 MotionCheck = Callable[[list[float], list[float], bool], bool]
 
 
@@ -127,13 +151,26 @@ class OmplSolver:
         return planner
 
     def solve(
-        self, start: np.ndarray, goals: list[np.ndarray], time_limit: float, lazy: bool
+        self,
+        start: np.ndarray,
+        goals: list[np.ndarray],
+        done: Callable[[], bool],
+        lazy: bool,
+        seed: int,
     ) -> tuple[str, str, list[list[float]] | None]:
         """Run OMPL; return (status name, status text, path or None).
 
-        The path starts exactly at ``start`` and ends exactly at one of ``goals``. With
-        ``lazy``, OMPL's motions are checked coarsely (``motion_ok(a, b, True)``).
+        Args:
+            start: The start's joint values.
+            goals: Goal joint values (any of them).
+            done: OMPL's termination condition (True: stop; OMPL reports ``TIMEOUT``).
+            lazy: Check OMPL's motions coarsely (``motion_ok(a, b, True)``).
+            seed: OMPL's seed for this solve (:func:`seed_ompl`).
+
+        Returns:
+            The path starts exactly at ``start`` and ends exactly at one of ``goals``.
         """
+        seed_ompl(seed)
         dim = len(self._inv_scale)
         scale = self._scale
         lo, hi = self._lo.copy(), self._hi.copy()
@@ -174,7 +211,7 @@ class OmplSolver:
         ss.setPlanner(self._make_planner(si))
         self._lazy = lazy
         try:
-            status = ss.solve(time_limit)
+            status = ss.solve(ob.PlannerTerminationCondition(done))
         finally:
             self._lazy = False
         name, text = status.getStatus().name, status.asString()

@@ -143,6 +143,8 @@ class PlanStats:
         n_repairs: Edges of OMPL's lazily checked path that collided when checked in full and
             were planned around.
         replanned: Whether a repair failed and OMPL planned the whole query again in full.
+        wall_capped: Whether a wall-clock safety net (``time_limit``, ``simplify_time``) ended
+            a part of the query: its result then depends on the machine's speed.
     """
 
     method: str
@@ -157,3 +159,4 @@ class PlanStats:
     clearance: bool = True
     n_repairs: int = 0
     replanned: bool = False
+    wall_capped: bool = False

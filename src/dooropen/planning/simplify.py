@@ -13,7 +13,6 @@ final checks are not bounded by it); see ``docs/planning.md`` for the measured c
 
 from __future__ import annotations
 
-import time
 from collections.abc import Callable, Sequence
 
 import numpy as np
@@ -25,7 +24,7 @@ _SHORTCUT_TRIES = 12  # at most this many random shortcuts
 _MIN_GAIN = 0.01  # shortcuts shortening the path by less than this share of it are not tried
 
 Row = list[float]
-MotionCheck = Callable[[Row, Row, float], bool]
+MotionCheck = Callable[[Row, Row], bool]
 Repair = Callable[[Row, Row], "list[Row] | None"]
 
 
@@ -33,30 +32,31 @@ def simplify(
     rows: list[Row],
     motion_ok: MotionCheck,
     lever: Sequence[float],
-    deadline: float,
+    exhausted: Callable[[], bool],
     repair: Repair | None = None,
+    seed: int = 0,
 ) -> list[Row] | None:
-    """Shorten a path within a deadline (every new segment checked like the others).
+    """Shorten a path within a budget (every new segment checked like the others).
 
     Args:
         rows: The path's waypoints (joint values).
-        motion_ok: ``motion_ok(a, b, deadline)``: whether the straight segment a -> b is valid
-            (False past the deadline, a ``time.perf_counter()`` value).
+        motion_ok: ``motion_ok(a, b)``: whether the straight segment a -> b is valid (False
+            once the budget is spent).
         lever: Lever arm of each joint [m] (the metric of the shortcuts' gain).
-        deadline: End of the simplification (``time.perf_counter()``).
+        exhausted: Whether the budget (collision checks; a wall-clock safety net) is spent.
         repair: With it, ``rows`` is a lazy OMPL path: an edge that the greedy pass keeps is
-            passed to ``repair(a, b)``, whatever the deadline, which checks it in full and
+            passed to ``repair(a, b)``, whatever the budget, which checks it in full and
             returns it, a path around it, or None (then the result is None).
+        seed: Seed of the random shortcuts (with the path's length).
 
     Returns:
         The simplified path (same start and end), or None if a repair failed.
     """
-    now = time.perf_counter
     pts = rows
     out, i = [pts[0]], 0
     while i < len(pts) - 1:
         j = len(pts) - 1
-        while j > i + 1 and not (now() < deadline and motion_ok(pts[i], pts[j], deadline)):
+        while j > i + 1 and not (not exhausted() and motion_ok(pts[i], pts[j])):
             j -= 1
         if j == i + 1 and repair is not None:
             sub = repair(pts[i], pts[j])
@@ -65,15 +65,18 @@ def simplify(
             out += sub[1:-1]
         out.append(pts[j])
         i = j
-    return shortcut(out, motion_ok, lever, deadline)
+    return shortcut(out, motion_ok, lever, exhausted, seed)
 
 
 def shortcut(
-    out: list[Row], motion_ok: MotionCheck, lever: Sequence[float], deadline: float
+    out: list[Row],
+    motion_ok: MotionCheck,
+    lever: Sequence[float],
+    exhausted: Callable[[], bool],
+    seed: int = 0,
 ) -> list[Row]:
-    """The random shortcuts of :func:`simplify` (seeded by the path's length: deterministic)."""
-    now = time.perf_counter
-    rng = np.random.default_rng(len(out))
+    """The random shortcuts of :func:`simplify` (seeded by ``seed`` and the path's length)."""
+    rng = np.random.default_rng([seed, len(out)] if seed else len(out))
 
     def length(a: Row, b: Row) -> float:
         return max(abs(y - x) * w for x, y, w in zip(a, b, lever, strict=True))
@@ -83,7 +86,7 @@ def shortcut(
         len(out) > 2
         and tries < _SHORTCUT_TRIES
         and failures < _SHORTCUT_FAILURES
-        and now() < deadline
+        and not exhausted()
     ):
         tries += 1
         seg = [length(out[k], out[k + 1]) for k in range(len(out) - 1)]
@@ -99,7 +102,7 @@ def shortcut(
         a = [x + f1 * (y - x) for x, y in zip(out[k1], out[k1 + 1], strict=True)]
         b = [x + f2 * (y - x) for x, y in zip(out[k2], out[k2 + 1], strict=True)]
         gain = t2 - t1 - length(a, b)
-        if gain < max(_MIN_GAIN * cum[-1], 1e-6) or not motion_ok(a, b, deadline):
+        if gain < max(_MIN_GAIN * cum[-1], 1e-6) or not motion_ok(a, b):
             failures += 1
             continue
         out = [*out[: k1 + 1], a, b, *out[k2 + 1 :]]

@@ -12,8 +12,14 @@ the others by bisection, so collisions are found early; a query caches the state
 
 **Clearance.** Motions are checked with an extra margin of ``resolution / 2``; the endpoints
 without it. If an endpoint lacks the margin, the query runs in the fallback mode: a state
-that is collision-free without the margin is valid too, but both steps next to it are checked
-again without it at a quarter of the resolution.
+that is collision-free without the margin is valid too, and every motion checked in full (so
+every segment a query returns) is checked once more without the margin, at steps where no box
+point moves more than ``link_step`` (by default half the thinnest box the group carries: the
+fingertips' 6 mm), bounded by the sum over the joints of lever arm times joint change. Each
+box then overlaps its placement at the previous check, so no box can pass through an obstacle
+between two checks, however thin the obstacle. (Before, only the steps next to a state
+without the margin were checked again, at a quarter of the resolution in the max-norm, and
+about 1 path in 100 grazed something between two checked states.)
 
 **Lazy edges.** With ``coarse``, only the states of the bisection order that leave no gap of
 more than :data:`_LAZY_SPAN` steps are checked (OMPL's tree edges); the full check later reuses
@@ -31,14 +37,14 @@ from functools import cache
 
 import numpy as np
 
-from dooropen.collision import GroupChecker
+from dooropen.collision import GroupChecker, robot_collision_boxes
+from dooropen.kinematics import RobotModel
 
-__all__ = ["MotionChecker", "Query"]
+__all__ = ["MotionChecker", "Query", "thinnest_half_extent"]
 
 _LOG = logging.getLogger(__name__)
 _LOG.addHandler(logging.NullHandler())
 
-_FALLBACK_REFINE = 4  # resolution divisor when an endpoint is within the clearance
 _LAZY_SPAN = 8  # OMPL's lazy edge checks leave gaps of at most this many resolution steps
 
 
@@ -62,6 +68,27 @@ def _check_order(n: int) -> tuple[tuple[int, ...], int]:
     return tuple(order), coarse
 
 
+def thinnest_half_extent(robot: RobotModel, group: str) -> float:
+    """Return the smallest half extent [m] of the collision boxes that a group's joints move.
+
+    Args:
+        robot: The model (its links are the boxes' links).
+        group: A joint group of ``robot``.
+    """
+    model = robot.model
+    joints = {model.getJointId(n) for n in robot.groups[group]}
+    best = math.inf
+    for box in robot_collision_boxes():
+        if not model.existFrame(box.link):
+            continue
+        j = model.frames[model.getFrameId(box.link)].parentJoint
+        while j > 0 and j not in joints:
+            j = model.parents[j]
+        if j in joints:
+            best = min(best, float(min(box.half_extents)))
+    return best
+
+
 @dataclass
 class Query:
     """Per-query bookkeeping.
@@ -80,6 +107,10 @@ class Query:
             is not tried again by the simplification).
         n_replans: Whole queries planned again in full (a lazy edge could not be repaired).
         n_repairs: Lazy OMPL edges that collided when checked in full.
+        n_solves: OMPL solves run (each seeds OMPL from the planner's seed and this count).
+        wall_deadline: The wall-clock safety net (``time.perf_counter()``; inf: none).
+        wall_capped: Whether the safety net ended a part of the query (reported in
+            ``PlanStats.wall_capped`` and logged).
     """
 
     n_checks: int = 0
@@ -90,6 +121,18 @@ class Query:
     blocked: set[tuple[tuple[float, ...], tuple[float, ...]]] = field(default_factory=set)
     n_replans: int = 0
     n_repairs: int = 0
+    n_solves: int = 0
+    wall_deadline: float = math.inf
+    wall_capped: bool = False
+
+    def past_wall_deadline(self, what: str) -> bool:
+        """Return whether the wall-clock safety net has fired (log it the first time)."""
+        if self.wall_deadline == math.inf or time.perf_counter() <= self.wall_deadline:
+            return False
+        if not self.wall_capped:
+            self.wall_capped = True
+            _LOG.warning("planning: the wall-clock safety net fired during %s", what)
+        return True
 
 
 class MotionChecker:
@@ -101,6 +144,8 @@ class MotionChecker:
         resolution: Largest displacement of a box point between two checked states [m].
         lever: Lever arm of each joint of the group [m].
         group: The group's name (for log messages).
+        link_step: Largest box point displacement between two states of the fallback mode's
+            checks without the clearance [m] (see the module docstring).
     """
 
     def __init__(
@@ -110,12 +155,14 @@ class MotionChecker:
         resolution: float,
         lever: Sequence[float],
         group: str = "",
+        link_step: float = 0.006,
     ) -> None:
         self.truth = truth
         self.clear = clear
         self.resolution = float(resolution)
         self.lever = [float(v) for v in lever]
         self.group = group
+        self.link_step = float(link_step)
         #: The checker that names colliding pairs (the one the current query's states need).
         self.checker = clear
         self._need = 2  # level a state needs to be valid (see level); 0: before the motions
@@ -183,7 +230,7 @@ class MotionChecker:
         self,
         a: Sequence[float] | np.ndarray,
         b: Sequence[float] | np.ndarray,
-        deadline: float = math.inf,
+        limit: float = math.inf,
         coarse: bool = False,
     ) -> bool:
         """Return whether the straight segment a -> b is valid (``a`` is assumed valid).
@@ -191,9 +238,11 @@ class MotionChecker:
         The segment is cut into n steps such that no joint moves a box point more than the
         resolution [m] per step (its change times its lever arm); the end state is checked
         first, then the others by bisection, each with the clearance. In the fallback mode
-        (see :meth:`use_clearance`) a state without the clearance may still be valid, but
-        then both steps next to it are checked again without it at a quarter of the
-        resolution. Past ``deadline`` (``time.perf_counter()``) the motion counts as invalid.
+        (see :meth:`use_clearance`) a state without the clearance may still be valid, and
+        the whole segment is then checked again without it at steps of ``link_step`` in the
+        sum of the joints' box point displacements. Once the query's check count passes
+        ``limit`` the motion counts as invalid (a budget in checks, not in time: the result
+        does not depend on the machine).
 
         With ``coarse`` (OMPL's lazy edges) only the states of the bisection order that leave
         no gap of more than :data:`_LAZY_SPAN` steps are checked, with the clearance; a True
@@ -208,43 +257,41 @@ class MotionChecker:
         d = [bi - ai for ai, bi in zip(a, b, strict=True)]
         sweep = max(abs(di) * li for di, li in zip(d, self.lever, strict=True))
         n = max(1, math.ceil(sweep / self.resolution - 1e-9))
-        if self._segment_ok(a, d, n, deadline, coarse):
+        if self._segment_ok(a, d, n, limit, coarse):
             return True
-        if deadline == math.inf or time.perf_counter() <= deadline:
+        if query.n_checks <= limit:
             query.blocked.add(key)
         return False
 
     def _segment_ok(
-        self, a: list[float], d: list[float], n: int, deadline: float, coarse: bool
+        self, a: list[float], d: list[float], n: int, limit: float, coarse: bool
     ) -> bool:
         """The checks of :meth:`motion_ok`: the states a + d k / n, k = n, then bisection."""
         level, need = self.level, self._need
         order, n_coarse = _check_order(n)
         if coarse:
             order = order[:n_coarse]
-        weak = []  # states valid without the clearance only (the fallback mode)
-        for m, k in enumerate(order):
+        query = self.query
+        for k in order:
             f = k / n
-            lv = level([ai + f * di for ai, di in zip(a, d, strict=True)])
-            if lv < need:
+            if level([ai + f * di for ai, di in zip(a, d, strict=True)]) < need:
                 return False
-            if lv == 1:
-                weak.append(k)
-            if m % 16 == 15 and time.perf_counter() > deadline:
+            if query.n_checks > limit:
                 return False
         if coarse or not self._fine:
             return True
-        start = level(a)
-        if start < need:
+        if level(a) < need:
             return False
-        if start == 1:
-            weak.append(0)
-        steps = sorted({s for k in weak for s in (k - 1, k) if 0 <= s < n})
-        check, query, fine = self.truth.is_valid, self.query, _FALLBACK_REFINE
-        for s in steps:
-            for j in range(1, fine):
-                f = (s + j / fine) / n
-                query.n_checks += 1
-                if not check([ai + f * di for ai, di in zip(a, d, strict=True)]):
-                    return False
+        # The fallback mode: the whole segment without the clearance, no box point moving
+        # more than link_step between two checks (the sum bounds any point's displacement).
+        sweep = sum(abs(di) * li for di, li in zip(d, self.lever, strict=True))
+        n_fine = max(1, math.ceil(sweep / self.link_step - 1e-9))
+        check = self.truth.is_valid
+        for k in _check_order(n_fine)[0][1:]:
+            f = k / n_fine
+            query.n_checks += 1
+            if not check([ai + f * di for ai, di in zip(a, d, strict=True)]):
+                return False
+            if query.n_checks > limit:
+                return False
         return True

@@ -49,8 +49,9 @@ import pinocchio as pin
 
 from dooropen.collision import CollisionWorld, GroupChecker
 from dooropen.exceptions import InvalidSpecError
-from dooropen.kinematics import BASE_JOINTS, TOOL_FRAMES, RobotModel, solve_ik
+from dooropen.kinematics import BASE_JOINTS, TOOL_FRAMES, RobotModel
 from dooropen.planning.cartesian import CartesianPaths
+from dooropen.planning.goal_region import ik_goals
 from dooropen.planning.ompl_planner import PLANNERS, OmplSolver
 from dooropen.planning.paths import JointPath, PlanningError, PlanStats
 from dooropen.planning.simplify import simplify
@@ -61,8 +62,6 @@ __all__ = ["ArmPlanner"]
 _LOG = logging.getLogger(__name__)
 _LOG.addHandler(logging.NullHandler())
 
-_IK_RESTARTS = 4  # restarts of each IK solve for a pose goal (about 5 ms)
-_GOAL_DISTINCT = 0.05  # [rad] IK goals closer than this (max-norm) count as one
 _MIN_LEVER = 0.05  # [m] floor of a joint's lever arm in the motion metric
 
 
@@ -328,7 +327,18 @@ class ArmPlanner(CartesianPaths):
             if isinstance(rng, np.random.Generator)
             else np.random.default_rng(self.seed if rng is None else rng)
         )
-        goals, colliding = self._ik_goals(x, start, T_base_target, frame, n_goals, gen)
+        goals, colliding = ik_goals(
+            self.robot,
+            self.group,
+            x,
+            T_base_target,
+            frame,
+            n_goals,
+            gen,
+            self._in_limits,
+            motion.valid,
+            lambda: self._q.past_wall_deadline("the IK goals"),
+        )
         ik_s = time.perf_counter() - self._q.t0
         if not goals:
             msg = f"no collision-free IK solution for {frame} of {self.group}"
@@ -350,52 +360,6 @@ class ArmPlanner(CartesianPaths):
                 self._stats("direct", "EXACT_SOLUTION", 2, ik_s=ik_s, n_goals=len(goals))
                 return self._path([start, g])
         return self._ompl(start, goals, ik_s)
-
-    def _ik_goals(
-        self,
-        x: np.ndarray,
-        start: np.ndarray,
-        T_target: pin.SE3,
-        frame: str,
-        n_goals: int,
-        rng: np.random.Generator,
-    ) -> tuple[list[np.ndarray], np.ndarray | None]:
-        """Return (distinct valid IK goals, a colliding solution or None)."""
-        goals: list[np.ndarray] = []
-        colliding: np.ndarray | None = None
-        for attempt in range(3 * n_goals):
-            if len(goals) >= n_goals or (
-                attempt > 0 and self._q.past_wall_deadline("the IK goals")
-            ):
-                break
-            seed = start if attempt == 0 else self.robot.random_configuration(self.group, rng)
-            res = solve_ik(
-                self.robot,
-                self.group,
-                frame,
-                T_target,
-                self.robot.with_group(x, self.group, seed),
-                rng=rng,
-                restarts=_IK_RESTARTS,
-                time_limit_s=None,
-                raise_on_failure=False,
-            )
-            if not res.success:
-                continue
-            g = np.array(res.q)
-            cont = self._continuous
-            g[cont] = start[cont] + (
-                np.remainder(g[cont] - start[cont] + math.pi, 2 * math.pi) - math.pi
-            )
-            if not self._in_limits(g):
-                continue
-            if any(float(np.abs(g - h).max()) < _GOAL_DISTINCT for h in goals):
-                continue
-            if self._motion.valid(g):
-                goals.append(g)
-            elif colliding is None:
-                colliding = g
-        return goals, colliding
 
     def _ompl(self, start: np.ndarray, goals: list[np.ndarray], ik_s: float) -> JointPath:
         """Plan with OMPL from ``start`` to any of ``goals``, then simplify the path.
@@ -460,11 +424,17 @@ class ArmPlanner(CartesianPaths):
         return rows
 
     def _solve(
-        self, start: np.ndarray, goals: list[np.ndarray], limit: float, lazy: bool
+        self,
+        start: np.ndarray,
+        goals: list[np.ndarray],
+        limit: float,
+        lazy: bool,
+        simplify_checks: int | None = None,
     ) -> tuple[str, str, list[list[float]] | None]:
         """Run OMPL (see :meth:`~dooropen.planning.ompl_planner.OmplSolver.solve`) until the
         query's check count reaches ``limit`` (or the wall-clock safety net fires), seeded
-        from the planner's seed and the solve's number in the query."""
+        from the planner's seed and the solve's number in the query; with
+        ``simplify_checks``, OMPL's ``PathSimplifier`` then spends at most that many checks."""
         q = self._q
         seed = self.seed * 7919 + q.n_solves
         q.n_solves += 1
@@ -472,7 +442,18 @@ class ArmPlanner(CartesianPaths):
         def done() -> bool:
             return q.n_checks >= limit or q.past_wall_deadline("OMPL's solve")
 
-        return self._ompl_solver.solve(start, goals, done, lazy, seed)
+        simplified = None
+        if simplify_checks is not None:  # OMPL's PathSimplifier (compared in the benchmark)
+            budget = simplify_checks
+            first: list[int] = []
+
+            def simplified() -> bool:
+                if not first:
+                    first.append(q.n_checks)
+                spent = q.n_checks - first[0] >= budget
+                return spent or q.past_wall_deadline("OMPL's simplifier")
+
+        return self._ompl_solver.solve(start, goals, done, lazy, seed, simplified)
 
     def _simplify(
         self, rows: list[list[float]], limit: float, lazy_until: float | None

@@ -157,6 +157,7 @@ class OmplSolver:
         done: Callable[[], bool],
         lazy: bool,
         seed: int,
+        simplify: Callable[[], bool] | None = None,
     ) -> tuple[str, str, list[list[float]] | None]:
         """Run OMPL; return (status name, status text, path or None).
 
@@ -166,6 +167,9 @@ class OmplSolver:
             done: OMPL's termination condition (True: stop; OMPL reports ``TIMEOUT``).
             lazy: Check OMPL's motions coarsely (``motion_ok(a, b, True)``).
             seed: OMPL's seed for this solve (:func:`seed_ompl`).
+            simplify: If given, OMPL's ``PathSimplifier`` simplifies the path until this
+                termination condition holds (its motions checked in full; the edges it keeps
+                from a lazy solve are not checked again here).
 
         Returns:
             The path starts exactly at ``start`` and ends exactly at one of ``goals``.
@@ -217,7 +221,12 @@ class OmplSolver:
         name, text = status.getStatus().name, status.asString()
         if name != "EXACT_SOLUTION" or not ss.haveExactSolutionPath():
             return name, text, None
-        rows = [self._unscale(st[0:dim]) for st in ss.getSolutionPath().getStates()]
+        path = ss.getSolutionPath()
+        if simplify is not None:
+            og.PathSimplifier(si, ss.getGoal()).simplify(
+                path, ob.PlannerTerminationCondition(simplify)
+            )
+        rows = [self._unscale(st[0:dim]) for st in path.getStates()]
         rows[0] = start.tolist()
         if rows[-1] not in [g.tolist() for g in goals]:  # not expected: a goal state exactly
             last = np.array(rows[-1])

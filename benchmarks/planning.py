@@ -26,6 +26,10 @@ the segments' max-norm [rad]). ``checks_*`` count collision checks per query. Th
 check time is the mean of ``GroupChecker.is_valid`` (left arm, the planner's clearance
 included) over uniform random arm configurations.
 
+The comparisons with maintained libraries (time parameterisation: toppra, ruckig; path
+simplification: OMPL's ``PathSimplifier``) run on the same paths and queries; see
+``_planning_compare.py``. ``--write-docs`` writes them into ``docs/planning.md``.
+
 ``--stress N`` runs N more queries (the benchmark's, cycled; every 10th has its goal in the
 wall, every 50th 0.1 ms of time) and counts exceptions other than the expected PlanningError
 (a crash of the process would end the run).
@@ -196,19 +200,19 @@ def make_queries(robot: RobotModel, n: int, seed: int) -> list[Query]:
     return [queries[i] for i in order]
 
 
-def run_query(robot: RobotModel, q: Query) -> tuple[bool, float, Any, str, float]:
-    """Plan one query; return (success, seconds, stats, error, path length [rad])."""
+def run_query(robot: RobotModel, q: Query) -> tuple[bool, float, Any, str, float, Any]:
+    """Plan one query; return (success, seconds, stats, error, path length [rad], path)."""
     planner = ArmPlanner(robot, q.scene.world, GROUP)
     t0 = time.perf_counter()
     try:
         path = planner.plan_to_joints(q.q_full, q.goal, time_limit=1.0)
     except PlanningError as exc:
-        return False, time.perf_counter() - t0, planner.last_stats, exc.status, float("nan")
+        return False, time.perf_counter() - t0, planner.last_stats, exc.status, float("nan"), None
     dt = time.perf_counter() - t0
     ok = np.allclose(path.positions[0], q.q_full[planner.idx]) and np.allclose(
         path.positions[-1], q.goal
     )
-    return bool(ok), dt, planner.last_stats, "", path.length
+    return bool(ok), dt, planner.last_stats, "", path.length, path
 
 
 def collision_check_us(robot: RobotModel, scene: Scene, n: int, seed: int) -> dict[str, float]:
@@ -390,13 +394,71 @@ per joint with a 1 cm clearance. Details in [planning.md](planning.md).
     )
 
 
+def write_comparison(result: dict[str, Any]) -> None:
+    """Write the library comparison into docs/planning.md (between its markers only)."""
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from _docs import machine
+
+    tm, sp = result["timing"], result["simplifiers"]
+    timing = "\n".join(
+        f"| {k} | {r['n']} | {r['duration_median_s']} | {r['duration_ratio_median']} | "
+        f"{r['compute_median_ms']} | {r['v_violations']} / {r['a_violations']} "
+        f"({r['v_ratio_max']} / {r['a_ratio_max']}) | {r['off_path_max_mrad']} | "
+        f"{r['colliding']} |"
+        for k, r in tm.items()
+    )
+    simp = "\n".join(
+        f"| {k} | {r['n']} | {r['median_ms']} / {r['p95_ms']} | {r['length_median_m']} | "
+        f"{r['checks_median']:.0f} |"
+        for k, r in sp.items()
+    )
+    budget = ArmPlanner.__init__.__kwdefaults__["simplify_checks"]
+    text = f"""
+Measured by `python benchmarks/planning.py --write-docs` on {machine()}, {time.strftime("%Y-%m-%d")}
+(one run; the machine was shared, so compare within the table). The benchmark's
+{tm["ours"]["n"]} planned paths (direct segments included), timed under the opener's limits
+(0.8 x the URDF velocity limits, 5 rad/s²; ruckig also 100 rad/s³ of jerk). Durations are
+medians, "ratio" the median of each path's duration over ours; violations count paths whose
+velocity / acceleration passes a limit by more than 0.1 % (in brackets the largest ratio to
+the limit), sampled every 1 ms on each method's own derivatives (ours: its 20 ms samples as
+the arm executes them); "off path" is the largest distance of a sample from the checked
+piecewise-linear path [mrad, max-norm]; "colliding" counts timed paths with a sample in
+collision in the planning world.
+
+| method | paths | duration [s] | ratio | compute [ms] | v / a violations | off path [mrad] | colliding |
+|---|---|---|---|---|---|---|---|
+{timing}
+
+Simplification, on the {sp["ours"]["n"]} queries the straight segment does not solve (same
+seeded lazy OMPL path, same budget of {budget} checks, every returned segment checked in
+full); length in the planner's metric (sum over the segments of the largest lever arm x
+joint change, [m]):
+
+| simplifier | queries | whole call median / p95 [ms] | length [m] | checks |
+|---|---|---|---|---|
+{simp}
+"""
+    path = Path(__file__).resolve().parents[1] / "docs" / "planning.md"
+    old = path.read_text()
+    start, end = "<!-- comparison:start -->", "<!-- comparison:end -->"
+    block = f"{start}\n{text.strip()}\n{end}"
+    if start in old and end in old:
+        new = old[: old.index(start)] + block + old[old.index(end) + len(end) :]
+    else:
+        new = old.rstrip() + "\n\n" + block + "\n"
+    path.write_text(new)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--n", type=int, default=64, help="queries (default 64)")
     parser.add_argument("--seed", type=int, default=7, help="RNG seed of the queries")
     parser.add_argument("--stress", type=int, default=0, help="extra queries to count crashes")
     parser.add_argument("--json", action="store_true", help="print one JSON object last")
-    parser.add_argument("--write-docs", action="store_true", help="update docs/benchmarks.md")
+    parser.add_argument("--write-docs", action="store_true", help="update docs/*.md")
+    parser.add_argument(
+        "--no-compare", action="store_true", help="skip the toppra/ruckig/OMPL comparisons"
+    )
     args = parser.parse_args(argv)
     ou.RNG.setSeed(args.seed)  # OMPL's sampling too (before any planner exists)
     robot = RobotModel()
@@ -405,11 +467,24 @@ def main(argv: list[str] | None = None) -> int:
     print(f"made {len(queries)} queries in {time.perf_counter() - t0:.1f} s")
     for q in queries[:3]:  # warm-up (imports, caches); not timed
         run_query(robot, q)
-    rows = []
+    rows, paths = [], []
     for q in queries:
-        ok, dt, stats, err, length = run_query(robot, q)
+        ok, dt, stats, err, length, path = run_query(robot, q)
         rows.append((q.kind, ok, dt, stats, err, length))
+        if path is not None:
+            paths.append((q.scene, path))
     result = summarize(rows)
+    result["reach_m"] = REACH
+    if not args.no_compare:
+        sys.path.insert(0, str(Path(__file__).resolve().parent))
+        from _planning_compare import compare_simplifiers, compare_timing
+
+        result["timing"] = compare_timing(robot, paths)
+        result["simplifiers"] = compare_simplifiers(robot, queries)
+        for name, row in result["timing"].items():
+            print(f"timing {name:16s} {row}")
+        for name, row in result["simplifiers"].items():
+            print(f"simplifier {name:20s} {row}")
     result["collision_check"] = collision_check_us(robot, queries[0].scene, 5000, args.seed)
     result["collision_check_us"] = result["collision_check"]["arm_us"]
     result["crashes"] = 0
@@ -440,6 +515,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"stress: {result['stress']}")
     if args.write_docs:
         write_docs(result)
+        if "timing" in result:
+            write_comparison(result)
     if args.json:
         print(json.dumps(result))
     return 0

@@ -415,7 +415,8 @@ def write_comparison(result: dict[str, Any]) -> None:
     budget = ArmPlanner.__init__.__kwdefaults__["simplify_checks"]
     text = f"""
 Measured by `python benchmarks/planning.py --write-docs` on {machine()}, {time.strftime("%Y-%m-%d")}
-(one run; the machine was shared, so compare within the table). The benchmark's
+(one run; the machine was shared, a collision check took {result["collision_check"]["arm_us"]} µs, so compare
+within the table). The benchmark's
 {tm["ours"]["n"]} planned paths (direct segments included), timed under the opener's limits
 (0.8 x the URDF velocity limits, 5 rad/s²; ruckig also 100 rad/s³ of jerk). Durations are
 medians, "ratio" the median of each path's duration over ours; violations count paths whose

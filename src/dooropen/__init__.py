@@ -64,9 +64,15 @@ _LAZY = {
     "SafetyStopError": "dooropen.safety",
     "Injection": "dooropen.faults",
     "make_fault": "dooropen.faults",
+    "SensorNoise": "dooropen.backend.base",
+    "fit_circle": "dooropen.estimation",
+    "project_upright": "dooropen.estimation",
+    "GuardedMove": "dooropen.control",
+    "Admittance": "dooropen.control",
 }
 
 __all__ = [
+    "Admittance",
     "ArmPlanner",
     "BackendError",
     "BaseDriver",
@@ -85,6 +91,7 @@ __all__ = [
     "ExtrapolationError",
     "FrameTree",
     "GroundTruthAccessError",
+    "GuardedMove",
     "Injection",
     "InvalidSpecError",
     "LatchState",
@@ -99,6 +106,7 @@ __all__ = [
     "SafetyLimits",
     "SafetyMonitor",
     "SafetyStopError",
+    "SensorNoise",
     "SweepReport",
     "SweepSpec",
     "TransformError",
@@ -107,8 +115,10 @@ __all__ = [
     "UnknownNameError",
     "__version__",
     "feasibility_problems",
+    "fit_circle",
     "make_fault",
     "open_door",
+    "project_upright",
     "solve_ik",
     "sweep",
 ]

@@ -1,0 +1,140 @@
+"""A Cartesian servo of one hand over the arm's joint position servos, and the hand's felt force.
+
+`CartesianServo` keeps a commanded joint vector (the arm's equilibrium point) and moves it so
+that its forward kinematics reaches a commanded tool pose (damped least squares through the
+arm's Jacobian, a few iterations per command), then sends it as joint targets. The commanded
+joints, not the measured ones, are the IK's seed: under load the hand sags by the servos'
+compliance, and the next command does not wind that sag up.
+
+`HandForce` turns the wrist sensor's reading into the external force on the hand, in
+`base_footprint`: the sensor is zeroed in a pose where the hand touches nothing and the hand's
+weight is carried along with the palm's orientation (the weight is fixed in the upright base
+frame), so turning the hand does not read as a force.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from dooropen.backend.base import Backend, Side
+from dooropen.kinematics import TOOL_FRAMES, Configuration, RobotModel
+
+__all__ = ["CartesianServo", "HandForce"]
+
+PALM_FRAMES = {"left": "l_gripper_palm_link", "right": "r_gripper_palm_link"}
+
+
+class CartesianServo:
+    """Commands a tool pose in `base_footprint` through one arm's position servos.
+
+    Args:
+        backend: The robot (robot side only).
+        robot: Its kinematic model (fixed base: poses are in `base_footprint`).
+        side: The arm.
+        damping: Damping of the least-squares steps (regularises near singularities).
+        max_joint_step: Largest change of a joint's command per call [rad].
+    """
+
+    def __init__(
+        self,
+        backend: Backend,
+        robot: RobotModel,
+        side: Side,
+        *,
+        damping: float = 1e-3,
+        max_joint_step: float = 0.05,
+    ) -> None:
+        self.backend = backend
+        self.robot = robot
+        self.side = side
+        self.group = f"{side}_arm"
+        self.tool = TOOL_FRAMES[self.group]
+        self._idx = robot.group_indices(self.group)
+        self._names = [robot.joint_names[i] for i in self._idx]
+        self.damping = float(damping)
+        self.max_joint_step = float(max_joint_step)
+        self._conf = Configuration(robot, self.measured_joints())
+        self._q_cmd = np.array(self._conf.q_joint)
+
+    def measured_joints(self) -> np.ndarray:
+        """The full joint vector from the encoders."""
+        js = self.backend.joint_state()
+        return self.robot.joint_vector(dict(zip(js.names, js.position.tolist(), strict=True)))
+
+    def measured_pose(self) -> pin.SE3:
+        """The tool's pose in `base_footprint` from the encoders."""
+        self._conf.update(self.measured_joints())
+        return self._conf.T_base_frame(self.tool)
+
+    def commanded_pose(self) -> pin.SE3:
+        """The tool's pose of the commanded joints (the equilibrium point)."""
+        self._conf.update(self._q_cmd)
+        return self._conf.T_base_frame(self.tool)
+
+    def sync(self) -> None:
+        """Take the measured joints as the command (before the servo takes over an arm)."""
+        self._q_cmd = self.measured_joints()
+
+    def command(self, T_target: pin.SE3, iterations: int = 3) -> float:
+        """Move the equilibrium point towards `T_target` and send it; return the residual [m].
+
+        Args:
+            T_target: Desired tool pose in `base_footprint`.
+            iterations: Least-squares steps (each bounded by `max_joint_step`).
+        """
+        q = self._q_cmd.copy()
+        err = np.zeros(6)
+        for _ in range(iterations):
+            self._conf.update(q)
+            T = self._conf.T_base_frame(self.tool)
+            err = np.concatenate(
+                [T_target.translation - T.translation, pin.log3(T_target.rotation @ T.rotation.T)]
+            )
+            if np.linalg.norm(err[:3]) < 1e-5 and np.linalg.norm(err[3:]) < 1e-4:
+                break
+            J = self._conf.frame_jacobian(self.tool, "local_world_aligned")[:, self._idx]
+            dq = J.T @ np.linalg.solve(J @ J.T + self.damping * np.eye(6), err)
+            m = float(np.max(np.abs(dq)))
+            if m > self.max_joint_step:
+                dq *= self.max_joint_step / m
+            q[self._idx] += dq
+        lo, hi = self.robot.limits(self.group)
+        q[self._idx] = np.clip(q[self._idx], lo, hi)
+        self._q_cmd = q
+        self.backend.set_joint_targets(dict(zip(self._names, q[self._idx].tolist(), strict=True)))
+        return float(np.linalg.norm(err[:3]))
+
+
+class HandForce:
+    """The external force on a hand (world on hand) in `base_footprint`, from the wrist sensor.
+
+    Args:
+        backend: The robot.
+        robot: Its kinematic model.
+        side: The hand.
+    """
+
+    def __init__(self, backend: Backend, robot: RobotModel, side: Side) -> None:
+        self.backend = backend
+        self.robot = robot
+        self.side = side
+        self._conf = Configuration(robot)
+        self._weight_base = np.zeros(3)  # the hand's reading in base_footprint when untouched
+
+    def _R_base_palm(self) -> np.ndarray:
+        js = self.backend.joint_state()
+        self._conf.update(dict(zip(js.names, js.position.tolist(), strict=True)))
+        return np.asarray(self._conf.T_base_frame(PALM_FRAMES[self.side]).rotation)
+
+    def zero(self, samples: int = 1) -> None:
+        """Zero the sensor with the hand touching nothing (averages `samples` readings)."""
+        R = self._R_base_palm()
+        f = np.mean([self.backend.wrist_wrench(self.side).force for _ in range(samples)], axis=0)
+        self._weight_base = R @ f
+
+    def force(self) -> np.ndarray:
+        """External force on the hand in `base_footprint` [N] (3,)."""
+        R = self._R_base_palm()
+        reading = R @ self.backend.wrist_wrench(self.side).force
+        return -(reading - self._weight_base)

@@ -1,0 +1,118 @@
+"""Estimators: the circle/axis fit (Jain & Kemp 2010) and the upright projection of frames."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from dooropen.estimation import (
+    EstimationError,
+    ImpossibleFrameError,
+    fit_circle,
+    project_upright,
+)
+
+
+def _arc(centre, axis, radius, start_angle, swept, n, sigma, seed):  # type: ignore[no-untyped-def]
+    rng = np.random.default_rng(seed)
+    k = np.asarray(axis, float) / np.linalg.norm(axis)
+    u = np.cross(k, [0.3, 0.5, 0.8])
+    u /= np.linalg.norm(u)
+    v = np.cross(k, u)
+    th = start_angle + np.linspace(0.0, swept, n)
+    p = centre + radius * (np.cos(th)[:, None] * u + np.sin(th)[:, None] * v)
+    return p + rng.normal(0.0, sigma, p.shape), k
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+@pytest.mark.parametrize(
+    ("radius", "swept", "rel", "deg"),
+    # A door's hinge; a lever's axis (a 6 cm arc: σ of the radius about 6 %, 3 σ allowed).
+    [(0.8, 0.5, 0.05, 5.0), (0.07, 0.9, 0.18, 12.0)],
+)
+def test_circle_fit_recovers_centre_axis_and_radius_from_noisy_points(
+    seed: int, radius: float, swept: float, rel: float, deg: float
+) -> None:
+    centre = np.array([0.4, -0.3, 1.0])
+    axis = np.array([0.1, -0.2, 1.0])
+    sigma = 0.001
+    p, k = _arc(centre, axis, radius, 0.3, swept, 60, sigma, seed)
+    fit = fit_circle(p)
+    assert fit.radius == pytest.approx(radius, rel=rel)
+    # The centre may slide along the axis: compare the axis line, and the axis direction.
+    off = (fit.centre - centre) - ((fit.centre - centre) @ k) * k
+    assert np.linalg.norm(off) < rel * radius
+    assert math.degrees(math.acos(min(1.0, fit.axis @ k))) < deg  # the sign follows the motion
+    assert fit.rms == pytest.approx(sigma * math.sqrt(3), rel=0.5)
+    assert fit.swept == pytest.approx(swept, rel=rel)
+    # Reversed order: the axis flips.
+    assert fit_circle(p[::-1]).axis @ k < -0.99
+
+
+def test_a_known_axis_makes_a_short_arc_observable() -> None:
+    centre = np.array([0.0, 0.9, 0.0])
+    p, k = _arc(centre, [0.0, 0.0, 1.0], 0.85, 1.0, 0.08, 30, 0.002, 5)
+    with_prior = fit_circle(p, axis=[0.0, 0.0, -1.0])
+    assert with_prior.axis @ k > 0.999
+    off = (with_prior.centre - centre)[:2]
+    assert np.linalg.norm(off) < 0.15  # 8 cm of arc with 2 mm noise: the centre to ~10 cm
+    assert with_prior.radius == pytest.approx(0.85, rel=0.15)
+
+
+def test_fit_maps_angles_and_points() -> None:
+    p, _ = _arc(np.zeros(3), [0.0, 0.0, 1.0], 0.5, 0.0, 1.0, 20, 0.0, 0)
+    fit = fit_circle(p)
+    assert fit.angle_of(p[-1]) == pytest.approx(1.0, abs=1e-6)
+    np.testing.assert_allclose(fit.point_at(p[0], 1.0), p[-1], atol=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("points", "match"),
+    [
+        (np.zeros((2, 3)), "at least"),
+        (np.array([[0, 0, 0], [1, 0, 0], [2, 0, 0], [3, 0, 0.0]]), "collinear"),
+        (np.full((5, 3), np.nan), "finite"),
+        (np.ones((5, 3)), "coincide"),
+    ],
+)
+def test_degenerate_points_raise_specific_errors(points: np.ndarray, match: str) -> None:
+    with pytest.raises(EstimationError, match=match):
+        fit_circle(points)
+
+
+def test_an_arc_too_short_is_refused() -> None:
+    p, _ = _arc(np.zeros(3), [0.0, 0.0, 1.0], 0.8, 0.0, 0.005, 10, 0.0, 0)
+    with pytest.raises(EstimationError, match="sweep"):
+        fit_circle(p, axis=[0, 0, 1])
+
+
+@pytest.mark.parametrize("tilt_deg", [0.0, 5.0, 15.0, 40.0])
+def test_upright_projection_keeps_origin_and_heading_and_removes_tilt(tilt_deg: float) -> None:
+    yaw = 0.7
+    R_yaw = pin.AngleAxis(yaw, np.array([0.0, 0.0, 1.0])).matrix()
+    tilt_axis = np.array([0.3, 1.0, 0.0]) / np.linalg.norm([0.3, 1.0, 0.0])
+    R = pin.AngleAxis(math.radians(tilt_deg), tilt_axis).matrix() @ R_yaw
+    T = pin.SE3(R, np.array([1.0, 2.0, 0.3]))
+    up = project_upright(T)
+    assert up.tilt == pytest.approx(math.radians(tilt_deg), abs=1e-9)
+    np.testing.assert_allclose(up.T.rotation[:, 2], [0, 0, 1], atol=1e-12)
+    np.testing.assert_allclose(up.T.translation, T.translation)
+    x = T.rotation[:, 0]
+    assert math.atan2(up.T.rotation[1, 0], up.T.rotation[0, 0]) == pytest.approx(
+        math.atan2(x[1], x[0]), abs=1e-9
+    )
+    assert np.allclose(up.T.rotation.T @ up.T.rotation, np.eye(3))
+    if tilt_deg == 0.0:
+        np.testing.assert_allclose(up.T.rotation, R_yaw, atol=1e-12)
+
+
+def test_impossible_frames_raise() -> None:
+    lying = pin.SE3(pin.AngleAxis(math.radians(80), np.array([1.0, 0, 0])).matrix(), np.zeros(3))
+    with pytest.raises(ImpossibleFrameError, match="80°"):
+        project_upright(lying)
+    nan = pin.SE3(np.eye(3), np.array([np.nan, 0.0, 0.0]))
+    with pytest.raises(ImpossibleFrameError, match="finite"):
+        project_upright(nan)

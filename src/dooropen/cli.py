@@ -31,6 +31,20 @@ def _triple(text: str) -> tuple[float, float, float]:
     return vals  # type: ignore[return-value]
 
 
+def _bias(text: str) -> tuple[float, float, float]:
+    try:
+        vals = tuple(float(p) for p in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected DX,DY,DZ (three numbers), got {text!r}"
+        ) from None
+    if len(vals) != 3 or not all(math.isfinite(v) and abs(v) <= 0.2 for v in vals):
+        raise argparse.ArgumentTypeError(
+            f"expected DX,DY,DZ (three finite numbers within ±0.2 m), got {text!r}"
+        )
+    return vals  # type: ignore[return-value]
+
+
 def _nonneg(text: str) -> float:
     try:
         v = float(text)
@@ -130,8 +144,23 @@ def _parser() -> argparse.ArgumentParser:
         default="thesis",
         help="speeds: thesis (base 0.15 m/s, 0.75 rad/s) or fast (0.5 m/s, 1 rad/s, faster arm)",
     )
-    o.add_argument("--noise-pos", type=_nonneg, default=0.0, help="perception σ position [m]")
-    o.add_argument("--noise-ang", type=_nonneg, default=0.0, help="perception σ angle [rad]")
+    o.add_argument(
+        "--noise-pos", type=_nonneg, default=0.0, help="perception σ position at 2 m [m]"
+    )
+    o.add_argument("--noise-ang", type=_nonneg, default=0.0, help="perception σ angle at 2 m [rad]")
+    o.add_argument(
+        "--handle-bias",
+        type=_bias,
+        default=(0.0, 0.0, 0.0),
+        metavar="DX,DY,DZ",
+        help="systematic error of the perceived handle in `doors` [m]",
+    )
+    o.add_argument(
+        "--described-latch",
+        choices=LATCH_STATES,
+        default=None,
+        help="what the description says about the latch, when it differs from --latch",
+    )
     o.add_argument("--seed", type=_seed, default=0, help="seed of every noise, in [0, 2**32)")
     o.add_argument("--video", metavar="PATH", help="write an MP4/GIF of the episode")
     o.add_argument("--plot", metavar="PATH", help="write a PNG plot of the episode")
@@ -198,6 +227,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             start=args.start,
             profile=args.profile,
             noise=(args.noise_pos, args.noise_ang),
+            handle_bias=args.handle_bias,
+            described_latch=args.described_latch,
             seed=args.seed,
             video=args.video,
             plot=args.plot,

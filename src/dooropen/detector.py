@@ -238,7 +238,13 @@ class DoorDetector:
     def _publish(self, tree: FrameTree, T_odom_marker: pin.SE3) -> None:
         g = self.door_spec.geometry
         stamp = self.backend.time
-        T_odom_doors = project_upright(T_odom_marker * g.T_hinge_marker.inverse()).T
+        # Upright about the marker (the point actually seen), not about the far hinge: a tilt
+        # of the detection must not swing the door's origin 1.3 m below it.
+        # The marker is published as seen; `ar_code -> doors` carries the projection.
+        R_up = project_upright(T_odom_marker * g.T_hinge_marker.inverse()).T.rotation
+        T_odom_doors = pin.SE3(
+            R_up, T_odom_marker.translation - R_up @ g.T_hinge_marker.translation
+        )
         T_doors_handle = g.T_hinge_handle_axis
         T_doors_handle = pin.SE3(
             T_doors_handle.rotation, T_doors_handle.translation + self.handle_bias

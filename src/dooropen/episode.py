@@ -19,7 +19,13 @@ from pathlib import Path
 from dooropen.backend import Backend, MuJoCoBackend, OdometryNoise
 from dooropen.detector import DetectorNoise, DoorDetector
 from dooropen.door import DoorSpec
-from dooropen.evaluation import MAX_FRAME_CONTACT_N, PAST_DOORWAY_M, Evaluator, TruthGuard
+from dooropen.evaluation import (
+    MAX_FRAME_CONTACT_N,
+    PAST_DOORWAY_M,
+    Evaluator,
+    LoadMonitor,
+    TruthGuard,
+)
 from dooropen.exceptions import InvalidSpecError
 from dooropen.faults import Injection
 from dooropen.frames import FrameTree
@@ -44,6 +50,7 @@ def open_door(
     seed: int = 0,
     description: DoorDescription | None = None,
     handle_bias: tuple[float, float, float] = (0.0, 0.0, 0.0),
+    described_latch: str | None = None,
     video: str | Path | None = None,
     video_fps: int = 12,
     video_size: tuple[int, int] = (400, 300),
@@ -69,6 +76,8 @@ def open_door(
         seed: Seed of every noise.
         description: Override the detector's door description (to test BAD_INFO).
         handle_bias: Error of the reported handle position in `doors` [m] (to test failures).
+        described_latch: What the description says about the latch (`latched`, `unlatched`,
+            `locked`) when it differs from the door's real `latch`; None: the truth.
         video: Write an MP4 (or GIF, by suffix) of the episode from the `overview` camera.
         video_fps: Frames per second of simulation time in the video.
         video_size: (width, height) of the video [px].
@@ -102,7 +111,13 @@ def open_door(
         customize=inject.customize if inject is not None else None,
     )
     tree = FrameTree()
-    detector = DoorDetector(sim, door, DetectorNoise(noise[0], noise[1], seed), handle_bias)
+    detector = DoorDetector(
+        sim,
+        door,
+        DetectorNoise(noise[0], noise[1], seed),
+        handle_bias,
+        latch_state=described_latch,
+    )
     desc = detector.detect(tree)
     if description is not None:
         desc = description
@@ -111,6 +126,8 @@ def open_door(
     monitor = Evaluator(door, trace_every=10)  # the judge: reads the ground truth each step
     truth = sim.ground_truth  # the judge's own view: it may always read, so skip the guard
     sim.add_step_hook(after=lambda b: monitor.observe(truth, b.time))
+    loads = LoadMonitor()  # wrist load while turning and pushing, handle torque throughout
+    sim.add_step_hook(after=lambda b: loads.observe(truth))
     guard = TruthGuard()  # while the machine runs, only the judge and perception read it
     rerun = None
     if record is not None:  # an evaluation-side face: it may read the ground truth too
@@ -132,6 +149,7 @@ def open_door(
 
     def state_cb(state: State, t: float) -> None:
         monitor.trace.states.append((state.value, t))
+        loads.active = state in (State.TURNING_HANDLE, State.PUSHING_DOOR)
         if rerun is not None:
             rerun.on_state(state.value, t)
         if on_state is not None:
@@ -149,7 +167,13 @@ def open_door(
         limits = safety if isinstance(safety, SafetyLimits) else SafetyLimits()
         robot_side = SafetyMonitor(robot_side, limits, robot)
     opener = DoorOpener(
-        robot_side, tree, cfg, on_progress=progress_cb, on_state=state_cb, robot=robot
+        robot_side,
+        tree,
+        cfg,
+        on_progress=progress_cb,
+        on_state=state_cb,
+        robot=robot,
+        perception=detector,
     )
     try:
         with guard.armed():
@@ -197,6 +221,9 @@ def open_door(
         door_kind=door.kind,
         strategy=out.strategy,
         hand_on_handle_s=out.hand_on_handle_s,
+        max_hand_force_N=loads.max_hand_force,
+        max_handle_torque_Nm=loads.max_handle_torque,
+        observations=detector.observations,
     )
     if rerun is not None:
         rerun.on_result(status, reason)

@@ -23,6 +23,7 @@ from __future__ import annotations
 import logging
 import math
 import sys
+from collections import deque
 from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -41,6 +42,7 @@ __all__ = [
     "Evaluator",
     "GroundTruthAccessError",
     "GuardedTruth",
+    "LoadMonitor",
     "TruthGuard",
     "Verdict",
 ]
@@ -145,6 +147,49 @@ class GuardedTruth(GroundTruth):
     def T_world_frame(self, body: str) -> pin.SE3:
         self._guard.check("T_world_frame")
         return self.inner.T_world_frame(body)
+
+    def handle_torque(self) -> float:
+        self._guard.check("handle_torque")
+        return self.inner.handle_torque()
+
+    def hand_load(self, side: str) -> float:
+        self._guard.check("hand_load")
+        return self.inner.hand_load(side)
+
+
+class LoadMonitor:
+    """Step hook: the largest handle torque and the largest wrist load while it is `active`.
+
+    Both are averaged over `window` physics steps (10 ms): the peak of a sustained push, not
+    the single-step spike of an impact (a spring-damper contact's first step).
+
+    Attributes:
+        max_handle_torque: Largest torque of the robot on the lever about its axis [N·m].
+        max_hand_force: Largest wrist force beyond the hand's weight while active [N].
+        active: Set by the caller (e.g. while turning and pushing).
+    """
+
+    def __init__(self, window: int = 5) -> None:
+        self.max_handle_torque = 0.0
+        self.max_hand_force = 0.0
+        self.active = False
+        self._torques: deque[float] = deque(maxlen=window)
+        self._loads: deque[float] = deque(maxlen=window)
+
+    def __call__(self, backend: Backend) -> None:
+        self.observe(backend.ground_truth)
+
+    def observe(self, gt: GroundTruth) -> None:
+        """Read the ground truth after a physics step."""
+        self._torques.append(gt.handle_torque())
+        self.max_handle_torque = max(
+            self.max_handle_torque, sum(self._torques) / len(self._torques)
+        )
+        if self.active:
+            self._loads.append(max(gt.hand_load("left"), gt.hand_load("right")))
+            self.max_hand_force = max(self.max_hand_force, sum(self._loads) / len(self._loads))
+        else:
+            self._loads.clear()
 
 
 @dataclass(frozen=True)

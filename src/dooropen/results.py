@@ -56,6 +56,10 @@ class EpisodeResult:
         strategy: The opener's strategy for it (`push_lever`, …; "" if none ran).
         hand_on_handle_s: How long the hand held the handle while the base moved [s] (0: no
             strategy yet drives while holding it).
+        max_hand_force_N: Largest wrist force beyond the hand's weight while turning the
+            handle and pushing the door [N].
+        max_handle_torque_Nm: Largest torque of the robot on the lever about its axis [N·m].
+        observations: How often the door's marker was seen (the first description included).
     """
 
     status: str
@@ -80,6 +84,9 @@ class EpisodeResult:
     door_kind: str = ""
     strategy: str = ""
     hand_on_handle_s: float = 0.0
+    max_hand_force_N: float = 0.0
+    max_handle_torque_Nm: float = 0.0
+    observations: int = 0
 
     @property
     def realtime_factor(self) -> float:

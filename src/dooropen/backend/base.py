@@ -295,6 +295,14 @@ class GroundTruth(abc.ABC):
                 best, body = f, b
         return best, body
 
+    def handle_torque(self) -> float:
+        """Torque the robot applies to the lever about its axis [N·m] (if measured)."""
+        raise BackendError(f"{type(self).__name__} does not measure the handle torque")
+
+    def hand_load(self, side: str) -> float:
+        """Force on a wrist beyond the hand's own weight [N] (if measured)."""
+        raise BackendError(f"{type(self).__name__} does not measure the hand's load")
+
 
 @dataclass
 class _Hooks:

@@ -79,6 +79,11 @@ class MuJoCoTruth(GroundTruth):
         ]
         # (added one after the other: contiguous; a wider span would only sum more often)
         self._touch = slice(min(gate), max(gate) + 1) if gate else None
+        self._handle_jnt = int(model.joint("door_handle").id)
+        self._handle_body = int(model.body("door_handle").id)
+        self._palm = {s: int(model.body(f"{s[0]}_gripper_palm_link").id) for s in "lr"}
+        self._hand_mass = {s: float(model.body_subtreemass[self._palm[s]]) for s in "lr"}
+        self._wrist_force = {s: int(model.sensor(f"{s}_wrist_force").adr[0]) for s in "lr"}
         self._kinds: dict[int, str] = {}
         for g in range(model.ngeom):
             name = model.geom(g).name
@@ -148,6 +153,34 @@ class MuJoCoTruth(GroundTruth):
                 )
             )
         return tuple(out)
+
+    def handle_torque(self) -> float:
+        """Torque the robot's contacts apply to the lever about its axis [N·m] (magnitude)."""
+        m, d = self._m, self._d
+        axis = d.xaxis[self._handle_jnt]
+        anchor = d.xanchor[self._handle_jnt]
+        f6 = np.zeros(6)
+        tau = 0.0
+        for i in range(d.ncon):
+            c = d.contact[i]
+            g1, g2 = int(c.geom1), int(c.geom2)
+            on1 = m.geom_bodyid[g1] == self._handle_body and self._robot_geom[g2]
+            on2 = m.geom_bodyid[g2] == self._handle_body and self._robot_geom[g1]
+            if not (on1 or on2):
+                continue
+            mujoco.mj_contactForce(m, d, i, f6)
+            f_world = c.frame.reshape(3, 3).T @ f6[:3]  # the force of geom1 on geom2
+            f_lever = -f_world if on1 else f_world
+            tau += float(np.cross(c.pos - anchor, f_lever) @ axis)
+        return abs(tau)
+
+    def hand_load(self, side: str) -> float:
+        """Magnitude of the wrist sensor's force less the hand's own weight [N]."""
+        s = side[0]
+        R = self._d.xmat[self._palm[s]].reshape(3, 3)
+        a = self._wrist_force[s]
+        weight = R.T @ np.array([0.0, 0.0, -9.81 * self._hand_mass[s]])
+        return float(np.linalg.norm(self._d.sensordata[a : a + 3] - weight))
 
     def T_world_frame(self, body: str) -> pin.SE3:
         m, d = self._m, self._d

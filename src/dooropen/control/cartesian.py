@@ -121,17 +121,33 @@ class HandForce:
         self.side = side
         self._conf = Configuration(robot)
         self._weight_base = np.zeros(3)  # the hand's reading in base_footprint when untouched
+        self._moment_base = np.zeros(3)
 
-    def _R_base_palm(self) -> np.ndarray:
+    def _T_base_palm(self) -> pin.SE3:
         js = self.backend.joint_state()
         self._conf.update(dict(zip(js.names, js.position.tolist(), strict=True)))
-        return np.asarray(self._conf.T_base_frame(PALM_FRAMES[self.side]).rotation)
+        return self._conf.T_base_frame(PALM_FRAMES[self.side])
+
+    def _R_base_palm(self) -> np.ndarray:
+        return np.asarray(self._T_base_palm().rotation)
 
     def zero(self, samples: int = 1) -> None:
         """Zero the sensor with the hand touching nothing (averages `samples` readings)."""
         R = self._R_base_palm()
-        f = np.mean([self.backend.wrist_wrench(self.side).force for _ in range(samples)], axis=0)
-        self._weight_base = R @ f
+        ws = [self.backend.wrist_wrench(self.side) for _ in range(samples)]
+        self._weight_base = R @ np.mean([w.force for w in ws], axis=0)
+        self._moment_base = R @ np.mean([w.torque for w in ws], axis=0)
+
+    def applied_wrench(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The wrench the hand applies to the world, in `base_footprint`.
+
+        Returns:
+            (force [N], moment about the sensor's origin [N·m], that origin [m]).
+        """
+        T = self._T_base_palm()
+        w = self.backend.wrist_wrench(self.side)
+        R = np.asarray(T.rotation)
+        return R @ w.force - self._weight_base, R @ w.torque - self._moment_base, T.translation
 
     def force(self) -> np.ndarray:
         """External force on the hand in `base_footprint` [N] (3,)."""

@@ -6,6 +6,8 @@ door strategies put them into their transition tables.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pinocchio as pin
 
@@ -66,10 +68,18 @@ def approach(ctx: OpenerContext, deadline: float) -> str:
     The base faces the door at a staging pose `staging` metres back, so that no turn sweeps
     the arm near the door; the last stretch is straight (omnidirectional, no turning).
     """
-    grip = ctx.tree.lookup_transform("doors", "handle_grip").translation
-    x = float(grip[0]) - ctx.config.reach
     y = ctx.doorway_centre_y()
-    for x_goal in (x - ctx.config.staging, x):
+    # Look again where the door can be in view: at the staging pose (facing it) and at the
+    # optimal pose (closest: least noise); a look that moves the goal drives once more.
+    for back, look in ((ctx.config.staging, True), (0.0, True), (0.0, False)):
+        grip = ctx.tree.lookup_transform("doors", "handle_grip").translation
+        x_goal = float(grip[0]) - ctx.config.reach - back
+        if back == 0.0 and not look:
+            T = ctx.T_base("doors")
+            here = T.actInv(np.zeros(3))  # the base's origin in doors
+            yaw = math.atan2(T.rotation[0, 1], T.rotation[0, 0])  # base heading in doors
+            if abs(here[0] - x_goal) < 0.03 and abs(here[1] - y) < 0.03 and abs(yaw) < 0.03:
+                break
         res = ctx.driver.go_to_pose(
             x_goal, y, 0.0, frame="doors", deadline=deadline - ctx.backend.time
         )
@@ -77,6 +87,8 @@ def approach(ctx: OpenerContext, deadline: float) -> str:
             raise CheckError(
                 f"did not reach the optimal pose ({res.reason}, {res.position_error:.3f} m)"
             )
+        if look:
+            ctx.observe(deadline)
     ctx.t_optimal = ctx.backend.time
     ctx.look_at(ctx.T_base("handle_grip").translation)
     ctx.refresh_world()

@@ -46,7 +46,7 @@ DEFAULT_DEADLINES: dict[State, float] = {
     S.PREPARING: 15.0,
     S.APPROACHING: 90.0,
     S.PREGRASPING: 10.0,
-    S.GRASPING: 8.0,
+    S.GRASPING: 14.0,
     S.TURNING_HANDLE: 6.0,
     S.PUSHING_DOOR: 6.0,
     S.PUSHING_LEAF: 12.0,
@@ -103,7 +103,7 @@ class OpenerConfig:
     through_corridor: float = 0.5
     drive_overlap: float = 0.5
     gripper_effort: float = 60.0
-    max_retries: int = 1
+    max_retries: int = 3
     deadlines: dict[State, float] = field(default_factory=lambda: dict(DEFAULT_DEADLINES))
 
     def __post_init__(self) -> None:

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import logging
 import math
+from typing import Any, Protocol
 
 import numpy as np
 import pinocchio as pin
@@ -27,13 +28,20 @@ from dooropen.messages import DoorDescription, PushPull, RotDir
 from dooropen.opener.config import CheckError, OpenerConfig
 from dooropen.planning import ArmPlanner, JointPath, PlanningError, time_parameterize
 
-__all__ = ["ARM_LINKS", "BASE", "ODOM", "OpenerContext"]
+__all__ = ["ARM_LINKS", "BASE", "ODOM", "OpenerContext", "Perception"]
 
 log = logging.getLogger(__name__)
 
 ODOM, BASE = "odom_combined", "base_footprint"
 MIN_GRIP_OFFSET = 0.005  # [m]
 ARM_LINKS = ("upper_arm", "elbow_flex", "forearm_roll", "forearm", "wrist_flex", "wrist_roll")
+
+
+class Perception(Protocol):
+    """What the machine can ask perception: look now, update the door frames if seen."""
+
+    def look(self, tree: FrameTree) -> Any:
+        """Look at the door; the result's `visible` says whether it was seen."""
 
 
 class OpenerContext:
@@ -44,12 +52,20 @@ class OpenerContext:
         tree: The frame tree the detector published the door frames into.
         config: Parameters of the sequence.
         robot: The kinematic model.
+        perception: Looks again at the door on the way (None: live on the first look).
     """
 
     def __init__(
-        self, backend: Backend, tree: FrameTree, config: OpenerConfig, robot: RobotModel
+        self,
+        backend: Backend,
+        tree: FrameTree,
+        config: OpenerConfig,
+        robot: RobotModel,
+        perception: Perception | None = None,
     ) -> None:
         self.backend = backend
+        self.perception = perception
+        self.looks = 0
         self.tree = tree
         self.config = config
         self.robot = robot
@@ -65,6 +81,9 @@ class OpenerContext:
         self.t_optimal: float | None = None
         self.retry_reason = ""
         self.hand_on_handle_s = 0.0  # the hand held the handle while the base moved [s]
+        self.grip_shift = np.zeros(3)  # correction of the grip point learnt by touch [m, base]
+        self.grasp_attempts = 0
+        self.handle_axis_point: np.ndarray | None = None  # fitted while turning [m, base]
 
     # -- the door as described --------------------------------------------------------------
     @property
@@ -125,6 +144,19 @@ class OpenerContext:
         pan = math.atan2(d[1], d[0])
         tilt = math.atan2(-d[2], math.hypot(d[0], d[1]))
         self.backend.set_head(pan, tilt)
+
+    def observe(self, deadline: float) -> bool:
+        """Point the head at the marker, let it settle, look again; refresh the world if seen."""
+        if self.perception is None:
+            return False
+        self.look_at(self.T_base("ar_code").translation)
+        self.wait(0.3, deadline)
+        self.publish_odometry()
+        seen = bool(self.perception.look(self.tree).visible)
+        self.looks += 1
+        if seen and self.desc is not None:
+            self.refresh_world()
+        return seen
 
     def wait(self, duration: float, deadline: float) -> None:
         """Let the simulation run for `duration` [s] (not past `deadline`)."""

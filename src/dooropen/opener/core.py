@@ -29,7 +29,7 @@ from dooropen.opener.config import (
     State,
     StateRecord,
 )
-from dooropen.opener.context import ODOM, OpenerContext
+from dooropen.opener.context import ODOM, OpenerContext, Perception
 from dooropen.opener.kinds import DEFAULT_STRATEGY, select_strategy, unsupported
 from dooropen.opener.strategy import Strategy
 
@@ -51,6 +51,8 @@ class DoorOpener:
         on_progress: Called with each protocol message (`Progress`).
         on_state: Called with each state entered (`State`, simulation time).
         robot: A kinematic model to share (built if None).
+        perception: Looks again at the door on the way (e.g. the `DoorDetector`); None to
+            live on the first look.
     """
 
     def __init__(
@@ -62,6 +64,7 @@ class DoorOpener:
         on_progress: Callable[[Progress], None] | None = None,
         on_state: Callable[[State, float], None] | None = None,
         robot: RobotModel | None = None,
+        perception: Perception | None = None,
     ) -> None:
         self.backend = backend
         self.tree = tree
@@ -69,7 +72,7 @@ class DoorOpener:
         self.progress = ProgressLog(callback=on_progress)
         self._on_state = on_state
         self.robot = robot or RobotModel()
-        self.ctx = OpenerContext(backend, tree, self.config, self.robot)
+        self.ctx = OpenerContext(backend, tree, self.config, self.robot, perception)
         self.state: State = S.IDLE
         self.trigger: Callable[[str], bool]  # added by the Machine
         self.strategy: Strategy = DEFAULT_STRATEGY

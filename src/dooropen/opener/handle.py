@@ -15,6 +15,8 @@ import pinocchio as pin
 from dooropen.collision import CollisionWorld
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
+from dooropen.opener.touch import grasp_by_touch
+from dooropen.opener.turn import turn_by_feel
 from dooropen.planning import PlanningError
 
 __all__ = ["grasp", "grasp_pose", "pregrasp", "release", "turn_handle"]
@@ -34,21 +36,26 @@ def grasp_pose(ctx: OpenerContext, offset: float) -> pin.SE3:
     x = T_bd.rotation[:, 0]
     y = T_bd.rotation[:, 2] * (-1.0 if ctx.flip else 1.0)
     R = np.column_stack([x, y, np.cross(x, y)])
-    # The lever's bar sits 4 mm inside the pads' centre (tool x from -9 to +18 mm).
-    return pin.SE3(R, p + (offset - 0.004) * x)
+    # The lever's bar sits 4 mm inside the pads' centre (tool x from -9 to +18 mm); the
+    # shift is what the fingers learnt by touch in earlier attempts.
+    return pin.SE3(R, p + ctx.grip_shift + (offset - 0.004) * x)
 
 
 def pregrasp(ctx: OpenerContext, deadline: float) -> str:
     """Plan (collision-aware) to `pregrasp_distance` before the handle; upright or rolled."""
     ctx.backend.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
     path = None
-    for flip in (False, True):  # the wrist upright, or rolled half a turn
+    # After a felt attempt the fingers may still touch the lever: they may, on the way back.
+    near = ctx.grasp_attempts > 0
+    allow = (CollisionWorld.GRIPPER_LINKS[ctx.side], ["door_lever"]) if near else ([], [])
+    for flip in (False, True) if not near else (ctx.flip,):  # wrist upright, or rolled
         ctx.flip = flip
         try:
-            path = ctx.plan_pose(grasp_pose(ctx, -ctx.config.pregrasp_distance))
+            with ctx.world.allowed(*allow):
+                path = ctx.plan_pose(grasp_pose(ctx, -ctx.config.pregrasp_distance))
             break
         except PlanningError as exc:
-            if flip:
+            if flip or near:
                 raise
             log.info("pre-grasp with the wrist upright failed (%s); trying it rolled", exc)
     assert path is not None
@@ -57,17 +64,23 @@ def pregrasp(ctx: OpenerContext, deadline: float) -> str:
 
 
 def grasp(ctx: OpenerContext, deadline: float) -> str:
-    """Straight onto the lever, close; `retry` (after backing off) if nothing is held."""
+    """Straight onto the lever, close; `retry` (after backing off) if nothing is held.
+
+    The first attempt trusts the frames; the regrasps feel for the bar (`touch`).
+    """
     cfg = ctx.config
+    ctx.grasp_attempts += 1
+    if ctx.grasp_attempts > 1:
+        return grasp_by_touch(ctx, grasp_pose(ctx, 0.0), deadline)
     touch = CollisionWorld.GRIPPER_LINKS[ctx.side]
     with ctx.world.allowed(touch, ["door_lever"]):
         line = ctx.planner().cartesian_line(ctx.q_full(), grasp_pose(ctx, 0.0))
     if line.fraction < 0.999:
         raise CheckError(f"approach to the handle blocked at {line.fraction:.0%} ({line.reason})")
-    ctx.check_motion(
-        ctx.run_path(line.path, deadline, duration=cfg.contact_time, tolerance=0.08),
-        "approach to the handle",
-    )
+    res = ctx.run_path(line.path, deadline, duration=cfg.contact_time, tolerance=0.08)
+    if not res.reached:  # the hand met something early: the frames are off, feel for it
+        ctx.retry_reason = f"grasp: the approach was stopped short ({res.reason})"
+        return "retry"
     ctx.backend.set_gripper(ctx.side, -0.01, cfg.gripper_effort)
     ctx.wait(0.4, deadline)
     gs = ctx.backend.gripper_state(ctx.side)
@@ -85,17 +98,9 @@ def grasp(ctx: OpenerContext, deadline: float) -> str:
 
 
 def turn_handle(ctx: OpenerContext, deadline: float) -> str:
-    """Turn the held lever about `handle_axis` x by the described unlatch angle."""
-    T_ax = ctx.T_base("handle_axis")
-    ctx.arc_and_check(
-        T_ax.translation,
-        T_ax.rotation[:, 0],
-        ctx.description.handle_rot_angle,
-        deadline,
-        "turning the handle (locked or stuck?)",
-        ["door_lever"],
-        0.035,  # perception errors of the handle axis make the hand fight the lever a little
-    )
+    """Turn the held lever by the described unlatch angle, by feel (`turn.turn_by_feel`):
+    compliant across the arc, the axis fitted on the way, a locked lever felt and let go."""
+    turn_by_feel(ctx, ctx.description.handle_rot_angle, deadline, ctx.config.contact_time)
     ctx.holding("turning the handle")
     ctx.handle_angle = ctx.description.handle_rot_angle
     ctx.refresh_world()
@@ -107,7 +112,9 @@ def release(ctx: OpenerContext, deadline: float) -> str:
     p, axis = ctx.hinge_axis()
     R = pin.AngleAxis(ctx.door_angle, axis).matrix()
     T_ax = ctx.T_base("handle_axis")
-    ax_point = p + R @ (T_ax.translation - p)
+    # The axis as the hand found it while turning (the frames' if it was not fitted).
+    c = T_ax.translation if ctx.handle_axis_point is None else ctx.handle_axis_point
+    ax_point = p + R @ (c - p)
     ax_dir = R @ T_ax.rotation[:, 0]
     touch = ctx.arm_links()
     ctx.refresh_world()

@@ -1,0 +1,136 @@
+"""Turning the handle by feel: a compliant arc that follows the lever, and a locked door felt.
+
+The hand turns about the handle's axis as the frames give it, through a Cartesian servo with
+an admittance: stiff along the arc's tangent (the hand drives the lever), soft across it
+(radially and along the axis), so a wrong axis costs a few newtons, not the grip. As the hand
+moves, the lever's axis is fitted to the hand's measured path (`fit_circle`, with the door's
+normal as the known axis direction: Jain & Kemp 2010) and the rest of the arc follows the
+fitted centre. Every physics step the torque the hand applies about the axis is computed from
+the wrist's force; beyond `TAU_LOCK` before `LOCK_FRACTION` of the unlatch angle the door is
+locked (pr2_doors: 3.5 N·m before 30°): the hand relaxes, lets go and backs off, and the
+machine fails with `locked`.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+
+import numpy as np
+import pinocchio as pin
+
+from dooropen.control import Admittance, AdmittanceGains, CartesianServo, HandForce
+from dooropen.estimation import EstimationError, fit_circle
+from dooropen.opener.config import CheckError
+from dooropen.opener.context import OpenerContext
+
+__all__ = ["LOCK_FRACTION", "TAU_LOCK", "turn_by_feel"]
+
+log = logging.getLogger(__name__)
+
+#: Torque on the lever that means "locked" before `LOCK_FRACTION` of the unlatch angle [N·m].
+TAU_LOCK = 3.5
+LOCK_FRACTION = 0.6
+#: Radial / tangential / axial stiffness of the hand on the arc [N/m].
+GAINS = AdmittanceGains(
+    stiffness=(150.0, 3000.0, 300.0),
+    damping=(300.0, 300.0, 300.0),
+    max_offset=0.05,
+    max_speed=0.1,
+    deadband=2.0,
+)
+_EVERY = 5  # physics steps per command
+
+
+def _rotate(p: np.ndarray, c: np.ndarray, k: np.ndarray, angle: float) -> np.ndarray:
+    return c + pin.AngleAxis(angle, k).matrix() @ (p - c)
+
+
+def turn_by_feel(ctx: OpenerContext, angle: float, deadline: float, duration: float) -> float:
+    """Turn the held lever by `angle` [rad] over `duration` [s]; return the angle turned.
+
+    Raises:
+        CheckError: The handle is locked (reason contains `locked`) or the deadline passed.
+    """
+    b = ctx.backend
+    servo = CartesianServo(b, ctx.robot, ctx.side)
+    hand = HandForce(b, ctx.robot, ctx.side)
+    servo.sync()
+    hand.zero()
+    T_ax = ctx.T_base("handle_axis")
+    c, k = T_ax.translation.copy(), T_ax.rotation[:, 0].copy()
+    T0 = servo.measured_pose()
+    p0, R0 = T0.translation.copy(), T0.rotation.copy()
+    adm = Admittance(GAINS)
+    omega = angle / duration
+    t0, th0 = b.time, 0.0
+    path = [p0.copy()]
+    fitted = False
+    tau_max = 0.0
+    i = 0
+    while b.time < deadline:
+        th = min(th0 + omega * (b.time - t0), angle)
+        p = servo.measured_pose().translation
+        f = hand.force()
+        r = p - c
+        f_h, m_h, p_s = hand.applied_wrench()  # what the hand applies to the lever
+        tau = float((np.cross(p_s - c, f_h) + m_h) @ k)  # about the lever's axis
+        tau_max = max(tau_max, tau)
+        th_meas = math.atan2(float(np.cross(p0 - c, r) @ k), float((p0 - c) @ r)) + th0
+        if tau > TAU_LOCK and th_meas < LOCK_FRACTION * angle:
+            servo.command(pin.SE3(servo.measured_pose().rotation, p))  # relax at once
+            _let_go(ctx, servo, deadline)
+            raise CheckError(
+                f"locked: the handle resists {tau:.1f} N·m at {th_meas:.2f} rad "
+                f"(limit {TAU_LOCK} N·m before {LOCK_FRACTION * angle:.2f} rad)"
+            )
+        if i % 25 == 0:
+            log.debug("turn: %.3f rad commanded, %.3f rad felt, %.2f N·m", th, th_meas, tau)
+        if i % _EVERY == 0:
+            tangent = np.cross(k, r)
+            tangent /= max(np.linalg.norm(tangent), 1e-9)
+            radial = r / max(np.linalg.norm(r), 1e-9)
+            adm.set_frame(np.column_stack([radial, tangent, np.cross(radial, tangent)]))
+            # Only the across-arc part of the force moves the hand off the nominal arc.
+            f_across = f - (f @ tangent) * tangent
+            off = adm.update(_EVERY * b.timestep, f_across)
+            nominal = _rotate(p0, c, k, th - th0)
+            R = pin.AngleAxis(th - th0, k).matrix() @ R0
+            servo.command(pin.SE3(R, nominal + off))
+            if i % (2 * _EVERY) == 0:
+                path.append(p.copy())
+        if not fitted and th_meas > 0.25 and len(path) >= 8:
+            try:
+                fit = fit_circle(np.array(path), axis=k)
+                if fit.rms < 0.004 and 0.03 < fit.radius < 0.2:
+                    log.info(
+                        "handle axis fitted: %.1f mm from the frames', radius %.3f m",
+                        1000 * np.linalg.norm((fit.centre - c) - ((fit.centre - c) @ k) * k),
+                        fit.radius,
+                    )
+                    ctx.handle_axis_point = fit.centre
+                    R0 = pin.AngleAxis(th - th0, k).matrix() @ R0
+                    c, p0, th0, t0 = fit.centre, nominal + off, th, b.time
+                    adm.reset()
+                    fitted = True
+            except EstimationError as exc:
+                log.info("handle axis not fitted yet (%s)", exc)
+        b.step()
+        i += 1
+        if th >= angle and b.time > t0 + (angle - th0) / omega + 0.15:
+            break
+    if b.time >= deadline:
+        raise CheckError("turning the handle: deadline passed")
+    log.info("handle turned: felt at most %.1f N·m", tau_max)
+    return angle
+
+
+def _let_go(ctx: OpenerContext, servo: CartesianServo, deadline: float) -> None:
+    """Open the hand and back off 10 cm along the fingers."""
+    b = ctx.backend
+    b.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
+    ctx.wait(0.3, deadline + 3.0)
+    T = servo.measured_pose()
+    for a in np.linspace(0.0, 1.0, 20)[1:]:
+        servo.command(pin.SE3(T.rotation, T.translation - a * 0.1 * T.rotation[:, 0]))
+        b.step(10)

@@ -56,7 +56,9 @@ def turn_by_feel(ctx: OpenerContext, angle: float, deadline: float, duration: fl
     servo = CartesianServo(b, ctx.robot, ctx.side)
     hand = HandForce(b, ctx.robot, ctx.side)
     servo.sync()
-    hand.zero()
+    servo.command(servo.measured_pose())  # the servos take over where the arm is ...
+    ctx.wait(0.06, deadline)
+    hand.zero()  # ... and the sensor is zeroed once that hand-over has settled
     T_ax = ctx.T_base("handle_axis")
     c, k = T_ax.translation.copy(), T_ax.rotation[:, 0].copy()
     T0 = servo.measured_pose()

@@ -1,0 +1,189 @@
+#!/usr/bin/env python
+"""Robustness benchmark: success against perception noise, handle bias and locked doors.
+
+Runs whole episodes (planning included) at each level, on the default door (hinge right) and
+its mirror (hinge left), the `fast` and `thesis` profiles alternating, from start poses around
+the door, each episode with its own seed:
+
+* `clean`: no perception noise; `sigma3`: σ 3 cm / 0.087 rad at 2 m; `sigma5`: 5 cm / 0.14 rad;
+* `bias4`: a 4 cm handle bias in a random direction (in `doors`), no noise;
+* `locked`: a locked door described as latched (FAILURE with `locked` is the right answer).
+
+    python benchmarks/robustness.py [--n N] [--workers W] [--json] [--write-docs]
+
+Writes docs/robustness.md (table and a success-vs-noise plot, docs/robustness.png). With
+--json the last line of stdout is one JSON object with success_clean, success_sigma3,
+success_sigma5, success_bias4, locked_detected, locked_max_torque_Nm, median_hand_force_N, n.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import statistics
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import numpy as np
+
+from dooropen import DoorSpec, open_door
+
+ROOT = Path(__file__).resolve().parents[1]
+STARTS = ((-1.8, 0.3, 0.0), (-2.0, -0.4, 0.5), (-2.2, 0.6, -0.4), (-1.6, 0.0, 1.2))
+LEVELS = {
+    "clean": {"noise": (0.0, 0.0)},
+    "sigma3": {"noise": (0.03, 0.087)},
+    "sigma5": {"noise": (0.05, 0.14)},
+    "bias4": {"bias": 0.04},
+    "locked": {"locked": True},
+}
+
+
+def episode(level: str, i: int) -> dict[str, object]:
+    """One episode of a level (the i-th: door side, profile, start and seed follow from i)."""
+    cfg = LEVELS[level]
+    hinge = "right" if i % 2 == 0 else "left"
+    profile = "fast" if (i // 2) % 2 == 0 else "thesis"
+    x, y, yaw = STARTS[(i // 4) % len(STARTS)]
+    start = (x, y, yaw) if hinge == "right" else (x, -y, -yaw)
+    seed = 1000 * list(LEVELS).index(level) + i
+    kw: dict[str, object] = {}
+    if "noise" in cfg:
+        kw["noise"] = cfg["noise"]
+    if "bias" in cfg:
+        d = np.random.default_rng(seed).normal(size=3)
+        kw["handle_bias"] = tuple(float(v) for v in cfg["bias"] * d / np.linalg.norm(d))  # type: ignore[operator]
+    door = DoorSpec(hinge=hinge, latch="locked" if cfg.get("locked") else "latched")
+    if cfg.get("locked"):
+        kw["described_latch"] = "latched"
+    r = open_door(door, start=start, profile=profile, seed=seed, **kw)  # type: ignore[arg-type]
+    turning = [s for s in r.states if s["name"] == "turning_handle"]
+    decided = (turning[-1]["t_end_s"] - turning[-1]["t_start_s"]) if turning else math.inf
+    return {
+        "level": level,
+        "i": i,
+        "hinge": hinge,
+        "profile": profile,
+        "seed": seed,
+        "status": r.status,
+        "reason": r.reason,
+        "retries": r.retries,
+        "observations": r.observations,
+        "max_hand_force_N": r.max_hand_force_N,
+        "max_handle_torque_Nm": r.max_handle_torque_Nm,
+        "time_from_optimal_s": r.time_from_optimal_s,
+        "locked_decided_s": decided,
+        "wall_time_s": r.wall_time_s,
+    }
+
+
+def _ok(e: dict[str, object]) -> bool:
+    if e["level"] == "locked":
+        return e["status"] == "FAILURE" and "locked" in str(e["reason"])
+    return e["status"] == "SUCCESS"
+
+
+def summarise(rows: list[dict[str, object]]) -> dict[str, object]:
+    rate = {
+        lv: float(np.mean([_ok(e) for e in rows if e["level"] == lv] or [math.nan]))
+        for lv in LEVELS
+    }
+    locked = [e for e in rows if e["level"] == "locked"]
+    forces = [float(e["max_hand_force_N"]) for e in rows if e["status"] == "SUCCESS"]  # type: ignore[arg-type]
+    return {
+        "success_clean": rate["clean"],
+        "success_sigma3": rate["sigma3"],
+        "success_sigma5": rate["sigma5"],
+        "success_bias4": rate["bias4"],
+        "locked_detected": rate["locked"],
+        "locked_max_torque_Nm": max(
+            (float(e["max_handle_torque_Nm"]) for e in locked), default=math.nan
+        ),  # type: ignore[arg-type]
+        "locked_decided_max_s": max(
+            (float(e["locked_decided_s"]) for e in locked), default=math.nan
+        ),  # type: ignore[arg-type]
+        "median_hand_force_N": statistics.median(forces) if forces else math.nan,
+        "n": len(rows),
+        "n_per_level": len(rows) // len(LEVELS),
+    }
+
+
+def write_docs(summary: dict[str, object], rows: list[dict[str, object]]) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    sig = [("clean", 0.0), ("sigma3", 3.0), ("sigma5", 5.0)]
+    fig, ax = plt.subplots(figsize=(5, 3.2))
+    ax.plot([s for _, s in sig], [100 * float(summary[f"success_{k}"]) for k, _ in sig], "o-")  # type: ignore[arg-type]
+    ax.axhline(95, ls=":", c="g", lw=1)
+    ax.axhline(80, ls=":", c="orange", lw=1)
+    ax.set_xlabel("perception σ at 2 m [cm] (angle σ 0, 0.087, 0.14 rad)")
+    ax.set_ylabel("success [%]")
+    ax.set_ylim(0, 105)
+    ax.set_title(f"success vs perception noise ({summary['n_per_level']} episodes per level)")
+    fig.tight_layout()
+    fig.savefig(ROOT / "docs" / "robustness.png", dpi=110)
+    fails = [e for e in rows if not _ok(e)]
+    lines = [
+        "# Robustness: perception error, handle bias, locked doors",
+        "",
+        "Written by `benchmarks/robustness.py --write-docs` (issue 9). Each level runs the default",
+        "door and its mirror, `fast` and `thesis` alternating, from four start poses, one seed per",
+        "episode. Perception: the head-camera detector (σ grows with distance, σ(d) = σ₂ₘ·(0.25 +",
+        "0.75·d/2 m)); the machine looks again at the staging and the optimal pose.",
+        "",
+        "| level | target | measured |",
+        "|---|---|---|",
+        f"| clean (σ 0) | 100 % | {100 * float(summary['success_clean']):.0f} % |",  # type: ignore[arg-type]
+        f"| σ 3 cm / 0.087 rad | ≥ 95 % | {100 * float(summary['success_sigma3']):.0f} % |",  # type: ignore[arg-type]
+        f"| σ 5 cm / 0.14 rad | ≥ 80 % | {100 * float(summary['success_sigma5']):.0f} % |",  # type: ignore[arg-type]
+        f"| 4 cm handle bias, random direction | ≥ 95 % | {100 * float(summary['success_bias4']):.0f} % |",  # type: ignore[arg-type]
+        f"| locked, described latched: FAILURE `locked` | 100 % | {100 * float(summary['locked_detected']):.0f} % |",  # type: ignore[arg-type]
+        f"| locked: largest true handle torque | ≤ 5 N·m | {float(summary['locked_max_torque_Nm']):.2f} N·m |",  # type: ignore[arg-type]
+        f"| locked: decided after turning starts | ≤ 5 s | {float(summary['locked_decided_max_s']):.2f} s |",  # type: ignore[arg-type]
+        f"| largest wrist force while turning and pushing, median | ≤ 40 N | {float(summary['median_hand_force_N']):.1f} N |",  # type: ignore[arg-type]
+        "",
+        f"{summary['n']} episodes in all. ![success vs noise](robustness.png)",
+        "",
+        "## What failed",
+        "",
+    ]
+    lines += [
+        f"- {e['level']} #{e['i']} ({e['hinge']}, {e['profile']}): {e['status']} {e['reason']}"
+        for e in fails
+    ] or ["- nothing"]
+    (ROOT / "docs" / "robustness.md").write_text("\n".join(lines) + "\n")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--n", type=int, default=40, help="episodes per level")
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--levels", default=",".join(LEVELS))
+    ap.add_argument("--json", action="store_true")
+    ap.add_argument("--write-docs", action="store_true")
+    args = ap.parse_args()
+    jobs = [(lv, i) for lv in args.levels.split(",") for i in range(args.n)]
+    rows: list[dict[str, object]] = []
+    with ProcessPoolExecutor(args.workers) as pool:
+        for row in pool.map(episode, *zip(*jobs, strict=True)):
+            rows.append(row)
+            print(json.dumps(row), file=sys.stderr, flush=True)
+    summary = summarise(rows)
+    if args.write_docs:
+        write_docs(summary, rows)
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        print(summary)
+
+
+if __name__ == "__main__":
+    main()

@@ -36,15 +36,16 @@ def test_thesis_profile_keeps_the_thesis_caps() -> None:
 
 
 def test_grasp_fails_when_the_handle_is_not_where_the_detector_says() -> None:
+    # 20 cm off: beyond what the regrasps' search by touch covers (3 x 3 cm).
     res = open_door(
-        DoorSpec(), start=(-1.8, 0.3, 0.0), profile="fast", handle_bias=(0.0, 0.0, 0.10)
+        DoorSpec(), start=(-1.8, 0.3, 0.0), profile="fast", handle_bias=(0.0, 0.0, 0.20)
     )
     assert res.status == "FAILURE"
     assert res.machine_status == "FAILURE"
-    assert "grasp" in res.reason and res.retries == 1
+    assert "grasp" in res.reason and res.retries == 3
     assert res.door_angle_max_rad < 0.05
     grasping = [s for s in res.states if s["name"] == "grasping"]
-    assert len(grasping) == 2  # first attempt and the one retry
+    assert len(grasping) == 4  # the first attempt and the three bounded regrasps
 
 
 def test_locked_and_pull_doors_report_failure_with_the_reason() -> None:

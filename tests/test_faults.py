@@ -17,7 +17,7 @@ EXPECTED = {
     "planner_fails": ("FAILURE", "injected planner failure"),
     "grip_slips": ("FAILURE", "lost the handle"),
     "stiff_lever": ("FAILURE", "turning the handle"),
-    "odometry_jump": ("FAILURE", "grasp"),
+    "odometry_jump": ("SUCCESS", ""),  # recovered: the looks on the way re-localise the door
     "base_blocked": ("FAILURE", "stalled"),
     "detector_empty": ("BAD_INFO", "is not in the frame tree"),
     "detector_stale": ("BAD_INFO", "stale"),

@@ -83,7 +83,7 @@ def turn_by_feel(ctx: OpenerContext, angle: float, deadline: float, duration: fl
             servo.command(pin.SE3(servo.measured_pose().rotation, p))  # relax at once
             _let_go(ctx, servo, deadline)
             raise CheckError(
-                f"locked: the handle resists {tau:.1f} N·m at {th_meas:.2f} rad "
+                f"turning the handle: locked: it resists {tau:.1f} N·m at {th_meas:.2f} rad "
                 f"(limit {TAU_LOCK} N·m before {LOCK_FRACTION * angle:.2f} rad)"
             )
         if i % 25 == 0:

@@ -16,7 +16,7 @@ from dooropen.collision import CollisionWorld
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.touch import grasp_by_touch
-from dooropen.opener.turn import turn_by_feel
+from dooropen.opener.turn import LostGripError, turn_by_feel
 from dooropen.planning import PlanningError
 
 __all__ = ["grasp", "grasp_pose", "pregrasp", "release", "turn_handle"]
@@ -100,7 +100,13 @@ def grasp(ctx: OpenerContext, deadline: float) -> str:
 def turn_handle(ctx: OpenerContext, deadline: float) -> str:
     """Turn the held lever by the described unlatch angle, by feel (`turn.turn_by_feel`):
     compliant across the arc, the axis fitted on the way, a locked lever felt and let go."""
-    turn_by_feel(ctx, ctx.description.handle_rot_angle, deadline, ctx.config.contact_time)
+    try:
+        turn_by_feel(ctx, ctx.description.handle_rot_angle, deadline, ctx.config.contact_time)
+    except LostGripError as exc:  # the lever springs back: open, and grasp it again by touch
+        ctx.retry_reason = str(exc)
+        ctx.backend.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
+        ctx.wait(0.3, deadline)
+        return "retry"
     ctx.holding("turning the handle")
     ctx.handle_angle = ctx.description.handle_rot_angle
     ctx.refresh_world()

@@ -59,6 +59,7 @@ PUSH_LEVER = Strategy(
     table=(
         *along(SEQUENCE),
         ("retry", S.GRASPING, S.PREGRASPING),  # fingers closed on nothing: back off, again
+        ("retry", S.TURNING_HANDLE, S.PREGRASPING),  # lost the lever: grasp it again by touch
     ),
     steps={
         S.PREPARING: approach.prepare,

@@ -24,7 +24,7 @@ from dooropen.estimation import EstimationError, fit_circle
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 
-__all__ = ["LOCK_FRACTION", "TAU_LOCK", "turn_by_feel"]
+__all__ = ["LOCK_FRACTION", "TAU_LOCK", "LostGripError", "turn_by_feel"]
 
 log = logging.getLogger(__name__)
 
@@ -40,6 +40,10 @@ GAINS = AdmittanceGains(
     deadband=2.0,
 )
 _EVERY = 5  # physics steps per command
+
+
+class LostGripError(Exception):
+    """The fingers lost the lever while turning (both pads went slack)."""
 
 
 def _rotate(p: np.ndarray, c: np.ndarray, k: np.ndarray, angle: float) -> np.ndarray:
@@ -86,7 +90,14 @@ def turn_by_feel(ctx: OpenerContext, angle: float, deadline: float, duration: fl
                 f"turning the handle: locked: it resists {tau:.1f} N·m at {th_meas:.2f} rad "
                 f"(limit {TAU_LOCK} N·m before {LOCK_FRACTION * angle:.2f} rad)"
             )
-        if i % 25 == 0:
+        if i % 25 == 0 and i > 0:
+            gs = b.gripper_state(ctx.side)
+            if not gs.in_contact:
+                servo.command(pin.SE3(servo.measured_pose().rotation, p))
+                raise LostGripError(
+                    f"turning the handle: lost the handle at {th_meas:.2f} rad "
+                    f"(pad forces {gs.finger_forces[0]:.0f}/{gs.finger_forces[1]:.0f} N)"
+                )
             log.debug("turn: %.3f rad commanded, %.3f rad felt, %.2f N·m", th, th_meas, tau)
         if i % _EVERY == 0:
             tangent = np.cross(k, r)

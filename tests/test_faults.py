@@ -15,7 +15,7 @@ DEADLINES = OpenerConfig.for_profile("fast").deadlines
 # What the robot reports for each fault: the status and words of the reason (what it sensed).
 EXPECTED = {
     "planner_fails": ("FAILURE", "injected planner failure"),
-    "grip_slips": ("FAILURE", "lost the handle"),
+    "grip_slips": ("SUCCESS", ""),  # recovered: the lever lost while turning is grasped again
     "stiff_lever": ("FAILURE", "turning the handle"),
     "odometry_jump": ("SUCCESS", ""),  # recovered: the looks on the way re-localise the door
     "base_blocked": ("FAILURE", "stalled"),

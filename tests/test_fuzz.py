@@ -115,16 +115,7 @@ def bad_description_dict(draw: st.DrawFn) -> dict[str, object]:
         k = draw(st.sampled_from(list(ranges)))
         lo, hi = ranges[k]
         d[k] = draw(
-            bad_number.filter(
-                lambda v: (
-                    not (
-                        isinstance(v, (int, float))
-                        and not isinstance(v, bool)
-                        and math.isfinite(v)
-                        and lo <= v <= hi
-                    )
-                )
-            )
+            bad_number.filter(lambda v: not _number_in(v, lo, hi))
         )
     elif kind == "enum":
         k = draw(st.sampled_from(list(ENUM_WORDS)))

@@ -24,13 +24,17 @@ from dooropen.estimation import EstimationError, fit_circle
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 
-__all__ = ["LOCK_FRACTION", "TAU_LOCK", "LostGripError", "turn_by_feel"]
+__all__ = ["LOCK_ANGLE", "LOCK_FRACTION", "TAU_LOCK", "LostGripError", "turn_by_feel"]
 
 log = logging.getLogger(__name__)
 
-#: Torque on the lever that means "locked" before `LOCK_FRACTION` of the unlatch angle [N·m].
+#: Torque on the lever that means "locked" before `LOCK_FRACTION` of the unlatch angle, and
+#: never past `LOCK_ANGLE` (pr2_doors: 3.5 N·m before 30°) [N·m]. A locked handle stops within
+#: its free play (under a third of the unlatch angle); a stiff lever's spring may pass 3.5 N·m
+#: further on, as the door's lever of a 1.2 rad unlatch angle does at 0.8 rad.
 TAU_LOCK = 3.5
 LOCK_FRACTION = 0.6
+LOCK_ANGLE = math.radians(30.0)
 #: Radial / tangential / axial stiffness of the hand on the arc [N/m].
 GAINS = AdmittanceGains(
     stiffness=(150.0, 3000.0, 300.0),
@@ -73,6 +77,7 @@ def turn_by_feel(ctx: OpenerContext, angle: float, deadline: float, duration: fl
     path = [p0.copy()]
     fitted = False
     tau_max = 0.0
+    lock_before = min(LOCK_FRACTION * angle, LOCK_ANGLE)
     i = 0
     while b.time < deadline:
         th = min(th0 + omega * (b.time - t0), angle)
@@ -83,12 +88,12 @@ def turn_by_feel(ctx: OpenerContext, angle: float, deadline: float, duration: fl
         tau = float((np.cross(p_s - c, f_h) + m_h) @ k)  # about the lever's axis
         tau_max = max(tau_max, tau)
         th_meas = math.atan2(float(np.cross(p0 - c, r) @ k), float((p0 - c) @ r)) + th0
-        if tau > TAU_LOCK and th_meas < LOCK_FRACTION * angle:
+        if tau > TAU_LOCK and th_meas < lock_before:
             servo.command(pin.SE3(servo.measured_pose().rotation, p))  # relax at once
             _let_go(ctx, servo, deadline)
             raise CheckError(
                 f"turning the handle: locked: it resists {tau:.1f} N·m at {th_meas:.2f} rad "
-                f"(limit {TAU_LOCK} N·m before {LOCK_FRACTION * angle:.2f} rad)"
+                f"(limit {TAU_LOCK} N·m before {lock_before:.2f} rad)"
             )
         if i % 25 == 0 and i > 0:
             gs = b.gripper_state(ctx.side)

@@ -6,27 +6,14 @@ import mujoco
 import numpy as np
 import pytest
 
+from _bar import tool_bar
 from dooropen.backend import MuJoCoBackend, OdometryNoise, SensorNoise
 from dooropen.exceptions import InvalidSpecError
 
 
 def _held_bar(sensor_noise: SensorNoise | None = None) -> MuJoCoBackend:
     """The left gripper closed on a free bar (gravity-compensated) at its tool frame."""
-    probe = MuJoCoBackend(start=(-1.0, 0.0, 0.0), pose="home")
-    T = probe.ground_truth.T_world_frame("l_gripper_tool_frame")
-
-    def add_bar(spec: mujoco.MjSpec) -> None:
-        body = spec.worldbody.add_body(name="bar", pos=T.translation, gravcomp=1.0)
-        body.add_freejoint(name="bar")
-        z = T.rotation[:, 2]
-        body.add_geom(
-            name="bar",
-            type=mujoco.mjtGeom.mjGEOM_CAPSULE,
-            fromto=np.r_[-0.08 * z, 0.08 * z],
-            size=[0.011, 0, 0],
-            mass=0.3,
-        )
-
+    _, add_bar = tool_bar(MuJoCoBackend(start=(-1.0, 0.0, 0.0), pose="home"))
     b = MuJoCoBackend(
         start=(-1.0, 0.0, 0.0), pose="home", customize=add_bar, sensor_noise=sensor_noise
     )

@@ -9,6 +9,7 @@ import mujoco
 import numpy as np
 import pytest
 
+from _bar import tool_bar
 from dooropen import DoorSpec
 from dooropen.backend import MuJoCoBackend, OdometryNoise
 from dooropen.backend.scene import build_door_spec
@@ -94,23 +95,8 @@ def test_odometry_noise_stays_within_its_model() -> None:
 
 
 def _tool_bar(b0: MuJoCoBackend):
-    T = b0.ground_truth.T_world_frame("l_gripper_tool_frame")
-
-    def add_bar(spec: mujoco.MjSpec) -> None:
-        body = spec.worldbody.add_body(name="bar", pos=T.translation, gravcomp=1.0)
-        body.add_freejoint(name="bar")
-        z = T.rotation[:, 2]
-        body.add_geom(
-            name="bar",
-            type=mujoco.mjtGeom.mjGEOM_CAPSULE,
-            fromto=np.r_[-0.08 * z, 0.08 * z],
-            size=[0.011, 0, 0],
-            mass=0.3,
-            contype=1,
-            conaffinity=0,
-        )
-
-    return T, add_bar
+    """The bar touches the fingers only (contype 1, conaffinity 0)."""
+    return tool_bar(b0, contype=1, conaffinity=0)
 
 
 @pytest.mark.parametrize("direction", [0, 2])

@@ -80,11 +80,11 @@ class CartesianPaths:
         x = self._full(q_full)
         T0 = Configuration(self.robot, x).T_base_frame(frame)
         dist = float(np.linalg.norm(T_base_goal.translation - T0.translation))
-        turn = float(np.linalg.norm(pin.log3(T0.rotation.T @ T_base_goal.rotation)))
+        w = pin.log3(T0.rotation.T @ T_base_goal.rotation)
+        turn = float(np.linalg.norm(w))
         if not (step > 0 and math.isfinite(step)):
             raise InvalidSpecError([f"step must be finite and > 0, got {step!r}"])
         n = max(1, math.ceil(max(dist, turn * _ROT_LENGTH) / step - 1e-9))
-        w = pin.log3(T0.rotation.T @ T_base_goal.rotation)
         poses = [
             pin.SE3(
                 T0.rotation @ pin.exp3(w * k / n),

@@ -6,18 +6,26 @@ door strategies put them into their transition tables.
 
 from __future__ import annotations
 
+import logging
 import math
 
 import numpy as np
 import pinocchio as pin
 
 from dooropen.backend.base import Side
-from dooropen.kinematics import TUCK_RIGHT, RobotModel
+from dooropen.kinematics import TUCK_RIGHT, Configuration, RobotModel
+from dooropen.messages import PushPull
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
-from dooropen.planning import ArmPlanner
+from dooropen.planning import ArmPlanner, Trajectory, time_parameterize
 
 __all__ = ["LEFT_IDLE", "MIRROR", "approach", "idle_tuck", "prepare"]
+
+#: Clearance kept between the arm's farthest point (link frames and tool, plus this for the
+#: links' size and tracking error) and the wall while the arm moves as the base drives [m].
+ARM_WALL_MARGIN = 0.3
+
+log = logging.getLogger(__name__)
 
 LEFT_IDLE = np.array([0.05, 0.0, 0.0, -1.6, 0.0, -0.4, 0.0])
 MIRROR = np.array([-1.0, 1.0, -1.0, 1.0, -1.0, 1.0, -1.0])  # left <-> right arm joint values
@@ -58,8 +66,67 @@ def prepare(ctx: OpenerContext, deadline: float) -> str:
     T_ready = pin.SE3(np.column_stack([x, y, np.cross(x, y)]), np.array([0.45, 0.3 * s, 1.0]))
     seed = np.array([0.4, 0.1, 0.0, -1.6, 0.0, -0.6, 1.57]) * (1.0 if s > 0 else MIRROR)
     path = ctx.plan_pose(T_ready, seed)
+    cfg = ctx.config
+    if cfg.arm_while_driving:
+        traj = time_parameterize(path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
+        if wall_clear_of_arm(ctx, traj):
+            # The servos follow the trajectory while `approach` drives to the staging pose.
+            ctx.backend.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
+            ctx.arm_goal = (traj.names, traj.positions[-1])
+            return "done"
     ctx.check_motion(ctx.run_path(path, deadline), "working arm to its ready pose")
     return "done"
+
+
+def arm_extent(ctx: OpenerContext, traj: Trajectory) -> float:
+    """Farthest horizontal distance from base_footprint's origin of the working arm's link
+    frames and tool over every sample of `traj` [m]."""
+    group = ctx.group
+    if tuple(traj.names) != tuple(ctx.robot.groups[group]):
+        raise ValueError(f"trajectory joints {traj.names} are not the {group} group")
+    q = ctx.q_full()
+    frames = [*ctx.arm_links(), ctx.tool]
+    far = 0.0
+    for row in traj.positions:
+        conf = Configuration(ctx.robot, ctx.robot.with_group(q, group, row))
+        for f in frames:
+            far = max(far, float(np.hypot(*conf.T_base_frame(f).translation[:2])))
+    return far
+
+
+def wall_clear_of_arm(ctx: OpenerContext, traj: Trajectory) -> bool:
+    """Whether the arm may follow `traj` while the base drives straight from here to the
+    staging pose: the wall (and handle) stay farther from the base than the arm reaches plus
+    `ARM_WALL_MARGIN` at both ends of the drive (so all along it), and the door opens away."""
+    d = ctx.description
+    if d.push_pull is not PushPull.PUSH:
+        return False
+    grip = ctx.tree.lookup_transform("doors", "handle_grip").translation
+    axis = ctx.tree.lookup_transform("doors", "handle_axis").translation
+    x_wall = min(-d.wall_thickness, float(grip[0]), float(axis[0]))  # nearest face, in doors
+    here = ctx.T_base("doors").inverse().translation
+    x_staging = float(grip[0]) - ctx.config.reach - ctx.config.staging
+    clearance = x_wall - max(float(here[0]), x_staging)
+    reach = arm_extent(ctx, traj)
+    ok = clearance > reach + ARM_WALL_MARGIN
+    log.info("arm while driving: %s (wall %.2f m, arm %.2f m)", ok, clearance, reach)
+    return ok
+
+
+def wait_for_arm(ctx: OpenerContext, deadline: float) -> None:
+    """Wait (on simulation time) for an arm trajectory started by `prepare`, then check it."""
+    names, goal = ctx.arm_goal
+    if not names:
+        return
+    ctx.arm_goal = ((), np.zeros(0))
+    while not ctx.backend.trajectory_done(list(names)) and ctx.backend.time < deadline:
+        ctx.backend.step(10)
+    ctx.wait(ctx.config.settle, deadline)
+    err = float(np.max(np.abs(ctx.backend.joint_state().positions(list(names)) - goal)))
+    if err > 0.05:
+        raise CheckError(
+            f"working arm to its ready pose: arm did not get there (joint error {err:.3f} rad)"
+        )
 
 
 def approach(ctx: OpenerContext, deadline: float) -> str:
@@ -80,6 +147,8 @@ def approach(ctx: OpenerContext, deadline: float) -> str:
             yaw = math.atan2(T.rotation[0, 1], T.rotation[0, 0])  # base heading in doors
             if abs(here[0] - x_goal) < 0.03 and abs(here[1] - y) < 0.03 and abs(yaw) < 0.03:
                 break
+        if back == 0.0:  # the last stretch nears the wall: the arm is at its ready pose first
+            wait_for_arm(ctx, deadline)
         res = ctx.driver.go_to_pose(
             x_goal, y, 0.0, frame="doors", deadline=deadline - ctx.backend.time
         )
@@ -89,6 +158,7 @@ def approach(ctx: OpenerContext, deadline: float) -> str:
             )
         if look:
             ctx.observe(deadline)
+    wait_for_arm(ctx, deadline)
     ctx.t_optimal = ctx.backend.time
     ctx.look_at(ctx.T_base("handle_grip").translation)
     ctx.refresh_world()

@@ -78,6 +78,9 @@ class OpenerConfig:
         drive_past: How far past the `doors` frame the base drives [m].
         drive_overlap: Share of the arm's move to the front during which the base already
             drives through (0: one after the other, as the thesis).
+        arm_while_driving: The working arm comes to its ready pose while the base drives to
+            the staging pose, when the wall stays out of the arm's reach (False: one after
+            the other, as the thesis).
         through_past: Driving through ends well once the base (in odometry, from the door
             frames) is at least this far past the doorway's far face [m], inside the corridor
             (the protocol needs 0.5 m; the rest covers perception and odometry error).
@@ -102,6 +105,7 @@ class OpenerConfig:
     through_past: float = 0.5
     through_corridor: float = 0.5
     drive_overlap: float = 0.5
+    arm_while_driving: bool = True
     gripper_effort: float = 60.0
     max_retries: int = 3
     deadlines: dict[State, float] = field(default_factory=lambda: dict(DEFAULT_DEADLINES))

@@ -24,6 +24,8 @@ __all__ = ["LEFT_IDLE", "MIRROR", "approach", "idle_tuck", "prepare"]
 #: Clearance kept between the arm's farthest point (link frames and tool, plus this for the
 #: links' size and tracking error) and the wall while the arm moves as the base drives [m].
 ARM_WALL_MARGIN = 0.3
+#: Plans of the ready motion tried for one that keeps the wall out of the arm's reach.
+READY_PLANS = 3
 
 log = logging.getLogger(__name__)
 
@@ -67,7 +69,9 @@ def prepare(ctx: OpenerContext, deadline: float) -> str:
     seed = np.array([0.4, 0.1, 0.0, -1.6, 0.0, -0.6, 1.57]) * (1.0 if s > 0 else MIRROR)
     path = ctx.plan_pose(T_ready, seed)
     cfg = ctx.config
-    if cfg.arm_while_driving:
+    for attempt in range(READY_PLANS if cfg.arm_while_driving else 0):
+        if attempt:  # another plan may keep the arm closer to the body (planning: no sim time)
+            path = ctx.plan_pose(T_ready, seed)
         traj = time_parameterize(path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
         if wall_clear_of_arm(ctx, traj):
             # The servos follow the trajectory while `approach` drives to the staging pose.

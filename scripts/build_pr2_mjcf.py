@@ -212,8 +212,8 @@ def planar_base(spec: mujoco.MjSpec) -> None:
     base.add_joint(name="base_yaw", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 0, 1])
     # Velocity servos in the world frame (the backend rotates base_footprint commands by yaw).
     for jname, kv, force in (
-        ("base_x", 10000.0, 1000.0),
-        ("base_y", 10000.0, 1000.0),
+        ("base_x", 30000.0, 1000.0),
+        ("base_y", 30000.0, 1000.0),
         ("base_yaw", 2000.0, 500.0),
     ):
         a = spec.add_actuator(name=jname, target=jname, trntype=mujoco.mjtTrn.mjTRN_JOINT)

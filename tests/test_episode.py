@@ -30,6 +30,9 @@ def test_push_door_success(hinge: str, start: tuple[float, float, float]) -> Non
 def test_thesis_profile_keeps_the_thesis_caps() -> None:
     res = open_door(DoorSpec(), start=(-1.6, 0.2, 0.3), profile="thesis")
     assert res.status == "SUCCESS", res.reason
+    # The thesis' caps limit what is commanded; the true speed adds the servo's tracking error.
+    assert res.max_base_command_mps <= 0.15 + 1e-9
+    assert res.max_base_command_yaw_radps <= 0.75 + 1e-9
     assert res.max_base_speed_mps <= 0.15 * 1.01
     assert res.max_base_yaw_rate_radps <= 0.75 * 1.01
     assert res.time_from_optimal_s is not None and res.time_from_optimal_s <= 20.0

@@ -397,8 +397,8 @@
   </equality>
 
   <actuator>
-    <general name="base_x" joint="base_x" ctrlrange="-2 2" forcerange="-1000 1000" input="vel" biastype="affine" gainprm="10000" biasprm="0 0 -10000"/>
-    <general name="base_y" joint="base_y" ctrlrange="-2 2" forcerange="-1000 1000" input="vel" biastype="affine" gainprm="10000" biasprm="0 0 -10000"/>
+    <general name="base_x" joint="base_x" ctrlrange="-2 2" forcerange="-1000 1000" input="vel" biastype="affine" gainprm="30000" biasprm="0 0 -30000"/>
+    <general name="base_y" joint="base_y" ctrlrange="-2 2" forcerange="-1000 1000" input="vel" biastype="affine" gainprm="30000" biasprm="0 0 -30000"/>
     <general name="base_yaw" joint="base_yaw" ctrlrange="-2 2" forcerange="-500 500" input="vel" biastype="affine" gainprm="2000" biasprm="0 0 -2000"/>
     <general name="torso_lift" joint="torso_lift_joint" ctrlrange="0 0.31" forcerange="-10000 10000" input="pos" biastype="affine" gainprm="30000" biasprm="0 -30000 -3000"/>
     <general name="head_pan" joint="head_pan_joint" ctrlrange="-3.007 3.007" forcerange="-10 10" input="pos" biastype="affine" gainprm="50" biasprm="0 -50 -5"/>

@@ -224,6 +224,8 @@ def open_door(
         max_hand_force_N=loads.max_hand_force,
         max_handle_torque_Nm=loads.max_handle_torque,
         observations=detector.observations,
+        max_base_command_mps=sim.max_base_command[0],
+        max_base_command_yaw_radps=sim.max_base_command[1],
     )
     if rerun is not None:
         rerun.on_result(status, reason)

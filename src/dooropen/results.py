@@ -47,6 +47,9 @@ class EpisodeResult:
         max_frame_contact_N: Largest per-body, per-step sum of robot↔wall/frame forces [N].
         max_base_speed_mps: Largest true planar base speed [m/s].
         max_base_yaw_rate_radps: Largest true yaw rate [rad/s].
+        max_base_command_mps: Largest planar speed commanded to the base [m/s] (the thesis'
+            cap limits this; the true speed adds the servo's tracking error).
+        max_base_command_yaw_radps: Largest yaw rate commanded to the base [rad/s].
         states: Each state with its start and end [s].
         progress: The protocol messages with their simulation time.
         retries: Retries the machine used.
@@ -87,6 +90,8 @@ class EpisodeResult:
     max_hand_force_N: float = 0.0
     max_handle_torque_Nm: float = 0.0
     observations: int = 0
+    max_base_command_mps: float = 0.0
+    max_base_command_yaw_radps: float = 0.0
 
     @property
     def realtime_factor(self) -> float:

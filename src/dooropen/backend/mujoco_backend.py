@@ -175,6 +175,12 @@ class MuJoCoBackend(Backend):
     def odometry(self) -> Odometry:
         return self._base.odometry(*self._truth.base_pose())
 
+    @property
+    def max_base_command(self) -> tuple[float, float]:
+        """Largest planar speed [m/s] and yaw rate [rad/s] commanded since the reset (what a
+        speed cap such as the thesis' limits; the true speed adds the servo's tracking error)."""
+        return self._base.max_command
+
     # -- joints ----------------------------------------------------------------------------
     @property
     def joint_names(self) -> tuple[str, ...]:

@@ -69,6 +69,8 @@ class BaseServo:
         self._cmd = np.zeros(3)
         self._cmd_time = -math.inf
         self._d.ctrl[self.act] = 0.0
+        #: Largest commanded planar speed [m/s] and yaw rate [rad/s] since the reset.
+        self.max_command = (0.0, 0.0)
 
     def command(self, vx: float, vy: float, wz: float) -> None:
         """Set the body-frame velocity command [m/s, m/s, rad/s]."""
@@ -77,6 +79,10 @@ class BaseServo:
             raise InvalidSpecError([f"base velocity must be finite, got {cmd.tolist()}"])
         self._cmd = cmd
         self._cmd_time = float(self._d.time)
+        self.max_command = (
+            max(self.max_command[0], math.hypot(vx, vy)),
+            max(self.max_command[1], abs(wz)),
+        )
 
     def apply(self) -> None:
         """Write the command to the actuators (before a physics step)."""

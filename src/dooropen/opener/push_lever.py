@@ -15,12 +15,23 @@ from dooropen.opener.strategy import Strategy, along
 __all__ = ["PUSH_LEVER", "push_door"]
 
 S = State
-LATCH_CLEAR = 0.03  # the latch edge this far past the strike frees the door [m]
+#: The latch edge this far past the strike frees the door [m]. A latch bolt's flat face sits a
+#: millimetre or two behind the strike's lip; once it is past the lip the spring can only throw
+#: the bevelled tip against the lip's edge, which pushes the door further open, never holds it.
+#: (1.5 cm leaves room for an arc about a hinge the frames got a few centimetres wrong.)
+LATCH_CLEAR = 0.015
 
 
 def push_door(ctx: OpenerContext, deadline: float) -> str:
     """Arc about the hinge by `push_angle`, holding the handle turned; the lever and leaf move
-    with the hand, so the whole arm may touch them."""
+    with the hand, so the whole arm may touch them.
+
+    The hand on a lever turned far (a 1.2 rad unlatch angle) is rolled so that one finger
+    points at the latch-side jamb, a few centimetres from its inner face; held in front of the
+    leaf, the hand sweeps outward toward that face as the door turns about its hinge, so only
+    the first few hundredths of a radian are free of the jamb. That is enough: the door only
+    has to be clear of the latch; the arm in front and the base push it the rest of the way.
+    """
     p, axis = ctx.hinge_axis()
     # Enough of the arc: the share the config asks, or less if the latch edge is already
     # `LATCH_CLEAR` past the strike at the feasible end (the bolt cannot catch again).

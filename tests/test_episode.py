@@ -51,10 +51,10 @@ def test_grasp_fails_when_the_handle_is_not_where_the_detector_says() -> None:
     assert len(grasping) == 4  # the first attempt and the three bounded regrasps
 
 
-def test_locked_and_pull_doors_report_failure_with_the_reason() -> None:
-    for door, what in ((DoorSpec(latch="locked"), "locked"), (DoorSpec(opening="pull"), "pull")):
+def test_locked_doors_report_failure_with_the_reason() -> None:
+    for door in (DoorSpec(latch="locked"), DoorSpec(latch="locked", opening="pull")):
         res = open_door(door, profile="fast")
-        assert res.status == "FAILURE" and f"unsupported: {what}" in res.reason
+        assert res.status == "FAILURE" and "unsupported: locked door" in res.reason
 
 
 def test_video_and_plot_are_written_and_not_blank(tmp_path) -> None:

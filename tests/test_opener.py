@@ -81,9 +81,8 @@ def test_bad_info_when_the_frames_are_missing() -> None:
 @pytest.mark.parametrize(
     ("door", "what"),
     [
-        (DoorSpec(opening="pull"), "unsupported: pull door"),
         (DoorSpec(latch="locked"), "unsupported: locked door"),
-        (DoorSpec(latch="unlatched", opening="pull"), "unsupported: pull door"),
+        (DoorSpec(latch="locked", opening="pull"), "unsupported: locked door"),
     ],
 )
 def test_unsupported_doors_fail_before_moving(door: DoorSpec, what: str) -> None:

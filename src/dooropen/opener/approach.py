@@ -33,13 +33,17 @@ LEFT_IDLE = np.array([0.05, 0.0, 0.0, -1.6, 0.0, -0.4, 0.0])
 MIRROR = np.array([-1.0, 1.0, -1.0, 1.0, -1.0, 1.0, -1.0])  # left <-> right arm joint values
 
 
-def idle_tuck(robot: RobotModel, side: Side) -> np.ndarray:
+def idle_tuck(robot: RobotModel, side: Side, folded: bool = False) -> np.ndarray:
     """Joint goal of the idle arm.
 
-    The right arm takes the SRDF's tuck. The SRDF's left tuck crosses under the right arm and
-    puts the left hand under the right shoulder, in the way of a working right arm; an idle
-    left arm is instead folded up in front of its own shoulder, within the base's width.
+    The right arm takes the SRDF's tuck (unless `folded`). The SRDF's left tuck crosses under
+    the right arm and puts the left hand under the right shoulder, in the way of a working
+    right arm; an idle left arm is instead folded up in front of its own shoulder, within the
+    base's width. `folded` folds a right arm the same way (mirrored): a pull door's working
+    left arm reaches across the front, where the SRDF's right tuck lies.
     """
+    if folded and side == "right":
+        return LEFT_IDLE * MIRROR
     if side == "right":
         return np.array([TUCK_RIGHT[n] for n in robot.groups["right_arm"]])
     return LEFT_IDLE.copy()
@@ -59,7 +63,7 @@ def prepare(ctx: OpenerContext, deadline: float) -> str:
     ctx.refresh_world()
     # The other arm tucked (a joint goal), then the working arm to its ready pose.
     q = ctx.q_full()
-    goal = idle_tuck(ctx.robot, other)
+    goal = idle_tuck(ctx.robot, other, folded=ctx.description.push_pull is PushPull.PULL)
     path = ArmPlanner(ctx.robot, ctx.world, f"{other}_arm").plan_to_joints(q, goal)
     ctx.check_motion(ctx.run_path(path, deadline), "tucking the other arm")
     s = 1.0 if ctx.side == "left" else -1.0

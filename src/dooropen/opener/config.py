@@ -30,6 +30,10 @@ class State(enum.Enum):
     TURNING_HANDLE = "turning_handle"
     PUSHING_DOOR = "pushing_door"
     PUSHING_LEAF = "pushing_leaf"
+    PULLING_DOOR = "pulling_door"
+    HOOKING_EDGE = "hooking_edge"
+    SWINGING_DOOR = "swinging_door"
+    LETTING_GO = "letting_go"
     RELEASING = "releasing"
     ARM_FORWARD = "arm_forward"
     DRIVING_THROUGH = "driving_through"
@@ -50,6 +54,10 @@ DEFAULT_DEADLINES: dict[State, float] = {
     S.TURNING_HANDLE: 6.0,
     S.PUSHING_DOOR: 6.0,
     S.PUSHING_LEAF: 12.0,
+    S.PULLING_DOOR: 6.0,
+    S.HOOKING_EDGE: 12.0,
+    S.SWINGING_DOOR: 30.0,
+    S.LETTING_GO: 10.0,
     S.RELEASING: 8.0,
     S.ARM_FORWARD: 10.0,
     S.DRIVING_THROUGH: 40.0,

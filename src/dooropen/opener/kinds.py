@@ -8,6 +8,8 @@ moves.
 from __future__ import annotations
 
 from dooropen.messages import DoorDescription, LatchState, PushPull
+from dooropen.opener.pull_ajar import PULL_AJAR
+from dooropen.opener.pull_lever import PULL_LEVER
 from dooropen.opener.push_ajar import PUSH_AJAR
 from dooropen.opener.push_lever import PUSH_LEVER
 from dooropen.opener.strategy import Strategy
@@ -15,24 +17,24 @@ from dooropen.opener.strategy import Strategy
 __all__ = ["DEFAULT_STRATEGY", "STRATEGIES", "select_strategy", "unsupported"]
 
 #: Every strategy, by name (each has its diagram in docs/state-machine.md).
-STRATEGIES: dict[str, Strategy] = {s.name: s for s in (PUSH_LEVER, PUSH_AJAR)}
+STRATEGIES: dict[str, Strategy] = {
+    s.name: s for s in (PUSH_LEVER, PUSH_AJAR, PULL_LEVER, PULL_AJAR)
+}
 DEFAULT_STRATEGY = PUSH_LEVER
 
 
 def unsupported(d: DoorDescription) -> list[str]:
     """What about this (valid) door no strategy can do yet (empty if it can be opened)."""
     out = []
-    if d.push_pull is PushPull.PULL:
-        out.append("pull door")
     if d.latch_state is LatchState.LOCKED:
         out.append("locked door")
-    if d.latch_state is LatchState.UNLATCHED and d.push_pull is PushPull.PULL:
-        out.append("unlatched pull door")
     return out
 
 
 def select_strategy(d: DoorDescription) -> Strategy:
     """The strategy for a (valid, supported) door."""
+    if d.push_pull is PushPull.PULL:
+        return PULL_AJAR if d.latch_state is LatchState.UNLATCHED else PULL_LEVER
     if d.latch_state is LatchState.UNLATCHED:
         return PUSH_AJAR
     return PUSH_LEVER

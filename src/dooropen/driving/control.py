@@ -30,6 +30,8 @@ from dooropen.driving.results import Reason
 __all__ = [
     "Controller",
     "GoTo",
+    "GoToPose",
+    "GoVia",
     "Tick",
     "Track",
     "Turn",
@@ -140,6 +142,118 @@ class GoTo:
         return Tick(np.array([v[0], v[1], wz]), d, abs(ey), done)
 
 
+class GoToPose:
+    """Drive omnidirectionally to `goal()` (odom) and turn to `goal_yaw()` at the same time.
+
+    The position and the heading each follow `approach_speed` under their own caps, so the
+    turn no longer waits for the drive (the PR2's base is holonomic).
+    """
+
+    def __init__(
+        self,
+        p: DriveProfile,
+        dt: float,
+        goal: Callable[[], Vec],
+        goal_yaw: Callable[[], float],
+    ) -> None:
+        self.p, self.dt, self.goal, self.goal_yaw = p, dt, goal, goal_yaw
+
+    def update(self, o: Odometry) -> Tick:
+        p = self.p
+        e = self.goal() - np.array([o.x, o.y])
+        d = float(np.linalg.norm(e))
+        speed = approach_speed(d, p.max_lin, p.max_lin_acc, p.k_lin, p.min_lin, p.pos_tol)
+        ey = wrap_angle(self.goal_yaw() - o.yaw)
+        wz = math.copysign(
+            approach_speed(abs(ey), p.max_ang, p.max_ang_acc, p.k_ang, p.min_ang, p.yaw_tol), ey
+        )
+        v = to_base(e * (speed / d) if d > 0 else e, o.yaw + 0.5 * wz * self.dt)
+        done = d <= p.pos_tol and abs(ey) <= p.yaw_tol
+        return Tick(np.array([v[0], v[1], wz]), d, abs(ey), done)
+
+
+class GoVia:
+    """Drive to `goal()` through `via()` without stopping there, turning to `goal_yaw()` on
+    the way; the turn ends by the via point (slowing down if it must) and the base passes it
+    only once `gate()` allows (it waits on the via point until then).
+
+    Args:
+        p: The limits. dt: The control period [s].
+        via: The via point (x, y) in odom. goal: The goal (x, y) in odom.
+        goal_yaw: The heading to turn to [rad, odom].
+        gate: Whether the base may pass the via point now (e.g. the arm is ready).
+        on_via: Called once when the base passes the via point.
+        on_tick: Called with every odometry reading (e.g. to keep the head on a target).
+        pass_radius: The via point counts as passed this close [m] ...
+        pass_yaw: ... with the heading this close [rad].
+
+    Attributes:
+        waiting: The base holds on the via point for `gate` (no progress expected).
+    """
+
+    def __init__(
+        self,
+        p: DriveProfile,
+        dt: float,
+        via: Callable[[], Vec],
+        goal: Callable[[], Vec],
+        goal_yaw: Callable[[], float],
+        gate: Callable[[], bool] = lambda: True,
+        on_via: Callable[[], None] = lambda: None,
+        on_tick: Callable[[Odometry], None] = lambda o: None,
+        pass_radius: float = 0.03,
+        pass_yaw: float = 0.05,
+    ) -> None:
+        self.p, self.dt = p, dt
+        self.via, self.goal, self.goal_yaw = via, goal, goal_yaw
+        self.gate, self.on_via, self.on_tick = gate, on_via, on_tick
+        self.pass_radius, self.pass_yaw = pass_radius, pass_yaw
+        self.passed = False
+        self.waiting = False
+
+    def update(self, o: Odometry) -> Tick:
+        p = self.p
+        self.on_tick(o)
+        here = np.array([o.x, o.y])
+        ey = wrap_angle(self.goal_yaw() - o.yaw)
+        wz = math.copysign(
+            approach_speed(abs(ey), p.max_ang, p.max_ang_acc, p.k_ang, p.min_ang, p.yaw_tol), ey
+        )
+        goal = self.goal()
+        self.waiting = False
+        if not self.passed:
+            ev = self.via() - here
+            dv = float(np.linalg.norm(ev))
+            if dv <= self.pass_radius and abs(ey) <= self.pass_yaw and self.gate():
+                self.passed = True
+                self.on_via()
+                goal = self.goal()  # (a look on the way may have moved it)
+        if not self.passed:
+            rest = float(np.linalg.norm(goal - self.via()))
+            d = dv + rest
+            speed = approach_speed(d, p.max_lin, p.max_lin_acc, p.k_lin, p.min_lin, p.pos_tol)
+            t_turn = max(0.0, abs(ey) - self.pass_yaw) / p.max_ang
+            if t_turn > 0.0:  # the turn must be over by the via point
+                speed = min(speed, max(p.min_lin, dv / t_turn))
+            # Brake onto the via point when it may not be passed yet.
+            gated = dv <= self.pass_radius or t_turn > 0.0 or not self.gate()
+            if gated:
+                speed = min(
+                    speed,
+                    approach_speed(dv, p.max_lin, p.max_lin_acc, p.k_lin, p.min_lin, p.pos_tol),
+                )
+            self.waiting = dv <= self.pass_radius
+            e = ev
+        else:
+            e = goal - here
+            d = float(np.linalg.norm(e))
+            speed = approach_speed(d, p.max_lin, p.max_lin_acc, p.k_lin, p.min_lin, p.pos_tol)
+        n = float(np.linalg.norm(e))
+        v = to_base(e * (speed / n) if n > 0 else e, o.yaw + 0.5 * wz * self.dt)
+        done = self.passed and d <= p.pos_tol and abs(ey) <= p.yaw_tol
+        return Tick(np.array([v[0], v[1], wz]), d, abs(ey), done)
+
+
 class Track:
     """Follow a `TimedPath` in odom that started at `t0`, then settle on its last pose."""
 
@@ -160,4 +274,4 @@ class Track:
         return Tick(cmd, ep, ey, done, abort)
 
 
-Controller = Turn | GoTo | Track
+Controller = Turn | GoTo | GoToPose | GoVia | Track

@@ -12,7 +12,7 @@ import numpy as np
 import numpy.typing as npt
 
 from dooropen.backend.base import Odometry
-from dooropen.driving.control import GoTo, Track, Turn, TurnBy, wrap_angle
+from dooropen.driving.control import GoTo, GoToPose, GoVia, Track, Turn, TurnBy, wrap_angle
 from dooropen.driving.follower import PathFollower
 from dooropen.driving.loop import DEADLINE_MARGIN, DriveLoop
 from dooropen.driving.paths import Heading, TimedPath, arc_path
@@ -144,6 +144,7 @@ class BaseDriver(DriveLoop):
         frame: str = ODOM_FRAME,
         deadline: float | None = None,
         track: bool = False,
+        omni: bool = False,
     ) -> DriveResult:
         """Drive to (x, y) as `drive_to_target` does, then turn to the heading `yaw`.
 
@@ -153,11 +154,84 @@ class BaseDriver(DriveLoop):
             frame: Frame of the pose, e.g. `doors` to stand in front of a door facing it.
             deadline: Longest duration of the whole motion [s of simulation time].
             track: Look the pose up at every tick instead of once at the start.
+            omni: Drive straight to (x, y) and turn to `yaw` at the same time (`GoToPose`)
+                instead of facing the goal, driving, then turning.
         """
         check_finite(x=x, y=y, yaw=yaw)
         self.observe()
         pose_in_odom(self.tree, x, y, yaw, frame)  # checks that the frame is upright
+        if omni:
+            return self._omni((x, y, 0.0), frame, yaw, deadline, track)
         return self._reach("go_to_pose", (x, y, 0.0), frame, yaw, deadline, track)
+
+    def go_via(
+        self,
+        via: Sequence[float],
+        goal: Sequence[float],
+        yaw: float,
+        frame: str = ODOM_FRAME,
+        deadline: float | None = None,
+        *,
+        track: bool = False,
+        gate: Callable[[], bool] = lambda: True,
+        on_via: Callable[[], None] = lambda: None,
+        on_tick: Callable[[Odometry], None] = lambda o: None,
+    ) -> DriveResult:
+        """Drive to `goal` through `via` without stopping there, omnidirectionally, turning
+        to the heading `yaw` by the via point (see `GoVia`).
+
+        Args:
+            via: (x, y) [m] in `frame`, passed on the way. goal: (x, y) [m] in `frame`.
+            yaw: Heading [rad] in `frame` (upright), reached by the via point.
+            frame: Frame of the points and heading.
+            deadline: Longest duration [s of simulation time]; default from the caps.
+            track: Look via, goal and heading up at every tick (e.g. a look on the way
+                refines the frame).
+            gate: The base passes the via point only once this allows (it waits there).
+            on_via: Called once as the base passes the via point.
+            on_tick: Called with every odometry reading.
+        """
+        check_finite(yaw=yaw)
+        self.observe()
+        pose_in_odom(self.tree, 0.0, 0.0, yaw, frame)  # checks that the frame is upright
+        via_odom = self._goal(via, frame, track)
+        goal_odom = self._goal(goal, frame, track)
+        fixed_yaw = float(pose_in_odom(self.tree, 0.0, 0.0, yaw, frame)[2])
+
+        def goal_yaw() -> float:
+            if not track:
+                return fixed_yaw
+            return float(pose_in_odom(self.tree, 0.0, 0.0, yaw, frame)[2])
+
+        o = self.observe()
+        here = np.array([o.x, o.y])
+        dist = float(np.linalg.norm(via_odom() - here) + np.linalg.norm(goal_odom() - via_odom()))
+        t_end = self._deadline(deadline, dist, abs(wrap_angle(fixed_yaw - o.yaw)))
+        ctrl = GoVia(
+            self.profile, self.period, via_odom, goal_odom, goal_yaw, gate, on_via, on_tick
+        )
+        return self._run("go_via", ctrl, t_end)
+
+    def _omni(
+        self,
+        point: Sequence[float],
+        frame: str,
+        yaw: float,
+        deadline: float | None,
+        track: bool,
+    ) -> DriveResult:
+        goal = self._goal(point, frame, track)
+        fixed_yaw = float(pose_in_odom(self.tree, 0.0, 0.0, yaw, frame)[2])
+
+        def goal_yaw() -> float:
+            if not track:
+                return fixed_yaw
+            return float(pose_in_odom(self.tree, 0.0, 0.0, yaw, frame)[2])
+
+        o = self.observe()
+        dist = float(np.linalg.norm(goal() - np.array([o.x, o.y])))
+        t_end = self._deadline(deadline, dist, abs(wrap_angle(fixed_yaw - o.yaw)))
+        return self._run("go_to_pose", GoToPose(self.profile, self.period, goal, goal_yaw), t_end)
 
     def _reach(
         self,

@@ -124,7 +124,8 @@ class DriveLoop:
             if o.stamp >= deadline - 1e-9:
                 break
             metric = tick.pos_err + STALL_RADIUS * tick.yaw_err
-            if metric < best - p.stall_progress:
+            waiting = getattr(ctrl, "waiting", False)  # holding on purpose: not a stall
+            if waiting or metric < best - p.stall_progress:
                 best, best_t = metric, o.stamp
             elif o.stamp - best_t >= p.stall_time and not isinstance(ctrl, Track):
                 reason = "stalled"

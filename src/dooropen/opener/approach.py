@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pinocchio as pin
 
-from dooropen.backend.base import Side
+from dooropen.backend.base import Odometry, Side
 from dooropen.kinematics import TUCK_RIGHT, Configuration, RobotModel
 from dooropen.messages import PushPull
 from dooropen.opener.config import CheckError
@@ -141,8 +141,12 @@ def approach(ctx: OpenerContext, deadline: float) -> str:
     """Drive to the optimal pose: in front of the doorway's centre, the grip `reach` ahead.
 
     The base faces the door at a staging pose `staging` metres back, so that no turn sweeps
-    the arm near the door; the last stretch is straight (omnidirectional, no turning).
+    the arm near the door; the last stretch is straight (omnidirectional, no turning). With
+    `omni_approach` the base drives straight to the staging pose and turns on the way (never
+    nearer the wall than the staging pose, so the turn sweeps nothing the thesis' did not).
     """
+    if ctx.config.omni_approach:
+        return approach_via_staging(ctx, deadline)
     y = ctx.doorway_centre_y()
     # Look again where the door can be in view: at the staging pose (facing it) and at the
     # optimal pose (closest: least noise); a look that moves the goal drives once more.
@@ -158,7 +162,12 @@ def approach(ctx: OpenerContext, deadline: float) -> str:
         if back == 0.0:  # the last stretch nears the wall: the arm is at its ready pose first
             wait_for_arm(ctx, deadline)
         res = ctx.driver.go_to_pose(
-            x_goal, y, 0.0, frame="doors", deadline=deadline - ctx.backend.time
+            x_goal,
+            y,
+            0.0,
+            frame="doors",
+            deadline=deadline - ctx.backend.time,
+            omni=ctx.config.omni_approach,
         )
         if not res.reached:
             raise CheckError(
@@ -166,8 +175,77 @@ def approach(ctx: OpenerContext, deadline: float) -> str:
             )
         if look:
             ctx.observe(deadline)
+    return at_optimal_pose(ctx, deadline)
+
+
+def at_optimal_pose(ctx: OpenerContext, deadline: float) -> str:
+    """Standing at the optimal pose: the arm ready, the head on the handle, the world fresh."""
     wait_for_arm(ctx, deadline)
     ctx.t_optimal = ctx.backend.time
     ctx.look_at(ctx.T_base("handle_grip").translation)
     ctx.refresh_world()
     return "done"
+
+
+def arm_ready(ctx: OpenerContext) -> bool:
+    """Whether the arm's ready motion started by `prepare` (if any) has ended."""
+    names, _ = ctx.arm_goal
+    return not names or ctx.backend.trajectory_done(list(names))
+
+
+def approach_via_staging(ctx: OpenerContext, deadline: float) -> str:
+    """`approach` with fewer stops: straight through the staging pose to the optimal pose.
+
+    The base turns to face the door on the way and by the staging pose at the latest (never
+    nearer the wall than the staging pose: the turn sweeps nothing the thesis' turn did not),
+    passes it without stopping once the arm is ready, and keeps the head on the marker; it
+    looks once as it passes the staging pose and once standing at the optimal pose, where a
+    look that moved the goal by more than 3 cm drives once more.
+    """
+    y = ctx.doorway_centre_y()
+    cfg = ctx.config
+    grip = ctx.tree.lookup_transform("doors", "handle_grip").translation
+    x_goal = float(grip[0]) - cfg.reach  # handle_grip is fixed in doors: so is the goal
+    ticks = [0]
+
+    def head_on_marker(_o: Odometry) -> None:
+        if ctx.perception is not None and ticks[0] % 5 == 0:  # 10 Hz: the head servo's pace
+            ctx.look_at(ctx.T_base("ar_code").translation)
+        ticks[0] += 1
+
+    def glance() -> None:  # a look on the way (the head is already on the marker)
+        if ctx.perception is None:
+            return
+        ctx.publish_odometry()
+        ctx.looks += 1
+        if ctx.perception.look(ctx.tree).visible and ctx.desc is not None:
+            ctx.refresh_world()
+
+    res = ctx.driver.go_via(
+        (x_goal - cfg.staging, y),
+        (x_goal, y),
+        0.0,
+        frame="doors",
+        deadline=deadline - ctx.backend.time,
+        track=True,
+        gate=lambda: arm_ready(ctx),
+        on_via=glance,
+        on_tick=head_on_marker,
+    )
+    if not res.reached:
+        raise CheckError(
+            f"did not reach the optimal pose ({res.reason}, {res.position_error:.3f} m)"
+        )
+    ctx.observe(deadline)
+    T = ctx.T_base("doors")
+    here = T.actInv(np.zeros(3))  # the base's origin in doors
+    yaw = math.atan2(T.rotation[0, 1], T.rotation[0, 0])  # base heading in doors
+    if abs(here[0] - x_goal) >= 0.03 or abs(here[1] - y) >= 0.03 or abs(yaw) >= 0.03:
+        res = ctx.driver.go_to_pose(
+            x_goal, y, 0.0, frame="doors", deadline=deadline - ctx.backend.time, omni=True
+        )
+        if not res.reached:
+            raise CheckError(
+                f"did not reach the optimal pose ({res.reason}, {res.position_error:.3f} m)"
+            )
+    return at_optimal_pose(ctx, deadline)

@@ -89,6 +89,9 @@ class OpenerConfig:
         arm_while_driving: The working arm comes to its ready pose while the base drives to
             the staging pose, when the wall stays out of the arm's reach (False: one after
             the other, as the thesis).
+        omni_approach: Drive to the staging and optimal poses straight, turning on the way
+            (the base is holonomic; the turn ends at the staging pose at the latest), instead
+            of facing the goal, driving, then turning as the thesis.
         through_past: Driving through ends well once the base (in odometry, from the door
             frames) is at least this far past the doorway's far face [m], inside the corridor
             (the protocol needs 0.5 m; the rest covers perception and odometry error).
@@ -114,6 +117,7 @@ class OpenerConfig:
     through_corridor: float = 0.5
     drive_overlap: float = 0.5
     arm_while_driving: bool = True
+    omni_approach: bool = True
     gripper_effort: float = 60.0
     max_retries: int = 3
     deadlines: dict[State, float] = field(default_factory=lambda: dict(DEFAULT_DEADLINES))

@@ -4,10 +4,12 @@
     python benchmarks/video.py [--profile thesis] [--json] [--write-docs]
 
 Runs the episode of examples/open_door.py (default door, start (-1.8, 0.3, 0), 12 fps,
-400x300) without a video, with the video rendered in a worker process (the default) and with
-the video rendered inline (as before), alternating, and reports the wall times and their ratios.
+400x300) without a video, with the video rendered in a worker process (the default, no
+multisampling), the same with 4x multisampling, and with the video rendered inline (as before),
+alternating, and reports the wall times and their ratios.
 With --json the last line is one JSON object with wall_no_video_s, wall_video_s,
-wall_video_inline_s, video_ratio (target <= 1.5) and video_inline_ratio.
+wall_video_aa_s (the worker with 4x multisampling), wall_video_inline_s, video_ratio (target
+<= 1.5), video_aa_ratio and video_inline_ratio.
 """
 
 from __future__ import annotations
@@ -29,10 +31,13 @@ from dooropen import video as video_mod
 
 def run(mode: str, profile: str, tmp: Path) -> float:
     video = None if mode == "none" else tmp / f"{mode}.mp4"
-    inline = mode == "inline"
     old = video_mod.VideoRecorder.__init__.__defaults__
-    if inline:  # the recorder's `worker` default off: render in the episode's process
-        video_mod.VideoRecorder.__init__.__defaults__ = (*old[:-1], False)
+    assert old is not None
+    fps, size, camera, _worker, _antialias = old
+    if mode == "inline":  # `worker` off: render in the episode's process (as before)
+        video_mod.VideoRecorder.__init__.__defaults__ = (fps, size, camera, False, True)
+    elif mode == "worker_aa":  # in the worker, with the live renderer's 4x multisampling
+        video_mod.VideoRecorder.__init__.__defaults__ = (fps, size, camera, True, True)
     try:
         t0 = time.perf_counter()
         r = open_door(DoorSpec(), start=(-1.8, 0.3, 0.0), profile=profile, video=video)
@@ -40,7 +45,7 @@ def run(mode: str, profile: str, tmp: Path) -> float:
     finally:
         video_mod.VideoRecorder.__init__.__defaults__ = old
     assert r.status == "SUCCESS", r.reason
-    print(f"{mode:7s}: wall {wall:6.1f} s for {r.sim_time_s:.1f} s sim", flush=True)
+    print(f"{mode:9s}: wall {wall:6.1f} s for {r.sim_time_s:.1f} s sim", flush=True)
     return wall
 
 
@@ -52,7 +57,7 @@ def main() -> int:
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--write-docs", action="store_true")
     args = ap.parse_args()
-    modes = ["none", "worker"] + ([] if args.no_inline else ["inline"])
+    modes = ["none", "worker", "worker_aa"] + ([] if args.no_inline else ["inline"])
     walls: dict[str, list[float]] = {m: [] for m in modes}
     load0 = os.getloadavg()[0]
     with tempfile.TemporaryDirectory() as tmp:
@@ -65,6 +70,8 @@ def main() -> int:
         "wall_no_video_s": med["none"],
         "wall_video_s": med["worker"],
         "video_ratio": med["worker"] / med["none"],
+        "wall_video_aa_s": med["worker_aa"],
+        "video_aa_ratio": med["worker_aa"] / med["none"],
         "load_average_before": load0,
         "load_average_after": os.getloadavg()[0],
     }
@@ -93,7 +100,8 @@ before, {s["load_average_after"]:.1f} after (shared machine). The README's main 
 | episode | wall [s] | ratio to no video | target |
 |---|---|---|---|
 | without video | {s["wall_no_video_s"]:.1f} | 1 | |
-| with the video rendered in a worker process | {s["wall_video_s"]:.1f} | {s["video_ratio"]:.2f}× | ≤ 1.5× |
+| with the video rendered in a worker process (the default: no multisampling) | {s["wall_video_s"]:.1f} | {s["video_ratio"]:.2f}× | ≤ 1.5× |
+| the same with 4× multisampling (`antialias=True`, as the live renderer) | {s["wall_video_aa_s"]:.1f} | {s["video_aa_ratio"]:.2f}× | |
 {inline}""",
         )
     if args.json:

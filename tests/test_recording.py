@@ -116,6 +116,12 @@ def test_worker_renders_the_pictures_the_live_renderer_draws(tmp_path: Path) -> 
     live = sim.render("overview", 64, 48)
     render = sim.frame_renderer("overview", 64, 48)
     assert np.array_equal(render(sim.picture_state()), live)  # same state, same picture
+    # Without multisampling (the video's default): the same scene, only edges differ; the
+    # live model keeps its setting.
+    hard = sim.frame_renderer("overview", 64, 48, samples=0)(sim.picture_state())
+    assert sim.model.vis.quality.offsamples == 4
+    diff = np.abs(hard.astype(int) - live.astype(int)).max(axis=2)
+    assert 0 < (diff > 8).mean() < 0.1
     path = tmp_path / "w.gif"
     rec = VideoRecorder(sim, path, fps=25, size=(64, 48))
     sim.set_base_velocity(0.3, 0.0, 0.0)

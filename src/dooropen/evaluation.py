@@ -21,7 +21,6 @@ simulated perception (the detector) and the backend itself: any other read raise
 from __future__ import annotations
 
 import logging
-import math
 import sys
 from collections import deque
 from collections.abc import Iterator
@@ -140,6 +139,10 @@ class GuardedTruth(GroundTruth):
         self._guard.check("robot_contacts")
         return self.inner.robot_contacts()
 
+    def judge_sample(self) -> tuple[float, float, float, float, float, float, float, float]:
+        self._guard.check("judge_sample")
+        return self.inner.judge_sample()
+
     def frame_contact_peak(self) -> tuple[float, str]:
         self._guard.check("frame_contact_peak")
         return self.inner.frame_contact_peak()
@@ -251,27 +254,31 @@ class Evaluator:
         f, body = gt.frame_contact_peak()  # summed per robot body, this step
         if f > self.max_frame:
             self.max_frame, self.max_frame_body = f, body
-        d = gt.door()
-        self.max_door = max(self.max_door, d.hinge_angle)
-        self.max_handle = max(self.max_handle, d.handle_angle)
-        if self.t_bolt_cleared is None and self.t_door_moved is None and d.bolt <= BOLT_CLEAR_M:
-            self.t_bolt_cleared = t  # (a door unlatched from the start clears at once)
-        if self.t_door_moved is None and d.hinge_angle > DOOR_MOVED_RAD:
-            self.t_door_moved = t
-        v = gt.base_velocity()
-        self.max_speed = max(self.max_speed, math.hypot(v[0], v[1]))
-        self.max_yaw_rate = max(self.max_yaw_rate, abs(v[2]))
-        x, y, yaw = self.pose = gt.base_pose()
+        hinge, handle, bolt, x, y, yaw, speed, wz = gt.judge_sample()
+        if hinge > self.max_door:
+            self.max_door = hinge
+        if handle > self.max_handle:
+            self.max_handle = handle
+        if self.t_door_moved is None:
+            if self.t_bolt_cleared is None and bolt <= BOLT_CLEAR_M:
+                self.t_bolt_cleared = t  # (a door unlatched from the start clears at once)
+            if hinge > DOOR_MOVED_RAD:
+                self.t_door_moved = t
+        if speed > self.max_speed:
+            self.max_speed = speed
+        if abs(wz) > self.max_yaw_rate:
+            self.max_yaw_rate = abs(wz)
+        self.pose = (x, y, yaw)
         if self.t_past is None and x >= PAST_DOORWAY_M and abs(y) < self.door.width / 2:
             self.t_past = t
         if self.n % self.every == 0:
             tr = self.trace
             tr.t.append(t)
             tr.base.append((x, y, yaw))
-            tr.speed.append(math.hypot(v[0], v[1]))
-            tr.yaw_rate.append(v[2])
-            tr.door.append(d.hinge_angle)
-            tr.handle.append(d.handle_angle)
+            tr.speed.append(speed)
+            tr.yaw_rate.append(wz)
+            tr.door.append(hinge)
+            tr.handle.append(handle)
         self.n += 1
 
     @property

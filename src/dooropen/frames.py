@@ -46,6 +46,9 @@ __all__ = [
 logger = logging.getLogger(__name__)
 
 _ORTHONORMAL_ATOL = 1e-6
+_EYE3 = np.eye(3)
+#: np.allclose(R.T @ R, I, atol=_ORTHONORMAL_ATOL)'s element-wise tolerance (rtol 1e-5).
+_ORTHONORMAL_TOL = _ORTHONORMAL_ATOL + 1e-5 * _EYE3
 
 
 class TransformError(DoorOpenError, LookupError):
@@ -304,12 +307,18 @@ def _checked_se3(T: pin.SE3, what: str) -> pin.SE3:
     """Return a copy of ``T`` after checking it is a finite SE3 with an orthonormal rotation."""
     if not isinstance(T, pin.SE3):
         raise InvalidTransformError(f"transform {what} must be a pin.SE3, got {type(T).__name__}")
-    R, t = np.asarray(T.rotation), np.asarray(T.translation)
-    if not (np.all(np.isfinite(R)) and np.all(np.isfinite(t))):
+    R, t = T.rotation, T.translation
+    if not (math.isfinite(R.sum()) and math.isfinite(t.sum())):  # NaN or ±inf poison the sum
         raise InvalidTransformError(f"transform {what} is not finite:\n{T}")
-    if not np.allclose(R.T @ R, np.eye(3), atol=_ORTHONORMAL_ATOL) or np.linalg.det(R) < 0.0:
+    if (np.abs(R.T @ R - _EYE3) > _ORTHONORMAL_TOL).any() or _det3(R.tolist()) < 0.0:
         raise InvalidTransformError(f"rotation of {what} is not a proper orthonormal matrix:\n{R}")
     return pin.SE3(T)
+
+
+def _det3(r: list[list[float]]) -> float:
+    """The determinant of a 3x3 matrix given as rows (cheaper than numpy's for one)."""
+    (a, b, c), (d, e, f), (g, h, i) = r
+    return a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
 
 
 def _vector(v: npt.ArrayLike, n: int, name: str) -> npt.NDArray[np.float64]:

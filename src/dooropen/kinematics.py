@@ -165,6 +165,7 @@ class RobotModel:
         else:
             self.model = pin.buildModelFromUrdf(path)
         self.base = base
+        self.urdf_path = path  # with `base`: what the model was built from (caches key on it)
         self.world_frame = _ODOM if base == "planar" else "base_footprint"
         m = self.model
         names: list[str] = []

@@ -52,6 +52,8 @@ class VideoRecorder:
         size: (width, height) [px].
         camera: Camera name.
         worker: Render in a worker process when the backend can (False: inline).
+        antialias: Multisample the worker's frames as the live renderer does (about 3x the
+            CPU time per frame); False draws the same scene with hard edges.
     """
 
     def __init__(
@@ -62,6 +64,7 @@ class VideoRecorder:
         size: tuple[int, int] = (480, 360),
         camera: str = "overview",
         worker: bool = True,
+        antialias: bool = False,
     ) -> None:
         self.backend, self.path, self.fps, self.size, self.camera = backend, path, fps, size, camera
         self.period = 1.0 / fps
@@ -73,7 +76,7 @@ class VideoRecorder:
         self.error: str | None = None
         make = getattr(backend, "frame_renderer", None) if worker else None
         if make is not None:
-            self._start_worker(make(camera, *size))
+            self._start_worker(make(camera, *size, samples=None if antialias else 0))
 
     def _start_worker(self, renderer: Any) -> None:
         env = dict(os.environ)

@@ -276,6 +276,15 @@ class GroundTruth(abc.ABC):
     def T_world_frame(self, body: str) -> pin.SE3:
         """True pose of a named body of the world (e.g. `door_handle`, `l_gripper_tool_frame`)."""
 
+    def judge_sample(self) -> tuple[float, float, float, float, float, float, float, float]:
+        """What the judge reads every physics step, at once: the door's hinge [rad], handle
+        [rad] and bolt [m], the base's x [m], y [m], yaw [rad], planar speed [m/s] and yaw
+        rate [rad/s]. Backends may answer faster; the result must equal this one."""
+        d = self.door()
+        x, y, yaw = self.base_pose()
+        vx, vy, wz = self.base_velocity()
+        return d.hinge_angle, d.handle_angle, d.bolt, x, y, yaw, math.hypot(vx, vy), wz
+
     def frame_contact_peak(self) -> tuple[float, str]:
         """The largest per-robot-body sum of robot↔wall/frame normal forces now [N], and that body.
 

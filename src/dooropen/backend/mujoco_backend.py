@@ -243,9 +243,12 @@ class MuJoCoBackend(Backend):
         """The state a picture needs (time and positions), for `frame_renderer` [s, qpos]."""
         return picture_state(self.data)
 
-    def frame_renderer(self, camera: str, width: int, height: int) -> FrameRenderer:
-        """A picklable renderer of `picture_state` arrays (for a worker process)."""
-        return FrameRenderer(self.model, camera, width, height)
+    def frame_renderer(
+        self, camera: str, width: int, height: int, samples: int | None = None
+    ) -> FrameRenderer:
+        """A picklable renderer of `picture_state` arrays (for a worker process); `samples`:
+        multisamples per pixel (None: the model's 4; see `FrameRenderer`)."""
+        return FrameRenderer(self.model, camera, width, height, samples)
 
     def visual_geoms(self) -> list[GeomShape]:
         """The scene's visible geoms in their bodies' frames (for recordings)."""

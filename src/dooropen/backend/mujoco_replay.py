@@ -8,6 +8,7 @@ renderer would have drawn (positions fix every body; `mj_forward` places them an
 
 from __future__ import annotations
 
+import copy
 import os
 from dataclasses import dataclass
 from typing import Any
@@ -17,7 +18,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 import mujoco
 import numpy as np
 
-from dooropen.exceptions import BackendError, UnknownNameError
+from dooropen.exceptions import BackendError, InvalidSpecError, UnknownNameError
 
 __all__ = ["FrameRenderer", "GeomShape", "body_poses", "picture_state", "visual_geoms"]
 
@@ -35,21 +36,34 @@ class FrameRenderer:
         camera: Camera name.
         width: Image width [px].
         height: Image height [px].
+        samples: Multisamples per pixel (anti-aliasing); None: the model's (4). On the CPU
+            (Mesa's llvmpipe) 0 draws a frame about 3x faster; only edges differ (about 2 %
+            of a 400x300 frame's pixels by more than 8 of 255).
 
     Raises:
         UnknownNameError: No such camera (the message lists them).
     """
 
-    def __init__(self, model: mujoco.MjModel, camera: str, width: int, height: int) -> None:
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        camera: str,
+        width: int,
+        height: int,
+        samples: int | None = None,
+    ) -> None:
         cams = tuple(model.camera(i).name for i in range(model.ncam))
         if camera not in cams:
             raise UnknownNameError("camera", camera, cams)
+        if samples is not None and not (isinstance(samples, int) and 0 <= samples <= 16):
+            raise InvalidSpecError([f"samples must be None or an integer 0..16, got {samples!r}"])
         self.model, self.camera, self.width, self.height = model, camera, width, height
+        self.samples = samples
         self._data: Any = None
         self._renderer: Any = None
 
     def __getstate__(self) -> dict[str, Any]:
-        return {k: getattr(self, k) for k in ("model", "camera", "width", "height")}
+        return {k: getattr(self, k) for k in ("model", "camera", "width", "height", "samples")}
 
     def __setstate__(self, state: dict[str, Any]) -> None:
         self.__dict__.update(state)
@@ -62,9 +76,13 @@ class FrameRenderer:
             BackendError: No GL context in this process (the message says how to get one).
         """
         if self._renderer is None:
-            self._data = mujoco.MjData(self.model)
+            model = self.model
+            if self.samples is not None and model.vis.quality.offsamples != self.samples:
+                model = self.model = copy.deepcopy(model)  # never the live model's setting
+                model.vis.quality.offsamples = self.samples
+            self._data = mujoco.MjData(model)
             try:
-                self._renderer = mujoco.Renderer(self.model, self.height, self.width)
+                self._renderer = mujoco.Renderer(model, self.height, self.width)
             except Exception as exc:  # no GL context: say how to get one
                 raise BackendError(
                     f"offscreen rendering failed ({exc}); install the EGL libraries "

@@ -12,7 +12,7 @@ import numpy as np
 import pinocchio as pin
 
 from dooropen.backend.base import Contact, DoorTruth, GroundTruth
-from dooropen.backend.scene import JUDGE_SENSOR_PREFIX
+from dooropen.backend.scene import HANDLE_SENSOR, JUDGE_SENSOR_PREFIX
 from dooropen.door import DoorGeometry
 from dooropen.exceptions import UnknownNameError
 
@@ -79,6 +79,8 @@ class MuJoCoTruth(GroundTruth):
         ]
         # (added one after the other: contiguous; a wider span would only sum more often)
         self._touch = slice(min(gate), max(gate) + 1) if gate else None
+        hs = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR, HANDLE_SENSOR)
+        self._handle_gate = int(model.sensor_adr[hs]) if hs >= 0 else None
         self._handle_jnt = int(model.joint("door_handle").id)
         self._handle_body = int(model.body("door_handle").id)
         self._palm = {s: int(model.body(f"{s[0]}_gripper_palm_link").id) for s in "lr"}
@@ -121,6 +123,13 @@ class MuJoCoTruth(GroundTruth):
         c, s = math.cos(yaw), math.sin(yaw)
         return c * vxw + s * vyw, -s * vxw + c * vyw, wz
 
+    def judge_sample(self) -> tuple[float, float, float, float, float, float, float, float]:
+        d = self._d
+        hinge, handle, bolt = d.qpos[self._door_idx].tolist()
+        x, y, yaw = d.qpos[self._base_idx].tolist()
+        vx, vy, wz = d.qvel[self._base_vidx].tolist()  # world frame: the same planar speed
+        return hinge, handle, bolt, x, y, wrap_angle(yaw), math.hypot(vx, vy), wz
+
     def frame_contact_peak(self) -> tuple[float, str]:
         # MuJoCo counted the robot's contacts with each wall/frame geom in this step's
         # mj_step: with none, no sum can be non-zero; with some, sum them as the base does.
@@ -157,22 +166,31 @@ class MuJoCoTruth(GroundTruth):
     def handle_torque(self) -> float:
         """Torque the robot's contacts apply to the lever about its axis [N·m] (magnitude)."""
         m, d = self._m, self._d
-        axis = d.xaxis[self._handle_jnt]
-        anchor = d.xanchor[self._handle_jnt]
+        # MuJoCo counted the robot's contacts with the lever in this step: none, no torque.
+        if self._handle_gate is not None and d.sensordata[self._handle_gate] == 0.0:
+            return 0.0
+        if d.ncon == 0:
+            return 0.0
+        g = d.contact.geom  # (ncon, 2)
+        body = m.geom_bodyid[g]
+        on1 = (body[:, 0] == self._handle_body) & self._robot_geom[g[:, 1]]
+        on2 = (body[:, 1] == self._handle_body) & self._robot_geom[g[:, 0]]
+        idx = np.flatnonzero(on1 | on2)
+        if len(idx) == 0:
+            return 0.0
         f6 = np.zeros(6)
-        tau = 0.0
-        for i in range(d.ncon):
-            c = d.contact[i]
-            g1, g2 = int(c.geom1), int(c.geom2)
-            on1 = m.geom_bodyid[g1] == self._handle_body and self._robot_geom[g2]
-            on2 = m.geom_bodyid[g2] == self._handle_body and self._robot_geom[g1]
-            if not (on1 or on2):
-                continue
+        forces = np.empty((len(idx), 3))
+        for k, i in enumerate(idx.tolist()):
             mujoco.mj_contactForce(m, d, i, f6)
-            f_world = c.frame.reshape(3, 3).T @ f6[:3]  # the force of geom1 on geom2
-            f_lever = -f_world if on1 else f_world
-            tau += float(np.cross(c.pos - anchor, f_lever) @ axis)
-        return abs(tau)
+            forces[k] = f6[:3]
+        frames = d.contact.frame[idx].reshape(-1, 3, 3)
+        f_world = np.einsum("nji,nj->ni", frames, forces)  # the force of geom1 on geom2
+        f_lever = np.where(on1[idx, None], -f_world, f_world)
+        r = d.contact.pos[idx] - d.xanchor[self._handle_jnt]
+        axis = d.xaxis[self._handle_jnt]
+        # Σ (r × f) · axis = Σ f · (axis × r)
+        ax_r = axis[[1, 2, 0]] * r[:, [2, 0, 1]] - axis[[2, 0, 1]] * r[:, [1, 2, 0]]
+        return abs(float(np.einsum("ni,ni->", f_lever, ax_r)))
 
     def hand_load(self, side: str) -> float:
         """Magnitude of the wrist sensor's force less the hand's own weight [N]."""

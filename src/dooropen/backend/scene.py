@@ -30,6 +30,7 @@ import mujoco  # isort: skip  (only this layer imports mujoco)
 
 __all__ = [
     "ENV_PREFIXES",
+    "HANDLE_SENSOR",
     "JUDGE_SENSOR_PREFIX",
     "add_door",
     "add_judge_sensors",
@@ -43,6 +44,8 @@ ENV_PREFIXES = {"wall": "wall_", "frame": "frame_", "leaf": "door_leaf", "handle
 WALL_HEIGHT = 2.6
 #: Name prefix of the contact sensors that tell the judge when the robot touches the wall/frame.
 JUDGE_SENSOR_PREFIX = "judge_touch_"
+#: The contact counter of the robot against the door's lever.
+HANDLE_SENSOR = "judge_handle_contacts"
 
 
 def _box(body: mujoco.MjsBody, name: str, lo, hi, rgba, contype=1, conaffinity=0, **kw):
@@ -259,6 +262,20 @@ def add_judge_sensors(spec: mujoco.MjSpec, robot_root: str = "base_footprint") -
             )
 
 
+def add_handle_sensor(spec: mujoco.MjSpec, robot_root: str = "base_footprint") -> None:
+    """A `<contact data="found">` sensor of the robot's subtree against the lever's body
+    (`HANDLE_SENSOR`): the handle torque is summed (in Python) only when it counts a contact."""
+    spec.add_sensor(
+        name=HANDLE_SENSOR,
+        type=mujoco.mjtSensor.mjSENS_CONTACT,
+        objtype=mujoco.mjtObj.mjOBJ_XBODY,
+        objname=robot_root,
+        reftype=mujoco.mjtObj.mjOBJ_BODY,
+        refname="door_handle",
+        intprm=[1, 0, 1],  # data="found", reduce="none", num="1"
+    )
+
+
 def build_door_spec(door: DoorSpec) -> mujoco.MjSpec:
     """A model of the door and its wall alone (no robot)."""
     spec = mujoco.MjSpec()
@@ -276,6 +293,7 @@ def build_scene_spec(door: DoorSpec) -> mujoco.MjSpec:
     spec.modelname = f"pr2_door_{door.hinge}_{door.opening}_{door.latch}"
     add_door(spec, door)
     add_judge_sensors(spec)
+    add_handle_sensor(spec)
     world = spec.worldbody
     for name, eye, target in (
         ("overview", [-2.3, 1.9, 2.2], [0.1, -0.1, 0.8]),

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import itertools
 import math
-import weakref
 from collections.abc import Sequence
 from typing import Any, Protocol
 
@@ -27,9 +26,7 @@ from dooropen.kinematics import BASE_JOINTS, RobotModel
 
 __all__ = ["CheckedWorld", "GroupChecker"]
 
-_LEVER_CACHE: weakref.WeakKeyDictionary[RobotModel, dict[Any, np.ndarray]] = (
-    weakref.WeakKeyDictionary()
-)
+_LEVER_CACHE: dict[tuple[str, str, int], dict[Any, np.ndarray]] = {}
 _LEVER_SAFETY = 1.05  # margin on the sampled lever arms
 
 
@@ -132,7 +129,8 @@ class GroupChecker:
         compiled = self.world.compiled
         box_geoms = compiled.robot_geometries()[: compiled.n_boxes]
         key = (self.group, tuple(g.name for g in box_geoms))
-        cache = _LEVER_CACHE.setdefault(robot, {})
+        # Models built alike share their lever arms (a sweep builds one per episode).
+        cache = _LEVER_CACHE.setdefault((robot.urdf_path, robot.base, robot.model.nq), {})
         if key in cache:
             self._lever_arms = cache[key]
             return cache[key]

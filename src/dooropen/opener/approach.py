@@ -209,7 +209,7 @@ def approach_via_staging(ctx: OpenerContext, deadline: float) -> str:
     ticks = [0]
 
     def head_on_marker(_o: Odometry) -> None:
-        if ctx.perception is not None and ticks[0] % 5 == 0:  # 10 Hz: the head servo's pace
+        if ctx.perception is not None and ticks[0] % 10 == 0:  # 5 Hz is enough for the head
             ctx.look_at(ctx.T_base("ar_code").translation)
         ticks[0] += 1
 

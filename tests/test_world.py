@@ -203,13 +203,22 @@ def test_unlatched_door_swings_freely(opening: str) -> None:
     assert _push_leaf(b, 50.0, 1.5) > 0.5
 
 
-def test_latch_reengages_when_the_door_closes() -> None:
-    door = DoorSpec()
+@pytest.mark.parametrize(
+    ("hinge", "opening"), list(itertools.product(("left", "right"), ("push", "pull")))
+)
+def test_latch_reengages_when_the_door_closes(hinge: str, opening: str) -> None:
+    """A spring latch: a gentle close (3 N at the latch edge) cams the bolt in on its bevel,
+    it snaps out into the strike, and the door holds again."""
+    door = DoorSpec(hinge=hinge, opening=opening)  # type: ignore[arg-type]
     b = MuJoCoBackend(door, start=(-2.0, 0.0, 0.0))
     b.data.qpos[b.model.joint("door_hinge").qposadr[0]] = 0.3
     mujoco.mj_forward(b.model, b.data)
-    assert _push_leaf(b, -25.0, 4.0) < 0.31  # swing it shut: the bevel pushes the bolt in
-    assert b.ground_truth.door().latch_engaged
+    bolts = []
+    b.add_step_hook(after=lambda be: bolts.append(be.ground_truth.door().bolt))
+    assert _push_leaf(b, -3.0, 3.0) < 0.31  # swing it shut: the bevel pushes the bolt in
+    truth = b.ground_truth.door()
+    assert truth.hinge_angle < 0.005 and truth.latch_engaged
+    assert min(bolts) < -(door.geometry.BOLT_THROW - door.geometry.GAP)  # it was cammed in
     assert _push_leaf(b, 50.0, 1.0) * door.geometry.leaf_width < 0.01
 
 

@@ -87,10 +87,15 @@ def _wall(world: mujoco.MjsBody, door: DoorSpec) -> None:
 
 
 def _bolt_vertices(g: DoorGeometry) -> np.ndarray:
-    """A convex bolt: flat on the opening side (it holds), bevelled on the closing side."""
-    hx, hz, inner, bevel = 0.006, 0.012, 0.02, 0.008
+    """A convex bolt: flat on the opening side (it holds), bevelled on the closing side.
+
+    The bevel starts inside the gap between leaf and jamb, so a closing door meets the strike
+    lip with the slope only: the lip cams the sprung bolt in and it snaps out into the pocket.
+    """
+    hx, hz, inner = 0.006, 0.012, 0.02
     t = g.BOLT_THROW
-    profile = [(-inner, -hx), (-inner, hx), (t, hx), (t - bevel, -hx)]  # (s, x_open)
+    nose = g.GAP - 0.001  # the closing side's flat face ends before the jamb's face
+    profile = [(-inner, -hx), (-inner, hx), (t, hx), (nose, -hx)]  # (s, x_open)
     verts = [(g.sx * xo, g.sy * s, z) for s, xo in profile for z in (-hz, hz)]
     return np.array(verts, float)
 

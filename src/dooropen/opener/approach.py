@@ -54,8 +54,17 @@ def working_side(ctx: OpenerContext) -> Side:
     return "left" if ctx.hinge_right() else "right"
 
 
-def prepare(ctx: OpenerContext, deadline: float) -> str:
-    """Open the working gripper, look at the handle, tuck the other arm, working arm ready."""
+#: A ready-pose seed of the left arm with the elbow in and down, below the shoulder: the arm
+#: stays inside the doorway's width when the base drives in with the hand on the handle.
+ELBOW_IN_SEED = np.array([0.0, -0.1, -0.7, -1.57, 1.0, -0.95, 0.75])
+
+
+def prepare(ctx: OpenerContext, deadline: float, elbow_in: bool = False) -> str:
+    """Open the working gripper, look at the handle, tuck the other arm, working arm ready.
+
+    With `elbow_in` the working arm's elbow is in and down (`ELBOW_IN_SEED`) and the other arm
+    is folded in front of its own shoulder (the right arm's SRDF tuck puts its fingers at the
+    left shoulder, where an elbow-in left arm turns)."""
     ctx.side = working_side(ctx)
     other: Side = "right" if ctx.side == "left" else "left"
     ctx.backend.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
@@ -63,14 +72,18 @@ def prepare(ctx: OpenerContext, deadline: float) -> str:
     ctx.refresh_world()
     # The other arm tucked (a joint goal), then the working arm to its ready pose.
     q = ctx.q_full()
-    goal = idle_tuck(ctx.robot, other, folded=ctx.description.push_pull is PushPull.PULL)
+    folded = elbow_in or ctx.description.push_pull is PushPull.PULL
+    goal = idle_tuck(ctx.robot, other, folded=folded)
     path = ArmPlanner(ctx.robot, ctx.world, f"{other}_arm").plan_to_joints(q, goal)
     ctx.check_motion(ctx.run_path(path, deadline), "tucking the other arm")
     s = 1.0 if ctx.side == "left" else -1.0
     x = np.array([1.0, 0.0, 0.0])
     y = np.array([0.0, 0.0, 1.0])
     T_ready = pin.SE3(np.column_stack([x, y, np.cross(x, y)]), np.array([0.45, 0.3 * s, 1.0]))
-    seed = np.array([0.4, 0.1, 0.0, -1.6, 0.0, -0.6, 1.57]) * (1.0 if s > 0 else MIRROR)
+    seed = ELBOW_IN_SEED if elbow_in else np.array([0.4, 0.1, 0.0, -1.6, 0.0, -0.6, 1.57])
+    seed = seed * (1.0 if s > 0 else MIRROR)
+    if elbow_in and s < 0:  # the same tool pose seen mirrored is rolled half a turn
+        seed[6] += math.pi
     path = ctx.plan_pose(T_ready, seed)
     cfg = ctx.config
     for attempt in range(READY_PLANS if cfg.arm_while_driving else 0):

@@ -34,6 +34,7 @@ class State(enum.Enum):
     HOOKING_EDGE = "hooking_edge"
     SWINGING_DOOR = "swinging_door"
     LETTING_GO = "letting_go"
+    DRIVING_HOLDING = "driving_holding"
     RELEASING = "releasing"
     ARM_FORWARD = "arm_forward"
     DRIVING_THROUGH = "driving_through"
@@ -58,6 +59,7 @@ DEFAULT_DEADLINES: dict[State, float] = {
     S.HOOKING_EDGE: 12.0,
     S.SWINGING_DOOR: 30.0,
     S.LETTING_GO: 10.0,
+    S.DRIVING_HOLDING: 20.0,
     S.RELEASING: 8.0,
     S.ARM_FORWARD: 10.0,
     S.DRIVING_THROUGH: 40.0,
@@ -83,6 +85,9 @@ class OpenerConfig:
             front and the base push it the rest of the way.
         min_push_fraction: Shortest feasible share of that push accepted (the door only has
             to be clear of the latch).
+        hold_handle: Push doors with a handle keep the hand on it while the base drives
+            forward (`push_hold`) instead of releasing it before driving (`push_lever`).
+        hold_angle: Door angle the hand pushes it open to while the base drives [rad].
         drive_past: How far past the `doors` frame the base drives [m].
         drive_overlap: Share of the arm's move to the front during which the base already
             drives through (0: one after the other, as the thesis).
@@ -112,6 +117,8 @@ class OpenerConfig:
     pregrasp_distance: float = 0.2
     push_angle: float = 0.12
     min_push_fraction: float = 0.5
+    hold_handle: bool = False
+    hold_angle: float = 0.5
     drive_past: float = 0.62
     through_past: float = 0.5
     through_corridor: float = 0.5
@@ -130,6 +137,7 @@ class OpenerConfig:
             "reach",
             "pregrasp_distance",
             "push_angle",
+            "hold_angle",
             "drive_past",
             "through_past",
             "gripper_effort",

@@ -123,7 +123,7 @@ class DoorOpener:
         if not problems:
             self._unsupported = unsupported(description)
             if not self._unsupported:
-                strategy = select_strategy(description)
+                strategy = select_strategy(description, self.config)
         self._build(strategy)
         self.ctx.desc = description
         self.trigger("receive")

@@ -8,9 +8,11 @@ moves.
 from __future__ import annotations
 
 from dooropen.messages import DoorDescription, LatchState, PushPull
+from dooropen.opener.config import OpenerConfig
 from dooropen.opener.pull_ajar import PULL_AJAR
 from dooropen.opener.pull_lever import PULL_LEVER
 from dooropen.opener.push_ajar import PUSH_AJAR
+from dooropen.opener.push_hold import PUSH_HOLD
 from dooropen.opener.push_lever import PUSH_LEVER
 from dooropen.opener.strategy import Strategy
 
@@ -18,7 +20,7 @@ __all__ = ["DEFAULT_STRATEGY", "STRATEGIES", "select_strategy", "unsupported"]
 
 #: Every strategy, by name (each has its diagram in docs/state-machine.md).
 STRATEGIES: dict[str, Strategy] = {
-    s.name: s for s in (PUSH_LEVER, PUSH_AJAR, PULL_LEVER, PULL_AJAR)
+    s.name: s for s in (PUSH_LEVER, PUSH_AJAR, PULL_LEVER, PULL_AJAR, PUSH_HOLD)
 }
 DEFAULT_STRATEGY = PUSH_LEVER
 
@@ -31,10 +33,12 @@ def unsupported(d: DoorDescription) -> list[str]:
     return out
 
 
-def select_strategy(d: DoorDescription) -> Strategy:
-    """The strategy for a (valid, supported) door."""
+def select_strategy(d: DoorDescription, config: OpenerConfig | None = None) -> Strategy:
+    """The strategy for a (valid, supported) door (`config.hold_handle` picks `push_hold`)."""
     if d.push_pull is PushPull.PULL:
         return PULL_AJAR if d.latch_state is LatchState.UNLATCHED else PULL_LEVER
     if d.latch_state is LatchState.UNLATCHED:
         return PUSH_AJAR
+    if config is not None and config.hold_handle:
+        return PUSH_HOLD
     return PUSH_LEVER

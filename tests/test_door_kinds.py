@@ -58,3 +58,18 @@ def test_door_snapshots_are_reproduced() -> None:
 
     script = Path(__file__).resolve().parents[1] / "scripts" / "build_door_mjcf.py"
     assert subprocess.run([sys.executable, str(script), "--check"], check=False).returncode == 0
+
+
+def test_push_door_with_the_hand_kept_on_the_handle(capsys) -> None:
+    argv = ["open", "--push", "hold", "--profile", "fast", "--json", "--start=-1.3,0.0,0.0"]
+    status = main(argv)
+    out = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert status == 0 and out["status"] == "SUCCESS", out["reason"]
+    assert out["strategy"] == "push_hold"
+    assert out["latch_released"] and out["max_frame_contact_N"] <= 50.0
+    assert out["base_past_doorway_m"] >= 0.5 and out["inside_corridor"]
+    names = [s["name"] for s in out["states"]]
+    assert "driving_holding" in names and "pushing_door" not in names
+    # The base drove while the hand held the handle (the door open further than the thesis'
+    # short push before letting go).
+    assert out["hand_on_handle_s"] > 0.5

@@ -132,6 +132,13 @@ def _parser() -> argparse.ArgumentParser:
         "--closer", type=float, default=d.closing_spring, metavar="K", help="door closer [N·m/rad]"
     )
     o.add_argument(
+        "--push",
+        choices=("hold", "release"),
+        default=None,
+        help="push doors with a handle: keep the hand on it while the base drives (hold) or let "
+        "go first (release); default: the profile's",
+    )
+    o.add_argument(
         "--start",
         type=_triple,
         default=(-1.8, 0.3, 0.0),
@@ -236,6 +243,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             viewer=args.viewer,
             on_state=on_state,
             on_progress=on_progress,
+            hold_handle=None if args.push is None else args.push == "hold",
         )
     except InvalidSpecError as exc:
         parser.error("; ".join(exc.problems))

@@ -10,6 +10,7 @@ said SUCCESS *and* the judge confirms it.
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import math
 import time
@@ -62,6 +63,7 @@ def open_door(
     config: OpenerConfig | None = None,
     safety: SafetyLimits | bool = True,
     inject: Injection | None = None,
+    hold_handle: bool | None = None,
 ) -> EpisodeResult:
     """Open a simulated door with the PR2 and drive through it.
 
@@ -90,12 +92,17 @@ def open_door(
         safety: The robot-side safety monitor's limits (True: the defaults; False: off).
         inject: Faults to inject (`dooropen.faults`): into the world, the perception and
             the robot side; the machine cannot tell.
+        hold_handle: Push doors with a handle: keep the hand on it while the base drives
+            forward (`push_hold`, True) or let go before driving (`push_lever`, False); None:
+            the configuration's `hold_handle`.
 
     Returns:
         The strict, ground-truth result.
     """
     door = door_spec if door_spec is not None else DoorSpec()
     cfg = config or OpenerConfig.for_profile(profile)
+    if hold_handle is not None:
+        cfg = dataclasses.replace(cfg, hold_handle=bool(hold_handle))
     if len(start) != 3 or not all(isinstance(v, (int, float)) and math.isfinite(v) for v in start):
         raise InvalidSpecError([f"start must be three finite numbers x, y, yaw, got {start!r}"])
     if start[0] >= -0.45:

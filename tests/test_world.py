@@ -188,6 +188,30 @@ def test_latch_holds_until_the_handle_is_turned(hinge: str, opening: str) -> Non
     assert not b.ground_truth.door().latch_engaged
 
 
+@pytest.mark.parametrize(
+    ("hinge", "opening"), list(itertools.product(("left", "right"), ("push", "pull")))
+)
+def test_the_bolt_holds_a_forced_door_like_a_real_latch(hinge: str, opening: str) -> None:
+    # Steel on steel: 100 N and 1 kN at the latch edge with the handle untouched give under
+    # 3 mm there (1.5 mm of it the strike's play), and the bolt stays out.
+    door = DoorSpec(hinge=hinge, opening=opening)  # type: ignore[arg-type]
+    b = MuJoCoBackend(door, start=(-2.0, 0.0, 0.0))
+    for force in (100.0, 1000.0):
+        assert _push_leaf(b, force, 1.0) * door.geometry.leaf_width < 0.003
+        assert b.ground_truth.door().bolt > -0.001
+
+
+@pytest.mark.parametrize("hinge", ["left", "right"])
+def test_the_base_cannot_drive_a_latched_door_open(hinge: str) -> None:
+    b = MuJoCoBackend(DoorSpec(hinge=hinge), start=(-0.9, 0.0, 0.0))  # type: ignore[arg-type]
+    worst = 0.0
+    for _ in range(150):  # 3 s at 0.2 m/s into the leaf: the base stalls against it
+        b.set_base_velocity(0.2, 0.0, 0.0)
+        b.step(10)
+        worst = max(worst, b.ground_truth.door().hinge_angle)
+    assert worst < 0.005 and b.ground_truth.door().latch_engaged
+
+
 def test_locked_door_never_opens() -> None:
     door = DoorSpec(latch="locked")
     b = MuJoCoBackend(door, start=(-2.0, 0.0, 0.0))

@@ -13,7 +13,7 @@
     <geom name="frame_jamb_left" size="0.055 0.03 1.03" pos="0 0.48 1.03" type="box" conaffinity="0" rgba="0.45 0.42 0.4 1"/>
     <geom name="frame_jamb_right" size="0.055 0.03 1.03" pos="0 -0.48 1.03" type="box" conaffinity="0" rgba="0.45 0.42 0.4 1"/>
     <geom name="frame_header" size="0.055 0.45 0.03" pos="0 0 2.03" type="box" conaffinity="0" rgba="0.45 0.42 0.4 1"/>
-    <geom name="frame_strike" size="0.005 0.01 0.02" pos="0.0425 -0.46 0.94" type="box" conaffinity="4" condim="1" rgba="0.7 0.7 0.72 1"/>
+    <geom name="frame_strike" size="0.005 0.01 0.02" pos="0.0425 -0.46 0.94" type="box" conaffinity="4" condim="1" solref="0.004" solimp="0.99 0.999" rgba="0.7 0.7 0.72 1"/>
     <light pos="-2 0 3" dir="0.447214 0 -0.894427"/>
     <body name="door_leaf" pos="0.05 0.45 0">
       <joint name="door_hinge" solreflimit="0.004" range="0 1.9" armature="0.05" damping="2" frictionloss="0.5"/>
@@ -27,7 +27,7 @@
       </body>
       <body name="door_bolt" pos="-0.02 -0.897 0.94">
         <joint name="door_bolt" type="slide" stiffness="300" range="-0.022 0" springref="0.005" armature="0.01" damping="2" axis="0 -1 0"/>
-        <geom name="door_bolt" quat="1 0 0 0" type="mesh" contype="4" conaffinity="0" condim="1" rgba="0.75 0.75 0.78 1" mass="0.05" mesh="door_bolt_mesh"/>
+        <geom name="door_bolt" quat="1 0 0 0" type="mesh" contype="4" conaffinity="0" condim="1" solref="0.004" solimp="0.99 0.999" rgba="0.75 0.75 0.78 1" mass="0.05" mesh="door_bolt_mesh"/>
       </body>
     </body>
   </worldbody>

@@ -11,11 +11,14 @@ said SUCCESS *and* the judge confirms it.
 from __future__ import annotations
 
 import dataclasses
+import functools
+import gc
 import logging
 import math
 import time
 from collections.abc import Callable
 from pathlib import Path
+from typing import ParamSpec, TypeVar
 
 from dooropen.backend import Backend, MuJoCoBackend, OdometryNoise
 from dooropen.detector import DetectorNoise, DoorDetector
@@ -41,6 +44,31 @@ __all__ = ["MAX_FRAME_CONTACT_N", "PAST_DOORWAY_M", "EpisodeResult", "Trace", "o
 log = logging.getLogger(__name__)
 
 
+_R = TypeVar("_R")
+_P = ParamSpec("_P")
+
+
+def _collected(fn: Callable[_P, _R]) -> Callable[_P, _R]:
+    """Run the cyclic garbage collector after each call of `fn`.
+
+    An episode's objects hold each other in reference cycles (the `transitions` machine and
+    its model, the planner and its OMPL callbacks), so only the cyclic collector frees them,
+    and with them the ~25 MB of native MuJoCo and OMPL memory an episode holds, which the
+    collector does not count: its full pass ran only every ten or so episodes, and a long
+    process grew by hundreds of MB (issue 11's soak). One full pass costs a few ms.
+    """
+
+    @functools.wraps(fn)
+    def run(*args: _P.args, **kwargs: _P.kwargs) -> _R:
+        try:
+            return fn(*args, **kwargs)
+        finally:
+            gc.collect()
+
+    return run
+
+
+@_collected
 def open_door(
     door_spec: DoorSpec | None = None,
     *,

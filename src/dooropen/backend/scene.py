@@ -86,6 +86,14 @@ def _wall(world: mujoco.MjsBody, door: DoorSpec) -> None:
     _box(world, "frame_header", [-t - 0.005, -hw, h], [t + 0.005, hw, h + f], frame)
 
 
+#: The bolt against the strike is steel on steel: the stiffest contact MuJoCo integrates stably
+#: at the 2 ms step (time constant 2 steps, impedance 0.99-0.999 over 1 mm). With the default
+#: soft contact (0.02 s, 0.9-0.95) and the light leaf behind it, the bolt sank 27 mm into the
+#: lip at ~370 N and slipped past it: the base drove a latched door open with ~100 N. Now
+#: the bolt holds several kN with under 1 mm of give; only the handle's turn retracts it.
+_LATCH_CONTACT = {"solref": [0.004, 1.0], "solimp": [0.99, 0.999, 0.001, 0.5, 2.0]}
+
+
 def _bolt_vertices(g: DoorGeometry) -> np.ndarray:
     """A convex bolt: flat on the opening side (it holds), bevelled on the closing side.
 
@@ -131,6 +139,7 @@ def _latch(
         condim=1,
         mass=0.05,
         rgba=[0.75, 0.75, 0.78, 1],
+        **_LATCH_CONTACT,
     )
     # Strike lip in the latch-side jamb, on the opening side of the extended bolt.
     hx, c, lip_t = 0.006, g.BOLT_CLEARANCE, 0.01
@@ -141,7 +150,17 @@ def _latch(
     z = g.bolt_pos[2]
     lo = np.array([x_a, y_a, z - 0.02]) + g.hinge_pos
     hi = np.array([x_b, y_b, z + 0.02]) + g.hinge_pos
-    _box(world, "frame_strike", lo, hi, [0.7, 0.7, 0.72, 1], contype=1, conaffinity=4, condim=1)
+    _box(
+        world,
+        "frame_strike",
+        lo,
+        hi,
+        [0.7, 0.7, 0.72, 1],
+        contype=1,
+        conaffinity=4,
+        condim=1,
+        **_LATCH_CONTACT,
+    )
     # One-sided coupling: bolt + k * (handle - play) <= 0, so turning the handle pulls the bolt back
     # while the bevel can still push the bolt in on its own when the door closes.
     tendon = spec.add_tendon(

@@ -28,6 +28,7 @@ soak_rss_growth_mb (and more). --write-docs writes docs/reliability.md.
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 import math
 import os
@@ -36,6 +37,7 @@ import statistics
 import subprocess
 import sys
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -132,13 +134,57 @@ def _episode(**kw: Any) -> tuple[str, Any]:
         signal.alarm(0)
 
 
-def random_door(rng: np.random.Generator) -> DoorSpec:
-    return DoorSpec(
-        width=float(rng.uniform(0.75, 1.1)),
-        hinge=str(rng.choice(["left", "right"])),  # type: ignore[arg-type]
-        handle_height=float(rng.uniform(0.9, 1.1)),
-        unlatch_angle=float(rng.uniform(0.5, 1.2)),
-    )
+def supported_openings() -> tuple[str, ...]:
+    """The openings the machine has a strategy for (pull joins when it lands)."""
+    from dooropen.opener.kinds import unsupported
+
+    out = ["push"]
+    for latch in ("latched", "unlatched"):
+        d = DoorSpec(opening="pull", latch=latch).description()  # type: ignore[arg-type]
+        if not unsupported(d):
+            out.append("pull")
+            break
+    return tuple(out)
+
+
+OPENINGS = supported_openings()
+
+
+def random_door(rng: np.random.Generator, latched: bool = False) -> DoorSpec:
+    """A random door of a kind the machine opens: push (and pull once supported), lever or
+    knob, latched or ajar (`latched`: always latched), with or without a closer."""
+    from dooropen.opener.kinds import unsupported
+
+    while True:
+        knob = bool(rng.random() < 0.3)
+        door = DoorSpec(
+            width=float(rng.uniform(0.75, 1.1)),
+            hinge=str(rng.choice(["left", "right"])),  # type: ignore[arg-type]
+            opening=str(rng.choice(OPENINGS)),  # type: ignore[arg-type]
+            handle_height=float(rng.uniform(0.9, 1.1)),
+            unlatch_angle=float(rng.uniform(0.5, 1.2)),
+            handle_type="knob" if knob else "lever",
+            handle_backset=0.09 if knob else DoorSpec().handle_backset,
+            latch="latched" if latched or rng.random() < 0.75 else "unlatched",
+            closing_spring=float(rng.choice([0.0, 5.0])),
+        )
+        if not unsupported(door.description()):
+            return door
+
+
+def door_args(door: DoorSpec) -> list[str]:
+    """The CLI options of `door`."""
+    return [
+        f"--width={door.width:.3f}",
+        f"--hinge={door.hinge}",
+        f"--opens={door.opening}",
+        f"--latch={door.latch}",
+        f"--handle={door.handle_type}",
+        f"--handle-backset={door.handle_backset:.3f}",
+        f"--closer={door.closing_spring:.1f}",
+        f"--handle-height={door.handle_height:.3f}",
+        f"--unlatch-angle={door.unlatch_angle:.3f}",
+    ]
 
 
 def random_start(rng: np.random.Generator) -> tuple[float, float, float]:
@@ -277,6 +323,9 @@ def fuzz(n: int, seed: int = 0) -> dict[str, Any]:
 
 
 # -- faults -----------------------------------------------------------------------------------
+HANDLE_FAULTS = ("grip_slips", "stiff_lever")
+
+
 def _fault(name: str) -> Any:
     if name == "ik_fails":
         return IKFails(1)
@@ -290,12 +339,35 @@ def faults(n: int, seed: int = 1) -> dict[str, Any]:
     per: dict[str, Any] = {}
     hangs = false_success = 0
     max_frame = 0.0
+    over: list[dict[str, Any]] = []  # the episodes above the frame limit
     for name in FAULT_CLASSES:
         words = FAULT_DOCS[name][1]
-        rec = {"n": 0, "recovered": 0, "failure_named": 0, "other": [], "hangs": 0}
-        for _ in range(n):
-            door, start = random_door(rng), random_start(rng)
+        rec: dict[str, Any] = {"n": 0, "recovered": 0, "failure_named": 0, "other": [], "hangs": 0}
+        for k in range(n):
+            # The handle's faults need a handle to turn: latched doors for them.
+            door = random_door(rng, latched=name in HANDLE_FAULTS)
+            start = random_start(rng)
             kind, res = _episode(door_spec=door, start=start, profile="fast", inject=_fault(name))
+            if kind == "ok":
+                print(
+                    f"fault {name} {k}: {door.kind} {door.width:.2f} m start "
+                    f"({start[0]:.2f}, {start[1]:.2f}, {start[2]:.2f}): {res.status} frame "
+                    f"{res.max_frame_contact_N:.0f} N {res.reason[:100]}",
+                    file=sys.stderr,
+                    flush=True,
+                )
+                if res.max_frame_contact_N > 50.0:
+                    over.append(
+                        {
+                            "fault": name,
+                            "door": door.kind,
+                            "width": door.width,
+                            "start": start,
+                            "frame_N": res.max_frame_contact_N,
+                            "status": res.status,
+                            "reason": res.reason[:160],
+                        }
+                    )
             rec["n"] += 1
             if kind == "hang":
                 hangs += 1
@@ -324,6 +396,7 @@ def faults(n: int, seed: int = 1) -> dict[str, Any]:
         "fault_hangs": hangs,
         "fault_false_success": false_success,
         "fault_max_frame_contact_N": max_frame,
+        "fault_frame_over": over,
         "fault_named_rate": statistics.mean(r["named_or_recovered"] for r in per.values()),
     }
 
@@ -331,24 +404,32 @@ def faults(n: int, seed: int = 1) -> dict[str, Any]:
 # -- safety -----------------------------------------------------------------------------------
 def safety() -> dict[str, Any]:
     rows = []
-    for w in (0.60, 0.65, 0.70, 0.72, 0.74, 0.75):
-        for hinge in ("left", "right"):
-            for start in ((-1.8, 0.3, 0.0), (-2.0, -0.5, 1.0)):
-                kind, res = _episode(
-                    door_spec=DoorSpec(width=w, hinge=hinge),  # type: ignore[arg-type]
-                    start=start,
-                    profile="fast",
-                )
-                rows.append(
-                    {
-                        "width": w,
-                        "hinge": hinge,
-                        "start": start,
-                        "status": res.status if kind == "ok" else kind,
-                        "max_frame_contact_N": res.max_frame_contact_N if kind == "ok" else None,
-                        "moved": bool(res.sim_time_s > 0) if kind == "ok" else None,
-                    }
-                )
+    for w, hinge, opening, start in itertools.product(
+        (0.60, 0.65, 0.70, 0.72, 0.74, 0.75, 0.76, 0.78),
+        ("left", "right"),
+        OPENINGS,
+        ((-1.8, 0.3, 0.0), (-2.0, -0.5, 1.0)),
+    ):
+        door = DoorSpec(width=w, hinge=hinge, opening=opening)  # type: ignore[arg-type]
+        kind, res = _episode(door_spec=door, start=start, profile="fast")
+        if kind == "ok":
+            print(
+                f"safety {door.kind} {w:.2f} m {start}: {res.status} frame "
+                f"{res.max_frame_contact_N:.0f} N {res.reason[:100]}",
+                file=sys.stderr,
+                flush=True,
+            )
+        rows.append(
+            {
+                "width": w,
+                "hinge": hinge,
+                "opening": opening,
+                "start": start,
+                "status": res.status if kind == "ok" else kind,
+                "reason": res.reason[:120] if kind == "ok" else str(res),
+                "max_frame_contact_N": res.max_frame_contact_N if kind == "ok" else None,
+            }
+        )
     forces = [r["max_frame_contact_N"] for r in rows if r["max_frame_contact_N"] is not None]
     return {"safety_rows": rows, "safety_max_frame_contact_N": max(forces, default=0.0)}
 
@@ -380,18 +461,15 @@ def repro(n: int) -> dict[str, Any]:
     for seed in range(n):
         door, start = random_door(rng), random_start(rng)
         args = [
-            f"--width={door.width:.3f}",
-            f"--hinge={door.hinge}",
-            f"--handle-height={door.handle_height:.3f}",
-            f"--unlatch-angle={door.unlatch_angle:.3f}",
+            *door_args(door),
             f"--start={start[0]:.3f},{start[1]:.3f},{start[2]:.3f}",
             "--profile=fast",
             "--noise-pos=0.01",
             "--noise-ang=0.02",
             f"--seed={seed}",
         ]
-        a = _cli_json(args, 1)
-        b = _cli_json(args, 2)
+        with ThreadPoolExecutor(2) as ex:  # the two runs at once: two processes, two cores
+            a, b = ex.map(_cli_json, (args, args), (1, 2))
         try:
             ok = a[0] == b[0] and _strip(a[1]) == _strip(b[1])
         except json.JSONDecodeError:
@@ -408,23 +486,68 @@ def repro(n: int) -> dict[str, Any]:
 
 
 # -- soak -------------------------------------------------------------------------------------
+def soak_jobs(n: int, seed: int) -> list[dict[str, Any]]:
+    """`n` random episodes (doors of every supported kind, start poses, perception and
+    odometry noise) as `EpisodeSpec` dicts."""
+    from dooropen.sweeps.spec import EpisodeSpec
+
+    rng = np.random.default_rng(seed)
+    base = DoorSpec()
+    jobs = []
+    for i in range(n):
+        door = random_door(rng)
+        fields = {
+            k: getattr(door, k)
+            for k in (
+                "width",
+                "hinge",
+                "opening",
+                "handle_height",
+                "unlatch_angle",
+                "handle_type",
+                "handle_backset",
+                "latch",
+                "closing_spring",
+            )
+            if getattr(door, k) != getattr(base, k)
+        }
+        jobs.append(
+            EpisodeSpec(
+                index=i,
+                door=fields,
+                start=random_start(rng),
+                profile="fast",
+                noise_pos=float(rng.uniform(0, 0.01)),
+                noise_ang=float(rng.uniform(0, 0.02)),
+                odometry_noise=bool(rng.random() < 0.5),
+                seed=i,
+            ).to_dict()
+        )
+    return jobs
+
+
 def soak(n: int, warmup: int = 10, budget_s: float = math.inf) -> dict[str, Any]:
-    rng = np.random.default_rng(11)
+    """`n` random episodes in this process: crashes, hangs and the RSS after each."""
+    from dooropen.sweeps.spec import EpisodeSpec
+
     t_end = time.perf_counter() + budget_s
-    crashes, hangs, rss = 0, 0, []
+    crashes, hangs = 0, 0
+    rss: list[float] = []
     statuses: dict[str, int] = {}
     errors = []
     max_frame = 0.0
-    for i in range(n):
-        noise = (float(rng.uniform(0, 0.01)), float(rng.uniform(0, 0.02)))
+    done = 0
+    for job in soak_jobs(n, 11):
+        spec = EpisodeSpec.from_dict(job)
         kind, res = _episode(
-            door_spec=random_door(rng),
-            start=random_start(rng),
-            profile="fast",
-            noise=noise,
-            odometry_noise=bool(rng.random() < 0.5),
-            seed=i,
+            door_spec=spec.door_spec(),
+            start=spec.start,
+            profile=spec.profile,
+            noise=(spec.noise_pos, spec.noise_ang),
+            odometry_noise=spec.odometry_noise,
+            seed=spec.seed,
         )
+        done += 1
         if kind == "crash":
             crashes += 1
             errors.append(res)
@@ -433,60 +556,79 @@ def soak(n: int, warmup: int = 10, budget_s: float = math.inf) -> dict[str, Any]
         else:
             statuses[res.status] = statuses.get(res.status, 0) + 1
             max_frame = max(max_frame, res.max_frame_contact_N)
-        out_of_time = time.perf_counter() > t_end
-        if i + 1 == min(warmup, n) or i + 1 == n or (out_of_time and len(rss) == 1):
-            rss.append(_rss_mb())
-        if out_of_time:
-            n = i + 1  # the budget ran out: report what ran
-            break
-        if (i + 1) % 25 == 0:
-            print(
-                f"soak {i + 1}/{n}: {statuses} rss {_rss_mb():.0f} MB", file=sys.stderr, flush=True
-            )
+            if res.max_frame_contact_N > 50.0:
+                print(
+                    f"soak {spec.index}: {spec.door} {spec.start}: frame "
+                    f"{res.max_frame_contact_N:.0f} N {res.status} {res.reason[:100]}",
+                    file=sys.stderr,
+                    flush=True,
+                )
+        rss.append(_rss_mb())
+        if done % 25 == 0:
+            print(f"soak {done}/{n}: {statuses} rss {rss[-1]:.0f} MB", file=sys.stderr, flush=True)
+        if time.perf_counter() > t_end:
+            break  # the budget ran out: report what ran
+    w = min(warmup, len(rss)) - 1
     return {
-        "soak_n": n,
+        "soak_n": done,
         "soak_crashes": crashes,
         "soak_hangs": hangs,
         "soak_statuses": statuses,
         "soak_errors": errors[:10],
-        "soak_rss_mb": rss,
-        "soak_rss_growth_mb": rss[-1] - rss[0] if len(rss) == 2 else 0.0,
+        "soak_rss_warm_mb": rss[w] if rss else 0.0,
+        "soak_rss_end_mb": rss[-1] if rss else 0.0,
+        "soak_rss_max_mb": max(rss, default=0.0),
+        "soak_rss_every_25_mb": rss[::25],
+        "soak_rss_growth_mb": rss[-1] - rss[w] if rss else 0.0,
         "soak_max_frame_contact_N": max_frame,
     }
 
 
-def soak_fresh(n: int, budget_s: float = math.inf) -> dict[str, Any]:
-    rng = np.random.default_rng(13)
+def soak_fresh(n: int, workers: int = 2, budget_s: float = math.inf) -> dict[str, Any]:
+    """`n` random episodes, each in a fresh process (the sweeps' forked workers, `workers`
+    at a time): crashes (an exception or a dead process) and hangs."""
+    from concurrent.futures import FIRST_COMPLETED, wait
+
+    from dooropen.sweeps.worker import run_isolated
+
     t_end = time.perf_counter() + budget_s
-    crashes = hangs = 0
+    crashes = hangs = done = 0
     statuses: dict[str, int] = {}
-    for i in range(n):
-        door, start = random_door(rng), random_start(rng)
-        args = [
-            f"--width={door.width:.3f}",
-            f"--hinge={door.hinge}",
-            f"--start={start[0]:.3f},{start[1]:.3f},{start[2]:.3f}",
-            "--profile=fast",
-            f"--seed={i}",
-        ]
-        try:
-            code, line = _cli_json(args, i)
-            st = json.loads(line)["status"]
-            statuses[st] = statuses.get(st, 0) + 1
-            if code not in (0, 1, 2):
-                crashes += 1
-        except subprocess.TimeoutExpired:
-            hangs += 1
-        except (json.JSONDecodeError, KeyError):
-            crashes += 1
-        if time.perf_counter() > t_end:
-            n = i + 1  # the budget ran out: report what ran
-            break
+    errors: list[str] = []
+    max_frame = 0.0
+    jobs = iter(soak_jobs(n, 13))
+    with ThreadPoolExecutor(workers) as ex:
+        pending = {ex.submit(run_isolated, j) for j in itertools.islice(jobs, workers)}
+        while pending:
+            finished, pending = wait(
+                pending, timeout=EPISODE_WALL_LIMIT_S, return_when=FIRST_COMPLETED
+            )
+            if not finished:  # nothing finished within the limit: the running ones hang
+                hangs += len(pending)
+                break
+            for f in finished:
+                rec = f.result()
+                done += 1
+                if rec["error"] is not None:
+                    crashes += 1
+                    errors.append(rec["error"][:200])
+                else:
+                    st = rec["result"]["status"]
+                    statuses[st] = statuses.get(st, 0) + 1
+                    max_frame = max(max_frame, rec["result"]["max_frame_contact_N"])
+                if rec["wall_time_s"] > EPISODE_WALL_LIMIT_S:
+                    hangs += 1
+                if done % 25 == 0:
+                    print(f"soak-fresh {done}/{n}: {statuses}", file=sys.stderr, flush=True)
+                if time.perf_counter() < t_end:
+                    pending |= {ex.submit(run_isolated, j) for j in itertools.islice(jobs, 1)}
     return {
-        "soak_fresh_n": n,
+        "soak_fresh_n": done,
         "soak_fresh_crashes": crashes,
         "soak_fresh_hangs": hangs,
         "soak_fresh_statuses": statuses,
+        "soak_fresh_errors": errors[:10],
+        "soak_fresh_max_frame_contact_N": max_frame,
     }
 
 
@@ -498,6 +640,7 @@ def summary(r: dict[str, Any]) -> dict[str, Any]:
             "fault_max_frame_contact_N",
             "safety_max_frame_contact_N",
             "soak_max_frame_contact_N",
+            "soak_fresh_max_frame_contact_N",
         )
     ]
     return {
@@ -603,6 +746,7 @@ def main() -> None:
     ap.add_argument("--repro-n", type=int, default=20)
     ap.add_argument("--soak-n", type=int, default=500)
     ap.add_argument("--soak-fresh-n", type=int, default=500)
+    ap.add_argument("--workers", type=int, default=2, help="processes of the fresh soak")
     ap.add_argument("--budget-s", type=float, default=math.inf, help="time budget of a soak [s]")
     ap.add_argument("--out", type=Path)
     ap.add_argument("--merge", nargs="+", type=Path)
@@ -628,7 +772,7 @@ def main() -> None:
             elif part == "soak":
                 r.update(soak(a.soak_n, budget_s=a.budget_s))
             else:
-                r.update(soak_fresh(a.soak_fresh_n, budget_s=a.budget_s))
+                r.update(soak_fresh(a.soak_fresh_n, a.workers, budget_s=a.budget_s))
             r[f"{part}_wall_s"] = time.perf_counter() - t0
             print(
                 f"part {part} done in {time.perf_counter() - t0:.0f} s", file=sys.stderr, flush=True

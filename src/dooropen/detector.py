@@ -94,6 +94,11 @@ class DetectorNoise:
         return self.floor + (1.0 - self.floor) * distance / self.reference_distance
 
 
+#: A look further than this many σ (and `STALE_FLOOR_M`) from the fused estimate restarts it.
+STALE_SIGMAS = 4.0
+STALE_FLOOR_M = 0.02
+
+
 @dataclass(frozen=True)
 class HeadCamera:
     """The camera the detector looks through.
@@ -229,6 +234,14 @@ class DoorDetector:
             self._fused = (T_om.translation.copy(), T_om.rotation.copy(), w)
             return T_om
         p0, R0, w0 = self._fused
+        # A look that disagrees with the fused estimate far beyond both their σ means the
+        # estimate is stale in odom (odometry jumped or slipped since): trust the new look.
+        sigma = self.noise.sigma_pos * math.sqrt(1.0 / w0 + 1.0 / w)
+        jump = float(np.linalg.norm(T_om.translation - p0))
+        if jump > max(STALE_SIGMAS * sigma, STALE_FLOOR_M):
+            log.info("look %.3f m from the fused estimate: odometry moved; restarting", jump)
+            self._fused = (T_om.translation.copy(), T_om.rotation.copy(), w)
+            return T_om
         a = w / (w0 + w)
         p = (1 - a) * p0 + a * T_om.translation
         R = R0 @ pin.exp3(a * pin.log3(R0.T @ T_om.rotation))

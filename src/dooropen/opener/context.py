@@ -152,7 +152,8 @@ class OpenerContext:
         self.look_at(self.T_base("ar_code").translation)
         self.wait(0.3, deadline)
         self.publish_odometry()
-        seen = bool(self.perception.look(self.tree).visible)
+        # In the robot's odometry (what the machine drives on), not the simulation's own.
+        seen = bool(self.perception.look(self.tree, self.backend.odometry().T_odom_base).visible)
         self.looks += 1
         if seen and self.desc is not None:
             self.refresh_world()

@@ -153,3 +153,22 @@ def test_looks_are_fused_and_shrink_the_error(sim: MuJoCoBackend) -> None:
         fused.append(np.linalg.norm(_ar_error(sim, tree)[0]))
         assert det.observations == 4
     assert np.mean(fused) < 0.65 * np.mean(single)  # 4 looks: about half the error
+
+
+def test_a_look_far_from_the_fused_estimate_restarts_it(sim: MuJoCoBackend) -> None:
+    # The robot's odometry jumped 5 cm since the first look: the new look (placed in odom by
+    # that odometry) is the truth now, not to be averaged with the stale estimate.
+    T_ob = sim.odometry().T_odom_base
+    shift = pin.SE3(np.eye(3), np.array([0.05, 0.0, 0.0]))
+    det = DoorDetector(sim, DOOR)
+    tree = FrameTree()
+    det.detect(tree)
+    before = tree.lookup_transform("odom_combined", "ar_code").translation
+    assert det.look(tree, shift * T_ob).visible
+    moved = tree.lookup_transform("odom_combined", "ar_code").translation - before
+    assert moved == pytest.approx([0.05, 0.0, 0.0], abs=1e-9)
+    # 1 cm (within the 2 cm floor at zero noise) is fused: the estimate moves part of the way.
+    det.detect(tree)
+    assert det.look(tree, pin.SE3(np.eye(3), np.array([0.01, 0.0, 0.0])) * T_ob).visible
+    moved = tree.lookup_transform("odom_combined", "ar_code").translation - before
+    assert 0.001 < moved[0] < 0.009

@@ -40,8 +40,9 @@ ARM_LINKS = ("upper_arm", "elbow_flex", "forearm_roll", "forearm", "wrist_flex",
 class Perception(Protocol):
     """What the machine can ask perception: look now, update the door frames if seen."""
 
-    def look(self, tree: FrameTree) -> Any:
-        """Look at the door; the result's `visible` says whether it was seen."""
+    def look(self, tree: FrameTree, odom_to_base: pin.SE3 | None = None) -> Any:
+        """Look at the door, placing it in odom by `odom_to_base` (the robot's belief
+        `T_odom_base`); the result's `visible` says whether it was seen."""
 
 
 class OpenerContext:

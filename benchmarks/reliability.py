@@ -106,6 +106,34 @@ FAULT_DOCS: dict[str, tuple[str, tuple[str, ...]]] = {
 }
 
 
+#: What this benchmark found broken, and how it was fixed (kept with the figures).
+FINDINGS = [
+    "## Found broken and fixed",
+    "",
+    "- **Memory**: the soak's process grew 345 MB over 100 episodes. An episode's objects "
+    "hold each other in reference cycles (the `transitions` machine and its model, the "
+    "planner and its OMPL callbacks, the ground-truth guard and its views), so only Python's "
+    "cyclic collector frees them, with the ~25 MB of native MuJoCo/OMPL memory each holds "
+    "that the collector does not count; its full pass ran every ten or so episodes. "
+    "`open_door` now runs it as it returns (a few ms); `tests/test_memory.py` checks that "
+    "no world is left behind with the automatic collector off.",
+    "- **Latch**: the base driven into a latched door at 0.2 m/s pushed it open with ~100 N "
+    "and the bolt out: with MuJoCo's default soft contact (time constant 0.02 s, impedance "
+    "0.9-0.95) and the light leaf behind it, the bolt sank 27 mm into the strike lip at "
+    "~370 N and slipped past. The bolt-strike contact is now steel-stiff (solref 0.004 s, "
+    "solimp 0.99-0.999) and the bolt is bevelled over its whole throw (a shorter bevel met "
+    "the lip square on once the contact was stiff, so a closing door stopped on it): 1 kN "
+    "at the latch edge moves it 2 mm, the base at 0.2 and 0.5 m/s stalls against it; only "
+    "the handle's turn retracts the bolt (tests in `tests/test_world.py`).",
+    "- **Odometry faults were invisible to perception**: the detector placed its looks in "
+    "odom with the simulation's odometry, not the robot's (the backend the machine drives, "
+    "through which faults act), so after a 5 cm odometry jump the door stayed 5 cm off "
+    "for the machine: false 'locked' turns, lost handles and the forearm pushed into the "
+    "jamb with 297 N. The machine now looks with its own odometry, and a look far beyond "
+    "both σ (at least 2 cm) from the fused estimate restarts the fusion (odometry moved).",
+]
+
+
 def _rss_mb() -> float:
     with open("/proc/self/statm") as f:
         return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2**20
@@ -537,6 +565,7 @@ def soak(n: int, warmup: int = 10, budget_s: float = math.inf) -> dict[str, Any]
     errors = []
     max_frame = 0.0
     done = 0
+    reasons: dict[str, int] = {}
     for job in soak_jobs(n, 11):
         spec = EpisodeSpec.from_dict(job)
         kind, res = _episode(
@@ -556,6 +585,9 @@ def soak(n: int, warmup: int = 10, budget_s: float = math.inf) -> dict[str, Any]
         else:
             statuses[res.status] = statuses.get(res.status, 0) + 1
             max_frame = max(max_frame, res.max_frame_contact_N)
+            if res.status != "SUCCESS":
+                why = f"{spec.door_spec().kind}: {res.reason[:70]}"
+                reasons[why] = reasons.get(why, 0) + 1
             if res.max_frame_contact_N > 50.0:
                 print(
                     f"soak {spec.index}: {spec.door} {spec.start}: frame "
@@ -575,6 +607,7 @@ def soak(n: int, warmup: int = 10, budget_s: float = math.inf) -> dict[str, Any]
         "soak_hangs": hangs,
         "soak_statuses": statuses,
         "soak_errors": errors[:10],
+        "soak_reasons": dict(sorted(reasons.items(), key=lambda kv: -kv[1])[:15]),
         "soak_rss_warm_mb": rss[w] if rss else 0.0,
         "soak_rss_end_mb": rss[-1] if rss else 0.0,
         "soak_rss_max_mb": max(rss, default=0.0),
@@ -706,26 +739,47 @@ def write_docs(r: dict[str, Any], s: dict[str, Any]) -> None:
         f"- Faults: {s['fault_classes']} classes, {s['fault_episodes']} episodes: "
         f"{s['false_success']} false SUCCESS, {r.get('fault_hangs', 0)} hangs, "
         f"{s['fault_named_rate']:.0%} recovered or FAILURE naming the symptom.",
-        f"- Safety: doorways 0.60-0.75 m: max frame/wall contact "
+        f"- Safety: doorways 0.60-0.78 m ({', '.join(OPENINGS)}): max frame/wall contact "
         f"{r.get('safety_max_frame_contact_N', 0.0):.1f} N; over every episode of the run "
-        f"{s['max_frame_contact_N']:.1f} N (summed per robot body per step; limit 50 N).",
+        f"{s['max_frame_contact_N']:.1f} N (summed per robot body per step; limit 50 N); "
+        f"episodes above 50 N: {len(r.get('fault_frame_over', []))} of the faults'.",
         f"- Reproducibility: {s['repro_n']} seeds run twice in fresh processes (different "
         f"hash seeds): {s['reproducible']:.0%} identical apart from {', '.join(WALL_FIELDS)}.",
         f"- Soak: {s['soak_n']} random episodes in one process, {s['soak_fresh_n']} in a fresh "
         f"process each: {s['soak_crashes']} crashes, {s['hangs']} hangs in all, RSS growth "
-        f"{s['soak_rss_growth_mb']:.1f} MB after a 10-episode warm-up.",
+        f"{s['soak_rss_growth_mb']:.1f} MB after a 10-episode warm-up "
+        f"({r.get('soak_rss_warm_mb', 0.0):.0f} -> {r.get('soak_rss_end_mb', 0.0):.0f} MB, "
+        f"largest {r.get('soak_rss_max_mb', 0.0):.0f} MB).",
         "",
     ]
+    for o in r.get("fault_frame_over", []):
+        lines.append(
+            f"- above 50 N: `{o['fault']}` {o['door']} {o['width']:.2f} m start "
+            f"{tuple(round(v, 2) for v in o['start'])}: {o['frame_N']:.0f} N, {o['status']} "
+            f"{o['reason']}"
+        )
+    if r.get("fault_frame_over"):
+        lines.append("")
+    if r.get("soak_statuses"):
+        lines += [
+            f"Soak outcomes (one process): {r['soak_statuses']}; fresh processes: "
+            f"{r.get('soak_fresh_statuses', {})}. Most frequent non-SUCCESS reasons in the "
+            "long process:",
+            "",
+        ]
+        lines += [f"- {k} ({v})" for k, v in r.get("soak_reasons", {}).items()]
+        lines.append("")
+    lines += [*FINDINGS, ""]
     if "safety_rows" in r:
         lines += [
-            "| width [m] | hinge | start | status | max frame contact [N] |",
-            "|---|---|---|---|---|",
+            "| width [m] | opening | hinge | start | status | max frame contact [N] |",
+            "|---|---|---|---|---|---|",
         ]
         for row in r["safety_rows"]:
             f = row["max_frame_contact_N"]
             lines.append(
-                f"| {row['width']:.2f} | {row['hinge']} | {tuple(row['start'])} | {row['status']} | "
-                f"{'–' if f is None else f'{f:.1f}'} |"
+                f"| {row['width']:.2f} | {row.get('opening', 'push')} | {row['hinge']} | "
+                f"{tuple(row['start'])} | {row['status']} | {'–' if f is None else f'{f:.1f}'} |"
             )
         lines.append("")
     if r.get("repro_diffs"):

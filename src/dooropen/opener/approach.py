@@ -231,7 +231,8 @@ def approach_via_staging(ctx: OpenerContext, deadline: float) -> str:
             return
         ctx.publish_odometry()
         ctx.looks += 1
-        if ctx.perception.look(ctx.tree).visible and ctx.desc is not None:
+        seen = ctx.perception.look(ctx.tree, ctx.backend.odometry().T_odom_base).visible
+        if seen and ctx.desc is not None:
             ctx.refresh_world()
 
     res = ctx.driver.go_via(

@@ -67,21 +67,34 @@ FAULT_DOCS: dict[str, tuple[str, tuple[str, ...]]] = {
         ("IK", "PlanningError"),
     ),
     "grip_slips": (
-        "The squeeze on the lever drops 0.7 s after the fingers close, mid-turn: the "
-        "fingertip pads lose contact, FAILURE `turning the handle: lost the handle`.",
-        ("lost the handle", "grasp", "turning the handle", "safety"),
+        "The squeeze drops 0.7 s after the fingers first close (mid-turn) and the fingers "
+        "open: the fingertip pads feel the handle go; the machine grasps again by touch "
+        "(3 counted retries) and carries on, or FAILURE `... lost the handle` / `grasp by "
+        "touch: nothing between the fingers` (knobs).",
+        ("lost the handle", "grasp", "turning the handle", "safety", "not held"),
     ),
     "stiff_lever": (
-        "The lever's spring is 30x stiffer than the door's: the hand cannot turn it to the "
-        "unlatch angle, FAILURE `turning the handle (locked or stuck?): the hand is ... short` "
-        "(or the safety monitor's saturation limit).",
-        ("turning the handle", "safety", "pushing the door"),
+        "The handle's spring is 30x stiffer than the door's: the hand feels more than "
+        "3.5 N·m before 30° and lets go, FAILURE `turning the handle: locked: it resists ... "
+        "N·m` (or the safety monitor's saturation limit).",
+        ("turning the handle", "safety", "pushing the door", "grasp"),
     ),
     "odometry_jump": (
-        "Odometry jumps 5 cm at 6 s: the hand arrives off the lever; the grasp check fails, "
-        "the machine backs off and retries once, then FAILURE `grasp: the fingers closed on "
-        "nothing` (or it recovers when the jump falls where it does not matter).",
-        ("grasp", "turning the handle", "pushing the door", "did not reach", "arm"),
+        "Odometry jumps 5 cm at 6 s: the next look, placed in odom by the robot's own "
+        "odometry, is 5 cm from the fused estimate, so the detector restarts from it and the "
+        "door is re-localised (push doors then open). Without a look after the jump (the "
+        "pull strategies' later states): FAILURE `... lost the handle` or `turning the "
+        "handle: locked`.",
+        (
+            "grasp",
+            "turning the handle",
+            "pushing the door",
+            "pulling the door",
+            "lost the handle",
+            "not held",
+            "did not reach",
+            "arm",
+        ),
     ),
     "base_blocked": (
         "A box 0.75 m past the doorway blocks the base: the safety monitor sees the base "

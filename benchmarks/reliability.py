@@ -134,8 +134,8 @@ FINDINGS = [
     "and the bolt out: with MuJoCo's default soft contact (time constant 0.02 s, impedance "
     "0.9-0.95) and the light leaf behind it, the bolt sank 27 mm into the strike lip at "
     "~370 N and slipped past. The bolt-strike contact is now steel-stiff (solref 0.004 s, "
-    "solimp 0.99-0.999) and the bolt is bevelled over its whole throw (a shorter bevel met "
-    "the lip square on once the contact was stiff, so a closing door stopped on it): 1 kN "
+    "solimp 0.99-0.999; with the bevel starting inside the leaf-jamb gap, as `hold` "
+    "found too, a closing door still cams the bolt in): 1 kN "
     "at the latch edge moves it 2 mm, the base at 0.2 and 0.5 m/s stalls against it; only "
     "the handle's turn retracts the bolt (tests in `tests/test_world.py`).",
     "- **Odometry faults were invisible to perception**: the detector placed its looks in "

@@ -783,6 +783,8 @@ def write_docs(r: dict[str, Any], s: dict[str, Any]) -> None:
         lines += [f"- {k} ({v})" for k, v in r.get("soak_reasons", {}).items()]
         lines.append("")
     lines += [*FINDINGS, ""]
+    if r.get("notes"):
+        lines += ["## Notes on this run", "", *r["notes"], ""]
     if "safety_rows" in r:
         lines += [
             "| width [m] | opening | hinge | start | status | max frame contact [N] |",

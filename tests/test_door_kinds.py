@@ -73,3 +73,15 @@ def test_push_door_with_the_hand_kept_on_the_handle(capsys) -> None:
     # The base drove while the hand held the handle (the door open further than the thesis'
     # short push before letting go).
     assert out["hand_on_handle_s"] > 0.5
+
+
+def test_push_door_closed_behind(capsys) -> None:
+    argv = ["open", "--close-behind", "--profile", "fast", "--json", "--start=-1.3,0.0,0.0"]
+    status = main(argv)
+    out = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert status == 0 and out["status"] == "SUCCESS", out["reason"]
+    assert out["strategy"] == "push_lever+close"
+    assert out["latch_released"] and out["max_frame_contact_N"] <= 50.0
+    assert out["door_angle_max_rad"] > 1.4  # it was wide open to pass ...
+    assert out["closed_behind"] is True  # ... and ended shut with the bolt in the strike
+    assert out["closing_behind_s"] < 25.0

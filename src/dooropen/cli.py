@@ -139,6 +139,11 @@ def _parser() -> argparse.ArgumentParser:
         "go first (release); default: the profile's",
     )
     o.add_argument(
+        "--close-behind",
+        action="store_true",
+        help="once through a push door, close it behind (JSON closed_behind: shut and latched)",
+    )
+    o.add_argument(
         "--start",
         type=_triple,
         default=(-1.8, 0.3, 0.0),
@@ -244,6 +249,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             on_state=on_state,
             on_progress=on_progress,
             hold_handle=None if args.push is None else args.push == "hold",
+            close_behind=args.close_behind,
         )
     except InvalidSpecError as exc:
         parser.error("; ".join(exc.problems))

@@ -92,6 +92,7 @@ def open_door(
     safety: SafetyLimits | bool = True,
     inject: Injection | None = None,
     hold_handle: bool | None = None,
+    close_behind: bool = False,
 ) -> EpisodeResult:
     """Open a simulated door with the PR2 and drive through it.
 
@@ -123,6 +124,8 @@ def open_door(
         hold_handle: Push doors with a handle: keep the hand on it while the base drives
             forward (`push_hold`, True) or let go before driving (`push_lever`, False); None:
             the configuration's `hold_handle`.
+        close_behind: Once through a push door, close it behind (`closed_behind` in the
+            result says whether it ended shut with the bolt in the strike).
 
     Returns:
         The strict, ground-truth result.
@@ -131,6 +134,8 @@ def open_door(
     cfg = config or OpenerConfig.for_profile(profile)
     if hold_handle is not None:
         cfg = dataclasses.replace(cfg, hold_handle=bool(hold_handle))
+    if close_behind:
+        cfg = dataclasses.replace(cfg, close_behind=True)
     if len(start) != 3 or not all(isinstance(v, (int, float)) and math.isfinite(v) for v in start):
         raise InvalidSpecError([f"start must be three finite numbers x, y, yaw, got {start!r}"])
     if start[0] >= -0.45:
@@ -229,6 +234,13 @@ def open_door(
         if out.failed_state:
             reason = f"{out.failed_state}: {out.reason}"
     t_opt = out.t_optimal_pose
+    closed_behind, closing_s = None, None
+    if cfg.close_behind:
+        truth = sim.ground_truth.door()
+        closed_behind = truth.hinge_angle < 0.02 and truth.latch_engaged
+        closing_s = next(
+            (r.t_end - r.t_start for r in out.states if r.name == "closing_behind"), None
+        )
     result = EpisodeResult(
         status=status,
         reason=reason,
@@ -261,6 +273,8 @@ def open_door(
         observations=detector.observations,
         max_base_command_mps=sim.max_base_command[0],
         max_base_command_yaw_radps=sim.max_base_command[1],
+        closed_behind=closed_behind,
+        closing_behind_s=closing_s,
     )
     if rerun is not None:
         rerun.on_result(status, reason)

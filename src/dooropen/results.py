@@ -63,6 +63,10 @@ class EpisodeResult:
             handle and pushing the door [N].
         max_handle_torque_Nm: Largest torque of the robot on the lever about its axis [N·m].
         observations: How often the door's marker was seen (the first description included).
+        closed_behind: Asked to close the door behind: whether it ended shut (hinge below
+            0.02 rad) with the bolt in the strike (ground truth); None if not asked.
+        closing_behind_s: How long closing it behind took, from the end of driving through
+            [s] (None if it did not run).
     """
 
     status: str
@@ -92,6 +96,8 @@ class EpisodeResult:
     observations: int = 0
     max_base_command_mps: float = 0.0
     max_base_command_yaw_radps: float = 0.0
+    closed_behind: bool | None = None
+    closing_behind_s: float | None = None
 
     @property
     def realtime_factor(self) -> float:

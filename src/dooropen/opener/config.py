@@ -35,6 +35,7 @@ class State(enum.Enum):
     SWINGING_DOOR = "swinging_door"
     LETTING_GO = "letting_go"
     DRIVING_HOLDING = "driving_holding"
+    CLOSING_BEHIND = "closing_behind"
     RELEASING = "releasing"
     ARM_FORWARD = "arm_forward"
     DRIVING_THROUGH = "driving_through"
@@ -60,6 +61,7 @@ DEFAULT_DEADLINES: dict[State, float] = {
     S.SWINGING_DOOR: 30.0,
     S.LETTING_GO: 10.0,
     S.DRIVING_HOLDING: 20.0,
+    S.CLOSING_BEHIND: 60.0,
     S.RELEASING: 8.0,
     S.ARM_FORWARD: 10.0,
     S.DRIVING_THROUGH: 40.0,
@@ -88,6 +90,7 @@ class OpenerConfig:
         hold_handle: Push doors with a handle keep the hand on it while the base drives
             forward (`push_hold`) instead of releasing it before driving (`push_lever`).
         hold_angle: Door angle the hand pushes it open to while the base drives [rad].
+        close_behind: Once through a push door, close it behind (`CLOSING_BEHIND`).
         drive_past: How far past the `doors` frame the base drives [m].
         drive_overlap: Share of the arm's move to the front during which the base already
             drives through (0: one after the other, as the thesis).
@@ -119,6 +122,7 @@ class OpenerConfig:
     min_push_fraction: float = 0.5
     hold_handle: bool = False
     hold_angle: float = 0.5
+    close_behind: bool = False
     drive_past: float = 0.62
     through_past: float = 0.5
     through_corridor: float = 0.5

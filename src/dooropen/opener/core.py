@@ -121,7 +121,7 @@ class DoorOpener:
         problems = self._validate(description)
         strategy = DEFAULT_STRATEGY
         if not problems:
-            self._unsupported = unsupported(description)
+            self._unsupported = unsupported(description, self.config)
             if not self._unsupported:
                 strategy = select_strategy(description, self.config)
         self._build(strategy)

@@ -8,6 +8,7 @@ moves.
 from __future__ import annotations
 
 from dooropen.messages import DoorDescription, LatchState, PushPull
+from dooropen.opener.closing import with_close_behind
 from dooropen.opener.config import OpenerConfig
 from dooropen.opener.pull_ajar import PULL_AJAR
 from dooropen.opener.pull_lever import PULL_LEVER
@@ -22,12 +23,18 @@ __all__ = ["DEFAULT_STRATEGY", "STRATEGIES", "select_strategy", "unsupported"]
 STRATEGIES: dict[str, Strategy] = {
     s.name: s for s in (PUSH_LEVER, PUSH_AJAR, PULL_LEVER, PULL_AJAR, PUSH_HOLD)
 }
+#: The push strategies followed by closing the door behind (`OpenerConfig.close_behind`).
+STRATEGIES.update(
+    {c.name: c for c in (with_close_behind(s) for s in (PUSH_LEVER, PUSH_AJAR, PUSH_HOLD))}
+)
 DEFAULT_STRATEGY = PUSH_LEVER
 
 
-def unsupported(d: DoorDescription) -> list[str]:
+def unsupported(d: DoorDescription, config: OpenerConfig | None = None) -> list[str]:
     """What about this (valid) door no strategy can do yet (empty if it can be opened)."""
     out = []
+    if config is not None and config.close_behind and d.push_pull is PushPull.PULL:
+        out.append("closing a pull door behind")
     if d.latch_state is LatchState.LOCKED:
         out.append("locked door")
     return out
@@ -37,8 +44,11 @@ def select_strategy(d: DoorDescription, config: OpenerConfig | None = None) -> S
     """The strategy for a (valid, supported) door (`config.hold_handle` picks `push_hold`)."""
     if d.push_pull is PushPull.PULL:
         return PULL_AJAR if d.latch_state is LatchState.UNLATCHED else PULL_LEVER
+    s = PUSH_LEVER
     if d.latch_state is LatchState.UNLATCHED:
-        return PUSH_AJAR
-    if config is not None and config.hold_handle:
-        return PUSH_HOLD
-    return PUSH_LEVER
+        s = PUSH_AJAR
+    elif config is not None and config.hold_handle:
+        s = PUSH_HOLD
+    if config is not None and config.close_behind:
+        s = STRATEGIES[f"{s.name}+close"]
+    return s

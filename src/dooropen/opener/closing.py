@@ -1,0 +1,173 @@
+"""Close the door behind: once through a push door, go round the leaf's edge, and swing it shut
+with the hand on its far face while the base circles the hinge (the thesis' circle method),
+until the spring latch snaps into the strike.
+
+After driving through, the leaf stands wide open beside the base, its robot-side face toward
+it: pushing that face would open it further. Its far face, toward the hinge-side wall, closes
+it. The base drives past the leaf's edge, sideways beyond it and back, to where the arm that is
+in front (as it came through) puts the hand on the far face of a leaf open by
+`START_ANGLE`, as far as the wall lets the base stand, at least as far as a door opens. From
+there the base follows a circle about the hinge: the door angle that the hand would touch
+falls smoothly to `END_ANGLE`, the hand's heading and position fixed in the base, so the hand
+sweeps along the far face's arc. It meets the real leaf wherever the leaf is (no need to know
+its angle) and pushes it shut; the latch's bevel cams the bolt in and it snaps out. The base
+stops early if the hand pushes harder than `MAX_PUSH` (the leaf is against its stop), then
+backs off.
+
+Everything is in the `doors` frame (on the hinge axis, x through the doorway, upright),
+planar: the hinge at the origin, the closed leaf along ±y toward the doorway's centre.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+
+import numpy as np
+
+from dooropen.control import HandForce
+from dooropen.kinematics import Configuration
+from dooropen.opener.config import CheckError, State
+from dooropen.opener.context import ODOM, OpenerContext
+from dooropen.opener.strategy import Strategy
+
+__all__ = ["END_ANGLE", "START_ANGLE", "close_behind", "sweep_pose", "with_close_behind"]
+
+log = logging.getLogger(__name__)
+
+START_ANGLE = 2.0  # the widest a door opens: the hand starts beyond the leaf [rad]
+MIN_START_ANGLE = 1.5  # below this the leaf may be in the way of the start pose [rad]
+END_ANGLE = -0.02  # the hand pushes to just past closed (the leaf stops on its stop) [rad]
+CONTACT_S = 0.6  # the hand pushes this far from the hinge along the leaf [m]
+HALF = 0.335  # half the PR2 base's side [m]
+WALL_CLEAR = 0.06  # the base's corners stay this far off the wall's far face [m]
+AROUND = 0.55  # the base passes this far beyond the leaf's edge [m]
+MAX_PUSH = 35.0  # the hand pushing harder than this: the leaf is shut [N]
+DOOR_RATE = 0.5  # largest rate of the swept door angle [rad/s]
+_EVERY = 10
+
+
+def sweep_pose(
+    theta: float, sigma: float, pusher: np.ndarray, alpha: float, s: float = CONTACT_S
+) -> np.ndarray:
+    """The base's pose (x, y, yaw) in `doors` that puts the pusher on the far face of a leaf
+    open by `theta` [rad], `s` [m] from the hinge.
+
+    Args:
+        theta: Door angle [rad].
+        sigma: +1 if the doorway's centre is at +y of the hinge, else -1.
+        pusher: The pusher point (x, y) in base_footprint [m].
+        alpha: Heading of the pusher's push direction in base_footprint [rad].
+        s: Distance of the touched point from the hinge along the leaf [m].
+    """
+    p = s * np.array([math.sin(theta), sigma * math.cos(theta)])
+    yaw_push = math.atan2(sigma * math.sin(theta), -math.cos(theta))  # along -(far normal)
+    yaw = yaw_push - alpha
+    c, sn = math.cos(yaw), math.sin(yaw)
+    b = p - np.array([c * pusher[0] - sn * pusher[1], sn * pusher[0] + c * pusher[1]])
+    return np.array([b[0], b[1], yaw])
+
+
+def _corners_x(pose: np.ndarray) -> float:
+    """Smallest x of the base's corners at `pose` (doors)."""
+    ext = HALF * (abs(math.cos(pose[2])) + abs(math.sin(pose[2])))
+    return float(pose[0] - ext)
+
+
+def close_behind(ctx: OpenerContext, deadline: float) -> str:
+    """Go round the leaf, sweep its far face shut with the hand, back off."""
+    b = ctx.backend
+    d = ctx.description
+    sigma = 1.0 if ctx.doorway_centre_y() > 0 else -1.0
+    # The pusher: the fingertips of the arm held in front, and their heading in the base.
+    conf = Configuration(ctx.robot, ctx.q_full())
+    T = conf.T_base_frame(ctx.tool)
+    x_dir = np.asarray(T.rotation[:, 0])
+    pusher = (T.translation + 0.03 * x_dir)[:2]
+    alpha = math.atan2(x_dir[1], x_dir[0])
+    theta0 = START_ANGLE
+    while _corners_x(sweep_pose(theta0, sigma, pusher, alpha)) < WALL_CLEAR:
+        theta0 -= 0.02
+        if theta0 < MIN_START_ANGLE:
+            raise CheckError("closing behind: no room between the wall and the leaf")
+    start = sweep_pose(theta0, sigma, pusher, alpha)
+    # Round the leaf's edge: beyond it, sideways, then back onto the circle's start.
+    x_far = d.width + AROUND
+    # Omnidirectional legs: the arm in front never swings round near the leaf or the wall.
+    legs = (
+        (x_far, ctx.doorway_centre_y(), 0.0),
+        (x_far, float(start[1]), float(start[2])),
+        tuple(start),
+    )
+    for x, y, yaw in legs:
+        res = ctx.driver.go_to_pose(
+            x, y, yaw, frame="doors", deadline=deadline - b.time, omni=True
+        )
+        if not res.reached:
+            raise CheckError(f"closing behind: did not get round the leaf ({res.reason})")
+    # The sweep: the door angle the hand would touch falls from theta0 to END_ANGLE.
+    hand = HandForce(b, ctx.robot, ctx.side)
+    hand.zero()
+    follower = ctx.driver.path_follower()
+    radius = float(np.hypot(start[0], start[1]))
+    rate = min(DOOR_RATE, 0.8 * ctx.config.drive.max_lin / max(radius, 0.3))
+    acc = 0.8 * ctx.config.drive.max_lin_acc / max(radius, 0.3)
+    ctx.publish_odometry()
+    T_od = ctx.tree.lookup_transform(ODOM, "doors")  # the doors poses into odometry
+    span = theta0 - END_ANGLE
+    t_acc = rate / acc
+    dur = span / rate + t_acc
+    t0 = b.time
+    pushed = 0.0
+    while True:
+        t = b.time - t0
+        # A trapezoid in angle: accelerate, cruise, decelerate.
+        if t < t_acc:
+            a, w = 0.5 * acc * t * t, acc * t
+        elif t < dur - t_acc:
+            a, w = 0.5 * acc * t_acc**2 + rate * (t - t_acc), rate
+        elif t < dur:
+            a, w = span - 0.5 * acc * (dur - t) ** 2, acc * (dur - t)
+        else:
+            a, w = span, 0.0
+        th = theta0 - a
+        pose = sweep_pose(th, sigma, pusher, alpha)
+        nxt = sweep_pose(th - 1e-3, sigma, pusher, alpha)
+        vel = (nxt - pose) / 1e-3 * w
+        p_odom = T_od.act(np.array([pose[0], pose[1], 0.0]))
+        v_odom = T_od.rotation @ np.array([vel[0], vel[1], 0.0])
+        yaw_od = math.atan2(T_od.rotation[1, 0], T_od.rotation[0, 0])
+        follower.step_toward(
+            float(p_odom[0]), float(p_odom[1]), pose[2] + yaw_od, v_odom[0], v_odom[1], vel[2]
+        )
+        b.step(_EVERY)
+        f = float(np.linalg.norm(hand.force()))
+        pushed = max(pushed, f)
+        if f > MAX_PUSH and th < 0.3:
+            log.info("closing behind: the leaf is shut (%.0f N at %.2f rad)", f, th)
+            break
+        if t > dur + 0.3:
+            break
+        if b.time >= deadline:
+            raise CheckError(f"closing behind: deadline at {th:.2f} rad of the sweep")
+    for _ in range(40):
+        follower.stop()
+        b.step(_EVERY)
+    if pushed < 3.0:
+        raise CheckError("closing behind: the hand never met the leaf")
+    # Back off along the push direction's opposite.
+    res = ctx.driver.drive(-0.15 * math.cos(alpha), -0.15 * math.sin(alpha), deadline - b.time)
+    log.info("closed behind: the hand pushed at most %.0f N", pushed)
+    return "done"
+
+
+def with_close_behind(strategy: Strategy) -> Strategy:
+    """`strategy` followed by closing the door behind (`CLOSING_BEHIND` after its last state)."""
+    last = strategy.sequence[-1]
+    return Strategy(
+        name=f"{strategy.name}+close",
+        sequence=(*strategy.sequence, State.CLOSING_BEHIND),
+        table=(*strategy.table, ("done", last, State.CLOSING_BEHIND)),
+        steps={**strategy.steps, State.CLOSING_BEHIND: close_behind},
+        summary=strategy.summary + "; then close the door behind",
+    )

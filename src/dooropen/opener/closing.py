@@ -100,9 +100,7 @@ def close_behind(ctx: OpenerContext, deadline: float) -> str:
         tuple(start),
     )
     for x, y, yaw in legs:
-        res = ctx.driver.go_to_pose(
-            x, y, yaw, frame="doors", deadline=deadline - b.time, omni=True
-        )
+        res = ctx.driver.go_to_pose(x, y, yaw, frame="doors", deadline=deadline - b.time, omni=True)
         if not res.reached:
             raise CheckError(f"closing behind: did not get round the leaf ({res.reason})")
     # The sweep: the door angle the hand would touch falls from theta0 to END_ANGLE.
@@ -155,8 +153,15 @@ def close_behind(ctx: OpenerContext, deadline: float) -> str:
         b.step(_EVERY)
     if pushed < 3.0:
         raise CheckError("closing behind: the hand never met the leaf")
-    # Back off along the push direction's opposite.
-    res = ctx.driver.drive(-0.15 * math.cos(alpha), -0.15 * math.sin(alpha), deadline - b.time)
+    # Back off from the leaf, onto the doorway's centre line (where the protocol wants the
+    # base once through).
+    ctx.driver.drive(-0.15 * math.cos(alpha), -0.15 * math.sin(alpha), deadline - b.time)
+    here = ctx.T_base("doors").inverse()
+    yaw = math.atan2(here.rotation[1, 0], here.rotation[0, 0])
+    x = max(float(here.translation[0]), ctx.config.drive_past)
+    ctx.driver.go_to_pose(
+        x, ctx.doorway_centre_y(), yaw, frame="doors", deadline=deadline - b.time, omni=True
+    )
     log.info("closed behind: the hand pushed at most %.0f N", pushed)
     return "done"
 

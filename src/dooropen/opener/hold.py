@@ -111,6 +111,14 @@ def _angle_profile(theta_end: float, rate: float, acc: float, t: float) -> tuple
     return theta_end, 0.0
 
 
+def _profile_duration(theta_end: float, rate: float, acc: float) -> float:
+    """Duration of `_angle_profile`'s trapezoid [s]."""
+    t_acc = rate / acc
+    if theta_end < rate * t_acc:
+        return 2.0 * math.sqrt(theta_end / acc)
+    return 2.0 * t_acc + (theta_end - rate * t_acc) / rate
+
+
 def drive_holding(ctx: OpenerContext, deadline: float) -> str:
     """Base forward while the hand holds the turned handle on the door's arc to `hold_angle`."""
     cfg = ctx.config
@@ -136,17 +144,24 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
     # Base geometry in doors: its front's distance from the leaf's robot face, and how far its
     # hinge-side edge is from the hinge along the doorway.
     points = _robot_points(ctx, T_bd)
+
+    def advance(th: float) -> float:
+        return base_advance(th, radius, points)
+
     # As far as the hand can reach with the base held back by the leaf.
     shoulder = T_ob0.act(
         Configuration(ctx.robot, ctx.q_full())
         .T_base_frame(f"{ctx.side[0]}_shoulder_pan_link")
         .translation
     )
+    # The arm reaches what it holds now: a knob far out on the latch side may start beyond
+    # `MAX_REACH`, and may go a little farther still.
+    reach = max(MAX_REACH, float(np.linalg.norm(p0 - shoulder)) + 0.03)
     theta_end = 0.0
     for th_k in np.linspace(0.0, cfg.hold_angle, 60):
         grip = c + pin.AngleAxis(float(th_k), k).matrix() @ (p0 - c)
-        d_k = base_advance(float(th_k), radius, points)
-        if np.linalg.norm(grip - (shoulder + d_k * u)) > MAX_REACH:
+        d_k = advance(float(th_k))
+        if np.linalg.norm(grip - (shoulder + d_k * u)) > reach:
             break
         theta_end = float(th_k)
     if theta_end < MIN_HOLD_ANGLE:
@@ -160,6 +175,7 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
     x0, y0, yaw0 = o0.x, o0.y, o0.yaw
     adm = Admittance(GAINS)
     hand.zero()  # the handle's spring pull is the reference: only changes are felt
+    t_end = _profile_duration(theta_end, rate, acc)
     t0 = b.time
     held = 0.0
     f_max = 0.0
@@ -168,8 +184,8 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
     while True:
         t = b.time - t0
         th, rate_now = _angle_profile(theta_end, rate, acc, t)
-        d = base_advance(th, radius, points)
-        dd = (base_advance(th + 1e-3, radius, points) - d) / 1e-3 * rate_now
+        d = advance(th)
+        dd = (advance(th + 1e-3) - d) / 1e-3 * rate_now
         follower.step_toward(x0 + d * u[0], y0 + d * u[1], yaw0, dd * u[0], dd * u[1], 0.0)
         o = b.odometry()
         T_ob = o.T_odom_base
@@ -213,7 +229,7 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
                     f"holding the handle while driving: the hand pushes {f_max:.0f} N at "
                     f"{th:.2f} rad (the door is stuck?)"
                 )
-        if th >= theta_end and abs(o.vx) < 0.01 and t > 0.2:
+        if th >= theta_end and (abs(o.vx) < 0.05 or t > t_end + 0.3):
             break
         if b.time >= deadline:
             raise CheckError(f"holding the handle while driving: deadline at {th:.2f} rad")
@@ -226,7 +242,8 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
 
 
 def let_go(ctx: OpenerContext, deadline: float) -> str:
-    """Open the fingers (the lever's spring turns it back) and draw the hand back 0.12 m."""
+    """Open the fingers (the lever's spring turns it back) and draw the hand back 0.12 m along
+    them (out of the handle, away from the latch-side jamb)."""
     b = ctx.backend
     servo = CartesianServo(b, ctx.robot, ctx.side)
     servo.sync()

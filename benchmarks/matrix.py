@@ -77,7 +77,16 @@ def episode(job: tuple[int, int, tuple[str, str, str, str, float]]) -> dict[str,
     start = poses[int(rng.integers(len(poses)))]
     profile = ("thesis", "fast")[i % 2]
     t0 = time.perf_counter()
-    r = open_door(door, start=start, profile=profile, noise=(0.01, 0.02), seed=1000 * k + i)
+    # The push doors of the `fast` episodes are also closed behind (`closed_behind_rate`).
+    close = opening == "push" and profile == "fast"
+    r = open_door(
+        door,
+        start=start,
+        profile=profile,
+        noise=(0.01, 0.02),
+        seed=1000 * k + i,
+        close_behind=close,
+    )
     return {
         "cell": cell_name(c),
         "opening": opening,
@@ -88,8 +97,13 @@ def episode(job: tuple[int, int, tuple[str, str, str, str, float]]) -> dict[str,
         "reason": r.reason,
         "optimal_s": r.time_from_optimal_s,
         "frame_N": r.max_frame_contact_N,
+        "closed": r.closed_behind,
         "wall_s": time.perf_counter() - t0,
     }
+
+
+def _rate(xs: list[bool]) -> float | None:
+    return sum(xs) / len(xs) if xs else None
 
 
 def _median(xs: list[float | None]) -> float | None:
@@ -134,7 +148,7 @@ def main() -> int:
         "median_optimal_push_fast_s": opt("push", "fast"),
         "median_optimal_pull_thesis_s": opt("pull", "thesis"),
         "median_optimal_pull_fast_s": opt("pull", "fast"),
-        "closed_behind_rate": None,  # closing the door behind is not built yet
+        "closed_behind_rate": _rate([r["closed"] for r in rows if r["closed"] is not None]),
         "max_frame_contact_N": max(r["frame_N"] for r in rows),
         "wall_s": wall,
     }
@@ -163,6 +177,9 @@ def main() -> int:
         def f(v: float | None) -> str:
             return "—" if v is None else f"{v:.1f} s"
 
+        def f_rate(v: float | None) -> str:
+            return "—" if v is None else f"{v:.0%}"
+
         replace_section(
             "matrix",
             f"""## Door kinds: the coverage matrix (`benchmarks/matrix.py`)
@@ -170,7 +187,8 @@ def main() -> int:
 {args.n} episodes a cell, random widths 0.8–1.2 m and handle heights 0.9–1.1 m,
 start poses of the thesis' Figure 4.3, perception noise σ 1 cm / 0.02 rad, profiles
 alternating; strict success. Knob doors with a 0.09 m backset. Pull doors are not supported yet
-(`FAILURE: unsupported: pull door` before moving); closing the door behind is not built.
+(`FAILURE: unsupported: pull door` before moving). The push doors of the `fast` episodes are
+also closed behind: {f_rate(summary["closed_behind_rate"])} of them ended shut and latched.
 
 - **{summary["success_rate"]:.0%}** of {len(rows)} episodes overall; lowest cell
   {summary["min_cell_success"]:.0%}; largest frame contact {summary["max_frame_contact_N"]:.0f} N.

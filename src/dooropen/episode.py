@@ -236,8 +236,8 @@ def open_door(
     t_opt = out.t_optimal_pose
     closed_behind, closing_s = None, None
     if cfg.close_behind:
-        truth = sim.ground_truth.door()
-        closed_behind = truth.hinge_angle < 0.02 and truth.latch_engaged
+        door_now = truth.door()
+        closed_behind = door_now.hinge_angle < 0.02 and door_now.latch_engaged
         closing_s = next(
             (r.t_end - r.t_start for r in out.states if r.name == "closing_behind"), None
         )

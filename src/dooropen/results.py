@@ -57,8 +57,8 @@ class EpisodeResult:
         profile: `thesis` or `fast`.
         door_kind: The kind of door (`DoorSpec.kind`, e.g. `push/right/lever/latched`).
         strategy: The opener's strategy for it (`push_lever`, …; "" if none ran).
-        hand_on_handle_s: How long the hand held the handle while the base moved [s] (0: no
-            strategy yet drives while holding it).
+        hand_on_handle_s: How long the hand held the handle while the base moved [s]
+            (`push_hold`; 0 for the strategies that let go first).
         max_hand_force_N: Largest wrist force beyond the hand's weight while turning the
             handle and pushing the door [N].
         max_handle_torque_Nm: Largest torque of the robot on the lever about its axis [N·m].

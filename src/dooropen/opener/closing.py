@@ -41,7 +41,7 @@ END_ANGLE = -0.02  # the hand pushes to just past closed (the leaf stops on its 
 CONTACT_S = 0.6  # the hand pushes this far from the hinge along the leaf [m]
 HALF = 0.335  # half the PR2 base's side [m]
 WALL_CLEAR = 0.06  # the base's corners stay this far off the wall's far face [m]
-AROUND = 0.55  # the base passes this far beyond the leaf's edge [m]
+AROUND = 0.5  # the base passes this far beyond the leaf's edge [m]
 MAX_PUSH = 35.0  # the hand pushing harder than this: the leaf is shut [N]
 DOOR_RATE = 0.5  # largest rate of the swept door angle [rad/s]
 _EVERY = 10
@@ -148,8 +148,9 @@ def close_behind(ctx: OpenerContext, deadline: float) -> str:
             break
         if b.time >= deadline:
             raise CheckError(f"closing behind: deadline at {th:.2f} rad of the sweep")
-    for _ in range(40):
-        follower.stop()
+    for _ in range(40):  # rate-limited to standstill
+        if not any(follower.stop()):
+            break
         b.step(_EVERY)
     if pushed < 3.0:
         raise CheckError("closing behind: the hand never met the leaf")

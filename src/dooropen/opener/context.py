@@ -85,6 +85,9 @@ class OpenerContext:
         self.grip_shift = np.zeros(3)  # correction of the grip point learnt by touch [m, base]
         self.grasp_attempts = 0
         self.handle_axis_point: np.ndarray | None = None  # fitted while turning [m, base]
+        # The hinge axis fitted to the hand's path while it carried the leaf: a point and the
+        # direction (positive opens) in odom_combined [m], or None.
+        self.hinge_estimate: tuple[np.ndarray, np.ndarray] | None = None
 
     # -- the door as described --------------------------------------------------------------
     @property

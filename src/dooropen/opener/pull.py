@@ -22,10 +22,13 @@ import numpy as np
 import pinocchio as pin
 
 from dooropen.collision import CollisionWorld
+from dooropen.control import CartesianServo
 from dooropen.messages import RotDir
+from dooropen.opener.carry import carry_leaf, hinge_odom
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
-from dooropen.planning import PlanningError
+from dooropen.opener.swing import SWING_ANGLE, swing_reach
+from dooropen.planning import JointPath, PlanningError
 
 __all__ = [
     "EDGE_IN",
@@ -33,7 +36,6 @@ __all__ = [
     "edge_grasp_pose",
     "hinge_in_doors",
     "hook_edge",
-    "measured_door_angle",
     "pull_door",
 ]
 
@@ -41,6 +43,8 @@ log = logging.getLogger(__name__)
 
 #: How far the hand pulls the leaf by its handle before switching to the edge [rad].
 PULL_ANGLE = 0.34
+#: Fastest the hand pulls the leaf [rad/s].
+PULL_RATE = 0.45
 #: Shortest pull accepted: the gap beside the latch edge must take the fingers [rad].
 MIN_PULL_ANGLE = 0.22
 #: The pads' centre this far in from the leaf's latch edge [m].
@@ -49,6 +53,14 @@ EDGE_IN = 0.016
 BELOW_HANDLE = 0.2
 #: The pre-hook pose: the fingertips this far beyond the edge, along the leaf's plane [m].
 HOOK_OUT = 0.1
+#: Corrections of the edge grasp by feel, and their step along the fingers [m].
+EDGE_TRIES = 3
+EDGE_STEP = 0.012
+#: A pad touches above this force [N].
+PAD_TOUCH = 2.0
+#: The lever's bar sits this far beyond the tool frame along the fingers (`handle.grasp_pose`)
+#: [m].
+BAR_DEPTH = 0.004
 GAP = 0.003  # the leaf's gap to the jamb (the description has no such field) [m]
 
 
@@ -64,35 +76,43 @@ def hinge_in_doors(ctx: OpenerContext) -> tuple[np.ndarray, float]:
     return _axis_doors(ctx), (1.0 if ctx.hinge_right() else -1.0)
 
 
-def measured_door_angle(ctx: OpenerContext, start: np.ndarray, now: np.ndarray) -> float:
-    """The angle [rad] about the hinge axis from `start` to `now` (points in base_footprint)."""
-    p, k = ctx.hinge_axis()
-    a, b = start - p, now - p
-    a, b = a - (a @ k) * k, b - (b @ k) * k
-    return math.atan2(float(np.cross(a, b) @ k), float(a @ b))
+def felt_hinge(ctx: OpenerContext) -> None:
+    """Where the hinge is, as the hand holding the handle found it: the door frames shifted so
+    that their (turned) grip point is where the fingers hold the bar (`ctx.hinge_estimate`).
+
+    The leaf's parts keep their places relative to each other (the detector's error moves all
+    the door frames together), so the hinge and the latch edge move with the handle.
+    """
+    T_ba = ctx.T_base("handle_axis")
+    g = ctx.T_base("handle_grip").translation
+    c = T_ba.translation if ctx.handle_axis_point is None else ctx.handle_axis_point
+    R_turn = pin.AngleAxis(ctx.handle_angle, T_ba.rotation[:, 0]).matrix()
+    g_turned = c + R_turn @ (g - c)
+    T = ctx.tool_pose_measured()
+    bar = T.translation + BAR_DEPTH * T.rotation[:, 0]
+    shift = bar - g_turned
+    shift[2] = 0.0
+    T_ob = ctx.backend.odometry().T_odom_base
+    p, k = hinge_odom(ctx)
+    ctx.hinge_estimate = (p + T_ob.rotation @ shift, k)
+    log.info(
+        "hinge from the handle in the hand: %.1f mm off the frames'", 1000 * np.linalg.norm(shift)
+    )
 
 
 def pull_door(ctx: OpenerContext, deadline: float) -> str:
-    """Pull the leaf ajar by `PULL_ANGLE` along the hinge arc with the handle held turned (at
-    least `MIN_PULL_ANGLE`: the bolt is far past the strike and the fingers fit the gap)."""
-    p, axis = ctx.hinge_axis()
-    start = ctx.tool_pose_measured().translation
-    ctx.arc_and_check(
-        p,
-        axis,
-        PULL_ANGLE,
-        deadline,
-        "pulling the door (still latched?)",
-        ["door_lever", "door_leaf"],
-        0.04,
-        whole_arm=True,
-        min_fraction=MIN_PULL_ANGLE / PULL_ANGLE,
-    )
-    # What the hand did to the leaf, from the encoders (not what was planned).
-    ctx.door_angle = measured_door_angle(ctx, start, ctx.tool_pose_measured().translation)
+    """Pull the leaf ajar by `PULL_ANGLE` along the hinge arc with the handle held turned, the
+    hand compliant across the arc and the hinge fitted to its path (`carry.carry_leaf`); at
+    least `MIN_PULL_ANGLE` (the bolt far past the strike, the fingers fit the gap)."""
+    felt_hinge(ctx)
+    duration = max(ctx.config.contact_time, math.pi / 2 * PULL_ANGLE / PULL_RATE)
+    ctx.door_angle = carry_leaf(ctx, PULL_ANGLE, duration, deadline, "pulling the door")
+    ctx.refresh_world()
     ctx.holding("pulling the door")
-    if ctx.door_angle < 0.8 * MIN_PULL_ANGLE:
-        raise CheckError(f"pulling the door: it opened only {ctx.door_angle:.2f} rad")
+    if ctx.door_angle < MIN_PULL_ANGLE:
+        raise CheckError(
+            f"pulling the door: it opened only {ctx.door_angle:.2f} rad (still latched?)"
+        )
     log.info("pulled the door to %.3f rad", ctx.door_angle)
     return "done"
 
@@ -117,7 +137,12 @@ def edge_grasp_pose(ctx: OpenerContext, angle: float, out: float = 0.0, flip: bo
     R_leaf = pin.AngleAxis(angle, k).matrix()
     R = R_leaf @ np.column_stack([x, y, np.cross(x, y)])
     T_bd = ctx.T_base("doors")
-    return T_bd * pin.SE3(R, R_leaf @ p)
+    T = T_bd * pin.SE3(R, R_leaf @ p)
+    # About the hinge as the hand felt it (the frames' hinge if it has not).
+    p_o = hinge_odom(ctx)[0]
+    shift = ctx.backend.odometry().T_odom_base.inverse().act(p_o) - T_bd.translation
+    shift[2] = 0.0
+    return pin.SE3(T.rotation, T.translation + shift)
 
 
 def hook_edge(ctx: OpenerContext, deadline: float) -> str:
@@ -125,34 +150,68 @@ def hook_edge(ctx: OpenerContext, deadline: float) -> str:
     cfg = ctx.config
     ctx.backend.set_gripper(ctx.side, 0.09, cfg.gripper_effort)
     ctx.refresh_world()
-    path = None
+    # Both rolls of the hand (z up or down) are planned; the one whose arm can follow the
+    # whole swing from where the approach puts it (a dry run of the swing's servo) is taken:
+    # which one depends on the leaf's width and the arm's redundancy.
+    sweep = SWING_ANGLE - ctx.door_angle
+    touch = CollisionWorld.GRIPPER_LINKS[ctx.side]
+    q = ctx.q_full()
+    best: tuple[float, bool, JointPath, JointPath] | None = None
+    why = ""
     for flip in (False, True):
         try:
             path = ctx.plan_pose(edge_grasp_pose(ctx, ctx.door_angle, HOOK_OUT, flip))
-            ctx.flip = flip
-            break
         except PlanningError as exc:
-            if flip:
-                raise
-            log.info("pre-hook with z up failed (%s); trying it down", exc)
-    assert path is not None
+            why = str(exc)
+            continue
+        q_pre = ctx.robot.with_group(q, ctx.group, path.positions[-1])
+        T_grasp = edge_grasp_pose(ctx, ctx.door_angle, 0.0, flip)
+        with ctx.world.allowed(touch, ["door_leaf"]):
+            line = ctx.planner().cartesian_line(q_pre, T_grasp)
+        if line.fraction < 0.999:
+            why = f"onto the leaf's edge: blocked at {line.fraction:.0%} ({line.reason})"
+            continue
+        q_grasp = ctx.robot.with_group(q, ctx.group, line.path.positions[-1])
+        reach = swing_reach(ctx, T_grasp, sweep, q_grasp)
+        log.info("edge grasp (rolled: %s): the swing's dry run follows %.0f %%", flip, 100 * reach)
+        if best is None or reach > best[0]:
+            best = (reach, flip, path, line.path)
+        if reach >= 1.0:
+            break
+    if best is None:
+        raise CheckError(f"to the leaf's edge: no way ({why})")
+    _, ctx.flip, path, line_path = best
     ctx.check_motion(ctx.run_path(path, deadline), "to the leaf's edge")
-    touch = CollisionWorld.GRIPPER_LINKS[ctx.side]
-    with ctx.world.allowed(touch, ["door_leaf"]):
-        line = ctx.planner().cartesian_line(
-            ctx.q_full(), edge_grasp_pose(ctx, ctx.door_angle, 0.0, ctx.flip)
-        )
-    if line.fraction < 0.999:
-        raise CheckError(f"onto the leaf's edge: blocked at {line.fraction:.0%} ({line.reason})")
-    ctx.run_path(line.path, deadline, duration=cfg.contact_time, tolerance=math.inf)
-    ctx.backend.set_gripper(ctx.side, -0.01, cfg.gripper_effort)
-    ctx.wait(0.4, deadline)
-    gs = ctx.backend.gripper_state(ctx.side)
+    ctx.run_path(line_path, deadline, duration=cfg.contact_time, tolerance=math.inf)
+    # Close, and feel where the edge is: nothing between the fingers, the edge is deeper
+    # than believed (go on along the fingers); the leaf between the fingers but not on the
+    # pads, it reaches past them onto the proximal links (back off). Bounded.
     thick = ctx.description.leaf_thickness
-    if not (gs.in_contact and abs(gs.gap - thick) < 0.015):
-        raise CheckError(
-            f"taking the leaf's edge: not held (gap {gs.gap * 1000:.0f} mm for a "
-            f"{thick * 1000:.0f} mm leaf, pads {gs.finger_forces[0]:.0f}/"
-            f"{gs.finger_forces[1]:.0f} N)"
-        )
-    return "done"
+    servo = CartesianServo(ctx.backend, ctx.robot, ctx.side)
+    for attempt in range(EDGE_TRIES + 1):
+        ctx.backend.set_gripper(ctx.side, -0.01, cfg.gripper_effort)
+        ctx.wait(0.4, deadline)
+        gs = ctx.backend.gripper_state(ctx.side)
+        pads = min(gs.finger_forces)
+        if gs.in_contact and pads > PAD_TOUCH and abs(gs.gap - thick) < 0.015:
+            return "done"
+        if attempt == EDGE_TRIES:
+            break
+        if gs.gap < thick - 0.015:
+            step, how = EDGE_STEP, "nothing between the fingers: deeper"
+        else:
+            step, how = -EDGE_STEP, "the leaf past the pads: back"
+        log.info("taking the leaf's edge: %s by %.0f mm", how, 1000 * abs(step))
+        ctx.backend.set_gripper(ctx.side, 0.09, cfg.gripper_effort)
+        ctx.wait(0.3, deadline)
+        servo.sync()
+        T = servo.measured_pose()
+        T_to = pin.SE3(T.rotation, T.translation + step * T.rotation[:, 0])
+        for a in np.linspace(0.0, 1.0, 16)[1:]:
+            servo.command(pin.SE3(T.rotation, (1 - a) * T.translation + a * T_to.translation))
+            ctx.backend.step(10)
+    raise CheckError(
+        f"taking the leaf's edge: not held after {EDGE_TRIES} corrections (gap "
+        f"{gs.gap * 1000:.0f} mm for a {thick * 1000:.0f} mm leaf, pads "
+        f"{gs.finger_forces[0]:.0f}/{gs.finger_forces[1]:.0f} N)"
+    )

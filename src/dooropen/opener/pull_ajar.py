@@ -34,6 +34,7 @@ PULL_AJAR = Strategy(
     table=(
         *along(SEQUENCE),
         ("retry", S.GRASPING, S.PREGRASPING),  # fingers closed on nothing: back off, again
+        ("retry", S.SWINGING_DOOR, S.HOOKING_EDGE),  # the arm's reach ends: take it again
     ),
     steps={
         S.PREPARING: approach.prepare,

@@ -38,6 +38,7 @@ PULL_LEVER = Strategy(
     table=(
         *along(SEQUENCE),
         ("retry", S.GRASPING, S.PREGRASPING),  # fingers closed on nothing: back off, again
+        ("retry", S.SWINGING_DOOR, S.HOOKING_EDGE),  # the arm's reach ends: take it again
         ("retry", S.TURNING_HANDLE, S.PREGRASPING),  # lost the lever: grasp it again by touch
     ),
     steps={

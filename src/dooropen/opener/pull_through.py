@@ -11,13 +11,12 @@ import logging
 import math
 
 import numpy as np
-import pinocchio as pin
 
 from dooropen.backend.base import Side
-from dooropen.control import CartesianServo
 from dooropen.opener.approach import idle_tuck
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
+from dooropen.opener.swing import release_edge
 from dooropen.opener.through import drive_through
 
 __all__ = ["let_go", "pass_leaf"]
@@ -30,7 +29,7 @@ BACK_OFF = 0.12
 HALF_BASE = 0.334
 #: Clearance of the base's front from the leaf's edge while it slides sideways in front of
 #: it: the folded arms reach about 0.1 m past the base's front [m].
-CLEAR_EDGE = 0.22
+CLEAR_EDGE = 0.35
 
 
 def clear_x(ctx: OpenerContext) -> float:
@@ -42,17 +41,7 @@ def clear_x(ctx: OpenerContext) -> float:
 def let_go(ctx: OpenerContext, deadline: float) -> str:
     """Open the hand, slide the fingers off the edge, fold the working arm within the base."""
     b = ctx.backend
-    b.set_gripper(ctx.side, 0.09, ctx.config.gripper_effort)
-    ctx.wait(0.3, deadline)
-    servo = CartesianServo(b, ctx.robot, ctx.side)
-    servo.sync()
-    T = servo.measured_pose()
-    n = 25
-    for a in np.linspace(0.0, 1.0, n + 1)[1:]:
-        servo.command(pin.SE3(T.rotation, T.translation - a * BACK_OFF * T.rotation[:, 0]))
-        b.step(max(1, round(0.6 * ctx.config.contact_time / n / b.timestep)))
-    if b.gripper_state(ctx.side).in_contact:
-        raise CheckError("letting go of the leaf's edge: still held")
+    release_edge(ctx, deadline, BACK_OFF)
     # Back away from the edge (not turning) so that the folding arm stays clear of it.
     here = ctx.T_base("doors").inverse().translation
     back = float(here[0]) - clear_x(ctx)

@@ -23,10 +23,12 @@ import math
 import numpy as np
 import pinocchio as pin
 
-from dooropen.control import Admittance, AdmittanceGains, CartesianServo, HandForce
-from dooropen.messages import RotDir
+from dooropen.backend.base import JointState
+from dooropen.control import CartesianServo
+from dooropen.opener.carry import carry_leaf, hinge_odom, rotation_about
 from dooropen.opener.config import CheckError
-from dooropen.opener.context import ODOM, OpenerContext
+from dooropen.opener.context import OpenerContext
+from dooropen.opener.posture import PostureServo
 
 __all__ = ["HAND_END", "SWING_ANGLE", "base_plan", "swing_door"]
 
@@ -38,23 +40,14 @@ SWING_ANGLE = 1.66
 #: (y for a hinge on the right, whose working arm is the left; mirrored for one on the left),
 #: so that the arm does not cross the front of the body.
 HAND_END = (0.55, 0.12)
+#: The hinge is fitted to the hand's path once the swing has gone this far [rad].
+FIT_AFTER = 0.45
+#: The shortest partial swing worth its regrasp [rad].
+MIN_PARTIAL = 0.25
 #: Share of the profile's speed caps the base may use along its reference.
 SPEED_SHARE = 0.7
 #: Fastest the leaf is swung [rad/s].
 MAX_RATE = 0.45
-GAINS = AdmittanceGains(
-    stiffness=(150.0, 2500.0, 300.0),
-    damping=(300.0, 300.0, 300.0),
-    max_offset=0.05,
-    max_speed=0.1,
-    deadband=3.0,
-)
-
-
-def _rot(p: np.ndarray, k: np.ndarray, a: float) -> pin.SE3:
-    """Rotation by `a` [rad] about the axis through `p` along `k` (a rigid transform)."""
-    R = pin.AngleAxis(a, k).matrix()
-    return pin.SE3(R, p - R @ p)
 
 
 def base_plan(
@@ -82,119 +75,134 @@ def base_plan(
     R2 = np.array([[c, -s], [s, c]])
     out = np.empty((n, 2))
     for i, u in enumerate(np.linspace(0.0, 1.0, n)):
-        h = _rot(p, k, u * sweep).act(hand0)
+        h = rotation_about(p, k, u * sweep).act(hand0)
         rel = (1 - u) * rel0 + u * rel1
         out[i] = h[:2] - R2 @ rel
     return out
 
 
+def hand_in_base(
+    T_bh0: pin.SE3, p: np.ndarray, k: np.ndarray, sweep: float, rel1: np.ndarray, u: float
+) -> pin.SE3:
+    """The hand's goal in the base's frame at share `u` of the swing (the base's heading is
+    constant, so the base frame only translates; everything in the starting base frame).
+
+    Args:
+        T_bh0: The hand's grasp in the base frame at the start.
+        p: A point of the hinge axis [m]. k: Its direction (positive opens).
+        sweep: Angle the leaf turns [rad].
+        rel1: The hand's planar position in front of the base at the end [m].
+        u: Share of the swing, 0–1.
+    """
+    T = rotation_about(p, k, u * sweep) * T_bh0
+    rel = (1 - u) * T_bh0.translation[:2] + u * rel1
+    base = np.array([*(T.translation[:2] - rel), 0.0])
+    return pin.SE3(T.rotation, T.translation - base)
+
+
+class _DryArm:
+    """Stands in for the backend in a dry run of the servo: the arm is where it is commanded."""
+
+    def __init__(self, names: tuple[str, ...], position: np.ndarray) -> None:
+        self.names, self.position = names, position.copy()
+
+    def joint_state(self) -> JointState:
+        z = np.zeros_like(self.position)
+        return JointState(0.0, self.names, self.position.copy(), z, z)
+
+    def set_joint_targets(self, targets: dict[str, float]) -> None:
+        for n, v in targets.items():
+            self.position[self.names.index(n)] = v
+
+
+def swing_reach(
+    ctx: OpenerContext, T_bh0: pin.SE3, sweep: float, q_grasp: np.ndarray, ticks: int = 150
+) -> float:
+    """Share of the swing the working arm follows from the grasp `T_bh0` (base frame): a dry
+    run of the swing's own servo (`PostureServo`) on the kinematic model, from the arm's
+    configuration at the grasp `q_grasp` (full joint vector) along the hand's goals, until its
+    residual passes 1 cm or a joint comes within 0.02 rad of a limit (kinematics only:
+    nothing moves)."""
+    p_o, k_o = hinge_odom(ctx)
+    T_bo = ctx.backend.odometry().T_odom_base.inverse()
+    p, k = T_bo.act(p_o), T_bo.rotation @ k_o
+    rel1 = np.array([HAND_END[0], (1.0 if ctx.hinge_right() else -1.0) * HAND_END[1]])
+    js = ctx.backend.joint_state()
+    dry = _DryArm(js.names, js.position)
+    idx = [js.names.index(n) for n in ctx.robot.groups[ctx.group]]
+    dry.position[idx] = q_grasp[ctx.robot.group_indices(ctx.group)]
+    servo = PostureServo(dry, ctx.robot, ctx.side)  # type: ignore[arg-type]
+    lo, hi = ctx.robot.limits(ctx.group)
+    for i in range(1, ticks + 1):
+        u = 0.5 * (1 - math.cos(math.pi * i / ticks))
+        res = servo.command(hand_in_base(T_bh0, p, k, sweep, rel1, u))
+        qa = dry.position[idx]
+        if res > 0.01 or float(np.min(np.minimum(qa - lo, hi - qa))) < 0.02:
+            return (i - 1) / ticks
+    return 1.0
+
+
 def swing_door(ctx: OpenerContext, deadline: float) -> str:
-    """Carry the held edge from `ctx.door_angle` to `SWING_ANGLE` with arm and base."""
-    b = ctx.backend
+    """Carry the held edge from `ctx.door_angle` to `SWING_ANGLE` with arm and base.
+
+    A dry run of the servo from the arm's configuration says how much of the swing the arm
+    can follow from this grasp; if not all, the hand carries the leaf that far (less a
+    margin), lets go and backs off, and the machine takes the edge again (`retry`, counted).
+    """
     sweep = SWING_ANGLE - ctx.door_angle
     if sweep <= 0.05:
         return "done"
-    ctx.publish_odometry()
-    T_ob = b.odometry().T_odom_base
-    T_od = ctx.tree.lookup_transform(ODOM, "doors")
-    sign = -1.0 if ctx.description.rot_dir is RotDir.CLOCKWISE else 1.0
-    p = T_od.translation.copy()
-    k = sign * T_od.rotation[:, 2]  # positive opens, in odom
-    servo = CartesianServo(b, ctx.robot, ctx.side)
-    hand = HandForce(b, ctx.robot, ctx.side)
-    servo.sync()
-    T_bh0 = servo.measured_pose()
-    servo.command(T_bh0)
-    ctx.wait(0.06, deadline)
-    hand.zero()  # the leaf's pull on the hand is what it is now; changes are what matter
-    T_oh0 = T_ob * T_bh0
-    yaw0 = b.odometry().yaw
+    p, k = hinge_odom(ctx)
+    o = ctx.backend.odometry()
+    T_bh = ctx.tool_pose_measured()
+    T_oh0 = o.T_odom_base * T_bh
     sy = 1.0 if ctx.hinge_right() else -1.0
-    rel0 = T_bh0.translation[:2].copy()
+    rel0 = T_bh.translation[:2]
     rel1 = np.array([HAND_END[0], sy * HAND_END[1]])
-    plan = base_plan(T_oh0.translation, rel0, rel1, p, k, sweep, yaw0)
+    share = swing_reach(ctx, T_bh, sweep, ctx.q_full())
+    partial = share < 1.0
+    if partial:  # as far as the arm follows (the cosine profile's share at that time)
+        u = max(0.5 * (1 - math.cos(math.pi * share)) - 0.08, 0.0)
+        if u * sweep < MIN_PARTIAL:
+            raise CheckError(
+                f"swinging the door: the arm cannot follow the leaf from this grasp "
+                f"({u * sweep:.2f} rad of {sweep:.2f})"
+            )
+        rel1 = (1 - u) * rel0 + u * rel1
+        sweep *= u
+    plan = base_plan(T_oh0.translation, rel0, rel1, p, k, sweep, o.yaw)
     # The sweep's duration: the base's path at SPEED_SHARE of the caps, the leaf at MAX_RATE,
     # on a cosine profile (peak rate pi/2 times the mean).
     length = float(np.sum(np.linalg.norm(np.diff(plan, axis=0), axis=1)))
     v_max = SPEED_SHARE * ctx.config.drive.max_lin
     duration = max(math.pi / 2 * length / v_max, math.pi / 2 * sweep / MAX_RATE, 1.0)
     log.info("swinging the door %.2f rad in %.1f s (base path %.2f m)", sweep, duration, length)
-    adm = Admittance(GAINS)
-    follower = ctx.driver.path_follower()
-    period = ctx.config.drive.control_period
-    steps = max(1, round(period / b.timestep))
-    c, s_ = math.cos(yaw0), math.sin(yaw0)
-    R2 = np.array([[c, -s_], [s_, c]])
-    t0 = b.time
-
-    def ref(t: float) -> tuple[pin.SE3, np.ndarray]:
-        u = 0.5 * (1 - math.cos(math.pi * min(max(t / duration, 0.0), 1.0)))
-        T = _rot(p, k, u * sweep) * T_oh0
-        rel = (1 - u) * rel0 + u * rel1
-        return T, T.translation[:2] - R2 @ rel
-
-    i = 0
-    while True:
-        t = b.time - t0
-        T_goal, xy = ref(t)
-        _, xy_next = ref(t + period)
-        v = (xy_next - xy) / period
-        follower.step_toward(float(xy[0]), float(xy[1]), yaw0, float(v[0]), float(v[1]), 0.0)
-        T_ob = b.odometry().T_odom_base
-        T_bg = T_ob.inverse() * T_goal
-        # Compliance across the arc: the force off the tangent moves the hand off the arc.
-        p_b = T_ob.inverse().act(p)
-        k_b = T_ob.inverse().rotation @ k
-        r = T_bg.translation - p_b
-        r -= (r @ k_b) * k_b
-        radial = r / max(float(np.linalg.norm(r)), 1e-9)
-        tangent = np.cross(k_b, radial)
-        adm.set_frame(np.column_stack([radial, tangent, k_b]))
-        f = hand.force()
-        off = adm.update(period, f - (f @ tangent) * tangent)
-        res = servo.command(pin.SE3(T_bg.rotation, T_bg.translation + off))
-        if i % 25 == 0:
-            log.debug(
-                "swing %.2f s: servo residual %.3f m, hand error %.3f m, force %s N",
-                t,
-                res,
-                float(np.linalg.norm(servo.measured_pose().translation - T_bg.translation)),
-                np.round(f, 1),
-            )
-        b.step(steps)
-        i += 1
-        if i % 10 == 0:
-            gs = b.gripper_state(ctx.side)
-            if not gs.in_contact:
-                follower.stop()
-                raise CheckError(
-                    f"swinging the door: lost the leaf's edge at {t:.1f} s of {duration:.1f} s "
-                    f"(pads {gs.finger_forces[0]:.0f}/{gs.finger_forces[1]:.0f} N)"
-                )
-        if t >= duration or b.time >= deadline:
-            break
-    for _ in range(200):  # brake: rate-limited commands to standstill
-        cmd = follower.stop()
-        b.step(steps)
-        if abs(cmd.vx) + abs(cmd.vy) + abs(cmd.wz) < 1e-6:
-            break
-    if b.time >= deadline:
-        raise CheckError("swinging the door: deadline passed")
-    T_oh = b.odometry().T_odom_base * servo.measured_pose()
-    moved = _angle_about(p, k, T_oh0.translation, T_oh.translation)
+    moved = carry_leaf(ctx, sweep, duration, deadline, "swinging the door", rel1, FIT_AFTER)
     ctx.door_angle += moved
-    ctx.publish_odometry()
-    log.info(
-        "door swung to %.2f rad (base tracking error up to %.3f m)",
-        ctx.door_angle,
-        follower.max_position_error,
-    )
+    log.info("door swung to %.2f rad", ctx.door_angle)
     if moved < 0.8 * sweep:
         raise CheckError(f"swinging the door: the hand carried it only {moved:.2f} rad")
+    if partial:
+        release_edge(ctx, deadline)
+        ctx.retry_reason = (
+            f"swinging the door: the arm follows only {share:.0%} of the swing from its "
+            f"grasp; the edge taken again at {ctx.door_angle:.2f} rad"
+        )
+        return "retry"
     return "done"
 
 
-def _angle_about(p: np.ndarray, k: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
-    u, v = a - p, b - p
-    u, v = u - (u @ k) * k, v - (v @ k) * k
-    return math.atan2(float(np.cross(u, v) @ k), float(u @ v))
+def release_edge(ctx: OpenerContext, deadline: float, back: float = 0.12) -> None:
+    """Open the hand and slide the fingers `back` [m] off the edge along them."""
+    b = ctx.backend
+    b.set_gripper(ctx.side, 0.09, ctx.config.gripper_effort)
+    ctx.wait(0.3, deadline)
+    servo = CartesianServo(b, ctx.robot, ctx.side)
+    servo.sync()
+    T = servo.measured_pose()
+    n = 25
+    for a in np.linspace(0.0, 1.0, n + 1)[1:]:
+        servo.command(pin.SE3(T.rotation, T.translation - a * back * T.rotation[:, 0]))
+        b.step(max(1, round(0.6 * ctx.config.contact_time / n / b.timestep)))
+    if b.gripper_state(ctx.side).in_contact:
+        raise CheckError("letting go of the leaf's edge: still held")

@@ -8,6 +8,7 @@ start poses of the thesis' Figure 4.3 (`benchmarks/episode.py`'s 24) and percept
 ground-truth success of `open_door`. Knob doors use a 0.09 m backset (see
 docs/state-machine.md: at 0.065 m the rolled fingers come within the planner's margin of the
 jamb). Kinds no strategy opens yet end in `FAILURE: unsupported` and count as failures.
+The largest contact with the wall/frame is reported with the episode that made it.
 
     python benchmarks/matrix.py [--n 5] [--workers 2] [--json] [--write-docs]
 
@@ -89,6 +90,8 @@ def episode(job: tuple[int, int, tuple[str, str, str, str, float]]) -> dict[str,
     )
     return {
         "cell": cell_name(c),
+        "seed": 1000 * k + i,
+        "strategy": r.strategy,
         "opening": opening,
         "profile": profile,
         "width": door.width,
@@ -123,6 +126,11 @@ def main() -> int:
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
         rows = list(pool.map(episode, jobs))
     wall = time.perf_counter() - t0
+    out = Path(__file__).resolve().parents[1] / "out"
+    out.mkdir(exist_ok=True)
+    with open(out / "matrix_episodes.jsonl", "w") as fh:  # every episode, for a closer look
+        for r in rows:
+            fh.write(json.dumps(r) + "\n")
     per_cell: dict[str, list[dict[str, Any]]] = {}
     for r in rows:
         per_cell.setdefault(r["cell"], []).append(r)
@@ -150,6 +158,8 @@ def main() -> int:
         "median_optimal_pull_fast_s": opt("pull", "fast"),
         "closed_behind_rate": _rate([r["closed"] for r in rows if r["closed"] is not None]),
         "max_frame_contact_N": max(r["frame_N"] for r in rows),
+        "max_frame_contact_episode": max(rows, key=lambda r: r["frame_N"])["cell"]
+        + f" seed {max(rows, key=lambda r: r['frame_N'])['seed']}",
         "wall_s": wall,
     }
     lines = ["| cell | success | median optimal → 0.5 m past [s] | failures |", "|---|---|---|---|"]
@@ -165,6 +175,25 @@ def main() -> int:
         lines.append(
             f"| {name} | {rates[name]:.0%} of {len(rs)} | {'' if m is None else f'{m:.1f}'} | "
             f"{'; '.join(fails)} |"
+        )
+    kinds: dict[str, list[dict[str, Any]]] = {}
+    for r in rows:  # a kind: the cells of one opening, latch and closer (both hinges, handles)
+        _, _, _, latch, closer = r["cell"].split("/")
+        kinds.setdefault(f"{r['opening']}/{latch}/{closer}", []).append(r)
+    kind_lines = [
+        "| kind (both hinges, lever and knob) | success | median optimal → 0.5 m past, "
+        "`thesis` / `fast` [s] |",
+        "|---|---|---|",
+    ]
+    for name, rs in sorted(kinds.items()):
+        ok = [r for r in rs if r["status"] == "SUCCESS"]
+
+        def med(prof: str, ok: list[dict[str, Any]] = ok) -> str:
+            m = _median([r["optimal_s"] for r in ok if r["profile"] == prof])
+            return "—" if m is None else f"{m:.1f}"
+
+        kind_lines.append(
+            f"| {name} | {len(ok) / len(rs):.0%} of {len(rs)} | {med('thesis')} / {med('fast')} |"
         )
     for r in rows:  # every episode on stderr, the summary on stdout
         print(
@@ -186,18 +215,23 @@ def main() -> int:
 
 {args.n} episodes a cell, random widths 0.8–1.2 m and handle heights 0.9–1.1 m,
 start poses of the thesis' Figure 4.3, perception noise σ 1 cm / 0.02 rad, profiles
-alternating; strict success. Knob doors with a 0.09 m backset. Pull doors are not supported yet
-(`FAILURE: unsupported: pull door` before moving). The push doors of the `fast` episodes are
-also closed behind: {f_rate(summary["closed_behind_rate"])} of them ended shut and latched.
+alternating; strict success. Knob doors with a 0.09 m backset. The push doors of the `fast`
+episodes are also closed behind: {f_rate(summary["closed_behind_rate"])} of them ended shut and
+latched.
 
 - **{summary["success_rate"]:.0%}** of {len(rows)} episodes overall; lowest cell
-  {summary["min_cell_success"]:.0%}; largest frame contact {summary["max_frame_contact_N"]:.0f} N.
+  {summary["min_cell_success"]:.0%}; largest frame contact {summary["max_frame_contact_N"]:.0f} N
+  ({summary["max_frame_contact_episode"]}).
 - Optimal pose → 0.5 m past, push doors: {f(summary["median_optimal_push_thesis_s"])} (`thesis`),
   {f(summary["median_optimal_push_fast_s"])} (`fast`); pull doors:
   {f(summary["median_optimal_pull_thesis_s"])} / {f(summary["median_optimal_pull_fast_s"])}.
 - Wall time of the run {wall / 60:.0f} min ({args.workers} worker processes).
 
+By kind:
+
 """
+            + "\n".join(kind_lines)
+            + "\n\nBy cell:\n\n"
             + "\n".join(lines),
         )
     if args.json:

@@ -5,7 +5,11 @@ Prints the protocol messages and the states as they pass (with simulation time),
 base path from above with the door's swing; door, handle and base speed over time, states as
 bands).
 
-    python examples/open_door.py [--profile fast] [--start=-1.8,0.3,0] [--out out] [--no-video]
+    python examples/open_door.py [--profile fast] [--opens pull] [--hinge left]
+        [--start=-1.8,0.3,0] [--out out] [--no-video]
+
+`--opens pull` opens a pull door (the leaf swings towards the robot: unlatched and pulled ajar
+by the handle, taken by its edge, swung wide with arm and base, passed beside its back face).
 
 (A start pose with a leading minus needs `=`: `--start=-1.8,0.3,0`; argparse would take
 `--start -1.8,0.3,0` for an option.)
@@ -21,6 +25,7 @@ from pathlib import Path
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 import dooropen
+from dooropen.door import HINGE_SIDES, OPENINGS
 
 
 def main() -> None:
@@ -31,6 +36,8 @@ def main() -> None:
         default="-1.8,0.3,0.0",
         help="X,Y,YAW in the doorway frame [m,m,rad], x < -0.45; write --start=-1.8,0.3,0",
     )
+    parser.add_argument("--opens", choices=OPENINGS, default="push", help="push or pull door")
+    parser.add_argument("--hinge", choices=HINGE_SIDES, default="right", help="seen from the robot")
     parser.add_argument("--out", type=Path, default=Path("out"))
     parser.add_argument("--no-video", action="store_true")
     args = parser.parse_args()
@@ -51,7 +58,7 @@ def main() -> None:
             )
             video = None
 
-    door = dooropen.DoorSpec()  # push, hinge right (handle left), 0.9 m, latched
+    door = dooropen.DoorSpec(opening=args.opens, hinge=args.hinge)  # 0.9 m, latched, a lever
     print(
         f"door: {door.width} m, hinge {door.hinge} (handle on the "
         f"{'left' if door.hinge == 'right' else 'right'}), {door.opening}, {door.latch}; "

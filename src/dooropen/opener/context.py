@@ -171,8 +171,14 @@ class OpenerContext:
 
     # -- planning world ---------------------------------------------------------------------
     def refresh_world(self) -> None:
-        """Rebuild the planning world in base_footprint from the frames (the base moved)."""
+        """Rebuild the planning world in base_footprint from the frames (the base moved), the
+        door moved to the hinge the hand felt (`hinge_estimate`) once it has."""
         T_bd = self.T_base("doors")
+        if self.hinge_estimate is not None:
+            shift = self.backend.odometry().T_odom_base.actInv(self.hinge_estimate[0])
+            shift = shift - T_bd.translation
+            shift[2] = 0.0
+            T_bd = pin.SE3(T_bd.rotation, T_bd.translation + shift)
         T_dh = self.tree.lookup_transform("doors", "handle_axis")
         if self.handle_angle:  # the lever as the hand holds it (turned about handle_axis x)
             T_dh = T_dh * pin.SE3(

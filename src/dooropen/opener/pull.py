@@ -24,6 +24,7 @@ import pinocchio as pin
 from dooropen.collision import CollisionWorld
 from dooropen.control import CartesianServo
 from dooropen.messages import RotDir
+from dooropen.opener import handle
 from dooropen.opener.carry import carry_leaf, hinge_odom
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
@@ -37,6 +38,7 @@ __all__ = [
     "hinge_in_doors",
     "hook_edge",
     "pull_door",
+    "release_handle",
 ]
 
 log = logging.getLogger(__name__)
@@ -52,7 +54,11 @@ EDGE_IN = 0.016
 #: The hand takes the edge this far below the handle's axis (clear of the bolt and rose) [m].
 BELOW_HANDLE = 0.2
 #: The pre-hook pose: the fingertips this far beyond the edge, along the leaf's plane [m].
-HOOK_OUT = 0.1
+HOOK_OUT = 0.12
+#: After letting go of the handle the hand moves this far back along its fingers [m] ...
+CLEAR_BACK = 0.08
+#: ... and this far outwards along the leaf, beyond its edge [m].
+CLEAR_OUT = 0.12
 #: Corrections of the edge grasp by feel, and their step along the fingers [m].
 EDGE_TRIES = 3
 EDGE_STEP = 0.012
@@ -114,6 +120,26 @@ def pull_door(ctx: OpenerContext, deadline: float) -> str:
             f"pulling the door: it opened only {ctx.door_angle:.2f} rad (still latched?)"
         )
     log.info("pulled the door to %.3f rad", ctx.door_angle)
+    return "done"
+
+
+def release_handle(ctx: OpenerContext, deadline: float) -> str:
+    """Turn the handle back and let go (`handle.release`), then take the hand `CLEAR_BACK`
+    further back and `CLEAR_OUT` outwards beyond the latch edge (along the leaf), clear of
+    the lever, where the reach for the edge starts."""
+    handle.release(ctx, deadline)
+    T_bd = ctx.T_base("doors")
+    k, sy = hinge_in_doors(ctx)
+    out = T_bd.rotation @ pin.AngleAxis(ctx.door_angle, k).matrix() @ np.array([0.0, sy, 0.0])
+    servo = CartesianServo(ctx.backend, ctx.robot, ctx.side)
+    servo.sync()
+    T = servo.measured_pose()
+    p_to = T.translation - CLEAR_BACK * T.rotation[:, 0] + CLEAR_OUT * out
+    n = 30
+    for a in np.linspace(0.0, 1.0, n + 1)[1:]:
+        servo.command(pin.SE3(T.rotation, (1 - a) * T.translation + a * p_to))
+        ctx.backend.step(max(1, round(0.8 * ctx.config.contact_time / n / ctx.backend.timestep)))
+    ctx.wait(ctx.config.settle, deadline)
     return "done"
 
 

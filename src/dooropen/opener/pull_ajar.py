@@ -42,7 +42,7 @@ PULL_AJAR = Strategy(
         S.PREGRASPING: handle.pregrasp,
         S.GRASPING: handle.grasp,
         S.PULLING_DOOR: pull.pull_door,
-        S.RELEASING: handle.release,
+        S.RELEASING: pull.release_handle,
         S.HOOKING_EDGE: pull.hook_edge,
         S.SWINGING_DOOR: swing.swing_door,
         S.LETTING_GO: pull_through.let_go,

@@ -48,7 +48,7 @@ PULL_LEVER = Strategy(
         S.GRASPING: handle.grasp,
         S.TURNING_HANDLE: handle.turn_handle,
         S.PULLING_DOOR: pull.pull_door,
-        S.RELEASING: handle.release,
+        S.RELEASING: pull.release_handle,
         S.HOOKING_EDGE: pull.hook_edge,
         S.SWINGING_DOOR: swing.swing_door,
         S.LETTING_GO: pull_through.let_go,

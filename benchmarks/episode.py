@@ -9,9 +9,12 @@ the start pose, time per state, wall time and real-time factor.
 
 With --json the last line of stdout is one JSON object with n, success_rate,
 median_sim_time_optimal_s (thesis profile), median_sim_time_optimal_fast_s, realtime_factor,
-raw_physics_realtime_factor (the same scene stepped as many steps as the median episode, no
-control, no hooks, measured in the same run), realtime_ratio (the two's ratio; target >= 0.7),
-median_sim_time_start_s and median_sim_time_start_fast_s.
+raw_physics_realtime_factor (the same scene stepped as many steps as each episode, no control,
+no hooks, right after it: median), realtime_ratio (median of each episode's ratio of the two;
+target >= 0.7),
+median_sim_time_start_s and median_sim_time_start_fast_s (start pose -> 0.5 m past the doorway,
+over the start poses), median_sim_time_episode_s and median_sim_time_episode_fast_s (the whole
+episode).
 """
 
 from __future__ import annotations
@@ -74,8 +77,11 @@ def run(door: DoorSpec, start, profile: str) -> dict:
         "sim_time_s": r.sim_time_s,
         "wall_time_s": wall,
         "optimal_s": r.time_from_optimal_s,
+        "past_s": r.time_to_past_s,
         "states": per_state,
         "frame_N": r.max_frame_contact_N,
+        # the scene alone, the same number of steps, right after (the same load)
+        "raw_rtf": raw_physics(r.sim_time_s),
     }
 
 
@@ -118,6 +124,7 @@ def main() -> int:
         for s in starts:
             runs.append(run(DoorSpec(), s, profile))
             r = runs[-1]
+            r["start_pose"] = True
             print(
                 f"{profile:6s} start {tuple(round(v, 2) for v in s)}: {r['status']} "
                 f"opt->past {r['optimal_s'] or float('nan'):.1f} s, sim {r['sim_time_s']:.1f} s, "
@@ -127,13 +134,14 @@ def main() -> int:
         for d in variants:
             runs.append(run(d, (-1.8, 0.3, 0.0), profile))
             r = runs[-1]
+            r["start_pose"] = False
             print(
                 f"{profile:6s} door {r['door']}: {r['status']} opt->past "
                 f"{r['optimal_s'] or float('nan'):.1f} s {r['reason']}",
                 flush=True,
             )
     total = time.perf_counter() - t_all
-    raw = raw_physics(median([r["sim_time_s"] for r in runs]))
+    raw = median([r["raw_rtf"] for r in runs])
     ok = [r for r in runs if r["status"] == "SUCCESS"]
     thesis = [r for r in runs if r["profile"] == "thesis"]
     fast = [r for r in runs if r["profile"] == "fast"]
@@ -145,11 +153,14 @@ def main() -> int:
         "median_sim_time_optimal_fast_s": median([r["optimal_s"] for r in fast]),
         "max_sim_time_optimal_s": max((r["optimal_s"] or math.inf) for r in thesis),
         "max_sim_time_optimal_fast_s": max((r["optimal_s"] or math.inf) for r in fast),
-        "median_sim_time_start_s": median([r["sim_time_s"] for r in thesis]),
-        "median_sim_time_start_fast_s": median([r["sim_time_s"] for r in fast]),
+        # start pose -> 0.5 m past the doorway, over the thesis' start poses (default door)
+        "median_sim_time_start_s": median([r["past_s"] for r in thesis if r["start_pose"]]),
+        "median_sim_time_start_fast_s": median([r["past_s"] for r in fast if r["start_pose"]]),
+        "median_sim_time_episode_s": median([r["sim_time_s"] for r in thesis]),
+        "median_sim_time_episode_fast_s": median([r["sim_time_s"] for r in fast]),
         "realtime_factor": median([r["sim_time_s"] / r["wall_time_s"] for r in runs]),
         "raw_physics_realtime_factor": raw,
-        "realtime_ratio": median([r["sim_time_s"] / r["wall_time_s"] for r in runs]) / raw,
+        "realtime_ratio": median([r["sim_time_s"] / r["wall_time_s"] / r["raw_rtf"] for r in runs]),
         "load_average": os.getloadavg()[0],
         "median_wall_time_s": median([r["wall_time_s"] for r in runs]),
         "state_median_s": {
@@ -195,10 +206,11 @@ unlatch angles 0.5–1.2 rad) from (-1.8, 0.3, 0), each with the `thesis` and th
 | success rate (all) | {s["success_rate"]:.1%} | | 100 % |
 | optimal pose → 0.5 m past, median [s] | {s["median_sim_time_optimal_s"]:.1f} | {s["median_sim_time_optimal_fast_s"]:.1f} | ≤ 20 / ≤ 10 (thesis: ~54) |
 | optimal pose → 0.5 m past, worst [s] | {s["max_sim_time_optimal_s"]:.1f} | {s["max_sim_time_optimal_fast_s"]:.1f} | |
-| start → end of episode, median [s] | {s["median_sim_time_start_s"]:.1f} | {s["median_sim_time_start_fast_s"]:.1f} | |
+| start pose → 0.5 m past, median over the start poses [s] | {s["median_sim_time_start_s"]:.1f} | {s["median_sim_time_start_fast_s"]:.1f} | ≤ 25 / ≤ 15 |
+| start → end of episode, median [s] | {s["median_sim_time_episode_s"]:.1f} | {s["median_sim_time_episode_fast_s"]:.1f} | |
 | real-time factor, median (sim/wall) | {s["realtime_factor"]:.1f}× | | ≥ 10× |
-| raw physics real-time factor, same scene and steps, no control | {s["raw_physics_realtime_factor"]:.1f}× | | |
-| ratio of the two | {s["realtime_ratio"]:.2f} | | ≥ 0.7 |
+| raw physics real-time factor, same scene and steps right after each episode, no control | {s["raw_physics_realtime_factor"]:.1f}× | | |
+| ratio of the two (median per episode) | {s["realtime_ratio"]:.2f} | | ≥ 0.7 |
 | wall time per episode, median [s] | {s["median_wall_time_s"]:.2f} | | |
 | largest robot↔wall/frame contact [N] | {s["max_frame_contact_N"]:.0f} | | ≤ 50 |
 

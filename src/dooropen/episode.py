@@ -275,6 +275,7 @@ def open_door(
         max_base_command_yaw_radps=sim.max_base_command[1],
         closed_behind=closed_behind,
         closing_behind_s=closing_s,
+        time_to_past_s=monitor.t_past,
     )
     if rerun is not None:
         rerun.on_result(status, reason)

@@ -50,6 +50,8 @@ class EpisodeResult:
         max_base_command_mps: Largest planar speed commanded to the base [m/s] (the thesis'
             cap limits this; the true speed adds the servo's tracking error).
         max_base_command_yaw_radps: Largest yaw rate commanded to the base [rad/s].
+        time_to_past_s: From the start pose to 0.5 m past the doorway inside its corridor
+            (true pose) [s], None if it never got there.
         states: Each state with its start and end [s].
         progress: The protocol messages with their simulation time.
         retries: Retries the machine used.
@@ -98,6 +100,7 @@ class EpisodeResult:
     max_base_command_yaw_radps: float = 0.0
     closed_behind: bool | None = None
     closing_behind_s: float | None = None
+    time_to_past_s: float | None = None
 
     @property
     def realtime_factor(self) -> float:

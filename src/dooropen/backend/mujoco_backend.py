@@ -15,6 +15,7 @@ import os
 # Headless rendering on the CPU unless the user chose a GL backend (must precede the import).
 os.environ.setdefault("MUJOCO_GL", "egl")
 
+import copy
 import logging
 import math
 from collections.abc import Callable, Mapping, Sequence
@@ -55,6 +56,9 @@ log = logging.getLogger(__name__)
 
 POSES = ("home", "tucked")
 ROBOT_CONTYPE = 2
+#: Compiled scenes by door (copied for each backend: nothing is shared between episodes).
+_COMPILED: dict[DoorSpec, mujoco.MjModel] = {}
+_COMPILED_MAX = 16
 
 
 class MuJoCoBackend(Backend):
@@ -91,10 +95,17 @@ class MuJoCoBackend(Backend):
     ) -> None:
         super().__init__()
         self.door_spec = door_spec if door_spec is not None else DoorSpec()
-        spec = build_scene_spec(self.door_spec)
         if customize is not None:
+            spec = build_scene_spec(self.door_spec)
             customize(spec)
-        self.model = m = spec.compile()
+            m = spec.compile()
+        else:  # the same door compiles to the same model: a copy of the first (sweeps)
+            if self.door_spec not in _COMPILED:
+                if len(_COMPILED) >= _COMPILED_MAX:
+                    _COMPILED.pop(next(iter(_COMPILED)))
+                _COMPILED[self.door_spec] = build_scene_spec(self.door_spec).compile()
+            m = copy.deepcopy(_COMPILED[self.door_spec])
+        self.model = m
         self.data = mujoco.MjData(m)
         self._base = BaseServo(m, self.data, odometry_noise, base_command_timeout)
         self._joints = JointServos(m, self.data)

@@ -206,6 +206,25 @@ def arm_ready(ctx: OpenerContext) -> bool:
     return not names or ctx.backend.trajectory_done(list(names))
 
 
+def settle_head(
+    ctx: OpenerContext, deadline: float, tol: float = 0.01, longest: float = 0.3
+) -> None:
+    """Point the head at the marker and wait until it is there (encoders within `tol` [rad]
+    of the command and still), at most `longest` [s]: on the approach it has followed the
+    marker, so usually at once."""
+    if ctx.perception is None:
+        return
+    want = np.array(ctx.look_at(ctx.T_base("ar_code").translation))
+    t_end = min(deadline, ctx.backend.time + longest)
+    names = ["head_pan_joint", "head_tilt_joint"]
+    while ctx.backend.time < t_end:
+        js = ctx.backend.joint_state()
+        idx = [js.names.index(n) for n in names]
+        if np.abs(js.position[idx] - want).max() <= tol and np.abs(js.velocity[idx]).max() <= 0.05:
+            return
+        ctx.backend.step(10)
+
+
 def approach_via_staging(ctx: OpenerContext, deadline: float) -> str:
     """`approach` with fewer stops: straight through the staging pose to the optimal pose.
 
@@ -250,7 +269,8 @@ def approach_via_staging(ctx: OpenerContext, deadline: float) -> str:
         raise CheckError(
             f"did not reach the optimal pose ({res.reason}, {res.position_error:.3f} m)"
         )
-    ctx.observe(deadline)
+    settle_head(ctx, deadline)
+    glance()
     T = ctx.T_base("doors")
     here = T.actInv(np.zeros(3))  # the base's origin in doors
     yaw = math.atan2(T.rotation[0, 1], T.rotation[0, 0])  # base heading in doors

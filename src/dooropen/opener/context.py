@@ -140,14 +140,15 @@ class OpenerContext:
         p = self.side[0]
         return [f"{p}_{n}_link" for n in ARM_LINKS] + list(CollisionWorld.GRIPPER_LINKS[self.side])
 
-    def look_at(self, point_base: np.ndarray) -> None:
-        """Point the head at a point in base_footprint."""
+    def look_at(self, point_base: np.ndarray) -> tuple[float, float]:
+        """Point the head at a point in base_footprint; the (pan, tilt) commanded [rad]."""
         conf = Configuration(self.robot, self.q_full())
         h = conf.T_base_frame("head_tilt_link").translation
         d = point_base - h
         pan = math.atan2(d[1], d[0])
         tilt = math.atan2(-d[2], math.hypot(d[0], d[1]))
         self.backend.set_head(pan, tilt)
+        return pan, tilt
 
     def observe(self, deadline: float) -> bool:
         """Point the head at the marker, let it settle, look again; refresh the world if seen."""

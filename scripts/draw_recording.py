@@ -103,7 +103,8 @@ def draw(rec: dict[str, dict[str, list]], out: Path) -> None:
     ax2.legend(fontsize=6, loc="center right")
 
     ax3 = fig.add_subplot(2, 2, 4)
-    joints = sorted(p for p in rec if p.endswith("/planned"))
+    # the joints planned most often: the working arm's
+    joints = sorted((p for p in rec if p.endswith("/planned")), key=lambda p: -len(rec[p]["t"]))
     shown = 0
     for p in joints:
         plan = rec[p]

@@ -28,3 +28,13 @@ def test_arm_and_base_move_at_once_and_the_episode_is_strictly_good(
     # Preparing no longer waits for the arm: it hands over to approaching at once.
     prep = next(s for s in res.states if s["name"] == "preparing")
     assert prep["t_end_s"] - prep["t_start_s"] < 1.0
+
+
+def test_the_idle_arm_tucks_while_driving_and_the_working_arm_follows() -> None:
+    # Hinge left: the right arm works; the left arm folds from the SRDF tuck first (~2 s).
+    res = open_door(DoorSpec(hinge="left", width=0.8), start=(-2.0, 0.5, 3.1), profile="fast")
+    assert res.status == "SUCCESS", res.reason
+    assert res.max_frame_contact_N <= 50.0
+    assert res.max_base_speed_mps <= 0.5 * 1.01
+    prep = next(s for s in res.states if s["name"] == "preparing")
+    assert prep["t_end_s"] - prep["t_start_s"] < 0.5  # the base no longer waits for the tuck

@@ -13,10 +13,11 @@ import numpy as np
 import pinocchio as pin
 
 from dooropen.backend.base import Odometry, Side
-from dooropen.kinematics import TUCK_RIGHT, Configuration, RobotModel
+from dooropen.collision import CollisionWorld
+from dooropen.kinematics import TOOL_FRAMES, TUCK_RIGHT, Configuration, RobotModel
 from dooropen.messages import PushPull
 from dooropen.opener.config import CheckError
-from dooropen.opener.context import OpenerContext
+from dooropen.opener.context import ARM_LINKS, OpenerContext
 from dooropen.planning import ArmPlanner, Trajectory, time_parameterize
 
 __all__ = ["LEFT_IDLE", "MIRROR", "approach", "idle_tuck", "prepare"]
@@ -74,8 +75,15 @@ def prepare(ctx: OpenerContext, deadline: float, elbow_in: bool = False) -> str:
     q = ctx.q_full()
     folded = elbow_in or ctx.description.push_pull is PushPull.PULL
     goal = idle_tuck(ctx.robot, other, folded=folded)
-    path = ArmPlanner(ctx.robot, ctx.world, f"{other}_arm").plan_to_joints(q, goal)
-    ctx.check_motion(ctx.run_path(path, deadline), "tucking the other arm")
+    path_tuck = ArmPlanner(ctx.robot, ctx.world, f"{other}_arm").plan_to_joints(q, goal)
+    cfg = ctx.config
+    tuck = time_parameterize(path_tuck, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
+    # While driving, the tuck runs first and the ready motion after it (planned from the
+    # tucked arm), both collision-checked as planned, one arm moving at a time.
+    tuck_driving = cfg.arm_while_driving and wall_clear_of_arm(ctx, tuck)
+    if not tuck_driving:
+        ctx.check_motion(ctx.run_path(path_tuck, deadline), "tucking the other arm")
+    q_tucked = ctx.robot.with_group(q, f"{other}_arm", tuck.positions[-1]) if tuck_driving else None
     s = 1.0 if ctx.side == "left" else -1.0
     x = np.array([1.0, 0.0, 0.0])
     y = np.array([0.0, 0.0, 1.0])
@@ -84,29 +92,47 @@ def prepare(ctx: OpenerContext, deadline: float, elbow_in: bool = False) -> str:
     seed = seed * (1.0 if s > 0 else MIRROR)
     if elbow_in and s < 0:  # the same tool pose seen mirrored is rolled half a turn
         seed[6] += math.pi
-    path = ctx.plan_pose(T_ready, seed)
-    cfg = ctx.config
+    path = ctx.plan_pose(T_ready, seed, q_tucked)
     for attempt in range(READY_PLANS if cfg.arm_while_driving else 0):
         if attempt:  # another plan may keep the arm closer to the body (planning: no sim time)
-            path = ctx.plan_pose(T_ready, seed)
+            path = ctx.plan_pose(T_ready, seed, q_tucked)
         traj = time_parameterize(path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
         if wall_clear_of_arm(ctx, traj):
-            # The servos follow the trajectory while `approach` drives to the staging pose.
-            ctx.backend.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
-            ctx.arm_goal = (traj.names, traj.positions[-1])
+            # The servos follow the trajectories while `approach` drives to the staging pose;
+            # the working arm holds still until the tuck has ended.
+            names, goals = list(traj.names), [traj.positions[-1]]
+            t0 = 0.0
+            if tuck_driving:
+                ctx.backend.set_joint_trajectory(
+                    list(tuck.names), tuck.times.tolist(), tuck.positions
+                )
+                t0 = tuck.duration + cfg.settle
+                names, goals = [*tuck.names, *names], [tuck.positions[-1], *goals]
+            ctx.backend.set_joint_trajectory(
+                list(traj.names), (t0 + traj.times).tolist(), traj.positions
+            )
+            ctx.arm_goal = (tuple(names), np.concatenate(goals))
             return "done"
+        if tuck_driving:  # no ready plan keeps the wall out of reach: one motion at a time
+            ctx.check_motion(ctx.run_path(path_tuck, deadline), "tucking the other arm")
+            tuck_driving = False
     ctx.check_motion(ctx.run_path(path, deadline), "working arm to its ready pose")
     return "done"
 
 
 def arm_extent(ctx: OpenerContext, traj: Trajectory) -> float:
-    """Farthest horizontal distance from base_footprint's origin of the working arm's link
-    frames and tool over every sample of `traj` [m]."""
-    group = ctx.group
-    if tuple(traj.names) != tuple(ctx.robot.groups[group]):
-        raise ValueError(f"trajectory joints {traj.names} are not the {group} group")
+    """Farthest horizontal distance from base_footprint's origin of an arm's link frames and
+    tool (the arm `traj` moves) over every sample of `traj` [m]."""
+    groups = [
+        g for g in ("left_arm", "right_arm") if tuple(ctx.robot.groups[g]) == tuple(traj.names)
+    ]
+    if not groups:
+        raise ValueError(f"trajectory joints {traj.names} are not an arm's group")
+    group = groups[0]
+    side = group.removesuffix("_arm")
     q = ctx.q_full()
-    frames = [*ctx.arm_links(), ctx.tool]
+    links = [f"{side[0]}_{n}_link" for n in ARM_LINKS]
+    frames = [*links, *CollisionWorld.GRIPPER_LINKS[side], TOOL_FRAMES[group]]
     far = 0.0
     for row in traj.positions:
         conf = Configuration(ctx.robot, ctx.robot.with_group(q, group, row))

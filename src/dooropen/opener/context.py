@@ -222,10 +222,13 @@ class OpenerContext:
             on_chunk=self.publish_odometry,
         )
 
-    def plan_pose(self, T: pin.SE3, seed: np.ndarray | None = None) -> JointPath:
+    def plan_pose(
+        self, T: pin.SE3, seed: np.ndarray | None = None, q: np.ndarray | None = None
+    ) -> JointPath:
         """Plan to a tool pose: IK seeded from the current arm (or `seed`), then a joint goal;
-        if that fails, OMPL with a goal region of IK samples."""
-        q = self.q_full()
+        if that fails, OMPL with a goal region of IK samples. `q`: plan from this whole-robot
+        configuration instead of the current one (e.g. the other arm where it will be)."""
+        q = self.q_full() if q is None else q
         planner = self.planner()
         try:
             r = solve_ik(

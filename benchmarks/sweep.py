@@ -131,8 +131,8 @@ start poses and hinge sides, seed 0) on the local pool with 1 and 2 workers, and
 | speed-up, 2 workers over 1 | {s["speedup"]:.2f}× | ≥ 1.8× |
 | pool records with 1 and with 2 workers identical | {s["pool_1_vs_2_identical"]} | |
 {ray}
-Identity of the records needs the planner to depend on nothing but its seed; its wall-time
-budgets (IK and simplification) still make an episode's path depend on the machine's load.
+Identity of the records needs the planner to depend on nothing but its seed and counted
+budgets (its wall-clock limits are only a safety net).
 """
     replace_section("sweep", text)
 

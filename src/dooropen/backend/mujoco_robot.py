@@ -26,6 +26,10 @@ __all__ = ["BASE_JOINTS", "BaseServo", "JointServos", "planar"]
 BASE_JOINTS = ("base_x", "base_y", "base_yaw")
 
 
+_ZERO3 = np.zeros(3)
+_ZERO3.setflags(write=False)
+
+
 def planar(x: float, y: float, yaw: float) -> pin.SE3:
     """A planar pose (x [m], y [m], yaw [rad]) as an SE3."""
     c, s = math.cos(yaw), math.sin(yaw)
@@ -69,6 +73,7 @@ class BaseServo:
         self._cmd = np.zeros(3)
         self._cmd_time = -math.inf
         self._d.ctrl[self.act] = 0.0
+        self._idle = True
         #: Largest commanded planar speed [m/s] and yaw rate [rad/s] since the reset.
         self.max_command = (0.0, 0.0)
 
@@ -79,6 +84,7 @@ class BaseServo:
             raise InvalidSpecError([f"base velocity must be finite, got {cmd.tolist()}"])
         self._cmd = cmd
         self._cmd_time = float(self._d.time)
+        self._idle = False
         self.max_command = (
             max(self.max_command[0], math.hypot(vx, vy)),
             max(self.max_command[1], abs(wz)),
@@ -89,7 +95,13 @@ class BaseServo:
         d = self._d
         cmd = self._cmd
         if d.time - self._cmd_time > self.command_timeout:
-            cmd = np.zeros(3)
+            cmd = _ZERO3
+        if not cmd.any():  # standing still: zeros, whatever the heading (written once)
+            if not self._idle:
+                d.ctrl[self.act] = 0.0
+                self._idle = True
+            return
+        self._idle = False
         # Lead the heading by the servo's time constant, so that a body-frame velocity is
         # tracked while turning (as the PR2's wheel-level base controller does).
         yaw = d.qpos[self.qadr[2]] + d.qvel[self.dadr[2]] * self._tau

@@ -15,13 +15,18 @@ import pinocchio as pin
 from dooropen.collision import CollisionWorld
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
-from dooropen.opener.touch import grasp_by_touch
+from dooropen.opener.touch import close_centred, grasp_by_touch
 from dooropen.opener.turn import LostGripError, turn_by_feel
 from dooropen.planning import PlanningError
 
 __all__ = ["grasp", "grasp_pose", "pregrasp", "release", "turn_handle"]
 
 log = logging.getLogger(__name__)
+
+#: The hand turns the lever back to this short of its rest and lets its spring do the rest
+#: [rad]: turned all the way about an axis known to a few millimetres, the hand pressed the
+#: lever into its rest stop (7 N·m measured with perception noise).
+RELEASE_SHORT = 0.15
 
 
 def grasp_pose(ctx: OpenerContext, offset: float) -> pin.SE3:
@@ -81,8 +86,7 @@ def grasp(ctx: OpenerContext, deadline: float) -> str:
     if not res.reached:  # the hand met something early: the frames are off, feel for it
         ctx.retry_reason = f"grasp: the approach was stopped short ({res.reason})"
         return "retry"
-    ctx.backend.set_gripper(ctx.side, -0.01, cfg.gripper_effort)
-    ctx.wait(0.4, deadline)
+    close_centred(ctx, deadline)  # gently, centred on the bar by feel, then the squeeze
     gs = ctx.backend.gripper_state(ctx.side)
     if not (gs.in_contact and 0.008 < gs.gap < 0.045):
         ctx.retry_reason = (
@@ -114,7 +118,8 @@ def turn_handle(ctx: OpenerContext, deadline: float) -> str:
 
 
 def release(ctx: OpenerContext, deadline: float) -> str:
-    """Turn the handle back (about its axis moved with the door), open, retract 0.12 m."""
+    """Turn the handle back (about its axis moved with the door) to `RELEASE_SHORT` before
+    its rest, open (the lever's spring returns it between the open fingers), retract 0.12 m."""
     p, axis = ctx.hinge_axis()
     R = pin.AngleAxis(ctx.door_angle, axis).matrix()
     T_ax = ctx.T_base("handle_axis")
@@ -126,7 +131,8 @@ def release(ctx: OpenerContext, deadline: float) -> str:
     ctx.refresh_world()
     if ctx.handle_angle:
         with ctx.world.allowed(touch, ["door_lever", "door_leaf"]):
-            arc = ctx.planner().cartesian_arc(ctx.q_full(), ax_point, ax_dir, -ctx.handle_angle)
+            back = max(ctx.handle_angle - RELEASE_SHORT, 0.5 * ctx.handle_angle)
+            arc = ctx.planner().cartesian_arc(ctx.q_full(), ax_point, ax_dir, -back)
         ctx.run_path(arc.path, deadline, duration=ctx.config.contact_time, tolerance=math.inf)
         ctx.handle_angle = 0.0
         ctx.refresh_world()

@@ -13,7 +13,10 @@ the same way):
    only — the bar is `gap/2 - BAR_RADIUS` off-centre towards it: open, centre, close;
    nothing between the fingers — shift `SEARCH_STEP` towards the finger that felt the bar
    (its pad, or the force across the fingers while closing), else alternately, and retry;
-3. squeeze and verify (both pads, a gap of a bar's thickness).
+3. close gently and let the hand follow the force across the fingers (`centre_on_bar`),
+   slide the lightly closed fingers along the bar to its free end and take it `END_INSET`
+   in from there (`find_bar_end`: the frames are as wrong along the bar as across it);
+4. squeeze and verify (both pads, a gap of a bar's thickness).
 
 What was learnt (`ctx.grip_shift`) carries over to the next attempt. Every regrasp is counted
 by the machine (`max_retries`) and says why it was needed.
@@ -29,7 +32,7 @@ from dooropen.control import CartesianServo, GuardedMove, GuardLimits, HandForce
 from dooropen.control.moves import guarded_approach
 from dooropen.opener.context import OpenerContext
 
-__all__ = ["BAR_RADIUS", "grasp_by_touch"]
+__all__ = ["BAR_RADIUS", "centre_on_bar", "grasp_by_touch"]
 
 log = logging.getLogger(__name__)
 
@@ -44,6 +47,26 @@ PAD_TOUCH = 2.0
 #: Vertical step of the search when the bar is not between the fingers [m].
 SEARCH_STEP = 0.03
 TOUCH = GuardLimits(speed=0.03, contact_force=5.0, max_force=80.0, max_travel=0.2)
+#: Closing: fast down to this gap [m], then at this speed of the gap [m/s].
+SLOW_FROM = 0.05
+CLOSE_SPEED = 0.12
+#: Feeling along the bar: squeeze [N], speed [m/s], longest slide [m]; the fingers let the
+#: bar go this far past its end (their links are 5 cm wide along the bar: 2-3 cm measured)
+#: [m]; the grip is taken this far in from the free end [m] (where a lever is held).
+SLIDE_EFFORT = 8.0
+SLIDE_SPEED = 0.05
+SLIDE_MAX = 0.08
+SLIDE_CLOSES = 0.005  # the fingers closed this much more: the bar has left them [m]
+LEAVE_PAST = 0.022
+END_INSET = 0.045
+#: The fingers first close this gently [N]; the squeeze follows once the hand is centred.
+GENTLE = 20.0
+#: Centring: the hand follows the force across the fingers at 1/`CENTRE_DAMPING` m/s per N
+#: [N·s/m], until it is below `CENTRE_DONE` [N], at most `CENTRE_TRAVEL` [m] / `CENTRE_TIME` [s].
+CENTRE_DAMPING = 600.0
+CENTRE_DONE = 2.5
+CENTRE_TRAVEL = 0.03
+CENTRE_TIME = 0.5
 
 
 def _servo_line(
@@ -64,12 +87,135 @@ def _servo_line(
         b.step(every)
 
 
-def _close(ctx: OpenerContext, effort: float, deadline: float) -> tuple[float, float, float]:
-    """Close the fingers with `effort` [N]; return (gap [m], left pad [N], right pad [N])."""
-    ctx.backend.set_gripper(ctx.side, -0.01, effort)
-    ctx.wait(0.35, deadline)
-    gs = ctx.backend.gripper_state(ctx.side)
+def _close(
+    ctx: OpenerContext, effort: float, deadline: float, longest: float = 0.35
+) -> tuple[float, float, float]:
+    """Close the fingers with `effort` [N] until they stop (the gap still for 20 ms) or
+    `longest` [s]; return (gap [m], left pad [N], right pad [N]).
+
+    The fingers close quickly to `SLOW_FROM`, then at `CLOSE_SPEED`: a finger that meets the
+    bar off-centre strikes it gently (the lever's rest stop takes the blow).
+    """
+    b = ctx.backend
+    t_end = min(deadline, b.time + longest)
+    gap = b.gripper_state(ctx.side).gap
+    target = min(gap, SLOW_FROM)
+    b.set_gripper(ctx.side, target, effort)
+    while b.time < t_end and gap > SLOW_FROM + 0.003:
+        b.step(5)
+        gap = b.gripper_state(ctx.side).gap
+    last, still = gap, 0
+    while b.time < t_end and still < 4:
+        target = max(-0.01, target - CLOSE_SPEED * 5 * b.timestep)
+        b.set_gripper(ctx.side, target, effort)
+        b.step(5)
+        gap = b.gripper_state(ctx.side).gap
+        still = still + 1 if abs(gap - last) < 1e-4 and target < gap - 0.002 else 0
+        last = gap
+    b.set_gripper(ctx.side, -0.01, effort)
+    gs = b.gripper_state(ctx.side)
     return gs.gap, gs.finger_forces[0], gs.finger_forces[1]
+
+
+def close_centred(ctx: OpenerContext, deadline: float) -> tuple[float, float, float]:
+    """Close gently, centre the hand on what the fingers hold (`centre_on_bar`), squeeze.
+
+    Returns:
+        (gap [m], left pad [N], right pad [N]) after the squeeze.
+    """
+    servo, hand = hold_arm(ctx, deadline)
+    _close(ctx, GENTLE, deadline)
+    shift = centre_on_bar(ctx, servo, hand, deadline)
+    ctx.grip_shift = ctx.grip_shift + shift * servo.commanded_pose().rotation[:, 1]
+    return _close(ctx, ctx.config.gripper_effort, deadline, longest=0.25)
+
+
+def centre_on_bar(
+    ctx: OpenerContext, servo: CartesianServo, hand: HandForce, deadline: float
+) -> float:
+    """Let the hand follow the force across the fingers until the bar sits between them.
+
+    The PR2's fingers close symmetrically about the palm: a bar off the palm's centre is
+    pushed by the nearer finger until the other meets it, which for a lever at its rest stop
+    means pressing it into the stop (the stop then carries the whole squeeze, several N·m on
+    the lever). The wrist feels that push across the fingers; the hand moves along it
+    (admittance without stiffness) until it fades, so the bar ends centred and the lever free.
+    `hand` must have been zeroed with the fingers touching nothing; `servo` holds the arm.
+
+    Returns:
+        How far the hand moved across the fingers [m] (signed, along the tool's y).
+    """
+    b = ctx.backend
+    T0 = servo.commanded_pose()
+    y = T0.rotation[:, 1]
+    off, calm, every = 0.0, 0, 5
+    t_end = min(deadline, b.time + CENTRE_TIME)
+    while b.time < t_end:
+        f = float(hand.force() @ y)
+        calm = calm + 1 if abs(f) < CENTRE_DONE else 0
+        if calm >= 5:
+            break
+        off = max(-CENTRE_TRAVEL, min(CENTRE_TRAVEL, off + f / CENTRE_DAMPING * every * b.timestep))
+        servo.command(pin.SE3(T0.rotation, T0.translation + off * y))
+        b.step(every)
+    log.info("centred on the bar: moved %.1f mm across the fingers", off * 1000)
+    return off
+
+
+def find_bar_end(ctx: OpenerContext, servo: CartesianServo, deadline: float) -> float | None:
+    """Slide the lightly closed fingers along the bar toward its free end until they close on
+    nothing, then open and take the bar `END_INSET` in from that end.
+
+    The frames place the grip along the bar no better than along any other direction, and
+    nothing across the fingers tells where along the bar they are: a hand on the last
+    centimetre of the bar loses it as soon as the lever turns. Call with both pads on the bar.
+
+    Returns:
+        How far the hand moved along the bar [m] (negative: back toward the axis), or None if
+        the pads kept the bar for `SLIDE_MAX` (the hand goes back to where it was).
+    """
+    b = ctx.backend
+    along = ctx.T_base("handle_axis").rotation[:, 1]  # from the axis toward the free end
+    T0 = servo.commanded_pose()
+    gap0 = b.gripper_state(ctx.side).gap
+    b.set_gripper(ctx.side, -0.01, SLIDE_EFFORT)
+    ctx.wait(0.06, deadline)
+    n = int(SLIDE_MAX / (SLIDE_SPEED * 10 * b.timestep))
+    lost, end = 0, None
+    for k in range(1, n + 1):
+        s = SLIDE_MAX * k / n
+        servo.command(pin.SE3(T0.rotation, T0.translation + s * along))
+        b.step(10)
+        gs = b.gripper_state(ctx.side)
+        off = gs.gap < gap0 - SLIDE_CLOSES  # nothing left between the fingers
+        lost = lost + 1 if off else 0
+        log.debug("slide %.3f: pads %.1f/%.1f gap %.4f", s, *gs.finger_forces, gs.gap)
+        if lost >= 3:
+            end = float((servo.measured_pose().translation - T0.translation) @ along)
+            break
+    b.set_gripper(ctx.side, 0.06, ctx.config.gripper_effort)
+    ctx.wait(0.15, deadline)
+    target = 0.0 if end is None else end - LEAVE_PAST - END_INSET
+    _servo_line(servo, pin.SE3(T0.rotation, T0.translation + target * along), 0.5, deadline)
+    if end is None:
+        log.info("grasp by touch: the bar runs on past %.0f cm; back where it was", SLIDE_MAX * 100)
+        return None
+    ctx.grip_shift = ctx.grip_shift + target * along
+    log.info("grasp by touch: the bar ends %.1f cm along; gripping %.1f cm in from it",
+             (end - LEAVE_PAST) * 100, END_INSET * 100)
+    return target
+
+
+def hold_arm(ctx: OpenerContext, deadline: float) -> tuple[CartesianServo, HandForce]:
+    """Take the arm over with the Cartesian servo where it is and zero the wrist (the fingers
+    touching nothing)."""
+    servo = CartesianServo(ctx.backend, ctx.robot, ctx.side)
+    hand = HandForce(ctx.backend, ctx.robot, ctx.side)
+    servo.sync()
+    servo.command(servo.measured_pose())
+    ctx.wait(0.06, deadline)
+    hand.zero()
+    return servo, hand
 
 
 def _back_off(ctx: OpenerContext, servo: CartesianServo, deadline: float) -> None:
@@ -158,6 +304,13 @@ def grasp_by_touch(ctx: OpenerContext, T_believed: pin.SE3, deadline: float) -> 
         ctx.grip_shift = ctx.grip_shift + offset * y
         _servo_line(servo, pin.SE3(R, T_here.translation + offset * y), 0.4, deadline)
         log.info("grasp by touch: the bar is %.1f mm off-centre; centring", offset * 1000)
+    _close(ctx, GENTLE, deadline)
+    ctx.grip_shift = ctx.grip_shift + centre_on_bar(ctx, servo, hand, deadline) * y
+    if find_bar_end(ctx, servo, deadline) is not None:  # re-placed along the bar: close again
+        _, l_pad, r_pad = _close(ctx, GENTLE, deadline)
+        if not (l_pad > PAD_TOUCH and r_pad > PAD_TOUCH):
+            _retract_until_felt(ctx, servo, deadline)
+        ctx.grip_shift = ctx.grip_shift + centre_on_bar(ctx, servo, hand, deadline) * y
     gap, l_pad, r_pad = _close(ctx, cfg.gripper_effort, deadline)
     if not (l_pad > PAD_TOUCH and r_pad > PAD_TOUCH and 0.008 < gap < 0.045):
         ctx.retry_reason = (

@@ -11,6 +11,7 @@ import pytest
 from dooropen.estimation import (
     EstimationError,
     ImpossibleFrameError,
+    estimate_hinge,
     fit_circle,
     project_upright,
 )
@@ -116,3 +117,44 @@ def test_impossible_frames_raise() -> None:
     nan = pin.SE3(np.eye(3), np.array([np.nan, 0.0, 0.0]))
     with pytest.raises(ImpossibleFrameError, match="finite"):
         project_upright(nan)
+
+
+def _door_path(swept: float, sigma: float, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """A hand 0.8 m from a vertical hinge at (0.3, -0.5), pushing it open from 1 rad."""
+    c = np.array([0.3, -0.5, 0.0])
+    th = 1.0 + np.linspace(0.0, swept, 25)
+    p = np.column_stack([c[0] + 0.8 * np.cos(th), c[1] + 0.8 * np.sin(th), np.full(25, 1.0)])
+    return p + np.random.default_rng(seed).normal(0.0, sigma, p.shape), c
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_a_short_push_corrects_the_hinges_direction_not_its_distance(seed: int) -> None:
+    p, c = _door_path(0.08, 2e-4, seed)
+    u = np.array([math.cos(1.0), math.sin(1.0), 0.0])  # from the hinge to the hand
+    t = np.array([-u[1], u[0], 0.0])
+    prior = c + 0.08 * t  # the frames put the hinge 8 cm to the side
+    est = estimate_hinge(p, [0.0, 0.0, 1.0], prior)
+    assert est.method == "tangent"
+    # The hinge is put back on the line through the hand perpendicular to its path ...
+    assert abs(float((est.centre - c) @ t)) < 0.01
+    # ... at the prior's distance (the path is too short to tell the radius).
+    assert est.radius == pytest.approx(float(np.linalg.norm((prior - p[0])[:2])), abs=1e-6)
+    assert est.moved > 0.07
+    assert est.axis @ [0.0, 0.0, 1.0] > 0.99  # the path turns positively about +z
+
+
+def test_a_long_push_trusts_the_circle() -> None:
+    p, c = _door_path(0.6, 3e-4)
+    est = estimate_hinge(p, [0.0, 0.0, -1.0], c + np.array([0.1, 0.05, 0.0]))
+    assert est.method == "circle"
+    assert np.linalg.norm((est.centre - c)[:2]) < 0.01
+    assert est.radius == pytest.approx(0.8, abs=0.01)
+    assert est.axis @ [0.0, 0.0, 1.0] > 0.99
+
+
+def test_a_hinge_needs_a_path() -> None:
+    p, c = _door_path(0.005, 0.0)  # 4 mm of travel
+    with pytest.raises(EstimationError, match="moved"):
+        estimate_hinge(p, [0, 0, 1], c)
+    with pytest.raises(EstimationError, match="points"):
+        estimate_hinge(p[:2], [0, 0, 1], c)

@@ -34,3 +34,15 @@ def test_a_locked_door_described_as_latched_is_felt_and_let_go() -> None:
     assert turning["t_end_s"] - turning["t_start_s"] <= 5.0
     assert res.max_handle_torque_Nm <= 5.0
     assert res.door_angle_max_rad < 0.02  # nothing moved the door
+
+
+def test_a_bolt_still_holding_is_felt_by_the_push_and_let_go() -> None:
+    # The description asks too small a turn (0.25 rad of a 0.5 rad unlatch): the bolt holds.
+    door = DoorSpec()
+    res = open_door(
+        door, start=START, profile="fast", description=door.description(handle_rot_angle=0.25)
+    )
+    assert res.status == "FAILURE"
+    assert res.reason.startswith("pushing_door") and "still latched" in res.reason
+    assert res.door_angle_max_rad < 0.01  # felt, not forced
+    assert res.max_frame_contact_N <= 50.0

@@ -88,6 +88,7 @@ class OpenerContext:
         # The hinge axis fitted to the hand's path while it carried the leaf: a point and the
         # direction (positive opens) in odom_combined [m], or None.
         self.hinge_estimate: tuple[np.ndarray, np.ndarray] | None = None
+        self.hinge_in_doors: np.ndarray | None = None  # the hinge as the push felt it [m, doors]
 
     # -- the door as described --------------------------------------------------------------
     @property
@@ -105,10 +106,12 @@ class OpenerContext:
         return (1.0 if self.hinge_right() else -1.0) * self.description.width / 2
 
     def hinge_axis(self) -> tuple[np.ndarray, np.ndarray]:
-        """A point of the hinge axis and its direction (positive opens) in base_footprint."""
+        """A point of the hinge axis and its direction (positive opens) in base_footprint:
+        the frames', or where the hand's push found it (`hinge_in_doors`)."""
         T_bd = self.T_base("doors")
         sign = -1.0 if self.description.rot_dir is RotDir.CLOCKWISE else 1.0
-        return T_bd.translation, sign * T_bd.rotation[:, 2]
+        p = T_bd.translation if self.hinge_in_doors is None else T_bd.act(self.hinge_in_doors)
+        return p, sign * T_bd.rotation[:, 2]
 
     # -- frames and joints ------------------------------------------------------------------
     def publish_odometry(self) -> None:

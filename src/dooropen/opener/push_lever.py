@@ -7,10 +7,16 @@ front and drive through: the arm and the base push the leaf the rest of the way.
 
 from __future__ import annotations
 
+import logging
+
 from dooropen.opener import approach, handle, through
-from dooropen.opener.config import State
+from dooropen.opener.config import CheckError, State
 from dooropen.opener.context import OpenerContext
+from dooropen.opener.push_feel import push_by_feel
 from dooropen.opener.strategy import Strategy, along
+from dooropen.opener.turn import LostGripError
+
+log = logging.getLogger(__name__)
 
 __all__ = ["PUSH_LEVER", "push_door"]
 
@@ -34,19 +40,37 @@ def push_door(ctx: OpenerContext, deadline: float) -> str:
     """
     p, axis = ctx.hinge_axis()
     # Enough of the arc: the share the config asks, or less if the latch edge is already
-    # `LATCH_CLEAR` past the strike at the feasible end (the bolt cannot catch again).
+    # `LATCH_CLEAR` past the strike at the feasible end (the bolt cannot catch again). The
+    # planner says how far the arm may go without meeting the jamb; the hand goes there by
+    # feel (`push_by_feel`): compliant across the arc, the door felt giving way, the hinge
+    # estimated from the hand's path on the way.
     cfg = ctx.config
     clear = LATCH_CLEAR / (ctx.description.width * cfg.push_angle)
-    ctx.door_angle = ctx.arc_and_check(
-        p,
-        axis,
-        ctx.config.push_angle,
-        deadline,
-        "pushing the door (still latched?)",
-        ["door_lever", "door_leaf"],
-        0.03,
-        whole_arm=True,
-        min_fraction=min(cfg.min_push_fraction, clear),
+    planner = ctx.planner()
+    with ctx.world.allowed(ctx.arm_links(), ["door_lever", "door_leaf"]):
+        arc = planner.cartesian_arc(ctx.q_full(), p, axis, cfg.push_angle)
+    if arc.fraction < min(cfg.min_push_fraction, clear):
+        raise CheckError(
+            f"pushing the door: the arc is only {arc.fraction:.0%} feasible ({arc.reason})"
+        )
+    try:
+        felt = push_by_feel(ctx, p, axis, arc.fraction * cfg.push_angle, deadline, cfg.contact_time)
+    except LostGripError as exc:  # the lever sprang back: open, and grasp it again by touch
+        ctx.retry_reason = str(exc)
+        ctx.handle_angle = 0.0
+        ctx.backend.set_gripper(ctx.side, 0.08, cfg.gripper_effort)
+        ctx.wait(0.3, deadline)
+        ctx.refresh_world()
+        return "retry"
+    if felt.hinge is not None:
+        ctx.hinge_in_doors = ctx.T_base("doors").actInv(felt.hinge)
+    ctx.door_angle = felt.angle
+    log.info(
+        "door pushed to %.3f rad (gave way at %.0f N; hinge %s %.1f cm from the frames')",
+        felt.angle,
+        felt.gave_way_N,
+        felt.method or "not estimated",
+        felt.hinge_moved * 100,
     )
     ctx.holding("pushing the door")
     return "done"
@@ -71,6 +95,7 @@ PUSH_LEVER = Strategy(
         *along(SEQUENCE),
         ("retry", S.GRASPING, S.PREGRASPING),  # fingers closed on nothing: back off, again
         ("retry", S.TURNING_HANDLE, S.PREGRASPING),  # lost the lever: grasp it again by touch
+        ("retry", S.PUSHING_DOOR, S.PREGRASPING),  # ... while pushing: the same
     ),
     steps={
         S.PREPARING: approach.prepare,

@@ -201,8 +201,11 @@ def find_bar_end(ctx: OpenerContext, servo: CartesianServo, deadline: float) -> 
         log.info("grasp by touch: the bar runs on past %.0f cm; back where it was", SLIDE_MAX * 100)
         return None
     ctx.grip_shift = ctx.grip_shift + target * along
-    log.info("grasp by touch: the bar ends %.1f cm along; gripping %.1f cm in from it",
-             (end - LEAVE_PAST) * 100, END_INSET * 100)
+    log.info(
+        "grasp by touch: the bar ends %.1f cm along; gripping %.1f cm in from it",
+        (end - LEAVE_PAST) * 100,
+        END_INSET * 100,
+    )
     return target
 
 

@@ -24,7 +24,7 @@ from dooropen.estimation import EstimationError, fit_circle
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 
-__all__ = ["LOCK_ANGLE", "LOCK_FRACTION", "TAU_LOCK", "LostGripError", "turn_by_feel"]
+__all__ = ["LOCK_ANGLE", "LOCK_FRACTION", "TAU_LOCK", "LostGripError", "let_go", "turn_by_feel"]
 
 log = logging.getLogger(__name__)
 
@@ -90,7 +90,7 @@ def turn_by_feel(ctx: OpenerContext, angle: float, deadline: float, duration: fl
         th_meas = math.atan2(float(np.cross(p0 - c, r) @ k), float((p0 - c) @ r)) + th0
         if tau > TAU_LOCK and th_meas < lock_before:
             servo.command(pin.SE3(servo.measured_pose().rotation, p))  # relax at once
-            _let_go(ctx, servo, deadline)
+            let_go(ctx, servo, deadline)
             raise CheckError(
                 f"turning the handle: locked: it resists {tau:.1f} N·m at {th_meas:.2f} rad "
                 f"(limit {TAU_LOCK} N·m before {lock_before:.2f} rad)"
@@ -143,7 +143,7 @@ def turn_by_feel(ctx: OpenerContext, angle: float, deadline: float, duration: fl
     return angle
 
 
-def _let_go(ctx: OpenerContext, servo: CartesianServo, deadline: float) -> None:
+def let_go(ctx: OpenerContext, servo: CartesianServo, deadline: float) -> None:
     """Open the hand and back off 10 cm along the fingers."""
     b = ctx.backend
     b.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)

@@ -24,6 +24,7 @@ import math
 import os
 import statistics
 import sys
+import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
@@ -32,6 +33,9 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 import numpy as np
 
 from dooropen import DoorSpec, open_door
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _docs import stamp
 
 ROOT = Path(__file__).resolve().parents[1]
 STARTS = ((-1.8, 0.3, 0.0), (-2.0, -0.4, 0.5), (-2.2, 0.6, -0.4), (-1.6, 0.0, 1.2))
@@ -55,7 +59,7 @@ def episode(level: str, i: int) -> dict[str, object]:
     kw: dict[str, object] = {}
     if "noise" in cfg:
         kw["noise"] = cfg["noise"]
-    if "bias" in cfg:
+    if "bias" in cfg:  # a random direction in `doors` (x into the door, y along it, z up)
         d = np.random.default_rng(seed).normal(size=3)
         kw["handle_bias"] = tuple(float(v) for v in cfg["bias"] * d / np.linalg.norm(d))  # type: ignore[operator]
     door = DoorSpec(hinge=hinge, latch="locked" if cfg.get("locked") else "latched")
@@ -79,6 +83,7 @@ def episode(level: str, i: int) -> dict[str, object]:
         "time_from_optimal_s": r.time_from_optimal_s,
         "locked_decided_s": decided,
         "wall_time_s": r.wall_time_s,
+        "bias": kw.get("handle_bias"),
     }
 
 
@@ -94,7 +99,9 @@ def summarise(rows: list[dict[str, object]]) -> dict[str, object]:
         for lv in LEVELS
     }
     locked = [e for e in rows if e["level"] == "locked"]
-    forces = [float(e["max_hand_force_N"]) for e in rows if e["status"] == "SUCCESS"]  # type: ignore[arg-type]
+    ok = [e for e in rows if e["status"] == "SUCCESS"]
+    forces = [float(e["max_hand_force_N"]) for e in ok]  # type: ignore[arg-type]
+    torques = [float(e["max_handle_torque_Nm"]) for e in ok]  # type: ignore[arg-type]
     return {
         "success_clean": rate["clean"],
         "success_sigma3": rate["sigma3"],
@@ -108,6 +115,22 @@ def summarise(rows: list[dict[str, object]]) -> dict[str, object]:
             (float(e["locked_decided_s"]) for e in locked), default=math.nan
         ),  # type: ignore[arg-type]
         "median_hand_force_N": statistics.median(forces) if forces else math.nan,
+        "max_hand_force_N": max(forces, default=math.nan),
+        "median_handle_torque_success_Nm": statistics.median(torques) if torques else math.nan,
+        "max_handle_torque_success_Nm": max(torques, default=math.nan),
+        "clean_optimal_s": {
+            p: statistics.median(
+                [
+                    float(e["time_from_optimal_s"])  # type: ignore[arg-type]
+                    for e in rows
+                    if e["level"] == "clean"
+                    and e["profile"] == p
+                    and e["time_from_optimal_s"] is not None
+                ]
+                or [math.nan]
+            )
+            for p in ("thesis", "fast")
+        },
         "n": len(rows),
         "n_per_level": len(rows) // len(LEVELS),
     }
@@ -131,26 +154,70 @@ def write_docs(summary: dict[str, object], rows: list[dict[str, object]]) -> Non
     fig.tight_layout()
     fig.savefig(ROOT / "docs" / "robustness.png", dpi=110)
     fails = [e for e in rows if not _ok(e)]
+
+    def count(lv: str) -> str:
+        es = [e for e in rows if e["level"] == lv]
+        k = sum(_ok(e) for e in es)
+        return f"{100 * k / max(len(es), 1):.0f} % ({k} of {len(es)})"
+
+    def f(key: str) -> str:
+        return f"{float(summary[key]):.1f}"  # type: ignore[arg-type]
+
+    opt = summary["clean_optimal_s"]
     lines = [
         "# Robustness: perception error, handle bias, locked doors",
+        "",
+        f"{summary['machine']}",
         "",
         "Written by `benchmarks/robustness.py --write-docs` (issue 9). Each level runs the default",
         "door and its mirror, `fast` and `thesis` alternating, from four start poses, one seed per",
         "episode. Perception: the head-camera detector (σ grows with distance, σ(d) = σ₂ₘ·(0.25 +",
         "0.75·d/2 m)); the machine looks again at the staging and the optimal pose.",
+        f"{summary['workers']} workers, load average {summary['load_average']:.1f} at the end,",
+        f"{summary['wall_s'] / 60:.0f} min wall.",
         "",
         "| level | target | measured |",
         "|---|---|---|",
-        f"| clean (σ 0) | 100 % | {100 * float(summary['success_clean']):.0f} % |",  # type: ignore[arg-type]
-        f"| σ 3 cm / 0.087 rad | ≥ 95 % | {100 * float(summary['success_sigma3']):.0f} % |",  # type: ignore[arg-type]
-        f"| σ 5 cm / 0.14 rad | ≥ 80 % | {100 * float(summary['success_sigma5']):.0f} % |",  # type: ignore[arg-type]
-        f"| 4 cm handle bias, random direction | ≥ 95 % | {100 * float(summary['success_bias4']):.0f} % |",  # type: ignore[arg-type]
-        f"| locked, described latched: FAILURE `locked` | 100 % | {100 * float(summary['locked_detected']):.0f} % |",  # type: ignore[arg-type]
+        f"| clean (σ 0) | 100 % | {count('clean')} |",
+        f"| σ 3 cm / 0.087 rad | ≥ 95 % | {count('sigma3')} |",
+        f"| σ 5 cm / 0.14 rad | ≥ 80 % | {count('sigma5')} |",
+        f"| 4 cm handle bias, random direction | ≥ 95 % | {count('bias4')} |",
+        f"| locked, described latched: FAILURE `locked` | 100 % | {count('locked')} |",
         f"| locked: largest true handle torque | ≤ 5 N·m | {float(summary['locked_max_torque_Nm']):.2f} N·m |",  # type: ignore[arg-type]
         f"| locked: decided after turning starts | ≤ 5 s | {float(summary['locked_decided_max_s']):.2f} s |",  # type: ignore[arg-type]
-        f"| largest wrist force while turning and pushing, median | ≤ 40 N | {float(summary['median_hand_force_N']):.1f} N |",  # type: ignore[arg-type]
+        f"| largest wrist force while turning and pushing, median | ≤ 40 N | {f('median_hand_force_N')} N "
+        f"(largest {f('max_hand_force_N')} N) |",
+        f"| true handle torque in successes, median (largest) | — | "
+        f"{f('median_handle_torque_success_Nm')} N·m ({f('max_handle_torque_success_Nm')} N·m) |",
+        "| clean: optimal pose → 0.5 m past, median | ≤ 16 s thesis, ≤ 9 s fast | "
+        f"{opt['thesis']:.1f} s thesis, {opt['fast']:.1f} s fast |",  # type: ignore[index]
         "",
         f"{summary['n']} episodes in all. ![success vs noise](robustness.png)",
+        "",
+        "## What the robot feels, and how it was tuned",
+        "",
+        "Only robot-side senses (MuJoCo sensors, seeded noise): joint efforts, the fingertip pads'",
+        "touch sensors and the wrist force/torque sensor; the ground truth above is the judge's.",
+        "",
+        "* **Grasp** (`opener/touch.py`): the fingers close gently (20 N; fast to a 5 cm gap, then",
+        "  the gap at 0.12 m/s), the hand follows the wrist's force across the fingers (600 N·s/m,",
+        "  at most 3 cm / 0.5 s, until below 2.5 N) so the bar sits centred and the lever is not",
+        "  pressed into its rest stop, then the 60 N squeeze. Regrasps feel for the bar: a guarded",
+        "  approach (3 cm/s, 5 N), a vertical search, the pads for depth, and a slide along the bar",
+        "  (8 N, 5 cm/s) to its free end, taking it 4.5 cm in (the frames are as wrong along the",
+        "  bar as across it; a grip on its last centimetre lost the lever as it turned).",
+        "* **Turn** (`opener/turn.py`): a compliant arc about the handle's axis (stiff 3000 N/m",
+        "  along, 150 radial, 300 axial), the axis fitted to the hand's path after 0.25 rad;",
+        "  locked when the lever resists 3.5 N·m before min(0.6 × unlatch angle, 30°).",
+        "* **Push** (`opener/push_feel.py`): the planner checks the arc about the described hinge",
+        "  (how far before the jamb); the hand pushes along it compliantly (4000 N/m along, 150",
+        "  across). The unlatch is felt as the door giving way (6 mm of travel); 45 N along the arc",
+        "  with less travel is `still latched`. The hinge is estimated from the hand's path",
+        "  (`estimation/hinge.py`: the path's direction with the described radius, the circle once",
+        "  its sagitta is 8× the fit's residual) and the rest of the arc turns about it.",
+        "* **Release**: the lever is turned back to 0.15 rad short of its rest and let go; its",
+        "  spring does the rest (turned all the way about an axis known to millimetres, the hand",
+        "  pressed it into its rest stop).",
         "",
         "## What failed",
         "",
@@ -172,11 +239,19 @@ def main() -> None:
     args = ap.parse_args()
     jobs = [(lv, i) for lv in args.levels.split(",") for i in range(args.n)]
     rows: list[dict[str, object]] = []
+    t0 = time.perf_counter()
     with ProcessPoolExecutor(args.workers) as pool:
         for row in pool.map(episode, *zip(*jobs, strict=True)):
             rows.append(row)
             print(json.dumps(row), file=sys.stderr, flush=True)
     summary = summarise(rows)
+    summary["machine"] = stamp()
+    summary["workers"] = args.workers
+    summary["load_average"] = os.getloadavg()[0]
+    summary["wall_s"] = time.perf_counter() - t0
+    out = ROOT / "out"
+    out.mkdir(exist_ok=True)
+    (out / "robustness_rows.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
     if args.write_docs:
         write_docs(summary, rows)
     if args.json:

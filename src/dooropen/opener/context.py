@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import logging
 import math
+from collections.abc import Callable
 from typing import Any, Protocol
 
 import numpy as np
@@ -78,6 +79,8 @@ class OpenerContext:
         self.handle_angle = 0.0  # the handle angle the hand holds it at [rad]
         self.flip = False  # the wrist rolled half a turn for the grasp
         self.arm_goal: tuple[tuple[str, ...], np.ndarray] = ((), np.zeros(0))
+        # Looks at the arm coming forward for a block (see `through.arm_blocked`).
+        self.arm_watch: Callable[[Backend], str | None] | None = None
         self.rng = np.random.default_rng(0)
         self.t_optimal: float | None = None
         self.retry_reason = ""

@@ -7,13 +7,27 @@ the corridor (what the protocol needs), not when it reaches an exact point: the 
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
+
 import numpy as np
 
+from dooropen.backend.base import Backend
 from dooropen.opener.config import CheckError, OpenerConfig
 from dooropen.opener.context import OpenerContext
 from dooropen.planning import time_parameterize
 
-__all__ = ["arm_forward", "drive_through", "through_problem"]
+__all__ = ["arm_blocked", "arm_forward", "drive_through", "through_problem"]
+
+#: An arm joint pushing at this share of its effort limit ...
+BLOCKED_EFFORT = 0.9
+#: ... while this far behind the trajectory sent to it [rad] is held by something: nominal
+#: moves to the front lag at most 0.12 rad (fast profile, the wrist rolls) without pushing hard.
+BLOCKED_LAG = 0.15
+#: The joints watched: shoulder and elbow, 30 N·m motors that the freely swinging leaf cannot
+#: hold (the wrist's 10 N·m ones saturate on it when the base pushes the leaf by the hand).
+WATCHED = ("shoulder_pan_joint", "shoulder_lift_joint", "upper_arm_roll_joint", "elbow_flex_joint")
+#: Physics steps between two looks at the arm while the base drives through.
+WATCH_STEPS = 10
 
 
 def arm_forward(ctx: OpenerContext, deadline: float) -> str:
@@ -31,11 +45,60 @@ def arm_forward(ctx: OpenerContext, deadline: float) -> str:
     traj = time_parameterize(path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
     # The arm's servos follow the trajectory while the driver steps the simulation.
     ctx.backend.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
-    lead = ctx.backend.time + (1.0 - cfg.drive_overlap) * traj.duration
+    t0 = ctx.backend.time
+    lead = t0 + (1.0 - cfg.drive_overlap) * traj.duration
+    blocked = arm_blocked(ctx, traj.names, traj.times, traj.positions, t0)
     while ctx.backend.time < min(lead, deadline):
-        ctx.backend.step(10)
+        ctx.backend.step(WATCH_STEPS)
+        if (problem := blocked(ctx.backend)) is not None:
+            _hold(ctx.backend, traj.names)
+            raise CheckError(f"the arm is blocked coming forward ({problem})")
     ctx.arm_goal = (traj.names, traj.positions[-1])
+    ctx.arm_watch = blocked
     return "done"
+
+
+def arm_blocked(
+    ctx: OpenerContext,
+    names: Sequence[str],
+    times: np.ndarray,
+    positions: np.ndarray,
+    t0: float,
+) -> Callable[[Backend], str | None]:
+    """A look at the arm following a trajectory sent at `t0` [s]: why it is held by something
+    (a `WATCHED` joint at `BLOCKED_EFFORT` of its effort limit and `BLOCKED_LAG` behind), or
+    None.
+
+    Only the robot's senses: the encoders against the trajectory, the motors' efforts.
+    """
+    keep = [k for k, n in enumerate(names) if n[2:] in WATCHED]
+    names = [names[k] for k in keep]
+    positions = positions[:, keep]
+    model = ctx.robot.model
+    lim = np.array([float(model.effortLimit[model.joints[model.getJointId(n)].idx_v]) for n in names])
+    cols = [positions[:, k] for k in range(len(names))]
+
+    def look(backend: Backend) -> str | None:
+        js = backend.joint_state()
+        idx = [js.names.index(n) for n in names]
+        t = backend.time - t0
+        want = np.array([np.interp(t, times, c) for c in cols])
+        lag = np.abs(js.position[idx] - want)
+        share = np.abs(js.effort[idx]) / np.where(lim > 0, lim, np.inf)
+        bad = (lag > BLOCKED_LAG) & (share >= BLOCKED_EFFORT)
+        if not bad.any():
+            return None
+        k = int(np.argmax(np.where(bad, lag, -1.0)))
+        return f"{names[k]} {lag[k]:.2f} rad behind at {share[k]:.0%} of its effort limit"
+
+    return look
+
+
+def _hold(backend: Backend, names: Sequence[str]) -> None:
+    """Stop the base and hold the arm where it is (it was pressing against something)."""
+    backend.set_base_velocity(0.0, 0.0, 0.0)
+    q = backend.joint_state().positions(names)
+    backend.set_joint_trajectory(list(names), [0.0], q[None, :])
 
 
 def through_problem(
@@ -75,12 +138,29 @@ def drive_through(ctx: OpenerContext, deadline: float) -> str:
     # Position only: the base already faces the doorway; a final heading fight against the
     # swinging leaf would only cost time.
     wall = 0.0 if ctx.description.push_pull.value == "PUSH" else ctx.description.wall_thickness
-    res = ctx.driver.drive_to_target(
-        (ctx.config.drive_past + wall, ctx.doorway_centre_y()),
-        frame="doors",
-        deadline=deadline - ctx.backend.time,
-    )
     names, goal = ctx.arm_goal
+    watch, count, problem = ctx.arm_watch, [0], [""]
+
+    def look(b: Backend) -> None:
+        # The base must not drive on with the arm caught on the jamb: it would wedge it in.
+        count[0] += 1
+        if watch is None or problem[0] or count[0] % WATCH_STEPS:
+            return
+        if (p := watch(b)) is not None:
+            problem[0] = p
+            _hold(b, names)
+            raise CheckError(f"the arm is blocked while driving through ({p})")
+
+    ctx.backend.add_step_hook(after=look)
+    try:
+        res = ctx.driver.drive_to_target(
+            (ctx.config.drive_past + wall, ctx.doorway_centre_y()),
+            frame="doors",
+            deadline=deadline - ctx.backend.time,
+        )
+    finally:
+        ctx.backend.remove_step_hook(look)
+        ctx.arm_watch = None
     if names:
         err = float(np.max(np.abs(ctx.backend.joint_state().positions(names) - goal)))
         if not ctx.backend.trajectory_done(list(names)) or err > 0.3:

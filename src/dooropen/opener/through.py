@@ -75,7 +75,8 @@ def arm_blocked(
     names = [names[k] for k in keep]
     positions = positions[:, keep]
     model = ctx.robot.model
-    lim = np.array([float(model.effortLimit[model.joints[model.getJointId(n)].idx_v]) for n in names])
+    idx_v = [model.joints[model.getJointId(n)].idx_v for n in names]
+    lim = np.array([float(model.effortLimit[i]) for i in idx_v])
     cols = [positions[:, k] for k in range(len(names))]
 
     def look(backend: Backend) -> str | None:
@@ -139,17 +140,17 @@ def drive_through(ctx: OpenerContext, deadline: float) -> str:
     # swinging leaf would only cost time.
     wall = 0.0 if ctx.description.push_pull.value == "PUSH" else ctx.description.wall_thickness
     names, goal = ctx.arm_goal
-    watch, count, problem = ctx.arm_watch, [0], [""]
+    watch, count, caught = ctx.arm_watch, [0], [""]
 
     def look(b: Backend) -> None:
         # The base must not drive on with the arm caught on the jamb: it would wedge it in.
         count[0] += 1
-        if watch is None or problem[0] or count[0] % WATCH_STEPS:
+        if watch is None or caught[0] or count[0] % WATCH_STEPS:
             return
-        if (p := watch(b)) is not None:
-            problem[0] = p
+        if (why := watch(b)) is not None:
+            caught[0] = why
             _hold(b, names)
-            raise CheckError(f"the arm is blocked while driving through ({p})")
+            raise CheckError(f"the arm is blocked while driving through ({why})")
 
     ctx.backend.add_step_hook(after=look)
     try:

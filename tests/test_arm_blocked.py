@@ -1,0 +1,45 @@
+"""The robot-side watch for an arm held by the door frame while it comes forward."""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import numpy as np
+
+from dooropen.backend.base import JointState
+from dooropen.kinematics import RobotModel
+from dooropen.opener.through import BLOCKED_LAG, arm_blocked
+
+NAMES = (
+    "r_shoulder_pan_joint",
+    "r_shoulder_lift_joint",
+    "r_upper_arm_roll_joint",
+    "r_elbow_flex_joint",
+    "r_forearm_roll_joint",
+    "r_wrist_flex_joint",
+    "r_wrist_roll_joint",
+)
+
+
+def _backend(t: float, q: np.ndarray, effort: np.ndarray) -> SimpleNamespace:
+    js = JointState(t, NAMES, q, np.zeros(7), effort)
+    return SimpleNamespace(time=t, joint_state=lambda: js)
+
+
+def test_a_held_shoulder_is_blocked_a_lagging_or_loaded_wrist_is_not() -> None:
+    ctx = SimpleNamespace(robot=RobotModel())
+    times = np.array([0.0, 2.0])
+    positions = np.array([np.zeros(7), np.full(7, 1.0)])
+    look = arm_blocked(ctx, NAMES, times, positions, t0=10.0)  # type: ignore[arg-type]
+    want = np.full(7, 0.5)  # halfway at t = 11 s
+    assert look(_backend(11.0, want, np.zeros(7))) is None
+    held = want.copy()
+    held[0] -= 2 * BLOCKED_LAG
+    # Behind but not pushing hard (slow servo): not blocked; pushing at its limit: blocked.
+    assert look(_backend(11.0, held, np.full(7, 1.0))) is None
+    why = look(_backend(11.0, held, np.array([30.0, 0, 0, 0, 0, 0, 0])))
+    assert why is not None and "r_shoulder_pan_joint" in why
+    # The wrist's small motors saturate on the swinging leaf: not watched.
+    wrist = want.copy()
+    wrist[6] -= 2 * BLOCKED_LAG
+    assert look(_backend(11.0, wrist, np.array([0, 0, 0, 0, 0, 0, 10.0]))) is None

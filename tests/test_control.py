@@ -174,3 +174,49 @@ def test_guarded_approach_on_the_robot_stops_at_the_wall_within_the_bound(
     assert step.travelled == pytest.approx(0.05, abs=0.01)  # the fingertips reach the face
     assert max(true) <= limits.max_force  # the true contact force, impact included
     assert np.mean(true[-50:]) < limits.contact_force  # and it does not keep pressing
+
+
+class _RecordingServo:
+    """Stands in for a CartesianServo: keeps what it was commanded."""
+
+    def __init__(self) -> None:
+        self.targets: list[pin.SE3] = []
+
+    def command(self, target: pin.SE3) -> None:
+        self.targets.append(target)
+
+
+def test_arc_step_follows_the_circle_and_only_the_force_across_it_moves_the_hand() -> None:
+    from dooropen.control.arc import arc_step, rotate_about
+
+    g = AdmittanceGains(
+        stiffness=(500.0, 500.0, 500.0),
+        damping=(100.0, 100.0, 100.0),
+        max_offset=0.05,
+        max_speed=0.2,
+        deadband=0.0,
+    )
+    centre, axis = np.array([0.2, -0.1, 1.0]), np.array([0.0, 0.0, 1.0])
+    p0, R0 = np.array([0.7, -0.1, 1.0]), pin.rpy.rpyToMatrix(0.1, 0.2, 0.3)
+    angle = 0.6
+    p = rotate_about(p0, centre, axis, angle)
+    assert np.linalg.norm(p - centre) == pytest.approx(0.5)
+    radial = (p - centre) / np.linalg.norm(p - centre)
+    tangent = np.cross(axis, radial)
+    kw = dict(radial=radial, tangent=tangent, dt=0.002, p0=p0, R0=R0, centre=centre, axis=axis)
+    # A push along the arc (the mechanism's resistance) leaves the hand on the circle.
+    adm, servo = Admittance(g), _RecordingServo()
+    for _ in range(200):
+        cmd = arc_step(adm, servo, force=30.0 * tangent, angle=angle, **kw)  # type: ignore[arg-type]
+    np.testing.assert_allclose(cmd, p, atol=1e-12)
+    np.testing.assert_allclose(servo.targets[-1].translation, p, atol=1e-12)
+    np.testing.assert_allclose(
+        servo.targets[-1].rotation, pin.AngleAxis(angle, axis).matrix() @ R0, atol=1e-12
+    )
+    # A push across it (radially) moves the hand off the circle, along the force only.
+    adm, servo = Admittance(g), _RecordingServo()
+    for _ in range(2000):
+        cmd = arc_step(adm, servo, force=5.0 * radial + 30.0 * tangent, angle=angle, **kw)  # type: ignore[arg-type]
+    off = cmd - p
+    assert off @ radial == pytest.approx(5.0 / 500.0, rel=1e-3)
+    assert abs(off @ tangent) < 1e-9 and abs(off @ axis) < 1e-9

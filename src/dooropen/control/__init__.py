@@ -5,6 +5,8 @@
 * `moves`: running them on the robot (a guarded approach of a hand).
 * `cartesian`: a Cartesian servo of a hand over the arm's joint position servos, and the
   wrist force in `base_footprint` with the hand's weight compensated.
+* `arc`: one step of a compliant arc (a lever's turn, a door's push): the hand on the
+  nominal circle plus the admittance's offset from the force across it.
 
 They read the robot's senses through the `Backend` interface; none reads the ground truth.
 """

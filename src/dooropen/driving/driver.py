@@ -196,12 +196,7 @@ class BaseDriver(DriveLoop):
         pose_in_odom(self.tree, 0.0, 0.0, yaw, frame)  # checks that the frame is upright
         via_odom = self._goal(via, frame, track)
         goal_odom = self._goal(goal, frame, track)
-        fixed_yaw = float(pose_in_odom(self.tree, 0.0, 0.0, yaw, frame)[2])
-
-        def goal_yaw() -> float:
-            if not track:
-                return fixed_yaw
-            return float(pose_in_odom(self.tree, 0.0, 0.0, yaw, frame)[2])
+        fixed_yaw, goal_yaw = self._yaw_goal(yaw, frame, track)
 
         o = self.observe()
         here = np.array([o.x, o.y])
@@ -212,6 +207,21 @@ class BaseDriver(DriveLoop):
         )
         return self._run("go_via", ctrl, t_end)
 
+    def _yaw_goal(self, yaw: float, frame: str, track: bool) -> tuple[float, Callable[[], float]]:
+        """The goal heading in `odom_combined` [rad] now, and as a function of time.
+
+        With `track`, the function re-resolves `yaw` in `frame` at each call (the frame may
+        move as the detector looks again); without it, it keeps the heading of now.
+        """
+        fixed_yaw = float(pose_in_odom(self.tree, 0.0, 0.0, yaw, frame)[2])
+
+        def goal_yaw() -> float:
+            if not track:
+                return fixed_yaw
+            return float(pose_in_odom(self.tree, 0.0, 0.0, yaw, frame)[2])
+
+        return fixed_yaw, goal_yaw
+
     def _omni(
         self,
         point: Sequence[float],
@@ -221,12 +231,7 @@ class BaseDriver(DriveLoop):
         track: bool,
     ) -> DriveResult:
         goal = self._goal(point, frame, track)
-        fixed_yaw = float(pose_in_odom(self.tree, 0.0, 0.0, yaw, frame)[2])
-
-        def goal_yaw() -> float:
-            if not track:
-                return fixed_yaw
-            return float(pose_in_odom(self.tree, 0.0, 0.0, yaw, frame)[2])
+        fixed_yaw, goal_yaw = self._yaw_goal(yaw, frame, track)
 
         o = self.observe()
         dist = float(np.linalg.norm(goal() - np.array([o.x, o.y])))

@@ -21,6 +21,7 @@ import numpy as np
 import pinocchio as pin
 
 from dooropen.control import Admittance, AdmittanceGains, CartesianServo, HandForce
+from dooropen.control.arc import arc_step
 from dooropen.estimation import EstimationError, estimate_hinge
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
@@ -66,10 +67,6 @@ class PushFelt:
     hinge: np.ndarray | None
     hinge_moved: float
     method: str
-
-
-def _rotate(p: np.ndarray, c: np.ndarray, k: np.ndarray, angle: float) -> np.ndarray:
-    return c + pin.AngleAxis(angle, k).matrix() @ (p - c)
 
 
 def _angle(p0: np.ndarray, p: np.ndarray, c: np.ndarray, k: np.ndarray) -> float:
@@ -168,12 +165,20 @@ def push_by_feel(
                 )
         if i % _EVERY == 0:
             radial = r / max(np.linalg.norm(r), 1e-9)
-            adm.set_frame(np.column_stack([radial, tangent, np.cross(radial, tangent)]))
-            f_across = f - (f @ tangent) * tangent
-            off = adm.update(_EVERY * b.timestep, f_across)
-            nominal = _rotate(p0, c, k, th - th0)
-            R = pin.AngleAxis(th - th0, k).matrix() @ R0
-            servo.command(pin.SE3(R, nominal + off))
+            # Only the across-arc part of the force moves the hand off the nominal arc.
+            commanded = arc_step(
+                adm,
+                servo,
+                radial=radial,
+                tangent=tangent,
+                force=f,
+                dt=_EVERY * b.timestep,
+                p0=p0,
+                R0=R0,
+                centre=c,
+                axis=k,
+                angle=th - th0,
+            )
             if i % (2 * _EVERY) == 0:
                 path.append(p.copy())
         if est is None and gave and travel > FIT_AFTER and len(path) >= 5:
@@ -186,7 +191,7 @@ def push_by_feel(
                     est.radius,
                 )
                 R0 = pin.AngleAxis(th - th0, k).matrix() @ R0
-                p0 = nominal + off
+                p0 = commanded
                 c = est.centre + ((c0 - est.centre) @ k) * k
                 th0, t0 = th, b.time
                 adm.reset()

@@ -20,6 +20,7 @@ import numpy as np
 import pinocchio as pin
 
 from dooropen.control import Admittance, AdmittanceGains, CartesianServo, HandForce
+from dooropen.control.arc import arc_step
 from dooropen.estimation import EstimationError, fit_circle
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
@@ -48,10 +49,6 @@ _EVERY = 5  # physics steps per command
 
 class LostGripError(Exception):
     """The fingers lost the lever while turning (both pads went slack)."""
-
-
-def _rotate(p: np.ndarray, c: np.ndarray, k: np.ndarray, angle: float) -> np.ndarray:
-    return c + pin.AngleAxis(angle, k).matrix() @ (p - c)
 
 
 def turn_by_feel(ctx: OpenerContext, angle: float, deadline: float, duration: float) -> float:
@@ -108,13 +105,20 @@ def turn_by_feel(ctx: OpenerContext, angle: float, deadline: float, duration: fl
             tangent = np.cross(k, r)
             tangent /= max(np.linalg.norm(tangent), 1e-9)
             radial = r / max(np.linalg.norm(r), 1e-9)
-            adm.set_frame(np.column_stack([radial, tangent, np.cross(radial, tangent)]))
             # Only the across-arc part of the force moves the hand off the nominal arc.
-            f_across = f - (f @ tangent) * tangent
-            off = adm.update(_EVERY * b.timestep, f_across)
-            nominal = _rotate(p0, c, k, th - th0)
-            R = pin.AngleAxis(th - th0, k).matrix() @ R0
-            servo.command(pin.SE3(R, nominal + off))
+            commanded = arc_step(
+                adm,
+                servo,
+                radial=radial,
+                tangent=tangent,
+                force=f,
+                dt=_EVERY * b.timestep,
+                p0=p0,
+                R0=R0,
+                centre=c,
+                axis=k,
+                angle=th - th0,
+            )
             if i % (2 * _EVERY) == 0:
                 path.append(p.copy())
         if not fitted and th_meas > 0.25 and len(path) >= 8:
@@ -128,7 +132,7 @@ def turn_by_feel(ctx: OpenerContext, angle: float, deadline: float, duration: fl
                     )
                     ctx.handle_axis_point = fit.centre
                     R0 = pin.AngleAxis(th - th0, k).matrix() @ R0
-                    c, p0, th0, t0 = fit.centre, nominal + off, th, b.time
+                    c, p0, th0, t0 = fit.centre, commanded, th, b.time
                     adm.reset()
                     fitted = True
             except EstimationError as exc:

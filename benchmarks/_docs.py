@@ -5,7 +5,9 @@ from __future__ import annotations
 import os
 import platform
 import re
+import statistics
 import time
+from collections.abc import Iterable
 from pathlib import Path
 
 DOCS = Path(__file__).resolve().parents[1] / "docs" / "benchmarks.md"
@@ -59,3 +61,9 @@ def replace_section(name: str, text: str) -> None:
     else:
         new = old.rstrip() + "\n\n" + block + "\n"
     DOCS.write_text(new)
+
+
+def median_present(xs: Iterable[float | None]) -> float | None:
+    """Median of the values that are not None (episodes that measured it), or None."""
+    v = [x for x in xs if x is not None]
+    return statistics.median(v) if v else None

@@ -24,7 +24,6 @@ import argparse
 import itertools
 import json
 import os
-import statistics
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
@@ -37,7 +36,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from _docs import replace_section
+from _docs import median_present, replace_section
 from episode import start_poses
 
 from dooropen import DoorSpec, open_door
@@ -109,11 +108,6 @@ def _rate(xs: list[bool]) -> float | None:
     return sum(xs) / len(xs) if xs else None
 
 
-def _median(xs: list[float | None]) -> float | None:
-    v = [x for x in xs if x is not None]
-    return statistics.median(v) if v else None
-
-
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=5, help="episodes per cell")
@@ -139,7 +133,7 @@ def main() -> int:
     }
 
     def opt(opening: str, profile: str) -> float | None:
-        return _median(
+        return median_present(
             [
                 r["optimal_s"]
                 for r in rows
@@ -171,7 +165,7 @@ def main() -> int:
                 if r["status"] != "SUCCESS" and ":" in r["reason"]
             }
         )
-        m = _median([r["optimal_s"] for r in rs if r["status"] == "SUCCESS"])
+        m = median_present([r["optimal_s"] for r in rs if r["status"] == "SUCCESS"])
         lines.append(
             f"| {name} | {rates[name]:.0%} of {len(rs)} | {'' if m is None else f'{m:.1f}'} | "
             f"{'; '.join(fails)} |"
@@ -189,7 +183,7 @@ def main() -> int:
         ok = [r for r in rs if r["status"] == "SUCCESS"]
 
         def med(prof: str, ok: list[dict[str, Any]] = ok) -> str:
-            m = _median([r["optimal_s"] for r in ok if r["profile"] == prof])
+            m = median_present([r["optimal_s"] for r in ok if r["profile"] == prof])
             return "—" if m is None else f"{m:.1f}"
 
         kind_lines.append(

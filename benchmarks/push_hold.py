@@ -23,7 +23,6 @@ import argparse
 import itertools
 import json
 import os
-import statistics
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
@@ -36,7 +35,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from _docs import replace_section, stamp
+from _docs import median_present, replace_section, stamp
 from episode import start_poses
 
 from dooropen import DoorSpec, open_door
@@ -101,11 +100,6 @@ def episode(job: tuple[str, int, int, str]) -> dict[str, Any]:
     }
 
 
-def _median(xs: list[Any]) -> float | None:
-    v = [x for x in xs if x is not None]
-    return statistics.median(v) if v else None
-
-
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=3, help="doors per cell")
@@ -138,7 +132,7 @@ def main() -> int:
     closing = [r for r in cells if r["variant"] == "close" and r["status"] == "SUCCESS"]
 
     def opt(profile: str, variant: str) -> float | None:
-        return _median(
+        return median_present(
             [
                 r["optimal_s"]
                 for r in rows
@@ -160,13 +154,13 @@ def main() -> int:
         "median_optimal_push_fast_s_hold": opt("fast", "hold"),
         "median_optimal_push_fast_s_release": opt("fast", "release"),
         "closed_behind_rate": sum(bool(r["closed"]) for r in asked) / len(asked),
-        "median_closing_behind_s_thesis": _median(
+        "median_closing_behind_s_thesis": median_present(
             [r["closing_s"] for r in closing if r["profile"] == "thesis"]
         ),
-        "median_closing_behind_s_fast": _median(
+        "median_closing_behind_s_fast": median_present(
             [r["closing_s"] for r in closing if r["profile"] == "fast"]
         ),
-        "hand_on_handle_s": _median(
+        "hand_on_handle_s": median_present(
             [r["hold_s"] for r in rows if r["variant"] == "hold" and r["status"] == "SUCCESS"]
         ),
         "max_frame_contact_N": max(r["frame_N"] for r in rows),

@@ -21,6 +21,7 @@ closed_behind_rate (None where nothing was measured).
 from __future__ import annotations
 
 import argparse
+import fnmatch
 import itertools
 import json
 import os
@@ -114,8 +115,30 @@ def main() -> int:
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--write-docs", action="store_true")
+    ap.add_argument(
+        "--only",
+        nargs="+",
+        metavar="GLOB",
+        help="run only the cells whose name matches one of these globs, e.g. 'pull/*/closer5'"
+        " (a partial run never writes the docs)",
+    )
+    ap.add_argument(
+        "--first",
+        type=int,
+        default=0,
+        help="index of each cell's first episode (another set of doors and seeds than 0..n-1)",
+    )
     args = ap.parse_args()
-    jobs = [(k, i, c) for k, c in enumerate(cells()) for i in range(args.n)]
+    jobs = [
+        (k, i, c)
+        for k, c in enumerate(cells())
+        if not args.only or any(fnmatch.fnmatchcase(cell_name(c), g) for g in args.only)
+        for i in range(args.first, args.first + args.n)
+    ]
+    if not jobs:
+        ap.error(f"--only {args.only} matches no cell; cells are e.g. {cell_name(cells()[0])}")
+    if args.write_docs and (args.only or args.first):
+        ap.error("--write-docs needs the whole matrix from episode 0 (no --only, no --first)")
     t0 = time.perf_counter()
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
         rows = list(pool.map(episode, jobs))

@@ -114,9 +114,7 @@ def bad_description_dict(draw: st.DrawFn) -> dict[str, object]:
         }
         k = draw(st.sampled_from(list(ranges)))
         lo, hi = ranges[k]
-        d[k] = draw(
-            bad_number.filter(lambda v: not _number_in(v, lo, hi))
-        )
+        d[k] = draw(bad_number.filter(lambda v: not _number_in(v, lo, hi)))
     elif kind == "enum":
         k = draw(st.sampled_from(list(ENUM_WORDS)))
         d[k] = draw(st.one_of(word, st.integers(), st.none()).filter(lambda w: w not in MEMBERS))

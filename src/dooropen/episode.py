@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import ParamSpec, TypeVar
 
 from dooropen.backend import Backend, MuJoCoBackend, OdometryNoise
+from dooropen.backend.base import TruthSamples
 from dooropen.detector import DetectorNoise, DoorDetector
 from dooropen.door import DoorSpec
 from dooropen.evaluation import (
@@ -165,9 +166,13 @@ def open_door(
         tree, desc = inject.perceive(tree, desc, sim)
     monitor = Evaluator(door, trace_every=10)  # the judge: reads the ground truth each step
     truth = sim.ground_truth  # the judge's own view: it may always read, so skip the guard
-    sim.add_step_hook(after=lambda b: monitor.observe(truth, b.time))
     loads = LoadMonitor()  # wrist load while turning and pushing, handle torque throughout
-    sim.add_step_hook(after=lambda b: loads.observe(truth))
+
+    def judge(samples: TruthSamples) -> None:  # every physics step, a batch per step call
+        monitor.observe_samples(samples)
+        loads.observe_samples(samples)
+
+    sim.watch_truth(judge, hand_load=lambda: loads.active)
     guard = TruthGuard()  # while the machine runs, only the judge and perception read it
     rerun = None
     if record is not None:  # an evaluation-side face: it may read the ground truth too
@@ -221,6 +226,7 @@ def open_door(
     finally:
         if inject is not None:
             inject.close()
+    sim.flush_truth()  # the judge has every step before it judges
     if recorder is not None:
         recorder.close()
     wall = time.perf_counter() - wall0

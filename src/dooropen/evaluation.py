@@ -21,15 +21,17 @@ simulated perception (the detector) and the backend itself: any other read raise
 from __future__ import annotations
 
 import logging
+import math
 import sys
 from collections import deque
 from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 
+import numpy as np
 import pinocchio as pin
 
-from dooropen.backend.base import Backend, Contact, DoorTruth, GroundTruth
+from dooropen.backend.base import Backend, Contact, DoorTruth, GroundTruth, TruthSamples
 from dooropen.door import DoorGeometry, DoorSpec
 from dooropen.results import Trace
 
@@ -182,6 +184,29 @@ class LoadMonitor:
     def __call__(self, backend: Backend) -> None:
         self.observe(backend.ground_truth)
 
+    def observe_samples(self, s: TruthSamples) -> None:
+        """Take the ground truth of a batch of physics steps (as `observe` after each; the
+        wrist load counts in the steps it was measured, i.e. those the watch was `active`)."""
+        torques = self._torques
+        tau = s.handle_torque
+        if tau.any() or any(torques):  # the same sums as `observe`, step by step
+            for x in tau.tolist():
+                torques.append(x)
+                self.max_handle_torque = max(self.max_handle_torque, sum(torques) / len(torques))
+        else:  # no torque in the window nor the batch: the averages are 0
+            torques.extend(tau[-(torques.maxlen or 1) :].tolist())
+            self.max_handle_torque = max(self.max_handle_torque, 0.0)
+        loads = self._loads
+        if np.isnan(s.hand_load).all():  # not active in any of these steps
+            loads.clear()
+            return
+        for x in s.hand_load.tolist():
+            if math.isnan(x):
+                loads.clear()
+            else:
+                loads.append(x)
+                self.max_hand_force = max(self.max_hand_force, sum(loads) / len(loads))
+
     def observe(self, gt: GroundTruth) -> None:
         """Read the ground truth after a physics step."""
         self._torques.append(gt.handle_torque())
@@ -248,6 +273,48 @@ class Evaluator:
 
     def __call__(self, backend: Backend) -> None:
         self.observe(backend.ground_truth, backend.time)
+
+    def observe_samples(self, s: TruthSamples) -> None:
+        """Take the ground truth of a batch of physics steps, row by row as `observe` would
+        (vectorised: the same maxima, first times and trace)."""
+        k = len(s)
+        if k == 0:
+            return
+        f = s.frame_peak
+        j = int(f.argmax())
+        if f[j] > self.max_frame:
+            self.max_frame, self.max_frame_body = float(f[j]), s.frame_body[j]
+        hinge, handle, bolt, x, y = (s.judge[:, c] for c in range(5))
+        speed, wz = s.judge[:, 6], s.judge[:, 7]
+        self.max_door = max(self.max_door, float(hinge.max()))
+        self.max_handle = max(self.max_handle, float(handle.max()))
+        if self.t_door_moved is None:
+            moved = np.flatnonzero(hinge > DOOR_MOVED_RAD)
+            last = int(moved[0]) if len(moved) else k - 1  # the bolt counts up to that step
+            if self.t_bolt_cleared is None:
+                cleared = np.flatnonzero(bolt[: last + 1] <= BOLT_CLEAR_M)
+                if len(cleared):
+                    self.t_bolt_cleared = float(s.t[cleared[0]])
+            if len(moved):
+                self.t_door_moved = float(s.t[last])
+        self.max_speed = max(self.max_speed, float(speed.max()))
+        self.max_yaw_rate = max(self.max_yaw_rate, float(np.abs(wz).max()))
+        self.pose = (float(x[-1]), float(y[-1]), float(s.judge[-1, 5]))
+        if self.t_past is None:
+            past = np.flatnonzero((x >= PAST_DOORWAY_M) & (np.abs(y) < self.door.width / 2))
+            if len(past):
+                self.t_past = float(s.t[past[0]])
+        first = (-self.n) % self.every
+        if first < k:
+            tr = self.trace
+            rows = s.judge[first :: self.every]
+            tr.t.extend(s.t[first :: self.every].tolist())
+            tr.base.extend(map(tuple, rows[:, 3:6].tolist()))
+            tr.speed.extend(rows[:, 6].tolist())
+            tr.yaw_rate.extend(rows[:, 7].tolist())
+            tr.door.extend(rows[:, 0].tolist())
+            tr.handle.extend(rows[:, 1].tolist())
+        self.n += k
 
     def observe(self, gt: GroundTruth, t: float) -> None:
         """Take one physics step's ground truth at simulation time `t` [s]."""

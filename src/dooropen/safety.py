@@ -123,6 +123,7 @@ class SafetyMonitor(BackendWrapper):
         self._sat_lim = np.zeros(0)
         self._track_keys: list[str] = []
         self._table: _TrajTable | None = None  # the trajectories by group, rebuilt on change
+        self._since_check = 0  # physics steps since the last check
 
     # -- commands: remembered for the checks, refused once stopped ---------------------------
     def _refuse(self) -> None:
@@ -165,9 +166,14 @@ class SafetyMonitor(BackendWrapper):
         self._refuse()
         left = int(n)
         while left > 0:
-            k = min(PERIOD_STEPS, left)
+            # every PERIOD_STEPS physics steps, however the caller splits them
+            k = min(PERIOD_STEPS - self._since_check, left)
             self.inner.step(k)
             left -= k
+            self._since_check += k
+            if self._since_check < PERIOD_STEPS:
+                continue
+            self._since_check = 0
             reason = self._check()
             if reason and self.enforce:
                 self._stop(reason)

@@ -27,6 +27,7 @@ from typing import Literal
 import numpy as np
 import pinocchio as pin
 
+from dooropen.backend.truth_samples import TruthSamples, TruthWatcher, samples_of
 from dooropen.exceptions import BackendError, InvalidSpecError, range_problems
 from dooropen.kinematics import GROUPS
 
@@ -43,6 +44,8 @@ __all__ = [
     "SensorNoise",
     "Side",
     "StepHook",
+    "TruthSamples",
+    "TruthWatcher",
     "Wrench",
     "arm_joint_names",
 ]
@@ -394,6 +397,28 @@ class Backend(abc.ABC):
         for lst in (self._hooks.before, self._hooks.after):
             if hook in lst:
                 lst.remove(hook)
+
+    def watch_truth(
+        self, watcher: TruthWatcher, hand_load: Callable[[], bool] = lambda: False
+    ) -> None:
+        """Hand `watcher` the ground truth of every physics step (the judge's way in).
+
+        Every step is seen, in order; a backend may gather the steps of one `step` call in C
+        and hand them over at once (`TruthSamples`), so no Python runs per step. This default
+        reads the ground truth after every step through a step hook.
+
+        Args:
+            watcher: Called with the samples (evaluation only: it may read the ground truth).
+            hand_load: Asked before the steps whether to measure the hands' loads.
+        """
+
+        def hook(b: Backend) -> None:
+            watcher(samples_of(b.ground_truth, b.time, hand_load()))
+
+        self.add_step_hook(after=hook)
+
+    def flush_truth(self) -> None:  # noqa: B027 (a no-op unless the backend batches)
+        """Hand the truth watchers every step taken so far (before reading what they kept)."""
 
     # -- base ------------------------------------------------------------------------------
     @abc.abstractmethod

@@ -32,6 +32,7 @@ from dooropen.backend.base import (
     OdometryNoise,
     SensorNoise,
     Side,
+    TruthWatcher,
     Wrench,
 )
 from dooropen.backend.mujoco_gripper import PAD_FORCE_PER_TENDON_FORCE, Grippers, check_side
@@ -46,6 +47,7 @@ from dooropen.backend.mujoco_robot import BaseServo, JointServos, planar
 from dooropen.backend.mujoco_senses import ForceSenses
 from dooropen.backend.mujoco_truth import DOOR_JOINTS, MuJoCoTruth
 from dooropen.backend.mujoco_viewer import SceneViewer
+from dooropen.backend.mujoco_watch import TruthWatch
 from dooropen.backend.scene import build_scene_spec
 from dooropen.door import DoorSpec
 from dooropen.exceptions import InvalidSpecError, UnknownNameError
@@ -114,6 +116,7 @@ class MuJoCoBackend(Backend):
         self._truth = MuJoCoTruth(
             m, self.data, self._base.qadr, self._base.dadr, m.geom_contype == ROBOT_CONTYPE
         )
+        self._watch = TruthWatch(m, self.data, self._truth)
         self._pictures = SceneViewer(m, self.data)
         self.reset(start, pose)
 
@@ -166,17 +169,49 @@ class MuJoCoBackend(Backend):
         return float(self.model.opt.timestep)
 
     def step(self, n: int = 1) -> None:
+        """Advance `n` physics steps (see `Backend.step`).
+
+        The arm's trajectories are sampled for all `n` steps at once and the truth watchers'
+        rows gathered without Python per step (`TruthWatch`), handed over in batches (at the
+        latest on `flush_truth`); what remains per step is the base servo's heading lead and
+        `mj_step`. Step hooks still run around every step; a command they send takes effect
+        at the next step.
+        """
+        n = int(n)
+        if n <= 0:
+            return
         m, d = self.model, self.data
         dt = self.timestep
-        for _ in range(int(n)):
-            for hook in self._hooks.before:
-                hook(self)
-            self._base.apply()
-            self._joints.apply()
-            mujoco.mj_step(m, d)
-            self._base.integrate(dt)
-            for hook in self._hooks.after:
-                hook(self)
+        before, after = self._hooks.before, self._hooks.after
+        base, joints, watch = self._base, self._joints, self._watch
+        times = np.empty(n)  # d.time before each step, accumulated as mj_step does
+        times[0] = d.time
+        times[1:] = dt
+        joints.plan(np.cumsum(times, out=times))
+        if watch.watchers:
+            watch.prepare()
+        try:
+            for i in range(n):
+                for hook in before:
+                    hook(self)
+                base.apply()
+                joints.apply_planned(i)
+                mujoco.mj_step(m, d)
+                base.integrate(dt)
+                if watch.watchers:
+                    watch.sample()
+                for hook in after:
+                    hook(self)
+        finally:
+            joints.finish()
+
+    def watch_truth(
+        self, watcher: TruthWatcher, hand_load: Callable[[], bool] = lambda: False
+    ) -> None:
+        self._watch.watchers.append((watcher, hand_load))
+
+    def flush_truth(self) -> None:
+        self._watch.flush()
 
     # -- base ------------------------------------------------------------------------------
     def set_base_velocity(self, vx: float, vy: float, wz: float) -> None:

@@ -176,10 +176,14 @@ class JointServos:
         self._lo = np.where(limited, model.actuator_ctrlrange[:, 0], -np.inf)
         self._hi = np.where(limited, model.actuator_ctrlrange[:, 1], np.inf)
         self._trajectories: list[_Trajectory] = []
+        self._plan: list[tuple[np.ndarray, np.ndarray]] | None = None
+        self._version = 0  # counts changes of the commands (a plan is void after one)
+        self._planned = -1
 
     def reset(self) -> None:
         """Drop all trajectories."""
         self._trajectories = []
+        self._version += 1
 
     def state(self, senses: ForceSenses | None = None) -> JointState:
         """Encoders and actuator efforts [N·m or N] (0 for unactuated joints).
@@ -208,6 +212,7 @@ class JointServos:
         return np.array([self.act[n] for n in names], int)
 
     def _cancel(self, act: np.ndarray) -> None:
+        self._version += 1
         keep = []
         for tr in self._trajectories:
             mask = ~np.isin(tr.act, act)
@@ -243,6 +248,56 @@ class JointServos:
 
     def _clip(self, act: np.ndarray, vals: np.ndarray) -> np.ndarray:
         return np.clip(vals, self._lo[act], self._hi[act])  # ±inf where not limited
+
+    def plan(self, times: np.ndarray) -> None:
+        """Sample the trajectories at the times of the next steps at once (vectorised).
+
+        `apply_planned(i)` then writes row i before step i: the same values `apply` computes
+        at that step's time, without Python per step. A command sent meanwhile (a step hook
+        may send one) voids the plan; the remaining steps fall back to `apply`.
+
+        Args:
+            times: Simulation time before each of the next steps [s].
+        """
+        self._plan = None
+        if not self._trajectories:
+            return
+        plan = []
+        for tr in self._trajectories:
+            tt, p = tr.times, tr.positions
+            if len(tt) == 1:
+                q = np.broadcast_to(p[0], (len(times), p.shape[1]))
+            else:
+                i = np.clip(tt.searchsorted(times) - 1, 0, len(tt) - 2)
+                a = ((times - tt[i]) / (tt[i + 1] - tt[i]))[:, None]
+                q = (1 - a) * p[i] + a * p[i + 1]
+                q = np.where((times >= tt[-1])[:, None], p[-1], q)
+                q = np.where((times <= tt[0])[:, None] & (times < tt[-1])[:, None], p[0], q)
+            plan.append((tr.act, q.clip(self._lo[tr.act], self._hi[tr.act])))
+        self._plan = plan
+        self._plan_times = times
+        self._planned = self._version
+        self._applied = -1
+
+    def apply_planned(self, i: int) -> None:
+        """Write the planned samples of step `i` (see `plan`), or `apply` without a plan."""
+        if self._plan is None or self._planned != self._version:
+            self._plan = None
+            self.apply()
+            return
+        ctrl = self._d.ctrl
+        for act, q in self._plan:
+            ctrl[act] = q[i]
+        self._applied = i
+
+    def finish(self) -> None:
+        """After planned steps: drop the plan, and the trajectories whose last sample was
+        written (as `apply` drops them)."""
+        if self._plan is not None:
+            self._plan = None
+            if self._applied >= 0:
+                t = float(self._plan_times[self._applied])
+                self._trajectories = [tr for tr in self._trajectories if t < tr.times[-1]]
 
     def apply(self) -> None:
         """Write the trajectories' current samples to the servos (before a physics step).

@@ -178,11 +178,7 @@ class MuJoCoTruth(GroundTruth):
         idx = np.flatnonzero(on1 | on2)
         if len(idx) == 0:
             return 0.0
-        f6 = np.zeros(6)
-        forces = np.empty((len(idx), 3))
-        for k, i in enumerate(idx.tolist()):
-            mujoco.mj_contactForce(m, d, i, f6)
-            forces[k] = f6[:3]
+        forces = self._contact_forces(idx)
         frames = d.contact.frame[idx].reshape(-1, 3, 3)
         f_world = np.einsum("nji,nj->ni", frames, forces)  # the force of geom1 on geom2
         f_lever = np.where(on1[idx, None], -f_world, f_world)
@@ -191,6 +187,24 @@ class MuJoCoTruth(GroundTruth):
         # Σ (r × f) · axis = Σ f · (axis × r)
         ax_r = axis[[1, 2, 0]] * r[:, [2, 0, 1]] - axis[[2, 0, 1]] * r[:, [1, 2, 0]]
         return abs(float(np.einsum("ni,ni->", f_lever, ax_r)))
+
+    def _contact_forces(self, idx: np.ndarray) -> np.ndarray:
+        """Force and frictions of contacts `idx` in their frames, as `mj_contactForce` gives
+        them [N], shape (len(idx), 3)."""
+        m, d = self._m, self._d
+        forces = np.zeros((len(idx), 3))
+        if m.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC:  # the solver's own numbers: read them
+            adr, dim = d.contact.efc_address[idx], d.contact.dim[idx]
+            efc = d.efc_force
+            for c in range(3):
+                on = (adr >= 0) & (dim > c)
+                forces[on, c] = efc[adr[on] + c]
+            return forces
+        f6 = np.zeros(6)
+        for k, i in enumerate(idx.tolist()):
+            mujoco.mj_contactForce(m, d, i, f6)
+            forces[k] = f6[:3]
+        return forces
 
     def hand_load(self, side: str) -> float:
         """Magnitude of the wrist sensor's force less the hand's own weight [N]."""

@@ -12,7 +12,7 @@ and receive it as their argument.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
 
@@ -24,6 +24,7 @@ from dooropen.backend.base import (
     Odometry,
     Side,
     StepHook,
+    TruthWatcher,
     Wrench,
 )
 
@@ -82,6 +83,14 @@ class BackendWrapper(Backend):
 
     def remove_step_hook(self, hook: StepHook) -> None:
         self.inner.remove_step_hook(hook)
+
+    def watch_truth(
+        self, watcher: TruthWatcher, hand_load: Callable[[], bool] = lambda: False
+    ) -> None:
+        self.inner.watch_truth(watcher, hand_load)
+
+    def flush_truth(self) -> None:
+        self.inner.flush_truth()
 
     # -- robot side --------------------------------------------------------------------------
     def set_base_velocity(self, vx: float, vy: float, wz: float) -> None:

@@ -28,6 +28,7 @@ soak_rss_growth_mb (and more). --write-docs writes docs/reliability.md.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import itertools
 import json
 import math
@@ -402,6 +403,7 @@ def faults(n: int, seed: int = 1) -> dict[str, Any]:
                         {
                             "fault": name,
                             "door": door.kind,
+                            "door_spec": dataclasses.asdict(door),
                             "width": door.width,
                             "start": start,
                             "frame_N": res.max_frame_contact_N,
@@ -445,13 +447,20 @@ def faults(n: int, seed: int = 1) -> dict[str, Any]:
 # -- safety -----------------------------------------------------------------------------------
 def safety() -> dict[str, Any]:
     rows = []
-    for w, hinge, opening, start in itertools.product(
+    for w, hinge, opening, handle, start in itertools.product(
         (0.60, 0.65, 0.70, 0.72, 0.74, 0.75, 0.76, 0.78),
         ("left", "right"),
         OPENINGS,
+        ("lever", "knob"),
         ((-1.8, 0.3, 0.0), (-2.0, -0.5, 1.0)),
     ):
-        door = DoorSpec(width=w, hinge=hinge, opening=opening)  # type: ignore[arg-type]
+        door = DoorSpec(
+            width=w,
+            hinge=hinge,  # type: ignore[arg-type]
+            opening=opening,  # type: ignore[arg-type]
+            handle_type=handle,  # type: ignore[arg-type]
+            handle_backset=0.09 if handle == "knob" else DoorSpec().handle_backset,
+        )
         kind, res = _episode(door_spec=door, start=start, profile="fast")
         if kind == "ok":
             print(
@@ -465,6 +474,7 @@ def safety() -> dict[str, Any]:
                 "width": w,
                 "hinge": hinge,
                 "opening": opening,
+                "handle": handle,
                 "start": start,
                 "status": res.status if kind == "ok" else kind,
                 "reason": res.reason[:120] if kind == "ok" else str(res),
@@ -567,6 +577,20 @@ def soak_jobs(n: int, seed: int) -> list[dict[str, Any]]:
     return jobs
 
 
+def _over_record(job: dict[str, Any], frame_n: float, status: str, reason: str) -> dict[str, Any]:
+    """An episode above the frame limit: its `EpisodeSpec` dict (replay it with
+    `EpisodeSpec.from_dict` or `replay_args`), the force, the outcome."""
+    return {"spec": job, "frame_N": frame_n, "status": status, "reason": reason[:200]}
+
+
+def replay(job: dict[str, Any]) -> dict[str, Any]:
+    """Run a recorded soak episode again (`--replay SPEC`): its result, as the soak saw it."""
+    from dooropen.sweeps.spec import EpisodeSpec
+    from dooropen.sweeps.worker import run_episode
+
+    return run_episode(EpisodeSpec.from_dict(job))
+
+
 def soak(n: int, warmup: int = 10, budget_s: float = math.inf) -> dict[str, Any]:
     """`n` random episodes in this process: crashes, hangs and the RSS after each."""
     from dooropen.sweeps.spec import EpisodeSpec
@@ -579,6 +603,7 @@ def soak(n: int, warmup: int = 10, budget_s: float = math.inf) -> dict[str, Any]
     max_frame = 0.0
     done = 0
     reasons: dict[str, int] = {}
+    over: list[dict[str, Any]] = []  # the episodes above the frame limit, to replay
     for job in soak_jobs(n, 11):
         spec = EpisodeSpec.from_dict(job)
         kind, res = _episode(
@@ -602,12 +627,8 @@ def soak(n: int, warmup: int = 10, budget_s: float = math.inf) -> dict[str, Any]
                 why = f"{spec.door_spec().kind}: {res.reason[:70]}"
                 reasons[why] = reasons.get(why, 0) + 1
             if res.max_frame_contact_N > 50.0:
-                print(
-                    f"soak {spec.index}: {spec.door} {spec.start}: frame "
-                    f"{res.max_frame_contact_N:.0f} N {res.status} {res.reason[:100]}",
-                    file=sys.stderr,
-                    flush=True,
-                )
+                over.append(_over_record(job, res.max_frame_contact_N, res.status, res.reason))
+                print(f"soak over 50 N: {json.dumps(over[-1])}", file=sys.stderr, flush=True)
         rss.append(_rss_mb())
         if done % 25 == 0:
             print(f"soak {done}/{n}: {statuses} rss {rss[-1]:.0f} MB", file=sys.stderr, flush=True)
@@ -627,6 +648,7 @@ def soak(n: int, warmup: int = 10, budget_s: float = math.inf) -> dict[str, Any]
         "soak_rss_every_25_mb": rss[::25],
         "soak_rss_growth_mb": rss[-1] - rss[w] if rss else 0.0,
         "soak_max_frame_contact_N": max_frame,
+        "soak_frame_over": sorted(over, key=lambda o: -o["frame_N"]),
     }
 
 
@@ -642,6 +664,7 @@ def soak_fresh(n: int, workers: int = 2, budget_s: float = math.inf) -> dict[str
     statuses: dict[str, int] = {}
     errors: list[str] = []
     max_frame = 0.0
+    over: list[dict[str, Any]] = []  # the episodes above the frame limit, to replay
     jobs = iter(soak_jobs(n, 13))
     with ThreadPoolExecutor(workers) as ex:
         pending = {ex.submit(run_isolated, j) for j in itertools.islice(jobs, workers)}
@@ -659,9 +682,19 @@ def soak_fresh(n: int, workers: int = 2, budget_s: float = math.inf) -> dict[str
                     crashes += 1
                     errors.append(rec["error"][:200])
                 else:
-                    st = rec["result"]["status"]
-                    statuses[st] = statuses.get(st, 0) + 1
-                    max_frame = max(max_frame, rec["result"]["max_frame_contact_N"])
+                    res = rec["result"]
+                    statuses[res["status"]] = statuses.get(res["status"], 0) + 1
+                    max_frame = max(max_frame, res["max_frame_contact_N"])
+                    if res["max_frame_contact_N"] > 50.0:
+                        over.append(
+                            _over_record(
+                                rec["spec"],
+                                res["max_frame_contact_N"],
+                                res["status"],
+                                res["reason"],
+                            )
+                        )
+                        print(f"soak-fresh over 50 N: {json.dumps(over[-1])}", file=sys.stderr)
                 if rec["wall_time_s"] > EPISODE_WALL_LIMIT_S:
                     hangs += 1
                 if done % 25 == 0:
@@ -675,6 +708,7 @@ def soak_fresh(n: int, workers: int = 2, budget_s: float = math.inf) -> dict[str
         "soak_fresh_statuses": statuses,
         "soak_fresh_errors": errors[:10],
         "soak_fresh_max_frame_contact_N": max_frame,
+        "soak_fresh_frame_over": sorted(over, key=lambda o: -o["frame_N"]),
     }
 
 
@@ -752,10 +786,13 @@ def write_docs(r: dict[str, Any], s: dict[str, Any]) -> None:
         f"- Faults: {s['fault_classes']} classes, {s['fault_episodes']} episodes: "
         f"{s['false_success']} false SUCCESS, {r.get('fault_hangs', 0)} hangs, "
         f"{s['fault_named_rate']:.0%} recovered or FAILURE naming the symptom.",
-        f"- Safety: doorways 0.60-0.78 m ({', '.join(OPENINGS)}): max frame/wall contact "
+        f"- Safety: doorways 0.60-0.78 m ({', '.join(OPENINGS)}; lever and knob): max "
+        "frame/wall contact "
         f"{r.get('safety_max_frame_contact_N', 0.0):.1f} N; over every episode of the run "
         f"{s['max_frame_contact_N']:.1f} N (summed per robot body per step; limit 50 N); "
-        f"episodes above 50 N: {len(r.get('fault_frame_over', []))} of the faults'.",
+        f"episodes above 50 N: {len(r.get('fault_frame_over', []))} of the faults', "
+        f"{len(r.get('soak_frame_over', []))} of the one-process soak's, "
+        f"{len(r.get('soak_fresh_frame_over', []))} of the fresh soak's.",
         f"- Reproducibility: {s['repro_n']} seeds run twice in fresh processes (different "
         f"hash seeds): {s['reproducible']:.0%} identical apart from {', '.join(WALL_FIELDS)}.",
         f"- Soak: {s['soak_n']} random episodes in one process, {s['soak_fresh_n']} in a fresh "
@@ -771,7 +808,13 @@ def write_docs(r: dict[str, Any], s: dict[str, Any]) -> None:
             f"{tuple(round(v, 2) for v in o['start'])}: {o['frame_N']:.0f} N, {o['status']} "
             f"{o['reason']}"
         )
-    if r.get("fault_frame_over"):
+    for key, where in (("soak_frame_over", "soak"), ("soak_fresh_frame_over", "fresh soak")):
+        for o in r.get(key, []):
+            lines.append(
+                f"- above 50 N ({where}): {o['frame_N']:.0f} N, {o['status']} {o['reason']}; "
+                f"replay: `--replay '{json.dumps(o['spec'])}'`"
+            )
+    if any(r.get(k) for k in ("fault_frame_over", "soak_frame_over", "soak_fresh_frame_over")):
         lines.append("")
     if r.get("soak_statuses"):
         lines += [
@@ -787,13 +830,14 @@ def write_docs(r: dict[str, Any], s: dict[str, Any]) -> None:
         lines += ["## Notes on this run", "", *r["notes"], ""]
     if "safety_rows" in r:
         lines += [
-            "| width [m] | opening | hinge | start | status | max frame contact [N] |",
-            "|---|---|---|---|---|---|",
+            "| width [m] | opening | hinge | handle | start | status | max frame contact [N] |",
+            "|---|---|---|---|---|---|---|",
         ]
         for row in r["safety_rows"]:
             f = row["max_frame_contact_N"]
             lines.append(
                 f"| {row['width']:.2f} | {row.get('opening', 'push')} | {row['hinge']} | "
+                f"{row.get('handle', 'lever')} | "
                 f"{tuple(row['start'])} | {row['status']} | {'–' if f is None else f'{f:.1f}'} |"
             )
         lines.append("")
@@ -819,10 +863,18 @@ def main() -> None:
     ap.add_argument("--budget-s", type=float, default=math.inf, help="time budget of a soak [s]")
     ap.add_argument("--out", type=Path)
     ap.add_argument("--merge", nargs="+", type=Path)
+    ap.add_argument(
+        "--replay",
+        metavar="SPEC",
+        help="run one recorded episode again (a `spec` of `soak_frame_over`, as JSON)",
+    )
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--write-docs", action="store_true")
     a = ap.parse_args()
     r: dict[str, Any] = {}
+    if a.replay:
+        print(json.dumps(replay(json.loads(a.replay))))
+        return
     if a.merge:
         for p in a.merge:
             r.update(json.loads(p.read_text()))

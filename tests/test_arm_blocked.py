@@ -43,3 +43,18 @@ def test_a_held_shoulder_is_blocked_a_lagging_or_loaded_wrist_is_not() -> None:
     wrist = want.copy()
     wrist[6] -= 2 * BLOCKED_LAG
     assert look(_backend(11.0, wrist, np.array([0, 0, 0, 0, 0, 0, 10.0]))) is None
+
+
+def test_the_path_to_the_front_keeps_clear_of_the_frame_not_of_the_leaf() -> None:
+    import pinocchio as pin
+
+    from dooropen.collision.obstacles import Obstacle
+    from dooropen.opener.through import FRAME_CLEARANCES, _grown
+
+    jamb = Obstacle("frame_jamb_left", "box", pin.SE3.Identity(), (0.03, 0.05, 1.0))
+    leaf = Obstacle("door_leaf", "box", pin.SE3.Identity(), (0.02, 0.45, 1.0))
+    c = FRAME_CLEARANCES[0]
+    assert c >= 0.03  # beyond the frames' perception error and the arm's lag
+    assert np.allclose(_grown(jamb, c).size, np.array(jamb.size) + c)
+    assert _grown(leaf, c) is leaf  # the leaf may be pushed
+    assert _grown(jamb, 0.0) is jamb

@@ -7,14 +7,20 @@ the corridor (what the protocol needs), not when it reaches an exact point: the 
 
 from __future__ import annotations
 
+import logging
+import math
 from collections.abc import Callable, Sequence
 
 import numpy as np
+import pinocchio as pin
 
 from dooropen.backend.base import Backend
+from dooropen.collision.obstacles import Obstacle
 from dooropen.opener.config import CheckError, OpenerConfig
 from dooropen.opener.context import OpenerContext
-from dooropen.planning import time_parameterize
+from dooropen.planning import JointPath, PlanningError, time_parameterize
+
+log = logging.getLogger(__name__)
 
 __all__ = ["arm_blocked", "arm_forward", "drive_through", "through_problem"]
 
@@ -28,6 +34,23 @@ BLOCKED_LAG = 0.15
 WATCHED = ("shoulder_pan_joint", "shoulder_lift_joint", "upper_arm_roll_joint", "elbow_flex_joint")
 #: Physics steps between two looks at the arm while the base drives through.
 WATCH_STEPS = 10
+#: Clearances [m] from the wall and the door frame the arm's path to the front keeps, tried
+#: in turn (a start already nearer than one needs the next): the frame is known to 1-2 cm
+#: (perception) and the arm lags its trajectory, so the planner's 1 cm let the forearm hit
+#: the latch-side jamb as it came forward from the handle (231 N).
+FRAME_CLEARANCES = (0.05, 0.03, 0.0)
+#: How far a hand near the frame moves back toward the robot and toward the doorway's
+#: centre line before it comes forward [m].
+BACK_OFF = (0.04, 0.06)
+#: The planning world's wall and frame obstacles.
+FRAME_OBSTACLES = (
+    "wall_left",
+    "wall_right",
+    "wall_top",
+    "frame_jamb_left",
+    "frame_jamb_right",
+    "frame_header",
+)
 
 
 def arm_forward(ctx: OpenerContext, deadline: float) -> str:
@@ -39,8 +62,7 @@ def arm_forward(ctx: OpenerContext, deadline: float) -> str:
     s = 1.0 if ctx.side == "left" else -1.0
     goal = np.array([-0.05 * s, 0.25, 0.0, -0.5, 0.0, -0.5, 0.0])
     ctx.refresh_world()
-    with ctx.world.allowed(ctx.arm_links(), ["door_leaf", "door_lever"]):
-        path = ctx.planner().plan_to_joints(ctx.q_full(), goal)
+    path = plan_clear_of_frame(ctx, goal, deadline)
     cfg = ctx.config
     traj = time_parameterize(path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
     # The arm's servos follow the trajectory while the driver steps the simulation.
@@ -56,6 +78,68 @@ def arm_forward(ctx: OpenerContext, deadline: float) -> str:
     ctx.arm_goal = (traj.names, traj.positions[-1])
     ctx.arm_watch = blocked
     return "done"
+
+
+def plan_clear_of_frame(ctx: OpenerContext, goal: np.ndarray, deadline: float) -> JointPath:
+    """A path of the working arm to the joint `goal` that keeps the first of
+    `FRAME_CLEARANCES` it can from the wall and frame (the leaf and lever may be touched).
+
+    A hand that starts nearer to the frame than the first clearance (just let go of a knob
+    beside the jamb) first moves away from it (`BACK_OFF`, once)."""
+    world = ctx.world
+    nominal = world.obstacles
+    backed = False
+    try:
+        for k, clearance in enumerate(FRAME_CLEARANCES):
+            world.set_obstacles([_grown(o, clearance) for o in nominal])
+            if not backed and clearance > 0 and not _start_clear(ctx):
+                world.set_obstacles(nominal)
+                _back_off(ctx, deadline)
+                backed = True
+                world.set_obstacles([_grown(o, clearance) for o in nominal])
+            try:
+                with world.allowed(ctx.arm_links(), ["door_leaf", "door_lever"]):
+                    path = ctx.planner().plan_to_joints(ctx.q_full(), goal)
+                log.debug("arm to the front: %.2f m clear of the frame", clearance)
+                return path
+            except PlanningError as exc:
+                log.debug("arm to the front %.2f m clear of the frame: %s", clearance, exc)
+                if k == len(FRAME_CLEARANCES) - 1:
+                    raise
+    finally:
+        world.set_obstacles(nominal)
+    raise AssertionError("unreachable")  # pragma: no cover
+
+
+def _start_clear(ctx: OpenerContext) -> bool:
+    """Whether the arm is clear of the planning world now (the leaf and lever allowed)."""
+    with ctx.world.allowed(ctx.arm_links(), ["door_leaf", "door_lever"]):
+        checker, q = ctx.world.group_checker(ctx.group), ctx.q_full()
+        checker.set_fixed(q)
+        return bool(checker.is_valid(q[ctx.robot.group_indices(ctx.group)]))
+
+
+def _back_off(ctx: OpenerContext, deadline: float) -> None:
+    """Move the hand away from the latch-side jamb: toward the doorway's centre line and
+    back toward the robot (`BACK_OFF`, as far as the nominal planning world lets it)."""
+    T_bd = ctx.T_base("doors")
+    T = ctx.tool_pose_measured()
+    y_hand = float(T_bd.actInv(T.translation)[1])
+    toward = float(np.sign(ctx.doorway_centre_y() - y_hand))
+    away = T_bd.rotation @ np.array([-BACK_OFF[0], toward * BACK_OFF[1], 0.0])
+    goal = pin.SE3(T.rotation, T.translation + away)
+    with ctx.world.allowed(ctx.arm_links(), ["door_leaf", "door_lever"]):
+        line = ctx.planner().cartesian_line(ctx.q_full(), goal)
+    log.debug("arm to the front: backing off %.0f%% (%s)", 100 * line.fraction, line.reason)
+    if line.fraction > 0:
+        ctx.run_path(line.path, deadline, tolerance=math.inf)
+
+
+def _grown(o: Obstacle, by: float) -> Obstacle:
+    """A wall or frame box grown by `by` [m] on every side; other obstacles as they are."""
+    if by <= 0 or o.name not in FRAME_OBSTACLES or o.shape != "box":
+        return o
+    return Obstacle(o.name, o.shape, o.T_base, tuple(s + by for s in o.size))
 
 
 def arm_blocked(

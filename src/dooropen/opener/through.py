@@ -18,7 +18,7 @@ from dooropen.backend.base import Backend
 from dooropen.collision.obstacles import Obstacle
 from dooropen.opener.config import CheckError, OpenerConfig
 from dooropen.opener.context import OpenerContext
-from dooropen.planning import JointPath, PlanningError, time_parameterize
+from dooropen.planning import JointPath, PlanningError, Trajectory, time_parameterize
 
 log = logging.getLogger(__name__)
 
@@ -38,7 +38,14 @@ WATCH_STEPS = 10
 #: in turn (a start already nearer than one needs the next): the frame is known to 1-2 cm
 #: (perception) and the arm lags its trajectory, so the planner's 1 cm let the forearm hit
 #: the latch-side jamb as it came forward from the handle (231 N).
-FRAME_CLEARANCES = (0.05, 0.03, 0.0)
+FRAME_CLEARANCES = (0.04, 0.02, 0.0)
+#: How far toward the robot the frame is swept for the check that the base may drive on
+#: while the arm still comes forward [m] (the base's whole way through).
+SWEEP = 2.0
+#: The clearance [m] that sweep is grown by (perception and the arm's lag).
+SWEEP_CLEARANCE = 0.03
+#: How long the arm may lag its trajectory [s] (nominal moves: under 0.1 s).
+ARM_LAG_S = 0.1
 #: How far a hand near the frame moves back toward the robot and toward the doorway's
 #: centre line before it comes forward [m].
 BACK_OFF = (0.04, 0.06)
@@ -68,7 +75,10 @@ def arm_forward(ctx: OpenerContext, deadline: float) -> str:
     # The arm's servos follow the trajectory while the driver steps the simulation.
     ctx.backend.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
     t0 = ctx.backend.time
-    lead = t0 + (1.0 - cfg.drive_overlap) * traj.duration
+    # The base drives on only once the rest of the move keeps the arm between the jambs.
+    t_clear = clear_to_drive(ctx, traj)
+    log.debug("arm to the front: %.2f s, base may drive on after %.2f s", traj.duration, t_clear)
+    lead = t0 + max((1.0 - cfg.drive_overlap) * traj.duration, t_clear)
     blocked = arm_blocked(ctx, traj.names, traj.times, traj.positions, t0)
     while ctx.backend.time < min(lead, deadline):
         ctx.backend.step(WATCH_STEPS)
@@ -78,6 +88,46 @@ def arm_forward(ctx: OpenerContext, deadline: float) -> str:
     ctx.arm_goal = (traj.names, traj.positions[-1])
     ctx.arm_watch = blocked
     return "done"
+
+
+def clear_to_drive(ctx: OpenerContext, traj: Trajectory) -> float:
+    """When the base may start driving on [s after the arm's trajectory starts]: once the rest
+    of the arm's move stays clear of the wall and frame however far the base drives toward
+    the doorway (each box swept toward the robot by `SWEEP`, grown by `SWEEP_CLEARANCE`),
+    plus `ARM_LAG_S`; the whole move if its end is not clear.
+
+    With the base driving at 0.5 m/s while the arm still swung its elbow out from the
+    handle beside the jamb, the upper arm hit the jamb with 4.8 kN in one physics step (no
+    monitor can stop an impact; the base must not bring the frame to the arm).
+    """
+    world = ctx.world
+    nominal = world.obstacles
+    cols = [list(traj.names).index(n) for n in ctx.robot.groups[ctx.group]]
+    q = ctx.q_full()
+    try:
+        world.set_obstacles([_swept(o) for o in nominal])
+        with world.allowed(ctx.arm_links(), ["door_leaf", "door_lever"]):
+            checker = world.group_checker(ctx.group)
+            checker.set_fixed(q)
+            for k in range(len(traj.times) - 1, -1, -1):
+                if not checker.is_valid(traj.positions[k, cols]):
+                    if k == len(traj.times) - 1:
+                        return float(traj.duration)
+                    return min(float(traj.times[k + 1]) + ARM_LAG_S, float(traj.duration))
+    finally:
+        world.set_obstacles(nominal)
+    return 0.0
+
+
+def _swept(o: Obstacle) -> Obstacle:
+    """A wall or frame box swept `SWEEP` toward the robot (the doorway's -x: the boxes are
+    doorway-aligned) and grown by `SWEEP_CLEARANCE`; others as they are."""
+    if o.name not in FRAME_OBSTACLES or o.shape != "box":
+        return o
+    c = SWEEP_CLEARANCE
+    hx, hy, hz = o.size
+    T = o.T_base * pin.SE3(np.eye(3), np.array([-SWEEP / 2, 0.0, 0.0]))
+    return Obstacle(o.name, o.shape, T, (hx + SWEEP / 2 + c, hy + c, hz + c))
 
 
 def plan_clear_of_frame(ctx: OpenerContext, goal: np.ndarray, deadline: float) -> JointPath:

@@ -1,9 +1,10 @@
 """Carry a held leaf about its hinge: a compliant arc, the hinge fitted on the way, the base along.
 
 The hand holds the leaf (its handle, or its edge) and the leaf turns about the hinge by a
-given angle on a smooth (cosine) profile. At each control tick the hand's goal is its grasp
-carried about the hinge axis (fixed in `odom_combined`) and is put into `base_footprint` with
-that tick's odometry, so the arm takes up the base's tracking error. Optionally the base moves
+given angle on a smooth profile (`profile`: cosine ramps, a constant rate between). At each
+control tick the hand's goal is its grasp carried about the hinge axis (fixed in
+`odom_combined`) and is put into `base_footprint` with that tick's odometry, so the arm takes
+up the base's tracking error. Optionally the base moves
 too: its reference keeps the hand at a point in front of it that moves from where it is to
 `rel_end`, the base's heading constant (`PathFollower`).
 
@@ -30,7 +31,7 @@ from dooropen.opener.config import CheckError
 from dooropen.opener.context import ODOM, OpenerContext
 from dooropen.opener.posture import PostureServo
 
-__all__ = ["GAINS", "carry_leaf", "hinge_odom", "rotation_about"]
+__all__ = ["GAINS", "PEAK", "carry_leaf", "hinge_odom", "profile", "rotation_about"]
 
 log = logging.getLogger(__name__)
 
@@ -41,6 +42,12 @@ GAINS = AdmittanceGains(
     max_speed=0.1,
     deadband=3.0,
 )
+#: Share of the motion's duration spent speeding up (and again slowing down) on cosine ramps;
+#: the middle runs at a constant rate (a plain cosine profile peaks at pi/2 times its mean
+#: rate, this one at `PEAK`, so the same caps allow a shorter motion).
+RAMP = 0.3
+#: The profile's peak rate over its mean.
+PEAK = 1.0 / (1.0 - RAMP)
 #: Refit the hinge every time the hand has swept this much more [rad].
 REFIT_EVERY = 0.12
 #: A fit is taken when its points lie this close to the circle [m] ...
@@ -53,6 +60,18 @@ def rotation_about(p: np.ndarray, k: np.ndarray, a: float) -> pin.SE3:
     """Rotation by `a` [rad] about the axis through `p` along `k` (a rigid transform)."""
     R = pin.AngleAxis(a, k).matrix()
     return pin.SE3(R, p - R @ p)
+
+
+def profile(s: float) -> float:
+    """Share of the motion done at share `s` of its duration (0–1): cosine ramps of `RAMP`
+    at both ends (zero rate and acceleration continuous at the start and end), a constant
+    rate `PEAK` in between."""
+    s = min(max(s, 0.0), 1.0)
+    if s > 0.5:
+        return 1.0 - profile(1.0 - s)
+    if s < RAMP:
+        return PEAK * (s / 2 - RAMP / (2 * math.pi) * math.sin(math.pi * s / RAMP))
+    return PEAK * (RAMP / 2 + s - RAMP)
 
 
 def hinge_odom(ctx: OpenerContext) -> tuple[np.ndarray, np.ndarray]:
@@ -116,7 +135,7 @@ def carry_leaf(
     t0 = b.time
 
     def goal(t: float) -> tuple[pin.SE3, np.ndarray, float]:
-        u = 0.5 * (1 - math.cos(math.pi * min(max(t / duration, 0.0), 1.0)))
+        u = profile(t / duration)
         T = rotation_about(p, k, u * sweep - th_anchor) * anchor
         rel = rel0 if rel_end is None else (1 - u) * rel0 + u * rel_end
         return T, T.translation[:2] - R2 @ rel, u * sweep

@@ -25,7 +25,7 @@ from dooropen.collision import CollisionWorld
 from dooropen.control import CartesianServo
 from dooropen.messages import RotDir
 from dooropen.opener import handle
-from dooropen.opener.carry import carry_leaf, hinge_odom
+from dooropen.opener.carry import PEAK, carry_leaf, hinge_odom
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.swing import SWING_ANGLE, swing_reach
@@ -111,7 +111,7 @@ def pull_door(ctx: OpenerContext, deadline: float) -> str:
     hand compliant across the arc and the hinge fitted to its path (`carry.carry_leaf`); at
     least `MIN_PULL_ANGLE` (the bolt far past the strike, the fingers fit the gap)."""
     felt_hinge(ctx)
-    duration = max(ctx.config.contact_time, math.pi / 2 * PULL_ANGLE / PULL_RATE)
+    duration = max(ctx.config.contact_time, PEAK * PULL_ANGLE / PULL_RATE)
     ctx.door_angle = carry_leaf(ctx, PULL_ANGLE, duration, deadline, "pulling the door")
     ctx.refresh_world()
     ctx.holding("pulling the door")

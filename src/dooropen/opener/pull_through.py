@@ -1,8 +1,9 @@
 """Shared steps after a pull door is swung wide: let go of the edge, and drive past the leaf.
 
 The leaf stands beyond 90° on the hinge side of the doorway, so the base, its arms folded
-within its width, passes beside the leaf's back face: first sideways onto the doorway's
-centre line (still in front of the leaf's edge), then straight through.
+within its width, passes beside the leaf's back face: first back and sideways onto the
+doorway's centre line (still in front of the leaf's edge) while the arm folds, then straight
+through.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.swing import release_edge
 from dooropen.opener.through import drive_through
+from dooropen.planning import time_parameterize
 
 __all__ = ["let_go", "pass_leaf"]
 
@@ -30,6 +32,8 @@ HALF_BASE = 0.334
 #: Clearance of the base's front from the leaf's edge while it slides sideways in front of
 #: it: the folded arms reach about 0.1 m past the base's front [m].
 CLEAR_EDGE = 0.35
+#: The folded arm is this close to its goal joint by joint [rad].
+FOLDED_TOL = 0.1
 
 
 def clear_x(ctx: OpenerContext) -> float:
@@ -39,29 +43,47 @@ def clear_x(ctx: OpenerContext) -> float:
 
 
 def let_go(ctx: OpenerContext, deadline: float) -> str:
-    """Open the hand, slide the fingers off the edge, fold the working arm within the base."""
+    """Open the hand and slide the fingers off the edge, then fold the working arm within the
+    base while the base backs away from the edge and slides onto the doorway's centre line in
+    front of it (`CLEAR_EDGE` clear), without turning.
+
+    The fold is planned where the hand let go (clear of the leaf there); the base then only
+    moves away from the leaf (back, and sideways in front of its edge), so the folding arm
+    stays clear of it. The arm must be folded before the base drives on.
+    """
     b = ctx.backend
     release_edge(ctx, deadline, BACK_OFF)
-    # Back away from the edge (not turning) so that the folding arm stays clear of it.
-    here = ctx.T_base("doors").inverse().translation
-    back = float(here[0]) - clear_x(ctx)
-    if back > 0.01:
-        ctx.driver.drive(-back, 0.0, deadline=deadline - b.time)
     ctx.refresh_world()
     side: Side = ctx.side
     path = ctx.planner().plan_to_joints(ctx.q_full(), idle_tuck(ctx.robot, side, folded=True))
-    ctx.check_motion(ctx.run_path(path, deadline), "folding the working arm")
+    cfg = ctx.config
+    traj = time_parameterize(path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
+    names = list(traj.names)
+    b.set_joint_trajectory(names, traj.times.tolist(), traj.positions)
+    here = ctx.T_base("doors").inverse().translation  # the base in doors
+    x = min(float(here[0]), clear_x(ctx))
+    # Omnidirectional, without turning: a turn would sweep the arm into the leaf.
+    goal = ctx.T_base("doors").act(np.array([x, ctx.doorway_centre_y(), 0.0]))
+    t0 = b.time
+    res = ctx.driver.drive(float(goal[0]), float(goal[1]), deadline=deadline - b.time)
+    t_drive = b.time
+    while not b.trajectory_done(names) and b.time < deadline:
+        b.step(10)
+    log.info(
+        "let go: the arm folds in %.1f s, the base slid %.2f m in %.1f s (waited %.1f s more)",
+        traj.duration,
+        math.hypot(float(goal[0]), float(goal[1])),
+        t_drive - t0,
+        b.time - t_drive,
+    )
+    err = float(np.max(np.abs(b.joint_state().positions(names) - traj.positions[-1])))
+    if err > FOLDED_TOL:
+        raise CheckError(f"folding the working arm: {err:.2f} rad from the folded pose")
+    if not res.reached:
+        raise CheckError(f"onto the doorway's centre line: {res.reason}")
     return "done"
 
 
 def pass_leaf(ctx: OpenerContext, deadline: float) -> str:
-    """Sideways onto the doorway's centre line, in front of the leaf's edge (its folded arms
-    `CLEAR_EDGE` clear of it), then through."""
-    here = ctx.T_base("doors").inverse().translation  # the base in doors
-    x = min(float(here[0]), clear_x(ctx))
-    # Omnidirectional, without turning: a turn would sweep the folded arms into the leaf.
-    goal = ctx.T_base("doors").act(np.array([x, ctx.doorway_centre_y(), 0.0]))
-    res = ctx.driver.drive(float(goal[0]), float(goal[1]), deadline=deadline - ctx.backend.time)
-    if not res.reached:
-        raise CheckError(f"onto the doorway's centre line: {res.reason}")
+    """Drive through past the leaf's back face, the arms folded within the base."""
     return drive_through(ctx, deadline)

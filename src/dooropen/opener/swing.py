@@ -1,15 +1,15 @@
 """Swing a pull door wide with the base: the hand holds the leaf's edge, arm and base move as one.
 
-The hand holds the latch edge (`pull.hook_edge`). The leaf's angle goes from where the pull
-left it to `SWING_ANGLE` on a smooth (cosine) profile; at each control tick the hand's goal is
-its grasp carried about the hinge axis by that angle (the hinge from the door frames, fixed in
-`odom_combined`), and the base's reference pose keeps the hand at a point of the arm's
-workspace that moves from where it is at the start to `HAND_END` in front of the base, the base
-facing the doorway all the while: the base backs away from the leaf's sweep and slides towards
-the hinge side as the edge swings past it (Jain & Kemp 2010: the omnidirectional base makes
-the arm's workspace follow the mechanism). The base tracks its reference with the
-`PathFollower`, and the hand's goal is put into `base_footprint` with the odometry of that
-tick, so the arm takes up the base's tracking error.
+The hand holds the latch edge (`pull.hook_edge`). The leaf's angle goes from where the pull left it
+to `SWING_ANGLE` on a smooth profile (`carry.profile`); at each control tick the hand's goal is its
+grasp carried about the hinge axis by that angle (the hinge from the door frames, fixed in
+`odom_combined`), and the base's reference pose keeps the hand at a point of the arm's workspace
+that moves from where it is at the start to `HAND_END` in front of the base, the base facing the
+doorway all the while: the base backs away from the leaf's sweep and slides towards the hinge side
+as the edge swings past it (Jain & Kemp 2010: the omnidirectional base makes the arm's workspace
+follow the mechanism). The base tracks its reference with the `PathFollower`, and the hand's goal
+is put into `base_footprint` with the odometry of that tick, so the arm takes up the base's
+tracking error.
 
 The hand is compliant across the arc (an admittance, soft radially and along the axis, stiff
 along the arc's tangent), so an error of the hinge estimate costs a few newtons, not the grip.
@@ -25,7 +25,7 @@ import pinocchio as pin
 
 from dooropen.backend.base import JointState
 from dooropen.control import CartesianServo
-from dooropen.opener.carry import carry_leaf, hinge_odom, rotation_about
+from dooropen.opener.carry import PEAK, carry_leaf, hinge_odom, rotation_about
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.posture import PostureServo
@@ -172,10 +172,10 @@ def swing_door(ctx: OpenerContext, deadline: float) -> str:
         sweep *= u
     plan = base_plan(T_oh0.translation, rel0, rel1, p, k, sweep, o.yaw)
     # The sweep's duration: the base's path at SPEED_SHARE of the caps, the leaf at MAX_RATE,
-    # on a cosine profile (peak rate pi/2 times the mean).
+    # at the profile's peak (`carry.profile`: PEAK times the mean rate).
     length = float(np.sum(np.linalg.norm(np.diff(plan, axis=0), axis=1)))
     v_max = SPEED_SHARE * ctx.config.drive.max_lin
-    duration = max(math.pi / 2 * length / v_max, math.pi / 2 * sweep / MAX_RATE, 1.0)
+    duration = max(PEAK * length / v_max, PEAK * sweep / MAX_RATE, 1.0)
     log.info("swinging the door %.2f rad in %.1f s (base path %.2f m)", sweep, duration, length)
     moved = carry_leaf(ctx, sweep, duration, deadline, "swinging the door", rel1, FIT_AFTER)
     ctx.door_angle += moved

@@ -1,7 +1,7 @@
 """Shared steps after a pull door is swung wide: let go of the edge, and drive past the leaf.
 
 The leaf stands beyond 90° on the hinge side of the doorway, so the base, its arms folded
-within its width, passes beside the leaf's back face: first back and sideways onto the
+within its width, passes beside the leaf's back face: first back, then sideways onto the
 doorway's centre line (still in front of the leaf's edge) while the arm folds, then straight
 through.
 """
@@ -43,16 +43,21 @@ def clear_x(ctx: OpenerContext) -> float:
 
 
 def let_go(ctx: OpenerContext, deadline: float) -> str:
-    """Open the hand and slide the fingers off the edge, then fold the working arm within the
-    base while the base backs away from the edge and slides onto the doorway's centre line in
-    front of it (`CLEAR_EDGE` clear), without turning.
+    """Open the hand and slide the fingers off the edge, back away from it to `CLEAR_EDGE`,
+    then fold the working arm within the base while the base slides onto the doorway's centre
+    line in front of the edge, without turning.
 
-    The fold is planned where the hand let go (clear of the leaf there); the base then only
-    moves away from the leaf (back, and sideways in front of its edge), so the folding arm
-    stays clear of it. The arm must be folded before the base drives on.
+    The fold is planned where the base stands (clear of the leaf there); the base then only
+    slides along the leaf's edge away from it, so the folding arm stays clear of it. The arm
+    must be folded before the base drives on.
     """
     b = ctx.backend
     release_edge(ctx, deadline, BACK_OFF)
+    # Back away from the edge first (not turning): the folded arm would reach the leaf here.
+    here = ctx.T_base("doors").inverse().translation
+    back = float(here[0]) - clear_x(ctx)
+    if back > 0.01:
+        ctx.driver.drive(-back, 0.0, deadline=deadline - b.time)
     ctx.refresh_world()
     side: Side = ctx.side
     path = ctx.planner().plan_to_joints(ctx.q_full(), idle_tuck(ctx.robot, side, folded=True))

@@ -15,11 +15,21 @@ import pinocchio as pin
 from dooropen.collision import CollisionWorld
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
+from dooropen.opener.knob import hold_knob
 from dooropen.opener.touch import close_centred, grasp_by_touch
 from dooropen.opener.turn import LostGripError, turn_by_feel
 from dooropen.planning import PlanningError
 
-__all__ = ["grasp", "grasp_pose", "pregrasp", "release", "turn_handle"]
+__all__ = [
+    "KNOB_CLEAR",
+    "grasp",
+    "grasp_pose",
+    "is_knob",
+    "pregrasp",
+    "release",
+    "release_clear",
+    "turn_handle",
+]
 
 log = logging.getLogger(__name__)
 
@@ -27,6 +37,19 @@ log = logging.getLogger(__name__)
 #: [rad]: turned all the way about an axis known to a few millimetres, the hand pressed the
 #: lever into its rest stop (7 N·m measured with perception noise).
 RELEASE_SHORT = 0.15
+#: A knob's grip lies on its axis (a lever's is out along the bar): closer than this [m].
+KNOB_GRIP = 0.02
+#: After letting go of a knob the hand moves this far along the leaf towards the hinge [m]:
+#: it is still in front of the knob (knobs are 40-65 mm across, the open hand 8 cm tall and
+#: 5.5 cm wide), and the arm coming forward to push the leaf would strike the knob; from
+#: here it passes beside it.
+KNOB_CLEAR = 0.10
+
+
+def is_knob(ctx: OpenerContext) -> bool:
+    """Whether the handle the frames describe is a knob: its grip point is on its axis."""
+    grip = ctx.tree.lookup_transform("handle_axis", "handle_grip").translation
+    return float(abs(grip[1])) < KNOB_GRIP
 
 
 def grasp_pose(ctx: OpenerContext, offset: float) -> pin.SE3:
@@ -75,7 +98,8 @@ def grasp(ctx: OpenerContext, deadline: float) -> str:
     """
     cfg = ctx.config
     ctx.grasp_attempts += 1
-    if ctx.grasp_attempts > 1:
+    knob = is_knob(ctx)
+    if ctx.grasp_attempts > 1 and not knob:
         return grasp_by_touch(ctx, grasp_pose(ctx, 0.0), deadline)
     touch = CollisionWorld.GRIPPER_LINKS[ctx.side]
     with ctx.world.allowed(touch, ["door_lever"]):
@@ -86,6 +110,8 @@ def grasp(ctx: OpenerContext, deadline: float) -> str:
     if not res.reached:  # the hand met something early: the frames are off, feel for it
         ctx.retry_reason = f"grasp: the approach was stopped short ({res.reason})"
         return "retry"
+    if knob:  # every attempt straight onto the knob (the learnt shift), then by touch
+        return hold_knob(ctx, deadline)
     close_centred(ctx, deadline)  # gently, centred on the bar by feel, then the squeeze
     gs = ctx.backend.gripper_state(ctx.side)
     if not (gs.in_contact and 0.008 < gs.gap < 0.045):
@@ -104,8 +130,12 @@ def grasp(ctx: OpenerContext, deadline: float) -> str:
 def turn_handle(ctx: OpenerContext, deadline: float) -> str:
     """Turn the held lever by the described unlatch angle, by feel (`turn.turn_by_feel`):
     compliant across the arc, the axis fitted on the way, a locked lever felt and let go."""
+    # A knob centred by touch turns about the axis the fingers found.
+    centre = ctx.handle_axis_point if is_knob(ctx) else None
     try:
-        turn_by_feel(ctx, ctx.description.handle_rot_angle, deadline, ctx.config.contact_time)
+        turn_by_feel(
+            ctx, ctx.description.handle_rot_angle, deadline, ctx.config.contact_time, centre
+        )
     except LostGripError as exc:  # the lever springs back: open, and grasp it again by touch
         ctx.retry_reason = str(exc)
         ctx.backend.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
@@ -145,4 +175,23 @@ def release(ctx: OpenerContext, deadline: float) -> str:
     ctx.run_path(line.path, deadline, duration=0.6 * ctx.config.contact_time, tolerance=math.inf)
     if ctx.backend.gripper_state(ctx.side).in_contact:
         raise CheckError("could not let go of the handle")
+    return "done"
+
+
+def release_clear(ctx: OpenerContext, deadline: float) -> str:
+    """`release`, then, for a knob, the open hand `KNOB_CLEAR` along the leaf towards the
+    hinge (about the leaf turned to `ctx.door_angle`), out of the knob's way for the arm
+    coming forward (`through.arm_forward`) to push the leaf, not the knob."""
+    release(ctx, deadline)
+    if not is_knob(ctx):
+        return "done"
+    _, axis = ctx.hinge_axis()
+    R = pin.AngleAxis(ctx.door_angle, axis).matrix()
+    towards_hinge = R @ ctx.T_base("handle_axis").rotation[:, 1]
+    T = ctx.tool_pose_measured()
+    side = pin.SE3(T.rotation, T.translation + KNOB_CLEAR * towards_hinge)
+    line = ctx.planner().cartesian_line(ctx.q_full(), side)
+    if line.fraction < 0.5:
+        log.info("clearing the knob: only %.0f%% of the way is free", line.fraction * 100)
+    ctx.run_path(line.path, deadline, duration=0.4 * ctx.config.contact_time, tolerance=math.inf)
     return "done"

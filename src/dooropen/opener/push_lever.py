@@ -104,7 +104,7 @@ PUSH_LEVER = Strategy(
         S.GRASPING: handle.grasp,
         S.TURNING_HANDLE: handle.turn_handle,
         S.PUSHING_DOOR: push_door,
-        S.RELEASING: handle.release,
+        S.RELEASING: handle.release_clear,
         S.ARM_FORWARD: through.arm_forward,
         S.DRIVING_THROUGH: through.drive_through,
     },

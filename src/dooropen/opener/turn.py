@@ -51,8 +51,17 @@ class LostGripError(Exception):
     """The fingers lost the lever while turning (both pads went slack)."""
 
 
-def turn_by_feel(ctx: OpenerContext, angle: float, deadline: float, duration: float) -> float:
+def turn_by_feel(
+    ctx: OpenerContext,
+    angle: float,
+    deadline: float,
+    duration: float,
+    centre: np.ndarray | None = None,
+) -> float:
     """Turn the held lever by `angle` [rad] over `duration` [s]; return the angle turned.
+
+    `centre`: a point of the handle's axis found by touch [m, base_footprint] (a knob centred
+    between the fingers), else the frames' `handle_axis`.
 
     Raises:
         CheckError: The handle is locked (reason contains `locked`) or the deadline passed.
@@ -66,6 +75,8 @@ def turn_by_feel(ctx: OpenerContext, angle: float, deadline: float, duration: fl
     hand.zero()  # ... and the sensor is zeroed once that hand-over has settled
     T_ax = ctx.T_base("handle_axis")
     c, k = T_ax.translation.copy(), T_ax.rotation[:, 0].copy()
+    if centre is not None:
+        c = np.asarray(centre, dtype=float).copy()
     T0 = servo.measured_pose()
     p0, R0 = T0.translation.copy(), T0.rotation.copy()
     adm = Admittance(GAINS)

@@ -1,0 +1,200 @@
+"""Holding a round knob by touch: centred across the fingers, along the pads and in depth.
+
+A lever's bar lies along the pads: an error of the frames along it costs nothing, and only
+the height matters (`touch`). A knob is held by two flat fingertip pads (22 mm tall along the
+tool's z, 36 mm long along the fingers) on a round cylinder whose axis runs along the fingers:
+the contact lines sit wherever the knob's centre is along the pads, so the knob is held only
+if its centre is within ±11 mm of the pads' middle, and an error of the frames of σ 1 cm
+misses that a quarter of the time: the pads' corners then close on the knob's side, which
+holds (and even reads as both pads pressed) until the turn or the pull slips off it. What the
+fingers feel tells where the knob is:
+
+1. close gently; nothing between the fingers: the knob is beside the pads, shift along the
+   pads by `SEARCH_Z` (one side, then the other) and close again;
+2. centre across the fingers (`touch.centre_on_bar`: the force across the fingers);
+3. centre along the pads: squeezing lightly, slide along them until the fingers close past the
+   knob's side, then back across it until they close past the other side; the knob's centre is
+   midway (the pads and the fingers' closing are symmetric, so neither the knob's size nor
+   the pads' needs to be known);
+4. the depth: slide back along the fingers until they close past the knob's front face, then
+   in by `DEPTH_IN` (the pads over the knob's first 2.5 cm, clear of the fingers' inner links);
+5. squeeze, verify (both pads, a gap of a knob's size), and tell the turn the knob's axis: the
+   tool's x through the tool frame (`ctx.handle_axis_point`).
+
+What was learnt goes into `ctx.grip_shift` for the next attempt.
+"""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+import pinocchio as pin
+
+from dooropen.control import CartesianServo
+from dooropen.opener.context import OpenerContext
+from dooropen.opener.touch import GENTLE, PAD_TOUCH, _close, _servo_line, centre_on_bar, hold_arm
+
+__all__ = ["DEPTH_IN", "SEARCH_Z", "hold_knob"]
+
+log = logging.getLogger(__name__)
+
+#: Step of the search along the pads when nothing is between the fingers [m]: the pads' corners
+#: catch a 40 mm knob up to 31 mm off their middle.
+SEARCH_Z = 0.025
+#: Sliding on the knob: squeeze [N], speed [m/s], longest slide [m]; the fingers closed this
+#: much more than the widest they were on this slide: they are past the knob [m].
+SLIDE_EFFORT = 8.0
+SLIDE_SPEED = 0.04
+SLIDE_MAX = 0.07
+PAST_CLOSE = 0.003
+#: From where the fingers closed past the knob's front face, in by this [m]: the pads' far
+#: ends are 16 mm in front of the tool frame, so the face ends 1 cm behind it, the pads over
+#: 26 mm of the knob and the fingers' inner links (from 8 mm behind) clear of its face
+#: (measured: the fingers close 1-2 mm after the pads' ends pass the face).
+DEPTH_IN = 0.027
+#: A knob between the pads closes them to this gap or wider [m] (the neck is under 20 mm).
+MIN_KNOB = 0.025
+#: Both pads on something thinner than a knob: the neck; back out this far along the fingers.
+NECK_BACK = 0.025
+MAX_KNOB = 0.07
+
+
+def _slide(
+    ctx: OpenerContext, servo: CartesianServo, direction: np.ndarray, deadline: float
+) -> np.ndarray | None:
+    """Squeezing lightly, slide the hand from its commanded pose along `direction` until the
+    fingers close `PAST_CLOSE` past the widest gap of the slide; return where the tool was
+    then [m, base_footprint], or None if they kept the knob for `SLIDE_MAX`."""
+    b = ctx.backend
+    T0 = servo.commanded_pose()
+    widest = b.gripper_state(ctx.side).gap
+    n = int(SLIDE_MAX / (SLIDE_SPEED * 10 * b.timestep))
+    lost = 0
+    for k in range(1, n + 1):
+        s = SLIDE_MAX * k / n
+        servo.command(pin.SE3(T0.rotation, T0.translation + s * direction))
+        b.step(10)
+        gap = b.gripper_state(ctx.side).gap
+        widest = max(widest, gap)
+        lost = lost + 1 if gap < widest - PAST_CLOSE else 0
+        if lost >= 2:
+            return servo.measured_pose().translation.copy()
+    return None
+
+
+def _centre_along_pads(ctx: OpenerContext, servo: CartesianServo, deadline: float) -> float | None:
+    """Slide along the pads past one side of the knob and back past the other; move the hand
+    to the middle. Returns the shift [m] along the tool's z, or None if a side was not felt."""
+    b = ctx.backend
+    T0 = servo.commanded_pose()
+    z = T0.rotation[:, 2]
+    _close(ctx, SLIDE_EFFORT, deadline)
+    one = _slide(ctx, servo, z, deadline)
+    other = None
+    if one is not None:  # open, back to the start, close and slide the other way
+        b.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
+        ctx.wait(0.12, deadline)
+        _servo_line(servo, T0, 0.2, deadline)
+        _close(ctx, SLIDE_EFFORT, deadline)
+        other = _slide(ctx, servo, -z, deadline)
+    if one is None or other is None:
+        _servo_line(servo, T0, 0.3, deadline)
+        return None
+    mid = float(((one + other) / 2 - T0.translation) @ z)  # the knob's centre between them
+    b.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
+    ctx.wait(0.12, deadline)
+    _servo_line(servo, pin.SE3(T0.rotation, T0.translation + mid * z), 0.3, deadline)
+    log.info(
+        "knob by touch: its sides felt %.1f mm apart; centred %.1f mm along the pads",
+        float((one - other) @ z) * 1000,
+        mid * 1000,
+    )
+    return mid
+
+
+def _find_depth(ctx: OpenerContext, servo: CartesianServo, deadline: float) -> float | None:
+    """Slide back along the fingers until they close past the knob's front face, then in by
+    `DEPTH_IN`. Returns the change of depth [m] along the tool's x, or None if not felt."""
+    b = ctx.backend
+    T0 = servo.commanded_pose()
+    x = T0.rotation[:, 0]
+    _close(ctx, SLIDE_EFFORT, deadline)
+    left = _slide(ctx, servo, -x, deadline)
+    out = None if left is None else float((T0.translation - left) @ x)
+    b.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
+    ctx.wait(0.12, deadline)
+    shift = 0.0 if out is None else DEPTH_IN - out
+    _servo_line(servo, pin.SE3(T0.rotation, T0.translation + shift * x), 0.3, deadline)
+    if out is None:
+        log.info("knob by touch: its face was not felt within %.0f cm", SLIDE_MAX * 100)
+        return None
+    log.info("knob by touch: its face %.1f cm back; %.1f mm deeper", out * 100, shift * 1000)
+    return shift
+
+
+def hold_knob(ctx: OpenerContext, deadline: float) -> str:
+    """Close on the knob the open fingers straddle, centre on it by touch, squeeze, verify.
+
+    Returns:
+        `done` (the knob held, its axis in `ctx.handle_axis_point`) or `retry` (with
+        `ctx.retry_reason`; the fingers open).
+    """
+    cfg = ctx.config
+    b = ctx.backend
+    servo, hand = hold_arm(ctx, deadline)
+    T0 = servo.commanded_pose()
+    z = T0.rotation[:, 2]
+    gap, l_pad, r_pad = _close(ctx, GENTLE, deadline)
+    if l_pad > PAD_TOUCH and r_pad > PAD_TOUCH and gap < MIN_KNOB:  # on the neck: too deep
+        b.set_gripper(ctx.side, 0.08, cfg.gripper_effort)
+        ctx.wait(0.2, deadline)
+        T0 = pin.SE3(T0.rotation, T0.translation - NECK_BACK * T0.rotation[:, 0])
+        ctx.grip_shift = ctx.grip_shift - NECK_BACK * T0.rotation[:, 0]
+        _servo_line(servo, T0, 0.3, deadline)
+        gap, l_pad, r_pad = _close(ctx, GENTLE, deadline)
+    tried = [0.0]
+    for dz in (SEARCH_Z, -SEARCH_Z):  # nothing between the fingers: the knob is beside them
+        if gap >= MIN_KNOB:
+            break
+        b.set_gripper(ctx.side, 0.08, cfg.gripper_effort)
+        ctx.wait(0.2, deadline)
+        _servo_line(servo, pin.SE3(T0.rotation, T0.translation + dz * z), 0.3, deadline)
+        tried.append(dz)
+        gap, l_pad, r_pad = _close(ctx, GENTLE, deadline)
+    if gap < MIN_KNOB:
+        ctx.retry_reason = (
+            f"knob by touch: nothing between the fingers (gap {gap * 1000:.0f} mm) within "
+            f"{SEARCH_Z * 100:.1f} cm along the pads"
+        )
+        return _open(ctx, servo, deadline)
+    ctx.grip_shift = ctx.grip_shift + tried[-1] * z
+    ctx.grip_shift = ctx.grip_shift + centre_on_bar(ctx, servo, hand, deadline) * T0.rotation[:, 1]
+    depth = _find_depth(ctx, servo, deadline)  # first: sliding along the fingers drifts
+    if depth is not None:
+        ctx.grip_shift = ctx.grip_shift + depth * T0.rotation[:, 0]
+    mid = _centre_along_pads(ctx, servo, deadline)
+    if mid is not None:
+        ctx.grip_shift = ctx.grip_shift + mid * z
+    hand.zero()  # the fingers open: touching nothing
+    _close(ctx, GENTLE, deadline)
+    ctx.grip_shift = ctx.grip_shift + centre_on_bar(ctx, servo, hand, deadline) * T0.rotation[:, 1]
+    gap, l_pad, r_pad = _close(ctx, cfg.gripper_effort, deadline, longest=0.25)
+    if not (l_pad > PAD_TOUCH and r_pad > PAD_TOUCH and MIN_KNOB < gap < MAX_KNOB):
+        ctx.retry_reason = (
+            f"knob by touch: the grasp did not verify (gap {gap * 1000:.1f} mm, "
+            f"pads {l_pad:.0f}/{r_pad:.0f} N)"
+        )
+        return _open(ctx, servo, deadline)
+    ctx.handle_axis_point = servo.measured_pose().translation.copy()
+    log.info("knob by touch: holding (gap %.1f mm, pads %.0f/%.0f N)", gap * 1000, l_pad, r_pad)
+    return "done"
+
+
+def _open(ctx: OpenerContext, servo: CartesianServo, deadline: float) -> str:
+    """Open and draw the hand 8 cm back along the fingers (for the next attempt)."""
+    ctx.backend.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
+    ctx.wait(0.2, deadline)
+    T = servo.measured_pose()
+    _servo_line(servo, pin.SE3(T.rotation, T.translation - 0.08 * T.rotation[:, 0]), 0.6, deadline)
+    return "retry"

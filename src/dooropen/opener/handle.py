@@ -15,7 +15,7 @@ import pinocchio as pin
 from dooropen.collision import CollisionWorld
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
-from dooropen.opener.knob import hold_knob
+from dooropen.opener.knob import KNOB_SHORT, hold_knob
 from dooropen.opener.touch import close_centred, grasp_by_touch
 from dooropen.opener.turn import LostGripError, turn_by_feel
 from dooropen.planning import PlanningError
@@ -103,7 +103,9 @@ def grasp(ctx: OpenerContext, deadline: float) -> str:
         return grasp_by_touch(ctx, grasp_pose(ctx, 0.0), deadline)
     touch = CollisionWorld.GRIPPER_LINKS[ctx.side]
     with ctx.world.allowed(touch, ["door_lever"]):
-        line = ctx.planner().cartesian_line(ctx.q_full(), grasp_pose(ctx, 0.0))
+        # A knob: first short of it, the fingers' inner links clear of its face (`knob`).
+        T_grip = grasp_pose(ctx, -KNOB_SHORT if knob else 0.0)
+        line = ctx.planner().cartesian_line(ctx.q_full(), T_grip)
     if line.fraction < 0.999:
         raise CheckError(f"approach to the handle blocked at {line.fraction:.0%} ({line.reason})")
     res = ctx.run_path(line.path, deadline, duration=cfg.contact_time, tolerance=0.08)

@@ -35,29 +35,41 @@ from dooropen.control import CartesianServo
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.touch import GENTLE, PAD_TOUCH, _close, _servo_line, centre_on_bar, hold_arm
 
-__all__ = ["DEPTH_IN", "SEARCH_Z", "hold_knob"]
+__all__ = ["DEPTH_IN", "KNOB_SHORT", "SEARCH_Z", "hold_knob"]
 
 log = logging.getLogger(__name__)
 
+#: The fingers first close this far short of the believed grip [m]: the pads over the knob's
+#: front 2 cm, the fingers' inner links (from 8 mm behind the tool frame) clear of its face
+#: even if the frames put it a centimetre too near; the depth is then found by touch.
+KNOB_SHORT = 0.012
 #: Step of the search along the pads when nothing is between the fingers [m]: the pads' corners
 #: catch a 40 mm knob up to 31 mm off their middle.
 SEARCH_Z = 0.025
 #: Sliding on the knob: squeeze [N], speed [m/s], longest slide [m]; the fingers closed this
 #: much more than the widest they were on this slide: they are past the knob [m].
 SLIDE_EFFORT = 8.0
-SLIDE_SPEED = 0.04
+SLIDE_SPEED = 0.12
 SLIDE_MAX = 0.07
 PAST_CLOSE = 0.003
+#: Speed of the hand's short moves between the slides [m/s].
+MOVE_SPEED = 0.15
 #: From where the fingers closed past the knob's front face, in by this [m]: the pads' far
-#: ends are 16 mm in front of the tool frame, so the face ends 1 cm behind it, the pads over
+#: ends are 16 mm in front of the tool frame, so the face ends about 1 cm behind it, the pads over
 #: 26 mm of the knob and the fingers' inner links (from 8 mm behind) clear of its face
 #: (measured: the fingers close 1-2 mm after the pads' ends pass the face).
-DEPTH_IN = 0.027
+DEPTH_IN = 0.025
 #: A knob between the pads closes them to this gap or wider [m] (the neck is under 20 mm).
 MIN_KNOB = 0.025
 #: Both pads on something thinner than a knob: the neck; back out this far along the fingers.
 NECK_BACK = 0.025
 MAX_KNOB = 0.07
+
+
+def _move(servo: CartesianServo, T: pin.SE3, deadline: float) -> None:
+    """Straight to `T` at `MOVE_SPEED` (the fingers open or sliding: nothing to strike)."""
+    d = float(np.linalg.norm(T.translation - servo.commanded_pose().translation))
+    _servo_line(servo, T, max(0.08, d / MOVE_SPEED), deadline)
 
 
 def _slide(
@@ -78,6 +90,7 @@ def _slide(
         gap = b.gripper_state(ctx.side).gap
         widest = max(widest, gap)
         lost = lost + 1 if gap < widest - PAST_CLOSE else 0
+        log.debug("slide %.3f: gap %.4f (widest %.4f)", s, gap, widest)
         if lost >= 2:
             return servo.measured_pose().translation.copy()
     return None
@@ -95,16 +108,16 @@ def _centre_along_pads(ctx: OpenerContext, servo: CartesianServo, deadline: floa
     if one is not None:  # open, back to the start, close and slide the other way
         b.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
         ctx.wait(0.12, deadline)
-        _servo_line(servo, T0, 0.2, deadline)
+        _move(servo, T0, deadline)
         _close(ctx, SLIDE_EFFORT, deadline)
         other = _slide(ctx, servo, -z, deadline)
     if one is None or other is None:
-        _servo_line(servo, T0, 0.3, deadline)
+        _move(servo, T0, deadline)
         return None
     mid = float(((one + other) / 2 - T0.translation) @ z)  # the knob's centre between them
     b.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
     ctx.wait(0.12, deadline)
-    _servo_line(servo, pin.SE3(T0.rotation, T0.translation + mid * z), 0.3, deadline)
+    _move(servo, pin.SE3(T0.rotation, T0.translation + mid * z), deadline)
     log.info(
         "knob by touch: its sides felt %.1f mm apart; centred %.1f mm along the pads",
         float((one - other) @ z) * 1000,
@@ -125,7 +138,7 @@ def _find_depth(ctx: OpenerContext, servo: CartesianServo, deadline: float) -> f
     b.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
     ctx.wait(0.12, deadline)
     shift = 0.0 if out is None else DEPTH_IN - out
-    _servo_line(servo, pin.SE3(T0.rotation, T0.translation + shift * x), 0.3, deadline)
+    _move(servo, pin.SE3(T0.rotation, T0.translation + shift * x), deadline)
     if out is None:
         log.info("knob by touch: its face was not felt within %.0f cm", SLIDE_MAX * 100)
         return None
@@ -151,7 +164,7 @@ def hold_knob(ctx: OpenerContext, deadline: float) -> str:
         ctx.wait(0.2, deadline)
         T0 = pin.SE3(T0.rotation, T0.translation - NECK_BACK * T0.rotation[:, 0])
         ctx.grip_shift = ctx.grip_shift - NECK_BACK * T0.rotation[:, 0]
-        _servo_line(servo, T0, 0.3, deadline)
+        _move(servo, T0, deadline)
         gap, l_pad, r_pad = _close(ctx, GENTLE, deadline)
     tried = [0.0]
     for dz in (SEARCH_Z, -SEARCH_Z):  # nothing between the fingers: the knob is beside them
@@ -159,7 +172,7 @@ def hold_knob(ctx: OpenerContext, deadline: float) -> str:
             break
         b.set_gripper(ctx.side, 0.08, cfg.gripper_effort)
         ctx.wait(0.2, deadline)
-        _servo_line(servo, pin.SE3(T0.rotation, T0.translation + dz * z), 0.3, deadline)
+        _move(servo, pin.SE3(T0.rotation, T0.translation + dz * z), deadline)
         tried.append(dz)
         gap, l_pad, r_pad = _close(ctx, GENTLE, deadline)
     if gap < MIN_KNOB:
@@ -170,12 +183,17 @@ def hold_knob(ctx: OpenerContext, deadline: float) -> str:
         return _open(ctx, servo, deadline)
     ctx.grip_shift = ctx.grip_shift + tried[-1] * z
     ctx.grip_shift = ctx.grip_shift + centre_on_bar(ctx, servo, hand, deadline) * T0.rotation[:, 1]
-    depth = _find_depth(ctx, servo, deadline)  # first: sliding along the fingers drifts
-    if depth is not None:
-        ctx.grip_shift = ctx.grip_shift + depth * T0.rotation[:, 0]
+    # Along the pads first: on a pad's corner the squeeze pushes the hand sideways, and a
+    # slide along the fingers would drift with it. Then the depth; then along the pads again
+    # if the first try did not feel both sides (too deep: the inner links held the knob).
     mid = _centre_along_pads(ctx, servo, deadline)
+    depth = _find_depth(ctx, servo, deadline)
+    if mid is None and depth is not None:
+        mid = _centre_along_pads(ctx, servo, deadline)
     if mid is not None:
         ctx.grip_shift = ctx.grip_shift + mid * z
+    if depth is not None:
+        ctx.grip_shift = ctx.grip_shift + depth * T0.rotation[:, 0]
     hand.zero()  # the fingers open: touching nothing
     _close(ctx, GENTLE, deadline)
     ctx.grip_shift = ctx.grip_shift + centre_on_bar(ctx, servo, hand, deadline) * T0.rotation[:, 1]

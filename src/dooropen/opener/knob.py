@@ -18,6 +18,7 @@ fingers feel tells where the knob is:
    the pads' needs to be known);
 4. the depth: slide back along the fingers until they close past the knob's front face, then
    in by `DEPTH_IN` (the pads over the knob's first 2.5 cm, clear of the fingers' inner links);
+   not on an unlatched pull door, which the slide would pull open;
 5. squeeze, verify (both pads, a gap of a knob's size), and tell the turn the knob's axis: the
    tool's x through the tool frame (`ctx.handle_axis_point`).
 
@@ -32,6 +33,7 @@ import numpy as np
 import pinocchio as pin
 
 from dooropen.control import CartesianServo
+from dooropen.messages import LatchState, PushPull
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.touch import GENTLE, PAD_TOUCH, _close, _servo_line, centre_on_bar, hold_arm
 
@@ -187,7 +189,11 @@ def hold_knob(ctx: OpenerContext, deadline: float) -> str:
     # slide along the fingers would drift with it. Then the depth; then along the pads again
     # if the first try did not feel both sides (too deep: the inner links held the knob).
     mid = _centre_along_pads(ctx, servo, deadline)
-    depth = _find_depth(ctx, servo, deadline)
+    # Sliding back along the fingers pulls on the knob: an unlatched pull door would swing
+    # after them. There the depth stays where the frames put it.
+    d = ctx.description
+    free = d.push_pull is PushPull.PULL and d.latch_state is LatchState.UNLATCHED
+    depth = None if free else _find_depth(ctx, servo, deadline)
     if mid is None and depth is not None:
         mid = _centre_along_pads(ctx, servo, deadline)
     if mid is not None:

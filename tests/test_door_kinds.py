@@ -85,3 +85,13 @@ def test_push_door_closed_behind(capsys) -> None:
     assert out["door_angle_max_rad"] > 1.4  # it was wide open to pass ...
     assert out["closed_behind"] is True  # ... and ended shut with the bolt in the strike
     assert out["closing_behind_s"] < 25.0
+
+
+def test_ajar_push_door_closed_behind(capsys) -> None:
+    # The bolt of an `unlatched` door is held back: closed behind means shut (it cannot latch).
+    argv = ["open", "--latch", "unlatched", "--close-behind", "--profile", "fast", "--json"]
+    status = main([*argv, "--start=-1.3,0.0,0.0", "--width", "1.1"])
+    out = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert status == 0 and out["status"] == "SUCCESS", out["reason"]
+    assert out["strategy"] == "push_ajar+close"
+    assert out["door_angle_max_rad"] > 1.4 and out["closed_behind"] is True

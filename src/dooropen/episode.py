@@ -243,7 +243,10 @@ def open_door(
     closed_behind, closing_s = None, None
     if cfg.close_behind:
         door_now = truth.door()
-        closed_behind = door_now.hinge_angle < 0.02 and door_now.latch_engaged
+        # Shut, and latched where the door's bolt can latch (an `unlatched` door's is held
+        # back: shut is all it can be).
+        latches = door.latch == "latched"
+        closed_behind = door_now.hinge_angle < 0.02 and (door_now.latch_engaged or not latches)
         closing_s = next(
             (r.t_end - r.t_start for r in out.states if r.name == "closing_behind"), None
         )

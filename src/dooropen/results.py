@@ -66,7 +66,8 @@ class EpisodeResult:
         max_handle_torque_Nm: Largest torque of the robot on the lever about its axis [N·m].
         observations: How often the door's marker was seen (the first description included).
         closed_behind: Asked to close the door behind: whether it ended shut (hinge below
-            0.02 rad) with the bolt in the strike (ground truth); None if not asked.
+            0.02 rad) with the bolt in the strike (ground truth; a door whose bolt is held back,
+            `latch="unlatched"`, only shut); None if not asked.
         closing_behind_s: How long closing it behind took, from the end of driving through
             [s] (None if it did not run).
     """

@@ -37,13 +37,22 @@ log = logging.getLogger(__name__)
 
 START_ANGLE = 2.0  # the widest a door opens: the hand starts beyond the leaf [rad]
 MIN_START_ANGLE = 1.5  # below this the leaf may be in the way of the start pose [rad]
-END_ANGLE = -0.02  # the hand pushes to just past closed (the leaf stops on its stop) [rad]
+#: The hand sweeps to this past closed [rad]: 3.6 cm at `CONTACT_S`, more than the door frames'
+#: error (perception σ 1 cm / 0.02 rad) so that it meets a leaf that is already shut (a closer
+#: swung it while the base went round) and feels it (`MAX_PUSH` stops it on the leaf's stop).
+END_ANGLE = -0.06
 CONTACT_S = 0.6  # the hand pushes this far from the hinge along the leaf [m]
 HALF = 0.335  # half the PR2 base's side [m]
 WALL_CLEAR = 0.06  # the base's corners stay this far off the wall's far face [m]
-AROUND = 0.5  # the base passes this far beyond the leaf's edge [m]
+AROUND = 0.55  # the base's centre passes this far beyond the leaf's widest reach [m]
 MAX_PUSH = 35.0  # the hand pushing harder than this: the leaf is shut [N]
 DOOR_RATE = 0.5  # largest rate of the swept door angle [rad/s]
+#: On the way beyond the leaf, the base moves this far away from it [m]: a closer swings the
+#: leaf back onto the base's side as it comes through, a knob then catches on the torso, and
+#: straight ahead the torso pushes it along the leaf (no torque about the hinge: the base
+#: stalls). Away from the leaf, the knob comes free and the closer swings the leaf on.
+LEAN = 0.1
+BACK_OFF = 0.15  # the hand backs off the shut leaf this far [m]
 _EVERY = 10
 
 
@@ -91,18 +100,32 @@ def close_behind(ctx: OpenerContext, deadline: float) -> str:
         if theta0 < MIN_START_ANGLE:
             raise CheckError("closing behind: no room between the wall and the leaf")
     start = sweep_pose(theta0, sigma, pusher, alpha)
-    # Round the leaf's edge: beyond it, sideways, then back onto the circle's start.
+    # Round the leaf's edge: beyond it (the base turned toward the push by then, the arm in
+    # front pointing away from the leaf), sideways without stopping there, then onto the
+    # circle's start along the leaf at its widest (`theta0`), so the hand stays beyond its far
+    # face all the way (straight at the wall, a wide leaf's edge sweeps through the arm).
+    # Omnidirectional: the arm never swings round near the leaf or the wall.
     x_far = d.width + AROUND
-    # Omnidirectional legs: the arm in front never swings round near the leaf or the wall.
-    legs = (
-        (x_far, ctx.doorway_centre_y(), 0.0),
-        (x_far, float(start[1]), float(start[2])),
-        tuple(start),
+    along = np.array([math.sin(theta0), sigma * math.cos(theta0)])
+    corner = start[:2] + (x_far - start[0]) / along[0] * along
+    res = ctx.driver.go_via(
+        (x_far, ctx.doorway_centre_y() + sigma * LEAN),
+        (x_far, float(corner[1])),
+        float(start[2]),
+        frame="doors",
+        deadline=deadline - b.time,
     )
-    for x, y, yaw in legs:
-        res = ctx.driver.go_to_pose(x, y, yaw, frame="doors", deadline=deadline - b.time, omni=True)
-        if not res.reached:
-            raise CheckError(f"closing behind: did not get round the leaf ({res.reason})")
+    if res.reached:
+        res = ctx.driver.go_to_pose(
+            float(start[0]),
+            float(start[1]),
+            float(start[2]),
+            frame="doors",
+            deadline=deadline - b.time,
+            omni=True,
+        )
+    if not res.reached:
+        raise CheckError(f"closing behind: did not get round the leaf ({res.reason})")
     # The sweep: the door angle the hand would touch falls from theta0 to END_ANGLE.
     hand = HandForce(b, ctx.robot, ctx.side)
     hand.zero()
@@ -154,15 +177,24 @@ def close_behind(ctx: OpenerContext, deadline: float) -> str:
         b.step(_EVERY)
     if pushed < 3.0:
         raise CheckError("closing behind: the hand never met the leaf")
-    # Back off from the leaf, onto the doorway's centre line (where the protocol wants the
-    # base once through).
-    ctx.driver.drive(-0.15 * math.cos(alpha), -0.15 * math.sin(alpha), deadline - b.time)
+    # Back off from the leaf and into the doorway's corridor (where the protocol wants the base
+    # once through) in one omnidirectional move: the hand leaves the leaf at once.
     here = ctx.T_base("doors").inverse()
     yaw = math.atan2(here.rotation[1, 0], here.rotation[0, 0])
-    x = max(float(here.translation[0]), ctx.config.drive_past)
-    ctx.driver.go_to_pose(
-        x, ctx.doorway_centre_y(), yaw, frame="doors", deadline=deadline - b.time, omni=True
+    heading = yaw + alpha  # the push direction in doors
+    back = here.translation[:2] - BACK_OFF * np.array([math.cos(heading), math.sin(heading)])
+    c = ctx.doorway_centre_y()
+    lane = 0.5 * ctx.config.through_corridor * d.width / 2  # well inside the corridor
+    res = ctx.driver.go_to_pose(
+        max(float(back[0]), ctx.config.drive_past),
+        min(max(float(back[1]), c - lane), c + lane),
+        yaw,
+        frame="doors",
+        deadline=deadline - b.time,
+        omni=True,
     )
+    if not res.reached:
+        raise CheckError(f"closing behind: could not back off the leaf ({res.reason})")
     log.info("closed behind: the hand pushed at most %.0f N", pushed)
     return "done"
 

@@ -58,8 +58,10 @@ EPISODE_WALL_LIMIT_S = 600.0  # an episode longer than this (wall) counts as a h
 #: symptom it can sense) when it does not recover.
 FAULT_DOCS: dict[str, tuple[str, tuple[str, ...]]] = {
     "planner_fails": (
-        "The arm planner fails its first 2 queries: FAILURE in the state that planned, "
-        "`PlanningError: ... injected planner failure`; nothing else moves.",
+        "The arm planner fails its first 2 queries: the machine plans each query again with "
+        "the next seed (3 attempts, counted) and carries on (bounded recovery); only a query "
+        "failing all 3 ends in FAILURE in the state that planned, `PlanningError: ... "
+        "injected planner failure`, before its motion.",
         ("injected planner failure",),
     ),
     "ik_fails": (

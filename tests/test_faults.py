@@ -6,7 +6,7 @@ from __future__ import annotations
 import pytest
 
 from dooropen import DoorSpec, open_door
-from dooropen.faults import FAULT_CLASSES, IKFails, make_fault
+from dooropen.faults import FAULT_CLASSES, IKFails, PlannerFails, make_fault
 from dooropen.opener import OpenerConfig
 from dooropen.planning import ArmPlanner
 
@@ -14,7 +14,7 @@ DEADLINES = OpenerConfig.for_profile("fast").deadlines
 
 # What the robot reports for each fault: the status and words of the reason (what it sensed).
 EXPECTED = {
-    "planner_fails": ("FAILURE", "injected planner failure"),
+    "planner_fails": ("SUCCESS", ""),  # recovered: each query is tried with 3 seeds
     "grip_slips": ("SUCCESS", ""),  # recovered: the lever lost while turning is grasped again
     "stiff_lever": ("FAILURE", "turning the handle"),
     "odometry_jump": ("SUCCESS", ""),  # recovered: the looks on the way re-localise the door
@@ -48,6 +48,16 @@ def test_ik_failures_are_recovered_by_planning_to_the_pose() -> None:
     res = open_door(DoorSpec(), start=(-1.8, 0.3, 0.0), profile="fast", inject=fault)
     assert fault.raised == 1
     assert res.status == "SUCCESS", res.reason
+    _bounded(res)
+
+
+def test_a_planner_that_fails_every_attempt_ends_in_failure_before_moving() -> None:
+    from dooropen.opener.context import PLAN_ATTEMPTS
+
+    fault = PlannerFails(PLAN_ATTEMPTS)
+    res = open_door(DoorSpec(), start=(-1.8, 0.3, 0.0), profile="fast", inject=fault)
+    assert fault.raised == PLAN_ATTEMPTS
+    assert res.status == "FAILURE" and "injected planner failure 3 of 3" in res.reason
     _bounded(res)
 
 

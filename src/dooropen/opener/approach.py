@@ -18,7 +18,7 @@ from dooropen.kinematics import TOOL_FRAMES, TUCK_RIGHT, Configuration, RobotMod
 from dooropen.messages import PushPull
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import ARM_LINKS, OpenerContext
-from dooropen.planning import ArmPlanner, Trajectory, time_parameterize
+from dooropen.planning import Trajectory, time_parameterize
 
 __all__ = ["LEFT_IDLE", "MIRROR", "approach", "idle_tuck", "prepare"]
 
@@ -75,7 +75,7 @@ def prepare(ctx: OpenerContext, deadline: float, elbow_in: bool = False) -> str:
     q = ctx.q_full()
     folded = elbow_in or ctx.description.push_pull is PushPull.PULL
     goal = idle_tuck(ctx.robot, other, folded=folded)
-    path_tuck = ArmPlanner(ctx.robot, ctx.world, f"{other}_arm").plan_to_joints(q, goal)
+    path_tuck = ctx.planner(f"{other}_arm").plan_to_joints(q, goal)
     cfg = ctx.config
     tuck = time_parameterize(path_tuck, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
     # While driving, the tuck runs first and the ready motion after it (planned from the

@@ -36,6 +36,36 @@ log = logging.getLogger(__name__)
 ODOM, BASE = "odom_combined", "base_footprint"
 MIN_GRIP_OFFSET = 0.005  # [m]
 ARM_LINKS = ("upper_arm", "elbow_flex", "forearm_roll", "forearm", "wrist_flex", "wrist_roll")
+#: Attempts of a planning query, each with the next seed: a sampling planner that found no
+#: path within its budget may find one with other samples (MoveIt's planning attempts). A
+#: start or goal in collision is not tried again.
+PLAN_ATTEMPTS = 3
+_NOT_AGAIN = ("INVALID_START", "INVALID_GOAL", "CRASH")
+
+
+class _Attempts(ArmPlanner):
+    """An `ArmPlanner` whose joint and pose queries get `PLAN_ATTEMPTS` seeds (counted)."""
+
+    def plan_to_joints(self, *args: Any, **kwargs: Any) -> JointPath:
+        return self._attempts(ArmPlanner.plan_to_joints, args, kwargs)
+
+    def plan_to_pose(self, *args: Any, **kwargs: Any) -> JointPath:
+        return self._attempts(ArmPlanner.plan_to_pose, args, kwargs)
+
+    def _attempts(self, query: Callable[..., JointPath], args: Any, kwargs: Any) -> JointPath:
+        seed = self.seed
+        try:
+            for k in range(PLAN_ATTEMPTS):
+                self.seed = seed + k
+                try:
+                    return query(self, *args, **kwargs)
+                except PlanningError as exc:
+                    if exc.status in _NOT_AGAIN or k == PLAN_ATTEMPTS - 1:
+                        raise
+                    log.info("planning attempt %d of %d failed (%s)", k + 1, PLAN_ATTEMPTS, exc)
+        finally:
+            self.seed = seed
+        raise AssertionError("unreachable")  # pragma: no cover
 
 
 class Perception(Protocol):
@@ -198,8 +228,9 @@ class OpenerContext:
             door_obstacles(T_bd, self.description, T_dh, grip, door_angle=self.door_angle)
         )
 
-    def planner(self) -> ArmPlanner:
-        return ArmPlanner(self.robot, self.world, self.group)
+    def planner(self, group: str | None = None) -> ArmPlanner:
+        """A planner of the working arm (or `group`), `PLAN_ATTEMPTS` seeds per query."""
+        return _Attempts(self.robot, self.world, group or self.group)
 
     # -- arm motions ------------------------------------------------------------------------
     def run_path(

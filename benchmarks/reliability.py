@@ -147,6 +147,30 @@ FINDINGS = [
     "for the machine: false 'locked' turns, lost handles and the forearm pushed into the "
     "jamb with 297 N. The machine now looks with its own odometry, and a look far beyond "
     "both σ (at least 2 cm) from the fused estimate restarts the fusion (odometry moved).",
+    "- **The base brought the frame to the arm** (0.8-6.0 kN, the largest frame contacts "
+    "of the soaks: 5 of 457 fresh-process episodes on main before this fix, all push "
+    "doors with a knob): the base started driving through once half the arm's move to the front "
+    "was done (`drive_overlap`), while the arm still swung its elbow out from the knob beside "
+    "the latch-side jamb; the upper arm or forearm met the jamb at the base's 0.5 m/s, up to "
+    "4.8 kN in one physics step. No monitor can stop an impact that builds in 2 ms, so the "
+    "cause is fixed: the base drives on only once the rest of the arm's trajectory stays "
+    "clear of the wall and frame swept 2 m toward the robot (grown 3 cm), else after the "
+    "whole move (`opener/through.py: clear_to_drive`). The five episodes replayed: "
+    "4 SUCCESS with 0 N, 1 FAILURE `the arm is blocked while driving through` with 0 N; the nominal push door's timing is unchanged (the sweep is clear "
+    "before the half-way point).",
+    "- **The arm to the front passed the jamb within the planner's 1 cm** (matrix "
+    "push/left/knob/latched seed 4000: 231 N, the forearm on the latch-side jamb; the "
+    "`ik_fails` episode's 107 N finger graze): the frame is known to 1-2 cm and the arm lags "
+    "its trajectory. The path to the front now keeps 4 cm from the wall and frame (else 2 cm, "
+    "else 1 cm), and a hand that starts nearer (it has just let go of a knob 9 cm from the "
+    "edge) first moves 6 cm toward the doorway's centre and 4 cm back: those episodes "
+    "now succeed with 0 N.",
+    "- **Planner failures were final**: one failed query (e.g. the injected `planner_fails`) "
+    "ended the episode. Each query of the machine now gets 3 seeds (a start or goal in "
+    "collision is not tried again): `planner_fails` recovers.",
+    "- **The worst episodes could not be replayed**: the soaks now record every episode "
+    "above 50 N with its `EpisodeSpec` (`soak_frame_over`, `soak_fresh_frame_over`; "
+    "`--replay SPEC` runs one again) and the faults' with the whole door.",
 ]
 
 

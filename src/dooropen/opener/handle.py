@@ -195,5 +195,5 @@ def release_clear(ctx: OpenerContext, deadline: float) -> str:
     line = ctx.planner().cartesian_line(ctx.q_full(), side)
     if line.fraction < 0.5:
         log.info("clearing the knob: only %.0f%% of the way is free", line.fraction * 100)
-    ctx.run_path(line.path, deadline, duration=0.4 * ctx.config.contact_time, tolerance=math.inf)
+    ctx.run_path(line.path, deadline, tolerance=math.inf)
     return "done"

@@ -56,11 +56,13 @@ SLIDE_MAX = 0.07
 PAST_CLOSE = 0.003
 #: Speed of the hand's short moves between the slides [m/s].
 MOVE_SPEED = 0.15
+MOVE_SETTLE = 0.04
 #: From where the fingers closed past the knob's front face, in by this [m]: the pads' far
-#: ends are 16 mm in front of the tool frame, so the face ends about 1 cm behind it, the pads over
-#: 26 mm of the knob and the fingers' inner links (from 8 mm behind) clear of its face
-#: (measured: the fingers close 1-2 mm after the pads' ends pass the face).
-DEPTH_IN = 0.025
+#: ends are 16 mm in front of the tool frame, and the fingers are felt closing 1-1.5 cm
+#: after they pass the face (at `SLIDE_SPEED`); so the face ends about 1 cm behind the tool
+#: frame, the pads over the knob's first 2.5 cm and the fingers' inner links (from 8 mm
+#: behind it) clear of the face.
+DEPTH_IN = 0.029
 #: A knob between the pads closes them to this gap or wider [m] (the neck is under 20 mm).
 MIN_KNOB = 0.025
 #: Both pads on something thinner than a knob: the neck; back out this far along the fingers.
@@ -69,9 +71,20 @@ MAX_KNOB = 0.07
 
 
 def _move(servo: CartesianServo, T: pin.SE3, deadline: float) -> None:
-    """Straight to `T` at `MOVE_SPEED` (the fingers open or sliding: nothing to strike)."""
-    d = float(np.linalg.norm(T.translation - servo.commanded_pose().translation))
-    _servo_line(servo, T, max(0.08, d / MOVE_SPEED), deadline)
+    """Straight to `T` at `MOVE_SPEED` (the fingers open or sliding: nothing to strike), and
+    `MOVE_SETTLE` for the servo to catch up."""
+    b = servo.backend
+    T0 = servo.commanded_pose()
+    duration = max(0.08, float(np.linalg.norm(T.translation - T0.translation)) / MOVE_SPEED)
+    t0 = b.time
+    while b.time < min(t0 + duration, deadline):
+        a = min(1.0, (b.time - t0) / duration)
+        servo.command(pin.SE3(T.rotation, (1 - a) * T0.translation + a * T.translation))
+        b.step(5)
+    servo.command(T)
+    t_end = min(deadline, b.time + MOVE_SETTLE)
+    while b.time < t_end:
+        b.step(5)
 
 
 def _slide(

@@ -51,7 +51,10 @@ def idle_tuck(robot: RobotModel, side: Side, folded: bool = False) -> np.ndarray
 
 
 def working_side(ctx: OpenerContext) -> Side:
-    """The arm on the handle's side: the one away from the hinge."""
+    """The arm on the handle's side: the one away from the hinge (or the strategy's
+    `ctx.handle_arm`)."""
+    if ctx.handle_arm is not None:
+        return ctx.handle_arm
     return "left" if ctx.hinge_right() else "right"
 
 

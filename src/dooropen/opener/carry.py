@@ -93,6 +93,7 @@ def carry_leaf(
     what: str,
     rel_end: np.ndarray | None = None,
     fit_after: float | None = None,
+    grip: bool = True,
 ) -> float:
     """Turn the held leaf by `sweep` [rad] in `duration` [s]; return the angle it turned.
 
@@ -107,6 +108,8 @@ def carry_leaf(
         fit_after: Fit the hinge once the hand has swept this far [rad] (a shorter arc
             leaves the radius, and so the centre, ill-determined), and again every
             `REFIT_EVERY`; None: no fit.
+        grip: The hand grips the leaf (checked on the way); False: it props it (a closed
+            hand beside a face).
 
     Raises:
         CheckError: The hand lost the leaf, or the deadline passed.
@@ -182,7 +185,7 @@ def carry_leaf(
                     )
             except EstimationError as exc:
                 log.info("%s: hinge not fitted yet (%s)", what, exc)
-        if i % 10 == 0:
+        if grip and i % 10 == 0:
             gs = b.gripper_state(ctx.side)
             if not gs.in_contact:
                 if follower is not None:

@@ -122,6 +122,10 @@ class OpenerContext:
         # direction (positive opens) in odom_combined [m], or None.
         self.hinge_estimate: tuple[np.ndarray, np.ndarray] | None = None
         self.hinge_in_doors: np.ndarray | None = None  # the hinge as the push felt it [m, doors]
+        # Pull doors with a closer: the arm that takes the handle (None: `working_side`'s),
+        # and where the swing ends the edge hand in front of the base (None: the swing's).
+        self.handle_arm: Side | None = None
+        self.hand_end: tuple[float, float] | None = None
 
     # -- the door as described --------------------------------------------------------------
     @property

@@ -50,6 +50,13 @@ SPEED_SHARE = 0.7
 MAX_RATE = 0.45
 
 
+def hand_end(ctx: OpenerContext) -> np.ndarray:
+    """Where the hand ends the swing in front of the base (planar, base frame) [m]: the
+    strategy's `ctx.hand_end` or `HAND_END`, mirrored for a hinge on the left."""
+    fwd, side = ctx.hand_end if ctx.hand_end is not None else HAND_END
+    return np.array([fwd, (1.0 if ctx.hinge_right() else -1.0) * side])
+
+
 def base_plan(
     hand0: np.ndarray,
     rel0: np.ndarray,
@@ -126,7 +133,7 @@ def swing_reach(
     p_o, k_o = hinge_odom(ctx)
     T_bo = ctx.backend.odometry().T_odom_base.inverse()
     p, k = T_bo.act(p_o), T_bo.rotation @ k_o
-    rel1 = np.array([HAND_END[0], (1.0 if ctx.hinge_right() else -1.0) * HAND_END[1]])
+    rel1 = hand_end(ctx)
     js = ctx.backend.joint_state()
     dry = _DryArm(js.names, js.position)
     idx = [js.names.index(n) for n in ctx.robot.groups[ctx.group]]
@@ -156,9 +163,8 @@ def swing_door(ctx: OpenerContext, deadline: float) -> str:
     o = ctx.backend.odometry()
     T_bh = ctx.tool_pose_measured()
     T_oh0 = o.T_odom_base * T_bh
-    sy = 1.0 if ctx.hinge_right() else -1.0
     rel0 = T_bh.translation[:2]
-    rel1 = np.array([HAND_END[0], sy * HAND_END[1]])
+    rel1 = hand_end(ctx)
     share = swing_reach(ctx, T_bh, sweep, ctx.q_full())
     partial = share < 1.0
     if partial:  # as far as the arm follows (the cosine profile's share at that time)

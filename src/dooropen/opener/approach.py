@@ -189,7 +189,7 @@ def approach(ctx: OpenerContext, deadline: float) -> str:
     """
     if ctx.config.omni_approach:
         return approach_via_staging(ctx, deadline)
-    y = ctx.doorway_centre_y()
+    y = ctx.doorway_centre_y() if ctx.approach_y is None else ctx.approach_y
     # Look again where the door can be in view: at the staging pose (facing it) and at the
     # optimal pose (closest: least noise); a look that moves the goal drives once more.
     for back, look in ((ctx.config.staging, True), (0.0, True), (0.0, False)):
@@ -263,7 +263,7 @@ def approach_via_staging(ctx: OpenerContext, deadline: float) -> str:
     looks once as it passes the staging pose and once standing at the optimal pose, where a
     look that moved the goal by more than 3 cm drives once more.
     """
-    y = ctx.doorway_centre_y()
+    y = ctx.doorway_centre_y() if ctx.approach_y is None else ctx.approach_y
     cfg = ctx.config
     grip = ctx.tree.lookup_transform("doors", "handle_grip").translation
     x_goal = float(grip[0]) - cfg.reach  # handle_grip is fixed in doors: so is the goal

@@ -126,6 +126,8 @@ class OpenerContext:
         # and where the swing ends the edge hand in front of the base (None: the swing's).
         self.handle_arm: Side | None = None
         self.hand_end: tuple[float, float] | None = None
+        # Where the approach stands off the doorway's centre line (y in `doors`) [m], or None.
+        self.approach_y: float | None = None
 
     # -- the door as described --------------------------------------------------------------
     @property

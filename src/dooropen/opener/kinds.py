@@ -12,6 +12,7 @@ from dooropen.opener.closing import with_close_behind
 from dooropen.opener.config import OpenerConfig
 from dooropen.opener.pull_ajar import PULL_AJAR
 from dooropen.opener.pull_lever import PULL_LEVER
+from dooropen.opener.pull_spring import PULL_SPRING, PULL_SPRING_AJAR
 from dooropen.opener.push_ajar import PUSH_AJAR
 from dooropen.opener.push_hold import PUSH_HOLD
 from dooropen.opener.push_lever import PUSH_LEVER
@@ -21,7 +22,16 @@ __all__ = ["DEFAULT_STRATEGY", "STRATEGIES", "select_strategy", "unsupported"]
 
 #: Every strategy, by name (each has its diagram in docs/state-machine.md).
 STRATEGIES: dict[str, Strategy] = {
-    s.name: s for s in (PUSH_LEVER, PUSH_AJAR, PULL_LEVER, PULL_AJAR, PUSH_HOLD)
+    s.name: s
+    for s in (
+        PUSH_LEVER,
+        PUSH_AJAR,
+        PULL_LEVER,
+        PULL_AJAR,
+        PULL_SPRING,
+        PULL_SPRING_AJAR,
+        PUSH_HOLD,
+    )
 }
 #: The push strategies followed by closing the door behind (`OpenerConfig.close_behind`).
 STRATEGIES.update(
@@ -43,7 +53,9 @@ def unsupported(d: DoorDescription, config: OpenerConfig | None = None) -> list[
 def select_strategy(d: DoorDescription, config: OpenerConfig | None = None) -> Strategy:
     """The strategy for a (valid, supported) door (`config.hold_handle` picks `push_hold`)."""
     if d.push_pull is PushPull.PULL:
-        return PULL_AJAR if d.latch_state is LatchState.UNLATCHED else PULL_LEVER
+        if config is not None and not config.pull_prop:
+            return PULL_AJAR if d.latch_state is LatchState.UNLATCHED else PULL_LEVER
+        return PULL_SPRING_AJAR if d.latch_state is LatchState.UNLATCHED else PULL_SPRING
     s = PUSH_LEVER
     if d.latch_state is LatchState.UNLATCHED:
         s = PUSH_AJAR

@@ -39,7 +39,7 @@ from dooropen.opener import handle, pull
 from dooropen.opener.approach import idle_tuck
 from dooropen.opener.carry import PEAK, carry_leaf, hinge_odom
 from dooropen.opener.config import CheckError
-from dooropen.opener.context import ODOM, OpenerContext
+from dooropen.opener.context import OpenerContext
 from dooropen.opener.swing import SPEED_SHARE, release_edge
 
 __all__ = [
@@ -122,12 +122,11 @@ def approach_latch_side(ctx: OpenerContext, deadline: float) -> str:
     towards the latch side (the hinge-side arm's shoulder beside the handle)."""
     grip_y = float(ctx.tree.lookup_transform("doors", "handle_grip").translation[1])
     sy = 1.0 if ctx.hinge_right() else -1.0
-    y = grip_y + sy * LATCH_SIDE
-    ctx.doorway_centre_y = lambda: y  # type: ignore[method-assign]
+    ctx.approach_y = grip_y + sy * LATCH_SIDE
     try:
         return approach_steps.approach(ctx, deadline)
     finally:
-        del ctx.doorway_centre_y
+        ctx.approach_y = None
 
 
 def hook_edge_other(ctx: OpenerContext, deadline: float) -> str:
@@ -204,14 +203,14 @@ def prop_leaf(ctx: OpenerContext, deadline: float) -> str:
     ctx.wait(0.5, deadline)  # the leaf closes onto the prop
     _fold(ctx, edge_arm, deadline, "folding the edge arm")
     ctx.side = prop
-    _debug(ctx, "propped")
     return "done"
 
 
 def enter_gap(ctx: OpenerContext, deadline: float) -> str:
-    """Drive onto the doorway's centre line in front of the doorway, the prop hand holding
-    where it is; lower the leaf onto the base's side with the prop (the hand turned back about
-    the hinge, the leaf resting on it), slide the hand back off past the edge, fold the arm."""
+    """Drive sideways onto the doorway's centre line, then forward until the base's side
+    spans where the leaf's edge meets it, the prop hand holding where it is; slide the hand
+    back off past the edge and bring it in over the base (the leaf follows it onto the base's
+    side), fold the arm."""
     d = ctx.description
     b = ctx.backend
     leaf = d.width - pull.GAP
@@ -234,7 +233,6 @@ def enter_gap(ctx: OpenerContext, deadline: float) -> str:
         duration = max(1.0, PEAK * dist / (SPEED_SHARE * ctx.config.drive.max_lin))
         log.info("entering the gap: the base %.2f m in %.1f s, the prop holding", dist, duration)
         carry_leaf(ctx, 0.0, duration, deadline, "entering the gap", rel_end, grip=False)
-        _debug(ctx, "after segment")
     # Slide the prop hand back along the leaf past its edge, then bring it (and its elbow,
     # on which the leaf may rest) in over the base: the leaf, pushed by its closer, follows
     # the arm onto the base's side.
@@ -253,36 +251,6 @@ def enter_gap(ctx: OpenerContext, deadline: float) -> str:
     ctx.wait(0.5, deadline)  # the leaf comes to rest on the base's side
     ctx.door_angle = a_land
     ctx.refresh_world()
-    _debug(ctx, "slid back")
     _fold(ctx, ctx.side, deadline, "folding the prop arm", leaf=True)
     ctx.arm_goal = ((), np.zeros(0))
     return "done"
-
-
-def _angle_of(ctx: OpenerContext, point: np.ndarray, p: np.ndarray, k: np.ndarray) -> float:
-    """Angle [rad] of the leaf whose back face passes through `point` (odom), about the hinge
-    (`p`, `k` in odom): the angle of the point about the axis from the closed leaf's
-    direction, less the face's offset."""
-    T_od = ctx.tree.lookup_transform(ODOM, "doors")
-    sy = 1.0 if ctx.hinge_right() else -1.0
-    closed = T_od.rotation @ np.array([0.0, sy, 0.0])
-    v = point - p
-    v -= (v @ k) * k
-    a = math.atan2(float(np.cross(closed, v) @ k), float(closed @ v))
-    r = float(np.linalg.norm(v))
-    off = ctx.description.leaf_thickness + PROP_OFF
-    return a + math.atan2(off, max(r, 1e-6))
-
-
-def _debug(ctx: OpenerContext, what: str) -> None:
-    T_db = ctx.T_base("doors").inverse()
-    h = T_db.act(ctx.tool_pose_measured().translation)
-    p_o, k_o = hinge_odom(ctx)
-    T_oh = ctx.backend.odometry().T_odom_base * ctx.tool_pose_measured()
-    log.info(
-        "%s: base in doors %s, hand in doors %s, leaf angle at the hand %.2f",
-        what,
-        np.round(T_db.translation[:2], 3),
-        np.round(h, 3),
-        _angle_of(ctx, T_oh.translation, p_o, k_o),
-    )

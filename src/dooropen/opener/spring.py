@@ -22,6 +22,15 @@ the door rests on the robot while its hand moves):
 
 The door moves only because the robot holds or pushes it; the robot side sees only its own
 senses (the hinge from the fitted arc, the grip from the fingers).
+
+Experimental (`OpenerConfig.pull_prop`, off by default). Measured on single episodes
+(2026-12-15, fast profile, 0.9 m): without perception noise SUCCESS for hinge right with
+closers 0, 1 and 5 N·m/rad and hinge left without one (frame contact 0 N); what still
+fails: hinge left with a closer and a 10 N·m/rad closer on a 1.2 m door (the leaf comes to
+rest on the prop arm's elbow, pushed to its 1.9 rad stop, and pins the arm as it folds:
+`entering_gap: folding the prop arm`), and with σ 1 cm noise most episodes (the two arms'
+paths meet while propping, or the fold's start touches the planner's leaf, which the robot
+places at the landing angle it computed rather than where the leaf rests).
 """
 
 from __future__ import annotations

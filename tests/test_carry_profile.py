@@ -21,7 +21,7 @@ def test_profile_runs_from_zero_to_one_at_its_peak_rate() -> None:
     mid = (s[1:] > RAMP + 0.01) & (s[1:] < 1 - RAMP - 0.01)
     assert np.allclose(rate[mid], PEAK, atol=1e-6)
     # The peak is below a plain cosine profile's pi/2: the same caps allow a shorter motion.
-    assert PEAK < np.pi / 2
+    assert np.pi / 2 > PEAK
 
 
 @given(st.floats(-1.0, 2.0))

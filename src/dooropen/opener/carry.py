@@ -69,8 +69,8 @@ def profile(s: float) -> float:
     s = min(max(s, 0.0), 1.0)
     if s > 0.5:
         return 1.0 - profile(1.0 - s)
-    if s < RAMP:
-        return PEAK * (s / 2 - RAMP / (2 * math.pi) * math.sin(math.pi * s / RAMP))
+    if s < RAMP:  # (never below 0: the two terms cancel near the start)
+        return max(0.0, PEAK * (s / 2 - RAMP / (2 * math.pi) * math.sin(math.pi * s / RAMP)))
     return PEAK * (RAMP / 2 + s - RAMP)
 
 

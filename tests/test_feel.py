@@ -36,13 +36,18 @@ def test_a_locked_door_described_as_latched_is_felt_and_let_go() -> None:
     assert res.door_angle_max_rad < 0.02  # nothing moved the door
 
 
-def test_a_bolt_still_holding_is_felt_by_the_push_and_let_go() -> None:
+@pytest.mark.parametrize(("hold", "state"), [(False, "pushing_door"), (True, "driving_holding")])
+def test_a_bolt_still_holding_is_felt_by_the_push_and_let_go(hold: bool, state: str) -> None:
     # The description asks too small a turn (0.25 rad of a 0.5 rad unlatch): the bolt holds.
     door = DoorSpec()
     res = open_door(
-        door, start=START, profile="fast", description=door.description(handle_rot_angle=0.25)
+        door,
+        start=START,
+        profile="fast",
+        description=door.description(handle_rot_angle=0.25),
+        hold_handle=hold,
     )
     assert res.status == "FAILURE"
-    assert res.reason.startswith("pushing_door") and "still latched" in res.reason
+    assert res.reason.startswith(state) and "still latched" in res.reason
     assert res.door_angle_max_rad < 0.01  # felt, not forced
     assert res.max_frame_contact_N <= 50.0

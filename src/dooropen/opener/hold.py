@@ -16,8 +16,11 @@ pr2_doors' MOVE_THROUGH ∥ PUSH_DOOR), then the hand lets go.
   (the bar turns in the fingers about the closing direction) so the forearm swings away
   from the latch-side jamb as the grip advances, instead of toward it.
 
-The door moves only because the hand pushes it through the handle. `let_go` opens the
-fingers (the lever's spring turns it back) and draws the hand back along the fingers.
+The door moves only because the hand pushes it through the handle. A bolt still in the strike
+(too small a turn) is felt as `push_by_feel` feels it: the hand pushing `HELD_FORCE` along the
+arc before it has moved `GIVE` ends in FAILURE `still latched`, the hand let go, nothing
+forced. `let_go` opens the fingers (the lever's spring turns it back) and draws the hand out:
+off a lever's free end and back, off a knob straight back.
 """
 
 from __future__ import annotations
@@ -30,8 +33,11 @@ import pinocchio as pin
 
 from dooropen.control import Admittance, AdmittanceGains, CartesianServo, HandForce
 from dooropen.kinematics import Configuration
+from dooropen.opener import turn
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
+from dooropen.opener.handle import KNOB_CLEAR, is_knob
+from dooropen.opener.push_feel import GIVE, HELD_FORCE
 
 __all__ = ["BASE_HALF_LENGTH", "BASE_HALF_WIDTH", "base_advance", "drive_holding", "let_go"]
 
@@ -56,6 +62,9 @@ GAINS = AdmittanceGains(
     deadband=3.0,
 )
 _EVERY = 10  # physics steps per command (20 ms)
+#: Letting go of a lever, the hand slides this far along the bar toward its free end [m]: past
+#: it from the grip (3.5 cm from the end), with the fingers' half width and a margin.
+SLIDE_OFF = 0.08
 
 
 def base_advance(theta: float, radius: float, points: np.ndarray) -> float:
@@ -164,6 +173,13 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
         if np.linalg.norm(grip - (shoulder + d_k * u)) > reach:
             break
         theta_end = float(th_k)
+    log.debug(
+        "hold: radius %.3f reach %.3f theta_end %.3f points %s",
+        radius,
+        reach,
+        theta_end,
+        np.round(points, 3).tolist(),
+    )
     if theta_end < MIN_HOLD_ANGLE:
         raise CheckError(
             f"holding the handle while driving: the hand can follow the door only to "
@@ -177,6 +193,9 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
     hand.zero()  # the handle's spring pull is the reference: only changes are felt
     t_end = _profile_duration(theta_end, rate, acc)
     t0 = b.time
+    t_start = np.cross(k, (p0 - c) - ((p0 - c) @ k) * k)  # the arc's direction at the start
+    t_start /= np.linalg.norm(t_start)
+    gave = False
     held = 0.0
     f_max = 0.0
     i = 0
@@ -198,6 +217,22 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
         tangent = np.cross(k, radial)
         f_odom = T_ob.rotation @ hand.force()
         f_max = max(f_max, float(np.linalg.norm(f_odom)))
+        if not gave:  # the bolt may still hold (too small a turn): feel it, force nothing
+            travel = float((T_ob.act(servo.measured_pose().translation) - p0) @ t_start)
+            push = -float(f_odom @ t_start)
+            if travel > GIVE:
+                gave = True
+            elif push > HELD_FORCE:
+                servo.command(servo.measured_pose())  # relax at once
+                for _ in range(40):  # the base to standstill, rate-limited
+                    if not any(follower.stop()):
+                        break
+                    b.step(_EVERY)
+                turn.let_go(ctx, servo, deadline)
+                raise CheckError(
+                    f"holding the handle while driving: still latched: it does not give way "
+                    f"({push:.0f} N along the arc, the hand moved {travel * 1000:.1f} mm)"
+                )
         adm.set_frame(np.column_stack([radial, tangent, np.cross(radial, tangent)]))
         off = adm.update(_EVERY * b.timestep, f_odom - (f_odom @ tangent) * tangent)
         T_target = T_ob.inverse() * pin.SE3(R0, p_nom + off)
@@ -242,8 +277,14 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
 
 
 def let_go(ctx: OpenerContext, deadline: float) -> str:
-    """Open the fingers (the lever's spring turns it back) and draw the hand back 0.12 m along
-    them (out of the handle, away from the latch-side jamb)."""
+    """Open the fingers (the lever's spring turns it back) and draw the hand out of the handle,
+    toward the hinge along the leaf as the door turned it: off a lever's free end while
+    drawing back (`SLIDE_OFF`); back off a knob, then `handle.KNOB_CLEAR` beside it.
+
+    Drawn straight back, the hand leaves a lever's bar (or a knob) in front of it, between it
+    and the doorway's centre: coming forward, the fingers pushed the bar along its length (no
+    torque about the hinge) and the shoulder stalled (`the arm is blocked coming forward`).
+    """
     b = ctx.backend
     servo = CartesianServo(b, ctx.robot, ctx.side)
     servo.sync()
@@ -251,10 +292,19 @@ def let_go(ctx: OpenerContext, deadline: float) -> str:
     ctx.wait(0.2, deadline)
     ctx.handle_angle = 0.0
     T = servo.measured_pose()
+    _, axis = ctx.hinge_axis()
+    along = pin.AngleAxis(ctx.door_angle, axis).matrix() @ ctx.T_base("handle_axis").rotation[:, 1]
+    along -= (along @ T.rotation[:, 0]) * T.rotation[:, 0]
+    along /= np.linalg.norm(along)
+    back = -0.12 * T.rotation[:, 0]
+    moves = (back, KNOB_CLEAR * along) if is_knob(ctx) else (back + SLIDE_OFF * along,)
     steps = max(2, round(0.5 * ctx.config.contact_time / (_EVERY * b.timestep)))
-    for a in np.linspace(0.0, 1.0, steps)[1:]:
-        servo.command(pin.SE3(T.rotation, T.translation - a * 0.12 * T.rotation[:, 0]))
-        b.step(_EVERY)
+    p = T.translation.copy()
+    for move in moves:
+        for a in np.linspace(0.0, 1.0, steps)[1:]:
+            servo.command(pin.SE3(T.rotation, p + a * move))
+            b.step(_EVERY)
+        p = p + move
     if b.gripper_state(ctx.side).in_contact:
         raise CheckError("could not let go of the handle")
     ctx.refresh_world()

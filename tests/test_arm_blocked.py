@@ -58,3 +58,25 @@ def test_the_path_to_the_front_keeps_clear_of_the_frame_not_of_the_leaf() -> Non
     assert np.allclose(_grown(jamb, c).size, np.array(jamb.size) + c)
     assert _grown(leaf, c) is leaf  # the leaf may be pushed
     assert _grown(jamb, 0.0) is jamb
+
+
+def test_the_base_waits_while_the_arm_could_meet_the_swept_jamb() -> None:
+    import pinocchio as pin
+
+    from dooropen.collision.obstacles import Obstacle
+    from dooropen.opener.through import SWEEP, SWEEP_CLEARANCE, _swept
+
+    # A jamb 0.1 m deep in a doorway-aligned frame 1 m ahead of the base, beside the doorway.
+    jamb = Obstacle(
+        "frame_jamb_left", "box", pin.SE3(np.eye(3), np.array([1.0, 0.48, 1.0])), (0.05, 0.03, 1.0)
+    )
+    swept = _swept(jamb)
+    lo = swept.T_base.translation - np.array(swept.size)
+    hi = swept.T_base.translation + np.array(swept.size)
+    # It reaches back toward the robot by the whole sweep, not past the jamb's far face ...
+    assert np.isclose(lo[0], 1.0 - 0.05 - SWEEP - SWEEP_CLEARANCE)
+    assert np.isclose(hi[0], 1.0 + 0.05 + SWEEP_CLEARANCE)
+    # ... and keeps the doorway's clear width free (only the clearance narrows it).
+    assert np.isclose(lo[1], 0.48 - 0.03 - SWEEP_CLEARANCE)
+    leaf = Obstacle("door_leaf", "box", pin.SE3.Identity(), (0.02, 0.45, 1.0))
+    assert _swept(leaf) is leaf

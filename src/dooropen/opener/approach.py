@@ -27,6 +27,9 @@ __all__ = ["LEFT_IDLE", "MIRROR", "approach", "idle_tuck", "prepare"]
 ARM_WALL_MARGIN = 0.3
 #: Plans of the ready motion tried for one that keeps the wall out of the arm's reach.
 READY_PLANS = 3
+#: The approach's last stretch (staging line to optimal pose) comes in at most this far
+#: across per metre toward the wall (1: 45° off the door's normal) [m/m].
+VIA_SLOPE = 1.0
 
 log = logging.getLogger(__name__)
 
@@ -115,6 +118,7 @@ def prepare(ctx: OpenerContext, deadline: float, elbow_in: bool = False) -> str:
                 list(traj.names), (t0 + traj.times).tolist(), traj.positions
             )
             ctx.arm_goal = (tuple(names), np.concatenate(goals))
+            ctx.arm_goal_time = ctx.backend.time + t0 + traj.duration
             return "done"
         if tuck_driving:  # no ready plan keeps the wall out of reach: one motion at a time
             ctx.check_motion(ctx.run_path(path_tuck, deadline), "tucking the other arm")
@@ -254,6 +258,35 @@ def settle_head(
         ctx.backend.step(10)
 
 
+def staging_y(ctx: OpenerContext, x_goal: float, y_goal: float) -> float:
+    """Where on the staging line (`staging` behind the optimal pose) the base passes [m, doors].
+
+    From a start off to the side, the staging pose may move toward it (the last stretch then
+    comes in at up to `VIA_SLOPE` across): the turn still ends by that line and the base is
+    never nearer the wall while turning, but it drives no sideways detour. Of a few such
+    points the one reached soonest is taken: the base waits on the line for its turn and for
+    the arm's ready motion, and from there drives at its cap.
+    """
+    cfg = ctx.config
+    x_via = x_goal - cfg.staging
+    T = ctx.T_base("doors")
+    here = T.actInv(np.zeros(3))  # the base's origin in doors
+    yaw = math.atan2(T.rotation[0, 1], T.rotation[0, 0])  # base heading in doors
+    if float(here[0]) >= x_via:
+        return y_goal
+    off = float(np.clip(float(here[1]) - y_goal, -VIA_SLOPE * cfg.staging, VIA_SLOPE * cfg.staging))
+    v, w = cfg.drive.max_lin, cfg.drive.max_ang
+    wait = max(abs(yaw) / w, ctx.arm_goal_time - ctx.backend.time)
+    best, y_best = math.inf, y_goal
+    for share in (0.0, 0.25, 0.5, 0.75, 1.0):
+        y_via = y_goal + share * off
+        to_via = math.hypot(x_via - float(here[0]), y_via - float(here[1])) / v
+        t = max(to_via, wait) + math.hypot(cfg.staging, y_via - y_goal) / v
+        if t < best - 1e-9:
+            best, y_best = t, y_via
+    return y_best
+
+
 def approach_via_staging(ctx: OpenerContext, deadline: float) -> str:
     """`approach` with fewer stops: straight through the staging pose to the optimal pose.
 
@@ -267,6 +300,7 @@ def approach_via_staging(ctx: OpenerContext, deadline: float) -> str:
     cfg = ctx.config
     grip = ctx.tree.lookup_transform("doors", "handle_grip").translation
     x_goal = float(grip[0]) - cfg.reach  # handle_grip is fixed in doors: so is the goal
+    y_via = staging_y(ctx, x_goal, y)
     ticks = [0]
 
     def head_on_marker(_o: Odometry) -> None:
@@ -284,7 +318,7 @@ def approach_via_staging(ctx: OpenerContext, deadline: float) -> str:
             ctx.refresh_world()
 
     res = ctx.driver.go_via(
-        (x_goal - cfg.staging, y),
+        (x_goal - cfg.staging, y_via),
         (x_goal, y),
         0.0,
         frame="doors",

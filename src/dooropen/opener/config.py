@@ -104,7 +104,9 @@ class OpenerConfig:
         close_behind: Once through a push door, close it behind (`CLOSING_BEHIND`).
         drive_past: How far past the `doors` frame the base drives [m].
         drive_overlap: Share of the arm's move to the front during which the base already
-            drives through (0: one after the other, as the thesis).
+            drives through (0: one after the other, as the thesis). `fast` drives 0.5 of it
+            (the base covers about 0.25 m before the arm is in front); the thesis' slower
+            base 0.8 of the longer move covers about as much.
         arm_while_driving: The working arm comes to its ready pose while the base drives to
             the staging pose, when the wall stays out of the arm's reach (False: one after
             the other, as the thesis).
@@ -138,7 +140,7 @@ class OpenerConfig:
     drive_past: float = 0.62
     through_past: float = 0.5
     through_corridor: float = 0.5
-    drive_overlap: float = 0.5
+    drive_overlap: float = 0.8
     arm_while_driving: bool = True
     omni_approach: bool = True
     gripper_effort: float = 60.0
@@ -188,7 +190,9 @@ class OpenerConfig:
         if name == "thesis":
             return cls()
         if name == "fast":
-            return cls(drive=FAST, arm_speed=1.0, arm_acc=6.0, contact_time=0.7)
+            return cls(
+                drive=FAST, arm_speed=1.0, arm_acc=6.0, contact_time=0.7, drive_overlap=0.5
+            )
         raise InvalidSpecError([f"unknown profile {name!r}; available: ['fast', 'thesis']"])
 
 

@@ -109,6 +109,7 @@ class OpenerContext:
         self.handle_angle = 0.0  # the handle angle the hand holds it at [rad]
         self.flip = False  # the wrist rolled half a turn for the grasp
         self.arm_goal: tuple[tuple[str, ...], np.ndarray] = ((), np.zeros(0))
+        self.arm_goal_time = 0.0  # when the arm's trajectories to `arm_goal` end [s, sim]
         # Looks at the arm coming forward for a block (see `through.arm_blocked`).
         self.arm_watch: Callable[[Backend], str | None] | None = None
         self.rng = np.random.default_rng(0)

@@ -190,9 +190,7 @@ class OpenerConfig:
         if name == "thesis":
             return cls()
         if name == "fast":
-            return cls(
-                drive=FAST, arm_speed=1.0, arm_acc=6.0, contact_time=0.7, drive_overlap=0.5
-            )
+            return cls(drive=FAST, arm_speed=1.0, arm_acc=6.0, contact_time=0.7, drive_overlap=0.5)
         raise InvalidSpecError([f"unknown profile {name!r}; available: ['fast', 'thesis']"])
 
 

@@ -4,12 +4,12 @@
     python benchmarks/video.py [--profile thesis] [--json] [--write-docs]
 
 Runs the episode of examples/open_door.py (default door, start (-1.8, 0.3, 0), 12 fps,
-400x300) without a video, with the video rendered in a worker process (the default, no
-multisampling), the same with 4x multisampling, and with the video rendered inline (as before),
+400x300) without a video, with the video rendered in 2 worker processes (the default, no
+multisampling), in 1 worker process, in 2 with 4x multisampling, and rendered inline,
 alternating, and reports the wall times and their ratios.
 With --json the last line is one JSON object with wall_no_video_s, wall_video_s,
-wall_video_aa_s (the worker with 4x multisampling), wall_video_inline_s, video_ratio (target
-<= 1.5), video_aa_ratio and video_inline_ratio.
+wall_video_1_worker_s, wall_video_aa_s (4x multisampling), wall_video_inline_s, video_ratio
+(target <= 1.5), video_1_worker_ratio, video_aa_ratio and video_inline_ratio.
 """
 
 from __future__ import annotations
@@ -33,11 +33,13 @@ def run(mode: str, profile: str, tmp: Path) -> float:
     video = None if mode == "none" else tmp / f"{mode}.mp4"
     old = video_mod.VideoRecorder.__init__.__defaults__
     assert old is not None
-    fps, size, camera, _worker, _antialias = old
+    fps, size, camera, _worker, _antialias, workers = old
     if mode == "inline":  # `worker` off: render in the episode's process (as before)
-        video_mod.VideoRecorder.__init__.__defaults__ = (fps, size, camera, False, True)
-    elif mode == "worker_aa":  # in the worker, with the live renderer's 4x multisampling
-        video_mod.VideoRecorder.__init__.__defaults__ = (fps, size, camera, True, True)
+        video_mod.VideoRecorder.__init__.__defaults__ = (fps, size, camera, False, True, 1)
+    elif mode == "worker_aa":  # in the workers, with the live renderer's 4x multisampling
+        video_mod.VideoRecorder.__init__.__defaults__ = (fps, size, camera, True, True, workers)
+    elif mode == "worker1":  # one worker process (before)
+        video_mod.VideoRecorder.__init__.__defaults__ = (fps, size, camera, True, False, 1)
     try:
         t0 = time.perf_counter()
         r = open_door(DoorSpec(), start=(-1.8, 0.3, 0.0), profile=profile, video=video)
@@ -57,7 +59,7 @@ def main() -> int:
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--write-docs", action="store_true")
     args = ap.parse_args()
-    modes = ["none", "worker", "worker_aa"] + ([] if args.no_inline else ["inline"])
+    modes = ["none", "worker", "worker1", "worker_aa"] + ([] if args.no_inline else ["inline"])
     walls: dict[str, list[float]] = {m: [] for m in modes}
     load0 = os.getloadavg()[0]
     with tempfile.TemporaryDirectory() as tmp:
@@ -70,6 +72,8 @@ def main() -> int:
         "wall_no_video_s": med["none"],
         "wall_video_s": med["worker"],
         "video_ratio": med["worker"] / med["none"],
+        "wall_video_1_worker_s": med["worker1"],
+        "video_1_worker_ratio": med["worker1"] / med["none"],
         "wall_video_aa_s": med["worker_aa"],
         "video_aa_ratio": med["worker_aa"] / med["none"],
         "load_average_before": load0,
@@ -100,8 +104,9 @@ before, {s["load_average_after"]:.1f} after (shared machine). The README's main 
 | episode | wall [s] | ratio to no video | target |
 |---|---|---|---|
 | without video | {s["wall_no_video_s"]:.1f} | 1 | |
-| with the video rendered in a worker process (the default: no multisampling) | {s["wall_video_s"]:.1f} | {s["video_ratio"]:.2f}× | ≤ 1.5× |
-| the same with 4× multisampling (`antialias=True`, as the live renderer) | {s["wall_video_aa_s"]:.1f} | {s["video_aa_ratio"]:.2f}× | |
+| with the video rendered in 2 worker processes (the default: no multisampling) | {s["wall_video_s"]:.1f} | {s["video_ratio"]:.2f}× | ≤ 1.5× |
+| the same in 1 worker process (before) | {s["wall_video_1_worker_s"]:.1f} | {s["video_1_worker_ratio"]:.2f}× | |
+| 2 workers with 4× multisampling (`antialias=True`, as the live renderer) | {s["wall_video_aa_s"]:.1f} | {s["video_aa_ratio"]:.2f}× | |
 {inline}""",
         )
     if args.json:

@@ -11,7 +11,7 @@ With --json the last line of stdout is one JSON object with n, success_rate,
 median_sim_time_optimal_s (thesis profile), median_sim_time_optimal_fast_s, realtime_factor,
 raw_physics_realtime_factor (the same scene stepped as many steps as each episode, no control,
 no hooks, right after it: median), realtime_ratio (median of each episode's ratio of the two;
-target >= 0.7),
+target >= 0.7), realtime_ratio_cpu (the same on CPU time),
 median_sim_time_start_s and median_sim_time_start_fast_s (start pose -> 0.5 m past the doorway,
 over the start poses), median_sim_time_episode_s and median_sim_time_episode_fast_s (the whole
 episode).
@@ -62,13 +62,13 @@ VARIANTS = [
 
 
 def run(door: DoorSpec, start, profile: str) -> dict:
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     r = open_door(door, start=start, profile=profile)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     per_state: dict[str, float] = {}
     for s in r.states:
         per_state[s["name"]] = per_state.get(s["name"], 0.0) + s["t_end_s"] - s["t_start_s"]
-    return {
+    out = {
         "door": f"{door.hinge}/{door.width}/{door.handle_height}/{door.unlatch_angle}",
         "start": start,
         "profile": profile,
@@ -80,14 +80,16 @@ def run(door: DoorSpec, start, profile: str) -> dict:
         "past_s": r.time_to_past_s,
         "states": per_state,
         "frame_N": r.max_frame_contact_N,
-        # the scene alone, the same number of steps, right after (the same load)
-        "raw_rtf": raw_physics(r.sim_time_s),
+        "cpu_time_s": cpu,
     }
+    # the scene alone, the same number of steps, right after (the same load)
+    out["raw_rtf"], out["raw_rtf_cpu"] = raw_physics(r.sim_time_s)
+    return out
 
 
-def raw_physics(sim_time_s: float) -> float:
-    """Simulation time per wall time of the scene alone: `mj_step` as many steps as
-    `sim_time_s` takes, from the episode's start state, with no controller and no hooks."""
+def raw_physics(sim_time_s: float) -> tuple[float, float]:
+    """Simulation time per wall time (and per CPU time) of the scene alone: `mj_step` as many
+    steps as `sim_time_s` takes, from the episode's start state, no controller, no hooks."""
     import mujoco
 
     from dooropen.backend import MuJoCoBackend
@@ -95,12 +97,12 @@ def raw_physics(sim_time_s: float) -> float:
     sim = MuJoCoBackend(DoorSpec(), start=(-1.8, 0.3, 0.0))
     m, d = sim.model, sim.data
     n = max(1, round(sim_time_s / m.opt.timestep))
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     for _ in range(n):
         mujoco.mj_step(m, d)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     sim.close()
-    return n * m.opt.timestep / wall
+    return n * m.opt.timestep / wall, n * m.opt.timestep / max(cpu, 1e-9)
 
 
 def median(xs):
@@ -114,6 +116,7 @@ def main() -> int:
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--write-docs", action="store_true", help="update docs/benchmarks.md")
     args = ap.parse_args()
+    load0 = os.getloadavg()[0]
     starts = start_poses()
     variants = VARIANTS
     if args.quick:
@@ -161,6 +164,11 @@ def main() -> int:
         "realtime_factor": median([r["sim_time_s"] / r["wall_time_s"] for r in runs]),
         "raw_physics_realtime_factor": raw,
         "realtime_ratio": median([r["sim_time_s"] / r["wall_time_s"] / r["raw_rtf"] for r in runs]),
+        # the same on CPU time (less sensitive to other jobs on a shared machine)
+        "realtime_ratio_cpu": median(
+            [r["sim_time_s"] / r["cpu_time_s"] / r["raw_rtf_cpu"] for r in runs]
+        ),
+        "load_average_before": load0,
         "load_average": os.getloadavg()[0],
         "median_wall_time_s": median([r["wall_time_s"] for r in runs]),
         "state_median_s": {
@@ -180,6 +188,19 @@ def main() -> int:
     if args.json:
         print(json.dumps(summary))
     return 0
+
+
+NOTE = """Where an episode's time goes (cProfile of the `thesis` episode from (-1.8, 0.3, 0),
+25.8 s simulated, quiet machine): `mj_step` is about a third of the process's time. Per physics
+step only the base servo's heading lead, the trajectory samples (computed for each call's
+steps at once) and the judge's state rows remain in Python (`MuJoCoBackend.step`,
+`backend/mujoco_watch.py`); before, the judge, the load monitor, the trajectory interpolation
+and the safety check (at every `step(1)` of the feel loops) ran per step. What is left: the
+feel loops' forward kinematics at every 2 ms step while turning and pushing (`turn.py`,
+`push_feel.py`: about a quarter of the episode's Python), the driver's and servos' control
+periods, planning, and the scene's contacts, which make an episode's `mj_step` about 1.4× the
+raw stepping's (the robot standing tucked). A ratio of 0.7 would need the Python per control
+period below a fifth of what it is."""
 
 
 def write_docs(s: dict, n_starts: int, n_variants: int) -> None:
@@ -211,6 +232,7 @@ unlatch angles 0.5–1.2 rad) from (-1.8, 0.3, 0), each with the `thesis` and th
 | real-time factor, median (sim/wall) | {s["realtime_factor"]:.1f}× | | ≥ 10× |
 | raw physics real-time factor, same scene and steps right after each episode, no control | {s["raw_physics_realtime_factor"]:.1f}× | | |
 | ratio of the two (median per episode) | {s["realtime_ratio"]:.2f} | | ≥ 0.7 |
+| the same ratio on CPU time (episode's process vs the raw stepping's) | {s["realtime_ratio_cpu"]:.2f} | | |
 | wall time per episode, median [s] | {s["median_wall_time_s"]:.2f} | | |
 | largest robot↔wall/frame contact [N] | {s["max_frame_contact_N"]:.0f} | | ≤ 50 |
 
@@ -221,6 +243,11 @@ Median time per state [s]:
 {rows}
 
 Failures: {s["failures"] if s["failures"] else "none"}.
+
+Load average {s["load_average_before"]:.1f} before and {s["load_average"]:.1f} after the run
+(the machine is shared: wall times are several times an idle machine's under load; the ratios
+compare each episode with the raw physics stepped right after it, under the same load).
+{NOTE}
 <!-- episode:end -->"""
     sys.path.insert(0, str(Path(__file__).resolve().parent))
     from _docs import replace_section

@@ -121,6 +121,10 @@ def main() -> int:
     variants = VARIANTS
     if args.quick:
         starts, variants = starts[::4], VARIANTS[:4]
+    from dooropen.backend import MuJoCoBackend
+
+    for door in (DoorSpec(), *variants):  # compiled once per process (sweeps reuse them)
+        MuJoCoBackend(door).close()
     runs = []
     t_all = time.perf_counter()
     for profile in ("thesis", "fast"):
@@ -215,7 +219,8 @@ def write_docs(s: dict, n_starts: int, n_variants: int) -> None:
     text = f"""<!-- episode:start -->
 ## Episodes (benchmarks/episode.py)
 
-Machine: {machine}; one episode per process at a time, planning included; run on
+Machine: {machine}; one episode per process at a time, planning included (the scenes
+compiled before); run on
 {time.strftime("%Y-%m-%d")}. {n_starts} start poses (the thesis' Figure 4.3: up to 2.5 m from the
 doorway, ±1 m sideways, headings from facing the door to facing away) on the default door, and
 {n_variants} push-door variants (hinge left/right, widths 0.75–1.1 m, handle heights 0.9–1.1 m,

@@ -23,6 +23,8 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
+
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 from dooropen import DoorSpec, open_door
@@ -51,6 +53,60 @@ def run(mode: str, profile: str, tmp: Path) -> float:
     return wall
 
 
+def frame_cost(profile: str, tmp: Path, n: int = 24) -> dict[str, float]:
+    """CPU per frame of rendering (in this process, no multisampling) and wall per frame of
+    encoding [ms], the video's frames and the episode's CPU time [s], measured on the states
+    of the episode itself."""
+    from dooropen.backend import MuJoCoBackend
+
+    states: list[object] = []
+
+    class Keep(MuJoCoBackend):  # the episode's states at the video's rate, as the video has
+        def __init__(self, *a, **k) -> None:  # type: ignore[no-untyped-def]
+            super().__init__(*a, **k)
+            every = [0]
+
+            def keep(b: MuJoCoBackend) -> None:
+                every[0] += 1
+                if every[0] % round(1.0 / (12 * b.timestep)) == 0:
+                    states.append(b.picture_state())
+
+            self.add_step_hook(after=keep)
+            self.renderer = self.frame_renderer("overview", 400, 300, samples=0)
+
+    import dooropen.episode as episode
+
+    made = episode.MuJoCoBackend
+    episode.MuJoCoBackend = Keep  # type: ignore[misc]
+    try:
+        c0 = time.process_time()
+        r = open_door(DoorSpec(), start=(-1.8, 0.3, 0.0), profile=profile)
+        cpu = time.process_time() - c0
+    finally:
+        episode.MuJoCoBackend = made  # type: ignore[misc]
+    sim = Keep(DoorSpec(), start=(-1.8, 0.3, 0.0))
+    pick = [states[int(i)] for i in np.linspace(0, len(states) - 1, n)]
+    sim.renderer(pick[0])  # the GL context
+    c0 = time.process_time()
+    imgs = [sim.renderer(st) for st in pick]
+    render_ms = (time.process_time() - c0) / n * 1e3
+    w = video_mod._writer(tmp / "cost.mp4", 12)
+    t0 = time.perf_counter()
+    for img in imgs:
+        w.append_data(img)
+    w.close()
+    encode_ms = (time.perf_counter() - t0) / n * 1e3
+    sim.renderer.close()
+    sim.close()
+    return {
+        "render_cpu_ms": render_ms,
+        "encode_ms": encode_ms,
+        "frames": float(len(states)),
+        "episode_cpu_s": cpu,
+        "sim_s": r.sim_time_s,
+    }
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--profile", default="thesis")
@@ -63,9 +119,11 @@ def main() -> int:
     walls: dict[str, list[float]] = {m: [] for m in modes}
     load0 = os.getloadavg()[0]
     with tempfile.TemporaryDirectory() as tmp:
+        open_door(DoorSpec(), start=(-1.8, 0.3, 0.0), profile=args.profile)  # compiles the scene
         for _ in range(args.repeats):
             for m in modes:
                 walls[m].append(run(m, args.profile, Path(tmp)))
+        cost = frame_cost(args.profile, Path(tmp))
     med = {m: statistics.median(w) for m, w in walls.items()}
     s = {
         "profile": args.profile,
@@ -76,6 +134,7 @@ def main() -> int:
         "video_1_worker_ratio": med["worker1"] / med["none"],
         "wall_video_aa_s": med["worker_aa"],
         "video_aa_ratio": med["worker_aa"] / med["none"],
+        **cost,
         "load_average_before": load0,
         "load_average_after": os.getloadavg()[0],
     }
@@ -107,7 +166,18 @@ before, {s["load_average_after"]:.1f} after (shared machine). The README's main 
 | with the video rendered in 2 worker processes (the default: no multisampling) | {s["wall_video_s"]:.1f} | {s["video_ratio"]:.2f}× | ≤ 1.5× |
 | the same in 1 worker process (before) | {s["wall_video_1_worker_s"]:.1f} | {s["video_1_worker_ratio"]:.2f}× | |
 | 2 workers with 4× multisampling (`antialias=True`, as the live renderer) | {s["wall_video_aa_s"]:.1f} | {s["video_aa_ratio"]:.2f}× | |
-{inline}""",
+{inline}
+What a frame costs, measured in the same run on the episode's own states: rendering
+{s["render_cpu_ms"]:.0f} ms of CPU (Mesa's llvmpipe, no multisampling), encoding about
+{s["encode_ms"]:.0f} ms; the episode's {s["frames"]:.0f} frames need
+{s["frames"] * (s["render_cpu_ms"] + s["encode_ms"]) / 1000:.1f} s of CPU besides the episode's own
+{s["episode_cpu_s"]:.1f} s. On 2 cores the video can therefore not take less than about
+{(s["frames"] * (s["render_cpu_ms"] + s["encode_ms"]) / 1000 + s["episode_cpu_s"]) / 2:.1f} s,
+{(s["frames"] * (s["render_cpu_ms"] + s["encode_ms"]) / 1000 + s["episode_cpu_s"]) / 2 / s["episode_cpu_s"]:.1f}×
+the episode's CPU time: ≤ 1.5× needs a frame below about
+{1000 * 2 * s["episode_cpu_s"] / s["frames"]:.0f} ms of CPU in all (a GPU, or fewer frames). The states are
+dealt in turn to the 2 workers, so once the episode has ended both cores render.
+""",
         )
     if args.json:
         print(json.dumps(s))

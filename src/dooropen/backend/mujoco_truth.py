@@ -6,6 +6,7 @@ Evaluation and simulated perception read it; controllers never do (see `backend.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -142,11 +143,11 @@ class MuJoCoTruth(GroundTruth):
 
     def robot_contacts(self) -> tuple[Contact, ...]:
         m, d = self._m, self._d
-        out = []
+        out: list[Contact] = []
+        if d.ncon == 0:
+            return ()
         f6 = np.zeros(6)
-        for i in range(d.ncon):
-            c = d.contact[i]
-            g1, g2 = int(c.geom1), int(c.geom2)
+        for i, (g1, g2) in enumerate(d.contact.geom.tolist()):  # (one view of all contacts)
             if self._robot_geom[g2]:
                 g1, g2 = g2, g1
             if not self._robot_geom[g1] or g2 not in self._kinds:
@@ -171,30 +172,31 @@ class MuJoCoTruth(GroundTruth):
             return 0.0
         if d.ncon == 0:
             return 0.0
-        g = d.contact.geom  # (ncon, 2)
+        con = d.contact  # (one view of all contacts: building it costs more than the sums)
+        g = con.geom  # (ncon, 2)
         body = m.geom_bodyid[g]
         on1 = (body[:, 0] == self._handle_body) & self._robot_geom[g[:, 1]]
         on2 = (body[:, 1] == self._handle_body) & self._robot_geom[g[:, 0]]
         idx = np.flatnonzero(on1 | on2)
         if len(idx) == 0:
             return 0.0
-        forces = self._contact_forces(idx)
-        frames = d.contact.frame[idx].reshape(-1, 3, 3)
+        forces = self._contact_forces(con, idx)
+        frames = con.frame[idx].reshape(-1, 3, 3)
         f_world = np.einsum("nji,nj->ni", frames, forces)  # the force of geom1 on geom2
         f_lever = np.where(on1[idx, None], -f_world, f_world)
-        r = d.contact.pos[idx] - d.xanchor[self._handle_jnt]
+        r = con.pos[idx] - d.xanchor[self._handle_jnt]
         axis = d.xaxis[self._handle_jnt]
         # Σ (r × f) · axis = Σ f · (axis × r)
         ax_r = axis[[1, 2, 0]] * r[:, [2, 0, 1]] - axis[[2, 0, 1]] * r[:, [1, 2, 0]]
         return abs(float(np.einsum("ni,ni->", f_lever, ax_r)))
 
-    def _contact_forces(self, idx: np.ndarray) -> np.ndarray:
-        """Force and frictions of contacts `idx` in their frames, as `mj_contactForce` gives
-        them [N], shape (len(idx), 3)."""
+    def _contact_forces(self, con: Any, idx: np.ndarray) -> np.ndarray:
+        """Force and frictions of contacts `idx` (of `con`, the data's contacts) in their
+        frames, as `mj_contactForce` gives them [N], shape (len(idx), 3)."""
         m, d = self._m, self._d
         forces = np.zeros((len(idx), 3))
         if m.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC:  # the solver's own numbers: read them
-            adr, dim = d.contact.efc_address[idx], d.contact.dim[idx]
+            adr, dim = con.efc_address[idx], con.dim[idx]
             efc = d.efc_force
             for c in range(3):
                 on = (adr >= 0) & (dim > c)

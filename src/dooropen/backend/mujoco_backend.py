@@ -57,6 +57,8 @@ __all__ = ["PAD_FORCE_PER_TENDON_FORCE", "POSES", "ROBOT_CONTYPE", "MuJoCoBacken
 log = logging.getLogger(__name__)
 
 POSES = ("home", "tucked")
+#: `step` samples the arm's trajectories for the call's steps at once from this many steps.
+PLAN_STEPS = 4
 ROBOT_CONTYPE = 2
 #: Compiled scenes by door (copied for each backend: nothing is shared between episodes).
 _COMPILED: dict[DoorSpec, mujoco.MjModel] = {}
@@ -184,10 +186,11 @@ class MuJoCoBackend(Backend):
         dt = self.timestep
         before, after = self._hooks.before, self._hooks.after
         base, joints, watch = self._base, self._joints, self._watch
-        times = np.empty(n)  # d.time before each step, accumulated as mj_step does
-        times[0] = d.time
-        times[1:] = dt
-        joints.plan(np.cumsum(times, out=times))
+        if n >= PLAN_STEPS:  # (for a step or two, sampling each step costs less)
+            times = np.empty(n)  # d.time before each step, accumulated as mj_step does
+            times[0] = d.time
+            times[1:] = dt
+            joints.plan(np.cumsum(times, out=times))
         if watch.watchers:
             watch.prepare()
         try:

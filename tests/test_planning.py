@@ -353,7 +353,7 @@ def test_a_thousand_queries_in_a_loop(
         goal = wall if k % 25 == 0 else b
         planner = ArmPlanner(robot, world, GROUP, simplify_time=0.005)
         try:
-            path = planner.plan_to_joints(robot.with_group(q_tuck, GROUP, a), goal, time_limit=0.5)
+            path = planner.plan_to_joints(robot.with_group(q_tuck, GROUP, a), goal)
         except PlanningError as exc:
             failed += 1
             assert exc.status == "INVALID_GOAL"

@@ -37,7 +37,7 @@ from dooropen.messages import LatchState, PushPull
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.touch import GENTLE, PAD_TOUCH, _close, _servo_line, centre_on_bar, hold_arm
 
-__all__ = ["DEPTH_IN", "KNOB_SHORT", "SEARCH_Z", "hold_knob"]
+__all__ = ["DEPTH_IN", "KNOB_SHORT", "SEARCH_X", "SEARCH_Z", "hold_knob"]
 
 log = logging.getLogger(__name__)
 
@@ -48,6 +48,9 @@ KNOB_SHORT = 0.012
 #: Step of the search along the pads when nothing is between the fingers [m]: the pads' corners
 #: catch a 40 mm knob up to 31 mm off their middle.
 SEARCH_Z = 0.025
+#: ... and then this much deeper at the next attempt [m] (a knob not between the pads nor
+#: beside them is further in: a knob too deep holds the fingers apart on their inner links).
+SEARCH_X = 0.02
 #: Sliding on the knob: squeeze [N], speed [m/s], longest slide [m]; the fingers closed this
 #: much more than the widest they were on this slide: they are past the knob [m].
 SLIDE_EFFORT = 8.0
@@ -190,10 +193,12 @@ def hold_knob(ctx: OpenerContext, deadline: float) -> str:
         _move(servo, pin.SE3(T0.rotation, T0.translation + dz * z), deadline)
         tried.append(dz)
         gap, l_pad, r_pad = _close(ctx, GENTLE, deadline)
-    if gap < MIN_KNOB:
+    if gap < MIN_KNOB:  # not beside the pads either: in front of them (deeper inside, a
+        # knob too deep for the pads held the fingers' links apart, or one pad pressed)
+        ctx.grip_shift = ctx.grip_shift + SEARCH_X * T0.rotation[:, 0]
         ctx.retry_reason = (
             f"knob by touch: nothing between the fingers (gap {gap * 1000:.0f} mm) within "
-            f"{SEARCH_Z * 100:.1f} cm along the pads"
+            f"{SEARCH_Z * 100:.1f} cm along the pads; searching {SEARCH_X * 100:.0f} cm further in"
         )
         return _open(ctx, servo, deadline)
     ctx.grip_shift = ctx.grip_shift + tried[-1] * z

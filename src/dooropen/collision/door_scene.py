@@ -18,16 +18,21 @@ from dooropen.collision.obstacles import Obstacle
 from dooropen.exceptions import InvalidSpecError
 from dooropen.messages import DoorDescription, PushPull, RotDir
 
-__all__ = ["DOOR_OBSTACLE_NAMES", "door_obstacles"]
+__all__ = ["DOOR_OBSTACLE_NAMES", "FRAME_OBSTACLE_NAMES", "door_obstacles"]
 
-#: Names of the obstacles :func:`door_obstacles` returns.
-DOOR_OBSTACLE_NAMES: Final = (
+#: The wall and frame among the obstacles :func:`door_obstacles` returns (fixed; the robot
+#: must never push them above 50 N).
+FRAME_OBSTACLE_NAMES: Final = (
     "wall_left",
     "wall_right",
     "wall_top",
     "frame_jamb_left",
     "frame_jamb_right",
     "frame_header",
+)
+#: Names of the obstacles :func:`door_obstacles` returns.
+DOOR_OBSTACLE_NAMES: Final = (
+    *FRAME_OBSTACLE_NAMES,
     "door_leaf",
     "door_lever",
 )

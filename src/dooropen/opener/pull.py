@@ -37,6 +37,7 @@ __all__ = [
     "edge_grasp_pose",
     "hinge_in_doors",
     "hook_edge",
+    "leaf_tool_pose",
     "pull_door",
     "release_handle",
 ]
@@ -154,17 +155,26 @@ def edge_grasp_pose(ctx: OpenerContext, angle: float, out: float = 0.0, flip: bo
     `BELOW_HANDLE` below the handle; `out` moves it beyond the edge [m].
     """
     d = ctx.description
-    k, sy = hinge_in_doors(ctx)
+    _, sy = hinge_in_doors(ctx)
     grip = ctx.tree.lookup_transform("doors", "handle_grip").translation
     s = d.width - GAP - EDGE_IN + out  # along the leaf from the hinge [m]
     p = np.array([d.leaf_thickness / 2, sy * s, float(grip[2]) - BELOW_HANDLE])
     x = np.array([0.0, -sy, 0.0])
     y = np.array([1.0, 0.0, 0.0]) * (-1.0 if flip else 1.0)
+    return leaf_tool_pose(ctx, p, x, y, angle)
+
+
+def leaf_tool_pose(
+    ctx: OpenerContext, p: np.ndarray, x: np.ndarray, y: np.ndarray, angle: float
+) -> pin.SE3:
+    """Tool pose in base_footprint of a pose on the leaf: position `p` [m] and tool axes `x`,
+    `y` in `doors` with the door shut, turned with the leaf to `angle` [rad] about the hinge
+    as the hand felt it (the frames' hinge if it has not)."""
+    k, _ = hinge_in_doors(ctx)
     R_leaf = pin.AngleAxis(angle, k).matrix()
     R = R_leaf @ np.column_stack([x, y, np.cross(x, y)])
     T_bd = ctx.T_base("doors")
     T = T_bd * pin.SE3(R, R_leaf @ p)
-    # About the hinge as the hand felt it (the frames' hinge if it has not).
     p_o = hinge_odom(ctx)[0]
     shift = ctx.backend.odometry().T_odom_base.inverse().act(p_o) - T_bd.translation
     shift[2] = 0.0

@@ -46,7 +46,7 @@ from dooropen.control import CartesianServo
 from dooropen.opener import approach as approach_steps
 from dooropen.opener import handle, pull
 from dooropen.opener.approach import idle_tuck
-from dooropen.opener.carry import PEAK, carry_leaf, hinge_odom
+from dooropen.opener.carry import PEAK, carry_leaf
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.swing import SPEED_SHARE, release_edge
@@ -167,18 +167,11 @@ def _leaf_pose(ctx: OpenerContext, s: float, off: float, z: float) -> pin.SE3:
     it, at height `z` [m] in `doors`, the fingers along the leaf towards the hinge, in
     base_footprint (about the hinge the hand felt)."""
     d = ctx.description
-    k, sy = pull.hinge_in_doors(ctx)
+    _, sy = pull.hinge_in_doors(ctx)
     p = np.array([d.leaf_thickness + off, sy * s, z])
     x = np.array([0.0, -sy, 0.0])
     y = np.array([1.0, 0.0, 0.0])  # across the leaf, away from its back face
-    R_leaf = pin.AngleAxis(ctx.door_angle, k).matrix()
-    R = R_leaf @ np.column_stack([x, y, np.cross(x, y)])
-    T_bd = ctx.T_base("doors")
-    T = T_bd * pin.SE3(R, R_leaf @ p)
-    p_o = hinge_odom(ctx)[0]
-    shift = ctx.backend.odometry().T_odom_base.inverse().act(p_o) - T_bd.translation
-    shift[2] = 0.0
-    return pin.SE3(T.rotation, T.translation + shift)
+    return pull.leaf_tool_pose(ctx, p, x, y, ctx.door_angle)
 
 
 def prop_leaf(ctx: OpenerContext, deadline: float) -> str:

@@ -15,6 +15,7 @@ import numpy as np
 import pinocchio as pin
 
 from dooropen.backend.base import Backend
+from dooropen.collision.door_scene import FRAME_OBSTACLE_NAMES
 from dooropen.collision.obstacles import Obstacle
 from dooropen.opener.config import CheckError, OpenerConfig
 from dooropen.opener.context import OpenerContext
@@ -50,14 +51,7 @@ ARM_LAG_S = 0.1
 #: centre line before it comes forward [m].
 BACK_OFF = (0.04, 0.06)
 #: The planning world's wall and frame obstacles.
-FRAME_OBSTACLES = (
-    "wall_left",
-    "wall_right",
-    "wall_top",
-    "frame_jamb_left",
-    "frame_jamb_right",
-    "frame_header",
-)
+FRAME_OBSTACLES = FRAME_OBSTACLE_NAMES
 
 
 def arm_forward(ctx: OpenerContext, deadline: float) -> str:

@@ -21,3 +21,14 @@ def test_backends_of_one_door_get_equal_but_separate_models() -> None:
     assert not np.array_equal(other.model.geom_size, c.model.geom_size)
     for sim in (a, b, c, other):
         sim.close()
+
+
+def test_the_scene_cache_keeps_only_the_last_doors() -> None:
+    """Random doors never repeat: the cache must not keep one ~7 MB scene per door seen."""
+    from dooropen.backend import mujoco_backend as mb
+
+    doors = [DoorSpec(width=w) for w in (0.81, 0.82, 0.83)]
+    for d in (doors[0], doors[1], doors[0], doors[2]):  # doors[0] used again: kept
+        MuJoCoBackend(d).close()
+    assert len(mb._COMPILED) <= mb._COMPILED_MAX == 2
+    assert list(mb._COMPILED)[-2:] == [doors[0], doors[2]]

@@ -60,9 +60,14 @@ POSES = ("home", "tucked")
 #: `step` samples the arm's trajectories for the call's steps at once from this many steps.
 PLAN_STEPS = 4
 ROBOT_CONTYPE = 2
-#: Compiled scenes by door (copied for each backend: nothing is shared between episodes).
+#: Compiled scenes by door (copied for each backend: nothing is shared between episodes),
+#: the most recently used last.
 _COMPILED: dict[DoorSpec, mujoco.MjModel] = {}
-_COMPILED_MAX = 16
+#: A compiled scene holds ~7 MB and takes ~0.15 s to build and compile, against ~3 s of an
+#: episode: the cache pays only for a sweep running one door's seeds one after another, so
+#: it keeps the two last doors. (16 let random doors, which never repeat, hold 16 scenes:
+#: the one-process soak's +58 MB after its warm-up.)
+_COMPILED_MAX = 2
 
 
 class MuJoCoBackend(Backend):
@@ -104,11 +109,13 @@ class MuJoCoBackend(Backend):
             customize(spec)
             m = spec.compile()
         else:  # the same door compiles to the same model: a copy of the first (sweeps)
-            if self.door_spec not in _COMPILED:
-                if len(_COMPILED) >= _COMPILED_MAX:
-                    _COMPILED.pop(next(iter(_COMPILED)))
-                _COMPILED[self.door_spec] = build_scene_spec(self.door_spec).compile()
-            m = copy.deepcopy(_COMPILED[self.door_spec])
+            m = _COMPILED.pop(self.door_spec, None)
+            if m is None:
+                while len(_COMPILED) >= _COMPILED_MAX:
+                    _COMPILED.pop(next(iter(_COMPILED)))  # the least recently used
+                m = build_scene_spec(self.door_spec).compile()
+            _COMPILED[self.door_spec] = m
+            m = copy.deepcopy(m)
         self.model = m
         self.data = mujoco.MjData(m)
         self._base = BaseServo(m, self.data, odometry_noise, base_command_timeout)

@@ -48,7 +48,14 @@ import numpy as np
 import pinocchio as pin
 
 from dooropen import DoorDescription, DoorSpec, InvalidSpecError, open_door
-from dooropen.faults import FAULT_CLASSES, IKFails, PlannerFails, make_fault
+from dooropen.faults import (
+    FAULT_CLASSES,
+    FaultReport,
+    IKFails,
+    PlannerFails,
+    StepRaises,
+    make_fault,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 WALL_FIELDS = ("wall_time_s", "realtime_factor")
@@ -115,8 +122,8 @@ FAULT_DOCS: dict[str, tuple[str, tuple[str, ...]]] = {
         ("stale",),
     ),
     "step_raises": (
-        "A physics step raises `BackendError` at 12 s: FAILURE in the running state with "
-        "`BackendError: injected fault: the physics step ... failed`.",
+        "A physics step raises `BackendError` at a time drawn in 2-10 s: FAILURE in the "
+        "running state with `BackendError: injected fault: the physics step ... failed`.",
         ("injected fault: the physics step",),
     ),
 }
@@ -392,14 +399,44 @@ def fuzz(n: int, seed: int = 0) -> dict[str, Any]:
 
 # -- faults -----------------------------------------------------------------------------------
 HANDLE_FAULTS = ("grip_slips", "stiff_lever")
+#: `step_raises` fires at a time drawn in this range [s] (the fast profile's episodes end
+#: after 5-25 s; one that ends before its fault fired is drawn again).
+STEP_RAISES_AT_S = (2.0, 10.0)
+#: Episodes drawn per fault episode at most, until the fault fires.
+REDRAWS = 3
 
 
-def _fault(name: str) -> Any:
+def _fault(name: str, rng: np.random.Generator) -> Any:
     if name == "ik_fails":
         return IKFails(1)
     if name == "planner_fails":
         return PlannerFails(2)
+    if name == "step_raises":
+        return StepRaises(float(rng.uniform(*STEP_RAISES_AT_S)))
     return make_fault(name)
+
+
+def _state_at(res: Any, t: float | None) -> str | None:
+    """The machine's state running at simulation time `t` (the last one entered by then)."""
+    if t is None:
+        return None
+    names = [s["name"] for s in res.states if s["t_start_s"] <= t + 1e-9]
+    return names[-1] if names else None
+
+
+def classify(rep: FaultReport, res: Any, words: tuple[str, ...]) -> str:
+    """How a fault episode ended: `not_fired` (the fault never acted: drawn again),
+    `success` (fired, and a SUCCESS the ground truth confirms), `named` (FAILURE or BAD_INFO
+    whose reason names the fault's symptom), `passed` (the machine got past the fault, as
+    the fault saw it, and the episode then ended for its own reason) or `unexplained` (it
+    fired and the reason does not name it: a finding)."""
+    if not rep.fired:
+        return "not_fired"
+    if res.status == "SUCCESS":
+        return "success"
+    if any(w in res.reason for w in words):
+        return "named"
+    return "passed" if rep.passed else "unexplained"
 
 
 def faults(n: int, seed: int = 1) -> dict[str, Any]:
@@ -410,20 +447,45 @@ def faults(n: int, seed: int = 1) -> dict[str, Any]:
     over: list[dict[str, Any]] = []  # the episodes above the frame limit
     for name in FAULT_CLASSES:
         words = FAULT_DOCS[name][1]
-        rec: dict[str, Any] = {"n": 0, "recovered": 0, "failure_named": 0, "other": [], "hangs": 0}
+        rec: dict[str, Any] = {
+            "n": 0,  # episodes in which the fault fired (the class's figures)
+            "drawn": 0,
+            "success": 0,
+            "named": 0,
+            "passed": 0,
+            "unexplained": 0,
+            "not_fired": 0,
+            "hangs": 0,
+            "crashes": [],
+            "passed_reasons": [],
+            "unexplained_reasons": [],
+            "not_fired_reasons": [],
+            "fired_in": {},
+        }
         for k in range(n):
-            # The handle's faults need a handle to turn: latched doors for them.
-            door = random_door(rng, latched=name in HANDLE_FAULTS)
-            start = random_start(rng)
-            kind, res = _episode(door_spec=door, start=start, profile="fast", inject=_fault(name))
-            if kind == "ok":
+            for _ in range(REDRAWS):
+                # The handle's faults need a handle to turn: latched doors for them.
+                door = random_door(rng, latched=name in HANDLE_FAULTS)
+                start = random_start(rng)
+                fault = _fault(name, rng)
+                kind, res = _episode(door_spec=door, start=start, profile="fast", inject=fault)
+                rec["drawn"] += 1
+                if kind != "ok":
+                    break
+                rep = fault.report()
+                how = classify(rep, res, words)
                 print(
                     f"fault {name} {k}: {door.kind} {door.width:.2f} m start "
                     f"({start[0]:.2f}, {start[1]:.2f}, {start[2]:.2f}): {res.status} frame "
-                    f"{res.max_frame_contact_N:.0f} N {res.reason[:100]}",
+                    f"{res.max_frame_contact_N:.0f} N [{how}, fired "
+                    f"{rep.fired_at_s if rep.fired_at_s is None else round(rep.fired_at_s, 2)}"
+                    f" x{rep.count}, passed {rep.passed}] {res.reason[:100]}",
                     file=sys.stderr,
                     flush=True,
                 )
+                max_frame = max(max_frame, res.max_frame_contact_N)
+                if res.machine_status == "SUCCESS" and res.status != "SUCCESS":
+                    false_success += 1
                 if res.max_frame_contact_N > 50.0:
                     over.append(
                         {
@@ -437,30 +499,37 @@ def faults(n: int, seed: int = 1) -> dict[str, Any]:
                             "reason": res.reason[:160],
                         }
                     )
-            rec["n"] += 1
+                if how != "not_fired":
+                    break
+                rec["not_fired"] += 1
+                rec["not_fired_reasons"].append(f"{res.status} {res.reason[:120]}")
             if kind == "hang":
                 hangs += 1
                 rec["hangs"] += 1
+                rec["n"] += 1
                 continue
             if kind == "crash":
-                rec["other"].append(res)
+                rec["crashes"].append(res)
+                rec["n"] += 1
                 continue
-            max_frame = max(max_frame, res.max_frame_contact_N)
-            if res.machine_status == "SUCCESS" and res.status != "SUCCESS":
-                false_success += 1
-            if res.status == "SUCCESS":
-                rec["recovered"] += 1
-            elif any(w in res.reason for w in words):
-                rec["failure_named"] += 1
-            else:
-                rec["other"].append(res.reason[:160])
-        rec["named_or_recovered"] = (rec["recovered"] + rec["failure_named"]) / rec["n"]
-        rec["recovery_rate"] = rec["recovered"] / rec["n"]
+            if how == "not_fired":
+                continue  # not fired in REDRAWS draws: listed, not counted
+            rec["n"] += 1
+            rec[how] += 1
+            where = _state_at(res, rep.fired_at_s) or "before any state"
+            rec["fired_in"][where] = rec["fired_in"].get(where, 0) + 1
+            if how in ("passed", "unexplained"):
+                rec[f"{how}_reasons"].append(res.reason[:160])
+        fired = max(rec["n"], 1)
+        rec["named_or_recovered"] = (rec["success"] + rec["named"] + rec["passed"]) / fired
+        rec["recovery_rate"] = rec["success"] / fired
+        rec["passed_rate"] = (rec["success"] + rec["passed"]) / fired
         per[name] = rec
         print(f"fault {name}: {rec}", file=sys.stderr, flush=True)
     return {
         "fault_classes": len(per),
         "fault_episodes": sum(r["n"] for r in per.values()),
+        "fault_drawn": sum(r["drawn"] for r in per.values()),
         "faults": per,
         "fault_hangs": hangs,
         "fault_false_success": false_success,
@@ -757,6 +826,10 @@ def summary(r: dict[str, Any]) -> dict[str, Any]:
         "fault_episodes": r.get("fault_episodes", 0),
         "fault_named_rate": r.get("fault_named_rate", 0.0),
         "recovery_rate": {k: v["recovery_rate"] for k, v in r.get("faults", {}).items()},
+        "fault_outcomes": {
+            k: {h: v.get(h, 0) for h in ("success", "named", "passed", "unexplained", "not_fired")}
+            for k, v in r.get("faults", {}).items()
+        },
         "false_success": r.get("fault_false_success", 0),
         "hangs": r.get("fault_hangs", 0) + r.get("soak_hangs", 0) + r.get("soak_fresh_hangs", 0),
         "max_frame_contact_N": max(frames),
@@ -785,23 +858,41 @@ def write_docs(r: dict[str, Any], s: dict[str, Any]) -> None:
         "(`customize`), into perception (`perceive`) or through a `BackendWrapper` with the "
         "robot's interface (`wrap`). The machine cannot tell.",
         "",
-        "| fault | what the robot does | episodes | recovered | FAILURE naming it | other |",
-        "|---|---|---|---|---|---|",
+        "Each fault reports whether and when it fired and, where that can be seen from "
+        "outside the machine, whether the machine got past it (`FaultReport`). An episode in "
+        f"which the fault never fired is drawn again (up to {REDRAWS} draws) and not counted. "
+        "Of the episodes in which it fired: SUCCESS (confirmed by the ground truth); "
+        "FAILURE/BAD_INFO whose reason names the fault's symptom; got past the fault (a "
+        "failed query answered by the next, a lost grasp closed again on the handle), then "
+        "ended for the door's own reason; unexplained (fired, not named, not got past).",
+        "",
+        "| fault | what the robot does | fired | SUCCESS | FAILURE naming it | got past, "
+        "then own end | unexplained | not fired (drawn again) |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for name, (text, _) in FAULT_DOCS.items():
         f = r.get("faults", {}).get(name)
         if f:
             lines.append(
-                f"| `{name}` | {text} | {f['n']} | {f['recovered']} | {f['failure_named']} | "
-                f"{len(f['other'])} |"
+                f"| `{name}` | {text} | {f['n']} | {f['success']} | {f['named']} | "
+                f"{f['passed']} | {f['unexplained'] + len(f['crashes'])} | {f['not_fired']} |"
             )
         else:
-            lines.append(f"| `{name}` | {text} | – | – | – | – |")
-    others = {k: v["other"] for k, v in r.get("faults", {}).items() if v["other"]}
-    if others:
-        lines += ["", "Reasons that did not name the fault's symptom:", ""]
-        for k, v in others.items():
-            lines += [f"- `{k}`: " + "; ".join(f"`{x}`" for x in v[:3])]
+            lines.append(f"| `{name}` | {text} | – | – | – | – | – | – |")
+    for key, what in (
+        ("unexplained_reasons", "Fired, not named, not got past (findings)"),
+        ("passed_reasons", "Got past the fault, then ended for the door's own reason"),
+        ("not_fired_reasons", "Episodes in which the fault never fired (drawn again)"),
+    ):
+        got = {k: v[key] for k, v in r.get("faults", {}).items() if v.get(key)}
+        if got:
+            lines += ["", f"{what}:", ""]
+            for k, v in got.items():
+                lines += [f"- `{k}`: " + "; ".join(f"`{x}`" for x in v[:4])]
+    where = {k: v["fired_in"] for k, v in r.get("faults", {}).items() if v.get("fired_in")}
+    if where:
+        lines += ["", "The states the faults fired in:", ""]
+        lines += [f"- `{k}`: {v}" for k, v in where.items()]
     lines += [
         "",
         "## Figures",
@@ -810,8 +901,10 @@ def write_docs(r: dict[str, Any], s: dict[str, Any]) -> None:
         f"machine, CLI options): {s['fuzz_clean_rate']:.1%} refused cleanly, "
         f"{s['fuzz_commands']} actuator commands.",
         f"- Faults: {s['fault_classes']} classes, {s['fault_episodes']} episodes: "
+        f"({r.get('fault_drawn', 0)} drawn; the rest did not fire): "
         f"{s['false_success']} false SUCCESS, {r.get('fault_hangs', 0)} hangs, "
-        f"{s['fault_named_rate']:.0%} recovered or FAILURE naming the symptom.",
+        f"{s['fault_named_rate']:.0%} SUCCESS, FAILURE naming the symptom or got past the "
+        "fault (mean over the classes).",
         f"- Safety: doorways 0.60-0.78 m ({', '.join(OPENINGS)}; lever and knob): max "
         "frame/wall contact "
         f"{r.get('safety_max_frame_contact_N', 0.0):.1f} N; over every episode of the run "

@@ -37,10 +37,30 @@ def _bounded(res) -> None:  # type: ignore[no-untyped-def]
 
 @pytest.mark.parametrize("name", sorted(EXPECTED))
 def test_each_fault_class_ends_as_specified(name: str) -> None:
-    res = open_door(DoorSpec(), start=(-1.8, 0.3, 0.0), profile="fast", inject=make_fault(name))
+    fault = make_fault(name)
+    res = open_door(DoorSpec(), start=(-1.8, 0.3, 0.0), profile="fast", inject=fault)
     status, words = EXPECTED[name]
     assert res.status == status and words in res.reason, res.reason
     _bounded(res)
+    rep = fault.report()  # every fault fires on this door, and says when
+    assert rep.fired and rep.count >= 1 and rep.fired_at_s is not None, rep
+    assert 0.0 <= rep.fired_at_s <= res.sim_time_s
+    if name in ("planner_fails", "grip_slips"):  # the machine got past it, seen from outside
+        assert rep.passed is True, rep
+    if name == "step_raises":
+        assert rep.passed is None and abs(rep.fired_at_s - 12.0) < 0.1, rep
+
+
+def test_a_fault_that_never_fires_says_so() -> None:
+    """An episode refused before any step: the step failure scheduled at 1 s never fired."""
+    from dooropen.faults import StepRaises
+
+    fault = StepRaises(1.0)
+    bad = DoorSpec().description().to_dict() | {"width": -1.0}
+    res = open_door(DoorSpec(), start=(-1.8, 0.3, 0.0), description=bad, inject=fault)  # type: ignore[arg-type]
+    assert res.status == "BAD_INFO", res.reason
+    rep = fault.report()
+    assert not rep.fired and rep.fired_at_s is None and rep.count == 0, rep
 
 
 def test_ik_failures_are_recovered_by_planning_to_the_pose() -> None:
@@ -49,6 +69,7 @@ def test_ik_failures_are_recovered_by_planning_to_the_pose() -> None:
     assert fault.raised == 1
     assert res.status == "SUCCESS", res.reason
     _bounded(res)
+    assert fault.report().passed is True  # the pose query after the failure succeeded
 
 
 def test_a_planner_that_fails_every_attempt_ends_in_failure_before_moving() -> None:
@@ -59,6 +80,7 @@ def test_a_planner_that_fails_every_attempt_ends_in_failure_before_moving() -> N
     assert fault.raised == PLAN_ATTEMPTS
     assert res.status == "FAILURE" and "injected planner failure 3 of 3" in res.reason
     _bounded(res)
+    assert fault.report().passed is False  # no query succeeded after the last failure
 
 
 def test_every_fault_class_is_tested_and_patches_are_undone() -> None:

@@ -11,6 +11,11 @@ An `Injection` has three places to act, all outside the state machine:
 `open_door(..., inject=fault)` applies them and calls `close()` at the end (undoing what
 patched the planner). `FAULT_CLASSES` names one instance of each class with its default
 parameters; `docs/reliability.md` lists what the robot does with each.
+
+After the episode `report()` says whether the fault fired at all (a step failure scheduled
+after the episode ended, a box the base never reached, a handle never touched did not), when,
+how often, and whether the machine got past it where that can be seen from outside the
+machine (a failed query answered by the next one, a lost grasp closed again on the handle).
 """
 
 from __future__ import annotations
@@ -18,6 +23,7 @@ from __future__ import annotations
 import logging
 import math
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -35,6 +41,7 @@ __all__ = [
     "BaseBlocked",
     "DetectorEmpty",
     "DetectorStale",
+    "FaultReport",
     "GripSlips",
     "IKFails",
     "Injection",
@@ -48,10 +55,53 @@ __all__ = [
 log = logging.getLogger(__name__)
 
 
+@dataclass(frozen=True)
+class FaultReport:
+    """What an injected fault did in an episode.
+
+    Attributes:
+        name: The fault class.
+        fired: Whether it acted at all.
+        fired_at_s: Simulation time of its first action [s] (None: it never fired).
+        count: How many times it acted (failed calls, steps raised, ...).
+        passed: Whether the machine got past it: True once a failed planner or IK query was
+            answered by a later successful query, or a slipped grasp closed again on the
+            handle with both pads touching; False if it fired and nothing of that followed;
+            None for faults that persist (a box, a stiff lever, an odometry offset, missing
+            or stale frames, a dead simulation), where only the outcome tells.
+    """
+
+    name: str
+    fired: bool
+    fired_at_s: float | None
+    count: int
+    passed: bool | None
+
+
 class Injection:
     """No fault: every hook leaves things as they are. Subclasses override one or more."""
 
     name = "none"
+    #: Whether `passed` can be seen from outside the machine (else it stays None).
+    passable = False
+    fired_at: float | None = None
+    count = 0
+    passed: bool | None = None
+
+    def _fire(self, t: float) -> None:
+        """Record that the fault acted at simulation time `t` [s]."""
+        if self.fired_at is None:
+            self.fired_at = t
+            log.info("injected fault %s fired at %.2f s", self.name, t)
+        self.count += 1
+        if self.passable:
+            self.passed = False  # until the machine gets past this firing
+
+    def report(self) -> FaultReport:
+        """Whether and when the fault fired, and whether the machine got past it."""
+        return FaultReport(
+            self.name, self.fired_at is not None, self.fired_at, self.count, self.passed
+        )
 
     def customize(self, spec: Any) -> None:
         """Change the world (a `mujoco.MjSpec`) before it is compiled."""
@@ -92,6 +142,36 @@ class BaseBlocked(Injection):
             conaffinity=0,
         )
 
+    def wrap(self, backend: Backend) -> Backend:
+        return _TouchWatch(backend, self, lambda m: m.geom("fault_box").id)
+
+
+class _TouchWatch(BackendWrapper):
+    """Fires `fault` when the robot first touches the geoms `geoms(model)` chooses (the
+    world's contacts, read by the fault, never by the machine)."""
+
+    def __init__(self, inner: Backend, fault: Injection, geoms: Callable[[Any], Any]) -> None:
+        super().__init__(inner)
+        sim: Any = self.innermost
+        self._sim, self._fault = sim, fault
+        m = sim.model
+        self._mine = np.zeros(m.ngeom, bool)
+        self._mine[geoms(m)] = True
+        from dooropen.backend.mujoco_backend import ROBOT_CONTYPE
+
+        self._robot = m.geom_contype == ROBOT_CONTYPE
+
+    def step(self, n: int = 1) -> None:
+        self.inner.step(n)
+        if self._fault.fired_at is None:
+            d = self._sim.data
+            g = d.contact.geom[: d.ncon]
+            if len(g) and np.any(
+                (self._mine[g[:, 0]] & self._robot[g[:, 1]])
+                | (self._mine[g[:, 1]] & self._robot[g[:, 0]])
+            ):
+                self._fault._fire(self.time)
+
 
 # -- perception -----------------------------------------------------------------------------------
 class DetectorEmpty(Injection):
@@ -102,6 +182,7 @@ class DetectorEmpty(Injection):
     def perceive(
         self, tree: FrameTree, desc: DoorDescription, sim: Backend
     ) -> tuple[FrameTree, DoorDescription]:
+        self._fire(sim.time)
         return FrameTree(tree.history_s), desc
 
 
@@ -117,6 +198,7 @@ class DetectorStale(Injection):
         self, tree: FrameTree, desc: DoorDescription, sim: Backend
     ) -> tuple[FrameTree, DoorDescription]:
         sim.step(round(self.age / sim.timestep))  # time passes, nothing moves
+        self._fire(sim.time)
         old = FrameTree(tree.history_s)
         for f in ("ar_code", "doors", "handle_axis", "handle_grip"):
             parent = tree.parent_of(f)
@@ -139,18 +221,20 @@ class _Wrapped(Injection):
 
 
 class _StepRaisesBackend(BackendWrapper):
-    def __init__(self, inner: Backend, at: float) -> None:
+    def __init__(self, inner: Backend, fault: StepRaises) -> None:
         super().__init__(inner)
-        self.at = at
+        self.fault = fault
 
     def step(self, n: int = 1) -> None:
-        if self.time + n * self.timestep > self.at:
+        if self.time + n * self.timestep > self.fault.at:
+            self.fault._fire(self.time)
             raise BackendError(f"injected fault: the physics step at {self.time:.2f} s failed")
         self.inner.step(n)
 
 
 class StepRaises(_Wrapped):
-    """A physics step raises `BackendError` once simulation time passes `at` [s]."""
+    """A physics step raises `BackendError` once simulation time passes `at` [s] (it does
+    not fire in an episode that ends before)."""
 
     name = "step_raises"
 
@@ -158,19 +242,22 @@ class StepRaises(_Wrapped):
         self.at = at
 
     def _make(self, backend: Backend) -> BackendWrapper:
-        return _StepRaisesBackend(backend, self.at)
+        return _StepRaisesBackend(backend, self)
 
 
 class _OdometryJumpBackend(BackendWrapper):
-    def __init__(self, inner: Backend, at: float, dx: float, dy: float) -> None:
+    def __init__(self, inner: Backend, fault: OdometryJump) -> None:
         super().__init__(inner)
-        self.at, self.dx, self.dy = at, dx, dy
+        self.fault = fault
 
     def odometry(self) -> Odometry:
         o = self.inner.odometry()
-        if o.stamp < self.at:
+        f = self.fault
+        if o.stamp < f.at:
             return o
-        return Odometry(o.stamp, o.x + self.dx, o.y + self.dy, o.yaw, o.vx, o.vy, o.wz)
+        if f.fired_at is None:
+            f._fire(o.stamp)
+        return Odometry(o.stamp, o.x + f.dx, o.y + f.dy, o.yaw, o.vx, o.vy, o.wz)
 
 
 class OdometryJump(_Wrapped):
@@ -182,40 +269,53 @@ class OdometryJump(_Wrapped):
         self.at, self.dx, self.dy = at, dx, dy
 
     def _make(self, backend: Backend) -> BackendWrapper:
-        return _OdometryJumpBackend(backend, self.at, self.dx, self.dy)
+        return _OdometryJumpBackend(backend, self)
+
+
+#: A grasp closed again after the slip counts as the machine getting past it once both pads
+#: still touch this long after the close [s].
+REGRASP_HOLD_S = 0.5
 
 
 class _GripSlipBackend(BackendWrapper):
-    def __init__(self, inner: Backend, delay: float, effort: float) -> None:
+    def __init__(self, inner: Backend, fault: GripSlips) -> None:
         super().__init__(inner)
-        self.delay, self.effort = delay, effort
+        self.fault = fault
         self._closed_at: tuple[Side, float] | None = None
         self.slipped = False
 
     def set_gripper(self, side: Side, gap: float, effort: float = 50.0) -> None:
         super().set_gripper(side, gap, effort)
-        self._closed_at = (side, self.time) if gap < 0 and not self.slipped else None
+        self._closed_at = (side, self.time) if gap < 0 else None
 
     def step(self, n: int = 1) -> None:
         self.inner.step(n)
-        c = self._closed_at
-        if c is not None and self.time >= c[1] + self.delay:
-            log.info("injected fault: the %s gripper's squeeze drops to %.0f N", c[0], self.effort)
-            self.inner.set_gripper(c[0], 0.08, self.effort)  # the fingers let go
+        c, f = self._closed_at, self.fault
+        if c is None:
+            return
+        if not self.slipped and self.time >= c[1] + f.delay:
+            log.info("injected fault: the %s gripper's squeeze drops to %.0f N", c[0], f.effort)
+            self.inner.set_gripper(c[0], 0.08, f.effort)  # the fingers let go
             self._closed_at, self.slipped = None, True
+            f._fire(self.time)
+        elif self.slipped and not f.passed and self.time >= c[1] + REGRASP_HOLD_S:
+            f.passed = self.inner.gripper_state(c[0]).in_contact  # grasped again
+            self._closed_at = None
 
 
 class GripSlips(_Wrapped):
     """The squeeze on the handle drops `delay` [s] after the fingers close (mid-turn): the
-    fingers open and the hand slips off the lever."""
+    fingers open and the hand slips off the lever. The machine got past it once a later
+    grasp holds (both pads touching `REGRASP_HOLD_S` after the fingers closed)."""
 
     name = "grip_slips"
+    passable = True
 
     def __init__(self, delay: float = 0.7, effort: float = 1.0) -> None:
         self.delay, self.effort = delay, effort
 
     def _make(self, backend: Backend) -> BackendWrapper:
-        return _GripSlipBackend(backend, self.delay, self.effort)
+        return _GripSlipBackend(backend, self)
 
 
 class StiffLever(_Wrapped):
@@ -233,24 +333,39 @@ class StiffLever(_Wrapped):
         j = model.joint("door_handle").id
         model.jnt_stiffness[j] *= self.factor
         model.dof_frictionloss[model.jnt_dofadr[j]] += 2.0 * self.factor
-        return BackendWrapper(backend)
+        # It fires when the robot first touches the handle (it then meets the stiff spring).
+        body = model.body("door_handle").id
+        return _TouchWatch(backend, self, lambda m: np.flatnonzero(m.geom_bodyid == body))
 
 
 class _Patch(Injection):
-    """Replaces a function for the first `n` calls with one that raises (restored on close)."""
+    """Replaces a function for the first `n` calls with one that raises (restored on close).
+    The machine got past the failures once a patched (or only watched) function returns
+    after the last one."""
+
+    passable = True
 
     def __init__(self, n: int = 1) -> None:
         self.n, self.raised = n, 0
         self._undo: list[Callable[[], None]] = []
+        self._clock: Backend | None = None
 
-    def _patch(self, owner: Any, attr: str, error: Callable[[int], Exception]) -> None:
+    def _now(self) -> float:
+        return self._clock.time if self._clock is not None else 0.0
+
+    def _patch(self, owner: Any, attr: str, error: Callable[[int], Exception] | None) -> None:
+        """Make `owner.attr` raise `error(k)` on its first `n` calls (None: only watch it)."""
         original = getattr(owner, attr)
 
         def failing(*args: Any, **kwargs: Any) -> Any:
-            if self.raised < self.n:
+            if error is not None and self.raised < self.n:
                 self.raised += 1
+                self._fire(self._now())
                 raise error(self.raised)
-            return original(*args, **kwargs)
+            out = original(*args, **kwargs)
+            if self.passed is False:
+                self.passed = True  # a query after the failure succeeded
+            return out
 
         setattr(owner, attr, failing)
         self._undo.append(lambda: setattr(owner, attr, original))
@@ -266,6 +381,7 @@ class PlannerFails(_Patch):
     name = "planner_fails"
 
     def wrap(self, backend: Backend) -> Backend:
+        self._clock = backend
         for attr in ("plan_to_joints", "plan_to_pose"):
             self._patch(
                 ArmPlanner,
@@ -276,11 +392,14 @@ class PlannerFails(_Patch):
 
 
 class IKFails(_Patch):
-    """IK fails its first `n` calls in the machine (it then plans to the pose instead)."""
+    """IK fails its first `n` calls in the machine (it then plans to the pose instead: a
+    pose query that succeeds after the failure is the machine getting past it)."""
 
     name = "ik_fails"
 
     def wrap(self, backend: Backend) -> Backend:
+        self._clock = backend
+        self._patch(ArmPlanner, "plan_to_pose", None)
         import dooropen.opener.context as machine_ik  # where the machine looks solve_ik up
         from dooropen.ik import IKResult
 

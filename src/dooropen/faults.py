@@ -216,6 +216,9 @@ class _Wrapped(Injection):
         self.wrapper = self._make(backend)
         return self.wrapper
 
+    def close(self) -> None:
+        self.wrapper = None  # the wrapper refers to the fault: no cycle outlives the episode
+
     def _make(self, backend: Backend) -> BackendWrapper:
         raise NotImplementedError
 
@@ -373,6 +376,7 @@ class _Patch(Injection):
     def close(self) -> None:
         while self._undo:
             self._undo.pop()()
+        self._clock = None
 
 
 class PlannerFails(_Patch):

@@ -1,9 +1,9 @@
 """The judge's per-step fast paths give exactly what the plain definitions give, every step.
 
-`MuJoCoTruth.handle_torque` skips the sum when MuJoCo counted no robot contact with the lever
-and sums the rest vectorised; `judge_sample` reads the door and the base at once. Both are
-checked against the plain per-contact loop and `GroundTruth.judge_sample` at every physics
-step of a whole episode (grasp, turn and push included).
+`MuJoCoTruth.handle_torque` reads the robot's net contact wrench on the lever that MuJoCo sums
+inside `mj_step` (a `netforce` contact sensor); `judge_sample` reads the door and the base at
+once. Both are checked against the plain per-contact loop and `GroundTruth.judge_sample` at
+every physics step of a whole episode (grasp, turn and push included).
 """
 
 from __future__ import annotations
@@ -21,22 +21,26 @@ from dooropen.backend.mujoco_truth import MuJoCoTruth
 
 
 def plain_handle_torque(truth: MuJoCoTruth) -> float:
-    """The definition: Σ over robot↔lever contacts of (r × f) · axis, one contact at a time."""
+    """The definition: Σ over robot↔lever contacts of (r × f + t) · axis (t: the contact's own
+    torque, torsional friction), one contact at a time."""
     m, d = truth._m, truth._d
     axis = d.xaxis[truth._handle_jnt]
     anchor = d.xanchor[truth._handle_jnt]
+    lever = m.body("door_handle").id
     f6 = np.zeros(6)
     tau = 0.0
     for i in range(d.ncon):
         c = d.contact[i]
         g1, g2 = int(c.geom1), int(c.geom2)
-        on1 = m.geom_bodyid[g1] == truth._handle_body and truth._robot_geom[g2]
-        on2 = m.geom_bodyid[g2] == truth._handle_body and truth._robot_geom[g1]
+        on1 = m.geom_bodyid[g1] == lever and truth._robot_geom[g2]
+        on2 = m.geom_bodyid[g2] == lever and truth._robot_geom[g1]
         if not (on1 or on2):
             continue
         mujoco.mj_contactForce(m, d, i, f6)
-        f_world = c.frame.reshape(3, 3).T @ f6[:3]
-        tau += float(np.cross(c.pos - anchor, -f_world if on1 else f_world) @ axis)
+        R = c.frame.reshape(3, 3).T
+        sign = -1.0 if on1 else 1.0  # on the lever
+        f_world, t_world = sign * (R @ f6[:3]), sign * (R @ f6[3:])
+        tau += float((np.cross(c.pos - anchor, f_world) + t_world) @ axis)
     return abs(tau)
 
 

@@ -221,6 +221,7 @@ class RobotModel:
         self._reference = _readonly(np.clip(np.zeros(m.nv), lower, upper))
         self._chains: dict[str, JointChain] = {}
         self._scratch = m.createData()
+        self._name_idx: dict[tuple[str, ...], np.ndarray] = {}
 
     @property
     def nv(self) -> int:
@@ -325,6 +326,22 @@ class RobotModel:
         out = np.array(ref, dtype=float)
         for name, value in (values or {}).items():
             out[self.joint_index(name)] = value
+        return out
+
+    def joint_vector_of(self, names: tuple[str, ...], values: ArrayLike) -> np.ndarray:
+        """A full joint-space vector from `values` of the joints `names` (the others at the
+        reference): ``joint_vector(dict(zip(names, values)))`` without the mapping, the
+        names' indices cached (a joint state's names, read every control period).
+
+        Raises:
+            UnknownKinematicNameError: A name is not a joint of the model.
+        """
+        idx = self._name_idx.get(names)
+        if idx is None:
+            idx = np.array([self.joint_index(n) for n in names], dtype=int)
+            self._name_idx[names] = idx
+        out = np.array(self._reference)
+        out[idx] = values
         return out
 
     def with_group(self, q_joint: ArrayLike, group: str, values: ArrayLike) -> np.ndarray:

@@ -6,7 +6,6 @@ Evaluation and simulated perception read it; controllers never do (see `backend.
 from __future__ import annotations
 
 import math
-from typing import Any
 
 import mujoco
 import numpy as np
@@ -15,9 +14,9 @@ import pinocchio as pin
 from dooropen.backend.base import Contact, DoorTruth, GroundTruth
 from dooropen.backend.scene import HANDLE_SENSOR, JUDGE_SENSOR_PREFIX
 from dooropen.door import DoorGeometry
-from dooropen.exceptions import UnknownNameError
+from dooropen.exceptions import BackendError, UnknownNameError
 
-__all__ = ["DOOR_JOINTS", "MuJoCoTruth", "base_velocity_in_base", "wrap_angle"]
+__all__ = ["DOOR_JOINTS", "MuJoCoTruth", "base_velocity_in_base", "handle_torques", "wrap_angle"]
 
 #: The door's joints (hinge, lever, bolt), named as in the scene.
 DOOR_JOINTS = ("door_hinge", "door_handle", "door_bolt")
@@ -26,6 +25,24 @@ DOOR_JOINTS = ("door_hinge", "door_handle", "door_bolt")
 def wrap_angle(a: float) -> float:
     """An angle wrapped to [-π, π) [rad]."""
     return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+def handle_torques(wrench: np.ndarray, anchor: np.ndarray, axis: np.ndarray) -> np.ndarray:
+    """Magnitude of the torque about the lever's axis of the robot's contacts on it [N·m].
+
+    Args:
+        wrench: `HANDLE_SENSOR`'s data (count; net force [N] and torque [N·m] in the world
+            frame about the contacts' force-weighted centroid; that centroid [m]), shape
+            (..., 10).
+        anchor: A point of the lever's axis [m], shape (..., 3). axis: Its direction, unit.
+
+    Returns:
+        |(torque + (centroid - anchor) × force) · axis|, shape (...); 0 without a contact.
+    """
+    w = np.asarray(wrench, float)
+    f, tau, c = w[..., 1:4], w[..., 4:7], w[..., 7:10]
+    moment = tau + np.cross(c - anchor, f)
+    return np.where(w[..., 0] > 0, np.abs(np.einsum("...i,...i->...", moment, axis)), 0.0)
 
 
 def base_velocity_in_base(data: mujoco.MjData, qadr: list[int], dadr: list[int]) -> np.ndarray:
@@ -83,7 +100,6 @@ class MuJoCoTruth(GroundTruth):
         hs = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR, HANDLE_SENSOR)
         self._handle_gate = int(model.sensor_adr[hs]) if hs >= 0 else None
         self._handle_jnt = int(model.joint("door_handle").id)
-        self._handle_body = int(model.body("door_handle").id)
         self._palm = {s: int(model.body(f"{s[0]}_gripper_palm_link").id) for s in "lr"}
         self._hand_mass = {s: float(model.body_subtreemass[self._palm[s]]) for s in "lr"}
         self._wrist_force = {s: int(model.sensor(f"{s}_wrist_force").adr[0]) for s in "lr"}
@@ -166,47 +182,10 @@ class MuJoCoTruth(GroundTruth):
 
     def handle_torque(self) -> float:
         """Torque the robot's contacts apply to the lever about its axis [N·m] (magnitude)."""
-        m, d = self._m, self._d
-        # MuJoCo counted the robot's contacts with the lever in this step: none, no torque.
-        if self._handle_gate is not None and d.sensordata[self._handle_gate] == 0.0:
-            return 0.0
-        if d.ncon == 0:
-            return 0.0
-        con = d.contact  # (one view of all contacts: building it costs more than the sums)
-        g = con.geom  # (ncon, 2)
-        body = m.geom_bodyid[g]
-        on1 = (body[:, 0] == self._handle_body) & self._robot_geom[g[:, 1]]
-        on2 = (body[:, 1] == self._handle_body) & self._robot_geom[g[:, 0]]
-        idx = np.flatnonzero(on1 | on2)
-        if len(idx) == 0:
-            return 0.0
-        forces = self._contact_forces(con, idx)
-        frames = con.frame[idx].reshape(-1, 3, 3)
-        f_world = np.einsum("nji,nj->ni", frames, forces)  # the force of geom1 on geom2
-        f_lever = np.where(on1[idx, None], -f_world, f_world)
-        r = con.pos[idx] - d.xanchor[self._handle_jnt]
-        axis = d.xaxis[self._handle_jnt]
-        # Σ (r × f) · axis = Σ f · (axis × r)
-        ax_r = axis[[1, 2, 0]] * r[:, [2, 0, 1]] - axis[[2, 0, 1]] * r[:, [1, 2, 0]]
-        return abs(float(np.einsum("ni,ni->", f_lever, ax_r)))
-
-    def _contact_forces(self, con: Any, idx: np.ndarray) -> np.ndarray:
-        """Force and frictions of contacts `idx` (of `con`, the data's contacts) in their
-        frames, as `mj_contactForce` gives them [N], shape (len(idx), 3)."""
-        m, d = self._m, self._d
-        forces = np.zeros((len(idx), 3))
-        if m.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC:  # the solver's own numbers: read them
-            adr, dim = con.efc_address[idx], con.dim[idx]
-            efc = d.efc_force
-            for c in range(3):
-                on = (adr >= 0) & (dim > c)
-                forces[on, c] = efc[adr[on] + c]
-            return forces
-        f6 = np.zeros(6)
-        for k, i in enumerate(idx.tolist()):
-            mujoco.mj_contactForce(m, d, i, f6)
-            forces[k] = f6[:3]
-        return forces
+        if self._handle_gate is None:
+            raise BackendError(f"the scene has no {HANDLE_SENSOR!r} sensor: no handle torque")
+        d, a, j = self._d, self._handle_gate, self._handle_jnt
+        return float(handle_torques(d.sensordata[a : a + 10], d.xanchor[j], d.xaxis[j]))
 
     def hand_load(self, side: str) -> float:
         """Magnitude of the wrist sensor's force less the hand's own weight [N]."""

@@ -2,10 +2,13 @@
 
 Per physics step it only copies the state (`qpos`, `qvel`, time) into preallocated rows and
 looks at MuJoCo's contact counters (`judge_touch_*`, `judge_handle_contacts`, computed inside
-`mj_step`): the per-body wall/frame sum and the handle torque are summed in Python only in the
-steps where MuJoCo counted such a contact, while the contacts of that step still exist. Every
-`ROWS` steps (and on `flush`) the rows become one `TruthSamples` (the door, the base pose and
-speed of all those steps at once), so the judge sees every step without Python per step.
+`mj_step`): the per-body wall/frame sum is summed in Python only in the steps where MuJoCo
+counted such a contact, while the contacts of that step still exist. The handle torque and
+the hands' loads need no Python per contact: their inputs (the lever's net contact wrench,
+which MuJoCo sums in `mj_step`, the lever's axis, the wrist sensors and the palms' attitude)
+are copied into rows and reduced at once. Every `ROWS` steps (and on `flush`) the rows become
+one `TruthSamples` (the door, the base pose and speed of all those steps at once), so the
+judge sees every step without Python per step.
 """
 
 from __future__ import annotations
@@ -16,7 +19,7 @@ from collections.abc import Callable
 import mujoco
 import numpy as np
 
-from dooropen.backend.mujoco_truth import MuJoCoTruth
+from dooropen.backend.mujoco_truth import MuJoCoTruth, handle_torques
 from dooropen.backend.truth_samples import TruthSamples, TruthWatcher
 
 __all__ = ["ROWS", "TruthWatch"]
@@ -44,6 +47,15 @@ class TruthWatch:
         frame, handle = truth._touch, truth._handle_gate
         self._frame = sd[frame] if frame is not None else None
         self._handle = sd[handle : handle + 1] if handle is not None else None
+        self._wrench = sd[handle : handle + 10] if handle is not None else None
+        self._jnt = truth._handle_jnt
+        self._xanchor, self._xaxis = data.xanchor, data.xaxis
+        # the hands' loads: wrist forces (left, right) and the palms' z rows of their attitude
+        self._palms = np.array([truth._palm["l"], truth._palm["r"]], int)
+        wf = truth._wrist_force
+        self._wrists = np.r_[wf["l"] : wf["l"] + 3, wf["r"] : wf["r"] + 3]
+        self._hand_weight = 9.81 * np.array([truth._hand_mass["l"], truth._hand_mass["r"]])
+        self._xmat, self._sd = data.xmat, sd
         spans = [(s.start, s.stop) for s in (frame,) if s is not None]
         spans += [(handle, handle + 1)] if handle is not None else []
         self._gate = (  # every counter the judge looks at, at once
@@ -53,8 +65,12 @@ class TruthWatch:
         self._v = np.empty((ROWS, model.nv))
         self._t = np.empty(ROWS)
         self._f = np.zeros(ROWS)
-        self._tau = np.zeros(ROWS)
-        self._load = np.full(ROWS, np.nan)
+        self._touch_handle = np.zeros(ROWS, bool)
+        self._w = np.zeros((ROWS, 10))  # the lever's net contact wrench (HANDLE_WRENCH)
+        self._axis = np.zeros((ROWS, 2, 3))  # the lever's anchor and axis
+        self._hand_rows = np.zeros(ROWS, bool)
+        self._wrist = np.zeros((ROWS, 6))
+        self._zrow = np.zeros((ROWS, 2, 3))
         self._body = [""] * ROWS
         self._n = 0
         self._hand = False
@@ -77,11 +93,15 @@ class TruthWatch:
             truth = self._truth
             if self._frame is None or self._frame.any():
                 self._f[i], self._body[i] = truth.frame_contact_peak()
-            if self._handle is None or self._handle.any():
-                self._tau[i] = truth.handle_torque()
+            if self._handle is not None and self._handle.any():
+                self._touch_handle[i] = True
+                self._w[i] = self._wrench  # (a view: set with the handle's)
+                self._axis[i, 0] = self._xanchor[self._jnt]
+                self._axis[i, 1] = self._xaxis[self._jnt]
         if self._hand:
-            truth = self._truth
-            self._load[i] = max(truth.hand_load("left"), truth.hand_load("right"))
+            self._hand_rows[i] = True
+            self._wrist[i] = self._sd[self._wrists]
+            self._zrow[i] = self._xmat[self._palms, 6:9]
         self._n = i + 1
 
     def flush(self) -> None:
@@ -97,18 +117,25 @@ class TruthWatch:
         vw = v[:, self._base_v]
         judge[:, 6] = np.hypot(vw[:, 0], vw[:, 1])
         judge[:, 7] = vw[:, 2]
+        tau = np.zeros(k)
+        on = np.flatnonzero(self._touch_handle[:k])
+        if len(on):
+            ax = self._axis[on]
+            tau[on] = handle_torques(self._w[on], ax[:, 0], ax[:, 1])
+        load = np.full(k, np.nan)
+        hand = np.flatnonzero(self._hand_rows[:k])
+        if len(hand):
+            # |wrist force - the hand's weight in the palm's frame| (as `hand_load`), per hand
+            f = self._wrist[hand].reshape(-1, 2, 3)
+            weight = -self._hand_weight[None, :, None] * self._zrow[hand]
+            load[hand] = np.linalg.norm(f - weight, axis=2).max(axis=1)
         samples = TruthSamples(
-            self._t[:k].copy(),
-            judge,
-            self._f[:k].copy(),
-            tuple(self._body[:k]),
-            self._tau[:k].copy(),
-            self._load[:k].copy(),
+            self._t[:k].copy(), judge, self._f[:k].copy(), tuple(self._body[:k]), tau, load
         )
         self._n = 0
         self._f[:k] = 0.0
-        self._tau[:k] = 0.0
-        self._load[:k] = np.nan
+        self._touch_handle[:k] = False
+        self._hand_rows[:k] = False
         self._body[:k] = [""] * k
         for watcher, _want in self.watchers:
             watcher(samples)

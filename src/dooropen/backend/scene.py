@@ -31,6 +31,7 @@ import mujoco  # isort: skip  (only this layer imports mujoco)
 __all__ = [
     "ENV_PREFIXES",
     "HANDLE_SENSOR",
+    "HANDLE_WRENCH",
     "JUDGE_SENSOR_PREFIX",
     "add_door",
     "add_judge_sensors",
@@ -44,8 +45,20 @@ ENV_PREFIXES = {"wall": "wall_", "frame": "frame_", "leaf": "door_leaf", "handle
 WALL_HEIGHT = 2.6
 #: Name prefix of the contact sensors that tell the judge when the robot touches the wall/frame.
 JUDGE_SENSOR_PREFIX = "judge_touch_"
-#: The contact counter of the robot against the door's lever.
+#: The robot's contacts with the door's lever: their count and net wrench (`HANDLE_WRENCH`).
 HANDLE_SENSOR = "judge_handle_contacts"
+#: The fields of `HANDLE_SENSOR`'s data, in order, and their sizes.
+HANDLE_WRENCH = (("found", 1), ("force", 3), ("torque", 3), ("pos", 3))
+_CONDATA_FOUND_FORCE_TORQUE_POS = sum(
+    1 << int(f)
+    for f in (
+        mujoco.mjtConDataField.mjCONDATA_FOUND,
+        mujoco.mjtConDataField.mjCONDATA_FORCE,
+        mujoco.mjtConDataField.mjCONDATA_TORQUE,
+        mujoco.mjtConDataField.mjCONDATA_POS,
+    )
+)
+_REDUCE_NETFORCE = 3  # the contact sensor's reduce="netforce"
 
 
 def _box(body: mujoco.MjsBody, name: str, lo, hi, rgba, contype=1, conaffinity=0, **kw):
@@ -287,8 +300,13 @@ def add_judge_sensors(spec: mujoco.MjSpec, robot_root: str = "base_footprint") -
 
 
 def add_handle_sensor(spec: mujoco.MjSpec, robot_root: str = "base_footprint") -> None:
-    """A `<contact data="found">` sensor of the robot's subtree against the lever's body
-    (`HANDLE_SENSOR`): the handle torque is summed (in Python) only when it counts a contact."""
+    """A `<contact data="found force torque pos" reduce="netforce">` sensor of the robot's
+    subtree against the lever's body (`HANDLE_SENSOR`).
+
+    MuJoCo sums inside `mj_step` the robot's contact wrenches on the lever (`HANDLE_WRENCH`:
+    how many contacts, the net force and torque in the world frame about their force-weighted
+    centroid, that centroid), so the judge's handle torque needs no Python per contact.
+    """
     spec.add_sensor(
         name=HANDLE_SENSOR,
         type=mujoco.mjtSensor.mjSENS_CONTACT,
@@ -296,7 +314,7 @@ def add_handle_sensor(spec: mujoco.MjSpec, robot_root: str = "base_footprint") -
         objname=robot_root,
         reftype=mujoco.mjtObj.mjOBJ_BODY,
         refname="door_handle",
-        intprm=[1, 0, 1],  # data="found", reduce="none", num="1"
+        intprm=[_CONDATA_FOUND_FORCE_TORQUE_POS, _REDUCE_NETFORCE, 1],
     )
 
 

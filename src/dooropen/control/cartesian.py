@@ -14,15 +14,38 @@ frame), so turning the hand does not read as a force.
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 import pinocchio as pin
 
 from dooropen.backend.base import Backend, Side
 from dooropen.kinematics import TOOL_FRAMES, Configuration, RobotModel
 
-__all__ = ["CartesianServo", "HandForce"]
+__all__ = ["CartesianServo", "HandFelt", "HandForce", "HandPoses"]
 
 PALM_FRAMES = {"left": "l_gripper_palm_link", "right": "r_gripper_palm_link"}
+
+
+class HandPoses(NamedTuple):
+    """One encoder reading's hand poses in `base_footprint` (one forward kinematics)."""
+
+    tool: pin.SE3
+    palm: pin.SE3
+
+
+class HandFelt(NamedTuple):
+    """One wrist reading in `base_footprint` (see `HandForce.felt`).
+
+    Attributes:
+        force: External force on the hand [N] (as `HandForce.force`).
+        moment: Moment the hand applies, about the sensor's origin [N·m].
+        origin: That origin [m].
+    """
+
+    force: np.ndarray
+    moment: np.ndarray
+    origin: np.ndarray
 
 
 class CartesianServo:
@@ -60,12 +83,20 @@ class CartesianServo:
     def measured_joints(self) -> np.ndarray:
         """The full joint vector from the encoders."""
         js = self.backend.joint_state()
-        return self.robot.joint_vector(dict(zip(js.names, js.position.tolist(), strict=True)))
+        return self.robot.joint_vector_of(js.names, js.position)
 
     def measured_pose(self) -> pin.SE3:
         """The tool's pose in `base_footprint` from the encoders."""
         self._conf.update(self.measured_joints())
         return self._conf.T_base_frame(self.tool)
+
+    def measured_poses(self) -> HandPoses:
+        """The tool's and the palm's poses in `base_footprint` from one encoder reading (what
+        a control period of a feel loop reads, with `HandForce.felt`)."""
+        self._conf.update(self.measured_joints())
+        return HandPoses(
+            self._conf.T_base_frame(self.tool), self._conf.T_base_frame(PALM_FRAMES[self.side])
+        )
 
     def commanded_pose(self) -> pin.SE3:
         """The tool's pose of the commanded joints (the equilibrium point)."""
@@ -125,7 +156,7 @@ class HandForce:
 
     def _T_base_palm(self) -> pin.SE3:
         js = self.backend.joint_state()
-        self._conf.update(dict(zip(js.names, js.position.tolist(), strict=True)))
+        self._conf.update(self.robot.joint_vector_of(js.names, js.position))
         return self._conf.T_base_frame(PALM_FRAMES[self.side])
 
     def _R_base_palm(self) -> np.ndarray:
@@ -148,6 +179,21 @@ class HandForce:
         w = self.backend.wrist_wrench(self.side)
         R = np.asarray(T.rotation)
         return R @ w.force - self._weight_base, R @ w.torque - self._moment_base, T.translation
+
+    def felt(self, T_base_palm: pin.SE3) -> HandFelt:
+        """The external force on the hand and the wrench it applies, from one wrist reading,
+        with the palm's pose given (`CartesianServo.measured_poses`: no second kinematics).
+
+        `felt(T).force` is `force()` and `-felt(T).force, felt(T).moment, felt(T).origin` is
+        `applied_wrench()`, read at the same instant.
+        """
+        w = self.backend.wrist_wrench(self.side)
+        R = np.asarray(T_base_palm.rotation)
+        return HandFelt(
+            self._weight_base - R @ w.force,
+            R @ w.torque - self._moment_base,
+            np.asarray(T_base_palm.translation).copy(),
+        )
 
     def force(self) -> np.ndarray:
         """External force on the hand in `base_footprint` [N] (3,)."""

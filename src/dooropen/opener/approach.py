@@ -14,7 +14,7 @@ import pinocchio as pin
 
 from dooropen.backend.base import Odometry, Side
 from dooropen.collision import CollisionWorld
-from dooropen.kinematics import TOOL_FRAMES, TUCK_RIGHT, Configuration, RobotModel
+from dooropen.kinematics import TOOL_FRAMES, TUCK_RIGHT, RobotModel
 from dooropen.messages import PushPull
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import ARM_LINKS, OpenerContext
@@ -142,7 +142,7 @@ def arm_extent(ctx: OpenerContext, traj: Trajectory) -> float:
     frames = [*links, *CollisionWorld.GRIPPER_LINKS[side], TOOL_FRAMES[group]]
     far = 0.0
     for row in traj.positions:
-        conf = Configuration(ctx.robot, ctx.robot.with_group(q, group, row))
+        conf = ctx.configuration(ctx.robot.with_group(q, group, row))
         for f in frames:
             far = max(far, float(np.hypot(*conf.T_base_frame(f).translation[:2])))
     return far

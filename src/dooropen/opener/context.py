@@ -129,6 +129,7 @@ class OpenerContext:
         self.hand_end: tuple[float, float] | None = None
         # Where the approach stands off the doorway's centre line (y in `doors`) [m], or None.
         self.approach_y: float | None = None
+        self._conf = Configuration(robot)  # scratch forward kinematics (see `configuration`)
 
     # -- the door as described --------------------------------------------------------------
     @property
@@ -164,8 +165,9 @@ class OpenerContext:
         return self.tree.lookup_transform(BASE, frame)
 
     def q_full(self) -> np.ndarray:
+        """The full joint vector from the encoders (the base's joints at zero)."""
         js = self.backend.joint_state()
-        return self.robot.joint_vector(dict(zip(js.names, js.position.tolist(), strict=True)))
+        return self.robot.joint_vector_of(js.names, js.position)
 
     @property
     def group(self) -> str:
@@ -175,9 +177,16 @@ class OpenerContext:
     def tool(self) -> str:
         return TOOL_FRAMES[self.group]
 
+    def configuration(self, q: np.ndarray | None = None) -> Configuration:
+        """Forward kinematics at the full joint vector `q` (None: the encoders'), on one
+        scratch `Configuration` that the next call overwrites (making one costs more than
+        the kinematics)."""
+        self._conf.update(self.q_full() if q is None else q)
+        return self._conf
+
     def tool_pose_measured(self) -> pin.SE3:
         """The working tool's pose in base_footprint from the joint encoders."""
-        return Configuration(self.robot, self.q_full()).T_base_frame(self.tool)
+        return self.configuration().T_base_frame(self.tool)
 
     def arm_links(self) -> list[str]:
         p = self.side[0]
@@ -185,8 +194,7 @@ class OpenerContext:
 
     def look_at(self, point_base: np.ndarray) -> tuple[float, float]:
         """Point the head at a point in base_footprint; the (pan, tilt) commanded [rad]."""
-        conf = Configuration(self.robot, self.q_full())
-        h = conf.T_base_frame("head_tilt_link").translation
+        h = self.configuration().T_base_frame("head_tilt_link").translation
         d = point_base - h
         pan = math.atan2(d[1], d[0])
         tilt = math.atan2(-d[2], math.hypot(d[0], d[1]))

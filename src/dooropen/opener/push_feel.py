@@ -45,7 +45,9 @@ GAINS = AdmittanceGains(
     max_speed=0.1,
     deadband=2.0,
 )
-_EVERY = 5  # physics steps per command
+#: Physics steps per control period: the loop senses, checks and commands once a period
+#: (100 Hz at 2 ms; the physics in between runs in one batch).
+_EVERY = 5
 RAMP = 0.15  # the arc's speed builds up over this long [s]
 
 
@@ -117,7 +119,7 @@ def push_by_feel(
     omega = angle / duration
     t0, th0 = b.time, 0.0
     path = [p_start.copy()]
-    gave, gave_f, est, i = False, 0.0, None, 0
+    gave, gave_f, est, i = False, 0.0, None, 0  # i: control periods
     f_t_max = 0.0
     done_at: float | None = None
     while b.time < deadline:
@@ -127,8 +129,8 @@ def push_by_feel(
         th = min(th0 + omega * tau, angle)
         if th >= angle and done_at is None:
             done_at = b.time
-        p = servo.measured_pose().translation
-        f = hand.force()
+        pose = servo.measured_poses()  # one encoder reading and one wrist reading a period
+        p, f = pose.tool.translation, hand.felt(pose.palm).force
         r = p - c
         r = r - (r @ k) * k
         tangent = np.cross(k, r)
@@ -136,14 +138,14 @@ def push_by_feel(
         push = -float(f @ tangent)  # the door's resistance to the hand along the arc
         f_t_max = max(f_t_max, push)
         travel = float((p - p_start) @ t_start)  # along the arc as it started
-        if i % 10 == 0 and not b.gripper_state(ctx.side).in_contact:
+        if i % 2 == 0 and not b.gripper_state(ctx.side).in_contact:
             gs = b.gripper_state(ctx.side)
-            servo.command(pin.SE3(servo.measured_pose().rotation, p))
+            servo.command(pin.SE3(pose.tool.rotation, p))
             raise LostGripError(
                 f"pushing the door: lost the handle {travel * 1000:.0f} mm along the arc "
                 f"(pad forces {gs.finger_forces[0]:.0f}/{gs.finger_forces[1]:.0f} N)"
             )
-        if i % 20 == 0:
+        if i % 4 == 0:
             log.debug(
                 "push: th %.3f travel %.1f mm push %.0f N f %s gap %.1f mm",
                 th,
@@ -157,30 +159,29 @@ def push_by_feel(
                 gave, gave_f = True, f_t_max
                 log.info("the door gave way: %.0f N along the arc, %.1f mm", f_t_max, travel * 1e3)
             elif push > HELD_FORCE:
-                servo.command(pin.SE3(servo.measured_pose().rotation, p))  # relax at once
+                servo.command(pin.SE3(pose.tool.rotation, p))  # relax at once
                 let_go(ctx, servo, deadline)
                 raise CheckError(
                     f"pushing the door: still latched: it does not give way ({push:.0f} N "
                     f"along the arc, the hand moved {travel * 1000:.1f} mm)"
                 )
-        if i % _EVERY == 0:
-            radial = r / max(np.linalg.norm(r), 1e-9)
-            # Only the across-arc part of the force moves the hand off the nominal arc.
-            commanded = arc_step(
-                adm,
-                servo,
-                radial=radial,
-                tangent=tangent,
-                force=f,
-                dt=_EVERY * b.timestep,
-                p0=p0,
-                R0=R0,
-                centre=c,
-                axis=k,
-                angle=th - th0,
-            )
-            if i % (2 * _EVERY) == 0:
-                path.append(p.copy())
+        radial = r / max(np.linalg.norm(r), 1e-9)
+        # Only the across-arc part of the force moves the hand off the nominal arc.
+        commanded = arc_step(
+            adm,
+            servo,
+            radial=radial,
+            tangent=tangent,
+            force=f,
+            dt=_EVERY * b.timestep,
+            p0=p0,
+            R0=R0,
+            centre=c,
+            axis=k,
+            angle=th - th0,
+        )
+        if i % 2 == 0:
+            path.append(p.copy())
         if est is None and gave and travel > FIT_AFTER and len(path) >= 5:
             try:
                 est = estimate_hinge(np.array(path), k, c0)
@@ -198,7 +199,7 @@ def push_by_feel(
             except EstimationError as exc:
                 log.info("hinge not estimated yet (%s)", exc)
                 est = None
-        b.step()
+        b.step(_EVERY)
         i += 1
         if done_at is not None and b.time > done_at + 0.1:
             break

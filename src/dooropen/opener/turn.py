@@ -5,10 +5,10 @@ an admittance: stiff along the arc's tangent (the hand drives the lever), soft a
 (radially and along the axis), so a wrong axis costs a few newtons, not the grip. As the hand
 moves, the lever's axis is fitted to the hand's measured path (`fit_circle`, with the door's
 normal as the known axis direction: Jain & Kemp 2010) and the rest of the arc follows the
-fitted centre. Every physics step the torque the hand applies about the axis is computed from
-the wrist's force; beyond `TAU_LOCK` before `LOCK_FRACTION` of the unlatch angle the door is
-locked (pr2_doors: 3.5 N·m before 30°): the hand relaxes, lets go and backs off, and the
-machine fails with `locked`.
+fitted centre. Every control period (10 ms) the torque the hand applies about the axis is
+computed from the wrist's force; beyond `TAU_LOCK` before `LOCK_FRACTION` of the unlatch angle
+the door is locked (pr2_doors: 3.5 N·m before 30°): the hand relaxes, lets go and backs off,
+and the machine fails with `locked`.
 """
 
 from __future__ import annotations
@@ -44,7 +44,10 @@ GAINS = AdmittanceGains(
     max_speed=0.1,
     deadband=2.0,
 )
-_EVERY = 5  # physics steps per command
+#: Physics steps per control period: the loop senses, checks and commands once a period
+#: (100 Hz at 2 ms; the physics in between runs in one batch).
+_EVERY = 5
+_GRIP_EVERY = 5  # control periods between checks of the fingers' contact
 
 
 class LostGripError(Exception):
@@ -86,52 +89,52 @@ def turn_by_feel(
     fitted = False
     tau_max = 0.0
     lock_before = min(LOCK_FRACTION * angle, LOCK_ANGLE)
-    i = 0
+    i = 0  # control periods
     while b.time < deadline:
         th = min(th0 + omega * (b.time - t0), angle)
-        p = servo.measured_pose().translation
-        f = hand.force()
+        pose = servo.measured_poses()  # one encoder reading and one wrist reading a period
+        felt = hand.felt(pose.palm)
+        p, f = pose.tool.translation, felt.force
         r = p - c
-        f_h, m_h, p_s = hand.applied_wrench()  # what the hand applies to the lever
-        tau = float((np.cross(p_s - c, f_h) + m_h) @ k)  # about the lever's axis
+        # what the hand applies to the lever, about the lever's axis
+        tau = float((np.cross(felt.origin - c, -f) + felt.moment) @ k)
         tau_max = max(tau_max, tau)
         th_meas = math.atan2(float(np.cross(p0 - c, r) @ k), float((p0 - c) @ r)) + th0
         if tau > TAU_LOCK and th_meas < lock_before:
-            servo.command(pin.SE3(servo.measured_pose().rotation, p))  # relax at once
+            servo.command(pin.SE3(pose.tool.rotation, p))  # relax at once
             let_go(ctx, servo, deadline)
             raise CheckError(
                 f"turning the handle: locked: it resists {tau:.1f} N·m at {th_meas:.2f} rad "
                 f"(limit {TAU_LOCK} N·m before {lock_before:.2f} rad)"
             )
-        if i % 25 == 0 and i > 0:
+        if i % _GRIP_EVERY == 0 and i > 0:
             gs = b.gripper_state(ctx.side)
             if not gs.in_contact:
-                servo.command(pin.SE3(servo.measured_pose().rotation, p))
+                servo.command(pin.SE3(pose.tool.rotation, p))
                 raise LostGripError(
                     f"turning the handle: lost the handle at {th_meas:.2f} rad "
                     f"(pad forces {gs.finger_forces[0]:.0f}/{gs.finger_forces[1]:.0f} N)"
                 )
             log.debug("turn: %.3f rad commanded, %.3f rad felt, %.2f N·m", th, th_meas, tau)
-        if i % _EVERY == 0:
-            tangent = np.cross(k, r)
-            tangent /= max(np.linalg.norm(tangent), 1e-9)
-            radial = r / max(np.linalg.norm(r), 1e-9)
-            # Only the across-arc part of the force moves the hand off the nominal arc.
-            commanded = arc_step(
-                adm,
-                servo,
-                radial=radial,
-                tangent=tangent,
-                force=f,
-                dt=_EVERY * b.timestep,
-                p0=p0,
-                R0=R0,
-                centre=c,
-                axis=k,
-                angle=th - th0,
-            )
-            if i % (2 * _EVERY) == 0:
-                path.append(p.copy())
+        tangent = np.cross(k, r)
+        tangent /= max(np.linalg.norm(tangent), 1e-9)
+        radial = r / max(np.linalg.norm(r), 1e-9)
+        # Only the across-arc part of the force moves the hand off the nominal arc.
+        commanded = arc_step(
+            adm,
+            servo,
+            radial=radial,
+            tangent=tangent,
+            force=f,
+            dt=_EVERY * b.timestep,
+            p0=p0,
+            R0=R0,
+            centre=c,
+            axis=k,
+            angle=th - th0,
+        )
+        if i % 2 == 0:
+            path.append(p.copy())
         if not fitted and th_meas > 0.25 and len(path) >= 8:
             try:
                 fit = fit_circle(np.array(path), axis=k)
@@ -148,7 +151,7 @@ def turn_by_feel(
                     fitted = True
             except EstimationError as exc:
                 log.info("handle axis not fitted yet (%s)", exc)
-        b.step()
+        b.step(_EVERY)
         i += 1
         if th >= angle and b.time > t0 + (angle - th0) / omega + 0.15:
             break

@@ -45,9 +45,12 @@ GAINS = AdmittanceGains(
     deadband=2.0,
 )
 #: Physics steps per control period: the loop senses, checks and commands once a period
-#: (100 Hz at 2 ms; the physics in between runs in one batch).
+#: (100 Hz at 2 ms; the physics in between runs in one batch), but for the few steps the hand
+#: may reach `FIT_ANGLE`.
 _EVERY = 5
 _GRIP_EVERY = 5  # control periods between checks of the fingers' contact
+FIT_ANGLE = 0.25  # the lever's axis is fitted once the hand has turned this far [rad] ...
+FIT_WINDOW = 0.05  # ... watched every step from this much before [rad] (< 0.01 a period)
 
 
 class LostGripError(Exception):
@@ -86,13 +89,13 @@ def turn_by_feel(
     omega = angle / duration
     t0, th0 = b.time, 0.0
     path = [p0.copy()]
-    fitted = False
+    fitted, tried = False, 0
     tau_max = 0.0
     lock_before = min(LOCK_FRACTION * angle, LOCK_ANGLE)
-    i = 0  # control periods
+    i = 0  # physics steps
     while b.time < deadline:
         th = min(th0 + omega * (b.time - t0), angle)
-        pose = servo.measured_poses()  # one encoder reading and one wrist reading a period
+        pose = servo.measured_poses()  # one encoder reading and one wrist reading
         felt = hand.felt(pose.palm)
         p, f = pose.tool.translation, felt.force
         r = p - c
@@ -107,7 +110,7 @@ def turn_by_feel(
                 f"turning the handle: locked: it resists {tau:.1f} N·m at {th_meas:.2f} rad "
                 f"(limit {TAU_LOCK} N·m before {lock_before:.2f} rad)"
             )
-        if i % _GRIP_EVERY == 0 and i > 0:
+        if i % (_GRIP_EVERY * _EVERY) == 0 and i > 0:
             gs = b.gripper_state(ctx.side)
             if not gs.in_contact:
                 servo.command(pin.SE3(pose.tool.rotation, p))
@@ -116,26 +119,30 @@ def turn_by_feel(
                     f"(pad forces {gs.finger_forces[0]:.0f}/{gs.finger_forces[1]:.0f} N)"
                 )
             log.debug("turn: %.3f rad commanded, %.3f rad felt, %.2f N·m", th, th_meas, tau)
-        tangent = np.cross(k, r)
-        tangent /= max(np.linalg.norm(tangent), 1e-9)
-        radial = r / max(np.linalg.norm(r), 1e-9)
-        # Only the across-arc part of the force moves the hand off the nominal arc.
-        commanded = arc_step(
-            adm,
-            servo,
-            radial=radial,
-            tangent=tangent,
-            force=f,
-            dt=_EVERY * b.timestep,
-            p0=p0,
-            R0=R0,
-            centre=c,
-            axis=k,
-            angle=th - th0,
-        )
-        if i % 2 == 0:
-            path.append(p.copy())
-        if not fitted and th_meas > 0.25 and len(path) >= 8:
+        if i % _EVERY == 0:
+            tangent = np.cross(k, r)
+            tangent /= max(np.linalg.norm(tangent), 1e-9)
+            radial = r / max(np.linalg.norm(r), 1e-9)
+            # Only the across-arc part of the force moves the hand off the nominal arc.
+            commanded = arc_step(
+                adm,
+                servo,
+                radial=radial,
+                tangent=tangent,
+                force=f,
+                dt=_EVERY * b.timestep,
+                p0=p0,
+                R0=R0,
+                centre=c,
+                axis=k,
+                angle=th - th0,
+            )
+            if i % (2 * _EVERY) == 0:
+                path.append(p.copy())
+        # (a path that did not fit does not fit again: try once more when it has grown)
+        can_fit = not fitted and len(path) >= 8 and len(path) != tried
+        if can_fit and th_meas > FIT_ANGLE:
+            tried = len(path)
             try:
                 fit = fit_circle(np.array(path), axis=k)
                 if fit.rms < 0.004 and 0.03 < fit.radius < 0.2:
@@ -151,9 +158,15 @@ def turn_by_feel(
                     fitted = True
             except EstimationError as exc:
                 log.info("handle axis not fitted yet (%s)", exc)
-        b.step(_EVERY)
-        i += 1
-        if th >= angle and b.time > t0 + (angle - th0) / omega + 0.15:
+        # To the next control period, or to the end of the turn and its settle; step by step
+        # while the hand may pass `FIT_ANGLE` with a path to fit (the fit re-centres the arc
+        # the step it succeeds).
+        t_end = t0 + (angle - th0) / omega + 0.15
+        n = 1 if can_fit and th_meas > FIT_ANGLE - FIT_WINDOW else _EVERY - i % _EVERY
+        n = max(1, min(n, math.floor((t_end - b.time) / b.timestep) + 1))
+        b.step(n)
+        i += n
+        if th >= angle and b.time > t_end:
             break
     if b.time >= deadline:
         raise CheckError("turning the handle: deadline passed")

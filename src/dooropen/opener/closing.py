@@ -4,15 +4,18 @@ until the spring latch snaps into the strike.
 
 After driving through, the leaf stands wide open beside the base, its robot-side face toward
 it: pushing that face would open it further. Its far face, toward the hinge-side wall, closes
-it. The base drives past the leaf's edge, sideways beyond it and back, to where the arm that is
-in front (as it came through) puts the hand on the far face of a leaf open by
-`START_ANGLE`, as far as the wall lets the base stand, at least as far as a door opens. From
-there the base follows a circle about the hinge: the door angle that the hand would touch
-falls smoothly to `END_ANGLE`, the hand's heading and position fixed in the base, so the hand
-sweeps along the far face's arc. It meets the real leaf wherever the leaf is (no need to know
-its angle) and pushes it shut; the latch's bevel cams the bolt in and it snaps out. The base
-stops early if the hand pushes harder than `MAX_PUSH` (the leaf is against its stop), then
-backs off.
+it. The arm in front (as it came through) draws its hand back `RETRACT` and the base drives
+round the leaf's edge (`closing_route`: away from the leaf without turning, on an arc beyond
+its reach, in along it) to where the hand, reached out again, is on the far face of a leaf open
+by `START_ANGLE`, as far as the wall lets the base stand, at least as far as a door opens.
+Reaching out stops where the hand feels the leaf. From there the base follows a circle about
+the hinge: the door angle that the hand would touch falls smoothly to `END_ANGLE`, the hand's
+heading and position fixed in the base, so the hand sweeps along the far face's arc,
+`CONTACT_S` from the hinge: well in from the edge, so nothing of the hand reaches over the
+latch-side jamb when the leaf shuts. It meets the real leaf wherever the leaf is (no need to
+know its angle) and pushes it shut; the latch's bevel cams the bolt in and it snaps out. The
+base stops early if the hand pushes harder than `MAX_PUSH` (the leaf is against its stop),
+then backs off.
 
 Everything is in the `doors` frame (on the hinge axis, x through the doorway, upright),
 planar: the hinge at the origin, the closed leaf along ±y toward the doorway's centre.
@@ -24,12 +27,15 @@ import logging
 import math
 
 import numpy as np
+import pinocchio as pin
 
 from dooropen.control import HandForce
 from dooropen.kinematics import Configuration
+from dooropen.opener.closing_route import AROUND, follow_route, route_round
 from dooropen.opener.config import CheckError, State
 from dooropen.opener.context import ODOM, OpenerContext
 from dooropen.opener.strategy import Strategy
+from dooropen.planning import JointPath, time_parameterize
 
 __all__ = ["END_ANGLE", "START_ANGLE", "close_behind", "sweep_pose", "with_close_behind"]
 
@@ -44,7 +50,6 @@ END_ANGLE = -0.06
 CONTACT_S = 0.6  # the hand pushes this far from the hinge along the leaf [m]
 HALF = 0.335  # half the PR2 base's side [m]
 WALL_CLEAR = 0.06  # the base's corners stay this far off the wall's far face [m]
-AROUND = 0.55  # the base's centre passes this far beyond the leaf's widest reach [m]
 MAX_PUSH = 35.0  # the hand pushing harder than this: the leaf is shut [N]
 DOOR_RATE = 0.5  # largest rate of the swept door angle [rad/s]
 #: On the way beyond the leaf, the base moves this far away from it [m]: a closer swings the
@@ -53,6 +58,13 @@ DOOR_RATE = 0.5  # largest rate of the swept door angle [rad/s]
 #: stalls). Away from the leaf, the knob comes free and the closer swings the leaf on.
 LEAN = 0.1
 BACK_OFF = 0.15  # the hand backs off the shut leaf this far [m]
+#: On the way round the leaf the hand is drawn back this far along its pointing direction [m]
+#: and reaches out again only at the sweep's start: the leaf may stand wider than the start
+#: angle (its stop, the frames' error), and a hand at full reach passing its edge caught the
+#: fingers on it and was dragged along to the edge, where it ended over the jamb (172 N).
+RETRACT = 0.3
+#: Reaching out onto the leaf stops when the hand feels more than this [N] (the leaf there).
+REACH_STOP = 40.0
 _EVERY = 10
 
 
@@ -83,56 +95,103 @@ def _corners_x(pose: np.ndarray) -> float:
     return float(pose[0] - ext)
 
 
+def _pusher(ctx: OpenerContext) -> tuple[np.ndarray, float]:
+    """The pusher (the working hand's fingertips, (x, y) in base_footprint [m]) and the
+    heading of its push direction in base_footprint [rad], from the measured joints."""
+    T = Configuration(ctx.robot, ctx.q_full()).T_base_frame(ctx.tool)
+    x_dir = np.asarray(T.rotation[:, 0])
+    return (T.translation + 0.03 * x_dir)[:2], math.atan2(x_dir[1], x_dir[0])
+
+
+def _draw_back(ctx: OpenerContext) -> JointPath | None:
+    """Start drawing the hand back `RETRACT` along its pointing direction (the arm's servos
+    follow while the base drives); the path, to reach out again, or None if IK found none."""
+    T = Configuration(ctx.robot, ctx.q_full()).T_base_frame(ctx.tool)
+    goal = pin.SE3(T.rotation, T.translation - RETRACT * np.asarray(T.rotation[:, 0]))
+    line = ctx.planner().cartesian_line(ctx.q_full(), goal, check_collisions=False)
+    if line.fraction < 0.5:
+        log.debug("closing behind: the hand cannot draw back (%s)", line.reason)
+        return None
+    cfg = ctx.config
+    traj = time_parameterize(line.path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
+    ctx.backend.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
+    return line.path
+
+
+def _reach_out(ctx: OpenerContext, back: JointPath, hand: HandForce, deadline: float) -> float:
+    """Reach the hand out again along `back` reversed, stopping where it feels the leaf
+    (`REACH_STOP`); the largest force felt [N]."""
+    b, cfg = ctx.backend, ctx.config
+    path = JointPath(back.names, back.positions[::-1].copy())
+    traj = time_parameterize(path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
+    b.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
+    end = b.time + traj.duration + cfg.settle
+    felt = 0.0
+    while b.time < min(end, deadline):
+        b.step(_EVERY)
+        felt = max(felt, float(np.linalg.norm(hand.force())))
+        if felt > REACH_STOP:
+            q = b.joint_state().positions(list(traj.names))
+            b.set_joint_trajectory(list(traj.names), [0.0], q[None, :])
+            log.info("closing behind: the hand met the leaf reaching out (%.0f N)", felt)
+            break
+    return felt
+
+
 def close_behind(ctx: OpenerContext, deadline: float) -> str:
     """Go round the leaf, sweep its far face shut with the hand, back off."""
     b = ctx.backend
     d = ctx.description
     sigma = 1.0 if ctx.doorway_centre_y() > 0 else -1.0
-    # The pusher: the fingertips of the arm held in front, and their heading in the base.
-    conf = Configuration(ctx.robot, ctx.q_full())
-    T = conf.T_base_frame(ctx.tool)
-    x_dir = np.asarray(T.rotation[:, 0])
-    pusher = (T.translation + 0.03 * x_dir)[:2]
-    alpha = math.atan2(x_dir[1], x_dir[0])
+    # The pusher at full reach (the arm held in front, as it came through).
+    pusher, alpha = _pusher(ctx)
     theta0 = START_ANGLE
     while _corners_x(sweep_pose(theta0, sigma, pusher, alpha)) < WALL_CLEAR:
         theta0 -= 0.02
         if theta0 < MIN_START_ANGLE:
             raise CheckError("closing behind: no room between the wall and the leaf")
     start = sweep_pose(theta0, sigma, pusher, alpha)
-    # Round the leaf's edge: beyond it (the base turned toward the push by then, the arm in
-    # front pointing away from the leaf), sideways without stopping there, then onto the
-    # circle's start along the leaf at its widest (`theta0`), so the hand stays beyond its far
-    # face all the way (straight at the wall, a wide leaf's edge sweeps through the arm).
-    # Omnidirectional: the arm never swings round near the leaf or the wall.
-    x_far = d.width + AROUND
-    along = np.array([math.sin(theta0), sigma * math.cos(theta0)])
-    corner = start[:2] + (x_far - start[0]) / along[0] * along
-    res = ctx.driver.go_via(
-        (x_far, ctx.doorway_centre_y() + sigma * LEAN),
-        (x_far, float(corner[1])),
+    hand = HandForce(b, ctx.robot, ctx.side)
+    hand.zero()  # touching nothing: the arm is in front, the leaf (if at all) on the base
+    back = _draw_back(ctx)
+    # Round the leaf's edge (`closing_route`): away from the leaf without turning, round its
+    # widest reach, onto the circle's start along the leaf at its widest (`theta0`), so the
+    # hand stays beyond its far face; omnidirectional, so the arm never swings round near the
+    # leaf or the wall; then settle on the start.
+    here = ctx.T_base("doors").inverse()
+    yaw_here = math.atan2(here.rotation[1, 0], here.rotation[0, 0])
+    leave = np.array([d.width + AROUND, ctx.doorway_centre_y() + sigma * LEAN])
+    pts, turn_from, turn_to = route_round(
+        here.translation[:2], leave, start[:2], theta0, sigma, d.width + AROUND
+    )
+    follow_route(ctx, pts, yaw_here, float(start[2]), (turn_from, turn_to), deadline)
+    res = ctx.driver.go_to_pose(
+        float(start[0]),
+        float(start[1]),
         float(start[2]),
         frame="doors",
         deadline=deadline - b.time,
+        omni=True,
     )
-    if res.reached:
-        res = ctx.driver.go_to_pose(
-            float(start[0]),
-            float(start[1]),
-            float(start[2]),
-            frame="doors",
-            deadline=deadline - b.time,
-            omni=True,
-        )
     if not res.reached:
         raise CheckError(f"closing behind: did not get round the leaf ({res.reason})")
-    # The sweep: the door angle the hand would touch falls from theta0 to END_ANGLE.
-    hand = HandForce(b, ctx.robot, ctx.side)
-    hand.zero()
+    log.debug("closing behind: at the sweep's start at %.2f s", b.time)
+    if back is not None:
+        _reach_out(ctx, back, hand, deadline)
+    # The sweep from where the hand is (short of full reach if it met the leaf reaching out:
+    # the circle whose start is nearest the base's pose): the door angle the hand would touch
+    # falls from theta0 to END_ANGLE.
+    pusher, alpha = _pusher(ctx)
+    here = ctx.T_base("doors").inverse()
+    grid = np.arange(theta0 - 0.2, theta0 + 1.0, 0.005)
+    gaps = [
+        np.hypot(*(sweep_pose(t, sigma, pusher, alpha)[:2] - here.translation[:2])) for t in grid
+    ]
+    theta0 = float(grid[int(np.argmin(gaps))])
     follower = ctx.driver.path_follower()
     radius = float(np.hypot(start[0], start[1]))
-    rate = min(DOOR_RATE, 0.8 * ctx.config.drive.max_lin / max(radius, 0.3))
-    acc = 0.8 * ctx.config.drive.max_lin_acc / max(radius, 0.3)
+    rate = min(DOOR_RATE, 0.9 * ctx.config.drive.max_lin / max(radius, 0.3))
+    acc = 0.9 * ctx.config.drive.max_lin_acc / max(radius, 0.3)
     ctx.publish_odometry()
     T_od = ctx.tree.lookup_transform(ODOM, "doors")  # the doors poses into odometry
     span = theta0 - END_ANGLE
@@ -175,6 +234,7 @@ def close_behind(ctx: OpenerContext, deadline: float) -> str:
         if not any(follower.stop()):
             break
         b.step(_EVERY)
+    log.debug("closing behind: swept at %.2f s", b.time)
     if pushed < 3.0:
         raise CheckError("closing behind: the hand never met the leaf")
     # Back off from the leaf and into the doorway's corridor (where the protocol wants the base

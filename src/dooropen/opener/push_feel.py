@@ -35,8 +35,10 @@ log = logging.getLogger(__name__)
 HELD_FORCE = 45.0
 #: ... and has travelled less than this [m].
 GIVE = 0.006
-#: The hinge is estimated from the hand's path once it is this long [m].
+#: The hinge is estimated from the hand's path once it is this long [m] ...
 FIT_AFTER = 0.025
+#: ... watched every step from this much before [m] (the hand moves < 6 mm a period).
+FIT_WINDOW = 0.015
 #: Radial / tangential / vertical stiffness of the hand on the arc [N/m].
 GAINS = AdmittanceGains(
     stiffness=(150.0, 4000.0, 300.0),
@@ -45,8 +47,9 @@ GAINS = AdmittanceGains(
     max_speed=0.1,
     deadband=2.0,
 )
-#: Physics steps per control period: the loop senses, checks and commands once a period
-#: (100 Hz at 2 ms; the physics in between runs in one batch).
+#: Physics steps per control period: once the door has given way the loop senses, checks and
+#: commands once a period (100 Hz at 2 ms; the physics in between runs in one batch), but for
+#: the few steps the hand may reach `FIT_AFTER`.
 _EVERY = 5
 RAMP = 0.15  # the arc's speed builds up over this long [s]
 
@@ -119,17 +122,23 @@ def push_by_feel(
     omega = angle / duration
     t0, th0 = b.time, 0.0
     path = [p_start.copy()]
-    gave, gave_f, est, i = False, 0.0, None, 0  # i: control periods
+    gave, gave_f, est, i = False, 0.0, None, 0  # i: physics steps
+    tried = 0  # the path's length when the hinge was last tried (a path not fitted, not again)
     f_t_max = 0.0
     done_at: float | None = None
-    while b.time < deadline:
-        tau = b.time - t0
+
+    def arc_angle(t: float) -> float:
+        """The arc's nominal angle at time `t` [rad]."""
+        tau = t - t0
         if th0 == 0.0:  # start gently: the leaf at rest, the bolt perhaps still on the lip
             tau = tau * tau / (2 * RAMP) if tau < RAMP else tau - RAMP / 2
-        th = min(th0 + omega * tau, angle)
+        return min(th0 + omega * tau, angle)
+
+    while b.time < deadline:
+        th = arc_angle(b.time)
         if th >= angle and done_at is None:
             done_at = b.time
-        pose = servo.measured_poses()  # one encoder reading and one wrist reading a period
+        pose = servo.measured_poses()  # one encoder reading and one wrist reading
         p, f = pose.tool.translation, hand.felt(pose.palm).force
         r = p - c
         r = r - (r @ k) * k
@@ -138,14 +147,14 @@ def push_by_feel(
         push = -float(f @ tangent)  # the door's resistance to the hand along the arc
         f_t_max = max(f_t_max, push)
         travel = float((p - p_start) @ t_start)  # along the arc as it started
-        if i % 2 == 0 and not b.gripper_state(ctx.side).in_contact:
+        if i % (2 * _EVERY) == 0 and not b.gripper_state(ctx.side).in_contact:
             gs = b.gripper_state(ctx.side)
             servo.command(pin.SE3(pose.tool.rotation, p))
             raise LostGripError(
                 f"pushing the door: lost the handle {travel * 1000:.0f} mm along the arc "
                 f"(pad forces {gs.finger_forces[0]:.0f}/{gs.finger_forces[1]:.0f} N)"
             )
-        if i % 4 == 0:
+        if i % (4 * _EVERY) == 0:
             log.debug(
                 "push: th %.3f travel %.1f mm push %.0f N f %s gap %.1f mm",
                 th,
@@ -165,24 +174,27 @@ def push_by_feel(
                     f"pushing the door: still latched: it does not give way ({push:.0f} N "
                     f"along the arc, the hand moved {travel * 1000:.1f} mm)"
                 )
-        radial = r / max(np.linalg.norm(r), 1e-9)
-        # Only the across-arc part of the force moves the hand off the nominal arc.
-        commanded = arc_step(
-            adm,
-            servo,
-            radial=radial,
-            tangent=tangent,
-            force=f,
-            dt=_EVERY * b.timestep,
-            p0=p0,
-            R0=R0,
-            centre=c,
-            axis=k,
-            angle=th - th0,
-        )
-        if i % 2 == 0:
-            path.append(p.copy())
-        if est is None and gave and travel > FIT_AFTER and len(path) >= 5:
+        if i % _EVERY == 0:
+            radial = r / max(np.linalg.norm(r), 1e-9)
+            # Only the across-arc part of the force moves the hand off the nominal arc.
+            commanded = arc_step(
+                adm,
+                servo,
+                radial=radial,
+                tangent=tangent,
+                force=f,
+                dt=_EVERY * b.timestep,
+                p0=p0,
+                R0=R0,
+                centre=c,
+                axis=k,
+                angle=th - th0,
+            )
+            if i % (2 * _EVERY) == 0:
+                path.append(p.copy())
+        can_fit = est is None and gave and len(path) >= 5 and len(path) != tried
+        if can_fit and travel > FIT_AFTER:
+            tried = len(path)
             try:
                 est = estimate_hinge(np.array(path), k, c0)
                 log.info(
@@ -199,8 +211,18 @@ def push_by_feel(
             except EstimationError as exc:
                 log.info("hinge not estimated yet (%s)", exc)
                 est = None
-        b.step(_EVERY)
-        i += 1
+        # To the next control period; step by step while the door has not given way (the
+        # unlatch felt at every step) and while the hand may pass `FIT_AFTER` (the estimate
+        # re-centres the arc the step it succeeds); on the arc's end and its settle exactly.
+        exact = not gave or (can_fit and travel > FIT_AFTER - FIT_WINDOW)
+        n = 1 if exact else _EVERY - i % _EVERY
+        dt = b.timestep
+        if done_at is None:
+            n = next((j for j in range(1, n) if arc_angle(b.time + j * dt) >= angle), n)
+        else:
+            n = max(1, min(n, math.floor((done_at + 0.1 - b.time) / dt) + 1))
+        b.step(n)
+        i += n
         if done_at is not None and b.time > done_at + 0.1:
             break
     if b.time >= deadline:

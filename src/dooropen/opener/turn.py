@@ -46,11 +46,14 @@ GAINS = AdmittanceGains(
 )
 #: Physics steps per control period: the loop senses, checks and commands once a period
 #: (100 Hz at 2 ms; the physics in between runs in one batch), but for the few steps the hand
-#: may reach `FIT_ANGLE`.
+#: may reach `FIT_ANGLE` or the lever's torque `TAU_LOCK`.
 _EVERY = 5
 _GRIP_EVERY = 5  # control periods between checks of the fingers' contact
 FIT_ANGLE = 0.25  # the lever's axis is fitted once the hand has turned this far [rad] ...
 FIT_WINDOW = 0.05  # ... watched every step from this much before [rad] (< 0.01 a period)
+#: The lock is watched every step from this much below `TAU_LOCK` [N·m] (a locked lever's
+#: torque rises by about 0.3 N·m a period).
+LOCK_WINDOW = 1.5
 
 
 class LostGripError(Exception):
@@ -160,9 +163,12 @@ def turn_by_feel(
                 log.info("handle axis not fitted yet (%s)", exc)
         # To the next control period, or to the end of the turn and its settle; step by step
         # while the hand may pass `FIT_ANGLE` with a path to fit (the fit re-centres the arc
-        # the step it succeeds).
+        # the step it succeeds) and while the lever's torque nears `TAU_LOCK` early in the turn
+        # (a locked door felt at the step it resists).
         t_end = t0 + (angle - th0) / omega + 0.15
-        n = 1 if can_fit and th_meas > FIT_ANGLE - FIT_WINDOW else _EVERY - i % _EVERY
+        near_fit = can_fit and th_meas > FIT_ANGLE - FIT_WINDOW
+        near_lock = th_meas < lock_before and tau > TAU_LOCK - LOCK_WINDOW
+        n = 1 if near_fit or near_lock else _EVERY - i % _EVERY
         n = max(1, min(n, math.floor((t_end - b.time) / b.timestep) + 1))
         b.step(n)
         i += n

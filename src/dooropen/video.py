@@ -1,28 +1,32 @@
 """Video of an episode, off the physics' critical path.
 
 `VideoRecorder` is a step hook. At the video's rate of simulation time it records the scene's
-state (`Backend.picture_state`: time and joint positions) and deals the states in turn to
-worker processes (``python -m dooropen.video``), which render them with the backend's
-`FrameRenderer` while the episode runs on; a thread takes the pictures back in order and
-encodes the file. The pictures are the ones the live renderer draws (same model, camera and
-size). A backend without `frame_renderer` is rendered inline.
+state (`Backend.picture_state`: time and joint positions, a few hundred bytes) and deals the
+states in turn to render processes (`dooropen.backend.frame_worker`), started with the
+recorder so that their start-up overlaps the episode. They draw the states with the backend's
+`FrameRenderer` code while the episode runs on; the first of them interleaves the others'
+frames in order and encodes the file, so no picture passes through the episode's process.
+The pictures are the ones the live renderer draws (same model, camera and size). A backend
+without `frame_renderer` is rendered inline.
 
 If offscreen rendering is not available, it says so once (how to get it) and records
-nothing; `frames` is then 0 after `close`.
+nothing; `frames` is 0 after `close`.
 """
 
 from __future__ import annotations
 
+import contextlib
+import json
 import logging
 import os
-import pickle
-import queue
+import shutil
 import subprocess
 import sys
-import threading
+import tempfile
 from pathlib import Path
-from typing import IO, TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any
 
+from dooropen.backend.frame_worker import open_writer as _writer
 from dooropen.exceptions import BackendError
 
 if TYPE_CHECKING:
@@ -32,21 +36,14 @@ __all__ = ["VideoRecorder"]
 
 log = logging.getLogger(__name__)
 
+_F_SETPIPE_SZ = 1031  # Linux: a 1 MiB pipe holds thousands of states (the physics never waits)
 
-def _writer(path: Path, fps: int) -> Any:
-    import imageio.v2 as imageio
 
-    path.parent.mkdir(parents=True, exist_ok=True)
-    if path.suffix.lower() == ".gif":
-        return imageio.get_writer(path, mode="I", duration=1000 / fps, loop=0)
-    return imageio.get_writer(
-        path,
-        fps=fps,
-        codec="libx264",
-        quality=7,
-        macro_block_size=2,
-        ffmpeg_params=["-preset", "veryfast"],  # the encoder keeps up with the renderers
-    )
+def _big_pipe(fd: int) -> None:
+    with contextlib.suppress(OSError, AttributeError):
+        import fcntl
+
+        fcntl.fcntl(fd, _F_SETPIPE_SZ, 1 << 20)
 
 
 class VideoRecorder:
@@ -61,9 +58,10 @@ class VideoRecorder:
         worker: Render in worker processes when the backend can (False: inline).
         antialias: Multisample the workers' frames as the live renderer does (about 3x the
             CPU time per frame); False draws the same scene with hard edges.
-        workers: Render processes (frames dealt to them in turn and encoded in order here):
-            the episode's core alone cannot draw a frame in the 2 ms steps it takes to
-            simulate one, so once the episode ends every core renders what is left.
+        workers: Render processes (states dealt to them in turn; the first encodes the
+            frames in order): the episode's core alone cannot draw a frame in the 2 ms steps
+            it takes to simulate one, so once the episode ends every core renders what is
+            left.
     """
 
     def __init__(
@@ -91,84 +89,68 @@ class VideoRecorder:
             self._start_workers(renderer, max(1, int(workers)))
 
     def _start_workers(self, renderer: Any, n: int) -> None:
+        import mujoco
+
+        from dooropen.backend import frame_worker
+
+        self._tmp = tempfile.mkdtemp(prefix="dooropen-video-")
+        model_path = os.path.join(self._tmp, "scene.mjb")
+        mujoco.mj_saveModel(renderer.model, model_path, None)
         env = dict(os.environ)
-        env["PYTHONPATH"] = os.pathsep.join(p for p in sys.path if p)
         env.setdefault("MUJOCO_GL", "egl")
-        self._queues: list[queue.SimpleQueue[Any]] = []
-        self._threads: list[threading.Thread] = []
+        base = {
+            "model": model_path,
+            "camera": renderer.camera,
+            "width": renderer.width,
+            "height": renderer.height,
+            "samples": renderer.samples,
+            "nq": int(renderer.model.nq),
+            "path": str(self.path),
+            "fps": self.fps,
+        }
+        frame_pipes = [os.pipe() for _ in range(n - 1)]  # worker k>0 -> worker 0
+        for r, _w in frame_pipes:
+            _big_pipe(r)
+        script = str(Path(frame_worker.__file__).resolve())
+        self._fds: list[int] = []
         for k in range(n):
+            if k == 0:
+                cfg = {**base, "inputs": [r for r, _w in frame_pipes]}
+                keep = [r for r, _w in frame_pipes]
+            else:
+                cfg = {**base, "frames_fd": frame_pipes[k - 1][1]}
+                keep = [frame_pipes[k - 1][1]]
             proc = subprocess.Popen(
-                [sys.executable, "-m", "dooropen.video"],
+                [sys.executable, script, json.dumps(cfg)],
                 stdin=subprocess.PIPE,
                 stdout=subprocess.PIPE,
                 env=env,
+                pass_fds=keep,
             )
+            assert proc.stdin is not None
+            _big_pipe(proc.stdin.fileno())
+            self._fds.append(proc.stdin.fileno())
             self._procs.append(proc)
-            # A thread feeds each pipe, so a full pipe never holds up the physics.
-            q: queue.SimpleQueue[Any] = queue.SimpleQueue()
-            self._queues.append(q)
-            t = threading.Thread(target=self._feed, args=(proc, q), name=f"video-feed-{k}")
-            t.daemon = True
-            t.start()
-            self._threads.append(t)
-            q.put(renderer)
-        collector = threading.Thread(target=self._collect, name="video-encode", daemon=True)
-        collector.start()
-        self._threads.append(collector)
-
-    def _feed(self, proc: subprocess.Popen[bytes], q: queue.SimpleQueue[Any]) -> None:
-        pipe = proc.stdin
-        assert pipe is not None
-        while True:
-            obj = q.get()
-            try:
-                pickle.dump(obj, pipe, protocol=pickle.HIGHEST_PROTOCOL)
-                if obj is None:
-                    pipe.close()
-            except (BrokenPipeError, OSError) as exc:
-                self._fail(f"the video worker stopped ({exc})")
-                return
-            if obj is None:
-                return
+        for r, w in frame_pipes:  # the workers hold them now
+            os.close(r)
+            os.close(w)
 
     def _fail(self, error: str) -> None:
         if self.error is None:
             self.error = error
             log.warning("video skipped: %s", error)
 
-    def _collect(self) -> None:
-        """Take the frames from the workers in the order they were dealt; encode them."""
-        outs = [p.stdout for p in self._procs]
-        k = 0
-        while True:
-            src = outs[k % len(outs)]
-            assert src is not None
-            try:
-                obj = pickle.load(src)
-            except (EOFError, pickle.UnpicklingError, OSError):
-                self._fail("a video worker exited early")
-                return
-            if isinstance(obj, str):  # the worker's last word: it has no frame k
-                return
-            k += 1
-            if isinstance(obj, tuple):  # ("error", why): no picture for this state
-                self._fail(str(obj[1]))
-                continue
-            try:
-                if self._writer is None:
-                    self._writer = _writer(self.path, self.fps)
-                self._writer.append_data(obj)
-                self.frames += 1
-            except Exception as exc:  # a broken encoder ends the video, not the episode
-                self._fail(f"the video could not be encoded ({exc})")
-
     def __call__(self, backend: Any) -> None:
         if self.error is not None or self.backend.time + 1e-9 < self._next:
             return
         self._next += self.period
         if self._procs:
-            q = self._queues[self._sent % len(self._queues)]
-            q.put(self.backend.picture_state())  # type: ignore[attr-defined]
+            state = self.backend.picture_state()  # type: ignore[attr-defined]
+            try:  # a few hundred bytes: complete at once unless 1 MiB of states wait
+                os.write(self._fds[self._sent % len(self._fds)], state.tobytes())
+            except OSError as exc:
+                self._fail(self._worker_error() or f"the video worker stopped ({exc})")
+                return
             self._sent += 1
             return
         try:
@@ -181,47 +163,40 @@ class VideoRecorder:
         self._writer.append_data(img)
         self.frames += 1
 
+    def _worker_error(self) -> str | None:
+        """The first worker's error, once they have all ended (else None)."""
+        if any(p.poll() is None for p in self._procs):
+            return None
+        return self._finish()
+
+    def _finish(self) -> str | None:
+        """Wait for the workers; take the frame count from the first; return an error."""
+        errors: list[str] = []
+        for p in self._procs:  # every worker's input ends before any is waited for
+            if p.stdin is not None:
+                with contextlib.suppress(OSError):
+                    p.stdin.close()
+        for k, p in enumerate(self._procs):
+            out = p.stdout.read() if p.stdout is not None else b""
+            p.wait()
+            try:
+                report = json.loads(out.decode().strip().splitlines()[-1])
+            except (ValueError, IndexError):
+                report = {"frames": 0, "error": f"a video worker exited early ({p.returncode})"}
+            if report.get("error"):
+                errors.append(str(report["error"]))
+            if k == 0:
+                self.frames = int(report.get("frames", 0))
+        self._procs = []
+        shutil.rmtree(self._tmp, ignore_errors=True)
+        return errors[0] if errors else None
+
     def close(self) -> None:
         """Finish the file (waits for the workers to render the last frames)."""
         if self._procs:
-            for q in self._queues:
-                q.put(None)
-            for t in self._threads:
-                t.join()
-            for p in self._procs:  # (the others' last words)
-                if p.stdout is not None:
-                    p.stdout.read()
-                    p.stdout.close()
-                p.wait()
-            self._procs = []
+            error = self._finish()
+            if error is not None:
+                self._fail(error)
         if self._writer is not None:
             self._writer.close()
             self._writer = None
-
-
-def _serve(inp: IO[bytes], out: IO[bytes]) -> None:
-    """A worker: read a renderer, then states until None; send back each state's picture
-    (or ("error", why)), then "end"."""
-    renderer = pickle.load(inp)
-    error = None
-    while True:
-        try:
-            state = pickle.load(inp)
-        except EOFError:
-            break
-        if state is None:
-            break
-        if error is None:
-            try:
-                reply: Any = renderer(state)
-            except BackendError as exc:
-                error = str(exc)
-        pickle.dump(reply if error is None else ("error", error), out, pickle.HIGHEST_PROTOCOL)
-        out.flush()
-    renderer.close()
-    pickle.dump("end", out)
-    out.flush()
-
-
-if __name__ == "__main__":
-    _serve(sys.stdin.buffer, sys.stdout.buffer)

@@ -18,6 +18,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 import mujoco
 import numpy as np
 
+from dooropen.backend.frame_worker import draw
 from dooropen.exceptions import BackendError, InvalidSpecError, UnknownNameError
 
 __all__ = ["FrameRenderer", "GeomShape", "body_poses", "picture_state", "visual_geoms"]
@@ -89,15 +90,7 @@ class FrameRenderer:
                     "(apt-get install -y libegl1 libegl-mesa0 libgl1-mesa-dri) and set "
                     "MUJOCO_GL=egl before importing mujoco"
                 ) from None
-        d = self._data
-        d.time = float(state[0])
-        d.qpos[:] = state[1:]
-        mujoco.mj_forward(self.model, d)  # bodies, cameras, lights, tendons
-        r = self._renderer
-        r.update_scene(d, self.camera)
-        r.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = False  # as `SceneViewer.render`
-        r.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = False
-        return np.array(r.render())
+        return np.array(draw(self._renderer, self.model, self._data, state, self.camera))
 
     def close(self) -> None:
         """Release the GL context."""

@@ -1,0 +1,152 @@
+"""A video's render process: recorded states in, encoded frames out, off the episode's core.
+
+Run as a script (``python .../frame_worker.py CONFIG``, not ``-m``: importing the `dooropen`
+package would cost a worker more CPU than a hundred frames), it imports only numpy, mujoco
+and the encoder. Worker k of n reads the raw states dealt to it (``[time, *qpos]``, float64)
+from stdin, draws each with `draw` (the pictures `FrameRenderer` draws) and writes the raw RGB
+frame to a pipe; worker 0 instead interleaves its own frames with the others' in the order
+the states were dealt and encodes the file. The frames never pass through the episode's
+process, whose Python thread keeps its core. On EOF each worker prints one JSON line
+(``frames``, ``error``) and exits.
+
+This module imports nothing of `dooropen`, so `FrameRenderer` can share `draw`.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+from pathlib import Path
+from typing import Any
+
+__all__ = ["draw", "open_writer"]
+
+# The encoder's settings (imageio's ffmpeg writer): libx264 at imageio's quality 7 (CRF 15).
+FFMPEG_PARAMS = ["-preset", "veryfast"]  # the encoder keeps up with the renderers
+QUALITY = 7
+
+
+def open_writer(path: Path, fps: int) -> Any:
+    """An imageio writer for `path` (`.gif` by Pillow, otherwise ffmpeg's libx264)."""
+    import imageio.v2 as imageio
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if path.suffix.lower() == ".gif":
+        return imageio.get_writer(path, mode="I", duration=1000 / fps, loop=0)
+    return imageio.get_writer(
+        path,
+        fps=fps,
+        codec="libx264",
+        quality=QUALITY,
+        macro_block_size=2,
+        ffmpeg_params=list(FFMPEG_PARAMS),
+    )
+
+
+def draw(renderer: Any, model: Any, data: Any, state: Any, camera: str) -> Any:
+    """Place the scene at `state` (``[time, *qpos]``) and draw it: the RGB image (h, w, 3).
+
+    Args:
+        renderer: A `mujoco.Renderer` of `model`.
+        model: The compiled scene.
+        data: Scratch `MjData` of `model` (overwritten).
+        state: ``[time, *qpos]`` [s, qpos].
+        camera: Camera name.
+    """
+    import mujoco
+
+    data.time = float(state[0])
+    data.qpos[:] = state[1:]
+    mujoco.mj_forward(model, data)  # bodies, cameras, lights, tendons
+    renderer.update_scene(data, camera)
+    renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = False  # as `SceneViewer.render`
+    renderer.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = False
+    return renderer.render()
+
+
+def _read_exactly(fd: int, n: int) -> bytes | None:
+    """`n` bytes from `fd`, or None at EOF."""
+    parts, got = [], 0
+    while got < n:
+        chunk = os.read(fd, n - got)
+        if not chunk:
+            return None
+        parts.append(chunk)
+        got += len(chunk)
+    return b"".join(parts)
+
+
+def _write_all(fd: int, data: memoryview) -> None:
+    while len(data):
+        data = data[os.write(fd, data) :]
+
+
+def _serve(cfg: dict[str, Any]) -> dict[str, Any]:
+    import mujoco
+    import numpy as np
+
+    nrec = 8 * (int(cfg["nq"]) + 1)
+    w, h = int(cfg["width"]), int(cfg["height"])
+    inputs = [int(fd) for fd in cfg.get("inputs", [])]  # worker 0: the others' frames
+    out_fd = cfg.get("frames_fd")  # the others: where their frames go
+    try:
+        model = mujoco.MjModel.from_binary_path(cfg["model"])
+        if cfg["samples"] is not None:
+            model.vis.quality.offsamples = int(cfg["samples"])
+        data = mujoco.MjData(model)
+        renderer = mujoco.Renderer(model, h, w)
+    except Exception as exc:  # no GL context: say how to get one
+        return {
+            "frames": 0,
+            "error": f"offscreen rendering failed ({exc}); install the EGL libraries "
+            "(apt-get install -y libegl1 libegl-mesa0 libgl1-mesa-dri) and set "
+            "MUJOCO_GL=egl before importing mujoco",
+        }
+    writer, frames, error = None, 0, None
+    stdin = sys.stdin.fileno()
+    k = 0
+    try:
+        while True:
+            src = k % (len(inputs) + 1)
+            if src == 0:
+                rec = _read_exactly(stdin, nrec)
+                if rec is None:
+                    break
+                img = np.ascontiguousarray(
+                    draw(renderer, model, data, np.frombuffer(rec, np.float64), cfg["camera"])
+                )
+                if out_fd is not None:
+                    _write_all(int(out_fd), memoryview(img).cast("B"))
+                    frames += 1
+                    k += 1
+                    continue
+            else:
+                raw = _read_exactly(inputs[src - 1], w * h * 3)
+                if raw is None:
+                    break
+                img = np.frombuffer(raw, np.uint8).reshape(h, w, 3)
+            if writer is None:
+                writer = open_writer(Path(cfg["path"]), int(cfg["fps"]))
+            writer.append_data(img)
+            frames += 1
+            k += 1
+    except Exception as exc:  # a broken pipe or encoder ends the video, not the episode
+        error = f"the video could not be made ({exc})"
+    finally:
+        if writer is not None:
+            writer.close()
+        renderer.close()
+    return {"frames": frames, "error": error}
+
+
+def main(argv: list[str]) -> int:
+    cfg = json.loads(argv[1])
+    result = _serve(cfg)
+    print(json.dumps(result), flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    del sys.path[0]  # this file's folder: nothing of it may shadow numpy's or mujoco's imports
+    sys.exit(main(sys.argv))

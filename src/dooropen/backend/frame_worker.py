@@ -117,7 +117,7 @@ def _serve(cfg: dict[str, Any]) -> dict[str, Any]:
                     draw(renderer, model, data, np.frombuffer(rec, np.float64), cfg["camera"])
                 )
                 if out_fd is not None:
-                    _write_all(int(out_fd), memoryview(img).cast("B"))
+                    _write_all(int(out_fd), memoryview(img.tobytes()))
                     frames += 1
                     k += 1
                     continue

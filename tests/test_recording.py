@@ -133,3 +133,35 @@ def test_worker_renders_the_pictures_the_live_renderer_draws(tmp_path: Path) -> 
     assert frames.shape == (5, 48, 64, 3)
     assert np.abs(frames[0].astype(int) - frames[-1].astype(int)).max() > 0  # the robot moved
     sim.close()
+
+
+def test_plain_floor_draws_the_floor_mujoco_draws() -> None:
+    """The 4x4-quad floor (`plain_floor`) against MuJoCo's own 200x200 tessellation, from
+    every camera: the same checker in the same place (a shift of a texture repeat would
+    change a tenth of the pixels by up to 45 levels)."""
+    import mujoco
+
+    from dooropen.backend import MuJoCoBackend
+    from dooropen.backend.frame_worker import plain_floor
+
+    sim = MuJoCoBackend(start=(-1.2, 0.4, 0.3))
+    model, data = sim.model, sim.data
+    renderer = mujoco.Renderer(model, 150, 200)
+    try:
+        for camera in sim.cameras:
+            renderer.update_scene(data, camera)
+            renderer.update_scene(data, camera)  # the plane follows the camera once it is set
+            renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = False
+            renderer.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = False
+            exact = renderer.render().copy()
+            plain_floor(model, renderer.scene)
+            floor = [renderer.scene.geoms[k] for k in range(renderer.scene.ngeom)]
+            assert any(
+                int(g.type) == int(mujoco.mjtGeom.mjGEOM_PLANE) and g.dataid == -1 for g in floor
+            )
+            plain = renderer.render()
+            diff = np.abs(plain.astype(int) - exact.astype(int)).max(axis=2)
+            assert diff.max() <= 2 and (diff > 0).mean() < 0.03, camera
+    finally:
+        renderer.close()
+        sim.close()

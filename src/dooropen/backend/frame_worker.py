@@ -20,7 +20,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-__all__ = ["draw", "open_writer"]
+__all__ = ["draw", "open_writer", "plain_floor"]
 
 # The encoder's settings (imageio's ffmpeg writer): libx264 at imageio's quality 7 (CRF 15).
 FFMPEG_PARAMS = ["-preset", "veryfast"]  # the encoder keeps up with the renderers
@@ -44,6 +44,53 @@ def open_writer(path: Path, fps: int) -> Any:
     )
 
 
+def plain_floor(model: Any, scene: Any) -> None:
+    """Draw an infinite textured floor as 4x4 quads instead of MuJoCo's 200x200 (in place).
+
+    MuJoCo tessellates an infinite plane into 200x200 quads so that per-vertex lighting can
+    vary over it: 160 000 vertices, about 8 ms of a 400x300 frame on the CPU (llvmpipe).
+    Under directional lights only (no fog, no reflection) the light on a flat floor is the
+    same at every vertex, so the model's plain 4x4 plane of the same extent draws the same
+    floor; its texture is anchored at its corner, so it is centred on a whole number of
+    texture repeats, half a repeat off MuJoCo's (measured: tests/test_recording.py). Pixels
+    differ by at most 2 of 255 (about 1 % of a frame's). Other floors are left alone.
+    """
+    import math
+
+    import mujoco
+    import numpy as np
+
+    if scene.flags[mujoco.mjtRndFlag.mjRND_FOG] or scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION]:
+        return
+    if any(
+        int(scene.lights[i].type) != int(mujoco.mjtLightType.mjLIGHT_DIRECTIONAL)
+        for i in range(scene.nlight)
+    ):
+        return
+    plane, geom_obj = int(mujoco.mjtGeom.mjGEOM_PLANE), int(mujoco.mjtObj.mjOBJ_GEOM)
+    zfar = float(model.vis.map.zfar * model.stat.extent)
+    for k in range(scene.ngeom):
+        g = scene.geoms[k]
+        if int(g.type) != plane or int(g.objtype) != geom_obj or g.dataid < 0:
+            continue
+        if (model.geom_size[g.objid, :2] > 0).any() or g.matid < 0:
+            continue
+        rep = model.mat_texrepeat[g.matid]
+        tex = int(model.mat_texid[g.matid, int(mujoco.mjtTextureRole.mjTEXROLE_RGB)])
+        if tex < 0 or int(model.tex_type[tex]) != int(mujoco.mjtTexture.mjTEXTURE_2D):
+            continue
+        if not model.mat_texuniform[g.matid] or (rep <= 0).any():
+            continue
+        period = 2.0 / rep  # [m] one texture repeat
+        half = (2.1 * zfar + 2.0 * float(period.max())) / 2.0  # MuJoCo's grid reaches this far
+        axes = np.array(g.mat).reshape(3, 3)  # columns: the plane's x, y, normal
+        shift = -axes[:, 0] / rep[0] + axes[:, 1] / rep[1]
+        g.pos[:] = np.array(g.pos) + shift
+        g.size[0] = math.ceil(half / period[0]) * period[0]
+        g.size[1] = math.ceil(half / period[1]) * period[1]
+        g.dataid = -1  # the model's plain plane list
+
+
 def draw(renderer: Any, model: Any, data: Any, state: Any, camera: str) -> Any:
     """Place the scene at `state` (``[time, *qpos]``) and draw it: the RGB image (h, w, 3).
 
@@ -62,6 +109,7 @@ def draw(renderer: Any, model: Any, data: Any, state: Any, camera: str) -> Any:
     renderer.update_scene(data, camera)
     renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = False  # as `SceneViewer.render`
     renderer.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = False
+    plain_floor(model, renderer.scene)
     return renderer.render()
 
 

@@ -13,6 +13,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
+from dooropen.backend.frame_worker import plain_floor
 from dooropen.exceptions import BackendError, UnknownNameError
 
 __all__ = ["SceneViewer"]
@@ -64,6 +65,7 @@ class SceneViewer:
         r.update_scene(self._d, camera=camera)
         r.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = pretty
         r.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = pretty
+        plain_floor(self._m, r.scene)  # the same floor, 4x4 quads (see `plain_floor`)
         return r.render().copy()
 
     def open_viewer(self) -> Any:

@@ -89,25 +89,12 @@ class VideoRecorder:
             self._start_workers(renderer, max(1, int(workers)))
 
     def _start_workers(self, renderer: Any, n: int) -> None:
-        import mujoco
-
         from dooropen.backend import frame_worker
 
         self._tmp = tempfile.mkdtemp(prefix="dooropen-video-")
-        model_path = os.path.join(self._tmp, "scene.mjb")
-        mujoco.mj_saveModel(renderer.model, model_path, None)
         env = dict(os.environ)
         env.setdefault("MUJOCO_GL", "egl")
-        base = {
-            "model": model_path,
-            "camera": renderer.camera,
-            "width": renderer.width,
-            "height": renderer.height,
-            "samples": renderer.samples,
-            "nq": int(renderer.model.nq),
-            "path": str(self.path),
-            "fps": self.fps,
-        }
+        base = {**renderer.worker_config(self._tmp), "path": str(self.path), "fps": self.fps}
         frame_pipes = [os.pipe() for _ in range(n - 1)]  # worker k>0 -> worker 0
         for r, _w in frame_pipes:
             _big_pipe(r)

@@ -92,6 +92,19 @@ class FrameRenderer:
                 ) from None
         return np.array(draw(self._renderer, self.model, self._data, state, self.camera))
 
+    def worker_config(self, folder: str) -> dict[str, Any]:
+        """Save the model in `folder` for `frame_worker` processes; their settings."""
+        path = os.path.join(folder, "scene.mjb")
+        mujoco.mj_saveModel(self.model, path, None)
+        return {
+            "model": path,
+            "camera": self.camera,
+            "width": self.width,
+            "height": self.height,
+            "samples": self.samples,
+            "nq": int(self.model.nq),
+        }
+
     def close(self) -> None:
         """Release the GL context."""
         if self._renderer is not None:

@@ -15,7 +15,8 @@ The largest contact with the wall/frame is reported with the episode that made i
 With --json the last line of stdout is one JSON object with n, success_rate,
 min_cell_success, cells (name -> success rate), median_optimal_push_thesis_s,
 median_optimal_push_fast_s, median_optimal_pull_thesis_s, median_optimal_pull_fast_s,
-closed_behind_rate (None where nothing was measured).
+closed_behind_rate, closed_behind_20s_rate, median_closing_behind_s (None where nothing was
+measured).
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ import argparse
 import fnmatch
 import itertools
 import json
+import math
 import os
 import sys
 import time
@@ -101,6 +103,7 @@ def episode(job: tuple[int, int, tuple[str, str, str, str, float]]) -> dict[str,
         "optimal_s": r.time_from_optimal_s,
         "frame_N": r.max_frame_contact_N,
         "closed": r.closed_behind,
+        "closing_s": r.closing_behind_s,
         "wall_s": time.perf_counter() - t0,
     }
 
@@ -174,6 +177,17 @@ def main() -> int:
         "median_optimal_pull_thesis_s": opt("pull", "thesis"),
         "median_optimal_pull_fast_s": opt("pull", "fast"),
         "closed_behind_rate": _rate([r["closed"] for r in rows if r["closed"] is not None]),
+        # Closed behind within 20 s of passing (issue 10's target), of those asked to.
+        "closed_behind_20s_rate": _rate(
+            [
+                bool(r["closed"]) and (r["closing_s"] or math.inf) <= 20.0
+                for r in rows
+                if r["closed"] is not None
+            ]
+        ),
+        "median_closing_behind_s": median_present(
+            [r["closing_s"] for r in rows if r["closed"] and r["closing_s"] is not None]
+        ),
         "max_frame_contact_N": max(r["frame_N"] for r in rows),
         "max_frame_contact_episode": max(rows, key=lambda r: r["frame_N"])["cell"]
         + f" seed {max(rows, key=lambda r: r['frame_N'])['seed']}",
@@ -234,7 +248,8 @@ def main() -> int:
 start poses of the thesis' Figure 4.3, perception noise σ 1 cm / 0.02 rad, profiles
 alternating; strict success. Knob doors with a 0.09 m backset. The push doors of the `fast`
 episodes are also closed behind: {f_rate(summary["closed_behind_rate"])} of them ended shut and
-latched.
+latched, {f_rate(summary["closed_behind_20s_rate"])} within 20 s of passing (median
+{f(summary["median_closing_behind_s"])}).
 
 - **{summary["success_rate"]:.0%}** of {len(rows)} episodes overall; lowest cell
   {summary["min_cell_success"]:.0%}; largest frame contact {summary["max_frame_contact_N"]:.0f} N

@@ -31,7 +31,7 @@ import pinocchio as pin
 
 from dooropen.control import HandForce
 from dooropen.kinematics import Configuration
-from dooropen.opener.closing_route import AROUND, follow_route, route_round
+from dooropen.opener.closing_route import AROUND, follow_route, route_round, timed
 from dooropen.opener.config import CheckError, State
 from dooropen.opener.context import ODOM, OpenerContext
 from dooropen.opener.strategy import Strategy
@@ -51,6 +51,12 @@ CONTACT_S = 0.6  # the hand pushes this far from the hinge along the leaf [m]
 HALF = 0.335  # half the PR2 base's side [m]
 WALL_CLEAR = 0.06  # the base's corners stay this far off the wall's far face [m]
 MAX_PUSH = 35.0  # the hand pushing harder than this: the leaf is shut [N]
+#: Below this swept angle the leaf may be shut already (the frames' error, a closer) [rad] ...
+SHUT_FROM = 0.1
+#: ... and the hand comes on at most this fast [m/s]: a leaf stopped by the frame, pushed at
+#: full speed (0.25 m/s, the arm nearly straight along the push), pushed back 605 N within
+#: one control period.
+SHUT_RATE = 0.06
 DOOR_RATE = 0.5  # largest rate of the swept door angle [rad/s]
 #: On the way beyond the leaf, the base moves this far away from it [m]: a closer swings the
 #: leaf back onto the base's side as it comes through, a knob then catches on the torso, and
@@ -165,6 +171,7 @@ def close_behind(ctx: OpenerContext, deadline: float) -> str:
         here.translation[:2], leave, start[:2], theta0, sigma, d.width + AROUND
     )
     follow_route(ctx, pts, yaw_here, float(start[2]), (turn_from, turn_to), deadline)
+    log.debug("closing behind: round at %.2f s", b.time)
     res = ctx.driver.go_to_pose(
         float(start[0]),
         float(start[1]),
@@ -194,22 +201,19 @@ def close_behind(ctx: OpenerContext, deadline: float) -> str:
     acc = 0.9 * ctx.config.drive.max_lin_acc / max(radius, 0.3)
     ctx.publish_odometry()
     T_od = ctx.tree.lookup_transform(ODOM, "doors")  # the doors poses into odometry
+    # The swept angle: as fast as the base may, slowing to `SHUT_RATE` by `SHUT_FROM` (the leaf
+    # may be met shut from there on: the frames' error), so that the leaf meeting its stop
+    # (or the hand a shut leaf) pushes back gently enough to be felt before it pushes hard.
     span = theta0 - END_ANGLE
-    t_acc = rate / acc
-    dur = span / rate + t_acc
+    grid = np.linspace(0.0, span, max(2, math.ceil(span / 0.002) + 1))
+    w_max = np.where(theta0 - grid > SHUT_FROM, rate, min(rate, SHUT_RATE / CONTACT_S))
+    times, rates = timed(grid, w_max, acc)
+    dur = float(times[-1])
     t0 = b.time
     pushed = 0.0
     while True:
         t = b.time - t0
-        # A trapezoid in angle: accelerate, cruise, decelerate.
-        if t < t_acc:
-            a, w = 0.5 * acc * t * t, acc * t
-        elif t < dur - t_acc:
-            a, w = 0.5 * acc * t_acc**2 + rate * (t - t_acc), rate
-        elif t < dur:
-            a, w = span - 0.5 * acc * (dur - t) ** 2, acc * (dur - t)
-        else:
-            a, w = span, 0.0
+        a, w = float(np.interp(t, times, grid)), float(np.interp(t, times, rates))
         th = theta0 - a
         pose = sweep_pose(th, sigma, pusher, alpha)
         nxt = sweep_pose(th - 1e-3, sigma, pusher, alpha)
@@ -244,17 +248,12 @@ def close_behind(ctx: OpenerContext, deadline: float) -> str:
     heading = yaw + alpha  # the push direction in doors
     back = here.translation[:2] - BACK_OFF * np.array([math.cos(heading), math.sin(heading)])
     c = ctx.doorway_centre_y()
-    lane = 0.5 * ctx.config.through_corridor * d.width / 2  # well inside the corridor
-    res = ctx.driver.go_to_pose(
-        max(float(back[0]), ctx.config.drive_past),
-        min(max(float(back[1]), c - lane), c + lane),
-        yaw,
-        frame="doors",
-        deadline=deadline - b.time,
-        omni=True,
+    lane = 0.7 * ctx.config.through_corridor * d.width / 2  # well inside the corridor
+    goal = np.array(
+        [max(float(back[0]), ctx.config.drive_past), min(max(float(back[1]), c - lane), c + lane)]
     )
-    if not res.reached:
-        raise CheckError(f"closing behind: could not back off the leaf ({res.reason})")
+    route = np.stack([here.translation[:2], goal])
+    follow_route(ctx, route, yaw, yaw, (0.0, 0.0), deadline, "backing off the leaf")
     log.info("closed behind: the hand pushed at most %.0f N", pushed)
     return "done"
 

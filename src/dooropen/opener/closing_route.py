@@ -22,14 +22,14 @@ from dooropen.driving import DriveProfile
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import ODOM, OpenerContext
 
-__all__ = ["AROUND", "follow_route", "route_round"]
+__all__ = ["AROUND", "follow_route", "route_round", "timed"]
 
 log = logging.getLogger(__name__)
 
 AROUND = 0.55  # the base's centre passes this far beyond the leaf's widest reach [m]
 #: A base further than this behind its reference is held by something [m].
 BLOCKED = 0.2
-SPEED = 0.9  # share of the profile's speed cap on the route
+SPEED = 0.95  # share of the profile's speed cap on the route
 ACC = 0.8  # share of the profile's acceleration cap
 YAW_RATE = 0.7  # share of the profile's yaw-rate cap
 ARC_STEP = 0.1  # spacing of the arc's points [m]
@@ -109,9 +109,7 @@ def _profile(
     """The speed along the route: distance [m], time [s] and speed [m/s] on a 1 cm grid.
 
     Under the profile's caps (`SPEED`, `ACC`, the yaw rate `YAW_RATE` where the base turns),
-    from rest to rest, and slow enough at each corner of the polyline that the change of
-    direction there is a velocity step of at most `CORNER_STEP` (the base's acceleration limit
-    smooths it within a centimetre or two).
+    from rest to rest, and on the bends no faster than a sideways acceleration of `A_LAT`.
     """
     grid = np.linspace(0.0, float(s_k[-1]), max(2, math.ceil(float(s_k[-1]) / 0.01) + 1))
     v = np.full(len(grid), SPEED * drive.max_lin)
@@ -126,15 +124,23 @@ def _profile(
         if bend > 1e-3:
             j = int(np.argmin(np.abs(grid - s_k[k])))
             v[j] = min(v[j], math.sqrt(A_LAT * min(seg[k - 1], seg[k]) / bend))
+    t, v = timed(grid, v, ACC * drive.max_lin_acc)
+    return grid, t, v
+
+
+def timed(grid: np.ndarray, v_max: np.ndarray, acc: float) -> tuple[np.ndarray, np.ndarray]:
+    """The fastest motion along an evenly spaced `grid` (of distance or angle) from rest to
+    rest under the speed limits `v_max` (one per grid point) and the acceleration `acc`:
+    the time at each grid point and the speed there (a forward and a backward pass)."""
+    v = np.array(v_max, dtype=float)
     v[0] = v[-1] = 0.0
-    acc = ACC * drive.max_lin_acc
     step = float(grid[1] - grid[0])
     for j in range(1, len(v)):  # accelerate no faster than `acc` ...
         v[j] = min(v[j], math.sqrt(v[j - 1] ** 2 + 2 * acc * step))
     for j in range(len(v) - 2, -1, -1):  # ... and brake no harder
         v[j] = min(v[j], math.sqrt(v[j + 1] ** 2 + 2 * acc * step))
     t = np.concatenate([[0.0], np.cumsum(step / np.maximum(0.5 * (v[1:] + v[:-1]), 1e-3))])
-    return grid, t, v
+    return t, v
 
 
 def follow_route(
@@ -144,9 +150,11 @@ def follow_route(
     yaw1: float,
     turn: tuple[float, float],
     deadline: float,
+    what: str = "going round the leaf",
 ) -> None:
     """Drive the base along `pts` (doors) on a speed trapezoid without stopping, heading
-    `yaw0` until `turn[0]` m along, turning to `yaw1` by `turn[1]` m (doors, [rad]).
+    `yaw0` until `turn[0]` m along, turning to `yaw1` by `turn[1]` m (doors, [rad]), and stop;
+    `what` names the move in errors.
 
     Raises:
         CheckError: The base fell `BLOCKED` behind (held by the leaf), or the deadline.
@@ -193,11 +201,15 @@ def follow_route(
         b.step(_EVERY)
         if follower.position_error > BLOCKED:
             raise CheckError(
-                f"closing behind: did not get round the leaf (held {follower.position_error:.2f} m"
-                f" behind, {s:.1f} of {length:.1f} m)"
+                f"closing behind: {what}: held {follower.position_error:.2f} m behind the route"
+                f" ({s:.1f} of {length:.1f} m)"
             )
         if t > dur:
             break
         if b.time >= deadline:
-            raise CheckError("closing behind: deadline going round the leaf")
-    log.debug("closing behind: round the leaf (%.1f m in %.1f s)", length, b.time - t0)
+            raise CheckError(f"closing behind: deadline {what}")
+    for _ in range(40):  # rate-limited to standstill
+        if not any(follower.stop()):
+            break
+        b.step(_EVERY)
+    log.debug("closing behind: %s (%.1f m in %.1f s)", what, length, b.time - t0)

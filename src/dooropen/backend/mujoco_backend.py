@@ -200,16 +200,20 @@ class MuJoCoBackend(Backend):
             joints.plan(np.cumsum(times, out=times))
         if watch.watchers:
             watch.prepare()
+        apply, apply_planned, mj_step = base.apply, joints.apply_planned, mujoco.mj_step
+        integrate = base.integrate if base.noise is not None else None  # (exact: nothing)
+        sample, watchers = watch.sample, watch.watchers
         try:
             for i in range(n):
                 for hook in before:
                     hook(self)
-                base.apply()
-                joints.apply_planned(i)
-                mujoco.mj_step(m, d)
-                base.integrate(dt)
-                if watch.watchers:
-                    watch.sample()
+                apply()
+                apply_planned(i)
+                mj_step(m, d)
+                if integrate is not None:
+                    integrate(dt)
+                if watchers:
+                    sample()
                 for hook in after:
                     hook(self)
         finally:

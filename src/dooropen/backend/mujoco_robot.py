@@ -26,10 +26,6 @@ __all__ = ["BASE_JOINTS", "BaseServo", "JointServos", "planar"]
 BASE_JOINTS = ("base_x", "base_y", "base_yaw")
 
 
-_ZERO3 = np.zeros(3)
-_ZERO3.setflags(write=False)
-
-
 def planar(x: float, y: float, yaw: float) -> pin.SE3:
     """A planar pose (x [m], y [m], yaw [rad]) as an SE3."""
     c, s = math.cos(yaw), math.sin(yaw)
@@ -70,7 +66,8 @@ class BaseServo:
         self._rng = np.random.default_rng(n.seed if n is not None else 0)
         self._bias = self._rng.normal(0.0, n.scale_sigma, size=2) if n is not None else np.zeros(2)
         self._slip = np.zeros(2)
-        self._cmd = np.zeros(3)
+        self._cmd_xyw = (0.0, 0.0, 0.0)  # the body-frame command (read every step)
+        self._moving = False  # the command is not zero
         self._cmd_time = -math.inf
         self._d.ctrl[self.act] = 0.0
         self._idle = True
@@ -82,7 +79,8 @@ class BaseServo:
         cmd = np.array([vx, vy, wz], float)
         if not np.all(np.isfinite(cmd)):
             raise InvalidSpecError([f"base velocity must be finite, got {cmd.tolist()}"])
-        self._cmd = cmd
+        self._cmd_xyw = (float(cmd[0]), float(cmd[1]), float(cmd[2]))
+        self._moving = bool(cmd.any())
         self._cmd_time = float(self._d.time)
         self._idle = False
         self.max_command = (
@@ -93,11 +91,9 @@ class BaseServo:
     def apply(self) -> None:
         """Write the command to the actuators (before a physics step)."""
         d = self._d
-        cmd = self._cmd
-        if d.time - self._cmd_time > self.command_timeout:
-            cmd = _ZERO3
-        if not cmd.any():  # standing still: zeros, whatever the heading (written once)
-            if not self._idle:
+        # standing still (no command, or a timed-out one): zeros, whatever the heading
+        if not self._moving or d.time - self._cmd_time > self.command_timeout:
+            if not self._idle:  # (written once)
                 d.ctrl[self.act] = 0.0
                 self._idle = True
             return
@@ -106,9 +102,11 @@ class BaseServo:
         # tracked while turning (as the PR2's wheel-level base controller does).
         yaw = d.qpos[self.qadr[2]] + d.qvel[self.dadr[2]] * self._tau
         c, s = math.cos(yaw), math.sin(yaw)
-        d.ctrl[self.act[0]] = c * cmd[0] - s * cmd[1]
-        d.ctrl[self.act[1]] = s * cmd[0] + c * cmd[1]
-        d.ctrl[self.act[2]] = cmd[2]
+        vx, vy, wz = self._cmd_xyw
+        ctrl, act = d.ctrl, self.act
+        ctrl[act[0]] = c * vx - s * vy
+        ctrl[act[1]] = s * vx + c * vy
+        ctrl[act[2]] = wz
 
     def _measured_velocity(self) -> np.ndarray:
         """The wheels' velocity reading: true velocity with the scale bias and this step's slip."""

@@ -26,6 +26,7 @@ __all__ = ["ROWS", "TruthWatch"]
 
 #: Steps gathered before they are handed to the watchers (0.5 s of simulation at 2 ms).
 ROWS = 256
+_count = np.count_nonzero  # (a C call: `ndarray.any` goes through Python every step)
 
 
 class TruthWatch:
@@ -89,11 +90,11 @@ class TruthWatch:
         self._v[i] = self._qvel
         self._t[i] = self._d.time
         gate = self._gate
-        if gate is None or gate.any():  # MuJoCo counted a contact that counts
+        if gate is None or _count(gate):  # MuJoCo counted a contact that counts
             truth = self._truth
-            if self._frame is None or self._frame.any():
+            if self._frame is None or _count(self._frame):
                 self._f[i], self._body[i] = truth.frame_contact_peak()
-            if self._handle is not None and self._handle.any():
+            if self._handle is not None and self._handle[0]:
                 self._touch_handle[i] = True
                 self._w[i] = self._wrench  # (a view: set with the handle's)
                 self._axis[i, 0] = self._xanchor[self._jnt]

@@ -56,15 +56,23 @@ def _collected(fn: Callable[_P, _R]) -> Callable[_P, _R]:
     its model, the planner and its OMPL callbacks), so only the cyclic collector frees them,
     and with them the ~25 MB of native MuJoCo and OMPL memory an episode holds, which the
     collector does not count: its full pass ran only every ten or so episodes, and a long
-    process grew by hundreds of MB (issue 11's soak). One full pass costs a few ms.
+    process grew by hundreds of MB (issue 11's soak). The objects that were alive before the
+    call are frozen during it (`gc.freeze`), so that pass looks only at the episode's own
+    objects: a full pass over the whole heap (the libraries' ~80 000 objects) cost about
+    55 ms, a twentieth of a `fast` episode. A caller's own frozen objects are left alone.
     """
 
     @functools.wraps(fn)
     def run(*args: _P.args, **kwargs: _P.kwargs) -> _R:
+        freeze = gc.get_freeze_count() == 0
+        if freeze:
+            gc.freeze()
         try:
             return fn(*args, **kwargs)
         finally:
             gc.collect()
+            if freeze:
+                gc.unfreeze()
 
     return run
 

@@ -90,21 +90,14 @@ FAULT_DOCS: dict[str, tuple[str, tuple[str, ...]]] = {
         ("turning the handle", "safety", "pushing the door", "grasp"),
     ),
     "odometry_jump": (
-        "Odometry jumps 5 cm at 6 s: the next look, placed in odom by the robot's own "
-        "odometry, is 5 cm from the fused estimate, so the detector restarts from it and the "
-        "door is re-localised (push doors then open). Without a look after the jump (the "
-        "pull strategies' later states): FAILURE `... lost the handle` or `turning the "
-        "handle: locked`.",
-        (
-            "grasp",
-            "turning the handle",
-            "pushing the door",
-            "pulling the door",
-            "lost the handle",
-            "not held",
-            "did not reach",
-            "arm",
-        ),
+        "Odometry jumps 5 cm at 6 s: the safety monitor sees the pose move 5 cm in one "
+        "control period while odometry reports the base nearly still, and records it. A "
+        "look after the jump, placed in odom by the robot's own odometry, is 5 cm from the "
+        "fused estimate, so the detector restarts from it and the door is re-localised (push "
+        "doors then open). Without a look after the jump (the fast profile is at the door by "
+        "6 s) the hand grasps 5 cm off: FAILURE `turning the handle: locked ...` or `... lost "
+        "the handle`, with `; odometry jumped 5.0 cm at 6.02 s` appended.",
+        ("odometry jumped",),
     ),
     "base_blocked": (
         "A box 0.75 m past the doorway blocks the base: the safety monitor sees the base "
@@ -140,6 +133,22 @@ FINDINGS = [
     "that the collector does not count; its full pass ran every ten or so episodes. "
     "`open_door` now runs it as it returns (a few ms); `tests/test_memory.py` checks that "
     "no world is left behind with the automatic collector off.",
+    "- **Memory, a plateau of +58 MB**: the cache of compiled scenes "
+    "(`backend/mujoco_backend.py`, by `DoorSpec`, for sweeps that run one door's seeds one "
+    "after another) kept 16 scenes of ~7 MB each, and the soak's random doors never repeat: "
+    "each of its first 16 episodes added ~7 MB (measured: 212 -> 342 MB over 30 soak "
+    "episodes, gc object counts flat), then the oldest was dropped for each new door. The "
+    "cache now keeps the 2 last doors, least recently used out (a scene takes ~0.15 s to "
+    "build and compile against ~3 s of an episode): in the same run, side by side, 30 soak "
+    "episodes grew 211.6 -> 226.6 MB (+0.4 MB after the 10th) against 211.8 -> 342.1 MB "
+    "(+65.6 MB after the 10th) with 16.",
+    "- **Fault episodes were judged by their reason alone**: a fault that never fired (the "
+    "step failure at 12 s of an episode that ended before; the box a pull door's base never "
+    "reached) or one the machine got past before the door failed for its own reason (the "
+    "pull doors' `hooking_edge` after a retried planner query) counted against the fault. "
+    "Each fault now reports whether and when it fired and whether the machine got past it "
+    "(`FaultReport`); an episode whose fault did not fire is drawn again, and the others are "
+    "counted as SUCCESS, named, got past then own end, or unexplained.",
     "- **Latch**: the base driven into a latched door at 0.2 m/s pushed it open with ~100 N "
     "and the bolt out: with MuJoCo's default soft contact (time constant 0.02 s, impedance "
     "0.9-0.95) and the light leaf behind it, the bolt sank 27 mm into the strike lip at "

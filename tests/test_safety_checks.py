@@ -43,3 +43,21 @@ def test_an_arm_joint_pinned_behind_its_trajectory_trips_within_one_period() -> 
         <= lim.tracking_time + PERIOD_STEPS * sim.timestep
     )
     assert mon.worst["track:l_shoulder_pan_joint"] < lim.tracking_error  # the others kept up
+
+
+def test_an_odometry_jump_is_recorded_and_driving_is_not_one() -> None:
+    """The base drives at 0.5 m/s with noisy odometry: no jump; odometry jumps 5 cm: one."""
+    from dooropen.backend.mujoco_robot import OdometryNoise
+    from dooropen.faults import OdometryJump
+
+    sim = MuJoCoBackend(DoorSpec(), start=(-2.0, 0.0, 0.0), odometry_noise=OdometryNoise(seed=1))
+    fault = OdometryJump(at=0.6)
+    mon = SafetyMonitor(fault.wrap(sim), robot=RobotModel())
+    for _ in range(10):  # 0.5 s of driving (the command is renewed: it times out)
+        mon.set_base_velocity(0.5, 0.0, 0.2)
+        mon.step(25)
+    assert mon.odometry_jumps == [] and sim.odometry().speed > 0.4
+    mon.step(100)
+    assert len(mon.odometry_jumps) == 1, mon.odometry_jumps
+    t, d = mon.odometry_jumps[0]
+    assert abs(t - 0.6) <= 0.021 and 0.04 < d < 0.07, (t, d)

@@ -247,6 +247,11 @@ def open_door(
         status, reason = machine, out.reason
         if out.failed_state:
             reason = f"{out.failed_state}: {out.reason}"
+        jumps = robot_side.odometry_jumps if isinstance(robot_side, SafetyMonitor) else []
+        if jumps:  # the robot side saw its odometry jump: a failure after it says so
+            reason += "; " + ", ".join(
+                f"odometry jumped {100 * d:.1f} cm at {t:.2f} s" for t, d in jumps[:3]
+            )
     t_opt = out.t_optimal_pose
     closed_behind, closing_s = None, None
     if cfg.close_behind:

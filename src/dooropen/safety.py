@@ -7,6 +7,10 @@ trajectory it was sent — and when a limit is passed it stops all motion at onc
 zero, every commanded joint held where it is) and raises `SafetyStopError`, so the episode ends in
 FAILURE with the reason `safety: …`. From then on every motion command raises too.
 
+It also watches odometry for jumps it does not stop for: a pose that moved much farther in
+one control period than the velocity odometry reports (a wheel slip, a bump, a reset) is
+recorded in `odometry_jumps`, so that a FAILURE after it can say so.
+
 The limits sit above what nominal episodes reach (measured: `docs/reliability.md`) and below
 what hurts the robot or the door: a stall is the base pushing something it cannot move, a
 saturated joint held for seconds is the arm pinned, a wrist force of hundreds of newtons is
@@ -33,6 +37,9 @@ log = logging.getLogger(__name__)
 
 #: Physics steps per check (one control period of the arm and the base, 20 ms at 2 ms).
 PERIOD_STEPS = 10
+#: A jump of odometry: its pose moved this much farther in one control period than its
+#: reported velocity accounts for [m] (the base moves at most ~1 cm in 20 ms).
+ODOMETRY_JUMP_M = 0.02
 
 
 class SafetyStopError(DoorOpenError):
@@ -124,6 +131,15 @@ class SafetyMonitor(BackendWrapper):
         self._track_keys: list[str] = []
         self._table: _TrajTable | None = None  # the trajectories by group, rebuilt on change
         self._since_check = 0  # physics steps since the last check
+        self._odom: tuple[float, float, float, float] | None = None  # stamp, x, y, speed
+        #: Each odometry jump seen: (simulation time [s], its size [m]).
+        self.odometry_jumps: list[tuple[float, float]] = []
+
+    def reset(
+        self, start: tuple[float, float, float] = (-1.5, 0.0, 0.0), pose: str = "tucked"
+    ) -> None:
+        super().reset(start, pose)
+        self._odom = None  # a reset moves odometry: no jump
 
     # -- commands: remembered for the checks, refused once stopped ---------------------------
     def _refuse(self) -> None:
@@ -275,7 +291,9 @@ class SafetyMonitor(BackendWrapper):
                 )
         cmd = float(math.hypot(self._base_cmd[0], self._base_cmd[1]))
         watched = cmd > lim.stall_speed
-        speed = self.inner.odometry().speed if watched else 0.0  # odometry only when it matters
+        o = self.inner.odometry()
+        speed = o.speed if watched else 0.0
+        self._watch_odometry(o.stamp, o.x, o.y, o.speed)
         stalled = watched and speed < lim.stall_ratio * cmd
         ratio = speed / cmd if watched else 1.0
         if self._over("stall", stalled, -ratio, lim.stall_time):
@@ -284,6 +302,17 @@ class SafetyMonitor(BackendWrapper):
                 f"than {lim.stall_time:.1f} s"
             )
         return ""
+
+    def _watch_odometry(self, stamp: float, x: float, y: float, speed: float) -> None:
+        """Record a jump: the pose moved farther than the reported speed accounts for."""
+        last, self._odom = self._odom, (stamp, x, y, speed)
+        if last is None or stamp <= last[0]:
+            return
+        moved = math.hypot(x - last[1], y - last[2])
+        jump = moved - max(speed, last[3]) * (stamp - last[0])
+        if jump > ODOMETRY_JUMP_M:
+            self.odometry_jumps.append((stamp, moved))
+            log.warning("odometry jumped %.1f cm at %.2f s", 100 * moved, stamp)
 
     def _stop(self, reason: str) -> None:
         """Stop all motion now: base command zero, every joint held where it is."""

@@ -34,6 +34,7 @@ from dooropen.planning import JointPath, PlanningError
 __all__ = [
     "EDGE_IN",
     "PULL_ANGLE",
+    "close_on_edge",
     "edge_grasp_pose",
     "hinge_in_doors",
     "hook_edge",
@@ -144,7 +145,13 @@ def release_handle(ctx: OpenerContext, deadline: float) -> str:
     return "done"
 
 
-def edge_grasp_pose(ctx: OpenerContext, angle: float, out: float = 0.0, flip: bool = False):
+def edge_grasp_pose(
+    ctx: OpenerContext,
+    angle: float,
+    out: float = 0.0,
+    flip: bool = False,
+    below: float = BELOW_HANDLE,
+) -> pin.SE3:
     """Tool pose taking the latch edge at door angle `angle` [rad], in base_footprint.
 
     The tool's x (the fingers) runs along the leaf towards the hinge, its y (closing) across
@@ -152,13 +159,14 @@ def edge_grasp_pose(ctx: OpenerContext, angle: float, out: float = 0.0, flip: bo
     one on the left (the two arms mirror each other; `flip` rolls it half a turn). The pads'
     centre is `EDGE_IN` in from the edge (only the fingertips reach over the leaf: the
     proximal fingers are closer together than a leaf is thick) at mid-thickness,
-    `BELOW_HANDLE` below the handle; `out` moves it beyond the edge [m].
+    `below` [m] below the handle's axis (negative: above it); `out` moves it beyond the edge
+    [m].
     """
     d = ctx.description
     _, sy = hinge_in_doors(ctx)
     grip = ctx.tree.lookup_transform("doors", "handle_grip").translation
     s = d.width - GAP - EDGE_IN + out  # along the leaf from the hinge [m]
-    p = np.array([d.leaf_thickness / 2, sy * s, float(grip[2]) - BELOW_HANDLE])
+    p = np.array([d.leaf_thickness / 2, sy * s, float(grip[2]) - below])
     x = np.array([0.0, -sy, 0.0])
     y = np.array([1.0, 0.0, 0.0]) * (-1.0 if flip else 1.0)
     return leaf_tool_pose(ctx, p, x, y, angle)
@@ -181,8 +189,9 @@ def leaf_tool_pose(
     return pin.SE3(T.rotation, T.translation + shift)
 
 
-def hook_edge(ctx: OpenerContext, deadline: float) -> str:
-    """Reach through the gap beside the latch edge and take the edge between the fingers."""
+def hook_edge(ctx: OpenerContext, deadline: float, below: float = BELOW_HANDLE) -> str:
+    """Reach through the gap beside the latch edge and take the edge between the fingers,
+    `below` [m] below the handle's axis (negative: above it)."""
     cfg = ctx.config
     ctx.backend.set_gripper(ctx.side, 0.09, cfg.gripper_effort)
     ctx.refresh_world()
@@ -196,12 +205,12 @@ def hook_edge(ctx: OpenerContext, deadline: float) -> str:
     why = ""
     for flip in (False, True):
         try:
-            path = ctx.plan_pose(edge_grasp_pose(ctx, ctx.door_angle, HOOK_OUT, flip))
+            path = ctx.plan_pose(edge_grasp_pose(ctx, ctx.door_angle, HOOK_OUT, flip, below))
         except PlanningError as exc:
             why = str(exc)
             continue
         q_pre = ctx.robot.with_group(q, ctx.group, path.positions[-1])
-        T_grasp = edge_grasp_pose(ctx, ctx.door_angle, 0.0, flip)
+        T_grasp = edge_grasp_pose(ctx, ctx.door_angle, 0.0, flip, below)
         with ctx.world.allowed(touch, ["door_leaf"]):
             line = ctx.planner().cartesian_line(q_pre, T_grasp)
         if line.fraction < 0.999:
@@ -219,9 +228,20 @@ def hook_edge(ctx: OpenerContext, deadline: float) -> str:
     _, ctx.flip, path, line_path = best
     ctx.check_motion(ctx.run_path(path, deadline), "to the leaf's edge")
     ctx.run_path(line_path, deadline, duration=cfg.contact_time, tolerance=math.inf)
-    # Close, and feel where the edge is: nothing between the fingers, the edge is deeper
-    # than believed (go on along the fingers); the leaf between the fingers but not on the
-    # pads, it reaches past them onto the proximal links (back off). Bounded.
+    close_on_edge(ctx, deadline)
+    return "done"
+
+
+def close_on_edge(ctx: OpenerContext, deadline: float) -> None:
+    """Close the working hand on the leaf's edge and feel where the edge is: nothing between
+    the fingers, the edge is deeper than believed (go on along the fingers); the leaf between
+    the fingers but not on the pads, it reaches past them onto the proximal links (back off).
+    Bounded (`EDGE_TRIES`).
+
+    Raises:
+        CheckError: The edge is not held on the pads after the corrections.
+    """
+    cfg = ctx.config
     thick = ctx.description.leaf_thickness
     servo = CartesianServo(ctx.backend, ctx.robot, ctx.side)
     for attempt in range(EDGE_TRIES + 1):
@@ -230,7 +250,7 @@ def hook_edge(ctx: OpenerContext, deadline: float) -> str:
         gs = ctx.backend.gripper_state(ctx.side)
         pads = min(gs.finger_forces)
         if gs.in_contact and pads > PAD_TOUCH and abs(gs.gap - thick) < 0.015:
-            return "done"
+            return
         if attempt == EDGE_TRIES:
             break
         if gs.gap < thick - 0.015:

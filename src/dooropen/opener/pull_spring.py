@@ -45,8 +45,8 @@ STEPS = {
     S.HOOKING_EDGE: spring.hook_edge_other,
     S.RELEASING: spring.release_handle_arm,
     S.SWINGING_DOOR: swing.swing_door,
-    S.PROPPING_LEAF: spring.prop_leaf,
-    S.ENTERING_GAP: spring.enter_gap,
+    S.PROPPING_LEAF: spring.hand_over_edge,
+    S.ENTERING_GAP: spring.land_leaf,
     S.DRIVING_THROUGH: pull_through.pass_leaf,
 }
 

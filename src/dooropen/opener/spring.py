@@ -37,28 +37,33 @@ from __future__ import annotations
 
 import logging
 import math
+import os
 
 import numpy as np
 import pinocchio as pin
 
 from dooropen.backend.base import Side
+from dooropen.collision import CollisionWorld
 from dooropen.control import CartesianServo
+from dooropen.ik import UnreachableError, solve_ik
+from dooropen.kinematics import Configuration
 from dooropen.opener import approach as approach_steps
 from dooropen.opener import handle, pull
 from dooropen.opener.approach import idle_tuck
-from dooropen.opener.carry import PEAK, carry_leaf
+from dooropen.opener.carry import PEAK, carry_leaf, hinge_odom, rotation_about
 from dooropen.opener.config import CheckError
-from dooropen.opener.context import OpenerContext
+from dooropen.opener.context import ODOM, OpenerContext
 from dooropen.opener.swing import SPEED_SHARE, release_edge
+from dooropen.planning import PlanningError
 
 __all__ = [
     "LATCH_SIDE",
     "WEDGE_HAND_END",
     "approach_latch_side",
-    "enter_gap",
+    "hand_over_edge",
     "hook_edge_other",
+    "land_leaf",
     "prepare_spring",
-    "prop_leaf",
     "release_handle_arm",
 ]
 
@@ -70,22 +75,32 @@ LATCH_SIDE = 0.24
 #: Where the edge hand ends the swing in front of the base [m] (forward, and towards the
 #: hinge side): the base in front of the edge, on the doorway's side of the leaf's plane.
 WEDGE_HAND_END = (0.55, -0.12)
-#: The prop hand's centre this far in from the latch edge along the back face [m] ...
-PROP_IN = 0.25
-#: ... this far off the back face (the closed fingers' half thickness and a gap) [m] ...
-PROP_OFF = 0.02
-#: ... and this far above the handle's axis (clear of the edge hand below it) [m].
-PROP_ABOVE = 0.12
-#: The prop hand starts this far beyond the edge, then slides in along the back face [m].
-PROP_OUT = 0.08
+#: The handle arm takes the edge over this far above the handle's axis [m] (clear of the
+#: lever, and of the edge hand below it).
+OVER_HANDLE = 0.15
 #: The handle arm waits during the swing with its hand here (forward, out to its side, up) [m].
 RAISED = (0.35, 0.4, 1.15)
 #: Half the base's length and width [m] (the PR2's base is 0.668 m square).
 HALF_BASE = 0.334
-#: The leaf's edge lands on the base's side this far behind the base's front [m].
-LAND_BEHIND = 0.12
-#: The prop hand comes in over the base to this far off its centre line [m].
-INBOARD = 0.1
+#: The base's front ends this far past the leaf's edge: a closer lays the edge onto its
+#: flank [m].
+LAND_BEHIND = 0.05
+#: The hand lets the leaf down until its back face at the edge is this far off the base's
+#: flank [m] (at most half the room a narrow doorway leaves) ...
+LAND_MARGIN = 0.03
+#: ... and at least this far (else the doorway is too narrow) [m].
+MIN_MARGIN = 0.008
+#: The leaf's back face at the edge must be this far off the base's path before the base
+#: drives past its edge [m].
+CORNER_CLEAR = 0.06
+#: IK solutions tried for the arm taking the edge over (the first from the arm as it is).
+IK_SEEDS = 12
+#: The open hand comes in over the base to this far off its centre line [m].
+INBOARD = 0.2
+#: Fastest the hand lets the leaf down [rad/s].
+LOWER_RATE = 0.3
+#: The open hand slides this far off the edge along its fingers [m].
+LET_GO_BACK = 0.1
 
 
 def _other(side: Side) -> Side:
@@ -162,97 +177,251 @@ def release_handle_arm(ctx: OpenerContext, deadline: float) -> str:
     return "done"
 
 
-def _leaf_pose(ctx: OpenerContext, s: float, off: float, z: float) -> pin.SE3:
-    """Tool pose beside the back face at `s` [m] from the hinge along the leaf, `off` [m] off
-    it, at height `z` [m] in `doors`, the fingers along the leaf towards the hinge, in
-    base_footprint (about the hinge the hand felt)."""
-    d = ctx.description
-    _, sy = pull.hinge_in_doors(ctx)
-    p = np.array([d.leaf_thickness + off, sy * s, z])
-    x = np.array([0.0, -sy, 0.0])
-    y = np.array([1.0, 0.0, 0.0])  # across the leaf, away from its back face
-    return pull.leaf_tool_pose(ctx, p, x, y, ctx.door_angle)
-
-
-def prop_leaf(ctx: OpenerContext, deadline: float) -> str:
-    """The handle arm's closed hand slides in beside the leaf's back face near its edge; the
-    edge hand lets go and folds, and the leaf rests on the prop."""
-    d = ctx.description
+def hand_over_edge(ctx: OpenerContext, deadline: float) -> str:
+    """The handle arm takes the leaf's edge `OVER_HANDLE` above the handle while the edge
+    hand still holds it below; then the edge hand lets go and folds. The leaf is held all
+    the while."""
+    cfg = ctx.config
     edge_arm = ctx.side
     assert ctx.handle_arm is not None
-    prop: Side = ctx.handle_arm
-    ctx.backend.set_gripper(prop, 0.0, ctx.config.gripper_effort)
-    z = float(ctx.tree.lookup_transform("doors", "handle_grip").translation[2]) + PROP_ABOVE
-    edge = d.width - pull.GAP
-    ctx.side = prop
+    hold: Side = ctx.handle_arm
+    ctx.side = hold
+    below = -OVER_HANDLE
     try:
+        ctx.backend.set_gripper(hold, 0.09, cfg.gripper_effort)
         ctx.refresh_world()
-        path = ctx.plan_pose(_leaf_pose(ctx, edge + PROP_OUT, PROP_OFF, z))
-        ctx.check_motion(ctx.run_path(path, deadline), "propping the leaf: to its edge")
-        with ctx.world.allowed(ctx.arm_links(), ["door_leaf"]):
-            line = ctx.planner().cartesian_line(
-                ctx.q_full(), _leaf_pose(ctx, edge - PROP_IN, PROP_OFF, z)
-            )
-        if line.fraction < 0.999:
-            raise CheckError(
-                f"propping the leaf: along its back face blocked at {line.fraction:.0%} "
-                f"({line.reason})"
-            )
-        ctx.run_path(line.path, deadline, duration=ctx.config.contact_time, tolerance=math.inf)
+        touch = CollisionWorld.GRIPPER_LINKS[hold]
+        q = ctx.q_full()
+        why, chosen = "", None
+        for flip in (False, True):  # the hand's roll: z up, or down
+            try:
+                T_pre = pull.edge_grasp_pose(ctx, ctx.door_angle, pull.HOOK_OUT, flip, below)
+                path = ctx.planner().plan_to_joints(q, _elbow_in(ctx, T_pre, q))
+            except (PlanningError, UnreachableError) as exc:
+                why = str(exc)
+                continue
+            q_pre = ctx.robot.with_group(q, ctx.group, path.positions[-1])
+            T_grasp = pull.edge_grasp_pose(ctx, ctx.door_angle, 0.0, flip, below)
+            with ctx.world.allowed(touch, ["door_leaf"]):
+                line = ctx.planner().cartesian_line(q_pre, T_grasp)
+            if line.fraction < 0.999:
+                why = f"onto the leaf's edge: blocked at {line.fraction:.0%} ({line.reason})"
+                continue
+            chosen = (path, line.path)
+            break
+        if chosen is None:
+            raise CheckError(f"taking the edge over: no way ({why})")
+        ctx.check_motion(ctx.run_path(chosen[0], deadline), "taking the edge over")
+        ctx.run_path(chosen[1], deadline, duration=cfg.contact_time, tolerance=math.inf)
+        pull.close_on_edge(ctx, deadline)
     finally:
         ctx.side = edge_arm
-    release_edge(ctx, deadline, 0.06)
-    ctx.wait(0.5, deadline)  # the leaf closes onto the prop
+    release_edge(ctx, deadline, 0.1)
     _fold(ctx, edge_arm, deadline, "folding the edge arm")
-    ctx.side = prop
+    ctx.side = hold
+    if not ctx.backend.gripper_state(hold).in_contact:
+        raise CheckError("taking the edge over: the hand lost the leaf")
     return "done"
 
 
-def enter_gap(ctx: OpenerContext, deadline: float) -> str:
-    """Drive sideways onto the doorway's centre line, then forward until the base's side
-    spans where the leaf's edge meets it, the prop hand holding where it is; slide the hand
-    back off past the edge and bring it in over the base (the leaf follows it onto the base's
-    side), fold the arm."""
-    d = ctx.description
-    b = ctx.backend
-    leaf = d.width - pull.GAP
-    flank = d.width / 2 - HALF_BASE  # the base's side from the hinge's plane on the centre line
-    if flank <= 0.0:
-        raise CheckError(f"entering the gap: a {d.width:.2f} m doorway is narrower than the base")
-    land_x = -math.sqrt(max(leaf**2 - flank**2, 0.0))  # where the edge meets the side (doors)
-    x_goal = land_x + LAND_BEHIND - HALF_BASE
-    # First sideways onto the centre line (the base's front stays in front of the edge),
-    # then forward: a diagonal would sweep the base's front corner into the edge.
-    here = ctx.T_base("doors").inverse().translation  # the base in doors
-    for x_to in (float(here[0]), x_goal):
-        T_bd = ctx.T_base("doors")
-        goal_b = T_bd.act(np.array([x_to, ctx.doorway_centre_y(), 0.0]))  # in base_footprint
-        T_bh = ctx.tool_pose_measured()
-        rel_end = T_bh.translation[:2] - goal_b[:2]  # the hand in the base frame at the goal
-        dist = float(np.linalg.norm(goal_b[:2]))
-        if dist < 0.01:
-            continue
-        duration = max(1.0, PEAK * dist / (SPEED_SHARE * ctx.config.drive.max_lin))
-        log.info("entering the gap: the base %.2f m in %.1f s, the prop holding", dist, duration)
-        carry_leaf(ctx, 0.0, duration, deadline, "entering the gap", rel_end, grip=False)
-    # Slide the prop hand back along the leaf past its edge, then bring it (and its elbow,
-    # on which the leaf may rest) in over the base: the leaf, pushed by its closer, follows
-    # the arm onto the base's side.
-    a_land = math.atan2(-land_x, flank)
-    servo = CartesianServo(b, ctx.robot, ctx.side)
-    servo.sync()
-    T = servo.measured_pose()
-    p_back = T.translation - (PROP_IN + PROP_OUT) * T.rotation[:, 0]
+def _elbow_in(ctx: OpenerContext, T: pin.SE3, q: np.ndarray) -> np.ndarray:
+    """Joint goal of the working arm putting its tool at `T` [base_footprint] with the elbow
+    the furthest in over the base (of `IK_SEEDS` collision-free IK solutions): the arm later
+    holds the leaf beside the base and must not reach round its edge."""
+    best: tuple[float, np.ndarray] | None = None
+    idx = ctx.robot.group_indices(ctx.group)
+    lo, hi = ctx.robot.limits(ctx.group)
+    lo, hi = np.maximum(lo, -math.pi), np.minimum(hi, math.pi)
     s = 1.0 if ctx.side == "left" else -1.0
-    p_in = np.array([p_back[0], s * INBOARD, p_back[2]])
-    n = 40
-    for p_from, p_to in ((T.translation, p_back), (p_back, p_in)):
-        for a in np.linspace(0.0, 1.0, n + 1)[1:]:
-            servo.command(pin.SE3(T.rotation, (1 - a) * p_from + a * p_to))
-            b.step(max(1, round(ctx.config.contact_time / n / b.timestep)))
-    ctx.wait(0.5, deadline)  # the leaf comes to rest on the base's side
+    elbow = f"{ctx.side[0]}_elbow_flex_link"
+    n_ok = 0
+    for k in range(IK_SEEDS):
+        seed = q[idx] if k == 0 else ctx.rng.uniform(lo, hi)
+        r = solve_ik(
+            ctx.robot,
+            ctx.group,
+            None,
+            T,
+            ctx.robot.with_group(q, ctx.group, seed),
+            rng=ctx.rng,
+            restarts=5,
+            raise_on_failure=False,
+        )
+        if not r.success:
+            continue
+        n_ok += 1
+        qg = ctx.robot.with_group(q, ctx.group, np.asarray(r.q))
+        other = CollisionWorld.GRIPPER_LINKS[_other(ctx.side)]
+        with ctx.world.allowed(other, ["door_leaf"]):  # the other hand holds the leaf
+            if not ctx.world.is_valid(qg):
+                continue
+        y_in = -float(Configuration(ctx.robot, qg).T_base_frame(elbow).translation[0])
+        if best is None or y_in > best[0]:
+            best = (y_in, np.asarray(r.q))
+    if best is None:
+        raise PlanningError(
+            "INVALID_GOAL", f"no collision-free IK solution for {ctx.tool} ({n_ok} solved)"
+        )
+    log.info("taking the edge over: the elbow %.2f m ahead of the base", -best[0])
+    return best[1]
+
+
+def _elbow_back(ctx: OpenerContext, T: pin.SE3) -> np.ndarray:
+    """The working arm's joints putting its tool at `T` [base_footprint] with the elbow the
+    furthest back (of `IK_SEEDS` IK solutions; the current arm if none): where the arm
+    holds the leaf's edge beside the base its elbow must be behind the edge."""
+    q = ctx.q_full()
+    idx = ctx.robot.group_indices(ctx.group)
+    lo, hi = ctx.robot.limits(ctx.group)
+    lo, hi = np.maximum(lo, -math.pi), np.minimum(hi, math.pi)
+    elbow = f"{ctx.side[0]}_elbow_flex_link"
+    best: tuple[float, np.ndarray] | None = None
+    for k in range(IK_SEEDS):
+        seed = q[idx] if k == 0 else ctx.rng.uniform(lo, hi)
+        r = solve_ik(
+            ctx.robot,
+            ctx.group,
+            None,
+            T,
+            ctx.robot.with_group(q, ctx.group, seed),
+            rng=ctx.rng,
+            restarts=5,
+            raise_on_failure=False,
+        )
+        if not r.success:
+            continue
+        qg = ctx.robot.with_group(q, ctx.group, np.asarray(r.q))
+        x = float(Configuration(ctx.robot, qg).T_base_frame(elbow).translation[0])
+        if best is None or x < best[0]:
+            best = (x, np.asarray(r.q))
+    if best is None:
+        log.info("the arm's end pose beside the base: no IK solution; posture kept")
+        return np.asarray(q[idx])
+    log.info("the arm's end pose beside the base: the elbow %.2f m ahead of the base", best[0])
+    return best[1]
+
+
+def _leaf_frame(ctx: OpenerContext) -> pin.SE3:
+    """`doors` turned as perceived but placed at the hinge the hand felt, in odom (the leaf's
+    geometry below is in this frame)."""
+    T_od = ctx.tree.lookup_transform(ODOM, "doors")
+    p, _ = hinge_odom(ctx)
+    return pin.SE3(T_od.rotation, np.array([p[0], p[1], T_od.translation[2]]))
+
+
+def _angle_at(s: float, t: float, y: float) -> float:
+    """The leaf angle (past 0, below pi) at which the back face's latch-edge corner (`s` [m]
+    along the leaf, `t` [m] thick) is `y` [m] from the hinge's plane towards the doorway."""
+    r, phi = math.hypot(s, t), math.atan2(t, s)
+    return phi + math.acos(max(-1.0, min(1.0, y / r)))
+
+
+def _base_to(
+    ctx: OpenerContext,
+    T_oL: pin.SE3,
+    xy: tuple[float, float],
+    deadline: float,
+    what: str,
+    rest: np.ndarray,
+) -> None:
+    """Drive the base to `xy` in the leaf frame (heading kept) while the hand holds the edge
+    where it is (`carry.carry_leaf` without turning the leaf)."""
+    T_ob = ctx.backend.odometry().T_odom_base
+    goal_b = T_ob.inverse().act(T_oL.act(np.array([xy[0], xy[1], 0.0])))
+    dist = float(np.linalg.norm(goal_b[:2]))
+    if dist < 0.01:
+        return
+    rel_end = ctx.tool_pose_measured().translation[:2] - goal_b[:2]
+    duration = max(1.0, PEAK * dist / (SPEED_SHARE * ctx.config.drive.max_lin))
+    log.info("%s: the base %.2f m in %.1f s, the hand on the edge", what, dist, duration)
+    carry_leaf(ctx, 0.0, duration, deadline, what, rel_end, rest=rest)
+
+
+def land_leaf(ctx: OpenerContext, deadline: float) -> str:
+    """Bring the base into the leaf's gap with the hinge-side hand on the edge, let the leaf
+    down beside the base's flank, let go.
+
+    All from what the hand felt: the hinge (fitted to the hand's arc) and where the hand
+    holds the edge now give the leaf's angle. The base slides onto the doorway's centre line
+    (the hinge `width / 2` beside it), then forward until its front is `LAND_BEHIND` past the
+    edge; the hand turns the leaf back until its back face at the edge is `LAND_MARGIN` off
+    the base's flank; the hand lets go and slides off the edge (a closer lays the leaf onto
+    the flank, where it rests while the base drives through), and the arm folds.
+    """
+    d = ctx.description
+    t, s = d.leaf_thickness, d.width - pull.GAP
+    sy = 1.0 if ctx.hinge_right() else -1.0
+    flank = d.width / 2 - HALF_BASE  # the base's flank from the hinge's plane on the line
+    margin = min(LAND_MARGIN, (flank - t) / 2)
+    if margin < MIN_MARGIN:
+        raise CheckError(
+            f"entering the gap: a {d.width:.2f} m doorway leaves no room for the leaf beside "
+            f"the base ({100 * (flank - t):.1f} cm)"
+        )
+    T_oL = _leaf_frame(ctx)
+    hand = T_oL.actInv((ctx.backend.odometry().T_odom_base * ctx.tool_pose_measured()).translation)
+    angle = math.atan2(-hand[0], sy * hand[1])  # the leaf's angle, felt
+    edge_y = sy * (s * math.cos(angle) + t * math.sin(angle))
+    if flank - sy * edge_y < CORNER_CLEAR:
+        raise CheckError(
+            f"entering the gap: the leaf at {angle:.2f} rad is only "
+            f"{100 * (flank - sy * edge_y):.0f} cm off the base's path"
+        )
+    a_hold = _angle_at(s, t, flank - margin)
+    a_land = _angle_at(s, t, flank)
+    here = T_oL.actInv(ctx.backend.odometry().T_odom_base.translation)
+    y_line = sy * d.width / 2
+    x_goal = -s * math.sin(a_hold) + LAND_BEHIND - HALF_BASE
+    log.info(
+        "entering the gap: the leaf felt at %.2f rad, held at %.2f, lands at %.2f",
+        angle,
+        a_hold,
+        a_land,
+    )
+    # The arm ends holding the edge beside the base: its posture is pulled from the start
+    # towards the one with the elbow furthest back (behind the edge, out of the leaf's way).
+    T_ob = ctx.backend.odometry().T_odom_base
+    p_h, k_h = hinge_odom(ctx)
+    T_oh_end = rotation_about(p_h, k_h, a_hold - angle) * (T_ob * ctx.tool_pose_measured())
+    T_ob_end = pin.SE3(T_ob.rotation, T_oL.act(np.array([x_goal, y_line, 0.0])))
+    rest = None if os.environ.get("NOREST") else _elbow_back(ctx, T_ob_end.inverse() * T_oh_end)
+    _base_to(ctx, T_oL, (float(here[0]), y_line), deadline, "onto the centre line", rest)
+    _base_to(ctx, T_oL, (x_goal, y_line), deadline, "into the gap", rest)
+    log.info(
+        "DBG base in leaf frame %s, hand %s, x_goal %.3f y_line %.3f",
+        T_oL.actInv(ctx.backend.odometry().T_odom_base.translation).round(3),
+        hand.round(3),
+        x_goal,
+        y_line,
+    )
+    sweep = a_hold - angle
+    duration = max(ctx.config.contact_time, PEAK * abs(sweep) / LOWER_RATE)
+    moved = carry_leaf(ctx, sweep, duration, deadline, "letting the leaf down", rest=rest)
+    ctx.door_angle = angle + moved
+    log.info(
+        "DBG after lowering: hand in leaf frame %s moved %.3f",
+        T_oL.actInv(
+            (ctx.backend.odometry().T_odom_base * ctx.tool_pose_measured()).translation
+        ).round(3),
+        moved,
+    )
+    release_edge(ctx, deadline, LET_GO_BACK)
+    ctx.wait(0.5, deadline)  # a closer lays the leaf onto the flank
+    tr = ctx.backend.innermost._truth  # type: ignore[attr-defined]
+    log.info(
+        "DBG truth door %s contacts %s",
+        tr.door(),
+        [str(c)[:90] for c in tr.robot_contacts()],
+    )
     ctx.door_angle = a_land
-    ctx.refresh_world()
-    _fold(ctx, ctx.side, deadline, "folding the prop arm", leaf=True)
+    try:
+        _fold(ctx, ctx.side, deadline, "folding the arm", leaf=bool(os.environ.get("LEAFOK")))
+    except CheckError:
+        import mujoco
+        bb = ctx.backend.innermost  # type: ignore[attr-defined]
+        m, dd = bb.model, bb.data
+        log.info("DBG contacts %s", [(mujoco.mj_id2name(m, 5, g1), mujoco.mj_id2name(m, 5, g2)) for g1, g2 in dd.contact.geom.tolist()])
+        log.info("DBG elbow %s", Configuration(ctx.robot, ctx.q_full()).T_base_frame(f"{ctx.side[0]}_elbow_flex_link").translation.round(2))
+        raise
     ctx.arm_goal = ((), np.zeros(0))
     return "done"

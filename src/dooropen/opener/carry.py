@@ -94,7 +94,6 @@ def carry_leaf(
     rel_end: np.ndarray | None = None,
     fit_after: float | None = None,
     grip: bool = True,
-    rest: np.ndarray | None = None,
 ) -> float:
     """Turn the held leaf by `sweep` [rad] in `duration` [s]; return the angle it turned.
 
@@ -111,8 +110,6 @@ def carry_leaf(
             `REFIT_EVERY`; None: no fit.
         grip: The hand grips the leaf (checked on the way); False: it props it (a closed
             hand beside a face).
-        rest: The arm's rest posture the null space pulls towards (the working arm's joints
-            [rad]); None: the posture it starts in.
 
     Raises:
         CheckError: The hand lost the leaf, or the deadline passed.
@@ -122,8 +119,6 @@ def carry_leaf(
     servo = PostureServo(b, ctx.robot, ctx.side)
     hand = HandForce(b, ctx.robot, ctx.side)
     servo.sync()
-    if rest is not None:
-        servo.rest = np.asarray(rest, dtype=float).copy()
     T_bh0 = servo.measured_pose()
     servo.command(T_bh0)
     ctx.wait(0.06, deadline)

@@ -37,20 +37,18 @@ from __future__ import annotations
 
 import logging
 import math
-import os
 
 import numpy as np
 import pinocchio as pin
 
 from dooropen.backend.base import Side
 from dooropen.collision import CollisionWorld
-from dooropen.control import CartesianServo
 from dooropen.ik import UnreachableError, solve_ik
 from dooropen.kinematics import Configuration
 from dooropen.opener import approach as approach_steps
 from dooropen.opener import handle, pull
 from dooropen.opener.approach import idle_tuck
-from dooropen.opener.carry import PEAK, carry_leaf, hinge_odom, rotation_about
+from dooropen.opener.carry import PEAK, carry_leaf, hinge_odom
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import ODOM, OpenerContext
 from dooropen.opener.swing import SPEED_SHARE, release_edge
@@ -93,10 +91,10 @@ MIN_MARGIN = 0.008
 #: The leaf's back face at the edge must be this far off the base's path before the base
 #: drives past its edge [m].
 CORNER_CLEAR = 0.06
+#: The arm taking the edge over keeps this far from the other arm [m].
+ARMS_APART = 0.03
 #: IK solutions tried for the arm taking the edge over (the first from the arm as it is).
 IK_SEEDS = 12
-#: The open hand comes in over the base to this far off its centre line [m].
-INBOARD = 0.2
 #: Fastest the hand lets the leaf down [rad/s].
 LOWER_RATE = 0.3
 #: The open hand slides this far off the edge along its fingers [m].
@@ -187,6 +185,10 @@ def hand_over_edge(ctx: OpenerContext, deadline: float) -> str:
     hold: Side = ctx.handle_arm
     ctx.side = hold
     below = -OVER_HANDLE
+    # The leaf's angle from where the edge hand holds it (the perceived frames' heading
+    # error cancels: the grasp is placed by the same frames).
+    d = ctx.description
+    ctx.door_angle = _felt_angle(ctx, d.leaf_thickness / 2, d.width - pull.GAP - pull.EDGE_IN)
     try:
         ctx.backend.set_gripper(hold, 0.09, cfg.gripper_effort)
         ctx.refresh_world()
@@ -196,7 +198,7 @@ def hand_over_edge(ctx: OpenerContext, deadline: float) -> str:
         for flip in (False, True):  # the hand's roll: z up, or down
             try:
                 T_pre = pull.edge_grasp_pose(ctx, ctx.door_angle, pull.HOOK_OUT, flip, below)
-                path = ctx.planner().plan_to_joints(q, _elbow_in(ctx, T_pre, q))
+                path = ctx.planner().plan_to_joints(q, _elbow_back(ctx, T_pre, q))
             except (PlanningError, UnreachableError) as exc:
                 why = str(exc)
                 continue
@@ -224,17 +226,16 @@ def hand_over_edge(ctx: OpenerContext, deadline: float) -> str:
     return "done"
 
 
-def _elbow_in(ctx: OpenerContext, T: pin.SE3, q: np.ndarray) -> np.ndarray:
+def _elbow_back(ctx: OpenerContext, T: pin.SE3, q: np.ndarray) -> np.ndarray:
     """Joint goal of the working arm putting its tool at `T` [base_footprint] with the elbow
-    the furthest in over the base (of `IK_SEEDS` collision-free IK solutions): the arm later
-    holds the leaf beside the base and must not reach round its edge."""
+    the furthest back (of `IK_SEEDS` IK solutions `ARMS_APART` clear of everything): the
+    arm later holds the leaf's edge beside the base, where an elbow ahead of the edge would
+    be caught between the leaf (or its lever) and the base."""
     best: tuple[float, np.ndarray] | None = None
     idx = ctx.robot.group_indices(ctx.group)
     lo, hi = ctx.robot.limits(ctx.group)
     lo, hi = np.maximum(lo, -math.pi), np.minimum(hi, math.pi)
-    s = 1.0 if ctx.side == "left" else -1.0
     elbow = f"{ctx.side[0]}_elbow_flex_link"
-    n_ok = 0
     for k in range(IK_SEEDS):
         seed = q[idx] if k == 0 else ctx.rng.uniform(lo, hi)
         r = solve_ik(
@@ -249,56 +250,28 @@ def _elbow_in(ctx: OpenerContext, T: pin.SE3, q: np.ndarray) -> np.ndarray:
         )
         if not r.success:
             continue
-        n_ok += 1
         qg = ctx.robot.with_group(q, ctx.group, np.asarray(r.q))
         other = CollisionWorld.GRIPPER_LINKS[_other(ctx.side)]
         with ctx.world.allowed(other, ["door_leaf"]):  # the other hand holds the leaf
-            if not ctx.world.is_valid(qg):
+            if not ctx.world.group_checker(None, ARMS_APART).is_valid(qg):
                 continue
-        y_in = -float(Configuration(ctx.robot, qg).T_base_frame(elbow).translation[0])
-        if best is None or y_in > best[0]:
-            best = (y_in, np.asarray(r.q))
-    if best is None:
-        raise PlanningError(
-            "INVALID_GOAL", f"no collision-free IK solution for {ctx.tool} ({n_ok} solved)"
-        )
-    log.info("taking the edge over: the elbow %.2f m ahead of the base", -best[0])
-    return best[1]
-
-
-def _elbow_back(ctx: OpenerContext, T: pin.SE3) -> np.ndarray:
-    """The working arm's joints putting its tool at `T` [base_footprint] with the elbow the
-    furthest back (of `IK_SEEDS` IK solutions; the current arm if none): where the arm
-    holds the leaf's edge beside the base its elbow must be behind the edge."""
-    q = ctx.q_full()
-    idx = ctx.robot.group_indices(ctx.group)
-    lo, hi = ctx.robot.limits(ctx.group)
-    lo, hi = np.maximum(lo, -math.pi), np.minimum(hi, math.pi)
-    elbow = f"{ctx.side[0]}_elbow_flex_link"
-    best: tuple[float, np.ndarray] | None = None
-    for k in range(IK_SEEDS):
-        seed = q[idx] if k == 0 else ctx.rng.uniform(lo, hi)
-        r = solve_ik(
-            ctx.robot,
-            ctx.group,
-            None,
-            T,
-            ctx.robot.with_group(q, ctx.group, seed),
-            rng=ctx.rng,
-            restarts=5,
-            raise_on_failure=False,
-        )
-        if not r.success:
-            continue
-        qg = ctx.robot.with_group(q, ctx.group, np.asarray(r.q))
         x = float(Configuration(ctx.robot, qg).T_base_frame(elbow).translation[0])
         if best is None or x < best[0]:
             best = (x, np.asarray(r.q))
     if best is None:
-        log.info("the arm's end pose beside the base: no IK solution; posture kept")
-        return np.asarray(q[idx])
-    log.info("the arm's end pose beside the base: the elbow %.2f m ahead of the base", best[0])
+        raise PlanningError("INVALID_GOAL", f"no collision-free IK solution for {ctx.tool}")
+    log.info("taking the edge over: the elbow %.2f m ahead of the base", best[0])
     return best[1]
+
+
+def _felt_angle(ctx: OpenerContext, a: float, b: float) -> float:
+    """The leaf's angle [rad] from where the working hand touches it: at `a` [m] across the
+    leaf (from its front face towards the back) and `b` [m] along it from the hinge (with
+    the leaf shut), about the hinge the hand felt, in `doors`' heading."""
+    sy = 1.0 if ctx.hinge_right() else -1.0
+    T_oL = _leaf_frame(ctx)
+    hand = T_oL.actInv((ctx.backend.odometry().T_odom_base * ctx.tool_pose_measured()).translation)
+    return math.atan2(-hand[0], sy * hand[1]) + math.atan2(a, b)
 
 
 def _leaf_frame(ctx: OpenerContext) -> pin.SE3:
@@ -322,7 +295,6 @@ def _base_to(
     xy: tuple[float, float],
     deadline: float,
     what: str,
-    rest: np.ndarray,
 ) -> None:
     """Drive the base to `xy` in the leaf frame (heading kept) while the hand holds the edge
     where it is (`carry.carry_leaf` without turning the leaf)."""
@@ -334,7 +306,7 @@ def _base_to(
     rel_end = ctx.tool_pose_measured().translation[:2] - goal_b[:2]
     duration = max(1.0, PEAK * dist / (SPEED_SHARE * ctx.config.drive.max_lin))
     log.info("%s: the base %.2f m in %.1f s, the hand on the edge", what, dist, duration)
-    carry_leaf(ctx, 0.0, duration, deadline, what, rel_end, rest=rest)
+    carry_leaf(ctx, 0.0, duration, deadline, what, rel_end)
 
 
 def land_leaf(ctx: OpenerContext, deadline: float) -> str:
@@ -359,8 +331,7 @@ def land_leaf(ctx: OpenerContext, deadline: float) -> str:
             f"the base ({100 * (flank - t):.1f} cm)"
         )
     T_oL = _leaf_frame(ctx)
-    hand = T_oL.actInv((ctx.backend.odometry().T_odom_base * ctx.tool_pose_measured()).translation)
-    angle = math.atan2(-hand[0], sy * hand[1])  # the leaf's angle, felt
+    angle = _felt_angle(ctx, t / 2, s - pull.EDGE_IN)
     edge_y = sy * (s * math.cos(angle) + t * math.sin(angle))
     if flank - sy * edge_y < CORNER_CLEAR:
         raise CheckError(
@@ -378,50 +349,17 @@ def land_leaf(ctx: OpenerContext, deadline: float) -> str:
         a_hold,
         a_land,
     )
-    # The arm ends holding the edge beside the base: its posture is pulled from the start
-    # towards the one with the elbow furthest back (behind the edge, out of the leaf's way).
-    T_ob = ctx.backend.odometry().T_odom_base
-    p_h, k_h = hinge_odom(ctx)
-    T_oh_end = rotation_about(p_h, k_h, a_hold - angle) * (T_ob * ctx.tool_pose_measured())
-    T_ob_end = pin.SE3(T_ob.rotation, T_oL.act(np.array([x_goal, y_line, 0.0])))
-    rest = None if os.environ.get("NOREST") else _elbow_back(ctx, T_ob_end.inverse() * T_oh_end)
-    _base_to(ctx, T_oL, (float(here[0]), y_line), deadline, "onto the centre line", rest)
-    _base_to(ctx, T_oL, (x_goal, y_line), deadline, "into the gap", rest)
-    log.info(
-        "DBG base in leaf frame %s, hand %s, x_goal %.3f y_line %.3f",
-        T_oL.actInv(ctx.backend.odometry().T_odom_base.translation).round(3),
-        hand.round(3),
-        x_goal,
-        y_line,
-    )
+    _base_to(ctx, T_oL, (float(here[0]), y_line), deadline, "onto the centre line")
+    _base_to(ctx, T_oL, (x_goal, y_line), deadline, "into the gap")
     sweep = a_hold - angle
     duration = max(ctx.config.contact_time, PEAK * abs(sweep) / LOWER_RATE)
-    moved = carry_leaf(ctx, sweep, duration, deadline, "letting the leaf down", rest=rest)
+    moved = carry_leaf(ctx, sweep, duration, deadline, "letting the leaf down")
     ctx.door_angle = angle + moved
-    log.info(
-        "DBG after lowering: hand in leaf frame %s moved %.3f",
-        T_oL.actInv(
-            (ctx.backend.odometry().T_odom_base * ctx.tool_pose_measured()).translation
-        ).round(3),
-        moved,
-    )
     release_edge(ctx, deadline, LET_GO_BACK)
     ctx.wait(0.5, deadline)  # a closer lays the leaf onto the flank
-    tr = ctx.backend.innermost._truth  # type: ignore[attr-defined]
-    log.info(
-        "DBG truth door %s contacts %s",
-        tr.door(),
-        [str(c)[:90] for c in tr.robot_contacts()],
-    )
     ctx.door_angle = a_land
-    try:
-        _fold(ctx, ctx.side, deadline, "folding the arm", leaf=bool(os.environ.get("LEAFOK")))
-    except CheckError:
-        import mujoco
-        bb = ctx.backend.innermost  # type: ignore[attr-defined]
-        m, dd = bb.model, bb.data
-        log.info("DBG contacts %s", [(mujoco.mj_id2name(m, 5, g1), mujoco.mj_id2name(m, 5, g2)) for g1, g2 in dd.contact.geom.tolist()])
-        log.info("DBG elbow %s", Configuration(ctx.robot, ctx.q_full()).T_base_frame(f"{ctx.side[0]}_elbow_flex_link").translation.round(2))
-        raise
+    # Planned round the leaf where it rests on the base (without a closer it stands
+    # `LAND_MARGIN` further out, away from the arm behind its edge).
+    _fold(ctx, ctx.side, deadline, "folding the arm")
     ctx.arm_goal = ((), np.zeros(0))
     return "done"

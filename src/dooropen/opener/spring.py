@@ -183,12 +183,14 @@ def hand_over_edge(ctx: OpenerContext, deadline: float) -> str:
     edge_arm = ctx.side
     assert ctx.handle_arm is not None
     hold: Side = ctx.handle_arm
-    ctx.side = hold
-    below = -OVER_HANDLE
     # The leaf's angle from where the edge hand holds it (the perceived frames' heading
     # error cancels: the grasp is placed by the same frames).
     d = ctx.description
-    ctx.door_angle = _felt_angle(ctx, d.leaf_thickness / 2, d.width - pull.GAP - pull.EDGE_IN)
+    felt = _felt_angle(ctx, d.leaf_thickness / 2, d.width - pull.GAP - pull.EDGE_IN)
+    log.info("the leaf felt at %.3f rad (%.3f believed)", felt, ctx.door_angle)
+    ctx.door_angle = felt
+    ctx.side = hold
+    below = -OVER_HANDLE
     try:
         ctx.backend.set_gripper(hold, 0.09, cfg.gripper_effort)
         ctx.refresh_world()

@@ -1,8 +1,11 @@
 """End to end: pull doors (issue 10), each SUCCESS with the strict (ground-truth) checks.
 
-The leaf opens towards the robot: the hand unlatches and pulls it ajar by the handle, takes
-its edge, swings it past 90° with the arm and the base moving together, lets go, and the base
-drives past the leaf's back face. Short episodes: the fast profile from the staging pose.
+The leaf opens towards the robot: a hand unlatches and pulls it ajar by the handle, the other
+takes its edge, swings it past 90° with the arm and the base moving together, the first takes
+the edge over, the base enters the gap and the leaf is let down onto its flank while it drives
+through (`pull_spring`, the default); or one hand changes from the handle to the edge and lets
+go before the base passes (`pull_lever`). Short episodes: the fast profile from the staging
+pose.
 """
 
 from __future__ import annotations
@@ -28,30 +31,31 @@ def _strict(res: EpisodeResult) -> None:
 
 
 @pytest.mark.parametrize("hinge", ["right", "left"])
-def test_latched_pull_door_with_a_lever(hinge: str) -> None:
-    door = DoorSpec(opening="pull", hinge=hinge)  # type: ignore[arg-type]
+def test_latched_pull_door_with_a_closer_is_never_let_go_of(hinge: str) -> None:
+    # The default for pull doors (`pull_spring`): a 5 N·m/rad closer shuts the leaf the moment
+    # nothing holds it, so the arms and the base take turns holding it: the hinge-side arm on
+    # the handle while the other takes the edge, the swing, the first arm taking the edge over,
+    # the base entering the gap, the leaf let down onto the base's flank.
+    door = DoorSpec(opening="pull", hinge=hinge, closing_spring=5.0)  # type: ignore[arg-type]
     res = open_door(door, start=STAGING, profile="fast")
     _strict(res)
-    assert res.strategy == "pull_lever"
+    assert res.strategy == "pull_spring"
     names = [s["name"] for s in res.states]
-    for step in ("turning_handle", "pulling_door", "hooking_edge", "swinging_door"):
+    for step in ("turning_handle", "hooking_edge", "swinging_door", "handing_over"):
         assert step in names
-    # Past 90°: the leaf stands beside the doorway (it moved only because the robot moved it).
+    # Past 90° against the closer: it moved only because the robot held it.
     assert res.door_angle_max_rad > 1.5
     assert res.handle_angle_max_rad > door.unlatch_angle
 
 
-def test_pull_door_with_a_closer_is_never_let_go_of() -> None:
-    # `pull_spring` (experimental, `pull_prop`): a 5 N·m/rad closer shuts the leaf the moment
-    # nothing holds it, so the arms and the base take turns holding it: the hinge-side arm on
-    # the handle while the other takes the edge, the swing, the first arm propping the leaf
-    # from behind, the base's side; the default start (the thesis' Figure 4.3 default pose).
-    door = DoorSpec(opening="pull", hinge="right", closing_spring=5.0)
-    cfg = dataclasses.replace(OpenerConfig.for_profile("fast"), pull_prop=True)
-    res = open_door(door, profile="fast", config=cfg)
+def test_pull_lever_lets_go_of_a_pull_door_without_a_closer() -> None:
+    # `pull_lever` (`pull_prop=False`): one arm, the hand changes from the handle to the edge.
+    door = DoorSpec(opening="pull", hinge="right")
+    cfg = dataclasses.replace(OpenerConfig.for_profile("fast"), pull_prop=False)
+    res = open_door(door, start=STAGING, profile="fast", config=cfg)
     _strict(res)
-    assert res.strategy == "pull_spring"
+    assert res.strategy == "pull_lever"
     names = [s["name"] for s in res.states]
-    for step in ("hooking_edge", "swinging_door", "propping_leaf", "entering_gap"):
+    for step in ("pulling_door", "releasing", "hooking_edge", "letting_go"):
         assert step in names
-    assert res.door_angle_max_rad > 1.5  # held past 90° against the closer by the robot alone
+    assert res.door_angle_max_rad > 1.5

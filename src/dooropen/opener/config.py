@@ -34,7 +34,7 @@ class State(enum.Enum):
     HOOKING_EDGE = "hooking_edge"
     SWINGING_DOOR = "swinging_door"
     LETTING_GO = "letting_go"
-    PROPPING_LEAF = "propping_leaf"
+    HANDING_OVER = "handing_over"
     ENTERING_GAP = "entering_gap"
     DRIVING_HOLDING = "driving_holding"
     CLOSING_BEHIND = "closing_behind"
@@ -62,7 +62,7 @@ DEFAULT_DEADLINES: dict[State, float] = {
     S.HOOKING_EDGE: 12.0,
     S.SWINGING_DOOR: 30.0,
     S.LETTING_GO: 10.0,
-    S.PROPPING_LEAF: 20.0,
+    S.HANDING_OVER: 20.0,
     S.ENTERING_GAP: 30.0,
     S.DRIVING_HOLDING: 20.0,
     S.CLOSING_BEHIND: 60.0,
@@ -97,10 +97,10 @@ class OpenerConfig:
             door's arc more often, see docs/benchmarks.md) instead of releasing it before
             driving (`push_lever`, the thesis' sequence).
         hold_angle: Door angle the hand pushes it open to while the base drives [rad].
-        pull_prop: Pull doors are never let go of (`pull_spring`: two arms and the base take
-            turns holding the leaf, so a closer cannot shut it) instead of the hand changing
-            from the handle to the edge and letting go before passing (`pull_lever`).
-            Experimental (off by default): see `dooropen.opener.spring` for what still fails.
+        pull_prop: Pull doors are never let go of (`pull_spring`, the default: two arms and
+            the base take turns holding the leaf, so a closer cannot shut it); False: the
+            hand changes from the handle to the edge and lets go before passing
+            (`pull_lever`, which a closer defeats). See `dooropen.opener.spring`.
         close_behind: Once through a push door, close it behind (`CLOSING_BEHIND`).
         drive_past: How far past the `doors` frame the base drives [m].
         drive_overlap: Share of the arm's move to the front during which the base already
@@ -135,7 +135,7 @@ class OpenerConfig:
     min_push_fraction: float = 0.5
     hold_handle: bool = False
     hold_angle: float = 0.5
-    pull_prop: bool = False
+    pull_prop: bool = True
     close_behind: bool = False
     drive_past: float = 0.62
     through_past: float = 0.5

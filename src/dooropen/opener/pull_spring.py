@@ -4,9 +4,12 @@ Works with a door closer (`DoorSpec.closing_spring`) and without one (the robot 
 from the description, so every pull door is opened this way; see `spring` for the steps):
 the base stands on the latch side, the hinge-side arm grasps, turns and pulls the handle,
 the other arm takes the leaf's edge while the handle is still held, the handle arm lets go,
-the edge arm swings the leaf past 90° with the base, the handle arm props it from behind,
-the edge arm lets go, the base drives onto the centre line with the prop holding, the leaf is
-let down onto the base's side and rests there while the base drives through.
+the edge arm swings the leaf past 90° with the base, the handle arm takes the edge over, the
+edge arm lets go, the base drives onto the centre line and into the gap with the hand on the
+edge, the leaf is let down onto the base's flank and rests there while the base drives
+through. The default for pull doors (`OpenerConfig.pull_prop`; `pull_lever` without it).
+
+Measured with the coverage matrix's episodes (MEASURED below).
 """
 
 from __future__ import annotations
@@ -29,7 +32,7 @@ SEQUENCE = (
     S.HOOKING_EDGE,
     S.RELEASING,
     S.SWINGING_DOOR,
-    S.PROPPING_LEAF,
+    S.HANDING_OVER,
     S.ENTERING_GAP,
     S.DRIVING_THROUGH,
 )
@@ -45,7 +48,7 @@ STEPS = {
     S.HOOKING_EDGE: spring.hook_edge_other,
     S.RELEASING: spring.release_handle_arm,
     S.SWINGING_DOOR: swing.swing_door,
-    S.PROPPING_LEAF: spring.hand_over_edge,
+    S.HANDING_OVER: spring.hand_over_edge,
     S.ENTERING_GAP: spring.land_leaf,
     S.DRIVING_THROUGH: pull_through.pass_leaf,
 }
@@ -61,8 +64,9 @@ PULL_SPRING = Strategy(
     steps={s: STEPS[s] for s in SEQUENCE},
     summary="pull door (closer or not): from the latch side the hinge-side arm grasps, turns "
     "and pulls the handle, the other arm takes the edge, the handle let go, the leaf swung "
-    "wide with arm and base, propped from behind by the first arm, let down onto the base's "
-    "side, and the base drives through with the leaf resting on it",
+    "wide with arm and base, the edge taken over by the first arm, the base into the gap, "
+    "the leaf let down onto the base's flank, and the base drives through with it resting "
+    "on it",
 )
 
 PULL_SPRING_AJAR = Strategy(

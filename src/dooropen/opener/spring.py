@@ -1,36 +1,36 @@
-"""Steps of a pull door with a closer: the leaf is never let go of, its contacts overlap.
+"""Steps of a pull door never let go of: the two hands and the base take turns holding it.
 
 A closer (`DoorSpec.closing_spring`, 1–10 N·m/rad) shuts a pull door as soon as nothing
 holds it: the hand cannot let go of the handle to take the leaf's edge, nor let go of the edge
 to pass. So every change of contact overlaps the next (Chitta et al. 2010, Gray et al. 2013:
-the door rests on the robot while its hand moves):
+the door rests on the robot while its hand moves). The robot cannot tell from the description
+whether there is a closer, so every pull door is opened this way:
 
 1. The base stands on the latch side of the doorway (`approach_latch_side`), and the arm on
    the hinge's side (the *handle arm*) grasps, turns and pulls the handle (the shared steps);
-2. the other arm (the *edge arm*, the one a pull door without a closer works with) takes the
-   leaf's latch edge through the gap beside it while the handle arm still holds the handle
-   (`hook_edge_other`); then the handle arm lets go and folds (`release_handle_arm`);
+2. the other arm (the *edge arm*) takes the leaf's latch edge through the gap below the
+   handle while the handle arm still holds the handle (`hook_edge_other`); then the handle
+   arm lets go and waits raised (`release_handle_arm`);
 3. the edge arm swings the leaf past 90° with the base (`swing.swing_door`), the base ending
    in front of the edge on the doorway's side of the leaf's plane;
-4. the handle arm props the leaf from behind: its closed hand slides in along the leaf's
-   back face near the edge; the edge arm lets go and folds, and the leaf rests on the prop
-   (`prop_leaf`);
-5. the base drives onto the doorway's centre line in front of the doorway while the prop
-   hand holds where it is (`enter_gap`); the hand slides back off the leaf past its edge and
-   the leaf swings onto the base's side, where it rests while the base drives through and
-   shuts behind it.
+4. the handle arm takes the edge over `OVER_HANDLE` above the handle, its elbow as far back
+   as its IK allows (an elbow ahead of the edge is later caught between the leaf, its lever
+   and the base); the edge hand lets go and folds (`hand_over_edge`);
+5. the base slides onto the doorway's centre line and forward until its front is
+   `LAND_BEHIND` past the edge, the hand on the edge holding where it is; the hand turns the
+   leaf back until its back face is `LAND_MARGIN` off the base's flank, lets go and slides off
+   the edge: a closer lays the leaf onto the flank (where it rests while the base drives
+   through, and shuts behind it), without one it stands; the arm folds (`land_leaf`).
 
-The door moves only because the robot holds or pushes it; the robot side sees only its own
-senses (the hinge from the fitted arc, the grip from the fingers).
+The geometry comes from what the hands felt, not from the perceived frames alone: the hinge
+from the arc fitted to the edge hand's path, the leaf's angle from where the hand holding it
+is (`_felt_angle`: the frames' heading error cancels).
 
-Experimental (`OpenerConfig.pull_prop`, off by default). Measured on single episodes
-(2026-12-15, fast profile, 0.9 m): without perception noise SUCCESS for hinge right with
-closers 0, 1 and 5 N·m/rad and hinge left without one (frame contact 0 N); what still
-fails: hinge left with a closer and a 10 N·m/rad closer on a 1.2 m door (the leaf comes to
-rest on the prop arm's elbow, pushed to its 1.9 rad stop, and pins the arm as it folds:
-`entering_gap: folding the prop arm`), and with σ 1 cm noise most episodes (the two arms'
-paths meet while propping, or the fold's start touches the planner's leaf, which the robot
-places at the landing angle it computed rather than where the leaf rests).
+Measured (2026-12-15, the coverage matrix's episodes: σ 1 cm / 0.02 rad, widths 0.8–1.2 m,
+the thesis' start poses; `benchmarks/matrix.py` cells, see docs/benchmarks.md): see
+`pull_spring`. What still fails: the edge hand's pre-grasp beyond IK on wide leaves
+(`hooking_edge: to the leaf's edge: no way`), the pull by the handle losing the lever
+(`pulling_door`), and no collision-free IK for the take-over with the arms 3 cm apart.
 """
 
 from __future__ import annotations

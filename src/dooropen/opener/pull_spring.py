@@ -9,7 +9,8 @@ edge arm lets go, the base drives onto the centre line and into the gap with the
 edge, the leaf is let down onto the base's flank and rests there while the base drives
 through. The default for pull doors (`OpenerConfig.pull_prop`; `pull_lever` without it).
 
-Measured with the coverage matrix's episodes (MEASURED below).
+Measured on the coverage matrix's pull cells (σ 1 cm / 0.02 rad noise, widths 0.8–1.2 m, the
+thesis' start poses; 2026-12-15, see docs/benchmarks.md and `spring` for what still fails).
 """
 
 from __future__ import annotations

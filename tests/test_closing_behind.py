@@ -76,15 +76,16 @@ def test_knob_door_closed_behind_without_touching_the_frame() -> None:
 
 
 def test_closer_knob_door_closed_behind() -> None:
-    # matrix push/left/knob/latched/closer5 seed 5001: the closer swung the leaf back onto the
-    # base, and turning beside it the torso caught the knob (the base stalled).
-    door = _matrix_door(0.893, 1.054, "left", "latched", 5.0)
+    # matrix push/right/knob/latched/closer5 seed 13001: the closer swung the leaf back onto the
+    # base with the knob ahead of the torso; leaving straight ahead (or turning away from the
+    # leaf) the torso ran into the knob and the base stalled.
+    door = _matrix_door(0.843, 1.086, "right", "latched", 5.0)
     res = open_door(
         door,
-        start=(-2.4, -1.0, -2.4),
+        start=(-2.4, 0.35, math.pi),
         profile="fast",
         noise=(0.01, 0.02),
-        seed=5001,
+        seed=13001,
         close_behind=True,
     )
     assert res.status == "SUCCESS", res.reason

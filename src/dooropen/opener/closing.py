@@ -63,6 +63,12 @@ DOOR_RATE = 0.5  # largest rate of the swept door angle [rad/s]
 #: straight ahead the torso pushes it along the leaf (no torque about the hinge: the base
 #: stalls). Away from the leaf, the knob comes free and the closer swings the leaf on.
 LEAN = 0.1
+#: Leaving, the base turns toward the leaf by this [rad] within `TILT_ALONG` [m]: a closer
+#: swings the leaf back onto the base's side, its knob ahead of the torso; straight ahead the
+#: torso ran into the knob (2 kN, the base stalled), turning away the torso pushed it along.
+#: Turned toward it, the base's front corner pushes the leaf open and the knob clears.
+TILT = 0.3
+TILT_ALONG = 0.05
 BACK_OFF = 0.15  # the hand backs off the shut leaf this far [m]
 #: On the way round the leaf the hand is drawn back this far along its pointing direction [m]
 #: and reaches out again only at the sweep's start: the leaf may stand wider than the start
@@ -170,7 +176,12 @@ def close_behind(ctx: OpenerContext, deadline: float) -> str:
     pts, turn_from, turn_to = route_round(
         here.translation[:2], leave, start[:2], theta0, sigma, d.width + AROUND
     )
-    follow_route(ctx, pts, yaw_here, float(start[2]), (turn_from, turn_to), deadline)
+    # Turned toward the leaf at once (`TILT`), the base's front corner pushes a leaf that a
+    # closer swung back onto it open, so that its knob clears the torso; turned to the sweep's
+    # heading on the arc.
+    tilt = yaw_here - sigma * TILT
+    headings = [(0.0, yaw_here), (TILT_ALONG, tilt), (turn_from, tilt), (turn_to, float(start[2]))]
+    follow_route(ctx, pts, headings, deadline)
     log.debug("closing behind: round at %.2f s", b.time)
     res = ctx.driver.go_to_pose(
         float(start[0]),
@@ -253,7 +264,7 @@ def close_behind(ctx: OpenerContext, deadline: float) -> str:
         [max(float(back[0]), ctx.config.drive_past), min(max(float(back[1]), c - lane), c + lane)]
     )
     route = np.stack([here.translation[:2], goal])
-    follow_route(ctx, route, yaw, yaw, (0.0, 0.0), deadline, "backing off the leaf")
+    follow_route(ctx, route, [(0.0, yaw)], deadline, "backing off the leaf")
     log.info("closed behind: the hand pushed at most %.0f N", pushed)
     return "done"
 

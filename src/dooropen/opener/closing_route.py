@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import logging
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -100,22 +101,19 @@ def _smooth(pts: np.ndarray) -> np.ndarray:
 
 
 def _profile(
-    pts: np.ndarray,
-    s_k: np.ndarray,
-    drive: DriveProfile,
-    yaw_per_m: float,
-    turn: tuple[float, float],
+    pts: np.ndarray, s_k: np.ndarray, drive: DriveProfile, knots: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The speed along the route: distance [m], time [s] and speed [m/s] on a 1 cm grid.
 
-    Under the profile's caps (`SPEED`, `ACC`, the yaw rate `YAW_RATE` where the base turns),
-    from rest to rest, and on the bends no faster than a sideways acceleration of `A_LAT`.
+    Under the profile's caps (`SPEED`, `ACC`, the yaw rate `YAW_RATE` where the base turns
+    along the heading `knots`), from rest to rest, and on the bends no faster than a sideways
+    acceleration of `A_LAT`.
     """
     grid = np.linspace(0.0, float(s_k[-1]), max(2, math.ceil(float(s_k[-1]) / 0.01) + 1))
     v = np.full(len(grid), SPEED * drive.max_lin)
-    if yaw_per_m > 0:
-        inside = (grid >= turn[0]) & (grid <= turn[1])
-        v[inside] = np.minimum(v[inside], YAW_RATE * drive.max_ang / yaw_per_m)
+    per_m = np.abs(np.gradient(np.interp(grid, knots[:, 0], knots[:, 1]), grid))
+    turning = per_m > 1e-6
+    v[turning] = np.minimum(v[turning], YAW_RATE * drive.max_ang / per_m[turning])
     d = np.diff(pts, axis=0)
     d /= np.maximum(np.linalg.norm(d, axis=1), 1e-9)[:, None]
     seg = np.diff(s_k)
@@ -146,15 +144,13 @@ def timed(grid: np.ndarray, v_max: np.ndarray, acc: float) -> tuple[np.ndarray, 
 def follow_route(
     ctx: OpenerContext,
     pts: np.ndarray,
-    yaw0: float,
-    yaw1: float,
-    turn: tuple[float, float],
+    headings: Sequence[tuple[float, float]],
     deadline: float,
     what: str = "going round the leaf",
 ) -> None:
-    """Drive the base along `pts` (doors) on a speed trapezoid without stopping, heading
-    `yaw0` until `turn[0]` m along, turning to `yaw1` by `turn[1]` m (doors, [rad]), and stop;
-    `what` names the move in errors.
+    """Drive the base along `pts` (doors) without stopping on the way, its heading (doors)
+    interpolated between the `headings` knots (distance along the route [m], heading [rad];
+    each turn the shorter way from the one before), and stop; `what` names the move in errors.
 
     Raises:
         CheckError: The base fell `BLOCKED` behind (held by the leaf), or the deadline.
@@ -163,10 +159,10 @@ def follow_route(
     seg = np.linalg.norm(np.diff(pts, axis=0), axis=1)
     s_k = np.concatenate([[0.0], np.cumsum(seg)])
     length = float(s_k[-1])
-    dyaw = wrap_angle(yaw1 - yaw0)
-    t0_, t1_ = turn
-    turn_len = max(t1_ - t0_, 1e-3)
-    grid_s, grid_t, grid_v = _profile(pts, s_k, drive, abs(dyaw) / turn_len, turn)
+    knots = np.array(headings, dtype=float).reshape(-1, 2)
+    for k in range(1, len(knots)):  # unwrapped: each the shorter way from the one before
+        knots[k, 1] = knots[k - 1, 1] + wrap_angle(knots[k, 1] - knots[k - 1, 1])
+    grid_s, grid_t, grid_v = _profile(pts, s_k, drive, knots)
     dur = float(grid_t[-1])
 
     def along(t: float) -> tuple[float, float]:
@@ -175,11 +171,12 @@ def follow_route(
 
     def heading(s: float) -> tuple[float, float]:
         """Heading [rad] at `s` [m] and its rate of change along the route [rad/m]."""
-        if s <= t0_ or not dyaw:
-            return yaw0, 0.0
-        if s >= t1_:
-            return yaw0 + dyaw, 0.0
-        return yaw0 + dyaw * (s - t0_) / turn_len, dyaw / turn_len
+        yaw = float(np.interp(s, knots[:, 0], knots[:, 1]))
+        k = int(np.searchsorted(knots[:, 0], s, side="right"))
+        if k <= 0 or k >= len(knots):
+            return yaw, 0.0
+        ds = knots[k, 0] - knots[k - 1, 0]
+        return yaw, float((knots[k, 1] - knots[k - 1, 1]) / ds) if ds > 0 else 0.0
 
     follower = ctx.driver.path_follower()
     ctx.publish_odometry()

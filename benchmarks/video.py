@@ -9,7 +9,10 @@ multisampling), in 1 worker process, in 2 with 4x multisampling, and rendered in
 alternating, and reports the wall times and their ratios.
 With --json the last line is one JSON object with wall_no_video_s, wall_video_s,
 wall_video_1_worker_s, wall_video_aa_s (4x multisampling), wall_video_inline_s, video_ratio
-(target <= 1.5), video_1_worker_ratio, video_aa_ratio and video_inline_ratio.
+(target <= 1.5), video_1_worker_ratio, video_aa_ratio, video_inline_ratio, and the cost of the
+video: render_cpu_ms and encode_cpu_ms a frame, worker_startup_cpu_s, frames, episode_cpu_s,
+video_cpu_s, bound_wall_s and bound_ratio (the least 2 cores can do), frame_budget_ms (what a
+frame may cost for 1.5x).
 """
 
 from __future__ import annotations
@@ -17,13 +20,12 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import statistics
 import sys
 import tempfile
 import time
 from pathlib import Path
-
-import numpy as np
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
@@ -53,10 +55,38 @@ def run(mode: str, profile: str, tmp: Path) -> float:
     return wall
 
 
-def frame_cost(profile: str, tmp: Path, n: int = 24) -> dict[str, float]:
-    """CPU per frame of rendering (in this process, no multisampling) and wall per frame of
-    encoding [ms], the video's frames and the episode's CPU time [s], measured on the states
-    of the episode itself."""
+def _children_cpu() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def worker_startup_cpu(tmp: Path) -> float:
+    """CPU [s] of one render process that starts (interpreter, imports, model, GL context)
+    and gets no state: what each video worker costs before its first frame."""
+    import subprocess
+
+    from dooropen.backend import MuJoCoBackend, frame_worker
+
+    sim = MuJoCoBackend(DoorSpec(), start=(-1.8, 0.3, 0.0))
+    cfg = {**sim.frame_renderer("overview", 400, 300, samples=0).worker_config(str(tmp))}
+    cfg.update(path=str(tmp / "none.mp4"), fps=12, inputs=[])
+    sim.close()
+    env = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
+    c0 = _children_cpu()
+    subprocess.run(
+        [sys.executable, frame_worker.__file__, json.dumps(cfg)],
+        input=b"",
+        capture_output=True,
+        env=env,
+        check=True,
+    )
+    return _children_cpu() - c0
+
+
+def frame_cost(profile: str, tmp: Path) -> dict[str, float]:
+    """CPU per frame of rendering (in this process, no multisampling) and of encoding
+    (ffmpeg's) [ms], the video's frames and the episode's CPU time [s], measured on all the
+    states of the episode itself."""
     from dooropen.backend import MuJoCoBackend
 
     states: list[object] = []
@@ -85,22 +115,22 @@ def frame_cost(profile: str, tmp: Path, n: int = 24) -> dict[str, float]:
     finally:
         episode.MuJoCoBackend = made  # type: ignore[misc]
     sim = Keep(DoorSpec(), start=(-1.8, 0.3, 0.0))
-    pick = [states[int(i)] for i in np.linspace(0, len(states) - 1, n)]
-    sim.renderer(pick[0])  # the GL context
+    sim.renderer(states[0])  # the GL context
     c0 = time.process_time()
-    imgs = [sim.renderer(st) for st in pick]
-    render_ms = (time.process_time() - c0) / n * 1e3
+    imgs = [sim.renderer(st) for st in states]
+    render_ms = (time.process_time() - c0) / len(states) * 1e3
+    c0, t0 = _children_cpu(), time.process_time()
     w = video_mod._writer(tmp / "cost.mp4", 12)
-    t0 = time.perf_counter()
     for img in imgs:
         w.append_data(img)
     w.close()
-    encode_ms = (time.perf_counter() - t0) / n * 1e3
+    encode_ms = (_children_cpu() - c0 + time.process_time() - t0) / len(states) * 1e3
     sim.renderer.close()
     sim.close()
     return {
         "render_cpu_ms": render_ms,
-        "encode_ms": encode_ms,
+        "encode_cpu_ms": encode_ms,
+        "worker_startup_cpu_s": worker_startup_cpu(tmp),
         "frames": float(len(states)),
         "episode_cpu_s": cpu,
         "sim_s": r.sim_time_s,
@@ -138,6 +168,18 @@ def main() -> int:
         "load_average_before": load0,
         "load_average_after": os.getloadavg()[0],
     }
+    video_cpu = (
+        2 * s["worker_startup_cpu_s"]
+        + s["frames"] * (s["render_cpu_ms"] + s["encode_cpu_ms"]) / 1000
+    )
+    s["video_cpu_s"] = video_cpu
+    s["bound_wall_s"] = max(s["wall_no_video_s"], (s["episode_cpu_s"] + video_cpu) / 2)
+    s["bound_ratio"] = s["bound_wall_s"] / s["wall_no_video_s"]
+    s["frame_budget_ms"] = (
+        1000
+        * (2 * 1.5 * s["wall_no_video_s"] - s["episode_cpu_s"] - 2 * s["worker_startup_cpu_s"])
+        / s["frames"]
+    )
     if "inline" in med:
         s["wall_video_inline_s"] = med["inline"]
         s["video_inline_ratio"] = med["inline"] / med["none"]
@@ -167,16 +209,27 @@ before, {s["load_average_after"]:.1f} after (shared machine). The README's main 
 | the same in 1 worker process (before) | {s["wall_video_1_worker_s"]:.1f} | {s["video_1_worker_ratio"]:.2f}× | |
 | 2 workers with 4× multisampling (`antialias=True`, as the live renderer) | {s["wall_video_aa_s"]:.1f} | {s["video_aa_ratio"]:.2f}× | |
 {inline}
-What a frame costs, measured in the same run on the episode's own states: rendering
-{s["render_cpu_ms"]:.0f} ms of CPU (Mesa's llvmpipe, no multisampling), encoding about
-{s["encode_ms"]:.0f} ms; the episode's {s["frames"]:.0f} frames need
-{s["frames"] * (s["render_cpu_ms"] + s["encode_ms"]) / 1000:.1f} s of CPU besides the episode's own
-{s["episode_cpu_s"]:.1f} s. On 2 cores the video can therefore not take less than about
-{(s["frames"] * (s["render_cpu_ms"] + s["encode_ms"]) / 1000 + s["episode_cpu_s"]) / 2:.1f} s,
-{(s["frames"] * (s["render_cpu_ms"] + s["encode_ms"]) / 1000 + s["episode_cpu_s"]) / 2 / s["episode_cpu_s"]:.1f}×
-the episode's CPU time: ≤ 1.5× needs a frame below about
-{1000 * 2 * s["episode_cpu_s"] / s["frames"]:.0f} ms of CPU in all (a GPU, or fewer frames). The states are
-dealt in turn to the 2 workers, so once the episode has ended both cores render.
+What the video costs, measured in the same run on the episode's own {s["frames"]:.0f} frames
+(CPU time; 2 cores): rendering {s["render_cpu_ms"]:.1f} ms a frame (Mesa's llvmpipe, no
+multisampling), encoding {s["encode_cpu_ms"]:.1f} ms a frame (ffmpeg, libx264 `veryfast`), and
+{s["worker_startup_cpu_s"]:.2f} s for each render process to start (interpreter, numpy and
+mujoco, the model, the GL context), so {s["video_cpu_s"]:.1f} s of CPU with 2 workers besides the
+episode's own {s["episode_cpu_s"]:.1f} s. The 2 cores cannot finish both in less than
+{s["bound_wall_s"]:.1f} s, {s["bound_ratio"]:.2f}× the episode without video: ≤ 1.5× would need all
+of a frame (drawing and encoding) in about {s["frame_budget_ms"]:.1f} ms of CPU, which llvmpipe
+does not reach for this scene (the PR2's meshes alone, about 27 000 triangles, take about 3 ms
+a frame); a GPU, fewer frames or a smaller picture would.
+
+Where a frame's time went, and what changed (issue 12): the render processes start with the
+recorder, before the episode, and import only numpy and mujoco (`backend/frame_worker.py`,
+run as a script: importing `dooropen` cost each about 0.4 s of CPU more); the episode's step
+hook writes each state's raw bytes to a worker's pipe (no feeding threads, no pickling) and the
+first worker interleaves the others' frames and encodes them, so no picture passes through the
+episode's process (before, a collector thread there took the GIL for every 360 kB frame); and
+the infinite floor is drawn as MuJoCo's plain 4×4-quad plane instead of its 200×200
+tessellation (`plain_floor`: about 8 of the 19 ms a frame took, the same floor within 2 of 255
+levels). An earlier run of this benchmark, before these changes: 7.7× with 2 workers, 5.5×
+with 1, 19 ms of CPU a frame.
 """,
         )
     if args.json:

@@ -165,3 +165,23 @@ def test_plain_floor_draws_the_floor_mujoco_draws() -> None:
     finally:
         renderer.close()
         sim.close()
+
+
+def test_video_workers_without_rendering_say_so_and_write_nothing(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The render processes cannot make a GL context (an EGL device that does not exist):
+    the recorder says why and writes no file; the episode's stepping goes on."""
+    from dooropen.backend import MuJoCoBackend
+
+    sim = MuJoCoBackend(start=(-1.6, 0.2, 0.4))
+    monkeypatch.setenv("MUJOCO_EGL_DEVICE_ID", "99")  # the workers' environment only
+    path = tmp_path / "none.mp4"
+    rec = VideoRecorder(sim, path, fps=25, size=(64, 48))
+    sim.add_step_hook(after=rec)
+    sim.step(200)
+    rec.close()
+    assert rec.frames == 0 and rec.error is not None
+    assert "offscreen rendering failed" in rec.error and "MUJOCO_GL=egl" in rec.error
+    assert not path.exists()
+    sim.close()

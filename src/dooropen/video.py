@@ -95,32 +95,35 @@ class VideoRecorder:
         env = dict(os.environ)
         env.setdefault("MUJOCO_GL", "egl")
         base = {**renderer.worker_config(self._tmp), "path": str(self.path), "fps": self.fps}
-        frame_pipes = [os.pipe() for _ in range(n - 1)]  # worker k>0 -> worker 0
-        for r, _w in frame_pipes:
-            _big_pipe(r)
+        env.setdefault("OPENBLAS_NUM_THREADS", "1")  # (and no BLAS threads when it forks)
+        helpers, passed, self._fds = [], [], []
+        for _ in range(n - 1):  # worker 0 forks the others; states to each, frames to 0
+            states_r, states_w = os.pipe()
+            frames_r, frames_w = os.pipe()
+            _big_pipe(states_w)
+            _big_pipe(frames_r)
+            helpers.append({"stdin_fd": states_r, "frames_fd": frames_w, "input": frames_r})
+            passed += [states_r, frames_r, frames_w]
+            self._fds.append(states_w)
+        cfg = {
+            **base,
+            "inputs": [h.pop("input") for h in helpers],
+            "helpers": helpers,
+        }
         script = str(Path(frame_worker.__file__).resolve())
-        self._fds: list[int] = []
-        for k in range(n):
-            if k == 0:
-                cfg = {**base, "inputs": [r for r, _w in frame_pipes]}
-                keep = [r for r, _w in frame_pipes]
-            else:
-                cfg = {**base, "frames_fd": frame_pipes[k - 1][1]}
-                keep = [frame_pipes[k - 1][1]]
-            proc = subprocess.Popen(
-                [sys.executable, script, json.dumps(cfg)],
-                stdin=subprocess.PIPE,
-                stdout=subprocess.PIPE,
-                env=env,
-                pass_fds=keep,
-            )
-            assert proc.stdin is not None
-            _big_pipe(proc.stdin.fileno())
-            self._fds.append(proc.stdin.fileno())
-            self._procs.append(proc)
-        for r, w in frame_pipes:  # the workers hold them now
-            os.close(r)
-            os.close(w)
+        proc = subprocess.Popen(
+            [sys.executable, script, json.dumps(cfg)],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            env=env,
+            pass_fds=passed,
+        )
+        for fd in passed:  # the workers hold them now
+            os.close(fd)
+        assert proc.stdin is not None
+        _big_pipe(proc.stdin.fileno())
+        self._fds.insert(0, proc.stdin.fileno())
+        self._procs.append(proc)
 
     def _fail(self, error: str) -> None:
         if self.error is None:
@@ -158,23 +161,27 @@ class VideoRecorder:
 
     def _finish(self) -> str | None:
         """Wait for the workers; take the frame count from the first; return an error."""
-        errors: list[str] = []
         for p in self._procs:  # every worker's input ends before any is waited for
             if p.stdin is not None:
                 with contextlib.suppress(OSError):
                     p.stdin.close()
-        for k, p in enumerate(self._procs):
-            out = p.stdout.read() if p.stdout is not None else b""
+        for fd in self._fds[1:]:  # the forked workers' (the first is worker 0's stdin)
+            with contextlib.suppress(OSError):
+                os.close(fd)
+        reports: list[dict[str, Any]] = []
+        for p in self._procs:
+            out = p.stdout.read() if p.stdout is not None else b""  # every worker's lines
             p.wait()
-            try:
-                report = json.loads(out.decode().strip().splitlines()[-1])
-            except (ValueError, IndexError):
-                report = {"frames": 0, "error": f"a video worker exited early ({p.returncode})"}
-            if report.get("error"):
-                errors.append(str(report["error"]))
-            if k == 0:
-                self.frames = int(report.get("frames", 0))
-        self._procs = []
+            for line in out.decode(errors="replace").splitlines():
+                with contextlib.suppress(ValueError):
+                    reports.append(json.loads(line))
+        errors = [str(r["error"]) for r in reports if r.get("error")]
+        first = [r for r in reports if r.get("role") == 0]
+        if first:
+            self.frames = int(first[0].get("frames", 0))
+        else:
+            errors.append("the video worker exited early")
+        self._procs, self._fds = [], []
         shutil.rmtree(self._tmp, ignore_errors=True)
         return errors[0] if errors else None
 

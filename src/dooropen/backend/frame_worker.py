@@ -2,12 +2,13 @@
 
 Run as a script (``python .../frame_worker.py CONFIG``, not ``-m``: importing the `dooropen`
 package would cost a worker more CPU than a hundred frames), it imports only numpy, mujoco
-and the encoder. Worker k of n reads the raw states dealt to it (``[time, *qpos]``, float64)
-from stdin, draws each with `draw` (the pictures `FrameRenderer` draws) and writes the raw RGB
-frame to a pipe; worker 0 instead interleaves its own frames with the others' in the order
-the states were dealt and encodes the file. The frames never pass through the episode's
-process, whose Python thread keeps its core. On EOF each worker prints one JSON line
-(``frames``, ``error``) and exits.
+and the encoder, loads the model and forks the other workers (before any GL context), so
+only one pays the interpreter's start. Worker k of n reads the raw states dealt to it
+(``[time, *qpos]``, float64) from its pipe, draws each with `draw` (the pictures
+`FrameRenderer` draws) and writes the raw RGB frame to a pipe; worker 0 instead interleaves
+its own frames with the others' in the order the states were dealt and encodes the file. The
+frames never pass through the episode's process, whose Python thread keeps its core. On EOF
+each worker prints one JSON line (``role``, ``frames``, ``error``) and exits.
 
 This module imports nothing of `dooropen`, so `FrameRenderer` can share `draw`.
 """
@@ -130,7 +131,9 @@ def _write_all(fd: int, data: memoryview) -> None:
         data = data[os.write(fd, data) :]
 
 
-def _serve(cfg: dict[str, Any]) -> dict[str, Any]:
+def _render(model: Any, cfg: dict[str, Any]) -> dict[str, Any]:
+    """One worker's loop: draw the states read from ``stdin_fd``; write the frames to
+    ``frames_fd``, or (worker 0) interleave them with those read from ``inputs`` and encode."""
     import mujoco
     import numpy as np
 
@@ -139,9 +142,6 @@ def _serve(cfg: dict[str, Any]) -> dict[str, Any]:
     inputs = [int(fd) for fd in cfg.get("inputs", [])]  # worker 0: the others' frames
     out_fd = cfg.get("frames_fd")  # the others: where their frames go
     try:
-        model = mujoco.MjModel.from_binary_path(cfg["model"])
-        if cfg["samples"] is not None:
-            model.vis.quality.offsamples = int(cfg["samples"])
         data = mujoco.MjData(model)
         renderer = mujoco.Renderer(model, h, w)
     except Exception as exc:  # no GL context: say how to get one
@@ -152,7 +152,7 @@ def _serve(cfg: dict[str, Any]) -> dict[str, Any]:
             "MUJOCO_GL=egl before importing mujoco",
         }
     writer, frames, error = None, 0, None
-    stdin = sys.stdin.fileno()
+    stdin = int(cfg.get("stdin_fd", 0))
     k = 0
     try:
         while True:
@@ -188,10 +188,44 @@ def _serve(cfg: dict[str, Any]) -> dict[str, Any]:
     return {"frames": frames, "error": error}
 
 
+def _report(role: int, result: dict[str, Any]) -> None:
+    """One line on stdout, in one write (the workers share the pipe; under PIPE_BUF bytes)."""
+    if result.get("error"):
+        result = {**result, "error": str(result["error"])[:2000]}
+    os.write(1, (json.dumps({"role": role, **result}) + "\n").encode())
+
+
 def main(argv: list[str]) -> int:
+    """Worker 0: load the model, fork the other workers (``helpers``: their ``stdin_fd`` and
+    ``frames_fd``; they skip the interpreter's start, the imports and the model, about half
+    a worker's start-up), then render and encode; report each worker's result on stdout."""
     cfg = json.loads(argv[1])
-    result = _serve(cfg)
-    print(json.dumps(result), flush=True)
+    import mujoco
+
+    try:
+        model = mujoco.MjModel.from_binary_path(cfg["model"])
+    except Exception as exc:
+        _report(0, {"frames": 0, "error": f"the video's model could not be read ({exc})"})
+        return 0
+    if cfg["samples"] is not None:
+        model.vis.quality.offsamples = int(cfg["samples"])
+    helpers = cfg.get("helpers", [])
+    mine = {int(h["stdin_fd"]) for h in helpers} | {int(h["frames_fd"]) for h in helpers}
+    pids = []
+    for role, helper in enumerate(helpers, start=1):
+        pid = os.fork()  # before any GL context exists in this process
+        if pid == 0:
+            keep = {int(helper["stdin_fd"]), int(helper["frames_fd"])}
+            for fd in (mine | {int(fd) for fd in cfg.get("inputs", [])} | {0}) - keep:
+                os.close(fd)
+            _report(role, _render(model, {**cfg, **helper, "inputs": []}))
+            os._exit(0)
+        pids.append(pid)
+    for fd in mine:  # the helpers hold their ends now
+        os.close(fd)
+    _report(0, _render(model, {**cfg, "frames_fd": None}))
+    for pid in pids:
+        os.waitpid(pid, 0)
     return 0
 
 

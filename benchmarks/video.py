@@ -10,7 +10,7 @@ alternating, and reports the wall times and their ratios.
 With --json the last line is one JSON object with wall_no_video_s, wall_video_s,
 wall_video_1_worker_s, wall_video_aa_s (4x multisampling), wall_video_inline_s, video_ratio
 (target <= 1.5), video_1_worker_ratio, video_aa_ratio, video_inline_ratio, and the cost of the
-video: render_cpu_ms and encode_cpu_ms a frame, worker_startup_cpu_s, frames, episode_cpu_s,
+video: render_cpu_ms and encode_cpu_ms a frame, workers_startup_cpu_s, frames, episode_cpu_s,
 video_cpu_s, bound_wall_s and bound_ratio (the least 2 cores can do), frame_budget_ms (what a
 frame may cost for 1.5x).
 """
@@ -60,27 +60,18 @@ def _children_cpu() -> float:
     return r.ru_utime + r.ru_stime
 
 
-def worker_startup_cpu(tmp: Path) -> float:
-    """CPU [s] of one render process that starts (interpreter, imports, model, GL context)
-    and gets no state: what each video worker costs before its first frame."""
-    import subprocess
-
-    from dooropen.backend import MuJoCoBackend, frame_worker
+def workers_startup_cpu(tmp: Path) -> float:
+    """CPU [s] of the default render processes (2) that start (one interpreter and import,
+    the model, a fork, two GL contexts) and get no state: the video's cost before any frame."""
+    from dooropen.backend import MuJoCoBackend
 
     sim = MuJoCoBackend(DoorSpec(), start=(-1.8, 0.3, 0.0))
-    cfg = {**sim.frame_renderer("overview", 400, 300, samples=0).worker_config(str(tmp))}
-    cfg.update(path=str(tmp / "none.mp4"), fps=12, inputs=[])
-    sim.close()
-    env = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
     c0 = _children_cpu()
-    subprocess.run(
-        [sys.executable, frame_worker.__file__, json.dumps(cfg)],
-        input=b"",
-        capture_output=True,
-        env=env,
-        check=True,
-    )
-    return _children_cpu() - c0
+    rec = video_mod.VideoRecorder(sim, tmp / "none.mp4", fps=12, size=(400, 300))
+    rec.close()
+    cpu = _children_cpu() - c0
+    sim.close()
+    return cpu
 
 
 def frame_cost(profile: str, tmp: Path) -> dict[str, float]:
@@ -130,7 +121,7 @@ def frame_cost(profile: str, tmp: Path) -> dict[str, float]:
     return {
         "render_cpu_ms": render_ms,
         "encode_cpu_ms": encode_ms,
-        "worker_startup_cpu_s": worker_startup_cpu(tmp),
+        "workers_startup_cpu_s": workers_startup_cpu(tmp),
         "frames": float(len(states)),
         "episode_cpu_s": cpu,
         "sim_s": r.sim_time_s,
@@ -168,18 +159,13 @@ def main() -> int:
         "load_average_before": load0,
         "load_average_after": os.getloadavg()[0],
     }
-    video_cpu = (
-        2 * s["worker_startup_cpu_s"]
-        + s["frames"] * (s["render_cpu_ms"] + s["encode_cpu_ms"]) / 1000
-    )
-    s["video_cpu_s"] = video_cpu
-    s["bound_wall_s"] = max(s["wall_no_video_s"], (s["episode_cpu_s"] + video_cpu) / 2)
-    s["bound_ratio"] = s["bound_wall_s"] / s["wall_no_video_s"]
-    s["frame_budget_ms"] = (
-        1000
-        * (2 * 1.5 * s["wall_no_video_s"] - s["episode_cpu_s"] - 2 * s["worker_startup_cpu_s"])
-        / s["frames"]
-    )
+    # The least 2 idle cores can do: the episode's CPU time on one core, the video's beside it
+    # and after it on both (the shared machine's load only adds to this).
+    e, startup = s["episode_cpu_s"], s["workers_startup_cpu_s"]
+    s["video_cpu_s"] = startup + s["frames"] * (s["render_cpu_ms"] + s["encode_cpu_ms"]) / 1000
+    s["bound_wall_s"] = max(e, (e + s["video_cpu_s"]) / 2)
+    s["bound_ratio"] = s["bound_wall_s"] / e
+    s["frame_budget_ms"] = 1000 * (2 * 1.5 * e - e - startup) / s["frames"]
     if "inline" in med:
         s["wall_video_inline_s"] = med["inline"]
         s["video_inline_ratio"] = med["inline"] / med["none"]
@@ -212,17 +198,18 @@ before, {s["load_average_after"]:.1f} after (shared machine). The README's main 
 What the video costs, measured in the same run on the episode's own {s["frames"]:.0f} frames
 (CPU time; 2 cores): rendering {s["render_cpu_ms"]:.1f} ms a frame (Mesa's llvmpipe, no
 multisampling), encoding {s["encode_cpu_ms"]:.1f} ms a frame (ffmpeg, libx264 `veryfast`), and
-{s["worker_startup_cpu_s"]:.2f} s for each render process to start (interpreter, numpy and
-mujoco, the model, the GL context), so {s["video_cpu_s"]:.1f} s of CPU with 2 workers besides the
-episode's own {s["episode_cpu_s"]:.1f} s. The 2 cores cannot finish both in less than
-{s["bound_wall_s"]:.1f} s, {s["bound_ratio"]:.2f}× the episode without video: ≤ 1.5× would need all
+{s["workers_startup_cpu_s"]:.2f} s for the 2 render processes to start (one interpreter, numpy and
+mujoco, the model, forked once, two GL contexts), so {s["video_cpu_s"]:.1f} s of CPU besides the
+episode's own {s["episode_cpu_s"]:.1f} s. Two idle cores cannot finish both in less than
+{s["bound_wall_s"]:.1f} s, {s["bound_ratio"]:.2f}× the episode's {s["episode_cpu_s"]:.1f} s: ≤ 1.5× would need all
 of a frame (drawing and encoding) in about {s["frame_budget_ms"]:.1f} ms of CPU, which llvmpipe
 does not reach for this scene (the PR2's meshes alone, about 27 000 triangles, take about 3 ms
 a frame); a GPU, fewer frames or a smaller picture would.
 
 Where a frame's time went, and what changed (issue 12): the render processes start with the
 recorder, before the episode, and import only numpy and mujoco (`backend/frame_worker.py`,
-run as a script: importing `dooropen` cost each about 0.4 s of CPU more); the episode's step
+run as a script: importing `dooropen` cost each about 0.4 s of CPU more), and the first forks
+the second once it has loaded the model (one interpreter start and import); the episode's step
 hook writes each state's raw bytes to a worker's pipe (no feeding threads, no pickling) and the
 first worker interleaves the others' frames and encodes them, so no picture passes through the
 episode's process (before, a collector thread there took the GIL for every 360 kB frame); and

@@ -194,17 +194,20 @@ def main() -> int:
     return 0
 
 
-NOTE = """Where an episode's time goes (cProfile of the `thesis` episode from (-1.8, 0.3, 0),
-25.8 s simulated, quiet machine): `mj_step` is about a third of the process's time. Per physics
-step only the base servo's heading lead, the trajectory samples (computed for each call's
-steps at once) and the judge's state rows remain in Python (`MuJoCoBackend.step`,
-`backend/mujoco_watch.py`); before, the judge, the load monitor, the trajectory interpolation
-and the safety check (at every `step(1)` of the feel loops) ran per step. What is left: the
-feel loops' forward kinematics at every 2 ms step while turning and pushing (`turn.py`,
-`push_feel.py`: about a quarter of the episode's Python), the driver's and servos' control
-periods, planning, and the scene's contacts, which make an episode's `mj_step` about 1.4× the
-raw stepping's (the robot standing tucked). A ratio of 0.7 would need the Python per control
-period below a fifth of what it is."""
+NOTE = """Where an episode's time goes (cProfile, warm process, the `thesis` and `fast` episodes
+from (-1.8, 0.3, 0)): besides `mj_step`, Python took 0.071 s per simulated second (`thesis`;
+0.132 before issue 12's second round) and 0.112 s (`fast`; 0.172). The feel loops (turning the
+handle, pushing the door) sense, check and command once per 10 ms control period and step the
+physics in between in one batch; they step singly only where a step matters (the lever's axis
+or the hinge fitted, the door giving way, a locked lever's torque near its limit), so the
+episodes are the per-step loops' step for step. The judge's handle torque is a netforce contact
+sensor summed inside `mj_step`, the hands' loads are reduced per batch, and the collector pass
+after an episode looks only at the episode's objects. What is left: `MuJoCoBackend.step`'s
+per-step loop (the base servo's heading lead, the judge's state rows: about 8 µs a step), the
+driver's 20 ms periods (odometry, frame tree, limits), the safety monitor's checks (about
+50 µs every 20 ms), planning, and the contacts: an episode's `mj_step` alone costs about 1.25x
+the raw stepping's (70-100 µs a step while the hand holds the lever, against 40-45), so even
+without any Python the ratio would stay near 0.8."""
 
 
 def write_docs(s: dict, n_starts: int, n_variants: int) -> None:

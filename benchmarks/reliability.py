@@ -149,6 +149,18 @@ FINDINGS = [
     "Each fault now reports whether and when it fired and whether the machine got past it "
     "(`FaultReport`); an episode whose fault did not fire is drawn again, and the others are "
     "counted as SUCCESS, named, got past then own end, or unexplained.",
+    "- **An odometry jump was reported as a locked handle**: with the fast profile the "
+    "robot is at the door before the jump at 6 s and looks no more, so the hand grasps 5 cm "
+    "off and the machine ended in `turning the handle: locked: it resists 3.5 N·m` (7 of 10 "
+    "fault episodes), which the benchmark's loose words for this fault (`turning the "
+    "handle`, `arm`, `grasp`, ...) counted as naming it. The robot can sense the jump: its "
+    "odometry pose moves 5 cm in one 20 ms control period while its reported velocity is "
+    "near zero. The safety monitor now records such jumps (more than 2 cm beyond what the "
+    "reported velocity accounts for; none in 8 soak episodes, 5 with odometry noise, in the "
+    "80 other fault episodes, or while driving at 0.5 m/s in "
+    "`tests/test_safety_checks.py`) and a FAILURE after one ends with `; odometry "
+    "jumped 5.0 cm at 6.02 s`; the benchmark now counts only that as naming the fault. Not "
+    "done: acting on it (a new look at the door after a jump would re-localise it).",
     "- **Latch**: the base driven into a latched door at 0.2 m/s pushed it open with ~100 N "
     "and the bolt out: with MuJoCo's default soft contact (time constant 0.02 s, impedance "
     "0.9-0.95) and the light leaf behind it, the bolt sank 27 mm into the strike lip at "
@@ -909,8 +921,8 @@ def write_docs(r: dict[str, Any], s: dict[str, Any]) -> None:
         f"- Fuzzing: {s['fuzz_n']} generated bad inputs (specs, descriptions, frames through the "
         f"machine, CLI options): {s['fuzz_clean_rate']:.1%} refused cleanly, "
         f"{s['fuzz_commands']} actuator commands.",
-        f"- Faults: {s['fault_classes']} classes, {s['fault_episodes']} episodes: "
-        f"({r.get('fault_drawn', 0)} drawn; the rest did not fire): "
+        f"- Faults: {s['fault_classes']} classes, {s['fault_episodes']} episodes in which the "
+        f"fault fired ({r.get('fault_drawn', 0)} drawn; the rest did not fire): "
         f"{s['false_success']} false SUCCESS, {r.get('fault_hangs', 0)} hangs, "
         f"{s['fault_named_rate']:.0%} SUCCESS, FAILURE naming the symptom or got past the "
         "fault (mean over the classes).",

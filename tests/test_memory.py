@@ -54,3 +54,23 @@ def test_an_episode_that_moves_leaves_no_world_behind(
     res = open_door(DoorSpec(), profile="fast", inject=StepRaises(at=4.0))
     assert res.status == "FAILURE" and "injected fault" in res.reason
     assert len(built) == 1 and built[0]() is None
+
+
+def test_the_collector_pass_leaves_the_callers_objects_and_freeze_alone(
+    built: list[weakref.ref[MuJoCoBackend]],
+) -> None:
+    # The pass looks only at the episode's objects (what was alive before is frozen during
+    # the call): the world is still freed, nothing stays frozen, and a caller's own freeze
+    # (e.g. before forking workers) is kept as it was.
+    assert gc.get_freeze_count() == 0
+    assert open_door(DoorSpec(width=0.7), profile="fast").status == "BAD_INFO"
+    assert gc.get_freeze_count() == 0 and built[0]() is None
+    gc.freeze()
+    try:
+        frozen = gc.get_freeze_count()
+        assert open_door(DoorSpec(width=0.72), profile="fast").status == "BAD_INFO"
+        # the caller's still frozen (not unfrozen by the call; a few may have been freed)
+        assert frozen - 100 < gc.get_freeze_count() <= frozen
+        assert built[1]() is None  # and the episode's own cycles still freed
+    finally:
+        gc.unfreeze()

@@ -108,13 +108,13 @@ def felt_hinge(ctx: OpenerContext) -> None:
     )
 
 
-def pull_door(ctx: OpenerContext, deadline: float) -> str:
-    """Pull the leaf ajar by `PULL_ANGLE` along the hinge arc with the handle held turned, the
-    hand compliant across the arc and the hinge fitted to its path (`carry.carry_leaf`); at
-    least `MIN_PULL_ANGLE` (the bolt far past the strike, the fingers fit the gap)."""
+def pull_door(ctx: OpenerContext, deadline: float, angle: float = PULL_ANGLE) -> str:
+    """Pull the leaf ajar by `angle` [rad] along the hinge arc with the handle held turned,
+    the hand compliant across the arc and the hinge fitted to its path (`carry.carry_leaf`);
+    at least `MIN_PULL_ANGLE` (the bolt far past the strike, the fingers fit the gap)."""
     felt_hinge(ctx)
-    duration = max(ctx.config.contact_time, PEAK * PULL_ANGLE / PULL_RATE)
-    ctx.door_angle = carry_leaf(ctx, PULL_ANGLE, duration, deadline, "pulling the door")
+    duration = max(ctx.config.contact_time, PEAK * angle / PULL_RATE)
+    ctx.door_angle = carry_leaf(ctx, angle, duration, deadline, "pulling the door")
     ctx.refresh_world()
     ctx.holding("pulling the door")
     if ctx.door_angle < MIN_PULL_ANGLE:

@@ -15,7 +15,7 @@ thesis' start poses; 2026-12-15, see docs/benchmarks.md and `spring` for what st
 
 from __future__ import annotations
 
-from dooropen.opener import handle, pull, pull_through, spring, swing
+from dooropen.opener import handle, pull_through, spring, swing
 from dooropen.opener.config import State
 from dooropen.opener.strategy import Strategy, along
 
@@ -45,7 +45,7 @@ STEPS = {
     S.PREGRASPING: handle.pregrasp,
     S.GRASPING: handle.grasp,
     S.TURNING_HANDLE: handle.turn_handle,
-    S.PULLING_DOOR: pull.pull_door,
+    S.PULLING_DOOR: spring.pull_gap,
     S.HOOKING_EDGE: spring.hook_edge_other,
     S.RELEASING: spring.release_handle_arm,
     S.SWINGING_DOOR: swing.swing_door,

@@ -62,6 +62,7 @@ __all__ = [
     "hook_edge_other",
     "land_leaf",
     "prepare_spring",
+    "pull_gap",
     "release_handle_arm",
 ]
 
@@ -70,6 +71,10 @@ log = logging.getLogger(__name__)
 #: The base stands this far beyond the handle's grip towards the latch side [m]: the handle
 #: arm's shoulder (0.19 m off the base's centre) just beside the handle.
 LATCH_SIDE = 0.24
+#: The handle arm pulls the leaf until its edge is this far off the jamb [m] ...
+PULL_GAP = 0.27
+#: ... turning it at least this far [rad] (`pull.MIN_PULL_ANGLE` and a margin).
+MIN_SPRING_PULL = 0.26
 #: Where the edge hand ends the swing in front of the base [m] (forward, and towards the
 #: hinge side): the base in front of the edge, on the doorway's side of the leaf's plane.
 WEDGE_HAND_END = (0.55, -0.12)
@@ -149,6 +154,14 @@ def approach_latch_side(ctx: OpenerContext, deadline: float) -> str:
         return approach_steps.approach(ctx, deadline)
     finally:
         ctx.approach_y = None
+
+
+def pull_gap(ctx: OpenerContext, deadline: float) -> str:
+    """`pull.pull_door` until the latch edge stands `PULL_GAP` off the jamb (a wide leaf
+    turns less: its edge stays within the edge arm's reach), at least `MIN_SPRING_PULL`."""
+    w = ctx.description.width
+    angle = min(pull.PULL_ANGLE, max(MIN_SPRING_PULL, math.asin(min(1.0, PULL_GAP / w))))
+    return pull.pull_door(ctx, deadline, angle)
 
 
 def hook_edge_other(ctx: OpenerContext, deadline: float) -> str:

@@ -7,7 +7,8 @@ the door rests on the robot while its hand moves). The robot cannot tell from th
 whether there is a closer, so every pull door is opened this way:
 
 1. The base stands on the latch side of the doorway (`approach_latch_side`), and the arm on
-   the hinge's side (the *handle arm*) grasps, turns and pulls the handle (the shared steps);
+   the hinge's side (the *handle arm*) grasps and turns the handle (the shared steps) and
+   pulls the leaf until its latch edge is `PULL_GAP` off the jamb (`pull_gap`);
 2. the other arm (the *edge arm*) takes the leaf's latch edge through the gap below the
    handle while the handle arm still holds the handle (`hook_edge_other`); then the handle
    arm lets go and waits raised (`release_handle_arm`);
@@ -26,11 +27,16 @@ The geometry comes from what the hands felt, not from the perceived frames alone
 from the arc fitted to the edge hand's path, the leaf's angle from where the hand holding it
 is (`_felt_angle`: the frames' heading error cancels).
 
-Measured (2026-12-15, the coverage matrix's episodes: σ 1 cm / 0.02 rad, widths 0.8–1.2 m,
-the thesis' start poses; `benchmarks/matrix.py` cells, see docs/benchmarks.md): see
-`pull_spring`. What still fails: the edge hand's pre-grasp beyond IK on wide leaves
-(`hooking_edge: to the leaf's edge: no way`), the pull by the handle losing the lever
-(`pulling_door`), and no collision-free IK for the take-over with the arms 3 cm apart.
+Measured (2026-12-15, the coverage matrix's own episodes of the 16 pull cells, σ 1 cm /
+0.02 rad, widths 0.8–1.2 m, the thesis' start poses, 5 per cell, seeds 0–4 of
+`benchmarks/matrix.py`): with a 5 N·m/rad closer 36 of 40 (every cell 80–100 %; `pull_lever`
+0 of 40), without one 37 of 40 (`pull_lever` 34 of 40); frame contact 0 N throughout. What
+still fails: the pull by the handle losing the lever (`pulling_door`, 3 of 80), no
+collision-free IK for the take-over with the arms 3 cm apart (`handing_over`, 2 of 80), the
+hand losing the edge or a 827 N wrist safety stop while the base enters the gap
+(`entering_gap`, 2 of 80, `fast`). The pull stops when the latch edge is `PULL_GAP` off the
+jamb: a full 0.34 rad on a wide leaf put the edge out of the edge arm's reach and often lost
+the lever at its end (7 of the 8 such failures of a first run pass now).
 """
 
 from __future__ import annotations

@@ -192,19 +192,24 @@ before, {s["load_average_after"]:.1f} after (shared machine). The README's main 
 |---|---|---|---|
 | without video | {s["wall_no_video_s"]:.1f} | 1 | |
 | with the video rendered in 2 worker processes (the default: no multisampling) | {s["wall_video_s"]:.1f} | {s["video_ratio"]:.2f}× | ≤ 1.5× |
-| the same in 1 worker process (before) | {s["wall_video_1_worker_s"]:.1f} | {s["video_1_worker_ratio"]:.2f}× | |
+| the same in 1 worker process | {s["wall_video_1_worker_s"]:.1f} | {s["video_1_worker_ratio"]:.2f}× | |
 | 2 workers with 4× multisampling (`antialias=True`, as the live renderer) | {s["wall_video_aa_s"]:.1f} | {s["video_aa_ratio"]:.2f}× | |
 {inline}
 What the video costs, measured in the same run on the episode's own {s["frames"]:.0f} frames
 (CPU time; 2 cores): rendering {s["render_cpu_ms"]:.1f} ms a frame (Mesa's llvmpipe, no
-multisampling), encoding {s["encode_cpu_ms"]:.1f} ms a frame (ffmpeg, libx264 `veryfast`), and
+multisampling), encoding {s["encode_cpu_ms"]:.1f} ms a frame (ffmpeg, libx264 `ultrafast`, `zerolatency`), and
 {s["workers_startup_cpu_s"]:.2f} s for the 2 render processes to start (one interpreter, numpy and
 mujoco, the model, forked once, two GL contexts), so {s["video_cpu_s"]:.1f} s of CPU besides the
 episode's own {s["episode_cpu_s"]:.1f} s. Two idle cores cannot finish both in less than
 {s["bound_wall_s"]:.1f} s, {s["bound_ratio"]:.2f}× the episode's {s["episode_cpu_s"]:.1f} s: ≤ 1.5× would need all
 of a frame (drawing and encoding) in about {s["frame_budget_ms"]:.1f} ms of CPU, which llvmpipe
 does not reach for this scene (the PR2's meshes alone, about 27 000 triangles, take about 3 ms
-a frame); a GPU, fewer frames or a smaller picture would.
+a frame); a GPU, fewer frames or a smaller picture would. What is left of a frame: the robot's
+and door's geoms about 4.4 ms (the meshes 2.8), the textured floor about 2 ms (its trilinear
+texture over half the picture), the rest (clearing, reading the pixels back, placing the scene)
+under 1 ms. The wall times above are on a shared machine: when other jobs hold most of a core
+(load average above 2), the video gets less than the second core and the ratios measure the
+load as much as the video; the bound is for 2 idle cores.
 
 Where a frame's time went, and what changed (issue 12): the render processes start with the
 recorder, before the episode, and import only numpy and mujoco (`backend/frame_worker.py`,
@@ -215,7 +220,8 @@ first worker interleaves the others' frames and encodes them, so no picture pass
 episode's process (before, a collector thread there took the GIL for every 360 kB frame); and
 the infinite floor is drawn as MuJoCo's plain 4×4-quad plane instead of its 200×200
 tessellation (`plain_floor`: about 8 of the 19 ms a frame took, the same floor within 2 of 255
-levels). An earlier run of this benchmark, before these changes: 7.7× with 2 workers, 5.5×
+levels). An earlier run of this benchmark, before these changes (and before the episode itself got
+faster: 1.85 s then): 7.7× with 2 workers, 5.5×
 with 1, 19 ms of CPU a frame.
 """,
         )

@@ -23,8 +23,11 @@ from typing import Any
 
 __all__ = ["draw", "open_writer", "plain_floor"]
 
-# The encoder's settings (imageio's ffmpeg writer): libx264 at imageio's quality 7 (CRF 15).
-FFMPEG_PARAMS = ["-preset", "veryfast"]  # the encoder keeps up with the renderers
+# The encoder's settings (imageio's ffmpeg writer): libx264 at imageio's quality 7 (CRF 15),
+# its fastest preset without look-ahead: 1.0 instead of 1.6 ms of CPU a 400x300 frame than
+# `veryfast`, as faithful (36.2 dB PSNR to the rendered frames vs 35.8; 45 dB between the
+# two), a file about 3x larger (1.3 MB for the README's 26 s episode).
+FFMPEG_PARAMS = ["-preset", "ultrafast", "-tune", "zerolatency"]
 QUALITY = 7
 
 

@@ -29,14 +29,13 @@ is (`_felt_angle`: the frames' heading error cancels).
 
 Measured (2026-12-15, the coverage matrix's own episodes of the 16 pull cells, σ 1 cm /
 0.02 rad, widths 0.8–1.2 m, the thesis' start poses, 5 per cell, seeds 0–4 of
-`benchmarks/matrix.py`): with a 5 N·m/rad closer 36 of 40 (every cell 80–100 %; `pull_lever`
-0 of 40), without one 37 of 40 (`pull_lever` 34 of 40); frame contact 0 N throughout. What
-still fails: the pull by the handle losing the lever (`pulling_door`, 3 of 80), no
-collision-free IK for the take-over with the arms 3 cm apart (`handing_over`, 2 of 80), the
-hand losing the edge or a 827 N wrist safety stop while the base enters the gap
-(`entering_gap`, 2 of 80, `fast`). The pull stops when the latch edge is `PULL_GAP` off the
-jamb: a full 0.34 rad on a wide leaf put the edge out of the edge arm's reach and often lost
-the lever at its end (7 of the 8 such failures of a first run pass now).
+`benchmarks/matrix.py`; the `fast` ones rerun with `GAP_SPEED`): with a 5 N·m/rad closer
+36 of 40 (every cell 80–100 %; `pull_lever` 0 of 40), without one 39 of 40 (`pull_lever`
+34 of 40); frame contact 0 N throughout. What still fails: the pull by the handle losing
+the lever (`pulling_door`, 3 of 80), no collision-free IK for the take-over with the arms
+3 cm apart (`handing_over`, 2 of 80). The pull stops when the latch edge is `PULL_GAP` off
+the jamb: a full 0.34 rad on a wide leaf put the edge out of the edge arm's reach and often
+lost the lever at its end (7 of the 8 such failures of a first run pass now).
 """
 
 from __future__ import annotations
@@ -106,6 +105,10 @@ CORNER_CLEAR = 0.06
 ARMS_APART = 0.03
 #: IK solutions tried for the arm taking the edge over (the first from the arm as it is).
 IK_SEEDS = 12
+#: Fastest the base drives with the hand holding the edge where it is [m/s] (the thesis'
+#: cap: at the `fast` profile's 0.35 m/s the base's 3 cm tracking error stretched the arm
+#: between base and leaf, 827 N at the wrist).
+GAP_SPEED = 0.15
 #: Fastest the hand lets the leaf down [rad/s].
 LOWER_RATE = 0.3
 #: The open hand slides this far off the edge along its fingers [m].
@@ -325,7 +328,8 @@ def _base_to(
     if dist < 0.01:
         return
     rel_end = ctx.tool_pose_measured().translation[:2] - goal_b[:2]
-    duration = max(1.0, PEAK * dist / (SPEED_SHARE * ctx.config.drive.max_lin))
+    v = min(SPEED_SHARE * ctx.config.drive.max_lin, GAP_SPEED)
+    duration = max(1.0, PEAK * dist / v)
     log.info("%s: the base %.2f m in %.1f s, the hand on the edge", what, dist, duration)
     carry_leaf(ctx, 0.0, duration, deadline, what, rel_end)
 

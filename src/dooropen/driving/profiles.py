@@ -49,7 +49,7 @@ class DriveProfile:
     max_lin_acc: float
     max_ang_acc: float
     k_lin: float = 6.0
-    k_ang: float = 6.0
+    k_ang: float = 3.0
     min_lin: float = 0.01
     min_ang: float = 0.02
     pos_tol: float = 0.002

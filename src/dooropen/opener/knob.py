@@ -37,7 +37,7 @@ from dooropen.messages import LatchState, PushPull
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.touch import GENTLE, PAD_TOUCH, _close, _servo_line, centre_on_bar, hold_arm
 
-__all__ = ["DEPTH_IN", "KNOB_SHORT", "SEARCH_X", "SEARCH_Z", "hold_knob"]
+__all__ = ["DEPTH_IN", "KNOB_SHORT", "SEARCH_X", "SEARCH_Z", "hold_knob", "room_to_jamb"]
 
 log = logging.getLogger(__name__)
 
@@ -71,6 +71,28 @@ MIN_KNOB = 0.025
 #: Both pads on something thinner than a knob: the neck; back out this far along the fingers.
 NECK_BACK = 0.025
 MAX_KNOB = 0.07
+#: The fingertip links reach this far off the tool frame along the pads (tool z, PR2 model:
+#: ±11.2 mm) [m]; a slide or search move along the pads stops this much clear of the
+#: latch-side jamb's inner face where the frames and the description put it [m] (the
+#: frames' error). Soak episode 217 (pull, knob at backset 0.09 m): a 7 cm slide along the
+#: pads with nothing felt swept the fingertip into that jamb with 89 N.
+TIP_HALF_Z = 0.0112
+JAMB_CLEAR = 0.015
+
+
+def room_to_jamb(ctx: OpenerContext, p: np.ndarray, direction: np.ndarray, half: float) -> float:
+    """How far a hand part `half` wide about `p` [m, base_footprint] may move along the unit
+    `direction` before it comes within `JAMB_CLEAR` of the latch-side jamb's inner face [m]
+    (inf moving away from it; 0.0 already too near). The face is the doorway's described
+    clear width from the hinge in `doors`, as the frames put it."""
+    T_bd = ctx.T_base("doors")
+    side = 1.0 if ctx.hinge_right() else -1.0  # the latch side's y in `doors`
+    toward = side * T_bd.rotation[:, 1]  # base_footprint: from the doorway into that jamb
+    rate = float(direction @ toward)
+    if rate <= 1e-6:
+        return float("inf")
+    left = ctx.description.width - side * float(T_bd.actInv(p)[1]) - half - JAMB_CLEAR
+    return max(0.0, left / rate)
 
 
 def _move(servo: CartesianServo, T: pin.SE3, deadline: float) -> None:
@@ -95,14 +117,24 @@ def _slide(
 ) -> np.ndarray | None:
     """Squeezing lightly, slide the hand from its commanded pose along `direction` until the
     fingers close `PAST_CLOSE` past the widest gap of the slide; return where the tool was
-    then [m, base_footprint], or None if they kept the knob for `SLIDE_MAX`."""
+    then [m, base_footprint], or None if they kept the knob for `SLIDE_MAX` (less along the
+    pads toward the latch-side jamb: `room_to_jamb`), or if nothing was between them (the
+    fingers closing further then says nothing about the knob)."""
     b = ctx.backend
     T0 = servo.commanded_pose()
     widest = b.gripper_state(ctx.side).gap
-    n = int(SLIDE_MAX / (SLIDE_SPEED * 10 * b.timestep))
+    if widest < MIN_KNOB:
+        log.debug("slide: nothing between the fingers (gap %.4f): nothing to feel", widest)
+        return None
+    along = abs(float(direction @ T0.rotation[:, 2]))  # the tips' width counts along the pads
+    room = room_to_jamb(ctx, T0.translation, direction, along * TIP_HALF_Z)
+    longest = min(SLIDE_MAX, room)
+    n = int(longest / (SLIDE_SPEED * 10 * b.timestep))
+    if longest < SLIDE_MAX:
+        log.info("knob by touch: slide toward the jamb limited to %.1f cm", longest * 100)
     lost = 0
     for k in range(1, n + 1):
-        s = SLIDE_MAX * k / n
+        s = longest * k / n
         servo.command(pin.SE3(T0.rotation, T0.translation + s * direction))
         b.step(10)
         gap = b.gripper_state(ctx.side).gap
@@ -188,6 +220,8 @@ def hold_knob(ctx: OpenerContext, deadline: float) -> str:
     for dz in (SEARCH_Z, -SEARCH_Z):  # nothing between the fingers: the knob is beside them
         if gap >= MIN_KNOB:
             break
+        if room_to_jamb(ctx, T0.translation, np.sign(dz) * z, TIP_HALF_Z) < abs(dz):
+            continue  # the fingertips would reach the latch-side jamb
         b.set_gripper(ctx.side, 0.08, cfg.gripper_effort)
         ctx.wait(0.2, deadline)
         _move(servo, pin.SE3(T0.rotation, T0.translation + dz * z), deadline)

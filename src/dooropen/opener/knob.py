@@ -190,7 +190,11 @@ def _find_depth(ctx: OpenerContext, servo: CartesianServo, deadline: float) -> f
     shift = 0.0 if out is None else DEPTH_IN - out
     _move(servo, pin.SE3(T0.rotation, T0.translation + shift * x), deadline)
     if out is None:
-        log.info("knob by touch: its face was not felt within %.0f cm", SLIDE_MAX * 100)
+        log.info(
+            "knob by touch: its face was not felt (nothing between the fingers, or the knob "
+            "kept for %.0f cm)",
+            SLIDE_MAX * 100,
+        )
         return None
     log.info("knob by touch: its face %.1f cm back; %.1f mm deeper", out * 100, shift * 1000)
     return shift

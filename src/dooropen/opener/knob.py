@@ -128,13 +128,14 @@ def _slide(
         return None
     along = abs(float(direction @ T0.rotation[:, 2]))  # the tips' width counts along the pads
     room = room_to_jamb(ctx, T0.translation, direction, along * TIP_HALF_Z)
-    longest = min(SLIDE_MAX, room)
-    n = int(longest / (SLIDE_SPEED * 10 * b.timestep))
-    if longest < SLIDE_MAX:
-        log.info("knob by touch: slide toward the jamb limited to %.1f cm", longest * 100)
+    n = int(SLIDE_MAX / (SLIDE_SPEED * 10 * b.timestep))
+    if room < SLIDE_MAX:
+        log.info("knob by touch: slide toward the jamb limited to %.1f cm", room * 100)
     lost = 0
     for k in range(1, n + 1):
-        s = longest * k / n
+        s = SLIDE_MAX * k / n
+        if s > room:  # the fingertips would come within `JAMB_CLEAR` of the jamb
+            break
         servo.command(pin.SE3(T0.rotation, T0.translation + s * direction))
         b.step(10)
         gap = b.gripper_state(ctx.side).gap

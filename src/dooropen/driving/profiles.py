@@ -48,7 +48,7 @@ class DriveProfile:
     max_ang: float
     max_lin_acc: float
     max_ang_acc: float
-    k_lin: float = 6.0
+    k_lin: float = 3.0
     k_ang: float = 3.0
     min_lin: float = 0.01
     min_ang: float = 0.02

@@ -31,7 +31,7 @@ import pinocchio as pin
 
 from dooropen.control import HandForce
 from dooropen.kinematics import Configuration
-from dooropen.opener.closing_route import AROUND, follow_route, route_round, timed
+from dooropen.opener.closing_route import AROUND, come_to_rest, follow_route, route_round, timed
 from dooropen.opener.config import CheckError, State
 from dooropen.opener.context import ODOM, OpenerContext
 from dooropen.opener.strategy import Strategy
@@ -245,10 +245,7 @@ def close_behind(ctx: OpenerContext, deadline: float) -> str:
             break
         if b.time >= deadline:
             raise CheckError(f"closing behind: deadline at {th:.2f} rad of the sweep")
-    for _ in range(40):  # rate-limited to standstill
-        if not any(follower.stop()):
-            break
-        b.step(_EVERY)
+    come_to_rest(b, follower, _EVERY)
     log.debug("closing behind: swept at %.2f s", b.time)
     if pushed < 3.0:
         raise CheckError("closing behind: the hand never met the leaf")

@@ -19,11 +19,13 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from dooropen.backend.base import Backend
 from dooropen.driving import DriveProfile
+from dooropen.driving.follower import PathFollower
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import ODOM, OpenerContext
 
-__all__ = ["AROUND", "follow_route", "route_round", "timed"]
+__all__ = ["AROUND", "come_to_rest", "follow_route", "route_round", "timed"]
 
 log = logging.getLogger(__name__)
 
@@ -141,6 +143,20 @@ def timed(grid: np.ndarray, v_max: np.ndarray, acc: float) -> tuple[np.ndarray, 
     return t, v
 
 
+def come_to_rest(b: Backend, follower: PathFollower, every: int = _EVERY) -> None:
+    """Bring a path follower's base to a standstill, rate-limited (at most 40 control periods).
+
+    Args:
+        b: The backend, stepped `every` physics steps a period.
+        follower: The driver's path follower (`stop()` returns the commands still non-zero).
+        every: Physics steps per control period.
+    """
+    for _ in range(40):
+        if not any(follower.stop()):
+            break
+        b.step(every)
+
+
 def follow_route(
     ctx: OpenerContext,
     pts: np.ndarray,
@@ -205,8 +221,5 @@ def follow_route(
             break
         if b.time >= deadline:
             raise CheckError(f"closing behind: deadline {what}")
-    for _ in range(40):  # rate-limited to standstill
-        if not any(follower.stop()):
-            break
-        b.step(_EVERY)
+    come_to_rest(b, follower)
     log.debug("closing behind: %s (%.1f m in %.1f s)", what, length, b.time - t0)

@@ -9,11 +9,18 @@ the door, each episode with its own seed:
 * `bias4`: a 4 cm handle bias in a random direction (in `doors`), no noise;
 * `locked`: a locked door described as latched (FAILURE with `locked` is the right answer).
 
-    python benchmarks/robustness.py [--n N] [--workers W] [--json] [--write-docs]
+    python benchmarks/robustness.py [--n N] [--workers W] [--push {default,release,hold,both}]
+        [--json] [--write-docs]
+
+`--push` picks the push strategy: the configuration's default, `release` (`push_lever`: let
+go, then drive), `hold` (`push_hold`: the hand kept on the handle while the base drives), or
+`both`: every episode run by each, paired (same door, start and seed), in the same run.
 
 Writes docs/robustness.md (table and a success-vs-noise plot, docs/robustness.png). With
 --json the last line of stdout is one JSON object with success_clean, success_sigma3,
-success_sigma5, success_bias4, locked_detected, locked_max_torque_Nm, median_hand_force_N, n.
+success_sigma5, success_bias4, locked_detected, locked_max_torque_Nm, median_hand_force_N, n
+(of the default strategy's episodes, or of `--push`'s), and with `--push both` also `by_push`
+(release and hold -> level -> success rate, and their clean optimal -> past medians).
 """
 
 from __future__ import annotations
@@ -48,8 +55,13 @@ LEVELS = {
 }
 
 
-def episode(level: str, i: int) -> dict[str, object]:
-    """One episode of a level (the i-th: door side, profile, start and seed follow from i)."""
+#: `--push` -> `open_door(hold_handle=...)` (None: the configuration's default).
+PUSH = {"default": None, "release": False, "hold": True}
+
+
+def episode(level: str, i: int, push: str = "default") -> dict[str, object]:
+    """One episode of a level (the i-th: door side, profile, start and seed follow from i),
+    with the push strategy `push` (a `PUSH` key)."""
     cfg = LEVELS[level]
     hinge = "right" if i % 2 == 0 else "left"
     profile = "fast" if (i // 2) % 2 == 0 else "thesis"
@@ -65,12 +77,14 @@ def episode(level: str, i: int) -> dict[str, object]:
     door = DoorSpec(hinge=hinge, latch="locked" if cfg.get("locked") else "latched")
     if cfg.get("locked"):
         kw["described_latch"] = "latched"
-    r = open_door(door, start=start, profile=profile, seed=seed, **kw)  # type: ignore[arg-type]
+    r = open_door(door, start=start, profile=profile, seed=seed, hold_handle=PUSH[push], **kw)  # type: ignore[arg-type]
     turning = [s for s in r.states if s["name"] == "turning_handle"]
     decided = (turning[-1]["t_end_s"] - turning[-1]["t_start_s"]) if turning else math.inf
     return {
         "level": level,
         "i": i,
+        "push": push,
+        "strategy": r.strategy,
         "hinge": hinge,
         "profile": profile,
         "seed": seed,
@@ -85,6 +99,19 @@ def episode(level: str, i: int) -> dict[str, object]:
         "wall_time_s": r.wall_time_s,
         "bias": kw.get("handle_bias"),
     }
+
+
+def _default_holds() -> bool:
+    """Whether the configuration's default push strategy keeps the hand on the handle."""
+    from dooropen import OpenerConfig
+
+    return OpenerConfig().hold_handle
+
+
+def _rates(rows: list[dict[str, object]]) -> dict[str, object]:
+    """Success per level and the clean optimal -> past medians of some episodes."""
+    s = summarise(rows)
+    return {k: s[k] for k in s if k.startswith(("success_", "locked_detected", "clean_optimal"))}
 
 
 def _ok(e: dict[str, object]) -> bool:
@@ -234,17 +261,29 @@ def main() -> None:
     ap.add_argument("--n", type=int, default=40, help="episodes per level")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--levels", default=",".join(LEVELS))
+    ap.add_argument("--push", choices=(*PUSH, "both"), default="default")
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--write-docs", action="store_true")
     args = ap.parse_args()
-    jobs = [(lv, i) for lv in args.levels.split(",") for i in range(args.n)]
+    bad = [lv for lv in args.levels.split(",") if lv not in LEVELS]
+    if bad:
+        ap.error(f"unknown levels {bad}; available: {list(LEVELS)}")
+    pushes = ("release", "hold") if args.push == "both" else (args.push,)
+    jobs = [(lv, i, p) for lv in args.levels.split(",") for i in range(args.n) for p in pushes]
     rows: list[dict[str, object]] = []
     t0 = time.perf_counter()
     with ProcessPoolExecutor(args.workers) as pool:
         for row in pool.map(episode, *zip(*jobs, strict=True)):
             rows.append(row)
             print(json.dumps(row), file=sys.stderr, flush=True)
-    summary = summarise(rows)
+    # The headline figures: the default strategy's episodes (or the one `--push` asked for).
+    main_push = "default" if args.push == "default" else pushes[0]
+    if args.push == "both":
+        main_push = "hold" if PUSH["hold"] == _default_holds() else "release"
+    summary = summarise([r for r in rows if r["push"] == main_push])
+    summary["push"] = main_push
+    if args.push == "both":
+        summary["by_push"] = {p: _rates([r for r in rows if r["push"] == p]) for p in pushes}
     summary["machine"] = stamp()
     summary["workers"] = args.workers
     summary["load_average"] = os.getloadavg()[0]

@@ -118,6 +118,7 @@ class OpenerContext:
         self.hand_on_handle_s = 0.0  # the hand held the handle while the base moved [s]
         self.grip_shift = np.zeros(3)  # correction of the grip point learnt by touch [m, base]
         self.grasp_attempts = 0
+        self.knob_slips = 0  # turns in which a knob slipped in the fingers (`turn`)
         self.handle_axis_point: np.ndarray | None = None  # fitted while turning [m, base]
         # The hinge axis fitted to the hand's path while it carried the leaf: a point and the
         # direction (positive opens) in odom_combined [m], or None.

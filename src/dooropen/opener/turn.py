@@ -9,6 +9,18 @@ fitted centre. Every control period (10 ms) the torque the hand applies about th
 computed from the wrist's force; beyond `TAU_LOCK` before `LOCK_FRACTION` of the unlatch angle
 the door is locked (pr2_doors: 3.5 N·m before 30°): the hand relaxes, lets go and backs off,
 and the machine fails with `locked`.
+
+A knob is held by the pads' friction, not by form closure: its grip transmits about 3 N·m
+(two pads of ~60 N on a 2 cm radius), less than `TAU_LOCK`, so a knob stiffer than that is
+never felt as `locked`: the fingers slip round it while the wrist rolls on, and the knob stays
+where it was. The wrist feels the slip: the torque about the axis builds up to the grip's
+limit and collapses as the pads break loose, again and again (a knob that turns with the hand
+gives a torque that rises smoothly with its spring). `SLIP_COUNT` collapses in one turn are a
+slip (`KnobSlipError`): the hand lets go and grasps again, centred by touch (a grip on the
+pads' corners slips too); a knob that slips in a second grasp is stiffer than the grip can
+turn: the hand lets go and the machine fails with `the knob slips in the fingers`. On a knob
+the angle turned is the wrist's roll about the axis (the hand stays on the axis: its position
+says nothing of the angle).
 """
 
 from __future__ import annotations
@@ -25,7 +37,18 @@ from dooropen.estimation import EstimationError, fit_circle
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 
-__all__ = ["LOCK_ANGLE", "LOCK_FRACTION", "TAU_LOCK", "LostGripError", "let_go", "turn_by_feel"]
+__all__ = [
+    "LOCK_ANGLE",
+    "LOCK_FRACTION",
+    "SLIP_COUNT",
+    "SLIP_DROP",
+    "SLIP_MIN",
+    "TAU_LOCK",
+    "KnobSlipError",
+    "LostGripError",
+    "let_go",
+    "turn_by_feel",
+]
 
 log = logging.getLogger(__name__)
 
@@ -54,10 +77,24 @@ FIT_WINDOW = 0.05  # ... watched every step from this much before [rad] (< 0.01 
 #: The lock is watched every step from this much below `TAU_LOCK` [N·m] (a locked lever's
 #: torque rises by about 0.3 N·m a period).
 LOCK_WINDOW = 1.5
+#: A knob's grip slips: the torque about the axis falls by more than `SLIP_DROP` [N·m] within
+#: one control period from above `SLIP_MIN` [N·m] while the hand turns on, `SLIP_COUNT` times
+#: in one turn. A knob turning with the hand changes its torque by ~0.02 N·m a period (its
+#: spring, 1.5 N·m/rad at ~2.4 rad/s); slipping pads let it fall by 0.6-2.8 N·m (measured
+#: on a knob 30x stiffer than described: 2.3-3.1 N·m held, 0.2-0.3 N·m as a pad broke loose);
+#: the wrist torque's noise is 0.02 N·m (σ).
+SLIP_MIN = 1.0
+SLIP_DROP = 0.5
+SLIP_COUNT = 2
 
 
 class LostGripError(Exception):
     """The fingers lost the lever while turning (both pads went slack)."""
+
+
+class KnobSlipError(LostGripError):
+    """The knob slipped in the fingers while turning: the wrist rolled on, the knob did not
+    follow (`SLIP_COUNT` torque collapses). The hand grasps it again."""
 
 
 def turn_by_feel(
@@ -73,7 +110,11 @@ def turn_by_feel(
     between the fingers), else the frames' `handle_axis`.
 
     Raises:
-        CheckError: The handle is locked (reason contains `locked`) or the deadline passed.
+        CheckError: The handle is locked (reason contains `locked`), a knob slipped in the
+            fingers in a second grasp too (`the knob slips in the fingers`; `ctx.knob_slips`
+            counts the slips of the episode), or the deadline passed.
+        KnobSlipError: A knob slipped in the fingers (the first time: grasp it again).
+        LostGripError: The fingers lost the handle.
     """
     b = ctx.backend
     servo = CartesianServo(b, ctx.robot, ctx.side)
@@ -95,6 +136,8 @@ def turn_by_feel(
     fitted, tried = False, 0
     tau_max = 0.0
     lock_before = min(LOCK_FRACTION * angle, LOCK_ANGLE)
+    knob = centre is not None
+    tau_period, slips = 0.0, 0  # a knob's torque at the last control period; its collapses
     i = 0  # physics steps
     while b.time < deadline:
         th = min(th0 + omega * (b.time - t0), angle)
@@ -105,7 +148,10 @@ def turn_by_feel(
         # what the hand applies to the lever, about the lever's axis
         tau = float((np.cross(felt.origin - c, -f) + felt.moment) @ k)
         tau_max = max(tau_max, tau)
-        th_meas = math.atan2(float(np.cross(p0 - c, r) @ k), float((p0 - c) @ r)) + th0
+        if knob:  # the wrist's roll about the axis
+            th_meas = float((R0 @ pin.log3(R0.T @ pose.tool.rotation)) @ k)
+        else:
+            th_meas = math.atan2(float(np.cross(p0 - c, r) @ k), float((p0 - c) @ r)) + th0
         if tau > TAU_LOCK and th_meas < lock_before:
             servo.command(pin.SE3(pose.tool.rotation, p))  # relax at once
             let_go(ctx, servo, deadline)
@@ -113,6 +159,14 @@ def turn_by_feel(
                 f"turning the handle: locked: it resists {tau:.1f} N·m at {th_meas:.2f} rad "
                 f"(limit {TAU_LOCK} N·m before {lock_before:.2f} rad)"
             )
+        if knob and i % _EVERY == 0:
+            if tau_period > SLIP_MIN and tau < tau_period - SLIP_DROP and th < angle:
+                slips += 1
+                log.info("turn: the knob's torque fell %.1f -> %.1f N·m", tau_period, tau)
+            tau_period = tau
+            if slips >= SLIP_COUNT:
+                servo.command(pin.SE3(pose.tool.rotation, p))  # relax at once
+                _knob_slipped(ctx, servo, tau_max, th_meas, deadline)
         if i % (_GRIP_EVERY * _EVERY) == 0 and i > 0:
             gs = b.gripper_state(ctx.side)
             if not gs.in_contact:
@@ -143,7 +197,7 @@ def turn_by_feel(
             if i % (2 * _EVERY) == 0:
                 path.append(p.copy())
         # (a path that did not fit does not fit again: try once more when it has grown)
-        can_fit = not fitted and len(path) >= 8 and len(path) != tried
+        can_fit = not knob and not fitted and len(path) >= 8 and len(path) != tried
         if can_fit and th_meas > FIT_ANGLE:
             tried = len(path)
             try:
@@ -178,6 +232,25 @@ def turn_by_feel(
         raise CheckError("turning the handle: deadline passed")
     log.info("handle turned: felt at most %.1f N·m", tau_max)
     return angle
+
+
+def _knob_slipped(
+    ctx: OpenerContext, servo: CartesianServo, tau_max: float, roll: float, deadline: float
+) -> None:
+    """The knob slipped in the fingers (`SLIP_COUNT` torque collapses): raise
+    `KnobSlipError` (grasp again) the first time in an episode, else let go and fail."""
+    ctx.knob_slips += 1
+    what = (
+        f"the knob slips in the fingers: the wrist felt {tau_max:.1f} N·m give way "
+        f"{SLIP_COUNT} times by {roll:.2f} rad of roll"
+    )
+    if ctx.knob_slips < 2:
+        raise KnobSlipError(f"turning the handle: {what}; grasping it again")
+    let_go(ctx, servo, deadline)
+    raise CheckError(
+        f"turning the handle: {what}, in {ctx.knob_slips} grasps: the knob is stiffer than "
+        f"the grip can turn (stiffer than described, or locked)"
+    )
 
 
 def let_go(ctx: OpenerContext, servo: CartesianServo, deadline: float) -> None:

@@ -84,10 +84,15 @@ FAULT_DOCS: dict[str, tuple[str, tuple[str, ...]]] = {
         ("lost the handle", "grasp", "turning the handle", "safety", "not held"),
     ),
     "stiff_lever": (
-        "The handle's spring is 30x stiffer than the door's: the hand feels more than "
-        "3.5 N·m before 30° and lets go, FAILURE `turning the handle: locked: it resists ... "
-        "N·m` (or the safety monitor's saturation limit).",
-        ("turning the handle", "safety", "pushing the door", "grasp"),
+        "The handle's spring is 30x stiffer than the door's, with 60 N·m of friction: on a "
+        "lever the hand feels more than 3.5 N·m before 30° and lets go, FAILURE `turning the "
+        "handle: locked: it resists ... N·m`. A knob's grip (the pads' friction) gives way "
+        "below that, at about 3 N·m: the wrist feels the torque collapse as the pads slip "
+        "while it rolls on, the hand grasps the knob again once (a grip on the pads' corners "
+        "slips too), and a second slip ends in FAILURE `turning the handle: the knob slips "
+        "in the fingers ... stiffer than the grip can turn`. (Or the safety monitor's "
+        "saturation limit.)",
+        ("locked", "slips in the fingers", "safety"),
     ),
     "odometry_jump": (
         "Odometry jumps 5 cm at 6 s: the safety monitor sees the pose move 5 cm in one "
@@ -246,26 +251,50 @@ def supported_openings() -> tuple[str, ...]:
 OPENINGS = supported_openings()
 
 
-def random_door(rng: np.random.Generator, latched: bool = False) -> DoorSpec:
+def random_door(
+    rng: np.random.Generator,
+    latched: bool = False,
+    kind: tuple[str, str, float] | None = None,
+) -> DoorSpec:
     """A random door of a kind the machine opens: push (and pull once supported), lever or
-    knob, latched or ajar (`latched`: always latched), with or without a closer."""
+    knob, latched or ajar (`latched`: always latched), with or without a closer. `kind`
+    (opening, handle, closer [N·m/rad]) sets those three; the rest is drawn as before."""
     from dooropen.opener.kinds import unsupported
 
     while True:
         knob = bool(rng.random() < 0.3)
+        opening = str(rng.choice(OPENINGS))
+        width, hinge = float(rng.uniform(0.75, 1.1)), str(rng.choice(["left", "right"]))
+        height, unlatch = float(rng.uniform(0.9, 1.1)), float(rng.uniform(0.5, 1.2))
+        latch = "latched" if latched or rng.random() < 0.75 else "unlatched"
+        closer = float(rng.choice([0.0, 5.0]))
+        if kind is not None:
+            opening, knob, closer = kind[0], kind[1] == "knob", kind[2]
         door = DoorSpec(
-            width=float(rng.uniform(0.75, 1.1)),
-            hinge=str(rng.choice(["left", "right"])),  # type: ignore[arg-type]
-            opening=str(rng.choice(OPENINGS)),  # type: ignore[arg-type]
-            handle_height=float(rng.uniform(0.9, 1.1)),
-            unlatch_angle=float(rng.uniform(0.5, 1.2)),
+            width=width,
+            hinge=hinge,  # type: ignore[arg-type]
+            opening=opening,  # type: ignore[arg-type]
+            handle_height=height,
+            unlatch_angle=unlatch,
             handle_type="knob" if knob else "lever",
             handle_backset=0.09 if knob else DoorSpec().handle_backset,
-            latch="latched" if latched or rng.random() < 0.75 else "unlatched",
-            closing_spring=float(rng.choice([0.0, 5.0])),
+            latch=latch,  # type: ignore[arg-type]
+            closing_spring=closer,
         )
         if not unsupported(door.description()):
             return door
+        if kind is not None:
+            raise ValueError(f"no strategy opens {door.kind}; kinds: push and {OPENINGS}")
+
+
+def fault_kind(k: int) -> tuple[str, str, float]:
+    """The door kind of a fault class's `k`-th episode: (opening, handle, closer) cycle so
+    that every 8 episodes cover push and pull, lever and knob, no closer and 5 N·m/rad."""
+    return (
+        OPENINGS[k % len(OPENINGS)],
+        ("lever", "knob")[(k // 2) % 2],
+        (0.0, 5.0)[(k // 4) % 2],
+    )
 
 
 def door_args(door: DoorSpec) -> list[str]:
@@ -460,6 +489,15 @@ def classify(rep: FaultReport, res: Any, words: tuple[str, ...]) -> str:
     return "passed" if rep.passed else "unexplained"
 
 
+#: The door axes the fault table reports per class.
+KIND_AXES = ("push", "pull", "lever", "knob", "noclose", "closer")
+
+
+def kind_axes(door: DoorSpec) -> tuple[str, str, str]:
+    """The door's opening, handle and closer as `KIND_AXES` names."""
+    return door.opening, door.handle_type, "closer" if door.closing_spring else "noclose"
+
+
 def faults(n: int, seed: int = 1) -> dict[str, Any]:
     rng = np.random.default_rng(seed)
     per: dict[str, Any] = {}
@@ -482,11 +520,12 @@ def faults(n: int, seed: int = 1) -> dict[str, Any]:
             "unexplained_reasons": [],
             "not_fired_reasons": [],
             "fired_in": {},
+            "kinds": {},  # door axis -> [episodes fired, SUCCESS/named/got past]
         }
         for k in range(n):
             for _ in range(REDRAWS):
                 # The handle's faults need a handle to turn: latched doors for them.
-                door = random_door(rng, latched=name in HANDLE_FAULTS)
+                door = random_door(rng, latched=name in HANDLE_FAULTS, kind=fault_kind(k))
                 start = random_start(rng)
                 fault = _fault(name, rng)
                 kind, res = _episode(door_spec=door, start=start, profile="fast", inject=fault)
@@ -537,6 +576,10 @@ def faults(n: int, seed: int = 1) -> dict[str, Any]:
                 continue  # not fired in REDRAWS draws: listed, not counted
             rec["n"] += 1
             rec[how] += 1
+            for axis in kind_axes(door):
+                got = rec["kinds"].setdefault(axis, [0, 0])
+                got[0] += 1
+                got[1] += how != "unexplained"
             where = _state_at(res, rep.fired_at_s) or "before any state"
             rec["fired_in"][where] = rec["fired_in"].get(where, 0) + 1
             if how in ("passed", "unexplained"):
@@ -910,6 +953,19 @@ def write_docs(r: dict[str, Any], s: dict[str, Any]) -> None:
             lines += ["", f"{what}:", ""]
             for k, v in got.items():
                 lines += [f"- `{k}`: " + "; ".join(f"`{x}`" for x in v[:4])]
+    kinds = {k: v["kinds"] for k, v in r.get("faults", {}).items() if v.get("kinds")}
+    if kinds:
+        lines += [
+            "",
+            "By door kind (each class's episodes cycle through push/pull x lever/knob x no "
+            "closer/closer 5 N·m/rad): episodes fired, of which SUCCESS, named or got past:",
+            "",
+            "| fault | " + " | ".join(KIND_AXES) + " |",
+            "|---|" + "---|" * len(KIND_AXES),
+        ]
+        for k, v in kinds.items():
+            cells = (f"{v[a][1]}/{v[a][0]}" if a in v else "–" for a in KIND_AXES)
+            lines.append(f"| `{k}` | " + " | ".join(cells) + " |")
     where = {k: v["fired_in"] for k, v in r.get("faults", {}).items() if v.get("fired_in")}
     if where:
         lines += ["", "The states the faults fired in:", ""]

@@ -93,3 +93,19 @@ def test_every_fault_class_is_tested_and_patches_are_undone() -> None:
     assert ArmPlanner.plan_to_joints is original
     with pytest.raises(KeyError, match="available"):
         make_fault("gremlins")
+
+
+def test_a_stiff_knob_slips_in_the_fingers_and_is_named() -> None:
+    """A knob's grip (the pads' friction) gives way below the 3.5 N·m that reads `locked`:
+    the wrist feels the torque collapse as the pads slip, the hand grasps again once, and the
+    second slip ends in a FAILURE that says so; the knob was never turned."""
+    door = DoorSpec(handle_type="knob", handle_backset=0.09, hinge="right", opening="push")
+    fault = make_fault("stiff_lever")
+    res = open_door(door, start=(-1.6, 0.2, 0.0), profile="fast", inject=fault)
+    assert res.status == "FAILURE", res.reason
+    assert "the knob slips in the fingers" in res.reason and "in 2 grasps" in res.reason
+    assert res.reason.startswith("turning_handle")
+    assert [s["name"] for s in res.states].count("grasping") == 2  # one grasp again
+    assert not res.latch_released and res.handle_angle_max_rad < 0.05  # it never turned
+    _bounded(res)
+    assert fault.report().fired

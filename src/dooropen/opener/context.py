@@ -13,7 +13,7 @@ from __future__ import annotations
 import logging
 import math
 from collections.abc import Callable
-from typing import Any, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 import pinocchio as pin
@@ -28,6 +28,9 @@ from dooropen.kinematics import TOOL_FRAMES, Configuration, RobotModel
 from dooropen.messages import DoorDescription, PushPull, RotDir
 from dooropen.opener.config import CheckError, OpenerConfig
 from dooropen.planning import ArmPlanner, JointPath, PlanningError, time_parameterize
+
+if TYPE_CHECKING:
+    from dooropen.opener.hold import Rolling
 
 __all__ = ["ARM_LINKS", "BASE", "ODOM", "OpenerContext", "Perception"]
 
@@ -116,6 +119,8 @@ class OpenerContext:
         self.t_optimal: float | None = None
         self.retry_reason = ""
         self.hand_on_handle_s = 0.0  # the hand held the handle while the base moved [s]
+        # The base rolling on after the hand held the handle (`hold.Rolling`), or None.
+        self.rolling: Rolling | None = None
         self.grip_shift = np.zeros(3)  # correction of the grip point learnt by touch [m, base]
         self.grasp_attempts = 0
         self.knob_slips = 0  # turns in which a knob slipped in the fingers (`turn`)

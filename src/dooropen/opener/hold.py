@@ -27,17 +27,20 @@ from __future__ import annotations
 
 import logging
 import math
+from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
 
 from dooropen.control import Admittance, AdmittanceGains, CartesianServo, HandForce
+from dooropen.driving import PathFollower
+from dooropen.estimation import EstimationError, estimate_hinge
 from dooropen.kinematics import Configuration
 from dooropen.opener import turn
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.handle import KNOB_CLEAR, is_knob
-from dooropen.opener.push_feel import GIVE, HELD_FORCE
+from dooropen.opener.push_feel import FIT_AFTER, GIVE, HELD_FORCE
 
 __all__ = ["BASE_HALF_LENGTH", "BASE_HALF_WIDTH", "base_advance", "drive_holding", "let_go"]
 
@@ -62,6 +65,16 @@ GAINS = AdmittanceGains(
     deadband=3.0,
 )
 _EVERY = 10  # physics steps per command (20 ms)
+#: The base's share of its speed cap the door's rate asks of it while the hand holds it.
+BASE_SHARE = 0.95
+#: The hinge is estimated again every time the hand has travelled this much farther [m].
+REFIT_EVERY = 0.06
+#: The base rolls on at most this fast while the hand lets go and the arm comes forward
+#: [m/s] (it brakes in 1-3 cm if the arm's way to the front is not clear of the frame).
+ROLL_SPEED = 0.2
+#: While the fingers open, the hand goes on along the door's arc this long [s] (the door is
+#: not braked by the fingers, nor the bar twisted in them).
+OPEN_ALONG = 0.2
 #: Letting go of a lever, the hand slides this far along the bar toward its free end [m]: past
 #: it from the grip (3.5 cm from the end), with the fingers' half width and a margin.
 SLIDE_OFF = 0.08
@@ -100,32 +113,59 @@ def _robot_points(ctx: OpenerContext, T_bd: pin.SE3) -> np.ndarray:
     return np.array(out)
 
 
-def _angle_profile(theta_end: float, rate: float, acc: float, t: float) -> tuple[float, float]:
-    """Door angle and rate at time `t` of a trapezoid in angle from 0 to `theta_end`."""
-    t_acc = rate / acc
-    if theta_end < rate * t_acc:  # triangular
-        t_acc = math.sqrt(theta_end / acc)
-        rate = acc * t_acc
-    d_acc = 0.5 * acc * t_acc**2
-    t_cruise = (theta_end - 2 * d_acc) / rate
+def _angle_profile(rate: float, acc: float, t: float) -> tuple[float, float]:
+    """Door angle and rate at time `t` [s] of a ramp to `rate` at `acc`, then cruising: the
+    door is not braked at the hold's end (the base rolls on while the hand lets go)."""
     if t <= 0:
         return 0.0, 0.0
+    t_acc = rate / acc
     if t < t_acc:
         return 0.5 * acc * t**2, acc * t
-    if t < t_acc + t_cruise:
-        return d_acc + rate * (t - t_acc), rate
-    td = t - t_acc - t_cruise
-    if td < t_acc:
-        return theta_end - 0.5 * acc * (t_acc - td) ** 2, acc * (t_acc - td)
-    return theta_end, 0.0
+    return 0.5 * acc * t_acc**2 + rate * (t - t_acc), rate
 
 
 def _profile_duration(theta_end: float, rate: float, acc: float) -> float:
-    """Duration of `_angle_profile`'s trapezoid [s]."""
+    """When `_angle_profile` reaches `theta_end` [s]."""
     t_acc = rate / acc
-    if theta_end < rate * t_acc:
-        return 2.0 * math.sqrt(theta_end / acc)
-    return 2.0 * t_acc + (theta_end - rate * t_acc) / rate
+    if theta_end < 0.5 * acc * t_acc**2:
+        return math.sqrt(2.0 * theta_end / acc)
+    return t_acc + (theta_end - 0.5 * acc * t_acc**2) / rate
+
+
+@dataclass
+class Rolling:
+    """The base rolling on along a straight line while the hand lets go and the arm comes
+    forward (`let_go`, `through.arm_forward`): a reference at constant velocity in
+    `odom_combined`, tracked by a `PathFollower` at every call, or braked to standstill.
+
+    Attributes:
+        start: The reference's position at `t0` [m, odom] (x, y).
+        velocity: Its velocity [m/s, odom] (vx, vy).
+        yaw: The heading held [rad, odom].
+        t0: Simulation time of `start` [s].
+        follower: The base's path follower (the driver's last command carries on).
+        arc: The hold's arc as it ended: hinge point and axis [m, odom], the hand's anchor
+            point and heading, the anchor's angle and the door rate [rad/s], the angle
+            reached [rad].
+    """
+
+    start: np.ndarray
+    velocity: np.ndarray
+    yaw: float
+    t0: float
+    follower: PathFollower
+    arc: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, float, float, float]
+
+    def step(self, t: float) -> None:
+        """Send the command toward the reference at simulation time `t` [s]."""
+        x, y = self.start + self.velocity * (t - self.t0)
+        self.follower.step_toward(
+            float(x), float(y), self.yaw, float(self.velocity[0]), float(self.velocity[1])
+        )
+
+    def brake(self) -> bool:
+        """One rate-limited step toward standstill; True once the command is zero."""
+        return not any(self.follower.stop())
 
 
 def drive_holding(ctx: OpenerContext, deadline: float) -> str:
@@ -185,7 +225,7 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
             f"holding the handle while driving: the hand can follow the door only to "
             f"{theta_end:.2f} rad (needs {MIN_HOLD_ANGLE} rad)"
         )
-    rate = min(MAX_DOOR_RATE, 0.8 * cfg.drive.max_lin / radius)
+    rate = min(MAX_DOOR_RATE, BASE_SHARE * cfg.drive.max_lin / radius)
     acc = min(DOOR_ACC, 0.8 * cfg.drive.max_lin_acc / radius)
     o0 = b.odometry()
     x0, y0, yaw0 = o0.x, o0.y, o0.yaw
@@ -195,30 +235,38 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
     t0 = b.time
     t_start = np.cross(k, (p0 - c) - ((p0 - c) @ k) * k)  # the arc's direction at the start
     t_start /= np.linalg.norm(t_start)
+    c_frames = c.copy()
+    anchor, th_anchor = p0.copy(), 0.0  # the arc turns about c from this point and angle
+    path = [p0.copy()]
+    fitted_at = -math.inf  # the hand's travel when the hinge was last estimated [m]
     gave = False
     held = 0.0
     f_max = 0.0
     i = 0
     th = 0.0
+    d = dd = 0.0
+    p_cmd = p0.copy()
     while True:
         t = b.time - t0
-        th, rate_now = _angle_profile(theta_end, rate, acc, t)
+        th, rate_now = _angle_profile(rate, acc, t)
+        th = min(th, theta_end)
         d = advance(th)
         dd = (advance(th + 1e-3) - d) / 1e-3 * rate_now
         follower.step_toward(x0 + d * u[0], y0 + d * u[1], yaw0, dd * u[0], dd * u[1], 0.0)
         o = b.odometry()
         T_ob = o.T_odom_base
         # The hand's target on the arc, with the admittance's offset across it.
-        R = pin.AngleAxis(th, k).matrix()
-        p_nom = c + R @ (p0 - c)
-        radial = R @ (p0 - c)
+        R = pin.AngleAxis(th - th_anchor, k).matrix()
+        p_nom = c + R @ (anchor - c)
+        radial = R @ (anchor - c)
         radial -= (radial @ k) * k
         radial /= np.linalg.norm(radial)
         tangent = np.cross(k, radial)
         f_odom = T_ob.rotation @ hand.force()
         f_max = max(f_max, float(np.linalg.norm(f_odom)))
+        p_hand = T_ob.act(servo.measured_pose().translation)
+        travel = float((p_hand - p0) @ t_start)
         if not gave:  # the bolt may still hold (too small a turn): feel it, force nothing
-            travel = float((T_ob.act(servo.measured_pose().translation) - p0) @ t_start)
             push = -float(f_odom @ t_start)
             if travel > GIVE:
                 gave = True
@@ -235,10 +283,36 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
                 )
         adm.set_frame(np.column_stack([radial, tangent, np.cross(radial, tangent)]))
         off = adm.update(_EVERY * b.timestep, f_odom - (f_odom @ tangent) * tangent)
-        T_target = T_ob.inverse() * pin.SE3(R0, p_nom + off)
+        p_cmd = p_nom + off
+        T_target = T_ob.inverse() * pin.SE3(R0, p_cmd)
         servo.command(T_target)
         b.step(_EVERY)
         i += 1
+        if i % 2 == 0:
+            path.append(p_hand)
+        if gave and travel > FIT_AFTER and travel - fitted_at > REFIT_EVERY and len(path) >= 5:
+            # The hinge from the hand's path (the leaf guides the hand): the rest of the arc
+            # turns about it from where the hand is commanded now.
+            fitted_at = travel
+            try:
+                est = estimate_hinge(np.array(path), k, c_frames)
+                c_new = est.centre + ((c - est.centre) @ k) * k
+                anchor, th_anchor, c = p_cmd.copy(), th, c_new
+                adm.reset()
+                ctx.hinge_estimate = (c.copy(), k.copy())
+                shift = T_ob0.rotation.T @ (c - c_frames)
+                shift[2] = 0.0
+                # The leaf where the hand found it, for the base's clearance (the base's
+                # reference moves by the change, which the follower takes up smoothly).
+                points = _robot_points(ctx, pin.SE3(T_bd.rotation, T_bd.translation + shift))
+                log.info(
+                    "hold: hinge estimated (%s) %.1f cm from the frames', radius %.2f m",
+                    est.method,
+                    est.moved * 100,
+                    est.radius,
+                )
+            except EstimationError as exc:
+                log.info("hold: hinge not estimated yet (%s)", exc)
         if o.speed > 0.01:
             held += _EVERY * b.timestep
         if i % 5 == 0:
@@ -264,11 +338,24 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
                     f"holding the handle while driving: the hand pushes {f_max:.0f} N at "
                     f"{th:.2f} rad (the door is stuck?)"
                 )
-        if th >= theta_end and (abs(o.vx) < 0.05 or t > t_end + 0.3):
+        if th >= theta_end or t > t_end + 1.0:
             break
         if b.time >= deadline:
             raise CheckError(f"holding the handle while driving: deadline at {th:.2f} rad")
-    follower.stop()
+    # The base rolls on (the door is not braked): `let_go` and the arm coming forward
+    # keep it going, at most `ROLL_SPEED`.
+    v = dd * u[:2]
+    speed = float(np.linalg.norm(v))
+    if speed > ROLL_SPEED:
+        v = v * (ROLL_SPEED / speed)
+    ctx.rolling = Rolling(
+        np.array([x0 + d * u[0], y0 + d * u[1]]),
+        v,
+        yaw0,
+        b.time,
+        follower,
+        (c, k, anchor, R0, th_anchor, rate, th),
+    )
     ctx.hand_on_handle_s += held
     ctx.door_angle = th
     log.info("held the handle %.2f s while driving; door at %.2f rad, %.0f N", held, th, f_max)
@@ -284,12 +371,31 @@ def let_go(ctx: OpenerContext, deadline: float) -> str:
     Drawn straight back, the hand leaves a lever's bar (or a knob) in front of it, between it
     and the doorway's centre: coming forward, the fingers pushed the bar along its length (no
     torque about the hinge) and the shoulder stalled (`the arm is blocked coming forward`).
+
+    After `drive_holding` the base rolls on (`ctx.rolling`): while the fingers open the hand
+    goes on along the door's arc, slowing to a stop over `OPEN_ALONG` (the fingers neither
+    brake the door nor twist the bar), and the hand's way out is held in `odom_combined`, so
+    the base's motion does not carry the hand into the handle.
     """
     b = ctx.backend
     servo = CartesianServo(b, ctx.robot, ctx.side)
     servo.sync()
+    rolling = ctx.rolling
     b.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
-    ctx.wait(0.2, deadline)
+    if rolling is None:
+        ctx.wait(0.2, deadline)
+    else:
+        c, k, anchor, R0, th_anchor, rate, th_end = rolling.arc
+        t_open = b.time
+        th = th_end
+        while b.time < min(t_open + OPEN_ALONG, deadline):
+            tau = b.time - t_open
+            th = th_end + rate * tau * (1.0 - 0.5 * tau / OPEN_ALONG)
+            p_odom = c + pin.AngleAxis(th - th_anchor, k).matrix() @ (anchor - c)
+            rolling.step(b.time)
+            servo.command(b.odometry().T_odom_base.inverse() * pin.SE3(R0, p_odom))
+            b.step(_EVERY)
+        ctx.door_angle = th
     ctx.handle_angle = 0.0
     T = servo.measured_pose()
     _, axis = ctx.hinge_axis()
@@ -299,12 +405,17 @@ def let_go(ctx: OpenerContext, deadline: float) -> str:
     back = -0.12 * T.rotation[:, 0]
     moves = (back, KNOB_CLEAR * along) if is_knob(ctx) else (back + SLIDE_OFF * along,)
     steps = max(2, round(0.5 * ctx.config.contact_time / (_EVERY * b.timestep)))
-    p = T.translation.copy()
-    for move in moves:
+    # The way out in odom_combined (the base may be rolling on under the arm).
+    T_ob = b.odometry().T_odom_base
+    R_o, p_o = T_ob.rotation @ T.rotation, T_ob.act(T.translation)
+    for move in (T_ob.rotation @ m for m in moves):
         for a in np.linspace(0.0, 1.0, steps)[1:]:
-            servo.command(pin.SE3(T.rotation, p + a * move))
+            if rolling is not None:
+                rolling.step(b.time)
+            T_now = b.odometry().T_odom_base
+            servo.command(T_now.inverse() * pin.SE3(R_o, p_o + a * move))
             b.step(_EVERY)
-        p = p + move
+        p_o = p_o + move
     if b.gripper_state(ctx.side).in_contact:
         raise CheckError("could not let go of the handle")
     ctx.refresh_world()

@@ -74,11 +74,18 @@ def arm_forward(ctx: OpenerContext, deadline: float) -> str:
     log.debug("arm to the front: %.2f s, base may drive on after %.2f s", traj.duration, t_clear)
     lead = t0 + max((1.0 - cfg.drive_overlap) * traj.duration, t_clear)
     blocked = arm_blocked(ctx, traj.names, traj.times, traj.positions, t0)
+    rolling = ctx.rolling  # the base still rolling on after holding the handle
     while ctx.backend.time < min(lead, deadline):
+        if rolling is not None:  # on while the whole move is clear of the frame, else brake
+            if t_clear > 0 and rolling.brake():
+                rolling = None
+            elif t_clear <= 0:
+                rolling.step(ctx.backend.time)
         ctx.backend.step(WATCH_STEPS)
         if (problem := blocked(ctx.backend)) is not None:
             _hold(ctx.backend, traj.names)
             raise CheckError(f"the arm is blocked coming forward ({problem})")
+    ctx.rolling = None  # driving through goes on from the base's last command
     ctx.arm_goal = (traj.names, traj.positions[-1])
     ctx.arm_watch = blocked
     return "done"

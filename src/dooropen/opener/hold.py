@@ -69,9 +69,9 @@ _EVERY = 10  # physics steps per command (20 ms)
 BASE_SHARE = 0.95
 #: The hinge is estimated again every time the hand has travelled this much farther [m].
 REFIT_EVERY = 0.06
-#: The base rolls on at most this fast while the hand lets go and the arm comes forward
-#: [m/s] (it brakes in 1-3 cm if the arm's way to the front is not clear of the frame).
-ROLL_SPEED = 0.2
+#: The base rolls on at most this fast while the hand lets go [m/s] (it brakes in 1-5 cm
+#: if the arm's way to the front is not clear of the frame).
+ROLL_SPEED = 0.3
 #: While the fingers open, the hand goes on along the door's arc this long [s] (the door is
 #: not braked by the fingers, nor the bar twisted in them).
 OPEN_ALONG = 0.2
@@ -135,33 +135,45 @@ def _profile_duration(theta_end: float, rate: float, acc: float) -> float:
 @dataclass
 class Rolling:
     """The base rolling on along a straight line while the hand lets go and the arm comes
-    forward (`let_go`, `through.arm_forward`): a reference at constant velocity in
+    forward (`let_go`, `through.arm_forward`): a reference moving along `direction` in
     `odom_combined`, tracked by a `PathFollower` at every call, or braked to standstill.
 
     Attributes:
-        start: The reference's position at `t0` [m, odom] (x, y).
-        velocity: Its velocity [m/s, odom] (vx, vy).
+        position: The reference's position [m, odom] (x, y) at `t`.
+        speed: Its speed along `direction` [m/s].
+        direction: The unit direction it moves in [odom] (x, y).
         yaw: The heading held [rad, odom].
-        t0: Simulation time of `start` [s].
+        t: Simulation time of `position` [s].
         follower: The base's path follower (the driver's last command carries on).
         arc: The hold's arc as it ended: hinge point and axis [m, odom], the hand's anchor
             point and heading, the anchor's angle and the door rate [rad/s], the angle
             reached [rad].
     """
 
-    start: np.ndarray
-    velocity: np.ndarray
+    position: np.ndarray
+    speed: float
+    direction: np.ndarray
     yaw: float
-    t0: float
+    t: float
     follower: PathFollower
     arc: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, float, float, float]
 
-    def step(self, t: float) -> None:
-        """Send the command toward the reference at simulation time `t` [s]."""
-        x, y = self.start + self.velocity * (t - self.t0)
-        self.follower.step_toward(
-            float(x), float(y), self.yaw, float(self.velocity[0]), float(self.velocity[1])
-        )
+    def step(self, t: float, speed_up: tuple[float, float] | None = None) -> None:
+        """Send the command toward the reference at simulation time `t` [s].
+
+        Args:
+            t: Now [s].
+            speed_up: (speed [m/s], acceleration [m/s²]) the reference speeds up to; None:
+                its speed stays.
+        """
+        dt = max(t - self.t, 0.0)
+        if speed_up is not None:
+            self.speed = min(speed_up[0], self.speed + speed_up[1] * dt)
+        self.position = self.position + self.speed * dt * self.direction
+        self.t = t
+        v = self.speed * self.direction
+        x, y = self.position
+        self.follower.step_toward(float(x), float(y), self.yaw, float(v[0]), float(v[1]))
 
     def brake(self) -> bool:
         """One rate-limited step toward standstill; True once the command is zero."""
@@ -344,13 +356,11 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
             raise CheckError(f"holding the handle while driving: deadline at {th:.2f} rad")
     # The base rolls on (the door is not braked): `let_go` and the arm coming forward
     # keep it going, at most `ROLL_SPEED`.
-    v = dd * u[:2]
-    speed = float(np.linalg.norm(v))
-    if speed > ROLL_SPEED:
-        v = v * (ROLL_SPEED / speed)
+    o = b.odometry()
     ctx.rolling = Rolling(
-        np.array([x0 + d * u[0], y0 + d * u[1]]),
-        v,
+        np.array([o.x, o.y]),  # from where it is (the base lags its reference)
+        min(max(dd, 0.0), ROLL_SPEED),
+        u[:2] / np.linalg.norm(u[:2]),
         yaw0,
         b.time,
         follower,

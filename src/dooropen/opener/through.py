@@ -79,8 +79,8 @@ def arm_forward(ctx: OpenerContext, deadline: float) -> str:
         if rolling is not None:  # on while the whole move is clear of the frame, else brake
             if t_clear > 0 and rolling.brake():
                 rolling = None
-            elif t_clear <= 0:
-                rolling.step(ctx.backend.time)
+            elif t_clear <= 0:  # clear however far it drives: up to the drive's cap
+                rolling.step(ctx.backend.time, (cfg.drive.max_lin, cfg.drive.max_lin_acc))
         ctx.backend.step(WATCH_STEPS)
         if (problem := blocked(ctx.backend)) is not None:
             _hold(ctx.backend, traj.names)

@@ -72,6 +72,10 @@ REFIT_EVERY = 0.06
 #: The base rolls on at most this fast while the hand lets go [m/s] (it brakes in 1-5 cm
 #: if the arm's way to the front is not clear of the frame).
 ROLL_SPEED = 0.3
+#: Losing the handle (or pushing too hard) once the latch gave way and the leaf is this far
+#: ajar [rad] (4.5 cm at a 0.9 m leaf's edge: the bolt well clear of the strike), the hand
+#: lets go and the arm in front pushes the leaf on, as when releasing first.
+AJAR_ENOUGH = 0.05
 #: While the fingers open, the hand goes on along the door's arc this long [s] (the door is
 #: not braked by the fingers, nor the bar twisted in them).
 OPEN_ALONG = 0.2
@@ -340,16 +344,36 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
                 float(np.linalg.norm(f_odom)),
             )
             gs = b.gripper_state(ctx.side)
+            why = ""
             if not gs.in_contact:
-                raise CheckError(
-                    f"holding the handle while driving: lost it at {th:.2f} rad "
+                why = (
+                    f"lost it at {th:.2f} rad "
                     f"(pad forces {gs.finger_forces[0]:.0f}/{gs.finger_forces[1]:.0f} N)"
                 )
-            if f_max > MAX_HAND_FORCE:
-                raise CheckError(
-                    f"holding the handle while driving: the hand pushes {f_max:.0f} N at "
-                    f"{th:.2f} rad (the door is stuck?)"
+            elif f_max > MAX_HAND_FORCE:
+                why = f"the hand pushes {f_max:.0f} N at {th:.2f} rad (the door is stuck?)"
+            if why:
+                servo.command(servo.measured_pose())  # relax at once
+                opened = _angle_about(c, k, p0, T_ob.act(servo.measured_pose().translation))
+                if not (gave and opened >= AJAR_ENOUGH):
+                    raise CheckError(f"holding the handle while driving: {why}")
+                # The latch gave way and the leaf is ajar: let go and push it with the arm
+                # in front, as when releasing first (the base stops where it is).
+                for _ in range(60):
+                    if not any(follower.stop()):
+                        break
+                    b.step(_EVERY)
+                log.info(
+                    "hold: %s; the leaf is %.2f rad ajar: letting go, the arm pushes it on",
+                    why,
+                    opened,
                 )
+                ctx.rolling = None
+                ctx.hinge_estimate = (c.copy(), k.copy())
+                ctx.hand_on_handle_s += held
+                ctx.door_angle = opened
+                ctx.refresh_world()
+                return "done"
         if th >= theta_end or t > t_end + 1.0:
             break
         if b.time >= deadline:
@@ -430,3 +454,10 @@ def let_go(ctx: OpenerContext, deadline: float) -> str:
         raise CheckError("could not let go of the handle")
     ctx.refresh_world()
     return "done"
+
+
+def _angle_about(c: np.ndarray, k: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    """Angle [rad] from point `a` to point `b` about the axis through `c` along `k`."""
+    u, v = a - c, b - c
+    u, v = u - (u @ k) * k, v - (v @ k) * k
+    return math.atan2(float(np.cross(u, v) @ k), float(u @ v))

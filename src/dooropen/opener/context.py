@@ -13,7 +13,7 @@ from __future__ import annotations
 import logging
 import math
 from collections.abc import Callable
-from typing import TYPE_CHECKING, Any, Protocol
+from typing import Any, Protocol
 
 import numpy as np
 import pinocchio as pin
@@ -28,9 +28,6 @@ from dooropen.kinematics import TOOL_FRAMES, Configuration, RobotModel
 from dooropen.messages import DoorDescription, PushPull, RotDir
 from dooropen.opener.config import CheckError, OpenerConfig
 from dooropen.planning import ArmPlanner, JointPath, PlanningError, time_parameterize
-
-if TYPE_CHECKING:
-    from dooropen.opener.hold import Rolling
 
 __all__ = ["ARM_LINKS", "BASE", "ODOM", "OpenerContext", "Perception"]
 
@@ -77,6 +74,17 @@ class Perception(Protocol):
     def look(self, tree: FrameTree, odom_to_base: pin.SE3 | None = None) -> Any:
         """Look at the door, placing it in odom by `odom_to_base` (the robot's belief
         `T_odom_base`); the result's `visible` says whether it was seen."""
+
+
+class Rolling(Protocol):
+    """The base rolling on while the arm moves (`hold.Rolling`): steps keep it going."""
+
+    def step(self, t: float, speed_up: tuple[float, float] | None = None) -> None:
+        """Command the base toward its reference at time `t` [s] (speeding up to (speed
+        [m/s], acceleration [m/s²]) if given)."""
+
+    def brake(self) -> bool:
+        """One rate-limited step toward standstill; True once stopped."""
 
 
 class OpenerContext:

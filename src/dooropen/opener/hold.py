@@ -1,26 +1,34 @@
 """Shared steps of the hand kept on the handle: the base drives forward while the hand holds
 the turned handle and the arm follows the door's arc (the thesis' section 3.4 circle method;
-pr2_doors' MOVE_THROUGH ∥ PUSH_DOOR), then the hand lets go.
+pr2_doors' MOVE_THROUGH ∥ PUSH_DOOR), then the hand lets go while the base rolls on.
 
 `drive_holding` is one closed loop on simulation time, every `_EVERY` physics steps:
 
-* the door angle the hand asks for, θ(t), rises smoothly (bounded rate and acceleration) to
-  `OpenerConfig.hold_angle`;
+* the door angle the hand asks for, θ(t), speeds up (bounded acceleration) to a rate that asks
+  `BASE_SHARE` of the base's speed cap, and is not braked at the end: at the angle the arm can
+  reach (at most `OpenerConfig.hold_angle`) the hand lets go with the door and the base still
+  moving (`Rolling`);
 * the base's reference advances along the door's normal by how far the grip has advanced,
   r·sin θ (the hand stays about `reach` ahead), but never so far that its front corner on the
-  hinge side would meet the swinging leaf (`base_advance`);
+  hinge side, or the idle arm, would meet the swinging leaf (`base_advance`);
 * the hand's target is the grip on the hinge arc at θ, in `odom_combined`, seen from where
   odometry puts the base now, through a Cartesian servo (`control.CartesianServo`), with an
-  admittance soft along the leaf's radius (the hinge comes from the frames, with their error)
-  and stiff along the arc (the hand drives the door). The hand keeps its heading in the room
-  (the bar turns in the fingers about the closing direction) so the forearm swings away
-  from the latch-side jamb as the grip advances, instead of toward it.
+  admittance soft along the leaf's radius and stiff along the arc (the hand drives the door).
+  The hinge is estimated online from the hand's measured path (`estimate_hinge`, every
+  `REFIT_EVERY` of travel): the rest of the arc turns about it, and the leaf the base keeps
+  clear of is where the hand found it. The hand keeps its heading in the room (the bar turns
+  in the fingers about the closing direction) so the forearm swings away from the latch-side
+  jamb as the grip advances, instead of toward it.
 
 The door moves only because the hand pushes it through the handle. A bolt still in the strike
 (too small a turn) is felt as `push_by_feel` feels it: the hand pushing `HELD_FORCE` along the
 arc before it has moved `GIVE` ends in FAILURE `still latched`, the hand let go, nothing
-forced. `let_go` opens the fingers (the lever's spring turns it back) and draws the hand out:
-off a lever's free end and back, off a knob straight back.
+forced. Losing the handle (or pushing more than `MAX_HAND_FORCE`) after the door gave way
+with the leaf at least `AJAR_ENOUGH` open stops the base and goes on as releasing first: let
+go, the arm in front pushes the leaf. `let_go` opens the fingers (the lever's spring turns it
+back) and draws the hand out: off a lever's free end and back, off a knob straight back; the
+base rolls on meanwhile, and on while the arm comes forward if that move is clear of the
+frame (`through.arm_forward`).
 """
 
 from __future__ import annotations
@@ -42,7 +50,14 @@ from dooropen.opener.context import OpenerContext
 from dooropen.opener.handle import KNOB_CLEAR, is_knob
 from dooropen.opener.push_feel import FIT_AFTER, GIVE, HELD_FORCE
 
-__all__ = ["BASE_HALF_LENGTH", "BASE_HALF_WIDTH", "base_advance", "drive_holding", "let_go"]
+__all__ = [
+    "BASE_HALF_LENGTH",
+    "BASE_HALF_WIDTH",
+    "Rolling",
+    "base_advance",
+    "drive_holding",
+    "let_go",
+]
 
 log = logging.getLogger(__name__)
 
@@ -414,7 +429,7 @@ def let_go(ctx: OpenerContext, deadline: float) -> str:
     b = ctx.backend
     servo = CartesianServo(b, ctx.robot, ctx.side)
     servo.sync()
-    rolling = ctx.rolling
+    rolling = ctx.rolling if isinstance(ctx.rolling, Rolling) else None
     b.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
     if rolling is None:
         ctx.wait(0.2, deadline)

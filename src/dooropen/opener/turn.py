@@ -10,14 +10,14 @@ computed from the wrist's force; beyond `TAU_LOCK` before `LOCK_FRACTION` of the
 the door is locked (pr2_doors: 3.5 N·m before 30°): the hand relaxes, lets go and backs off,
 and the machine fails with `locked`.
 
-A knob is held by the pads' friction, not by form closure: its grip transmits about 3 N·m
-(two pads of ~60 N on a 2 cm radius), less than `TAU_LOCK`, so a knob stiffer than that is
-never felt as `locked`: the fingers slip round it while the wrist rolls on, and the knob stays
-where it was. The wrist feels the slip: the torque about the axis builds up to the grip's
-limit and collapses as the pads break loose, again and again (a knob that turns with the hand
-gives a torque that rises smoothly with its spring). `SLIP_COUNT` collapses in one turn are a
-slip (`KnobSlipError`): the hand lets go and grasps again, centred by touch (a grip on the
-pads' corners slips too); a knob that slips in a second grasp is stiffer than the grip can
+A knob is held by the pads' friction, not by form closure: its grip transmits about 3 N·m (two
+pads of ~60 N, friction 1.2, on a 2 cm radius), less than `TAU_LOCK`, so a knob stiffer than
+that is never felt as `locked`: the fingers slip round it while the wrist rolls on, and the
+knob stays where it was. The wrist feels the slip: the torque about the axis builds up to the
+grip's limit and collapses as the pads break loose, again and again (a knob that turns with the
+hand gives a torque that rises smoothly with its spring). `SLIP_COUNT` collapses in one turn
+are a slip (`KnobSlipError`): the hand lets go and grasps again, centred by touch (a grip on
+the pads' corners slips too); a knob that slips in a second grasp is stiffer than the grip can
 turn: the hand lets go and the machine fails with `the knob slips in the fingers`. On a knob
 the angle turned is the wrist's roll about the axis (the hand stays on the axis: its position
 says nothing of the angle).
@@ -80,8 +80,9 @@ LOCK_WINDOW = 1.5
 #: A knob's grip slips: the torque about the axis falls by more than `SLIP_DROP` [N·m] within
 #: one control period from above `SLIP_MIN` [N·m] while the hand turns on, `SLIP_COUNT` times
 #: in one turn. A knob turning with the hand changes its torque by ~0.02 N·m a period (its
-#: spring, 1.5 N·m/rad at ~2.4 rad/s); slipping pads let it fall by 0.6-2.8 N·m (measured
-#: on a knob 30x stiffer than described: 2.3-3.1 N·m held, 0.2-0.3 N·m as a pad broke loose);
+#: spring, 1.5 N·m/rad, turned at most 1.7 rad/s); slipping pads let it fall by 0.6-2.8 N·m
+#: (measured on a knob 30x stiffer than described: 2.3-3.1 N·m held, 0.2-0.3 N·m as a pad
+#: broke loose);
 #: the wrist torque's noise is 0.02 N·m (σ).
 SLIP_MIN = 1.0
 SLIP_DROP = 0.5

@@ -320,6 +320,8 @@ class GroundTruth(abc.ABC):
 class _Hooks:
     before: list[StepHook] = field(default_factory=list)
     after: list[StepHook] = field(default_factory=list)
+    #: [hook, every, steps since it last ran] of the hooks run after every `every`-th step
+    every: list[list] = field(default_factory=list)  # type: ignore[type-arg]
 
 
 class Backend(abc.ABC):
@@ -385,18 +387,47 @@ class Backend(abc.ABC):
     def step(self, n: int = 1) -> None:
         """Advance the physics by `n` steps, running the hooks around each."""
 
-    def add_step_hook(self, before: StepHook | None = None, after: StepHook | None = None) -> None:
-        """Register callables run before and/or after every physics step."""
+    def add_step_hook(
+        self, before: StepHook | None = None, after: StepHook | None = None, every: int = 1
+    ) -> None:
+        """Register callables run before and/or after every physics step.
+
+        Args:
+            before: Run before every step.
+            after: Run after every step, or after every `every`-th step counted from now
+                (a backend may then step the steps in between without Python).
+            every: Steps between two runs of `after` (>= 1).
+        """
+        every = int(every)
+        if every < 1:
+            raise InvalidSpecError([f"every must be >= 1 step, got {every}"])
         if before is not None:
             self._hooks.before.append(before)
         if after is not None:
-            self._hooks.after.append(after)
+            if every == 1:
+                self._hooks.after.append(after)
+            else:
+                self._hooks.every.append([after, every, 0])
 
     def remove_step_hook(self, hook: StepHook) -> None:
         """Unregister a hook registered with `add_step_hook`."""
         for lst in (self._hooks.before, self._hooks.after):
             if hook in lst:
                 lst.remove(hook)
+        self._hooks.every[:] = [h for h in self._hooks.every if h[0] is not hook]
+
+    def _count_steps(self, k: int) -> None:
+        """Count `k` steps for the hooks run every few steps; run those that are due."""
+        for h in list(self._hooks.every):
+            h[2] += k
+            if h[2] >= h[1]:
+                h[2] = 0
+                h[0](self)
+
+    def _steps_to_hook(self) -> int | None:
+        """Steps until the next hook run every few steps is due (None without one)."""
+        every = self._hooks.every
+        return min(h[1] - h[2] for h in every) if every else None
 
     def watch_truth(
         self, watcher: TruthWatcher, hand_load: Callable[[], bool] = lambda: False

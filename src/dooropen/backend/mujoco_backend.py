@@ -47,6 +47,7 @@ from dooropen.backend.mujoco_robot import BaseServo, JointServos, planar
 from dooropen.backend.mujoco_senses import ForceSenses
 from dooropen.backend.mujoco_truth import DOOR_JOINTS, MuJoCoTruth
 from dooropen.backend.mujoco_viewer import SceneViewer
+from dooropen.backend.mujoco_steps import Stepper
 from dooropen.backend.mujoco_watch import TruthWatch
 from dooropen.backend.scene import build_scene_spec
 from dooropen.door import DoorSpec
@@ -57,8 +58,6 @@ __all__ = ["PAD_FORCE_PER_TENDON_FORCE", "POSES", "ROBOT_CONTYPE", "MuJoCoBacken
 log = logging.getLogger(__name__)
 
 POSES = ("home", "tucked")
-#: `step` samples the arm's trajectories for the call's steps at once from this many steps.
-PLAN_STEPS = 4
 ROBOT_CONTYPE = 2
 #: Compiled scenes by door (copied for each backend: nothing is shared between episodes),
 #: the most recently used last.
@@ -126,6 +125,7 @@ class MuJoCoBackend(Backend):
             m, self.data, self._base.qadr, self._base.dadr, m.geom_contype == ROBOT_CONTYPE
         )
         self._watch = TruthWatch(m, self.data, self._truth)
+        self._stepper = Stepper(m, self.data, self._base, self._joints, self._watch)
         self._pictures = SceneViewer(m, self.data)
         self.reset(start, pose)
 
@@ -180,44 +180,16 @@ class MuJoCoBackend(Backend):
     def step(self, n: int = 1) -> None:
         """Advance `n` physics steps (see `Backend.step`).
 
-        The arm's trajectories are sampled for all `n` steps at once and the truth watchers'
-        rows gathered without Python per step (`TruthWatch`), handed over in batches (at the
-        latest on `flush_truth`); what remains per step is the base servo's heading lead and
-        `mj_step`. Step hooks still run around every step; a command they send takes effect
-        at the next step.
+        The controls of all `n` steps are computed at once (the arm's trajectories sampled at
+        each step's time, the base's command turned by its extrapolated heading) and, with no
+        step hooks, the steps run in C (`mujoco.rollout`) while the truth watchers' rows are
+        gathered from the rollout's rows and handed over in batches (at the latest on
+        `flush_truth`): no Python per step (`Stepper`). Step hooks run around every step; a
+        command they send takes effect at the next step.
         """
         n = int(n)
-        if n <= 0:
-            return
-        m, d = self.model, self.data
-        dt = self.timestep
-        before, after = self._hooks.before, self._hooks.after
-        base, joints, watch = self._base, self._joints, self._watch
-        if n >= PLAN_STEPS:  # (for a step or two, sampling each step costs less)
-            times = np.empty(n)  # d.time before each step, accumulated as mj_step does
-            times[0] = d.time
-            times[1:] = dt
-            joints.plan(np.cumsum(times, out=times))
-        if watch.watchers:
-            watch.prepare()
-        apply, apply_planned, mj_step = base.apply, joints.apply_planned, mujoco.mj_step
-        integrate = base.integrate if base.noise is not None else None  # (exact: nothing)
-        sample, watchers = watch.sample, watch.watchers
-        try:
-            for i in range(n):
-                for hook in before:
-                    hook(self)
-                apply()
-                apply_planned(i)
-                mj_step(m, d)
-                if integrate is not None:
-                    integrate(dt)
-                if watchers:
-                    sample()
-                for hook in after:
-                    hook(self)
-        finally:
-            joints.finish()
+        if n > 0:
+            self._stepper.step(self, n)
 
     def watch_truth(
         self, watcher: TruthWatcher, hand_load: Callable[[], bool] = lambda: False

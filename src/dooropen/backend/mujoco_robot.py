@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
@@ -20,8 +20,10 @@ from dooropen.backend.mujoco_senses import ForceSenses
 from dooropen.backend.mujoco_truth import base_velocity_in_base, wrap_angle
 from dooropen.exceptions import InvalidSpecError, UnknownNameError
 
-__all__ = ["BASE_JOINTS", "BaseServo", "JointServos", "planar"]
+__all__ = ["BASE_JOINTS", "LEAD_STEPS", "BaseServo", "JointServos", "planar"]
 
+#: Steps of one `BaseServo.controls` call at most (the heading's extrapolation: 20 ms at 2 ms).
+LEAD_STEPS = 10
 #: The planar base's joints (x, y, yaw) above `base_footprint`.
 BASE_JOINTS = ("base_x", "base_y", "base_yaw")
 
@@ -70,7 +72,6 @@ class BaseServo:
         self._moving = False  # the command is not zero
         self._cmd_time = -math.inf
         self._d.ctrl[self.act] = 0.0
-        self._idle = True
         #: Largest commanded planar speed [m/s] and yaw rate [rad/s] since the reset.
         self.max_command = (0.0, 0.0)
 
@@ -82,28 +83,62 @@ class BaseServo:
         self._cmd_xyw = (float(cmd[0]), float(cmd[1]), float(cmd[2]))
         self._moving = bool(cmd.any())
         self._cmd_time = float(self._d.time)
-        self._idle = False
         self.max_command = (
             max(self.max_command[0], math.hypot(vx, vy)),
             max(self.max_command[1], abs(wz)),
         )
 
-    def apply(self) -> None:
-        """Write the command to the actuators (before a physics step)."""
+    @property
+    def moving(self) -> bool:
+        """A command other than zero holds (it has not timed out)."""
+        return self._moving and self._d.time - self._cmd_time <= self.command_timeout
+
+    def controls(self, times: np.ndarray) -> np.ndarray | None:
+        """The base actuators' controls before each of the next steps, or None to leave them.
+
+        Standing still (no command, or one older than `command_timeout` at a step): zeros.
+        Moving: the body-frame command turned to the world by the heading, led by the
+        servo's time constant, so that a body-frame velocity is tracked while turning (as the
+        PR2's wheel-level base controller does). The heading and its rate are read once, now,
+        and extrapolated over the steps (at most `LEAD_STEPS` ahead, 20 ms): the lead is
+        exact at the first step and off by the change of the yaw rate in between (about 1e-3
+        rad at the acceleration limits, 0.5 mm/s of a 0.5 m/s command).
+
+        Args:
+            times: Simulation time before each of the next steps [s], from now.
+
+        Returns:
+            (len(times), 3) controls of the x, y and yaw actuators, or None (they are zero
+            and stay zero).
+        """
         d = self._d
-        # standing still (no command, or a timed-out one): zeros, whatever the heading
+        if not self._moving or times[0] - self._cmd_time > self.command_timeout:
+            if not d.ctrl[self.act].any():
+                return None
+            return np.zeros((len(times), 3))
+        yaw = d.qvel[self.dadr[2]] * (self._tau + (times - times[0]))
+        yaw += d.qpos[self.qadr[2]]
+        c, s = np.cos(yaw), np.sin(yaw)
+        vx, vy, wz = self._cmd_xyw
+        rows = np.empty((len(times), 3))
+        rows[:, 0] = c * vx - s * vy
+        rows[:, 1] = s * vx + c * vy
+        rows[:, 2] = wz
+        if times[-1] - self._cmd_time > self.command_timeout:
+            rows[times - self._cmd_time > self.command_timeout] = 0.0
+        return rows
+
+    def apply(self) -> None:
+        """Write the command to the actuators before one physics step: `controls` of that
+        step alone (the lead read at the step itself)."""
+        d = self._d
+        ctrl, act = d.ctrl, self.act
         if not self._moving or d.time - self._cmd_time > self.command_timeout:
-            if not self._idle:  # (written once)
-                d.ctrl[self.act] = 0.0
-                self._idle = True
+            ctrl[act[0]] = ctrl[act[1]] = ctrl[act[2]] = 0.0
             return
-        self._idle = False
-        # Lead the heading by the servo's time constant, so that a body-frame velocity is
-        # tracked while turning (as the PR2's wheel-level base controller does).
         yaw = d.qpos[self.qadr[2]] + d.qvel[self.dadr[2]] * self._tau
         c, s = math.cos(yaw), math.sin(yaw)
         vx, vy, wz = self._cmd_xyw
-        ctrl, act = d.ctrl, self.act
         ctrl[act[0]] = c * vx - s * vy
         ctrl[act[1]] = s * vx + c * vy
         ctrl[act[2]] = wz
@@ -147,6 +182,12 @@ class _Trajectory:
     act: np.ndarray  # actuator ids
     times: np.ndarray  # absolute sim times, shape (n,)
     positions: np.ndarray  # (n, k)
+    lo: np.ndarray  # the actuators' control range (k,)
+    hi: np.ndarray
+    last: np.ndarray = field(init=False)  # the last sample, clipped
+
+    def __post_init__(self) -> None:
+        self.last = self.positions[-1].clip(self.lo, self.hi)
 
 
 class JointServos:
@@ -174,14 +215,11 @@ class JointServos:
         self._lo = np.where(limited, model.actuator_ctrlrange[:, 0], -np.inf)
         self._hi = np.where(limited, model.actuator_ctrlrange[:, 1], np.inf)
         self._trajectories: list[_Trajectory] = []
-        self._plan: list[tuple[np.ndarray, np.ndarray]] | None = None
-        self._version = 0  # counts changes of the commands (a plan is void after one)
-        self._planned = -1
+        self._plan_times = np.zeros(0)
 
     def reset(self) -> None:
         """Drop all trajectories."""
         self._trajectories = []
-        self._version += 1
 
     def state(self, senses: ForceSenses | None = None) -> JointState:
         """Encoders and actuator efforts [N·m or N] (0 for unactuated joints).
@@ -210,14 +248,17 @@ class JointServos:
         return np.array([self.act[n] for n in names], int)
 
     def _cancel(self, act: np.ndarray) -> None:
-        self._version += 1
         keep = []
         for tr in self._trajectories:
             mask = ~np.isin(tr.act, act)
             if mask.all():
                 keep.append(tr)
             elif mask.any():
-                keep.append(_Trajectory(tr.act[mask], tr.times, tr.positions[:, mask]))
+                keep.append(
+                    _Trajectory(
+                        tr.act[mask], tr.times, tr.positions[:, mask], tr.lo[mask], tr.hi[mask]
+                    )
+                )
         self._trajectories = keep
 
     def set_targets(self, targets: Mapping[str, float]) -> None:
@@ -242,67 +283,62 @@ class JointServos:
                 ["trajectory times must be >= 0 and increasing, positions finite"]
             )
         self._cancel(act)
-        self._trajectories.append(_Trajectory(act, float(self._d.time) + t, q))
+        self._trajectories.append(
+            _Trajectory(act, float(self._d.time) + t, q, self._lo[act], self._hi[act])
+        )
 
     def _clip(self, act: np.ndarray, vals: np.ndarray) -> np.ndarray:
         return np.clip(vals, self._lo[act], self._hi[act])  # ±inf where not limited
 
-    def plan(self, times: np.ndarray) -> None:
+    def plan(self, times: np.ndarray, ctrl: np.ndarray) -> None:
         """Sample the trajectories at the times of the next steps at once (vectorised).
 
-        `apply_planned(i)` then writes row i before step i: the same values `apply` computes
-        at that step's time, without Python per step. A command sent meanwhile (a step hook
-        may send one) voids the plan; the remaining steps fall back to `apply`.
+        Linear between samples; before the first sample its value, past the last one the
+        last (and `finish` then drops the trajectory: the servo holds it, nothing else writes
+        these controls, and it no longer keeps `done` waiting); clipped to the control range.
 
         Args:
             times: Simulation time before each of the next steps [s].
+            ctrl: (len(times), nu) controls of those steps: the trajectories' columns are
+                written.
         """
-        self._plan = None
-        if not self._trajectories:
-            return
-        plan = []
+        self._plan_times = times
         for tr in self._trajectories:
             tt, p = tr.times, tr.positions
-            if len(tt) == 1:
-                q = np.broadcast_to(p[0], (len(times), p.shape[1]))
+            if len(tt) == 1 or times[0] >= tt[-1]:
+                ctrl[:, tr.act] = tr.last
+                continue
+            i = tt.searchsorted(times) - 1
+            j, last = int(i[0]), int(i[-1])
+            if 0 <= j and last <= len(tt) - 2 and j == last:  # one segment: rows broadcast
+                lo = tt[j]
+                a = ((times - lo) / (tt[j + 1] - lo))[:, None]
+                q = (1 - a) * p[j] + a * p[j + 1]
             else:
-                i = np.clip(tt.searchsorted(times) - 1, 0, len(tt) - 2)
-                a = ((times - tt[i]) / (tt[i + 1] - tt[i]))[:, None]
+                np.maximum(i, 0, out=i)
+                np.minimum(i, len(tt) - 2, out=i)
+                lo = tt[i]
+                a = ((times - lo) / (tt[i + 1] - lo))[:, None]
                 q = (1 - a) * p[i] + a * p[i + 1]
-                q = np.where((times >= tt[-1])[:, None], p[-1], q)
-                q = np.where((times <= tt[0])[:, None] & (times < tt[-1])[:, None], p[0], q)
-            plan.append((tr.act, q.clip(self._lo[tr.act], self._hi[tr.act])))
-        self._plan = plan
-        self._plan_times = times
-        self._planned = self._version
-        self._applied = -1
+            if times[-1] >= tt[-1]:
+                q[times >= tt[-1]] = p[-1]
+            if times[0] <= tt[0]:
+                q[(times <= tt[0]) & (times < tt[-1])] = p[0]
+            ctrl[:, tr.act] = q.clip(tr.lo, tr.hi)
 
-    def apply_planned(self, i: int) -> None:
-        """Write the planned samples of step `i` (see `plan`), or `apply` without a plan."""
-        if self._plan is None or self._planned != self._version:
-            self._plan = None
-            self.apply()
-            return
-        ctrl = self._d.ctrl
-        for act, q in self._plan:
-            ctrl[act] = q[i]
-        self._applied = i
+    def finish(self, applied: int) -> None:
+        """After planned steps: drop the trajectories whose last sample was written.
 
-    def finish(self) -> None:
-        """After planned steps: drop the plan, and the trajectories whose last sample was
-        written (as `apply` drops them)."""
-        if self._plan is not None:
-            self._plan = None
-            if self._applied >= 0:
-                t = float(self._plan_times[self._applied])
-                self._trajectories = [tr for tr in self._trajectories if t < tr.times[-1]]
+        Args:
+            applied: Index of the last planned step taken (-1: none).
+        """
+        if applied >= 0 and self._trajectories:
+            t = float(self._plan_times[applied])
+            self._trajectories = [tr for tr in self._trajectories if t < tr.times[-1]]
 
     def apply(self) -> None:
-        """Write the trajectories' current samples to the servos (before a physics step).
-
-        A trajectory past its last sample writes that sample once and is dropped: the servo
-        holds it (nothing else writes these controls) and it no longer keeps `done` waiting.
-        """
+        """Write the trajectories' samples before one physics step (`plan` of that step alone;
+        a trajectory past its last sample is dropped once written)."""
         if not self._trajectories:
             return
         t = float(self._d.time)
@@ -311,15 +347,16 @@ class JointServos:
         for tr in self._trajectories:
             times = tr.times
             if t >= times[-1]:
-                q = tr.positions[-1]
+                ctrl[tr.act] = tr.last
                 finished = True
-            elif t <= times[0]:
+                continue
+            if t <= times[0]:
                 q = tr.positions[0]
             else:
                 i = int(times.searchsorted(t)) - 1
                 a = (t - times[i]) / (times[i + 1] - times[i])
                 q = (1 - a) * tr.positions[i] + a * tr.positions[i + 1]
-            ctrl[tr.act] = q.clip(self._lo[tr.act], self._hi[tr.act])
+            ctrl[tr.act] = q.clip(tr.lo, tr.hi)
         if finished:
             self._trajectories = [tr for tr in self._trajectories if t < tr.times[-1]]
 

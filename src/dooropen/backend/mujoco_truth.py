@@ -99,7 +99,8 @@ class MuJoCoTruth(GroundTruth):
         self._touch = slice(min(gate), max(gate) + 1) if gate else None
         hs = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR, HANDLE_SENSOR)
         self._handle_gate = int(model.sensor_adr[hs]) if hs >= 0 else None
-        self._handle_jnt = int(model.joint("door_handle").id)
+        # the lever's joint: at its body's origin, along the body's x axis (the scene's)
+        self._handle_body = int(model.body("door_handle").id)
         self._palm = {s: int(model.body(f"{s[0]}_gripper_palm_link").id) for s in "lr"}
         self._hand_mass = {s: float(model.body_subtreemass[self._palm[s]]) for s in "lr"}
         self._wrist_force = {s: int(model.sensor(f"{s}_wrist_force").adr[0]) for s in "lr"}
@@ -184,8 +185,8 @@ class MuJoCoTruth(GroundTruth):
         """Torque the robot's contacts apply to the lever about its axis [N·m] (magnitude)."""
         if self._handle_gate is None:
             raise BackendError(f"the scene has no {HANDLE_SENSOR!r} sensor: no handle torque")
-        d, a, j = self._d, self._handle_gate, self._handle_jnt
-        return float(handle_torques(d.sensordata[a : a + 10], d.xanchor[j], d.xaxis[j]))
+        d, a, b = self._d, self._handle_gate, self._handle_body
+        return float(handle_torques(d.sensordata[a : a + 10], d.xpos[b], d.xmat[b, 0::3]))
 
     def hand_load(self, side: str) -> float:
         """Magnitude of the wrist sensor's force less the hand's own weight [N]."""

@@ -20,6 +20,7 @@ import mujoco
 import numpy as np
 
 from dooropen.backend.mujoco_truth import MuJoCoTruth, handle_torques
+from dooropen.backend.scene import FRAME_SENSORS
 from dooropen.backend.truth_samples import TruthSamples, TruthWatcher
 
 __all__ = ["ROWS", "TruthWatch"]
@@ -49,8 +50,8 @@ class TruthWatch:
         self._frame = sd[frame] if frame is not None else None
         self._handle = sd[handle : handle + 1] if handle is not None else None
         self._wrench = sd[handle : handle + 10] if handle is not None else None
-        self._jnt = truth._handle_jnt
-        self._xanchor, self._xaxis = data.xanchor, data.xaxis
+        self._hb = truth._handle_body
+        self._xpos = data.xpos
         # the hands' loads: wrist forces (left, right) and the palms' z rows of their attitude
         self._palms = np.array([truth._palm["l"], truth._palm["r"]], int)
         wf = truth._wrist_force
@@ -75,6 +76,23 @@ class TruthWatch:
         self._body = [""] * ROWS
         self._n = 0
         self._hand = False
+        # where `take_rows` finds its columns: rollout's state rows (time, qpos, qvel) and
+        # the sensor rows (the frame sensors of `scene.FRAME_SENSORS`)
+        self._nq = model.nq
+        self._frame_cols, self._hadr = frame, handle
+        adr = {
+            model.sensor(i).name: int(model.sensor_adr[i])
+            for i in range(model.nsensor)
+            if model.sensor(i).name in FRAME_SENSORS
+        }
+        #: The rows hold all the judge reads (the scene has the contact and frame sensors).
+        self.rows_ok = frame is not None and handle is not None and len(adr) == len(FRAME_SENSORS)
+        if self.rows_ok:
+            hp, ha = adr["judge_handle_pos"], adr["judge_handle_axis"]
+            self._handle_cols = np.r_[hp : hp + 3, ha : ha + 3]
+            self._zcols = np.array(
+                [adr[f"judge_{s}_palm_{a}"] + 2 for s in "lr" for a in "xyz"], int
+            )
 
     def prepare(self) -> None:
         """Ask the watchers whether to measure the hands' loads in the next steps."""
@@ -97,13 +115,54 @@ class TruthWatch:
             if self._handle is not None and self._handle[0]:
                 self._touch_handle[i] = True
                 self._w[i] = self._wrench  # (a view: set with the handle's)
-                self._axis[i, 0] = self._xanchor[self._jnt]
-                self._axis[i, 1] = self._xaxis[self._jnt]
+                self._axis[i, 0] = self._xpos[self._hb]
+                self._axis[i, 1] = self._xmat[self._hb, 0::3]
         if self._hand:
             self._hand_rows[i] = True
             self._wrist[i] = self._sd[self._wrists]
             self._zrow[i] = self._xmat[self._palms, 6:9]
         self._n = i + 1
+
+    def take_rows(self, state: np.ndarray, sensordata: np.ndarray) -> bool:
+        """Take the steps of a `mujoco.rollout` (its state rows: time, qpos, qvel; its sensor
+        rows), as `sample` after each; the data holds the last step.
+
+        Returns:
+            False, taking nothing, when the robot touched the wall or frame before the last
+            step: the per-body sum needs that step's contacts (step those one by one).
+        """
+        frame = sensordata[:, self._frame_cols]
+        touch = frame.any(axis=1)
+        if touch[:-1].any():
+            return False
+        k, nq = len(state), self._nq
+        h = self._hadr
+        handle = sensordata[:, h]
+        done = 0
+        while done < k:
+            i = self._n
+            if i == ROWS:
+                self.flush()
+                i = 0
+            j = min(k - done, ROWS - i)
+            rows = slice(done, done + j)
+            self._t[i : i + j] = state[rows, 0]
+            self._q[i : i + j] = state[rows, 1 : 1 + nq]
+            self._v[i : i + j] = state[rows, 1 + nq : 1 + nq + len(self._v[0])]
+            on = np.flatnonzero(handle[rows])
+            if len(on):
+                self._touch_handle[i + on] = True
+                self._w[i + on] = sensordata[done + on, h : h + 10]
+                self._axis[i + on] = sensordata[done + on][:, self._handle_cols].reshape(-1, 2, 3)
+            if self._hand:
+                self._hand_rows[i : i + j] = True
+                self._wrist[i : i + j] = sensordata[rows][:, self._wrists]
+                self._zrow[i : i + j] = sensordata[rows][:, self._zcols].reshape(-1, 2, 3)
+            self._n = i + j
+            done += j
+        if touch[-1]:  # the last step's contacts are the data's
+            self._f[self._n - 1], self._body[self._n - 1] = self._truth.frame_contact_peak()
+        return True
 
     def flush(self) -> None:
         """Hand the steps gathered so far to the watchers, in order."""

@@ -32,8 +32,10 @@ __all__ = [
     "ENV_PREFIXES",
     "HANDLE_SENSOR",
     "HANDLE_WRENCH",
+    "FRAME_SENSORS",
     "JUDGE_SENSOR_PREFIX",
     "add_door",
+    "add_frame_sensors",
     "add_judge_sensors",
     "build_door_spec",
     "build_scene_spec",
@@ -318,6 +320,31 @@ def add_handle_sensor(spec: mujoco.MjSpec, robot_root: str = "base_footprint") -
     )
 
 
+#: Frame sensors the judge reads with every step's rows (`FRAME_SENSORS`): name -> (type, body).
+FRAME_SENSORS: dict[str, tuple[mujoco.mjtSensor, str]] = {
+    "judge_handle_pos": (mujoco.mjtSensor.mjSENS_FRAMEPOS, "door_handle"),
+    "judge_handle_axis": (mujoco.mjtSensor.mjSENS_FRAMEXAXIS, "door_handle"),
+    **{
+        f"judge_{s}_palm_{a}": (getattr(mujoco.mjtSensor, f"mjSENS_FRAME{a.upper()}AXIS"), f"{s}_gripper_palm_link")
+        for s in "lr"
+        for a in "xyz"
+    },
+}
+
+
+def add_frame_sensors(spec: mujoco.MjSpec) -> None:
+    """Frame sensors of the lever's body and the palms (`FRAME_SENSORS`).
+
+    The lever's joint sits at its body's origin along the body's x axis, so its anchor and
+    axis are the body's position and x axis; a palm's axes give the hand's weight in the wrist
+    sensor's frame. MuJoCo copies them into `sensordata` every step, so the judge reads the
+    handle torque and the hands' loads of every step from `mujoco.rollout`'s sensor rows
+    (the same numbers as `xanchor`, `xaxis` and `xmat`).
+    """
+    for name, (kind, body) in FRAME_SENSORS.items():
+        spec.add_sensor(name=name, type=kind, objtype=mujoco.mjtObj.mjOBJ_XBODY, objname=body)
+
+
 def build_door_spec(door: DoorSpec) -> mujoco.MjSpec:
     """A model of the door and its wall alone (no robot)."""
     spec = mujoco.MjSpec()
@@ -336,6 +363,7 @@ def build_scene_spec(door: DoorSpec) -> mujoco.MjSpec:
     add_door(spec, door)
     add_judge_sensors(spec)
     add_handle_sensor(spec)
+    add_frame_sensors(spec)
     world = spec.worldbody
     for name, eye, target in (
         ("overview", [-2.3, 1.9, 2.2], [0.1, -0.1, 0.8]),

@@ -78,8 +78,10 @@ class BackendWrapper(Backend):
     def step(self, n: int = 1) -> None:
         self.inner.step(n)
 
-    def add_step_hook(self, before: StepHook | None = None, after: StepHook | None = None) -> None:
-        self.inner.add_step_hook(before, after)
+    def add_step_hook(
+        self, before: StepHook | None = None, after: StepHook | None = None, every: int = 1
+    ) -> None:
+        self.inner.add_step_hook(before, after, every)
 
     def remove_step_hook(self, hook: StepHook) -> None:
         self.inner.remove_step_hook(hook)

@@ -275,19 +275,18 @@ def drive_through(ctx: OpenerContext, deadline: float) -> str:
     # swinging leaf would only cost time.
     wall = 0.0 if ctx.description.push_pull.value == "PUSH" else ctx.description.wall_thickness
     names, goal = ctx.arm_goal
-    watch, count, caught = ctx.arm_watch, [0], [""]
+    watch, caught = ctx.arm_watch, [""]
 
     def look(b: Backend) -> None:
         # The base must not drive on with the arm caught on the jamb: it would wedge it in.
-        count[0] += 1
-        if watch is None or caught[0] or count[0] % WATCH_STEPS:
+        if watch is None or caught[0]:
             return
         if (why := watch(b)) is not None:
             caught[0] = why
             _hold(b, names)
             raise CheckError(f"the arm is blocked while driving through ({why})")
 
-    ctx.backend.add_step_hook(after=look)
+    ctx.backend.add_step_hook(after=look, every=WATCH_STEPS)
     try:
         res = ctx.driver.drive_to_target(
             (ctx.config.drive_past + wall, ctx.doorway_centre_y()),

@@ -35,6 +35,7 @@ __all__ = ["PERIOD_STEPS", "SafetyLimits", "SafetyMonitor", "SafetyStopError"]
 
 log = logging.getLogger(__name__)
 
+_count = np.count_nonzero  # (a C call: `ndarray.any` goes through Python)
 #: Physics steps per check (one control period of the arm and the base, 20 ms at 2 ms).
 PERIOD_STEPS = 10
 #: A jump of odometry: its pose moved this much farther in one control period than its
@@ -233,7 +234,7 @@ class SafetyMonitor(BackendWrapper):
         key's index in `keys`).
         """
         since = self._since
-        todo = np.flatnonzero(bad).tolist()
+        todo = np.flatnonzero(bad).tolist() if _count(bad) else []
         if since:
             todo = sorted({*todo, *(pos[key] for key in since if key in pos)})
         first = -1
@@ -261,7 +262,7 @@ class SafetyMonitor(BackendWrapper):
     def _check(self) -> str:
         lim = self.limits
         for side in ("left", "right"):
-            f = float(np.linalg.norm(self.inner.wrist_wrench(side).force))
+            f = math.hypot(*self.inner.wrist_wrench(side).force.tolist())
             self._worst["wrist_force"] = max(self._worst.get("wrist_force", 0.0), f)
             if f > lim.wrist_force:
                 return f"safety: {side} wrist force {f:.0f} N above {lim.wrist_force:.0f} N"

@@ -166,6 +166,7 @@ class MuJoCoBackend(Backend):
         self._truth.set_T_world_odom(T_world_odom)
         self._joints.reset()
         self._senses.reset()
+        self._odometry: Odometry | None = None
         self.commands_sent = 0
         log.debug("reset at start=%s pose=%s", start, pose)
 
@@ -205,7 +206,10 @@ class MuJoCoBackend(Backend):
         self.commands_sent += 1
 
     def odometry(self) -> Odometry:
-        return self._base.odometry(*self._truth.base_pose())
+        o = self._odometry  # (the same step's reading is asked for more than once)
+        if o is None or o.stamp != self.data.time:
+            o = self._odometry = self._base.odometry(*self._truth.base_pose())
+        return o
 
     @property
     def max_base_command(self) -> tuple[float, float]:

@@ -56,6 +56,9 @@ class BaseServo:
         self.qadr = [int(model.joint(n).qposadr[0]) for n in BASE_JOINTS]
         self.dadr = [int(model.joint(n).dofadr[0]) for n in BASE_JOINTS]
         self.act = [int(model.actuator(n).id) for n in BASE_JOINTS]
+        a = self.act[0]
+        self._cols: slice | list[int] = slice(a, a + 3) if self.act == [a, a + 1, a + 2] else self.act
+        self._lead: dict[int, np.ndarray] = {}
         mass = model.body_subtreemass[model.body("base_footprint").id]
         self._tau = float(mass / model.actuator_gainprm[self.act[0], 0])
         self.reset(pin.SE3.Identity())
@@ -63,6 +66,10 @@ class BaseServo:
     def reset(self, T_world_odom: pin.SE3) -> None:
         """Start odometry at the base's current pose (`T_world_odom`) and stop the base."""
         self.T_world_odom = T_world_odom.copy()
+        R, t = T_world_odom.rotation, T_world_odom.translation
+        # odom's origin in the world, planar: x [m], y [m], cos and sin of its yaw
+        self._origin = (float(t[0]), float(t[1]), float(R[0, 0]), float(R[1, 0]))
+        self._origin_yaw = math.atan2(R[1, 0], R[0, 0])
         self._odom = np.zeros(3)  # integrated (x, y, yaw) in odom, used with the noise model
         n = self.noise
         self._rng = np.random.default_rng(n.seed if n is not None else 0)
@@ -81,6 +88,8 @@ class BaseServo:
         if not np.all(np.isfinite(cmd)):
             raise InvalidSpecError([f"base velocity must be finite, got {cmd.tolist()}"])
         self._cmd_xyw = (float(cmd[0]), float(cmd[1]), float(cmd[2]))
+        vx, vy = self._cmd_xyw[0], self._cmd_xyw[1]
+        self._turn = np.array([[vx, vy], [-vy, vx]])  # (cos, sin) @ this: the world x, y
         self._moving = bool(cmd.any())
         self._cmd_time = float(self._d.time)
         self.max_command = (
@@ -93,40 +102,40 @@ class BaseServo:
         """A command other than zero holds (it has not timed out)."""
         return self._moving and self._d.time - self._cmd_time <= self.command_timeout
 
-    def controls(self, times: np.ndarray) -> np.ndarray | None:
-        """The base actuators' controls before each of the next steps, or None to leave them.
+    def controls(self, times: np.ndarray, ctrl: np.ndarray) -> None:
+        """Write the base actuators' controls before each of the next steps into `ctrl`.
 
         Standing still (no command, or one older than `command_timeout` at a step): zeros.
         Moving: the body-frame command turned to the world by the heading, led by the
         servo's time constant, so that a body-frame velocity is tracked while turning (as the
         PR2's wheel-level base controller does). The heading and its rate are read once, now,
         and extrapolated over the steps (at most `LEAD_STEPS` ahead, 20 ms): the lead is
-        exact at the first step and off by the change of the yaw rate in between (about 1e-3
-        rad at the acceleration limits, 0.5 mm/s of a 0.5 m/s command).
+        exact at the first step (`apply`) and off by the change of the yaw rate in between
+        (about 1e-3 rad at the acceleration limits: 0.5 mm/s of a 0.5 m/s command).
 
         Args:
             times: Simulation time before each of the next steps [s], from now.
-
-        Returns:
-            (len(times), 3) controls of the x, y and yaw actuators, or None (they are zero
-            and stay zero).
+            ctrl: (len(times), nu) controls of those steps; the base's columns are written.
         """
-        d = self._d
+        d, cols = self._d, self._cols
         if not self._moving or times[0] - self._cmd_time > self.command_timeout:
-            if not d.ctrl[self.act].any():
-                return None
-            return np.zeros((len(times), 3))
-        yaw = d.qvel[self.dadr[2]] * (self._tau + (times - times[0]))
+            ctrl[:, cols] = 0.0
+            return
+        k = len(times)
+        lead = self._lead.get(k)
+        if lead is None:  # the lead's time from now: tau + i dt
+            lead = self._lead[k] = self._tau + (times - times[0])
+        yaw = lead * d.qvel[self.dadr[2]]
         yaw += d.qpos[self.qadr[2]]
-        c, s = np.cos(yaw), np.sin(yaw)
-        vx, vy, wz = self._cmd_xyw
-        rows = np.empty((len(times), 3))
-        rows[:, 0] = c * vx - s * vy
-        rows[:, 1] = s * vx + c * vy
-        rows[:, 2] = wz
+        cs = np.empty((k, 2))
+        np.cos(yaw, out=cs[:, 0])
+        np.sin(yaw, out=cs[:, 1])
+        xy = np.empty((k, 3))
+        np.matmul(cs, self._turn, out=xy[:, :2])  # (c vx - s vy, s vx + c vy)
+        xy[:, 2] = self._cmd_xyw[2]
         if times[-1] - self._cmd_time > self.command_timeout:
-            rows[times - self._cmd_time > self.command_timeout] = 0.0
-        return rows
+            xy[times - self._cmd_time > self.command_timeout] = 0.0
+        ctrl[:, cols] = xy
 
     def apply(self) -> None:
         """Write the command to the actuators before one physics step: `controls` of that
@@ -167,14 +176,25 @@ class BaseServo:
         With a noise model, both the pose and the reported velocity carry the wheels' error
         (the scale bias and the last step's slip).
         """
+        d = self._d
+        if self.noise is None:  # planar: the base's pose relative to odom's origin
+            tx, ty, c, s = self._origin
+            dx, dy = x - tx, y - ty
+            yaw0 = d.qpos.item(self.qadr[2])
+            vxw, vyw, wz = (d.qvel.item(a) for a in self.dadr)
+            cb, sb = math.cos(yaw0), math.sin(yaw0)
+            return Odometry(
+                float(d.time),
+                c * dx + s * dy,
+                -s * dx + c * dy,
+                wrap_angle(yaw - self._origin_yaw),
+                cb * vxw + sb * vyw,
+                -sb * vxw + cb * vyw,
+                wz,
+            )
         v = self._measured_velocity()
-        if self.noise is None:
-            T = self.T_world_odom.actInv(planar(x, y, yaw))
-            ox, oy = T.translation[:2]
-            oyaw = math.atan2(T.rotation[1, 0], T.rotation[0, 0])
-        else:
-            ox, oy, oyaw = self._odom[0], self._odom[1], wrap_angle(self._odom[2])
-        return Odometry(float(self._d.time), float(ox), float(oy), float(oyaw), *map(float, v))
+        ox, oy, oyaw = self._odom[0], self._odom[1], wrap_angle(self._odom[2])
+        return Odometry(float(d.time), float(ox), float(oy), float(oyaw), *map(float, v))
 
 
 @dataclass
@@ -185,9 +205,13 @@ class _Trajectory:
     lo: np.ndarray  # the actuators' control range (k,)
     hi: np.ndarray
     last: np.ndarray = field(init=False)  # the last sample, clipped
+    cols: slice | np.ndarray = field(init=False)  # `act` as a slice where it is one
 
     def __post_init__(self) -> None:
         self.last = self.positions[-1].clip(self.lo, self.hi)
+        a = int(self.act[0]) if len(self.act) else 0
+        run = np.array_equal(self.act, np.arange(a, a + len(self.act)))
+        self.cols = slice(a, a + len(self.act)) if run else self.act
 
 
 class JointServos:
@@ -210,7 +234,10 @@ class JointServos:
         for a in range(model.nu):
             if model.actuator_trntype[a] == mujoco.mjtTrn.mjTRN_JOINT:
                 self.act[model.joint(model.actuator_trnid[a, 0]).name] = a
-        self._effort_act = np.array([self.act.get(n, -1) for n in self.names])
+        effort_act = np.array([self.act.get(n, -1) for n in self.names])
+        self._actuated = effort_act >= 0
+        self._unactuated = np.flatnonzero(~self._actuated)
+        self._effort_idx = np.maximum(effort_act, 0)
         limited = model.actuator_ctrllimited.astype(bool)
         self._lo = np.where(limited, model.actuator_ctrlrange[:, 0], -np.inf)
         self._hi = np.where(limited, model.actuator_ctrlrange[:, 1], np.inf)
@@ -228,13 +255,11 @@ class JointServos:
             senses: Adds their effort noise, if any.
         """
         d = self._d
-        a = self._effort_act
-        effort = np.where(a >= 0, d.actuator_force[np.maximum(a, 0)], 0.0)
+        effort = d.actuator_force[self._effort_idx]  # (indexing copies)
+        effort[self._unactuated] = 0.0
         if senses is not None:
-            effort = senses.efforts(effort, a >= 0)
-        return JointState(
-            float(d.time), self.names, d.qpos[self._jq].copy(), d.qvel[self._jd].copy(), effort
-        )
+            effort = senses.efforts(effort, self._actuated)
+        return JointState(float(d.time), self.names, d.qpos[self._jq], d.qvel[self._jd], effort)
 
     def actuators(self, names: Sequence[str]) -> np.ndarray:
         """Actuator ids of named joints.
@@ -306,7 +331,7 @@ class JointServos:
         for tr in self._trajectories:
             tt, p = tr.times, tr.positions
             if len(tt) == 1 or times[0] >= tt[-1]:
-                ctrl[:, tr.act] = tr.last
+                ctrl[:, tr.cols] = tr.last
                 continue
             i = tt.searchsorted(times) - 1
             j, last = int(i[0]), int(i[-1])
@@ -324,7 +349,7 @@ class JointServos:
                 q[times >= tt[-1]] = p[-1]
             if times[0] <= tt[0]:
                 q[(times <= tt[0]) & (times < tt[-1])] = p[0]
-            ctrl[:, tr.act] = q.clip(tr.lo, tr.hi)
+            ctrl[:, tr.cols] = q.clip(tr.lo, tr.hi)
 
     def finish(self, applied: int) -> None:
         """After planned steps: drop the trajectories whose last sample was written.

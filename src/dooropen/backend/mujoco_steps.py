@@ -55,7 +55,8 @@ class Stepper:
         self._rollout = rollout.Rollout(nthread=0)  # (no thread pool: one rollout at a time)
         self._state0 = np.empty((1, mujoco.mj_stateSize(model, _STATE)))
         self._rows: dict[int, tuple[np.ndarray, np.ndarray]] = {}
-        self._eq0 = model.eq_active0.astype(bool)
+        self._eq0 = model.eq_active0.copy()
+        self._mocap = model.nmocap > 0
 
     def step(self, backend: MuJoCoBackend, n: int) -> None:
         """Advance `n` physics steps of `backend` (its hooks around each)."""
@@ -115,21 +116,20 @@ class Stepper:
         times[0] = d.time
         times[1:] = dt
         np.cumsum(times, out=times)
-        ctrl = np.tile(d.ctrl, (k, 1))
+        ctrl = np.empty((k, self._m.nu))
+        ctrl[:] = d.ctrl
         self._joints.plan(times, ctrl)
-        base = self._base.controls(times)
-        if base is not None:
-            ctrl[:, self._base.act] = base
+        self._base.controls(times, ctrl)
         return ctrl
 
     def _plain(self) -> bool:
         """Nothing but the controls drives the physics (rollout resets the other inputs)."""
-        d = self._d
+        d, count = self._d, np.count_nonzero
         return not (
-            d.qfrc_applied.any()
-            or d.xfrc_applied.any()
-            or self._m.nmocap
-            or not np.array_equal(d.eq_active, self._eq0)
+            self._mocap
+            or count(d.qfrc_applied)
+            or count(d.xfrc_applied)
+            or count(d.eq_active != self._eq0)
         )
 
     def _each(self, backend: MuJoCoBackend, ctrl: np.ndarray, skip_before: bool) -> tuple[int, bool]:

@@ -45,9 +45,9 @@ from dooropen.backend.mujoco_replay import (
 )
 from dooropen.backend.mujoco_robot import BaseServo, JointServos, planar
 from dooropen.backend.mujoco_senses import ForceSenses
+from dooropen.backend.mujoco_steps import Stepper
 from dooropen.backend.mujoco_truth import DOOR_JOINTS, MuJoCoTruth
 from dooropen.backend.mujoco_viewer import SceneViewer
-from dooropen.backend.mujoco_steps import Stepper
 from dooropen.backend.mujoco_watch import TruthWatch
 from dooropen.backend.scene import build_scene_spec
 from dooropen.door import DoorSpec

@@ -57,7 +57,9 @@ class BaseServo:
         self.dadr = [int(model.joint(n).dofadr[0]) for n in BASE_JOINTS]
         self.act = [int(model.actuator(n).id) for n in BASE_JOINTS]
         a = self.act[0]
-        self._cols: slice | list[int] = slice(a, a + 3) if self.act == [a, a + 1, a + 2] else self.act
+        self._cols: slice | list[int] = (
+            slice(a, a + 3) if self.act == [a, a + 1, a + 2] else self.act
+        )
         self._lead: dict[int, np.ndarray] = {}
         mass = model.body_subtreemass[model.body("base_footprint").id]
         self._tau = float(mass / model.actuator_gainprm[self.act[0], 0])
@@ -335,7 +337,7 @@ class JointServos:
                 continue
             i = tt.searchsorted(times) - 1
             j, last = int(i[0]), int(i[-1])
-            if 0 <= j and last <= len(tt) - 2 and j == last:  # one segment: rows broadcast
+            if j >= 0 and last <= len(tt) - 2 and j == last:  # one segment: rows broadcast
                 lo = tt[j]
                 a = ((times - lo) / (tt[j + 1] - lo))[:, None]
                 q = (1 - a) * p[j] + a * p[j + 1]

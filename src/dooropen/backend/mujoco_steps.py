@@ -132,7 +132,9 @@ class Stepper:
             or count(d.eq_active != self._eq0)
         )
 
-    def _each(self, backend: MuJoCoBackend, ctrl: np.ndarray, skip_before: bool) -> tuple[int, bool]:
+    def _each(
+        self, backend: MuJoCoBackend, ctrl: np.ndarray, skip_before: bool
+    ) -> tuple[int, bool]:
         """Step the rows of `ctrl` one by one, hooks around each; stop after a hook sent a
         command (the next rows are computed again).
 

@@ -63,9 +63,8 @@ class TruthWatch:
         self._gate = (  # every counter the judge looks at, at once
             sd[min(a for a, _ in spans) : max(b for _, b in spans)] if spans else None
         )
-        self._q = np.empty((ROWS, model.nq))
-        self._v = np.empty((ROWS, model.nv))
-        self._t = np.empty(ROWS)
+        # time, qpos, qvel of each step: the rows of `mujoco.rollout`'s state (FULLPHYSICS)
+        self._s = np.empty((ROWS, 1 + model.nq + model.nv))
         self._f = np.zeros(ROWS)
         self._touch_handle = np.zeros(ROWS, bool)
         self._w = np.zeros((ROWS, 10))  # the lever's net contact wrench (HANDLE_WRENCH)
@@ -104,9 +103,10 @@ class TruthWatch:
         if i == ROWS:
             self.flush()
             i = 0
-        self._q[i] = self._qpos
-        self._v[i] = self._qvel
-        self._t[i] = self._d.time
+        row = self._s[i]
+        row[0] = self._d.time
+        row[1 : 1 + self._nq] = self._qpos
+        row[1 + self._nq :] = self._qvel
         gate = self._gate
         if gate is None or _count(gate):  # MuJoCo counted a contact that counts
             truth = self._truth
@@ -132,12 +132,16 @@ class TruthWatch:
             step: the per-body sum needs that step's contacts (step those one by one).
         """
         frame = sensordata[:, self._frame_cols]
-        touch = frame.any(axis=1)
-        if touch[:-1].any():
-            return False
-        k, nq = len(state), self._nq
-        h = self._hadr
+        touch_last = False
+        if _count(frame):
+            touch = np.asarray(frame.any(axis=1))
+            if touch[:-1].any():
+                return False
+            touch_last = True
+        k, width = len(state), self._s.shape[1]
+        h = int(self._hadr or 0)  # (set: `rows_ok`)
         handle = sensordata[:, h]
+        touching = bool(_count(handle))
         done = 0
         while done < k:
             i = self._n
@@ -146,11 +150,9 @@ class TruthWatch:
                 i = 0
             j = min(k - done, ROWS - i)
             rows = slice(done, done + j)
-            self._t[i : i + j] = state[rows, 0]
-            self._q[i : i + j] = state[rows, 1 : 1 + nq]
-            self._v[i : i + j] = state[rows, 1 + nq : 1 + nq + len(self._v[0])]
-            on = np.flatnonzero(handle[rows])
-            if len(on):
+            self._s[i : i + j] = state[rows, :width]
+            if touching and _count(handle[rows]):
+                on = np.flatnonzero(handle[rows])
                 self._touch_handle[i + on] = True
                 self._w[i + on] = sensordata[done + on, h : h + 10]
                 self._axis[i + on] = sensordata[done + on][:, self._handle_cols].reshape(-1, 2, 3)
@@ -160,7 +162,7 @@ class TruthWatch:
                 self._zrow[i : i + j] = sensordata[rows][:, self._zcols].reshape(-1, 2, 3)
             self._n = i + j
             done += j
-        if touch[-1]:  # the last step's contacts are the data's
+        if touch_last:  # the last step's contacts are the data's
             self._f[self._n - 1], self._body[self._n - 1] = self._truth.frame_contact_peak()
         return True
 
@@ -169,7 +171,8 @@ class TruthWatch:
         k = self._n
         if k == 0:
             return
-        q, v = self._q[:k], self._v[:k]
+        nq = self._nq
+        q, v = self._s[:k, 1 : 1 + nq], self._s[:k, 1 + nq :]
         judge = np.empty((k, 8))
         judge[:, 0:3] = q[:, self._door]
         judge[:, 3:6] = q[:, self._base_q]
@@ -190,7 +193,7 @@ class TruthWatch:
             weight = -self._hand_weight[None, :, None] * self._zrow[hand]
             load[hand] = np.linalg.norm(f - weight, axis=2).max(axis=1)
         samples = TruthSamples(
-            self._t[:k].copy(), judge, self._f[:k].copy(), tuple(self._body[:k]), tau, load
+            self._s[:k, 0].copy(), judge, self._f[:k].copy(), tuple(self._body[:k]), tau, load
         )
         self._n = 0
         self._f[:k] = 0.0

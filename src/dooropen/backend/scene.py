@@ -30,9 +30,9 @@ import mujoco  # isort: skip  (only this layer imports mujoco)
 
 __all__ = [
     "ENV_PREFIXES",
+    "FRAME_SENSORS",
     "HANDLE_SENSOR",
     "HANDLE_WRENCH",
-    "FRAME_SENSORS",
     "JUDGE_SENSOR_PREFIX",
     "add_door",
     "add_frame_sensors",
@@ -325,7 +325,10 @@ FRAME_SENSORS: dict[str, tuple[mujoco.mjtSensor, str]] = {
     "judge_handle_pos": (mujoco.mjtSensor.mjSENS_FRAMEPOS, "door_handle"),
     "judge_handle_axis": (mujoco.mjtSensor.mjSENS_FRAMEXAXIS, "door_handle"),
     **{
-        f"judge_{s}_palm_{a}": (getattr(mujoco.mjtSensor, f"mjSENS_FRAME{a.upper()}AXIS"), f"{s}_gripper_palm_link")
+        f"judge_{s}_palm_{a}": (
+            getattr(mujoco.mjtSensor, f"mjSENS_FRAME{a.upper()}AXIS"),
+            f"{s}_gripper_palm_link",
+        )
         for s in "lr"
         for a in "xyz"
     },

@@ -21,12 +21,13 @@ from __future__ import annotations
 import abc
 import math
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
 import pinocchio as pin
 
+from dooropen.backend.hooks import StepHook, StepHooks
 from dooropen.backend.truth_samples import TruthSamples, TruthWatcher, samples_of
 from dooropen.exceptions import BackendError, InvalidSpecError, range_problems
 from dooropen.kinematics import GROUPS
@@ -51,7 +52,6 @@ __all__ = [
 ]
 
 Side = Literal["left", "right"]
-StepHook = Callable[["Backend"], None]
 
 #: The 7 arm joints without their side prefix, shoulder to wrist (from the kinematic groups).
 ARM_JOINTS = tuple(n.removeprefix("l_") for n in GROUPS["left_arm"])
@@ -316,19 +316,11 @@ class GroundTruth(abc.ABC):
         raise BackendError(f"{type(self).__name__} does not measure the hand's load")
 
 
-@dataclass
-class _Hooks:
-    before: list[StepHook] = field(default_factory=list)
-    after: list[StepHook] = field(default_factory=list)
-    #: [hook, every, steps since it last ran] of the hooks run after every `every`-th step
-    every: list[list] = field(default_factory=list)  # type: ignore[type-arg]
-
-
 class Backend(abc.ABC):
     """A simulated PR2 in a world with a door. See the module docstring for the two sides."""
 
     def __init__(self) -> None:
-        self._hooks = _Hooks()
+        self._hooks = StepHooks()
         self.commands_sent = 0  # every robot command counts (used to prove "no motion")
         self._owner: str | None = None
         self._truth_view: Callable[[GroundTruth], GroundTruth] | None = None
@@ -398,36 +390,11 @@ class Backend(abc.ABC):
                 (a backend may then step the steps in between without Python).
             every: Steps between two runs of `after` (>= 1).
         """
-        every = int(every)
-        if every < 1:
-            raise InvalidSpecError([f"every must be >= 1 step, got {every}"])
-        if before is not None:
-            self._hooks.before.append(before)
-        if after is not None:
-            if every == 1:
-                self._hooks.after.append(after)
-            else:
-                self._hooks.every.append([after, every, 0])
+        self._hooks.add(before, after, every)
 
     def remove_step_hook(self, hook: StepHook) -> None:
         """Unregister a hook registered with `add_step_hook`."""
-        for lst in (self._hooks.before, self._hooks.after):
-            if hook in lst:
-                lst.remove(hook)
-        self._hooks.every[:] = [h for h in self._hooks.every if h[0] is not hook]
-
-    def _count_steps(self, k: int) -> None:
-        """Count `k` steps for the hooks run every few steps; run those that are due."""
-        for h in list(self._hooks.every):
-            h[2] += k
-            if h[2] >= h[1]:
-                h[2] = 0
-                h[0](self)
-
-    def _steps_to_hook(self) -> int | None:
-        """Steps until the next hook run every few steps is due (None without one)."""
-        every = self._hooks.every
-        return min(h[1] - h[2] for h in every) if every else None
+        self._hooks.remove(hook)
 
     def watch_truth(
         self, watcher: TruthWatcher, hand_load: Callable[[], bool] = lambda: False

@@ -14,17 +14,13 @@ the physics is the same either way.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import mujoco
 import numpy as np
 from mujoco import rollout
 
+from dooropen.backend.base import Backend
 from dooropen.backend.mujoco_robot import LEAD_STEPS, BaseServo, JointServos
 from dooropen.backend.mujoco_watch import ROWS, TruthWatch
-
-if TYPE_CHECKING:
-    from dooropen.backend.mujoco_backend import MuJoCoBackend
 
 __all__ = ["PLAN_STEPS", "Stepper"]
 
@@ -58,7 +54,7 @@ class Stepper:
         self._eq0 = model.eq_active0.copy()
         self._mocap = model.nmocap > 0
 
-    def step(self, backend: MuJoCoBackend, n: int) -> None:
+    def step(self, backend: Backend, n: int) -> None:
         """Advance `n` physics steps of `backend` (its hooks around each)."""
         hooks = backend._hooks
         watch = self._watch
@@ -73,7 +69,7 @@ class Stepper:
         left = n
         while left > 0:
             k = min(left, LEAD_STEPS if self._base.moving else ROWS)
-            due = backend._steps_to_hook()
+            due = hooks.due()
             if due is not None:
                 k = min(k, due)
             ctrl = self._controls(k)
@@ -83,9 +79,9 @@ class Stepper:
                 done = self._roll(backend, ctrl)
             left -= done
             if due is not None:
-                backend._count_steps(done)
+                hooks.count(backend, done)
 
-    def _short(self, backend: MuJoCoBackend, n: int) -> None:
+    def _short(self, backend: Backend, n: int) -> None:
         """A few steps, each with its own controls (`BaseServo.apply`, `JointServos.apply`:
         what `_controls` gives for one step)."""
         m, d = self._m, self._d
@@ -107,7 +103,7 @@ class Stepper:
             for hook in after:
                 hook(backend)
             if periodic:
-                backend._count_steps(1)
+                backend._hooks.count(backend, 1)
 
     def _controls(self, k: int) -> np.ndarray:
         """Every control before each of the next `k` steps (rows)."""
@@ -132,9 +128,7 @@ class Stepper:
             or count(d.eq_active != self._eq0)
         )
 
-    def _each(
-        self, backend: MuJoCoBackend, ctrl: np.ndarray, skip_before: bool
-    ) -> tuple[int, bool]:
+    def _each(self, backend: Backend, ctrl: np.ndarray, skip_before: bool) -> tuple[int, bool]:
         """Step the rows of `ctrl` one by one, hooks around each; stop after a hook sent a
         command (the next rows are computed again).
 
@@ -172,7 +166,7 @@ class Stepper:
         finally:
             self._joints.finish(done - 1)
 
-    def _roll(self, backend: MuJoCoBackend, ctrl: np.ndarray) -> int:
+    def _roll(self, backend: Backend, ctrl: np.ndarray) -> int:
         """Step all rows of `ctrl` in one rollout; the steps taken."""
         m, d = self._m, self._d
         k = len(ctrl)

@@ -100,6 +100,7 @@ class MuJoCoTruth(GroundTruth):
         hs = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR, HANDLE_SENSOR)
         self._handle_gate = int(model.sensor_adr[hs]) if hs >= 0 else None
         # the lever's joint: at its body's origin, along the body's x axis (the scene's)
+        self._handle_jnt = int(model.joint("door_handle").id)
         self._handle_body = int(model.body("door_handle").id)
         self._palm = {s: int(model.body(f"{s[0]}_gripper_palm_link").id) for s in "lr"}
         self._hand_mass = {s: float(model.body_subtreemass[self._palm[s]]) for s in "lr"}

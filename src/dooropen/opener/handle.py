@@ -29,6 +29,7 @@ __all__ = [
     "release",
     "release_clear",
     "turn_handle",
+    "wait_open",
 ]
 
 log = logging.getLogger(__name__)
@@ -44,6 +45,14 @@ KNOB_GRIP = 0.02
 #: 5.5 cm wide), and the arm coming forward to push the leaf would strike the knob; from
 #: here it passes beside it.
 KNOB_CLEAR = 0.10
+#: The gripper's opening when letting go [m] ...
+OPEN_GAP = 0.08
+#: ... is there once the fingertips report this much of it, not both touching, and the gap
+#: changed by less than `OPEN_STILL` [m] in the last 20 ms ...
+OPEN_SHARE = 0.95
+OPEN_STILL = 0.001
+#: ... or after this long [s] at most (the fingers open in about 0.04 s).
+OPEN_LONGEST = 0.25
 
 
 def is_knob(ctx: OpenerContext) -> bool:
@@ -168,8 +177,8 @@ def release(ctx: OpenerContext, deadline: float) -> str:
         ctx.run_path(arc.path, deadline, duration=ctx.config.contact_time, tolerance=math.inf)
         ctx.handle_angle = 0.0
         ctx.refresh_world()
-    ctx.backend.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
-    ctx.wait(0.25, deadline)
+    ctx.backend.set_gripper(ctx.side, OPEN_GAP, ctx.config.gripper_effort)
+    wait_open(ctx, deadline)
     T = ctx.tool_pose_measured()
     back = pin.SE3(T.rotation, T.translation - 0.12 * T.rotation[:, 0])
     with ctx.world.allowed(touch, ["door_lever", "door_leaf"]):
@@ -178,6 +187,21 @@ def release(ctx: OpenerContext, deadline: float) -> str:
     if ctx.backend.gripper_state(ctx.side).in_contact:
         raise CheckError("could not let go of the handle")
     return "done"
+
+
+def wait_open(ctx: OpenerContext, deadline: float) -> None:
+    """Wait (on simulation time) until the working gripper has opened (`OPEN_SHARE` of
+    `OPEN_GAP`, the pads not both touching, the gap still), at most `OPEN_LONGEST` [s]:
+    the fingers' own sense, not a fixed wait."""
+    t_end = min(deadline, ctx.backend.time + OPEN_LONGEST)
+    last = ctx.backend.gripper_state(ctx.side).gap
+    while ctx.backend.time < t_end:
+        ctx.backend.step(10)
+        gs = ctx.backend.gripper_state(ctx.side)
+        still = abs(gs.gap - last) < OPEN_STILL
+        if not gs.in_contact and gs.gap >= OPEN_SHARE * OPEN_GAP and still:
+            return
+        last = gs.gap
 
 
 def release_clear(ctx: OpenerContext, deadline: float) -> str:

@@ -4,12 +4,13 @@ pr2_doors' MOVE_THROUGH ∥ PUSH_DOOR), then the hand lets go while the base rol
 
 `drive_holding` is one closed loop on simulation time, every `_EVERY` physics steps:
 
-* the door angle the hand asks for, θ(t), speeds up (bounded acceleration) to a rate that asks
-  `BASE_SHARE` of the base's speed cap, and is not braked at the end: at the angle the arm can
-  reach (at most `OpenerConfig.hold_angle`) the hand lets go with the door and the base still
-  moving (`Rolling`);
+* the door angle the hand asks for, θ(t), speeds up (bounded acceleration) to a rate whose
+  hand speed is up to `HAND_SHARES` times the base's speed cap, and is not braked at the end: at
+  the angle the arm can reach (at most `OpenerConfig.hold_angle`) the hand lets go with the
+  door and the base still moving (`Rolling`);
 * the base's reference advances along the door's normal by how far the grip has advanced,
-  r·sin θ (the hand stays about `reach` ahead), but never so far that its front corner on the
+  r·sin θ (the hand stays about `reach` ahead), within `BASE_SHARE` of its caps from rest (the
+  angle the arm can reach counts with that), but never so far that its front corner on the
   hinge side, or the idle arm, would meet the swinging leaf (`base_advance`);
 * the hand's target is the grip on the hinge arc at θ, in `odom_combined`, seen from where
   odometry puts the base now, through a Cartesian servo (`control.CartesianServo`), with an
@@ -80,8 +81,14 @@ GAINS = AdmittanceGains(
     deadband=3.0,
 )
 _EVERY = 10  # physics steps per command (20 ms)
-#: The base's share of its speed cap the door's rate asks of it while the hand holds it.
+#: The share of its speed cap the base's reference asks of it while the hand holds the door.
 BASE_SHARE = 0.95
+#: The hand's speeds on the door's arc tried, over the base's speed cap, fastest first: a
+#: door turning ahead of the base is open farther sooner when the hand lets go ...
+HAND_SHARES = (1.8, 1.4, 1.1, BASE_SHARE)
+#: ... if the arm can follow it (the base behind) to this share of the angle it can follow
+#: at the base's pace.
+REACH_KEPT = 0.7
 #: The hinge is estimated again every time the hand has travelled this much farther [m].
 REFIT_EVERY = 0.06
 #: The base rolls on at most this fast while the hand lets go [m/s] (it brakes in 1-5 cm
@@ -143,7 +150,7 @@ def _angle_profile(rate: float, acc: float, t: float) -> tuple[float, float]:
     return 0.5 * acc * t_acc**2 + rate * (t - t_acc), rate
 
 
-def _profile_duration(theta_end: float, rate: float, acc: float) -> float:
+def _profile_time(theta_end: float, rate: float, acc: float) -> float:
     """When `_angle_profile` reaches `theta_end` [s]."""
     t_acc = rate / acc
     if theta_end < 0.5 * acc * t_acc**2:
@@ -237,13 +244,34 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
     # The arm reaches what it holds now: a knob far out on the latch side may start beyond
     # `MAX_REACH`, and may go a little farther still.
     reach = max(MAX_REACH, float(np.linalg.norm(p0 - shoulder)) + 0.03)
-    theta_end = 0.0
-    for th_k in np.linspace(0.0, cfg.hold_angle, 60):
-        grip = c + pin.AngleAxis(float(th_k), k).matrix() @ (p0 - c)
-        d_k = advance(float(th_k))
-        if np.linalg.norm(grip - (shoulder + d_k * u)) > reach:
-            break
-        theta_end = float(th_k)
+    acc = min(DOOR_ACC, 0.8 * cfg.drive.max_lin_acc / radius)
+    v_base = BASE_SHARE * cfg.drive.max_lin
+    a_base = 0.8 * cfg.drive.max_lin_acc
+
+    def base_ref(th: float, t: float) -> float:
+        """The base's reference along the normal [m]: behind the leaf and the grip, and
+        no farther than it can drive from rest within its caps by time `t` [s]."""
+        t_a = v_base / a_base
+        reachable = 0.5 * a_base * t * t if t < t_a else v_base * t - 0.5 * v_base * t_a
+        return min(advance(th), reachable)
+
+    def reachable_angle(rate: float) -> float:
+        """The largest door angle the hand can follow at `rate` with the base behind it."""
+        out = 0.0
+        for th_k in np.linspace(0.0, cfg.hold_angle, 60):
+            grip = c + pin.AngleAxis(float(th_k), k).matrix() @ (p0 - c)
+            d_k = base_ref(float(th_k), _profile_time(float(th_k), rate, acc))
+            if np.linalg.norm(grip - (shoulder + d_k * u)) > reach:
+                break
+            out = float(th_k)
+        return out
+
+    # The fastest door whose hand the arm can follow about as far as at the base's pace.
+    rates = [min(MAX_DOOR_RATE, share * cfg.drive.max_lin / radius) for share in HAND_SHARES]
+    ends = [reachable_angle(r) for r in rates]
+    pick = next(j for j, e in enumerate(ends) if e >= REACH_KEPT * ends[-1])
+    rate, theta_end = rates[pick], ends[pick]
+    log.debug("hold: rates %s reach angles %s", np.round(rates, 3), np.round(ends, 3))
     log.debug(
         "hold: radius %.3f reach %.3f theta_end %.3f points %s",
         radius,
@@ -256,13 +284,11 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
             f"holding the handle while driving: the hand can follow the door only to "
             f"{theta_end:.2f} rad (needs {MIN_HOLD_ANGLE} rad)"
         )
-    rate = min(MAX_DOOR_RATE, BASE_SHARE * cfg.drive.max_lin / radius)
-    acc = min(DOOR_ACC, 0.8 * cfg.drive.max_lin_acc / radius)
     o0 = b.odometry()
     x0, y0, yaw0 = o0.x, o0.y, o0.yaw
     adm = Admittance(GAINS)
     hand.zero()  # the handle's spring pull is the reference: only changes are felt
-    t_end = _profile_duration(theta_end, rate, acc)
+    t_end = _profile_time(theta_end, rate, acc)
     t0 = b.time
     t_start = np.cross(k, (p0 - c) - ((p0 - c) @ k) * k)  # the arc's direction at the start
     t_start /= np.linalg.norm(t_start)
@@ -281,8 +307,8 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
         t = b.time - t0
         th, rate_now = _angle_profile(rate, acc, t)
         th = min(th, theta_end)
-        d = advance(th)
-        dd = (advance(th + 1e-3) - d) / 1e-3 * rate_now
+        d = base_ref(th, t)
+        dd = (base_ref(th + rate_now * 0.02, t + 0.02) - d) / 0.02
         follower.step_toward(x0 + d * u[0], y0 + d * u[1], yaw0, dd * u[0], dd * u[1], 0.0)
         o = b.odometry()
         T_ob = o.T_odom_base

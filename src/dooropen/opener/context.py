@@ -77,7 +77,7 @@ class Perception(Protocol):
 
 
 class Rolling(Protocol):
-    """The base rolling on while the arm moves (`hold.Rolling`): steps keep it going."""
+    """The base rolling on while the arm moves (`letting_go.Rolling`): steps keep it going."""
 
     def step(self, t: float, speed_up: tuple[float, float] | None = None) -> None:
         """Command the base toward its reference at time `t` [s] (speeding up to (speed
@@ -127,7 +127,7 @@ class OpenerContext:
         self.t_optimal: float | None = None
         self.retry_reason = ""
         self.hand_on_handle_s = 0.0  # the hand held the handle while the base moved [s]
-        # The base rolling on after the hand held the handle (`hold.Rolling`), or None.
+        # The base rolling on after the hand held the handle (`letting_go.Rolling`), or None.
         self.rolling: Rolling | None = None
         self.grip_shift = np.zeros(3)  # correction of the grip point learnt by touch [m, base]
         self.grasp_attempts = 0

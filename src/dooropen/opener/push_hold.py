@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import functools
 
-from dooropen.opener import approach, handle, hold, through
+from dooropen.opener import approach, handle, hold, letting_go, through
 from dooropen.opener.config import State
 from dooropen.opener.strategy import Strategy, along
 
@@ -45,7 +45,7 @@ PUSH_HOLD = Strategy(
         S.GRASPING: handle.grasp,
         S.TURNING_HANDLE: handle.turn_handle,
         S.DRIVING_HOLDING: hold.drive_holding,
-        S.RELEASING: hold.let_go,
+        S.RELEASING: letting_go.let_go,
         S.ARM_FORWARD: through.arm_forward,
         S.DRIVING_THROUGH: through.drive_through,
     },

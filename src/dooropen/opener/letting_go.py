@@ -9,6 +9,7 @@ forward if that move is clear of the frame (else it brakes, in 1-5 cm).
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass
 
 import numpy as np
@@ -19,10 +20,18 @@ from dooropen.driving import PathFollower
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.handle import KNOB_CLEAR, is_knob
+from dooropen.opener.through import start_clear
 
 __all__ = ["OPEN_ALONG", "ROLL_SPEED", "SLIDE_OFF", "Rolling", "let_go"]
 
+log = logging.getLogger(__name__)
+
 _EVERY = 10  # physics steps per command (20 ms)
+#: An open hand the planning world puts in the frame moves this far toward the doorway's
+#: centre line at a time [m] ...
+CENTRE_STEP = 0.02
+#: ... at most this many times.
+CENTRE_STEPS = 4
 #: The base rolls on at most this fast while the hand lets go [m/s] (it brakes in 1-5 cm
 #: if the arm's way to the front is not clear of the frame).
 ROLL_SPEED = 0.3
@@ -138,4 +147,35 @@ def let_go(ctx: OpenerContext, deadline: float) -> str:
     if b.gripper_state(ctx.side).in_contact:
         raise CheckError("could not let go of the handle")
     ctx.refresh_world()
+    _clear_of_frame(ctx, rolling)
     return "done"
+
+
+def _clear_of_frame(ctx: OpenerContext, rolling: Rolling | None) -> None:
+    """Move the open hand toward the doorway's centre line (`CENTRE_STEP` at a time, at most
+    `CENTRE_STEPS`) while the planning world puts the arm in the door frame.
+
+    The hand is where the handle was, so the real frame is not there: the perceived one is
+    off by centimetres (σ 3-5 cm), and the arm's way to the front could not be planned from
+    a start in it. Toward the centre line is away from the latch-side jamb and the wall.
+    """
+    b = ctx.backend
+    servo = CartesianServo(b, ctx.robot, ctx.side)
+    for _ in range(CENTRE_STEPS):
+        if start_clear(ctx):
+            return
+        servo.sync()
+        T_bd = ctx.T_base("doors")
+        T = servo.measured_pose()
+        y_hand = float(T_bd.actInv(T.translation)[1])
+        toward = float(np.sign(ctx.doorway_centre_y() - y_hand))
+        T_ob = b.odometry().T_odom_base
+        R_o, p_o = T_ob.rotation @ T.rotation, T_ob.act(T.translation)
+        step = T_ob.rotation @ T_bd.rotation @ np.array([0.0, toward * CENTRE_STEP, 0.0])
+        log.info("letting go: the arm is in the perceived frame; the hand 2 cm toward the centre")
+        for a in np.linspace(0.0, 1.0, 6)[1:]:
+            if rolling is not None:
+                rolling.step(b.time)
+            servo.command(b.odometry().T_odom_base.inverse() * pin.SE3(R_o, p_o + a * step))
+            b.step(_EVERY)
+        ctx.refresh_world()

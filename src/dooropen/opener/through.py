@@ -23,7 +23,7 @@ from dooropen.planning import JointPath, PlanningError, Trajectory, time_paramet
 
 log = logging.getLogger(__name__)
 
-__all__ = ["arm_blocked", "arm_forward", "drive_through", "through_problem"]
+__all__ = ["arm_blocked", "arm_forward", "drive_through", "start_clear", "through_problem"]
 
 #: An arm joint pushing at this share of its effort limit ...
 BLOCKED_EFFORT = 0.9
@@ -143,7 +143,7 @@ def plan_clear_of_frame(ctx: OpenerContext, goal: np.ndarray, deadline: float) -
     try:
         for k, clearance in enumerate(FRAME_CLEARANCES):
             world.set_obstacles([_grown(o, clearance) for o in nominal])
-            if not backed and clearance > 0 and not _start_clear(ctx):
+            if not backed and clearance > 0 and not start_clear(ctx):
                 world.set_obstacles(nominal)
                 _back_off(ctx, deadline)
                 backed = True
@@ -162,7 +162,7 @@ def plan_clear_of_frame(ctx: OpenerContext, goal: np.ndarray, deadline: float) -
     raise AssertionError("unreachable")  # pragma: no cover
 
 
-def _start_clear(ctx: OpenerContext) -> bool:
+def start_clear(ctx: OpenerContext) -> bool:
     """Whether the arm is clear of the planning world now (the leaf and lever allowed)."""
     with ctx.world.allowed(ctx.arm_links(), ["door_leaf", "door_lever"]):
         checker, q = ctx.world.group_checker(ctx.group), ctx.q_full()

@@ -220,3 +220,13 @@ def test_arc_step_follows_the_circle_and_only_the_force_across_it_moves_the_hand
     off = cmd - p
     assert off @ radial == pytest.approx(5.0 / 500.0, rel=1e-3)
     assert abs(off @ tangent) < 1e-9 and abs(off @ axis) < 1e-9
+
+
+def test_cross3_is_np_cross_to_the_bit() -> None:
+    from dooropen.control.arc import cross3
+
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        a, b = rng.normal(size=3) * 10.0 ** rng.integers(-6, 6), rng.normal(size=3)
+        np.testing.assert_array_equal(cross3(a, b), np.cross(a, b))
+    np.testing.assert_array_equal(cross3([1, 0, 0], [0, 1, 0]), [0.0, 0.0, 1.0])

@@ -297,3 +297,15 @@ def test_target_given_through_the_frame_tree_gives_the_same_joints(robot: RobotM
         time_limit_s=None,
     )
     assert np.allclose(via_tree.q, direct.q, atol=1e-6)
+
+
+def test_frame_ids_are_pinocchios_and_unknown_frames_still_raise() -> None:
+    from dooropen.kinematics import RobotModel, UnknownKinematicNameError
+
+    robot = RobotModel()
+    for name in ("l_gripper_tool_frame", "base_footprint", "l_gripper_tool_frame"):
+        assert robot.frame_id(name) == robot.model.getFrameId(name)
+    with pytest.raises(UnknownKinematicNameError):
+        robot.frame_id("no_such_frame")
+    with pytest.raises(UnknownKinematicNameError):  # not cached as found
+        robot.frame_id("no_such_frame")

@@ -165,6 +165,7 @@ class RobotModel:
         else:
             self.model = pin.buildModelFromUrdf(path)
         self.base = base
+        self._frame_ids: dict[str, int] = {}
         self.urdf_path = path  # with `base`: what the model was built from (caches key on it)
         self.world_frame = _ODOM if base == "planar" else "base_footprint"
         m = self.model
@@ -243,10 +244,13 @@ class RobotModel:
 
     def frame_id(self, frame: str) -> int:
         """Return the Pinocchio id of a frame of the model."""
-        fid = self.model.getFrameId(frame)
-        if fid >= self.model.nframes:
-            raise UnknownKinematicNameError("frame", frame, [f.name for f in self.model.frames])
-        return int(fid)
+        fid = self._frame_ids.get(frame)  # (Pinocchio searches the frames by name)
+        if fid is None:
+            fid = self.model.getFrameId(frame)
+            if fid >= self.model.nframes:
+                raise UnknownKinematicNameError("frame", frame, [f.name for f in self.model.frames])
+            fid = self._frame_ids[frame] = int(fid)
+        return fid
 
     def limits(
         self, group: str | None = None, *, sampling: bool = False

@@ -13,10 +13,19 @@ servo's target.
 from __future__ import annotations
 
 import numpy as np
+import numpy.typing as npt
 import pinocchio as pin
 
 from dooropen.control.admittance import Admittance
 from dooropen.control.cartesian import CartesianServo
+
+
+def cross3(a: npt.ArrayLike, b: npt.ArrayLike) -> np.ndarray:
+    """`np.cross` of two 3-vectors, the same numbers without its generic machinery (about 1 µs
+    instead of 15-30: the feel loops take a few every control period)."""
+    a0, a1, a2 = np.asarray(a, dtype=float).tolist()
+    b0, b1, b2 = np.asarray(b, dtype=float).tolist()
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
 
 
 def rotate_about(p: np.ndarray, c: np.ndarray, k: np.ndarray, angle: float) -> np.ndarray:
@@ -56,7 +65,7 @@ def arc_step(
     Returns:
         The commanded hand position [m] (the nominal point plus the offset).
     """
-    adm.set_frame(np.column_stack([radial, tangent, np.cross(radial, tangent)]))
+    adm.set_frame(np.column_stack([radial, tangent, cross3(radial, tangent)]))
     f_across = force - (force @ tangent) * tangent
     off = adm.update(dt, f_across)
     nominal = rotate_about(p0, centre, axis, angle)

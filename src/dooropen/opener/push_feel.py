@@ -21,7 +21,7 @@ import numpy as np
 import pinocchio as pin
 
 from dooropen.control import Admittance, AdmittanceGains, CartesianServo, HandForce
-from dooropen.control.arc import arc_step
+from dooropen.control.arc import arc_step, cross3
 from dooropen.estimation import EstimationError, estimate_hinge
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
@@ -77,7 +77,7 @@ class PushFelt:
 def _angle(p0: np.ndarray, p: np.ndarray, c: np.ndarray, k: np.ndarray) -> float:
     a, b = p0 - c, p - c
     a, b = a - (a @ k) * k, b - (b @ k) * k
-    return math.atan2(float(np.cross(a, b) @ k), float(a @ b))
+    return math.atan2(float(cross3(a, b) @ k), float(a @ b))
 
 
 def push_by_feel(
@@ -115,7 +115,7 @@ def push_by_feel(
     T0 = servo.measured_pose()
     p_start, R_start = T0.translation.copy(), T0.rotation.copy()
     r_start = p_start - c0
-    t_start = np.cross(k, r_start - (r_start @ k) * k)
+    t_start = cross3(k, r_start - (r_start @ k) * k)
     t_start /= max(np.linalg.norm(t_start), 1e-9)
     p0, R0 = p_start.copy(), R_start.copy()
     adm = Admittance(GAINS)
@@ -142,7 +142,7 @@ def push_by_feel(
         p, f = pose.tool.translation, hand.felt(pose.palm).force
         r = p - c
         r = r - (r @ k) * k
-        tangent = np.cross(k, r)
+        tangent = cross3(k, r)
         tangent /= max(np.linalg.norm(tangent), 1e-9)
         push = -float(f @ tangent)  # the door's resistance to the hand along the arc
         f_t_max = max(f_t_max, push)

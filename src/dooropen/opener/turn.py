@@ -32,7 +32,7 @@ import numpy as np
 import pinocchio as pin
 
 from dooropen.control import Admittance, AdmittanceGains, CartesianServo, HandForce
-from dooropen.control.arc import arc_step
+from dooropen.control.arc import arc_step, cross3
 from dooropen.estimation import EstimationError, fit_circle
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
@@ -147,12 +147,12 @@ def turn_by_feel(
         p, f = pose.tool.translation, felt.force
         r = p - c
         # what the hand applies to the lever, about the lever's axis
-        tau = float((np.cross(felt.origin - c, -f) + felt.moment) @ k)
+        tau = float((cross3(felt.origin - c, -f) + felt.moment) @ k)
         tau_max = max(tau_max, tau)
         if knob:  # the wrist's roll about the axis
             th_meas = float((R0 @ pin.log3(R0.T @ pose.tool.rotation)) @ k)
         else:
-            th_meas = math.atan2(float(np.cross(p0 - c, r) @ k), float((p0 - c) @ r)) + th0
+            th_meas = math.atan2(float(cross3(p0 - c, r) @ k), float((p0 - c) @ r)) + th0
         if tau > TAU_LOCK and th_meas < lock_before:
             servo.command(pin.SE3(pose.tool.rotation, p))  # relax at once
             let_go(ctx, servo, deadline)
@@ -178,7 +178,7 @@ def turn_by_feel(
                 )
             log.debug("turn: %.3f rad commanded, %.3f rad felt, %.2f N·m", th, th_meas, tau)
         if i % _EVERY == 0:
-            tangent = np.cross(k, r)
+            tangent = cross3(k, r)
             tangent /= max(np.linalg.norm(tangent), 1e-9)
             radial = r / max(np.linalg.norm(r), 1e-9)
             # Only the across-arc part of the force moves the hand off the nominal arc.

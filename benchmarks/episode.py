@@ -194,19 +194,22 @@ def main() -> int:
     return 0
 
 
-NOTE = """Where an episode's time goes (cProfile, warm process, the `thesis` and `fast` episodes
-from (-1.8, 0.3, 0)): besides `mj_step`, Python took 0.071 s per simulated second (`thesis`;
-0.132 before issue 12's second round) and 0.112 s (`fast`; 0.172). The feel loops (turning the
-handle, pushing the door) sense, check and command once per 10 ms control period and step the
-physics in between in one batch; they step singly only where a step matters (the lever's axis
-or the hinge fitted, the door giving way, a locked lever's torque near its limit), so the
-episodes are the per-step loops' step for step. The judge's handle torque is a netforce contact
-sensor summed inside `mj_step`, the hands' loads are reduced per batch, and the collector pass
-after an episode looks only at the episode's objects. What is left: `MuJoCoBackend.step`'s
-per-step loop (the base servo's heading lead, the judge's state rows: about 8 µs a step), the
-driver's 20 ms periods (odometry, frame tree, limits), the safety monitor's checks (about
-50 µs every 20 ms), planning, and the contacts: an episode's `mj_step` alone costs about 1.25x
-the raw stepping's (70-100 µs a step while the hand holds the lever, against 40-45), so even
+NOTE = """Where an episode's time goes (CPU time per state, warm process, the default door
+from (-1.8, 0.3, 0); the physics timed around `mujoco.rollout` and `mj_step`, the rest is
+Python): besides the physics, Python took 0.30 s of a 16.4 s `fast` episode (0.43 s before
+issue 12's third round) and 0.42 s of a 26.0 s `thesis` one (0.59 s). `MuJoCoBackend.step`
+computes a call's controls at once (the arm's trajectories sampled at every step's time, the
+base's command turned by its heading extrapolated over the call) and steps them in C in one
+`mujoco.rollout`, the judge's rows taken from its state and sensor rows (frame sensors give
+the lever's axis and the palms' attitude; a call that touches the wall or frame before its
+last step is stepped again one by one for the per-body sums); the drive-through's arm watch
+is a hook every 10 steps, no longer one every step. The feel loops (turning the handle,
+pushing the door) sense, check and command once per 10 ms period and step singly only where
+a step matters. What is left per simulated second: the driver's 20 ms ticks (controller,
+frame tree, odometry, limits: about 11-13 ms of Python, ~250 us a tick), the feel loops'
+periods (IK, wrist readings: 35-50 ms while turning and pushing), the safety monitor's checks
+(about 20 us every 20 ms), the stepping's per call work (about 30 us a call), planning; and
+the contacts: an episode's physics costs about 1.2-1.45x the raw stepping's, so even
 without any Python the ratio would stay near 0.8."""
 
 

@@ -13,15 +13,19 @@ import math
 
 import numpy as np
 
+import pinocchio as pin
+
 from dooropen.backend.base import Side
+from dooropen.collision.obstacles import Obstacle
 from dooropen.opener.approach import idle_tuck
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.swing import release_edge
-from dooropen.opener.through import drive_through
-from dooropen.planning import time_parameterize
+from dooropen.opener.through import FRAME_OBSTACLES, WATCH_STEPS, arm_blocked, drive_through
+from dooropen.opener.through import _swept as swept_frame
+from dooropen.planning import Trajectory, time_parameterize
 
-__all__ = ["let_go", "pass_leaf"]
+__all__ = ["fold_on_the_way", "let_go", "pass_leaf"]
 
 log = logging.getLogger(__name__)
 
@@ -92,3 +96,79 @@ def let_go(ctx: OpenerContext, deadline: float) -> str:
 def pass_leaf(ctx: OpenerContext, deadline: float) -> str:
     """Drive through past the leaf's back face, the arms folded within the base."""
     return drive_through(ctx, deadline)
+
+
+#: How far back along the base the leaf is swept for the check that the base may drive on
+#: while the arm still folds [m]: the leaf's edge passes the arm's whole reach beside the base.
+LEAF_SWEEP = 1.0
+#: Step of that sweep [m] (the leaf is checked at each shift).
+LEAF_STEP = 0.04
+#: The clearance [m] the sweep keeps (the arm lags its trajectory; the leaf settles).
+LEAF_CLEARANCE = 0.0
+#: How long the arm may lag its trajectory [s].
+ARM_LAG_S = 0.1
+#: The base waits at least this long after the hand let go [s]: a closer lays the leaf onto
+#: its flank.
+LAND_WAIT = 0.5
+
+
+def fold_on_the_way(ctx: OpenerContext, deadline: float) -> None:
+    """Fold the working arm within the base and let the base drive on while it still folds.
+
+    The fold is planned where the base stands; the base may start once the rest of the fold
+    stays clear of the leaf and of the wall and frame however far the base drives on
+    (`clear_to_pass`; the base drives straight along its x, so relative to it the leaf and
+    the frame slide back). `drive_through` then watches the arm (`through.arm_blocked`) and
+    checks that it got there (`ctx.arm_goal`).
+    """
+    b = ctx.backend
+    ctx.refresh_world()
+    path = ctx.planner().plan_to_joints(ctx.q_full(), idle_tuck(ctx.robot, ctx.side, folded=True))
+    cfg = ctx.config
+    traj = time_parameterize(path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
+    names = list(traj.names)
+    b.set_joint_trajectory(names, traj.times.tolist(), traj.positions)
+    t0 = b.time
+    t_clear = clear_to_pass(ctx, traj)
+    log.info("folding the arm in %.1f s: the base drives on after %.1f s", traj.duration, t_clear)
+    blocked = arm_blocked(ctx, traj.names, traj.times, traj.positions, t0)
+    while b.time < min(t0 + max(t_clear, LAND_WAIT), deadline):
+        b.step(WATCH_STEPS)
+        if (problem := blocked(b)) is not None:
+            raise CheckError(f"folding the arm: it is blocked ({problem})")
+    ctx.arm_goal = (traj.names, traj.positions[-1])
+    ctx.arm_watch = blocked
+
+
+def clear_to_pass(ctx: OpenerContext, traj: Trajectory) -> float:
+    """When the base may drive on [s after the arm's trajectory starts]: once the rest of the
+    arm's move stays clear of the leaf (and its lever) shifted back along the base by up to
+    `LEAF_SWEEP`, and of the wall and frame swept toward the robot (`through._swept`), plus
+    `ARM_LAG_S`; the whole move if its end is not clear."""
+    world = ctx.world
+    nominal = world.obstacles
+    shifted: list[Obstacle] = []
+    for o in nominal:
+        if o.name in FRAME_OBSTACLES:
+            shifted.append(swept_frame(o))
+        elif o.name in ("door_leaf", "door_lever"):
+            c = LEAF_CLEARANCE
+            size = tuple(x + c for x in o.size) if o.shape == "box" else (o.size[0] + c, o.size[1])
+            for k in range(round(LEAF_SWEEP / LEAF_STEP) + 1):
+                T = pin.SE3(np.eye(3), np.array([-k * LEAF_STEP, 0.0, 0.0])) * o.T_base
+                shifted.append(Obstacle(f"{o.name}_{k}", o.shape, T, size))
+        else:
+            shifted.append(o)
+    cols = [list(traj.names).index(n) for n in ctx.robot.groups[ctx.group]]
+    try:
+        world.set_obstacles(shifted)
+        checker = world.group_checker(ctx.group)
+        checker.set_fixed(ctx.q_full())
+        for k in range(len(traj.times) - 1, -1, -1):
+            if not checker.is_valid(traj.positions[k, cols]):
+                if k == len(traj.times) - 1:
+                    return float(traj.duration)
+                return min(float(traj.times[k + 1]) + ARM_LAG_S, float(traj.duration))
+    finally:
+        world.set_obstacles(nominal)
+    return 0.0

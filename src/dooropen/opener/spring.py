@@ -51,7 +51,7 @@ from dooropen.collision import CollisionWorld
 from dooropen.ik import UnreachableError, solve_ik
 from dooropen.kinematics import Configuration
 from dooropen.opener import approach as approach_steps
-from dooropen.opener import handle, pull
+from dooropen.opener import handle, pull, pull_through
 from dooropen.opener.approach import idle_tuck
 from dooropen.opener.carry import PEAK, carry_leaf, hinge_odom
 from dooropen.opener.config import CheckError
@@ -381,10 +381,10 @@ def land_leaf(ctx: OpenerContext, deadline: float) -> str:
     moved = carry_leaf(ctx, sweep, duration, deadline, "letting the leaf down")
     ctx.door_angle = angle + moved
     release_edge(ctx, deadline, LET_GO_BACK)
-    ctx.wait(0.5, deadline)  # a closer lays the leaf onto the flank
     ctx.door_angle = a_land
     # Planned round the leaf where it rests on the base (without a closer it stands
-    # `LAND_MARGIN` further out, away from the arm behind its edge).
-    _fold(ctx, ctx.side, deadline, "folding the arm")
-    ctx.arm_goal = ((), np.zeros(0))
+    # `LAND_MARGIN` further out, away from the arm behind its edge); the base drives on as
+    # soon as the rest of the fold stays clear of the leaf (a closer lays the leaf onto the
+    # flank meanwhile).
+    pull_through.fold_on_the_way(ctx, deadline)
     return "done"

@@ -143,6 +143,8 @@ class OpenerContext:
         self.hand_end: tuple[float, float] | None = None
         # Where the approach stands off the doorway's centre line (y in `doors`) [m], or None.
         self.approach_y: float | None = None
+        # An arm folding while the next step moves on: its joint names and goal, or None.
+        self.fold_goal: tuple[tuple[str, ...], np.ndarray] | None = None
         self._conf = Configuration(robot)  # scratch forward kinematics (see `configuration`)
 
     # -- the door as described --------------------------------------------------------------

@@ -12,7 +12,6 @@ import logging
 import math
 
 import numpy as np
-
 import pinocchio as pin
 
 from dooropen.backend.base import Side
@@ -21,8 +20,7 @@ from dooropen.opener.approach import idle_tuck
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.swing import release_edge
-from dooropen.opener.through import FRAME_OBSTACLES, WATCH_STEPS, arm_blocked, drive_through
-from dooropen.opener.through import _swept as swept_frame
+from dooropen.opener.through import FRAME_OBSTACLES, arm_blocked, drive_through, swept_frame
 from dooropen.planning import Trajectory, time_parameterize
 
 __all__ = ["fold_on_the_way", "let_go", "pass_leaf"]
@@ -107,8 +105,8 @@ LEAF_STEP = 0.04
 LEAF_CLEARANCE = 0.0
 #: How long the arm may lag its trajectory [s].
 ARM_LAG_S = 0.1
-#: The base waits at least this long after the hand let go [s]: a closer lays the leaf onto
-#: its flank.
+#: The arm waits this long after the hand let go before it folds [s]: a closer lays the leaf
+#: onto the flank (the fold is planned round the leaf where it rests).
 LAND_WAIT = 0.5
 
 
@@ -122,6 +120,7 @@ def fold_on_the_way(ctx: OpenerContext, deadline: float) -> None:
     checks that it got there (`ctx.arm_goal`).
     """
     b = ctx.backend
+    ctx.wait(LAND_WAIT, deadline)
     ctx.refresh_world()
     path = ctx.planner().plan_to_joints(ctx.q_full(), idle_tuck(ctx.robot, ctx.side, folded=True))
     cfg = ctx.config
@@ -131,19 +130,17 @@ def fold_on_the_way(ctx: OpenerContext, deadline: float) -> None:
     t0 = b.time
     t_clear = clear_to_pass(ctx, traj)
     log.info("folding the arm in %.1f s: the base drives on after %.1f s", traj.duration, t_clear)
-    blocked = arm_blocked(ctx, traj.names, traj.times, traj.positions, t0)
-    while b.time < min(t0 + max(t_clear, LAND_WAIT), deadline):
-        b.step(WATCH_STEPS)
-        if (problem := blocked(b)) is not None:
-            raise CheckError(f"folding the arm: it is blocked ({problem})")
+    # Standing, the arm may brush the leaf it just let go of (it gives way); once the base
+    # drives, `drive_through` watches for an arm held by something.
+    ctx.wait(t_clear, deadline)
     ctx.arm_goal = (traj.names, traj.positions[-1])
-    ctx.arm_watch = blocked
+    ctx.arm_watch = arm_blocked(ctx, traj.names, traj.times, traj.positions, t0)
 
 
 def clear_to_pass(ctx: OpenerContext, traj: Trajectory) -> float:
     """When the base may drive on [s after the arm's trajectory starts]: once the rest of the
     arm's move stays clear of the leaf (and its lever) shifted back along the base by up to
-    `LEAF_SWEEP`, and of the wall and frame swept toward the robot (`through._swept`), plus
+    `LEAF_SWEEP`, and of the wall and frame swept toward the robot (`through.swept_frame`), plus
     `ARM_LAG_S`; the whole move if its end is not clear."""
     world = ctx.world
     nominal = world.obstacles

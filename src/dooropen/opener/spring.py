@@ -57,7 +57,7 @@ from dooropen.opener.carry import PEAK, carry_leaf, hinge_odom
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import ODOM, OpenerContext
 from dooropen.opener.swing import SPEED_SHARE, release_edge
-from dooropen.planning import PlanningError
+from dooropen.planning import PlanningError, time_parameterize
 
 __all__ = [
     "LATCH_SIDE",
@@ -113,25 +113,41 @@ GAP_SPEED = 0.15
 LOWER_RATE = 0.3
 #: The open hand slides this far off the edge along its fingers [m].
 LET_GO_BACK = 0.1
+#: A folded arm is this close to its goal joint by joint [rad] (`ctx.run_path`'s default).
+FOLD_TOL = 0.05
 
 
 def _other(side: Side) -> Side:
     return "right" if side == "left" else "left"
 
 
-def _fold(ctx: OpenerContext, side: Side, deadline: float, what: str, leaf: bool = False) -> None:
-    """Fold arm `side` within the base (planned in the current world; with `leaf` the arm
-    may touch the leaf, which rests on the robot)."""
+def _start_fold(ctx: OpenerContext, side: Side) -> tuple[tuple[str, ...], np.ndarray]:
+    """Send arm `side` on its way to the folded pose within the base (planned in the current
+    world) without waiting; its joint names and goal (for `_folded`)."""
     keep = ctx.side
     ctx.side = side
     try:
         ctx.refresh_world()
-        goal = idle_tuck(ctx.robot, side, folded=True)
-        with ctx.world.allowed(ctx.arm_links() if leaf else [], ["door_leaf"] if leaf else []):
-            path = ctx.planner().plan_to_joints(ctx.q_full(), goal)
-        ctx.check_motion(ctx.run_path(path, deadline), what)
+        path = ctx.planner().plan_to_joints(ctx.q_full(), idle_tuck(ctx.robot, side, folded=True))
+        cfg = ctx.config
+        traj = time_parameterize(path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
+        ctx.backend.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
+        return traj.names, traj.positions[-1]
     finally:
         ctx.side = keep
+
+
+def _folded(
+    ctx: OpenerContext, names: tuple[str, ...], goal: np.ndarray, deadline: float, what: str
+) -> None:
+    """Wait for a fold sent by `_start_fold` to end (and settle), and check it got there."""
+    b = ctx.backend
+    while not b.trajectory_done(list(names)) and b.time < deadline:
+        b.step(10)
+    ctx.wait(ctx.config.settle, deadline)
+    err = float(np.max(np.abs(b.joint_state().positions(list(names)) - goal)))
+    if err > FOLD_TOL:
+        raise CheckError(f"{what}: arm did not get there (joint error {err:.3f} rad)")
 
 
 def _raise_arm(ctx: OpenerContext, side: Side, deadline: float) -> None:
@@ -243,7 +259,9 @@ def hand_over_edge(ctx: OpenerContext, deadline: float) -> str:
     finally:
         ctx.side = edge_arm
     release_edge(ctx, deadline, 0.1)
-    _fold(ctx, edge_arm, deadline, "folding the edge arm")
+    # The edge arm folds while the base slides onto the centre line (`land_leaf`): the base
+    # moves away from the leaf, and the hand on the edge moves away from the folding arm.
+    ctx.fold_goal = _start_fold(ctx, edge_arm)
     ctx.side = hold
     if not ctx.backend.gripper_state(hold).in_contact:
         raise CheckError("taking the edge over: the hand lost the leaf")
@@ -375,6 +393,10 @@ def land_leaf(ctx: OpenerContext, deadline: float) -> str:
         a_land,
     )
     _base_to(ctx, T_oL, (float(here[0]), y_line), deadline, "onto the centre line")
+    if ctx.fold_goal is not None:  # the edge arm folding since `hand_over_edge`
+        names, goal = ctx.fold_goal
+        ctx.fold_goal = None
+        _folded(ctx, names, goal, deadline, "folding the edge arm")
     _base_to(ctx, T_oL, (x_goal, y_line), deadline, "into the gap")
     sweep = a_hold - angle
     duration = max(ctx.config.contact_time, PEAK * abs(sweep) / LOWER_RATE)

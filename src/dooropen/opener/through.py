@@ -23,7 +23,14 @@ from dooropen.planning import JointPath, PlanningError, Trajectory, time_paramet
 
 log = logging.getLogger(__name__)
 
-__all__ = ["arm_blocked", "arm_forward", "drive_through", "start_clear", "through_problem"]
+__all__ = [
+    "arm_blocked",
+    "arm_forward",
+    "drive_through",
+    "start_clear",
+    "swept_frame",
+    "through_problem",
+]
 
 #: An arm joint pushing at this share of its effort limit ...
 BLOCKED_EFFORT = 0.9
@@ -106,7 +113,7 @@ def clear_to_drive(ctx: OpenerContext, traj: Trajectory) -> float:
     cols = [list(traj.names).index(n) for n in ctx.robot.groups[ctx.group]]
     q = ctx.q_full()
     try:
-        world.set_obstacles([_swept(o) for o in nominal])
+        world.set_obstacles([swept_frame(o) for o in nominal])
         with world.allowed(ctx.arm_links(), ["door_leaf", "door_lever"]):
             checker = world.group_checker(ctx.group)
             checker.set_fixed(q)
@@ -120,7 +127,7 @@ def clear_to_drive(ctx: OpenerContext, traj: Trajectory) -> float:
     return 0.0
 
 
-def _swept(o: Obstacle) -> Obstacle:
+def swept_frame(o: Obstacle) -> Obstacle:
     """A wall or frame box swept `SWEEP` toward the robot (the doorway's -x: the boxes are
     doorway-aligned) and grown by `SWEEP_CLEARANCE`; others as they are."""
     if o.name not in FRAME_OBSTACLES or o.shape != "box":

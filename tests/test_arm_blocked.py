@@ -64,13 +64,13 @@ def test_the_base_waits_while_the_arm_could_meet_the_swept_jamb() -> None:
     import pinocchio as pin
 
     from dooropen.collision.obstacles import Obstacle
-    from dooropen.opener.through import SWEEP, SWEEP_CLEARANCE, _swept
+    from dooropen.opener.through import SWEEP, SWEEP_CLEARANCE, swept_frame
 
     # A jamb 0.1 m deep in a doorway-aligned frame 1 m ahead of the base, beside the doorway.
     jamb = Obstacle(
         "frame_jamb_left", "box", pin.SE3(np.eye(3), np.array([1.0, 0.48, 1.0])), (0.05, 0.03, 1.0)
     )
-    swept = _swept(jamb)
+    swept = swept_frame(jamb)
     lo = swept.T_base.translation - np.array(swept.size)
     hi = swept.T_base.translation + np.array(swept.size)
     # It reaches back toward the robot by the whole sweep, not past the jamb's far face ...
@@ -79,4 +79,4 @@ def test_the_base_waits_while_the_arm_could_meet_the_swept_jamb() -> None:
     # ... and keeps the doorway's clear width free (only the clearance narrows it).
     assert np.isclose(lo[1], 0.48 - 0.03 - SWEEP_CLEARANCE)
     leaf = Obstacle("door_leaf", "box", pin.SE3.Identity(), (0.02, 0.45, 1.0))
-    assert _swept(leaf) is leaf
+    assert swept_frame(leaf) is leaf

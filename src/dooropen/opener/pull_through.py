@@ -21,9 +21,9 @@ from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.swing import release_edge
 from dooropen.opener.through import FRAME_OBSTACLES, arm_blocked, drive_through, swept_frame
-from dooropen.planning import Trajectory, time_parameterize
+from dooropen.planning import PlanningError, Trajectory, time_parameterize
 
-__all__ = ["fold_on_the_way", "let_go", "pass_leaf"]
+__all__ = ["clear_to_pass", "fold_on_the_way", "fold_plans", "let_go", "pass_leaf"]
 
 log = logging.getLogger(__name__)
 
@@ -105,30 +105,48 @@ LEAF_STEP = 0.04
 LEAF_CLEARANCE = 0.0
 #: How long the arm may lag its trajectory [s].
 ARM_LAG_S = 0.1
+#: The planning world's leaf and lever (`fold_on_the_way` adds copies of them).
+LEAF_PARTS = ("door_leaf", "door_lever")
+#: Paths planned for a fold, each from other seeds; the quickest is taken.
+FOLD_PLANS = 6
 #: The arm waits this long after the hand let go before it folds [s]: a closer lays the leaf
 #: onto the flank (the fold is planned round the leaf where it rests).
 LAND_WAIT = 0.5
 
 
-def fold_on_the_way(ctx: OpenerContext, deadline: float) -> None:
+def fold_on_the_way(ctx: OpenerContext, deadline: float, angles: tuple[float, ...]) -> None:
     """Fold the working arm within the base and let the base drive on while it still folds.
 
-    The fold is planned where the base stands; the base may start once the rest of the fold
-    stays clear of the leaf and of the wall and frame however far the base drives on
+    The fold is planned where the base stands, round the leaf at each of `angles` [rad]
+    (where it may rest: on the base's flank with a closer, where the hand left it without
+    one; the robot cannot tell which); the base may start once the rest of the fold stays
+    clear of the leaf and of the wall and frame however far the base drives on
     (`clear_to_pass`; the base drives straight along its x, so relative to it the leaf and
     the frame slide back). `drive_through` then watches the arm (`through.arm_blocked`) and
     checks that it got there (`ctx.arm_goal`).
     """
     b = ctx.backend
     ctx.wait(LAND_WAIT, deadline)
-    ctx.refresh_world()
-    path = ctx.planner().plan_to_joints(ctx.q_full(), idle_tuck(ctx.robot, ctx.side, folded=True))
-    cfg = ctx.config
-    traj = time_parameterize(path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
-    names = list(traj.names)
-    b.set_joint_trajectory(names, traj.times.tolist(), traj.positions)
+    leaves: list[Obstacle] = []
+    for k, a in enumerate(angles):
+        ctx.door_angle = a
+        ctx.refresh_world()
+        leaves += [
+            Obstacle(f"{o.name}_at{k}", o.shape, o.T_base, o.size)
+            for o in ctx.world.obstacles
+            if o.name in LEAF_PARTS
+        ]
+    others = [o for o in ctx.world.obstacles if o.name not in LEAF_PARTS]
+    ctx.world.set_obstacles(others + leaves)
+    try:
+        t_clear, traj = min(
+            ((clear_to_pass(ctx, t), t) for t in fold_plans(ctx)),
+            key=lambda c: (c[0], float(c[1].duration)),
+        )
+    finally:
+        ctx.refresh_world()
+    b.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
     t0 = b.time
-    t_clear = clear_to_pass(ctx, traj)
     log.info("folding the arm in %.1f s: the base drives on after %.1f s", traj.duration, t_clear)
     # Standing, the arm may brush the leaf it just let go of (it gives way); once the base
     # drives, `drive_through` watches for an arm held by something.
@@ -137,18 +155,54 @@ def fold_on_the_way(ctx: OpenerContext, deadline: float) -> None:
     ctx.arm_watch = arm_blocked(ctx, traj.names, traj.times, traj.positions, t0)
 
 
+def fold_plans(ctx: OpenerContext, side: Side | None = None) -> list[Trajectory]:
+    """Timed paths of arm `side` (default the working arm) to its folded pose within the base,
+    planned in the current world with `FOLD_PLANS` planner seeds (a sampling planner's path
+    round the leaf may wind: seeds gave 4.5–10.8 s for the same fold); at least one.
+
+    Raises:
+        PlanningError: No seed found a path.
+    """
+    keep = ctx.side
+    ctx.side = side or keep
+    try:
+        goal = idle_tuck(ctx.robot, ctx.side, folded=True)
+        cfg = ctx.config
+        out: list[Trajectory] = []
+        error: PlanningError | None = None
+        for k in range(FOLD_PLANS):
+            planner = ctx.planner()
+            planner.seed += k
+            try:
+                path = planner.plan_to_joints(ctx.q_full(), goal)
+            except PlanningError as exc:
+                error = exc
+                continue
+            out.append(
+                time_parameterize(path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
+            )
+            if len(path.positions) == 2:  # the direct move: nothing is quicker
+                break
+        if not out:
+            assert error is not None
+            raise error
+        return out
+    finally:
+        ctx.side = keep
+
+
 def clear_to_pass(ctx: OpenerContext, traj: Trajectory) -> float:
     """When the base may drive on [s after the arm's trajectory starts]: once the rest of the
-    arm's move stays clear of the leaf (and its lever) shifted back along the base by up to
-    `LEAF_SWEEP`, and of the wall and frame swept toward the robot (`through.swept_frame`), plus
-    `ARM_LAG_S`; the whole move if its end is not clear."""
+    arm's move stays clear of the leaf and its lever (and their copies) shifted back along
+    the base by up to `LEAF_SWEEP`, and of the wall and frame swept toward the robot
+    (`through.swept_frame`), plus `ARM_LAG_S`; the whole move if its end is not clear."""
     world = ctx.world
     nominal = world.obstacles
     shifted: list[Obstacle] = []
     for o in nominal:
         if o.name in FRAME_OBSTACLES:
             shifted.append(swept_frame(o))
-        elif o.name in ("door_leaf", "door_lever"):
+        elif o.name.startswith(LEAF_PARTS):
             c = LEAF_CLEARANCE
             size = tuple(x + c for x in o.size) if o.shape == "box" else (o.size[0] + c, o.size[1])
             for k in range(round(LEAF_SWEEP / LEAF_STEP) + 1):

@@ -52,12 +52,11 @@ from dooropen.ik import UnreachableError, solve_ik
 from dooropen.kinematics import Configuration
 from dooropen.opener import approach as approach_steps
 from dooropen.opener import handle, pull, pull_through
-from dooropen.opener.approach import idle_tuck
 from dooropen.opener.carry import PEAK, carry_leaf, hinge_odom
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import ODOM, OpenerContext
 from dooropen.opener.swing import SPEED_SHARE, release_edge
-from dooropen.planning import PlanningError, time_parameterize
+from dooropen.planning import PlanningError
 
 __all__ = [
     "LATCH_SIDE",
@@ -122,19 +121,12 @@ def _other(side: Side) -> Side:
 
 
 def _start_fold(ctx: OpenerContext, side: Side) -> tuple[tuple[str, ...], np.ndarray]:
-    """Send arm `side` on its way to the folded pose within the base (planned in the current
-    world) without waiting; its joint names and goal (for `_folded`)."""
-    keep = ctx.side
-    ctx.side = side
-    try:
-        ctx.refresh_world()
-        path = ctx.planner().plan_to_joints(ctx.q_full(), idle_tuck(ctx.robot, side, folded=True))
-        cfg = ctx.config
-        traj = time_parameterize(path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
-        ctx.backend.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
-        return traj.names, traj.positions[-1]
-    finally:
-        ctx.side = keep
+    """Send arm `side` on its way to the folded pose within the base (the quickest of
+    `pull_through.fold_plans`) without waiting; its joint names and goal (for `_folded`)."""
+    ctx.refresh_world()
+    traj = min(pull_through.fold_plans(ctx, side), key=lambda t: float(t.duration))
+    ctx.backend.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
+    return traj.names, traj.positions[-1]
 
 
 def _folded(
@@ -403,10 +395,9 @@ def land_leaf(ctx: OpenerContext, deadline: float) -> str:
     moved = carry_leaf(ctx, sweep, duration, deadline, "letting the leaf down")
     ctx.door_angle = angle + moved
     release_edge(ctx, deadline, LET_GO_BACK)
+    # Planned round the leaf where it rests on the base and where it stands without a
+    # closer (`LAND_MARGIN` further out); the base drives on as soon as the rest of the fold
+    # stays clear of both.
+    pull_through.fold_on_the_way(ctx, deadline, (ctx.door_angle, a_land))
     ctx.door_angle = a_land
-    # Planned round the leaf where it rests on the base (without a closer it stands
-    # `LAND_MARGIN` further out, away from the arm behind its edge); the base drives on as
-    # soon as the rest of the fold stays clear of the leaf (a closer lays the leaf onto the
-    # flank meanwhile).
-    pull_through.fold_on_the_way(ctx, deadline)
     return "done"

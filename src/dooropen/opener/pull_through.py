@@ -111,7 +111,7 @@ LEAF_PARTS = ("door_leaf", "door_lever")
 FOLD_PLANS = 6
 #: The arm waits this long after the hand let go before it folds [s]: a closer lays the leaf
 #: onto the flank (the fold is planned round the leaf where it rests).
-LAND_WAIT = 0.5
+LAND_WAIT = 0.0
 
 
 def fold_on_the_way(ctx: OpenerContext, deadline: float, angles: tuple[float, ...]) -> None:

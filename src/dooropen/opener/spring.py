@@ -104,10 +104,11 @@ CORNER_CLEAR = 0.06
 ARMS_APART = 0.03
 #: IK solutions tried for the arm taking the edge over (the first from the arm as it is).
 IK_SEEDS = 12
-#: Fastest the base drives with the hand holding the edge where it is [m/s] (the thesis'
-#: cap: at the `fast` profile's 0.35 m/s the base's 3 cm tracking error stretched the arm
-#: between base and leaf, 827 N at the wrist).
-GAP_SPEED = 0.15
+#: Fastest the base drives with the hand holding the edge where it is [m/s]: at 0.35 m/s
+#: the base's 3 cm tracking error once stretched the arm between base and leaf (827 N at
+#: the wrist); at 0.25 m/s the wrist felt at most 45 N in the 0.8 and 1.2 m doors of both
+#: hinge sides (0.15 m/s: 45 N), and the hand gives way across the leaf (`carry.GAINS`).
+GAP_SPEED = 0.25
 #: Fastest the hand lets the leaf down [rad/s].
 LOWER_RATE = 0.3
 #: The open hand slides this far off the edge along its fingers [m].
@@ -251,8 +252,9 @@ def hand_over_edge(ctx: OpenerContext, deadline: float) -> str:
     finally:
         ctx.side = edge_arm
     release_edge(ctx, deadline, 0.1)
-    # The edge arm folds while the base slides onto the centre line (`land_leaf`): the base
-    # moves away from the leaf, and the hand on the edge moves away from the folding arm.
+    # The edge arm folds while the base slides onto the centre line and into the gap
+    # (`land_leaf`): the base moves away from the leaf and then along it, the hand on the
+    # edge away from the folding arm.
     ctx.fold_goal = _start_fold(ctx, edge_arm)
     ctx.side = hold
     if not ctx.backend.gripper_state(hold).in_contact:
@@ -385,11 +387,11 @@ def land_leaf(ctx: OpenerContext, deadline: float) -> str:
         a_land,
     )
     _base_to(ctx, T_oL, (float(here[0]), y_line), deadline, "onto the centre line")
-    if ctx.fold_goal is not None:  # the edge arm folding since `hand_over_edge`
-        names, goal = ctx.fold_goal
+    _base_to(ctx, T_oL, (x_goal, y_line), deadline, "into the gap")
+    if ctx.fold_goal is not None:  # the edge arm folding since `hand_over_edge`, on the
+        names, goal = ctx.fold_goal  # side away from the leaf, the wall far ahead
         ctx.fold_goal = None
         _folded(ctx, names, goal, deadline, "folding the edge arm")
-    _base_to(ctx, T_oL, (x_goal, y_line), deadline, "into the gap")
     sweep = a_hold - angle
     duration = max(ctx.config.contact_time, PEAK * abs(sweep) / LOWER_RATE)
     moved = carry_leaf(ctx, sweep, duration, deadline, "letting the leaf down")

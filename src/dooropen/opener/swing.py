@@ -45,7 +45,7 @@ FIT_AFTER = 0.45
 #: The shortest partial swing worth its regrasp [rad].
 MIN_PARTIAL = 0.25
 #: Share of the profile's speed caps the base may use along its reference.
-SPEED_SHARE = 0.7
+SPEED_SHARE = 0.85
 #: Fastest the leaf is swung [rad/s].
 MAX_RATE = 0.45
 

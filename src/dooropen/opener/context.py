@@ -27,7 +27,13 @@ from dooropen.ik import UnreachableError, solve_ik
 from dooropen.kinematics import TOOL_FRAMES, Configuration, RobotModel
 from dooropen.messages import DoorDescription, PushPull, RotDir
 from dooropen.opener.config import CheckError, OpenerConfig
-from dooropen.planning import ArmPlanner, JointPath, PlanningError, time_parameterize
+from dooropen.planning import (
+    ArmPlanner,
+    JointPath,
+    PlanningError,
+    Trajectory,
+    time_parameterize,
+)
 
 __all__ = ["ARM_LINKS", "BASE", "ODOM", "OpenerContext", "Perception"]
 
@@ -145,6 +151,9 @@ class OpenerContext:
         self.approach_y: float | None = None
         # An arm folding while the next step moves on: its joint names and goal, or None.
         self.fold_goal: tuple[tuple[str, ...], np.ndarray] | None = None
+        # An arm trajectory still running while the next step starts, and when it was sent
+        # [s, sim], or None.
+        self.moving_arm: tuple[Trajectory, float] | None = None
         self._conf = Configuration(robot)  # scratch forward kinematics (see `configuration`)
 
     # -- the door as described --------------------------------------------------------------

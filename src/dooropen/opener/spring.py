@@ -56,7 +56,7 @@ from dooropen.opener.carry import PEAK, carry_leaf, hinge_odom
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import ODOM, OpenerContext
 from dooropen.opener.swing import SPEED_SHARE, release_edge
-from dooropen.planning import PlanningError
+from dooropen.planning import PlanningError, time_parameterize
 
 __all__ = [
     "LATCH_SIDE",
@@ -143,15 +143,22 @@ def _folded(
         raise CheckError(f"{what}: arm did not get there (joint error {err:.3f} rad)")
 
 
-def _raise_arm(ctx: OpenerContext, side: Side, deadline: float) -> None:
-    """Arm `side` up and out to its side (`RAISED`), clear of the edge arm and the swing."""
+def _raise_arm(ctx: OpenerContext, side: Side) -> None:
+    """Send arm `side` up and out to its side (`RAISED`), clear of the edge arm and the
+    swing, without waiting: the swing starts as soon as the rest of the move stays clear of
+    the leaf it carries (`swing.clear_of_swing`) and checks the arm got there."""
     keep = ctx.side
     ctx.side = side
     try:
         ctx.refresh_world()
         s = 1.0 if side == "left" else -1.0
         T = pin.SE3(np.eye(3), np.array([RAISED[0], s * RAISED[1], RAISED[2]]))
-        ctx.check_motion(ctx.run_path(ctx.plan_pose(T), deadline), "raising the handle arm")
+        cfg = ctx.config
+        traj = time_parameterize(
+            ctx.plan_pose(T), ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc
+        )
+        ctx.backend.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
+        ctx.moving_arm = (traj, ctx.backend.time)
     finally:
         ctx.side = keep
 
@@ -200,7 +207,7 @@ def release_handle_arm(ctx: OpenerContext, deadline: float) -> str:
         handle.release(ctx, deadline)
     finally:
         ctx.side = edge_arm
-    _raise_arm(ctx, ctx.handle_arm, deadline)
+    _raise_arm(ctx, ctx.handle_arm)
     if not ctx.backend.gripper_state(edge_arm).in_contact:
         raise CheckError("letting go of the handle: the edge hand lost the leaf")
     return "done"

@@ -24,13 +24,15 @@ import numpy as np
 import pinocchio as pin
 
 from dooropen.backend.base import JointState
+from dooropen.collision.obstacles import Obstacle
 from dooropen.control import CartesianServo
-from dooropen.opener.carry import PEAK, carry_leaf, hinge_odom, rotation_about
+from dooropen.opener.carry import PEAK, carry_leaf, hinge_odom, profile, rotation_about
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.posture import PostureServo
+from dooropen.planning import Trajectory
 
-__all__ = ["HAND_END", "SWING_ANGLE", "base_plan", "swing_door"]
+__all__ = ["HAND_END", "SWING_ANGLE", "arm_arrived", "base_plan", "clear_of_swing", "swing_door"]
 
 log = logging.getLogger(__name__)
 
@@ -183,7 +185,14 @@ def swing_door(ctx: OpenerContext, deadline: float) -> str:
     v_max = SPEED_SHARE * ctx.config.drive.max_lin
     duration = max(PEAK * length / v_max, PEAK * sweep / MAX_RATE, 1.0)
     log.info("swinging the door %.2f rad in %.1f s (base path %.2f m)", sweep, duration, length)
+    moving, ctx.moving_arm = ctx.moving_arm, None
+    if moving is not None:  # the other arm still on its way (`spring.release_handle_arm`)
+        wait = clear_of_swing(ctx, moving[0], moving[1], plan, (p, k), sweep, duration)
+        log.info("swinging the door: waits %.2f s for the other arm's move", wait)
+        ctx.wait(wait, deadline)
     moved = carry_leaf(ctx, sweep, duration, deadline, "swinging the door", rel1, FIT_AFTER)
+    if moving is not None:
+        arm_arrived(ctx, moving[0], deadline, "the other arm during the swing")
     ctx.door_angle += moved
     log.info("door swung to %.2f rad", ctx.door_angle)
     if moved < 0.8 * sweep:
@@ -212,3 +221,73 @@ def release_edge(ctx: OpenerContext, deadline: float, back: float = 0.12) -> Non
         b.step(max(1, round(0.6 * ctx.config.contact_time / n / b.timestep)))
     if b.gripper_state(ctx.side).in_contact:
         raise CheckError("letting go of the leaf's edge: still held")
+
+
+#: Steps [s] of the search for the swing's start while another arm still moves.
+START_STEP = 0.1
+#: The leaf is checked every this much of its turn while another arm still moves [rad].
+LEAF_STEP = 0.03
+
+
+def clear_of_swing(
+    ctx: OpenerContext,
+    traj: Trajectory,
+    t_sent: float,
+    plan: np.ndarray,
+    hinge: tuple[np.ndarray, np.ndarray],
+    sweep: float,
+    duration: float,
+) -> float:
+    """How long [s] to wait before the swing starts so that the rest of arm trajectory
+    `traj` (sent at `t_sent` [s, sim], planned round the leaf where it stands) stays clear of
+    the leaf and its lever as the swing carries them until the arm is there: the leaf where
+    the swing will have turned it, seen from where the base will be (`plan`, the base's
+    positions in odom along the swing; `hinge` a point and the direction of the axis in
+    odom), every `LEAF_STEP` of its turn. The whole rest of the trajectory if no earlier
+    start is clear."""
+    b, world = ctx.backend, ctx.world
+    nominal = world.obstacles
+    leaf = [o for o in nominal if o.name in ("door_leaf", "door_lever")]
+    group = "right_arm" if traj.names[0].startswith("r_") else "left_arm"
+    cols = [list(traj.names).index(n) for n in ctx.robot.groups[group]]
+    o = b.odometry()
+    T_ob0, R = o.T_odom_base, o.T_odom_base.rotation
+    elapsed = b.time - t_sent
+    rest = max(float(traj.duration) - elapsed, 0.0)
+    todo = traj.positions[traj.times >= elapsed][:, cols]
+    n = len(plan)
+    try:
+        checker = world.group_checker(group)
+        checker.set_fixed(ctx.q_full())
+        for wait in np.arange(0.0, rest, START_STEP):
+            # Where the leaf goes while the arm still moves (the share of the swing by then).
+            u_end = profile((rest - wait) / duration)
+            copies = list(nominal)
+            for i, u in enumerate(np.linspace(0.0, u_end, 2 + int(u_end * sweep / LEAF_STEP))):
+                xy = plan[min(n - 1, round(float(u) * (n - 1)))]
+                T_ob = pin.SE3(R, np.array([xy[0], xy[1], T_ob0.translation[2]]))
+                T_rel = T_ob.inverse() * rotation_about(*hinge, float(u) * sweep) * T_ob0
+                copies += [
+                    Obstacle(f"{x.name}_{i}", x.shape, T_rel * x.T_base, x.size) for x in leaf
+                ]
+            world.set_obstacles(copies)
+            if all(checker.is_valid(q) for q in todo):
+                return float(wait)
+    finally:
+        world.set_obstacles(nominal)
+    return rest
+
+
+def arm_arrived(ctx: OpenerContext, traj: Trajectory, deadline: float, what: str) -> None:
+    """Wait for arm trajectory `traj` to end (and settle), and check it got there.
+
+    Raises:
+        CheckError: The arm is more than 0.05 rad from the trajectory's end.
+    """
+    b, names = ctx.backend, list(traj.names)
+    while not b.trajectory_done(names) and b.time < deadline:
+        b.step(10)
+    ctx.wait(ctx.config.settle, deadline)
+    err = float(np.max(np.abs(b.joint_state().positions(names) - traj.positions[-1])))
+    if err > 0.05:
+        raise CheckError(f"{what}: arm did not get there (joint error {err:.3f} rad)")

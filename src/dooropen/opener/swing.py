@@ -263,7 +263,7 @@ def clear_of_swing(
             # Where the leaf goes while the arm still moves (the share of the swing by then).
             u_end = profile((rest - wait) / duration)
             copies = list(nominal)
-            for i, u in enumerate(np.linspace(0.0, u_end, 2 + int(u_end * sweep / LEAF_STEP))):
+            for i, u in enumerate(np.linspace(0.0, u_end, 2 + int(u_end * abs(sweep) / LEAF_STEP))):
                 xy = plan[min(n - 1, round(float(u) * (n - 1)))]
                 T_ob = pin.SE3(R, np.array([xy[0], xy[1], T_ob0.translation[2]]))
                 T_rel = T_ob.inverse() * rotation_about(*hinge, float(u) * sweep) * T_ob0

@@ -1,0 +1,76 @@
+"""When the base (or the swing) may start while an arm still moves: the pull door's overlaps.
+
+`pull_through.clear_to_pass`: the base drives on along its x while the arm folds, so the leaf
+beside it slides back relative to the base; `swing.clear_of_swing`: the swing starts while the
+other arm still rises, the leaf turning towards it. Checked on the kinematic model and a
+planning world with one box for the leaf (nothing moves).
+"""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import numpy as np
+import pinocchio as pin
+
+from dooropen.collision import CollisionWorld
+from dooropen.collision.obstacles import Obstacle
+from dooropen.kinematics import RobotModel
+from dooropen.opener.approach import idle_tuck
+from dooropen.opener.pull_through import LEAF_SWEEP, clear_to_pass
+from dooropen.opener.swing import clear_of_swing
+from dooropen.planning import Trajectory
+
+ROBOT = RobotModel()
+GROUP = "right_arm"
+NAMES = tuple(ROBOT.groups[GROUP])
+FOLDED = idle_tuck(ROBOT, "right", folded=True)
+
+
+def _ctx(centre: tuple[float, float], half_length: float = 0.45) -> SimpleNamespace:
+    """Both arms folded (the right one lies at y = -0.21 m, from x = 0.05 to 0.45 m, up to
+    1.3 m high); a leaf (4 cm thick, 2 m high, along the base's x) centred at `centre` [m]."""
+    world = CollisionWorld(ROBOT)
+    T = pin.SE3(np.eye(3), np.array([centre[0], centre[1], 1.0]))
+    world.set_obstacles([Obstacle("door_leaf", "box", T, (half_length, 0.02, 1.0))])
+    q = ROBOT.with_group(ROBOT.reference_joints(), GROUP, FOLDED)
+    q = ROBOT.with_group(q, "left_arm", idle_tuck(ROBOT, "left", folded=True))
+    return SimpleNamespace(robot=ROBOT, world=world, group=GROUP, q_full=lambda: q.copy())
+
+
+def _still(duration: float) -> Trajectory:
+    z = np.zeros((2, len(NAMES)))
+    return Trajectory(NAMES, np.array([0.0, duration]), np.array([FOLDED, FOLDED]), z)
+
+
+def test_the_base_may_drive_at_once_unless_the_leaf_slides_back_onto_the_arm() -> None:
+    traj = _still(2.0)
+    # A leaf in line with the arm, its near end 0.15 m ahead of the elbow: standing it is
+    # clear, but the base driving on slides it back onto the arm.
+    ahead = _ctx((0.6 + 0.45, -0.21))
+    assert ahead.world.is_valid(ahead.q_full())
+    assert clear_to_pass(ahead, traj) == 2.0  # type: ignore[arg-type]
+    assert [o.name for o in ahead.world.obstacles] == ["door_leaf"]  # the copies are gone
+    # Beyond the sweep, or behind the arm, or beside the base: the base may go at once.
+    assert clear_to_pass(_ctx((0.6 + LEAF_SWEEP + 0.5, -0.21)), traj) == 0.0  # type: ignore[arg-type]
+    assert clear_to_pass(_ctx((-1.2, -0.21)), traj) == 0.0  # type: ignore[arg-type]
+    assert clear_to_pass(_ctx((0.6, -0.4)), traj) == 0.0  # type: ignore[arg-type]
+
+
+def test_the_swing_waits_for_an_arm_the_leaf_would_turn_into() -> None:
+    traj = _still(1.0)
+    plan = np.zeros((60, 2))  # the base stays where it is (odom = base_footprint)
+    odometry = SimpleNamespace(T_odom_base=pin.SE3.Identity())
+    # A 1.4 m leaf 0.4 m to the right of the arm, hinged at its far end.
+    ctx = _ctx((0.8, -0.6), half_length=0.7)
+    ctx.backend = SimpleNamespace(time=0.0, odometry=lambda: odometry)
+    hinge = (np.array([1.5, -0.6, 0.0]), np.array([0.0, 0.0, 1.0]))
+    # Turned away from the arm (+z swings its near end to -y): the swing starts at once.
+    assert clear_of_swing(ctx, traj, 0.0, plan, hinge, 0.3, 2.0) == 0.0  # type: ignore[arg-type]
+    # Turned towards it, fast: it waits, until the leaf cannot reach the arm before the arm's
+    # move is over (a start 0.1 s earlier would).
+    wait = clear_of_swing(ctx, traj, 0.0, plan, hinge, -1.2, 1.5)  # type: ignore[arg-type]
+    assert 0.0 < wait < 1.0
+    # So slowly that the leaf is still far off when the arm's move ends: at once.
+    assert clear_of_swing(ctx, traj, 0.0, plan, hinge, -1.2, 60.0) == 0.0  # type: ignore[arg-type]
+    assert [o.name for o in ctx.world.obstacles] == ["door_leaf"]

@@ -107,6 +107,11 @@ LEAF_CLEARANCE = 0.0
 ARM_LAG_S = 0.1
 #: The planning world's leaf and lever (`fold_on_the_way` adds copies of them).
 LEAF_PARTS = ("door_leaf", "door_lever")
+#: A folding arm is held by something when a shoulder or elbow joint is this far behind
+#: at its effort limit [rad]: a fold at the `fast` profile's full joint speeds lags up to
+#: 0.16 rad where the 30 N·m shoulder lift saturates, free of any contact (moves to the
+#: front: 0.12 rad, `through.BLOCKED_LAG`).
+FOLD_LAG = 0.25
 #: Paths planned for a fold, each from other seeds; the quickest is taken.
 FOLD_PLANS = 6
 #: The arm waits this long after the hand let go before it folds [s]: a closer lays the leaf
@@ -152,7 +157,7 @@ def fold_on_the_way(ctx: OpenerContext, deadline: float, angles: tuple[float, ..
     # drives, `drive_through` watches for an arm held by something.
     ctx.wait(t_clear, deadline)
     ctx.arm_goal = (traj.names, traj.positions[-1])
-    ctx.arm_watch = arm_blocked(ctx, traj.names, traj.times, traj.positions, t0)
+    ctx.arm_watch = arm_blocked(ctx, traj.names, traj.times, traj.positions, t0, FOLD_LAG)
 
 
 def fold_plans(ctx: OpenerContext, side: Side | None = None) -> list[Trajectory]:

@@ -23,6 +23,14 @@ whether there is a closer, so every pull door is opened this way:
    the edge: a closer lays the leaf onto the flank (where it rests while the base drives
    through, and shuts behind it), without one it stands; the arm folds (`land_leaf`).
 
+Time (issue 10: optimal pose -> 0.5 m past): arm moves overlap base and leaf moves where
+a check says they may (Chitta et al. 2010 and Jain & Kemp 2010 move arm and base together):
+the swing starts while the handle arm still rises (`swing.clear_of_swing`), the edge arm
+folds while the base slides onto the centre line and into the gap, and the base drives
+through while the last arm still folds (`pull_through.fold_on_the_way`); each fold is the
+quickest of several seeded plans. With the hand on the edge the base drives at up to
+`GAP_SPEED`.
+
 The geometry comes from what the hands felt, not from the perceived frames alone: the hinge
 from the arc fitted to the edge hand's path, the leaf's angle from where the hand holding it
 is (`_felt_angle`: the frames' heading error cancels).

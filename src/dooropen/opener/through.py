@@ -206,10 +206,11 @@ def arm_blocked(
     times: np.ndarray,
     positions: np.ndarray,
     t0: float,
+    lag_limit: float = BLOCKED_LAG,
 ) -> Callable[[Backend], str | None]:
     """A look at the arm following a trajectory sent at `t0` [s]: why it is held by something
-    (a `WATCHED` joint at `BLOCKED_EFFORT` of its effort limit and `BLOCKED_LAG` behind), or
-    None.
+    (a `WATCHED` joint at `BLOCKED_EFFORT` of its effort limit and `lag_limit` [rad] behind),
+    or None.
 
     Only the robot's senses: the encoders against the trajectory, the motors' efforts.
     """
@@ -228,7 +229,7 @@ def arm_blocked(
         want = np.array([np.interp(t, times, c) for c in cols])
         lag = np.abs(js.position[idx] - want)
         share = np.abs(js.effort[idx]) / np.where(lim > 0, lim, np.inf)
-        bad = (lag > BLOCKED_LAG) & (share >= BLOCKED_EFFORT)
+        bad = (lag > lag_limit) & (share >= BLOCKED_EFFORT)
         if not bad.any():
             return None
         k = int(np.argmax(np.where(bad, lag, -1.0)))

@@ -189,9 +189,9 @@ def release(ctx: OpenerContext, deadline: float) -> str:
     return "done"
 
 
-def wait_open(ctx: OpenerContext, deadline: float) -> None:
+def wait_open(ctx: OpenerContext, deadline: float, gap: float = OPEN_GAP) -> None:
     """Wait (on simulation time) until the working gripper has opened (`OPEN_SHARE` of
-    `OPEN_GAP`, the pads not both touching, the gap still), at most `OPEN_LONGEST` [s]:
+    `gap` [m], the pads not both touching, the gap still), at most `OPEN_LONGEST` [s]:
     the fingers' own sense, not a fixed wait."""
     t_end = min(deadline, ctx.backend.time + OPEN_LONGEST)
     last = ctx.backend.gripper_state(ctx.side).gap
@@ -199,7 +199,7 @@ def wait_open(ctx: OpenerContext, deadline: float) -> None:
         ctx.backend.step(10)
         gs = ctx.backend.gripper_state(ctx.side)
         still = abs(gs.gap - last) < OPEN_STILL
-        if not gs.in_contact and gs.gap >= OPEN_SHARE * OPEN_GAP and still:
+        if not gs.in_contact and gs.gap >= OPEN_SHARE * gap and still:
             return
         last = gs.gap
 

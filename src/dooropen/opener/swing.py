@@ -29,6 +29,7 @@ from dooropen.control import CartesianServo
 from dooropen.opener.carry import PEAK, carry_leaf, hinge_odom, profile, rotation_about
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
+from dooropen.opener.handle import wait_open
 from dooropen.opener.posture import PostureServo
 from dooropen.planning import Trajectory
 
@@ -48,6 +49,8 @@ FIT_AFTER = 0.45
 MIN_PARTIAL = 0.25
 #: Share of the profile's speed caps the base may use along its reference.
 SPEED_SHARE = 0.85
+#: The gripper's opening when it lets go of the leaf's edge [m].
+EDGE_OPEN = 0.09
 #: Fastest the leaf is swung [rad/s].
 MAX_RATE = 0.45
 
@@ -210,8 +213,8 @@ def swing_door(ctx: OpenerContext, deadline: float) -> str:
 def release_edge(ctx: OpenerContext, deadline: float, back: float = 0.12) -> None:
     """Open the hand and slide the fingers `back` [m] off the edge along them."""
     b = ctx.backend
-    b.set_gripper(ctx.side, 0.09, ctx.config.gripper_effort)
-    ctx.wait(0.3, deadline)
+    b.set_gripper(ctx.side, EDGE_OPEN, ctx.config.gripper_effort)
+    wait_open(ctx, deadline, EDGE_OPEN)  # (it waited 0.3 s; the fingers open in ~0.05 s)
     servo = CartesianServo(b, ctx.robot, ctx.side)
     servo.sync()
     T = servo.measured_pose()

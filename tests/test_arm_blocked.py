@@ -80,3 +80,38 @@ def test_the_base_waits_while_the_arm_could_meet_the_swept_jamb() -> None:
     assert np.isclose(lo[1], 0.48 - 0.03 - SWEEP_CLEARANCE)
     leaf = Obstacle("door_leaf", "box", pin.SE3.Identity(), (0.02, 0.45, 1.0))
     assert swept_frame(leaf) is leaf
+
+
+def test_the_base_reach_from_rest_accelerates_then_cruises() -> None:
+    from dooropen.opener.through import BASE_REACH_MARGIN, base_reach
+
+    # thesis caps: 0.15 m/s, 1 m/s^2 -> at the cap after 0.15 s (11.25 mm)
+    d = base_reach(np.array([-1.0, 0.0, 0.1, 0.15, 1.15]), 0.15, 1.0) / BASE_REACH_MARGIN
+    assert np.allclose(d, [0.0, 0.0, 0.005, 0.01125, 0.01125 + 0.15])
+    assert np.all(np.diff(base_reach(np.linspace(0, 3, 50), 0.5, 0.8)) > 0)
+
+
+def test_the_front_goal_rolls_the_wrist_to_the_nearest_half_turn() -> None:
+    import math
+
+    from dooropen.opener.through import WRIST_ROLL, front_goal
+
+    for roll, want in ((3.81, math.pi), (-0.2, 0.0), (5.0, 2 * math.pi), (-2.0, -math.pi)):
+        goal = front_goal("left", roll)
+        assert math.isclose(goal[WRIST_ROLL], want, abs_tol=1e-12)
+        assert abs(goal[WRIST_ROLL] - roll) <= math.pi / 2 + 1e-12
+    left, right = front_goal("left", 0.0), front_goal("right", 0.0)
+    assert left[0] == -right[0] and np.array_equal(left[1:], right[1:])
+
+
+def test_the_base_drives_on_only_once_the_arm_is_pushing_the_leaf() -> None:
+    """A lever turned 1.2 rad is held with the wrist rolled, beside the latch-side jamb: the
+    arm swings into the leaf late in its move to the front. With the base started as soon as
+    the frame was clear, the fingertip met the leaf with the base's speed added (846 N at
+    the wrist, a safety stop); it now waits until the arm pushes the leaf."""
+    from dooropen import DoorSpec, open_door
+
+    door = DoorSpec(hinge="right", handle_height=0.9, unlatch_angle=1.2)
+    r = open_door(door, start=(-1.8, 0.3, 0.0), profile="thesis")
+    assert r.status == "SUCCESS", r.reason
+    assert r.max_frame_contact_N < 50.0

@@ -10,6 +10,7 @@ from __future__ import annotations
 import logging
 import math
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 
 import numpy as np
 import pinocchio as pin
@@ -26,7 +27,10 @@ log = logging.getLogger(__name__)
 __all__ = [
     "arm_blocked",
     "arm_forward",
+    "base_reach",
+    "clear_to_drive",
     "drive_through",
+    "front_goal",
     "start_clear",
     "swept_frame",
     "through_problem",
@@ -40,6 +44,8 @@ BLOCKED_LAG = 0.15
 #: The joints watched: shoulder and elbow, 30 N·m motors that the freely swinging leaf cannot
 #: hold (the wrist's 10 N·m ones saturate on it when the base pushes the leaf by the hand).
 WATCHED = ("shoulder_pan_joint", "shoulder_lift_joint", "upper_arm_roll_joint", "elbow_flex_joint")
+#: The wrist roll's place in an arm's joint group.
+WRIST_ROLL = 6
 #: Physics steps between two looks at the arm while the base drives through.
 WATCH_STEPS = 10
 #: Clearances [m] from the wall and the door frame the arm's path to the front keeps, tried
@@ -52,6 +58,11 @@ FRAME_CLEARANCES = (0.04, 0.02, 0.0)
 SWEEP = 2.0
 #: The clearance [m] that sweep is grown by (perception and the arm's lag).
 SWEEP_CLEARANCE = 0.03
+#: The sweeps checked while the arm still moves are multiples of this [m] (rounded up).
+SWEEP_STEP = 0.02
+#: The base's reach from rest is taken this much longer than its caps allow (the velocity
+#: servos overshoot a cap by at most 0.03 %; the rest is headroom).
+BASE_REACH_MARGIN = 1.1
 #: How long the arm may lag its trajectory [s] (nominal moves: under 0.1 s).
 ARM_LAG_S = 0.1
 #: How far a hand near the frame moves back toward the robot and toward the doorway's
@@ -59,16 +70,16 @@ ARM_LAG_S = 0.1
 BACK_OFF = (0.04, 0.06)
 #: The planning world's wall and frame obstacles.
 FRAME_OBSTACLES = FRAME_OBSTACLE_NAMES
+#: The obstacles the arm may push (the leaf, by the lever too).
+LEAF_OBSTACLES = ("door_leaf", "door_lever")
 
 
 def arm_forward(ctx: OpenerContext, deadline: float) -> str:
-    """Arm straight in front (a joint goal within the base's width); the base starts driving
-    once `drive_overlap` of the move is done (the next state drives while the arm moves)."""
-    # A joint goal that keeps the whole arm inside the base's width, the hand about 0.85 m
-    # in front at 0.9 m: it pushes the leaf as the base drives (an IK pose goal let the
-    # elbow stick out sideways into the jamb).
-    s = 1.0 if ctx.side == "left" else -1.0
-    goal = np.array([-0.05 * s, 0.25, 0.0, -0.5, 0.0, -0.5, 0.0])
+    """Arm straight in front (`front_goal`); the base starts driving once `drive_overlap` of
+    the move is done and the rest of it is clear (`clear_to_drive`; the next state drives
+    while the arm moves)."""
+    roll = float(ctx.q_full()[ctx.robot.group_indices(ctx.group)][WRIST_ROLL])
+    goal = front_goal(ctx.side, roll)
     ctx.refresh_world()
     path = plan_clear_of_frame(ctx, goal, deadline)
     cfg = ctx.config
@@ -77,9 +88,9 @@ def arm_forward(ctx: OpenerContext, deadline: float) -> str:
     ctx.backend.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
     t0 = ctx.backend.time
     # The base drives on only once the rest of the move keeps the arm between the jambs.
-    t_clear = clear_to_drive(ctx, traj)
+    t_clear = clear_to_drive(ctx, traj, (1.0 - cfg.drive_overlap) * traj.duration)
     log.debug("arm to the front: %.2f s, base may drive on after %.2f s", traj.duration, t_clear)
-    lead = t0 + max((1.0 - cfg.drive_overlap) * traj.duration, t_clear)
+    lead = t0 + t_clear
     blocked = arm_blocked(ctx, traj.names, traj.times, traj.positions, t0)
     rolling = ctx.rolling  # the base still rolling on after holding the handle
     while ctx.backend.time < min(lead, deadline):
@@ -98,44 +109,112 @@ def arm_forward(ctx: OpenerContext, deadline: float) -> str:
     return "done"
 
 
-def clear_to_drive(ctx: OpenerContext, traj: Trajectory) -> float:
-    """When the base may start driving on [s after the arm's trajectory starts]: once the rest
-    of the arm's move stays clear of the wall and frame however far the base drives toward
-    the doorway (each box swept toward the robot by `SWEEP`, grown by `SWEEP_CLEARANCE`),
-    plus `ARM_LAG_S`; the whole move if its end is not clear.
+def front_goal(side: str, wrist_roll: float) -> np.ndarray:
+    """The arm's joint goal in front: the whole arm inside the base's width, the hand about
+    0.85 m in front at 0.9 m, to push the leaf as the base drives (an IK pose goal let the
+    elbow stick out sideways into the jamb).
+
+    The gripper is the same turned half a turn about its fingers' axis (two like fingers), so
+    the continuous wrist roll goes to the nearest multiple of pi from `wrist_roll` [rad], not
+    back round to 0: from a lever gripped with the wrist rolled, 3.8 rad of roll set the
+    move's length (1.9 s of it at the thesis' arm speed; 1.45 s with the half turn).
+    """
+    s = 1.0 if side == "left" else -1.0
+    goal = np.array([-0.05 * s, 0.25, 0.0, -0.5, 0.0, -0.5, 0.0])
+    goal[WRIST_ROLL] = math.pi * round(wrist_roll / math.pi)
+    return goal
+
+
+def clear_to_drive(ctx: OpenerContext, traj: Trajectory, earliest: float = 0.0) -> float:
+    """When the base may start driving on [s after the arm's trajectory starts, not before
+    `earliest`]: once the rest of the arm's move stays clear of the wall and frame however
+    far the base can have driven toward the doorway by then (each box swept toward the robot
+    by the base's reach, `base_reach`, grown by `SWEEP_CLEARANCE`; the arm's end pose by the
+    whole `SWEEP`), the arm lagging its samples by up to `ARM_LAG_S`; the whole move if its
+    end is not clear.
 
     With the base driving at 0.5 m/s while the arm still swung its elbow out from the
     handle beside the jamb, the upper arm hit the jamb with 4.8 kN in one physics step (no
-    monitor can stop an impact; the base must not bring the frame to the arm).
+    monitor can stop an impact; the base must not bring the frame to the arm). A sweep of the
+    base's whole way for every sample kept the thesis' slow base standing for most of the
+    move, though it covers only centimetres before the arm is in front.
     """
     world = ctx.world
     nominal = world.obstacles
     cols = [list(traj.names).index(n) for n in ctx.robot.groups[ctx.group]]
-    q = ctx.q_full()
+    times, rows, duration = traj.times, traj.positions[:, cols], float(traj.duration)
+    drive = ctx.config.drive
+    # The longest sweep any sample can need, on `SWEEP_STEP` levels (rounded up).
+    most = float(base_reach(duration + ARM_LAG_S - earliest, drive.max_lin, drive.max_lin_acc))
+    levels = SWEEP_STEP * np.arange(math.ceil(most / SWEEP_STEP) + 1)
+    # clear[k]: the longest level sample k is clear of (-1: not even standing).
+    clear = np.full(len(times), -1.0)
+    live = np.flatnonzero(times + ARM_LAG_S > earliest)
+    arm = ctx.arm_links()
+    leaf = [o for o in nominal if o.name in LEAF_OBSTACLES]
+    grown = [_grown_any(o, SWEEP_CLEARANCE) for o in nominal]
     try:
-        world.set_obstacles([swept_frame(o) for o in nominal])
-        with world.allowed(ctx.arm_links(), ["door_leaf", "door_lever"]):
-            checker = world.group_checker(ctx.group)
-            checker.set_fixed(q)
-            for k in range(len(traj.times) - 1, -1, -1):
-                if not checker.is_valid(traj.positions[k, cols]):
-                    if k == len(traj.times) - 1:
-                        return float(traj.duration)
-                    return min(float(traj.times[k + 1]) + ARM_LAG_S, float(traj.duration))
+        checker = world.group_checker(ctx.group)
+        checker.set_fixed(ctx.q_full())
+        with world.allowed(arm, list(LEAF_OBSTACLES)):
+            world.set_obstacles([swept_frame(o, SWEEP) for o in nominal])
+            if not checker.is_valid(rows[-1]):
+                return duration  # the base drives on past where the arm ends: after it
+        # The first sample at which the arm meets the leaf or lever as planned: before it,
+        # the base must not bring them to the arm (an arm still swinging into the leaf with
+        # the base's speed added hit it with 846 N); from it on, the arm is pushing already.
+        world.set_obstacles(leaf)
+        touch = next((k for k in range(len(times)) if not checker.is_valid(rows[k])), len(times))
+        # The sweep as the obstacles shifted toward the robot level by level (grown by more
+        # than half a level: no gaps); a sample is clear of a sweep if clear at every level.
+        for part, allowed in ((live[live < touch], []), (live[live >= touch], LEAF_OBSTACLES)):
+            with world.allowed(arm, list(allowed)):
+                for level in levels:
+                    shift = pin.SE3(np.eye(3), np.array([-level, 0.0, 0.0]))
+                    world.set_obstacles([replace(o, T_base=shift * o.T_base) for o in grown])
+                    part = np.array([k for k in part if checker.is_valid(rows[k])], int)
+                    clear[part] = level
+                    if not len(part):
+                        break
     finally:
         world.set_obstacles(nominal)
-    return 0.0
+    # The earliest start (on control periods) from which every later sample is clear of the
+    # sweep the base can have covered while the arm is there.
+    t = max(earliest, 0.0)
+    while t < duration:
+        need = base_reach(times + ARM_LAG_S - t, drive.max_lin, drive.max_lin_acc)
+        later = times + ARM_LAG_S > t
+        if np.all(~later | (need <= clear + 1e-9)):
+            return t
+        t += drive.control_period
+    return duration
 
 
-def swept_frame(o: Obstacle) -> Obstacle:
-    """A wall or frame box swept `SWEEP` toward the robot (the doorway's -x: the boxes are
-    doorway-aligned) and grown by `SWEEP_CLEARANCE`; others as they are."""
+def base_reach(t: float | np.ndarray, v_max: float, a_max: float) -> np.ndarray:
+    """How far a base starting from rest can drive in `t` [s] at most [m]: accelerating at
+    `a_max` [m/s²] to `v_max` [m/s], times `BASE_REACH_MARGIN`; 0 for t <= 0."""
+    t = np.maximum(np.asarray(t, float), 0.0)
+    t_acc = v_max / a_max
+    d = np.where(t < t_acc, 0.5 * a_max * t**2, v_max * t - 0.5 * v_max * t_acc)
+    return BASE_REACH_MARGIN * d
+
+
+def _grown_any(o: Obstacle, by: float) -> Obstacle:
+    """An obstacle grown by `by` [m] on every side (a capsule's radius)."""
+    if o.shape == "box":
+        return replace(o, size=tuple(v + by for v in o.size))
+    return replace(o, size=(o.size[0] + by, o.size[1]))
+
+
+def swept_frame(o: Obstacle, sweep: float = SWEEP) -> Obstacle:
+    """A wall or frame box swept `sweep` [m] toward the robot (the doorway's -x: the boxes
+    are doorway-aligned) and grown by `SWEEP_CLEARANCE`; others as they are."""
     if o.name not in FRAME_OBSTACLES or o.shape != "box":
         return o
     c = SWEEP_CLEARANCE
     hx, hy, hz = o.size
-    T = o.T_base * pin.SE3(np.eye(3), np.array([-SWEEP / 2, 0.0, 0.0]))
-    return Obstacle(o.name, o.shape, T, (hx + SWEEP / 2 + c, hy + c, hz + c))
+    T = o.T_base * pin.SE3(np.eye(3), np.array([-sweep / 2, 0.0, 0.0]))
+    return Obstacle(o.name, o.shape, T, (hx + sweep / 2 + c, hy + c, hz + c))
 
 
 def plan_clear_of_frame(ctx: OpenerContext, goal: np.ndarray, deadline: float) -> JointPath:

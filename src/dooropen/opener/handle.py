@@ -174,7 +174,9 @@ def release(ctx: OpenerContext, deadline: float) -> str:
         with ctx.world.allowed(touch, ["door_lever", "door_leaf"]):
             back = max(ctx.handle_angle - RELEASE_SHORT, 0.5 * ctx.handle_angle)
             arc = ctx.planner().cartesian_arc(ctx.q_full(), ax_point, ax_dir, -back)
-        ctx.run_path(arc.path, deadline, duration=ctx.config.contact_time, tolerance=math.inf)
+        # Back at the pace it was turned (`contact_time` for the whole angle), not slower.
+        pace = ctx.config.contact_time * back / ctx.handle_angle
+        ctx.run_path(arc.path, deadline, duration=pace, tolerance=math.inf)
         ctx.handle_angle = 0.0
         ctx.refresh_world()
     ctx.backend.set_gripper(ctx.side, OPEN_GAP, ctx.config.gripper_effort)

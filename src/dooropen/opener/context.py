@@ -280,8 +280,10 @@ class OpenerContext:
         *,
         duration: float | None = None,
         tolerance: float = 0.05,
+        settle: float | None = None,
     ) -> MotionResult:
-        """Time-parameterise a joint path and execute it on the arm servos."""
+        """Time-parameterise a joint path and execute it on the arm servos (`duration`: at
+        least this long [s]; `settle`: the wait after it [s], default the config's)."""
         cfg = self.config
         traj = time_parameterize(
             path,
@@ -295,7 +297,7 @@ class OpenerContext:
             traj,
             deadline=deadline,
             tolerance=tolerance,
-            settle=cfg.settle,
+            settle=cfg.settle if settle is None else settle,
             on_chunk=self.publish_odometry,
         )
 

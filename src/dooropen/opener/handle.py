@@ -174,9 +174,10 @@ def release(ctx: OpenerContext, deadline: float) -> str:
         with ctx.world.allowed(touch, ["door_lever", "door_leaf"]):
             back = max(ctx.handle_angle - RELEASE_SHORT, 0.5 * ctx.handle_angle)
             arc = ctx.planner().cartesian_arc(ctx.q_full(), ax_point, ax_dir, -back)
-        # Back at the pace it was turned (`contact_time` for the whole angle), not slower.
+        # Back at the pace it was turned (`contact_time` for the whole angle), not slower;
+        # nothing waits on where the arm ends (the fingers open at once).
         pace = ctx.config.contact_time * back / ctx.handle_angle
-        ctx.run_path(arc.path, deadline, duration=pace, tolerance=math.inf)
+        ctx.run_path(arc.path, deadline, duration=pace, tolerance=math.inf, settle=0.0)
         ctx.handle_angle = 0.0
         ctx.refresh_world()
     ctx.backend.set_gripper(ctx.side, OPEN_GAP, ctx.config.gripper_effort)
@@ -185,7 +186,9 @@ def release(ctx: OpenerContext, deadline: float) -> str:
     back = pin.SE3(T.rotation, T.translation - 0.12 * T.rotation[:, 0])
     with ctx.world.allowed(touch, ["door_lever", "door_leaf"]):
         line = ctx.planner().cartesian_line(ctx.q_full(), back)
-    ctx.run_path(line.path, deadline, duration=0.6 * ctx.config.contact_time, tolerance=math.inf)
+    ctx.run_path(
+        line.path, deadline, duration=0.6 * ctx.config.contact_time, tolerance=math.inf, settle=0.0
+    )
     if ctx.backend.gripper_state(ctx.side).in_contact:
         raise CheckError("could not let go of the handle")
     return "done"

@@ -28,6 +28,7 @@ __all__ = [
     "arm_blocked",
     "arm_forward",
     "base_reach",
+    "clear_however_far",
     "clear_to_drive",
     "drive_through",
     "front_goal",
@@ -88,11 +89,15 @@ def arm_forward(ctx: OpenerContext, deadline: float) -> str:
     ctx.backend.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
     t0 = ctx.backend.time
     # The base drives on only once the rest of the move keeps the arm between the jambs.
-    t_clear = clear_to_drive(ctx, traj, (1.0 - cfg.drive_overlap) * traj.duration)
-    log.debug("arm to the front: %.2f s, base may drive on after %.2f s", traj.duration, t_clear)
-    lead = t0 + t_clear
-    blocked = arm_blocked(ctx, traj.names, traj.times, traj.positions, t0)
     rolling = ctx.rolling  # the base still rolling on after holding the handle
+    if rolling is not None:  # already moving: on only if clear however far it drives
+        t_clear = clear_however_far(ctx, traj)
+        lead = t0 + max((1.0 - cfg.drive_overlap) * traj.duration, t_clear)
+    else:  # from standstill: once clear of as far as it can have driven
+        t_clear = clear_to_drive(ctx, traj, (1.0 - cfg.drive_overlap) * traj.duration)
+        lead = t0 + t_clear
+    log.debug("arm to the front: %.2f s, base may drive on after %.2f s", traj.duration, t_clear)
+    blocked = arm_blocked(ctx, traj.names, traj.times, traj.positions, t0)
     while ctx.backend.time < min(lead, deadline):
         if rolling is not None:  # on while the whole move is clear of the frame, else brake
             if t_clear > 0 and rolling.brake():
@@ -123,6 +128,30 @@ def front_goal(side: str, wrist_roll: float) -> np.ndarray:
     goal = np.array([-0.05 * s, 0.25, 0.0, -0.5, 0.0, -0.5, 0.0])
     goal[WRIST_ROLL] = math.pi * round(wrist_roll / math.pi)
     return goal
+
+
+def clear_however_far(ctx: OpenerContext, traj: Trajectory) -> float:
+    """When the base may drive on however far [s after the arm's trajectory starts]: once
+    the rest of the arm's move stays clear of the wall and frame swept `SWEEP` toward the
+    robot (grown by `SWEEP_CLEARANCE`), plus `ARM_LAG_S`; the whole move if its end is not
+    clear (for a base already rolling, whose reach from rest `clear_to_drive` cannot bound).
+    """
+    world = ctx.world
+    nominal = world.obstacles
+    cols = [list(traj.names).index(n) for n in ctx.robot.groups[ctx.group]]
+    try:
+        world.set_obstacles([swept_frame(o) for o in nominal])
+        with world.allowed(ctx.arm_links(), list(LEAF_OBSTACLES)):
+            checker = world.group_checker(ctx.group)
+            checker.set_fixed(ctx.q_full())
+            for k in range(len(traj.times) - 1, -1, -1):
+                if not checker.is_valid(traj.positions[k, cols]):
+                    if k == len(traj.times) - 1:
+                        return float(traj.duration)
+                    return min(float(traj.times[k + 1]) + ARM_LAG_S, float(traj.duration))
+    finally:
+        world.set_obstacles(nominal)
+    return 0.0
 
 
 def clear_to_drive(ctx: OpenerContext, traj: Trajectory, earliest: float = 0.0) -> float:

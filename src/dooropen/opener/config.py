@@ -92,10 +92,11 @@ class OpenerConfig:
         min_push_fraction: Shortest feasible share of that push accepted (the door only has
             to be clear of the latch).
         hold_handle: Push doors with a handle keep the hand on it while the base drives
-            forward (`push_hold`, `--push hold`; faster, but not the default: with the
-            perception noise of docs/robustness.md it loses the handle or pushes across the
-            door's arc more often, see docs/benchmarks.md) instead of releasing it before
-            driving (`push_lever`, the thesis' sequence).
+            forward (`push_hold`, `--push hold`; faster, and as reliable as releasing first
+            under the perception error of `benchmarks/robustness.py`, but not the default: a
+            closer knob door of the matrix and an injected IK failure fail with it, see the
+            README) instead of releasing it before driving (`push_lever`, the thesis'
+            sequence).
         hold_angle: Door angle the hand pushes it open to while the base drives [rad].
         pull_prop: Pull doors are never let go of (`pull_spring`, the default: two arms and
             the base take turns holding the leaf, so a closer cannot shut it); False: the

@@ -57,14 +57,14 @@ import pinocchio as pin
 from dooropen.backend.base import Side
 from dooropen.collision import CollisionWorld
 from dooropen.ik import UnreachableError, solve_ik
-from dooropen.kinematics import Configuration
+from dooropen.kinematics import TOOL_FRAMES, Configuration
 from dooropen.opener import approach as approach_steps
 from dooropen.opener import handle, pull, pull_through
 from dooropen.opener.carry import PEAK, carry_leaf, hinge_odom
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import ODOM, OpenerContext
 from dooropen.opener.swing import SPEED_SHARE, release_edge
-from dooropen.planning import PlanningError, time_parameterize
+from dooropen.planning import PlanningError, Trajectory, time_parameterize
 
 __all__ = [
     "LATCH_SIDE",
@@ -121,6 +121,9 @@ GAP_SPEED = 0.25
 LOWER_RATE = 0.3
 #: The open hand slides this far off the edge along its fingers [m].
 LET_GO_BACK = 0.1
+#: A folding arm is clear of the other once its elbow, wrist and tool are this far on its
+#: own side of the base's centre plane [m] (the edge arm ends the swing across the front).
+OWN_SIDE = 0.05
 #: A folded arm is this close to its goal joint by joint [rad] (`ctx.run_path`'s default).
 FOLD_TOL = 0.05
 
@@ -129,13 +132,30 @@ def _other(side: Side) -> Side:
     return "right" if side == "left" else "left"
 
 
-def _start_fold(ctx: OpenerContext, side: Side) -> tuple[tuple[str, ...], np.ndarray]:
+def _start_fold(ctx: OpenerContext, side: Side) -> tuple[tuple[str, ...], np.ndarray, float]:
     """Send arm `side` on its way to the folded pose within the base (the quickest of
-    `pull_through.fold_plans`) without waiting; its joint names and goal (for `_folded`)."""
+    `pull_through.fold_plans`) without waiting; its joint names and goal (for `_folded`),
+    and how long [s] until the rest of the move keeps the arm on its own side of the base
+    (`own_side_after`)."""
     ctx.refresh_world()
     traj = min(pull_through.fold_plans(ctx, side), key=lambda t: float(t.duration))
     ctx.backend.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
-    return traj.names, traj.positions[-1]
+    return traj.names, traj.positions[-1], own_side_after(ctx, side, traj)
+
+
+def own_side_after(ctx: OpenerContext, side: Side, traj: Trajectory) -> float:
+    """How long [s] until the rest of arm `side`'s trajectory keeps its elbow, wrist and
+    tool `OWN_SIDE` on its own side of the base's centre plane (clear of the other arm,
+    which moves while the base does; the planner saw it only where it was)."""
+    s = 1.0 if side == "left" else -1.0
+    links = [f"{side[0]}_elbow_flex_link", f"{side[0]}_wrist_roll_link", TOOL_FRAMES[f"{side}_arm"]]
+    q = ctx.q_full()
+    group = f"{side}_arm"
+    for k in range(len(traj.times) - 1, -1, -1):
+        conf = ctx.configuration(ctx.robot.with_group(q, group, traj.positions[k]))
+        if min(s * float(conf.T_base_frame(f).translation[1]) for f in links) < OWN_SIDE:
+            return float(traj.times[min(k + 1, len(traj.times) - 1)])
+    return 0.0
 
 
 def _folded(
@@ -270,7 +290,9 @@ def hand_over_edge(ctx: OpenerContext, deadline: float) -> str:
     # The edge arm folds while the base slides onto the centre line and into the gap
     # (`land_leaf`): the base moves away from the leaf and then along it, the hand on the
     # edge away from the folding arm.
-    ctx.fold_goal = _start_fold(ctx, edge_arm)
+    names, goal, t_own = _start_fold(ctx, edge_arm)
+    ctx.fold_goal = (names, goal)
+    ctx.wait(t_own, deadline)  # a folding arm that crosses in front of the other: not yet
     ctx.side = hold
     if not ctx.backend.gripper_state(hold).in_contact:
         raise CheckError("taking the edge over: the hand lost the leaf")

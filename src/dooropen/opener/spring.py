@@ -29,7 +29,13 @@ the swing starts while the handle arm still rises (`swing.clear_of_swing`), the 
 folds while the base slides onto the centre line and into the gap, and the base drives
 through while the last arm still folds (`pull_through.fold_on_the_way`); each fold is the
 quickest of several seeded plans. With the hand on the edge the base drives at up to
-`GAP_SPEED`.
+`GAP_SPEED`. Measured on `benchmarks/matrix.py --only 'pull*' --n 3 --first 5` (48
+episodes, σ 1 cm / 0.02 rad, 2026-12-15): median optimal pose -> 0.5 m past 68.8 -> 56.0 s
+(`thesis`), 43.8 -> 32.9 s (`fast`), each episode 0.70–0.85 of its time before; success 39
+-> 40 of 48, 0 N on the frame. The base still stands through grasp, turn, pull, hook, the
+take-over, the let-down and most of the last fold (the arm wrapped round the leaf's edge
+needs ~3.5 s to come within the base), and its 3.8 m of path take 25 s at the thesis'
+0.15 m/s: 30 s (`thesis`) and 18 s (`fast`) need the base moving through those steps.
 
 The geometry comes from what the hands felt, not from the perceived frames alone: the hinge
 from the arc fitted to the edge hand's path, the leaf's angle from where the hand holding it

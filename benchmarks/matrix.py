@@ -10,7 +10,14 @@ docs/state-machine.md: at 0.065 m the rolled fingers come within the planner's m
 jamb). Kinds no strategy opens yet end in `FAILURE: unsupported` and count as failures.
 The largest contact with the wall/frame is reported with the episode that made it.
 
-    python benchmarks/matrix.py [--n 5] [--workers 2] [--json] [--write-docs]
+    python benchmarks/matrix.py [--n 5] [--workers 2] [--push {default,release,hold}]
+                                [--json] [--write-docs]
+
+`--push` picks the strategy of the push doors with a handle: the configuration's default,
+`release` (let go, then drive) or `hold` (the hand kept on the handle while the base drives,
+issue 10's "push doors (hand on the handle)" times). A `--push hold` run writes its own docs
+section (`matrix-hold`); the pull doors and the handle-less ajar push doors run the same way
+in either.
 
 With --json the last line of stdout is one JSON object with n, success_rate,
 min_cell_success, cells (name -> success rate), median_optimal_push_thesis_s,
@@ -62,8 +69,16 @@ def cell_name(c: tuple[str, str, str, str, float]) -> str:
     return f"{opening}/{hinge}/{handle}/{latch}/" + ("closer5" if closer else "noclose")
 
 
-def episode(job: tuple[int, int, tuple[str, str, str, str, float]]) -> dict[str, Any]:
-    k, i, c = job
+#: `--push` -> `open_door(hold_handle=...)` (None: the configuration's default).
+PUSH = {"default": None, "release": False, "hold": True}
+
+
+def episode(
+    job: tuple[int, int, tuple[str, str, str, str, float]]
+    | tuple[int, int, tuple[str, str, str, str, float], str],
+) -> dict[str, Any]:
+    k, i, c = job[:3]
+    push = job[3] if len(job) > 3 else "default"  # type: ignore[misc]
     opening, hinge, handle, latch, closer = c
     rng = np.random.default_rng(1000 * k + i)
     door = DoorSpec(
@@ -89,11 +104,13 @@ def episode(job: tuple[int, int, tuple[str, str, str, str, float]]) -> dict[str,
         noise=(0.01, 0.02),
         seed=1000 * k + i,
         close_behind=close,
+        hold_handle=PUSH[push],
     )
     return {
         "cell": cell_name(c),
         "seed": 1000 * k + i,
         "strategy": r.strategy,
+        "push": push,
         "opening": opening,
         "profile": profile,
         "width": door.width,
@@ -131,9 +148,15 @@ def main() -> int:
         default=0,
         help="index of each cell's first episode (another set of doors and seeds than 0..n-1)",
     )
+    ap.add_argument(
+        "--push",
+        choices=tuple(PUSH),
+        default="default",
+        help="strategy of the push doors with a handle (default: the configuration's)",
+    )
     args = ap.parse_args()
     jobs = [
-        (k, i, c)
+        (k, i, c, args.push)
         for k, c in enumerate(cells())
         if not args.only or any(fnmatch.fnmatchcase(cell_name(c), g) for g in args.only)
         for i in range(args.first, args.first + args.n)
@@ -169,6 +192,7 @@ def main() -> int:
 
     summary = {
         "n": len(rows),
+        "push": args.push,
         "success_rate": sum(r["status"] == "SUCCESS" for r in rows) / len(rows),
         "min_cell_success": min(rates.values()),
         "cells": rates,
@@ -240,9 +264,17 @@ def main() -> int:
         def f_rate(v: float | None) -> str:
             return "—" if v is None else f"{v:.0%}"
 
+        hold = args.push == "hold"
         replace_section(
-            "matrix",
-            f"""## Door kinds: the coverage matrix (`benchmarks/matrix.py`)
+            "matrix-hold" if hold else "matrix",
+            (
+                "## The coverage matrix with the hand kept on the handle (`benchmarks/matrix.py --push hold`)\n\n"
+                "The same doors, starts and seeds as the matrix above; the push doors with a handle\n"
+                "keep the hand on it while the base drives (`push_hold`).\n"
+                if hold
+                else f"## Door kinds: the coverage matrix (`benchmarks/matrix.py{'' if args.push == 'default' else ' --push ' + args.push}`)\n"
+            )
+            + f"""
 
 {args.n} episodes a cell, random widths 0.8–1.2 m and handle heights 0.9–1.1 m,
 start poses of the thesis' Figure 4.3, perception noise σ 1 cm / 0.02 rad, profiles

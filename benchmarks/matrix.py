@@ -265,8 +265,7 @@ def main() -> int:
             return "—" if v is None else f"{v:.0%}"
 
         hold = args.push == "hold"
-        replace_section(
-            "matrix-hold" if hold else "matrix",
+        text = (
             (
                 "## The coverage matrix with the hand kept on the handle (`benchmarks/matrix.py --push hold`)\n\n"
                 "The same doors, starts and seeds as the matrix above; the push doors with a handle\n"
@@ -296,8 +295,12 @@ By kind:
 """
             + "\n".join(kind_lines)
             + "\n\nBy cell:\n\n"
-            + "\n".join(lines),
+            + "\n".join(lines)
         )
+        if hold:
+            replace_section("matrix-hold", text)
+        else:
+            replace_section("matrix", text)
     if args.json:
         print(json.dumps(summary))
     else:

@@ -219,8 +219,11 @@ def write_docs(summary: dict[str, object], rows: list[dict[str, object]]) -> Non
         "| clean: optimal pose → 0.5 m past, median | ≤ 16 s thesis, ≤ 9 s fast | "
         f"{opt['thesis']:.1f} s thesis, {opt['fast']:.1f} s fast |",  # type: ignore[index]
         "",
-        f"{summary['n']} episodes in all. ![success vs noise](robustness.png)",
+        f"{summary['n']} episodes in all"
+        + (f" of the default push strategy (`{summary['push']}`)" if "by_push" in summary else "")
+        + ". ![success vs noise](robustness.png)",
         "",
+        *_by_push_lines(summary),
         "## What the robot feels, and how it was tuned",
         "",
         "Only robot-side senses (MuJoCo sensors, seeded noise): joint efforts, the fingertip pads'",
@@ -254,6 +257,36 @@ def write_docs(summary: dict[str, object], rows: list[dict[str, object]]) -> Non
         for e in fails
     ] or ["- nothing"]
     (ROOT / "docs" / "robustness.md").write_text("\n".join(lines) + "\n")
+
+
+def _by_push_lines(summary: dict[str, object]) -> list[str]:
+    """With `--push both`: each push strategy on the same doors, starts and seeds."""
+    by = summary.get("by_push")
+    if not isinstance(by, dict):
+        return []
+    lines = [
+        "Each push strategy on the same doors, start poses and seeds, in this run (`--push both`):",
+        "",
+        "| strategy | clean | σ 3 cm | σ 5 cm | 4 cm bias | locked | clean optimal → past (thesis / fast) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for p, r in by.items():
+        opt = r.get("clean_optimal_s") or {}
+        lines.append(
+            f"| {p} | "
+            + " | ".join(
+                f"{100 * r[k]:.1f} %"
+                for k in (
+                    "success_clean",
+                    "success_sigma3",
+                    "success_sigma5",
+                    "success_bias4",
+                    "locked_detected",
+                )
+            )
+            + f" | {opt.get('thesis', float('nan')):.1f} / {opt.get('fast', float('nan')):.1f} s |"
+        )
+    return [*lines, ""]
 
 
 def main() -> None:
@@ -292,7 +325,7 @@ def main() -> None:
     out.mkdir(exist_ok=True)
     (out / "robustness_rows.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
     if args.write_docs:
-        write_docs(summary, rows)
+        write_docs(summary, [r for r in rows if r["push"] == main_push])
     if args.json:
         print(json.dumps(summary))
     else:

@@ -20,7 +20,13 @@ from dooropen.opener.approach import idle_tuck
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.swing import release_edge
-from dooropen.opener.through import FRAME_OBSTACLES, arm_blocked, drive_through, swept_frame
+from dooropen.opener.through import (
+    FRAME_OBSTACLES,
+    arm_blocked,
+    clear_from,
+    drive_through,
+    swept_frame,
+)
 from dooropen.planning import PlanningError, Trajectory, time_parameterize
 
 __all__ = ["clear_to_pass", "fold_on_the_way", "fold_plans", "let_go", "pass_leaf"]
@@ -103,8 +109,6 @@ LEAF_SWEEP = 1.0
 LEAF_STEP = 0.04
 #: The clearance [m] the sweep keeps (the arm lags its trajectory; the leaf settles).
 LEAF_CLEARANCE = 0.0
-#: How long the arm may lag its trajectory [s].
-ARM_LAG_S = 0.1
 #: The planning world's leaf and lever (`fold_on_the_way` adds copies of them).
 LEAF_PARTS = ("door_leaf", "door_lever")
 #: A folding arm is held by something when a shoulder or elbow joint is this far behind
@@ -200,7 +204,7 @@ def clear_to_pass(ctx: OpenerContext, traj: Trajectory) -> float:
     """When the base may drive on [s after the arm's trajectory starts]: once the rest of the
     arm's move stays clear of the leaf and its lever (and their copies) shifted back along
     the base by up to `LEAF_SWEEP`, and of the wall and frame swept toward the robot
-    (`through.swept_frame`), plus `ARM_LAG_S`; the whole move if its end is not clear."""
+    (`through.swept_frame`), plus `through.ARM_LAG_S`; the whole move if its end is not clear."""
     world = ctx.world
     nominal = world.obstacles
     shifted: list[Obstacle] = []
@@ -215,16 +219,8 @@ def clear_to_pass(ctx: OpenerContext, traj: Trajectory) -> float:
                 shifted.append(Obstacle(f"{o.name}_{k}", o.shape, T, size))
         else:
             shifted.append(o)
-    cols = [list(traj.names).index(n) for n in ctx.robot.groups[ctx.group]]
     try:
         world.set_obstacles(shifted)
-        checker = world.group_checker(ctx.group)
-        checker.set_fixed(ctx.q_full())
-        for k in range(len(traj.times) - 1, -1, -1):
-            if not checker.is_valid(traj.positions[k, cols]):
-                if k == len(traj.times) - 1:
-                    return float(traj.duration)
-                return min(float(traj.times[k + 1]) + ARM_LAG_S, float(traj.duration))
+        return clear_from(ctx, traj)
     finally:
         world.set_obstacles(nominal)
-    return 0.0

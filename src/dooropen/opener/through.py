@@ -138,19 +138,26 @@ def clear_however_far(ctx: OpenerContext, traj: Trajectory) -> float:
     """
     world = ctx.world
     nominal = world.obstacles
-    cols = [list(traj.names).index(n) for n in ctx.robot.groups[ctx.group]]
     try:
         world.set_obstacles([swept_frame(o) for o in nominal])
         with world.allowed(ctx.arm_links(), list(LEAF_OBSTACLES)):
-            checker = world.group_checker(ctx.group)
-            checker.set_fixed(ctx.q_full())
-            for k in range(len(traj.times) - 1, -1, -1):
-                if not checker.is_valid(traj.positions[k, cols]):
-                    if k == len(traj.times) - 1:
-                        return float(traj.duration)
-                    return min(float(traj.times[k + 1]) + ARM_LAG_S, float(traj.duration))
+            return clear_from(ctx, traj)
     finally:
         world.set_obstacles(nominal)
+
+
+def clear_from(ctx: OpenerContext, traj: Trajectory) -> float:
+    """When the rest of the arm's move is clear of the world's obstacles as they are set
+    [s after the trajectory starts]: after its last sample in collision, plus `ARM_LAG_S`
+    (0 if none is; the whole move if its end is in collision)."""
+    cols = [list(traj.names).index(n) for n in ctx.robot.groups[ctx.group]]
+    checker = ctx.world.group_checker(ctx.group)
+    checker.set_fixed(ctx.q_full())
+    for k in range(len(traj.times) - 1, -1, -1):
+        if not checker.is_valid(traj.positions[k, cols]):
+            if k == len(traj.times) - 1:
+                return float(traj.duration)
+            return min(float(traj.times[k + 1]) + ARM_LAG_S, float(traj.duration))
     return 0.0
 
 

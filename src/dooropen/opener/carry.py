@@ -31,7 +31,17 @@ from dooropen.opener.config import CheckError
 from dooropen.opener.context import ODOM, OpenerContext
 from dooropen.opener.posture import PostureServo
 
-__all__ = ["GAINS", "PEAK", "carry_leaf", "hinge_odom", "profile", "rotation_about"]
+__all__ = [
+    "GAINS",
+    "PEAK",
+    "RAMP_S",
+    "carry_leaf",
+    "hinge_odom",
+    "profile",
+    "ramp_time",
+    "rotation_about",
+    "timing",
+]
 
 log = logging.getLogger(__name__)
 
@@ -48,6 +58,11 @@ GAINS = AdmittanceGains(
 RAMP = 0.3
 #: The profile's peak rate over its mean.
 PEAK = 1.0 / (1.0 - RAMP)
+#: A long motion's ramps last this long [s] at least (`timing`): a share of a long motion's
+#: duration would spend seconds speeding up to a cap the base reaches in a fraction of one.
+RAMP_S = 0.6
+#: Share of the base's acceleration cap a ramp may use (the follower keeps the rest to track).
+ACC_SHARE = 0.6
 #: Refit the hinge every time the hand has swept this much more [rad].
 REFIT_EVERY = 0.12
 #: A fit is taken when its points lie this close to the circle [m] ...
@@ -62,16 +77,39 @@ def rotation_about(p: np.ndarray, k: np.ndarray, a: float) -> pin.SE3:
     return pin.SE3(R, p - R @ p)
 
 
-def profile(s: float) -> float:
-    """Share of the motion done at share `s` of its duration (0–1): cosine ramps of `RAMP`
-    at both ends (zero rate and acceleration continuous at the start and end), a constant
-    rate `PEAK` in between."""
+def profile(s: float, ramp: float = RAMP) -> float:
+    """Share of the motion done at share `s` of its duration (0–1): cosine ramps of share
+    `ramp` (0–0.5) at both ends (zero rate and acceleration continuous at the start and end),
+    a constant rate `1 / (1 - ramp)` in between (`PEAK` for the default `RAMP`)."""
     s = min(max(s, 0.0), 1.0)
     if s > 0.5:
-        return 1.0 - profile(1.0 - s)
-    if s < RAMP:  # (never below 0: the two terms cancel near the start)
-        return max(0.0, PEAK * (s / 2 - RAMP / (2 * math.pi) * math.sin(math.pi * s / RAMP)))
-    return PEAK * (RAMP / 2 + s - RAMP)
+        return 1.0 - profile(1.0 - s, ramp)
+    peak = 1.0 / (1.0 - ramp)
+    if s < ramp:  # (never below 0: the two terms cancel near the start)
+        return max(0.0, peak * (s / 2 - ramp / (2 * math.pi) * math.sin(math.pi * s / ramp)))
+    return peak * (ramp / 2 + s - ramp)
+
+
+def ramp_time(speed: float, acc: float) -> float:
+    """How long [s] a cosine ramp up to `speed` [m/s] takes at `ACC_SHARE` of the
+    acceleration cap `acc` [m/s²] (its peak acceleration is pi/2 times the mean), at least
+    `RAMP_S`."""
+    return max(RAMP_S, math.pi / 2 * speed / (ACC_SHARE * acc))
+
+
+def timing(
+    spans: tuple[tuple[float, float], ...], ramp_s: float = RAMP_S, least: float = 0.0
+) -> tuple[float, float]:
+    """Duration [s] and ramp share (for `profile`) of a motion covering each `(amount, cap)`
+    of `spans` (a distance [m] or angle [rad] and its rate cap) at no more than its cap.
+
+    The ramps last `ramp_s` [s] where that is quicker than the default share `RAMP` of the
+    motion (long motions), so a long motion runs nearly all its time at the caps; the
+    duration is at least `least` [s].
+    """
+    t_cap = max((abs(a) / c for a, c in spans), default=0.0)
+    duration = max(least, min(PEAK * t_cap, t_cap + ramp_s), 1e-3)
+    return duration, min(RAMP, ramp_s / duration)
 
 
 def hinge_odom(ctx: OpenerContext) -> tuple[np.ndarray, np.ndarray]:
@@ -94,6 +132,7 @@ def carry_leaf(
     rel_end: np.ndarray | None = None,
     fit_after: float | None = None,
     grip: bool = True,
+    ramp: float = RAMP,
 ) -> float:
     """Turn the held leaf by `sweep` [rad] in `duration` [s]; return the angle it turned.
 
@@ -110,6 +149,7 @@ def carry_leaf(
             `REFIT_EVERY`; None: no fit.
         grip: The hand grips the leaf (checked on the way); False: it props it (a closed
             hand beside a face).
+        ramp: Share of the duration of each of the profile's ramps (`profile`, `timing`).
 
     Raises:
         CheckError: The hand lost the leaf, or the deadline passed.
@@ -138,7 +178,7 @@ def carry_leaf(
     t0 = b.time
 
     def goal(t: float) -> tuple[pin.SE3, np.ndarray, float]:
-        u = profile(t / duration)
+        u = profile(t / duration, ramp)
         T = rotation_about(p, k, u * sweep - th_anchor) * anchor
         rel = rel0 if rel_end is None else (1 - u) * rel0 + u * rel_end
         return T, T.translation[:2] - R2 @ rel, u * sweep

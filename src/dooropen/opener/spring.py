@@ -66,7 +66,7 @@ from dooropen.ik import UnreachableError, solve_ik
 from dooropen.kinematics import TOOL_FRAMES, Configuration
 from dooropen.opener import approach as approach_steps
 from dooropen.opener import handle, pull, pull_through
-from dooropen.opener.carry import PEAK, carry_leaf, hinge_odom
+from dooropen.opener.carry import carry_leaf, hinge_odom, ramp_time, timing
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import ODOM, OpenerContext
 from dooropen.opener.swing import SPEED_SHARE, release_edge
@@ -384,9 +384,9 @@ def _base_to(
         return
     rel_end = ctx.tool_pose_measured().translation[:2] - goal_b[:2]
     v = min(SPEED_SHARE * ctx.config.drive.max_lin, GAP_SPEED)
-    duration = max(1.0, PEAK * dist / v)
+    duration, ramp = timing(((dist, v),), ramp_time(v, ctx.config.drive.max_lin_acc), 1.0)
     log.info("%s: the base %.2f m in %.1f s, the hand on the edge", what, dist, duration)
-    carry_leaf(ctx, 0.0, duration, deadline, what, rel_end)
+    carry_leaf(ctx, 0.0, duration, deadline, what, rel_end, ramp=ramp)
 
 
 def land_leaf(ctx: OpenerContext, deadline: float) -> str:
@@ -436,8 +436,8 @@ def land_leaf(ctx: OpenerContext, deadline: float) -> str:
         ctx.fold_goal = None
         _folded(ctx, names, goal, deadline, "folding the edge arm")
     sweep = a_hold - angle
-    duration = max(ctx.config.contact_time, PEAK * abs(sweep) / LOWER_RATE)
-    moved = carry_leaf(ctx, sweep, duration, deadline, "letting the leaf down")
+    duration, ramp = timing(((sweep, LOWER_RATE),), least=ctx.config.contact_time)
+    moved = carry_leaf(ctx, sweep, duration, deadline, "letting the leaf down", ramp=ramp)
     ctx.door_angle = angle + moved
     release_edge(ctx, deadline, LET_GO_BACK)
     # Planned round the leaf where it rests on the base and where it stands without a

@@ -26,7 +26,15 @@ import pinocchio as pin
 from dooropen.backend.base import JointState
 from dooropen.collision.obstacles import Obstacle
 from dooropen.control import CartesianServo
-from dooropen.opener.carry import PEAK, carry_leaf, hinge_odom, profile, rotation_about
+from dooropen.opener.carry import (
+    RAMP,
+    carry_leaf,
+    hinge_odom,
+    profile,
+    ramp_time,
+    rotation_about,
+    timing,
+)
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.handle import wait_open
@@ -183,17 +191,23 @@ def swing_door(ctx: OpenerContext, deadline: float) -> str:
         sweep *= u
     plan = base_plan(T_oh0.translation, rel0, rel1, p, k, sweep, o.yaw)
     # The sweep's duration: the base's path at SPEED_SHARE of the caps, the leaf at MAX_RATE,
-    # at the profile's peak (`carry.profile`: PEAK times the mean rate).
+    # at the profile's peak, its ramps as short as the base's acceleration allows
+    # (`carry.timing`).
     length = float(np.sum(np.linalg.norm(np.diff(plan, axis=0), axis=1)))
-    v_max = SPEED_SHARE * ctx.config.drive.max_lin
-    duration = max(PEAK * length / v_max, PEAK * sweep / MAX_RATE, 1.0)
+    drive = ctx.config.drive
+    v_max = SPEED_SHARE * drive.max_lin
+    duration, ramp = timing(
+        ((length, v_max), (sweep, MAX_RATE)), ramp_time(v_max, drive.max_lin_acc), 1.0
+    )
     log.info("swinging the door %.2f rad in %.1f s (base path %.2f m)", sweep, duration, length)
     moving, ctx.moving_arm = ctx.moving_arm, None
     if moving is not None:  # the other arm still on its way (`spring.release_handle_arm`)
-        wait = clear_of_swing(ctx, moving[0], moving[1], plan, (p, k), sweep, duration)
+        wait = clear_of_swing(ctx, moving[0], moving[1], plan, (p, k), sweep, duration, ramp)
         log.info("swinging the door: waits %.2f s for the other arm's move", wait)
         ctx.wait(wait, deadline)
-    moved = carry_leaf(ctx, sweep, duration, deadline, "swinging the door", rel1, FIT_AFTER)
+    moved = carry_leaf(
+        ctx, sweep, duration, deadline, "swinging the door", rel1, FIT_AFTER, ramp=ramp
+    )
     if moving is not None:
         arm_arrived(ctx, moving[0], deadline, "the other arm during the swing")
     ctx.door_angle += moved
@@ -240,14 +254,15 @@ def clear_of_swing(
     hinge: tuple[np.ndarray, np.ndarray],
     sweep: float,
     duration: float,
+    ramp: float = RAMP,
 ) -> float:
     """How long [s] to wait before the swing starts so that the rest of arm trajectory
     `traj` (sent at `t_sent` [s, sim], planned round the leaf where it stands) stays clear of
     the leaf and its lever as the swing carries them until the arm is there: the leaf where
     the swing will have turned it, seen from where the base will be (`plan`, the base's
     positions in odom along the swing; `hinge` a point and the direction of the axis in
-    odom), every `LEAF_STEP` of its turn. The whole rest of the trajectory if no earlier
-    start is clear."""
+    odom), every `LEAF_STEP` of its turn (`ramp`: the swing's `carry.profile`). The whole
+    rest of the trajectory if no earlier start is clear."""
     b, world = ctx.backend, ctx.world
     nominal = world.obstacles
     leaf = [o for o in nominal if o.name in ("door_leaf", "door_lever")]
@@ -264,7 +279,7 @@ def clear_of_swing(
         checker.set_fixed(ctx.q_full())
         for wait in np.arange(0.0, rest, START_STEP):
             # Where the leaf goes while the arm still moves (the share of the swing by then).
-            u_end = profile((rest - wait) / duration)
+            u_end = profile((rest - wait) / duration, ramp)
             copies = list(nominal)
             for i, u in enumerate(np.linspace(0.0, u_end, 2 + int(u_end * abs(sweep) / LEAF_STEP))):
                 xy = plan[min(n - 1, round(float(u) * (n - 1)))]

@@ -6,10 +6,11 @@ from __future__ import annotations
 import logging
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
 from dooropen import DoorSpec, open_door
-from dooropen.opener.hold import _angle_profile, _profile_time
+from dooropen.opener.hold import AJAR_ENOUGH, UNTWIST, _angle_profile, _knob_heading, _profile_time
 from dooropen.opener.letting_go import Rolling
 
 
@@ -77,4 +78,48 @@ def test_an_open_hand_in_the_perceived_frame_moves_toward_the_centre(caplog) -> 
     )
     assert "toward the centre" in caplog.text
     assert res.status == "SUCCESS", res.reason
+    assert res.max_frame_contact_N <= 50.0
+
+
+@pytest.mark.parametrize("phi", [0.0, 0.65, -0.9])
+def test_a_held_knob_stays_square_to_the_closing_direction_and_is_turned_back(
+    phi: float,
+) -> None:
+    k = np.array([0.0, 0.0, 1.0])  # the hinge
+    a0 = np.array([0.8, 0.6, 0.0])  # the knob's axis (the door's normal), in odom
+    up = np.column_stack([a0, k, np.cross(a0, k)])  # the hand upright, fingers along it
+    R0 = pin.AngleAxis(phi, a0).matrix() @ up  # ... rolled by the knob's turn
+    heading = _knob_heading(R0, k)
+    assert heading(0.0) == pytest.approx(R0)
+    for th in np.linspace(0.0, 0.6, 25):
+        R = heading(float(th))
+        a = pin.AngleAxis(float(th), k).matrix() @ a0
+        assert abs(float(R[:, 1] @ a)) < 1e-9  # the axis parallel to the pads
+        assert np.allclose(R.T @ R, np.eye(3), atol=1e-9)
+    R_end = heading(AJAR_ENOUGH + UNTWIST)
+    assert abs(float(R_end[:, 1] @ k)) == pytest.approx(1.0)  # turned back: upright
+    # still turned until the leaf is ajar enough
+    assert abs(float(heading(AJAR_ENOUGH)[:, 1] @ k)) == pytest.approx(np.cos(phi))
+
+
+def test_a_knob_held_while_driving_is_kept_between_both_pads() -> None:
+    # benchmarks/matrix.py --push hold, push/left/knob/latched/noclose seed 4001: kept in the
+    # room, the hand rolled by the knob's turn tilted the knob toward one pad as the door
+    # turned, and lost it at 0.03 rad (pad forces 0/61 N).
+    res = open_door(
+        DoorSpec(
+            width=0.827,
+            handle_height=1.012,
+            hinge="left",
+            handle_type="knob",
+            handle_backset=0.09,
+        ),
+        start=(-2.4, -0.35, 0.0),
+        profile="fast",
+        noise=(0.01, 0.02),
+        seed=4001,
+        hold_handle=True,
+    )
+    assert res.status == "SUCCESS", res.reason
+    assert res.hand_on_handle_s > 0.5
     assert res.max_frame_contact_N <= 50.0

@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import logging
 import math
+from collections.abc import Callable
 
 import numpy as np
 import pinocchio as pin
@@ -41,7 +42,7 @@ import pinocchio as pin
 from dooropen.control import Admittance, AdmittanceGains, CartesianServo, HandForce
 from dooropen.estimation import EstimationError, estimate_hinge
 from dooropen.kinematics import Configuration
-from dooropen.opener import turn
+from dooropen.opener import handle, turn
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.letting_go import ROLL_SPEED, Rolling
@@ -84,6 +85,9 @@ REFIT_EVERY = 0.06
 #: ajar [rad] (4.5 cm at a 0.9 m leaf's edge: the bolt well clear of the strike), the hand
 #: lets go and the arm in front pushes the leaf on, as when releasing first.
 AJAR_ENOUGH = 0.05
+#: Holding a knob, the hand turns it back over this much door angle once the leaf is
+#: `AJAR_ENOUGH` open [rad] (`_knob_heading`).
+UNTWIST = 0.15
 
 
 def base_advance(theta: float, radius: float, points: np.ndarray) -> float:
@@ -155,6 +159,7 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
     k = T_ob0.rotation @ k_b
     p0 = T_ob0.act(T_b_tool0.translation)
     R0 = T_ob0.rotation @ T_b_tool0.rotation
+    heading = _knob_heading(R0, k) if handle.is_knob(ctx) else None
     u = T_ob0.rotation @ T_bd.rotation[:, 0]
     u[2] = 0.0
     u /= np.linalg.norm(u)
@@ -273,7 +278,9 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
         adm.set_frame(np.column_stack([radial, tangent, np.cross(radial, tangent)]))
         off = adm.update(_EVERY * b.timestep, f_odom - (f_odom @ tangent) * tangent)
         p_cmd = p_nom + off
-        T_target = T_ob.inverse() * pin.SE3(R0, p_cmd)
+        # (a knob is turned back only once the latch has given way)
+        R_cmd = R0 if heading is None else heading(th if gave else min(th, AJAR_ENOUGH))
+        T_target = T_ob.inverse() * pin.SE3(R_cmd, p_cmd)
         servo.command(T_target)
         b.step(_EVERY)
         i += 1
@@ -361,7 +368,7 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
         yaw0,
         b.time,
         follower,
-        (c, k, anchor, R0, th_anchor, rate, th),
+        (c, k, anchor, R0 if heading is None else heading(th), th_anchor, rate, th),
     )
     ctx.hand_on_handle_s += held
     ctx.door_angle = th
@@ -375,3 +382,38 @@ def _angle_about(c: np.ndarray, k: np.ndarray, a: np.ndarray, b: np.ndarray) -> 
     u, v = a - c, b - c
     u, v = u - (u @ k) * k, v - (v @ k) * k
     return math.atan2(float(np.cross(u, v) @ k), float(u @ v))
+
+
+def _knob_heading(R0: np.ndarray, k: np.ndarray) -> Callable[[float], np.ndarray]:
+    """The hand's heading [odom] at door angle θ while it holds a turned knob.
+
+    A knob is held between two flat pads, its axis along them: it may turn between the pads
+    about their normal (the closing direction) as a lever's bar does, but its axis must not
+    tilt toward a pad: a tenth of a millimetre over the pads' 2 cm unloads one of them (probe
+    of matrix seed 4001: 0 / 61 N at 0.036 rad, then the knob slipping back). Kept in the room
+    as for a lever, the hand rolled by the knob's turn φ has the door's turn about the vertical
+    tilt the knob by sin φ of it; turned wholly with the door, the forearm swings into the
+    latch-side jamb. So the hand keeps the knob's axis square to the closing direction: it is
+    the hand upright (kept in the room) rolled about the knob's axis, as the door turned it,
+    by the knob's turn, and once the bolt is clear of the strike (`AJAR_ENOUGH`) the hand
+    turns the knob back (its spring helps) over `UNTWIST` of door angle: the hand upright,
+    the knob turning between the pads about the vertical as a lever's bar does.
+
+    Args:
+        R0: The hand's heading at the start [odom] (its x along the knob's axis).
+        k: The hinge's axis [odom, unit].
+    """
+    a0 = R0[:, 0]
+    kp = k - (k @ a0) * a0  # the vertical across the knob's axis
+    kp /= np.linalg.norm(kp)
+    y0 = R0[:, 1]
+    up = kp if float(y0 @ kp) >= 0 else -kp  # the closing direction upright (or rolled over)
+    phi = math.atan2(float(np.cross(up, y0) @ a0), float(up @ y0))  # the knob's turn, signed
+    R_up = pin.AngleAxis(-phi, a0).matrix() @ R0
+
+    def heading(th: float) -> np.ndarray:
+        rho = phi * min(1.0, max(0.0, 1.0 - (th - AJAR_ENOUGH) / UNTWIST))
+        a = pin.AngleAxis(th, k).matrix() @ a0  # the knob's axis as the door turned it
+        return pin.AngleAxis(rho, a).matrix() @ R_up
+
+    return heading

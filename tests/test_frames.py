@@ -301,3 +301,33 @@ def test_planar_se3_and_yaw_of(yaw: float) -> None:
     np.testing.assert_allclose(T.translation, [1.5, -0.5, 0.0])
     np.testing.assert_allclose(T.rotation, Rotation.from_euler("z", yaw).as_matrix(), atol=ATOL)
     assert yaw_of(T) == pytest.approx(yaw)
+
+
+def test_repeated_lookups_follow_every_change_of_the_chain() -> None:
+    """A lookup of an unchanged chain is answered from the last one (issue 12: the driver
+    looks its goals up every tick): it must follow each new sample, static value, new edge
+    and time, and hand out copies."""
+    rng = np.random.default_rng(3)
+    tree = FrameTree()
+    A, B, C = (random_se3(rng) for _ in range(3))
+    tree.set_transform("odom", "marker", A, 0.0, static=True)
+    tree.set_transform("marker", "doors", B, 0.0, static=True)
+    tree.set_transform("odom", "base", C, 1.0)
+    first = tree.lookup_transform("odom", "doors")
+    assert_se3_close(first, A * B)
+    first.translation = np.array([9.0, 9.0, 9.0])  # a caller changing its copy changes nothing
+    assert_se3_close(tree.lookup_transform("odom", "doors"), A * B)
+    tree.set_transform("odom", "base", random_se3(rng), 2.0)  # another chain moves: same
+    assert_se3_close(tree.lookup_transform("odom", "doors"), A * B)
+    A2 = random_se3(rng)
+    tree.set_transform("odom", "marker", A2, 0.0, static=True)  # a new static value
+    assert_se3_close(tree.lookup_transform("odom", "doors"), A2 * B)
+    C2 = random_se3(rng)
+    tree.set_transform("odom", "base", C2, 3.0)  # a new sample of a dynamic edge in the chain
+    assert_se3_close(tree.lookup_transform("base", "doors"), C2.inverse() * A2 * B)
+    assert_se3_close(tree.lookup_transform("base", "doors", 3.0), C2.inverse() * A2 * B)
+    with pytest.raises(ExtrapolationError):
+        tree.lookup_transform("base", "doors", 3.5)
+    D = random_se3(rng)
+    tree.set_transform("doors", "handle", D, 0.0, static=True)  # a new edge
+    assert_se3_close(tree.lookup_transform("odom", "handle"), A2 * B * D)

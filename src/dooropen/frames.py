@@ -111,6 +111,7 @@ class _Edge:
     static: bool
     stamps: list[float] = field(default_factory=list)
     poses: list[pin.SE3] = field(default_factory=list)
+    rev: int = 0  # counts the changes of the samples (the lookups' cache key)
 
     def at(self, child: str, time: float | None) -> pin.SE3:
         """Return ``T_parent_child`` at ``time`` [s] (the latest sample if None)."""
@@ -148,6 +149,12 @@ class FrameTree:
         self.history_s = float(history_s)
         self._edges: dict[str, _Edge] = {}  # keyed by child
         self._frames: set[str] = set()
+        # The last lookup of each (target, source): the edges' revisions it was composed
+        # from, its time and result. A lookup of an unchanged chain at the same time is the
+        # same product, so it is returned (a copy) without composing again: the driver looks
+        # its goals up in `doors` every tick while only `odom -> base_footprint` moves.
+        self._chains: dict[tuple[str, str], tuple[list[str], list[str], list[_Edge]]] = {}
+        self._last: dict[tuple[str, str], tuple[tuple[int, ...], float | None, pin.SE3]] = {}
 
     def set_transform(
         self, parent: str, child: str, T: pin.SE3, stamp: float, static: bool = False
@@ -183,11 +190,14 @@ class FrameTree:
                 )
             edge = self._edges[child] = _Edge(parent, static)
             self._frames.update((parent, child))
+            self._chains.clear()
+            self._last.clear()
         elif edge.parent != parent:
             raise ReparentError(child, edge.parent, parent)
         elif edge.static != static:
             kind = "static" if edge.static else "dynamic"
             raise InvalidTransformError(f"edge {parent!r} -> {child!r} is {kind}; cannot switch")
+        edge.rev += 1
         if static:
             edge.stamps, edge.poses = [float(stamp)], [T]
             return
@@ -217,12 +227,25 @@ class FrameTree:
             ConnectivityError: They are in different trees.
             ExtrapolationError: ``time`` lies outside the buffer of some edge of the chain.
         """
-        up_source, up_target = self._chain(target, source)
-        if time is None:
-            time = self._latest_common_time(up_source + up_target)
-        elif not math.isfinite(time):
+        key = (target, source)
+        chain = self._chains.get(key)
+        if chain is None:
+            up_source, up_target = self._chain(target, source)
+            edges = [self._edges[c] for c in up_source + up_target]
+            chain = self._chains[key] = (up_source, up_target, edges)
+        up_source, up_target, edges = chain
+        if time is not None and not math.isfinite(time):
             raise InvalidTransformError(f"lookup time must be finite: {time}")
-        return self._compose(up_target, time).inverse() * self._compose(up_source, time)
+        revs = tuple([e.rev for e in edges])
+        last = self._last.get(key)
+        if last is not None and last[0] == revs and last[1] == time:
+            return pin.SE3(last[2])
+        at = time
+        if at is None:
+            at = self._latest_common_time(up_source + up_target)
+        T = self._compose(up_target, at).inverse() * self._compose(up_source, at)
+        self._last[key] = (revs, time, T)
+        return pin.SE3(T)
 
     def latest_common_time(self, target: str, source: str) -> float | None:
         """Return the latest time [s] at which the chain can be looked up; None if all static.

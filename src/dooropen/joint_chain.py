@@ -58,6 +58,8 @@ _STALL_ITERS = 3  # iterations without a 10 % decrease of ||W e|| before a resta
 _LIBRARY_SIZE = 2048
 _LIBRARY_RESTARTS = 16
 _LIBRARY_SEED = 7919
+#: The seed libraries built in this process, by what they depend on (`_library_key`).
+_LIBRARIES: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
 _LIMIT_GAIN = 0.3  # a joint crossing a limit moves this fraction of the way to it
 _LIMIT_PASSES = 3
 _LIMIT_SNAP = 0.02  # [rad] or [m]
@@ -221,14 +223,38 @@ class JointChain:
     def _library(self, frame_id: int) -> tuple[np.ndarray, np.ndarray]:
         """Return (configurations, pose features) of a fixed sample of the chain's workspace."""
         if frame_id not in self._libraries:
-            rng = np.random.default_rng(_LIBRARY_SEED)
-            qs = rng.uniform(self.sample_lower, self.sample_upper, (_LIBRARY_SIZE, self.nq))
-            feats = np.empty((_LIBRARY_SIZE, 12))
-            for k, qk in enumerate(qs):
-                feats[k] = self._features(self.fk(frame_id, qk))
-            self._libraries[frame_id] = (qs, feats)
-            _LOG.debug("built IK seed library of %d poses for frame %d", _LIBRARY_SIZE, frame_id)
+            key = self._library_key(frame_id)
+            lib = _LIBRARIES.get(key)
+            if lib is None:
+                rng = np.random.default_rng(_LIBRARY_SEED)
+                qs = rng.uniform(self.sample_lower, self.sample_upper, (_LIBRARY_SIZE, self.nq))
+                feats = np.empty((_LIBRARY_SIZE, 12))
+                for k, qk in enumerate(qs):
+                    feats[k] = self._features(self.fk(frame_id, qk))
+                qs.setflags(write=False)
+                feats.setflags(write=False)
+                lib = _LIBRARIES[key] = (qs, feats)
+                _LOG.debug(
+                    "built IK seed library of %d poses for frame %d", _LIBRARY_SIZE, frame_id
+                )
+            self._libraries[frame_id] = lib
         return self._libraries[frame_id]
+
+    def _library_key(self, frame_id: int) -> bytes:
+        """What a frame's library depends on: the chain's joints (kinds, placements, sampled
+        ranges) and the frame's placement on its joint (a new `RobotModel` of the same robot
+        builds the same library, so a process builds it once)."""
+        m = self.model
+        fr = m.frames[frame_id]
+        parts = [
+            repr([j.shortname() for j in m.joints]).encode(),
+            np.array([p.homogeneous for p in m.jointPlacements]).tobytes(),
+            self.sample_lower.tobytes(),
+            self.sample_upper.tobytes(),
+            repr(int(fr.parentJoint)).encode(),
+            fr.placement.homogeneous.tobytes(),
+        ]
+        return b"|".join(parts)
 
     @staticmethod
     def _features(T: pin.SE3) -> np.ndarray:

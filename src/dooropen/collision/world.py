@@ -25,7 +25,7 @@ import math
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from pathlib import Path
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -36,11 +36,16 @@ from dooropen.collision.errors import UnknownCollisionNameError
 from dooropen.collision.geometry import MIN_MARGIN, CompiledGeometry, compile_geometry
 from dooropen.collision.obstacles import Obstacle
 from dooropen.collision.robot_boxes import robot_geometries
-from dooropen.collision.self_pairs import prune_self_pairs
+from dooropen.collision.self_pairs import SelfCollisionPairs, prune_self_pairs
 from dooropen.exceptions import InvalidSpecError
 from dooropen.kinematics import RobotModel
 
 __all__ = ["MIN_MARGIN", "CollisionWorld"]
+
+
+#: `prune_self_pairs` of the worlds built in this process, by robot, boxes and pruning (its
+#: geometries are only ever copied, never changed).
+_PAIRS: dict[tuple[Any, ...], SelfCollisionPairs] = {}
 
 
 class CollisionWorld:
@@ -80,7 +85,12 @@ class CollisionWorld:
         #: Robot links that have a collision box, in geometry order.
         self.links: tuple[str, ...] = tuple(g.name for g in self._robot_geoms)
         self._link_index = {n: i for i, n in enumerate(self.links)}
-        pairs = prune_self_pairs(robot, self._robot_geoms, srdf_pruning=srdf_pruning)
+        # Models built alike prune alike (a sweep builds a world per episode): once a process.
+        key = (str(robot.urdf_path), robot.base, robot.model.nq, str(xml_path), srdf_pruning)
+        pairs = _PAIRS.get((*key, self.links))
+        if pairs is None:
+            pairs = prune_self_pairs(robot, self._robot_geoms, srdf_pruning=srdf_pruning)
+            _PAIRS[(*key, self.links)] = pairs
         #: Pairs the SRDF keeps that are not checked (box artefacts of the tuck pose).
         self.n_tuck_disabled = pairs.n_tuck_disabled
         #: Pairs checked between shrunk copies (tuck allowances).

@@ -76,8 +76,10 @@ def goal_in_odom(
 ) -> Callable[[], Vec]:
     """The goal (x, y) in odom: looked up now (fixed), or at every call if `track`."""
 
+    p = point3(point)
+
     def get() -> Vec:
-        return tree.transform_point(ODOM_FRAME, frame, point3(point))[:2]
+        return tree.transform_point(ODOM_FRAME, frame, p)[:2]
 
     if track:
         check_trackable(tree, frame)

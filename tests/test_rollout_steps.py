@@ -105,3 +105,27 @@ def test_a_hook_every_few_steps_runs_on_its_steps() -> None:
     sim.remove_step_hook(hook)
     sim.step(20)
     assert seen[-1] <= steps
+
+
+def test_noisy_odometry_in_rollouts_equals_it_integrated_step_by_step() -> None:
+    """Wheel odometry with its error model is integrated from the rollout's state rows (issue
+    12): the same pose, velocity and slips to the bit as after each step, turning and driving."""
+    from dooropen.backend import OdometryNoise
+
+    def run(hooked: bool, noise: OdometryNoise | None):  # type: ignore[no-untyped-def]
+        sim = MuJoCoBackend(DoorSpec(), start=(-2.0, 0.3, 0.0), odometry_noise=noise)
+        if hooked:
+            sim.add_step_hook(after=lambda _b: None)
+        seen = []
+        for k in range(80):
+            sim.set_base_velocity(0.3, 0.1 * (k % 3 - 1), 0.4)
+            sim.step(10)
+            seen.append(sim.odometry())
+        return sim, seen
+
+    rolled, a = run(False, OdometryNoise(seed=5))
+    single, b = run(True, OdometryNoise(seed=5))
+    np.testing.assert_array_equal(rolled.data.qpos, single.data.qpos)
+    assert a == b  # every reading: pose and velocity, bias and slip included
+    _, exact = run(False, None)  # the same drive (the commands do not read odometry)
+    assert abs(a[-1].x - exact[-1].x) + abs(a[-1].y - exact[-1].y) > 1e-3  # the noise is there

@@ -46,9 +46,6 @@ __all__ = [
 logger = logging.getLogger(__name__)
 
 _ORTHONORMAL_ATOL = 1e-6
-_EYE3 = np.eye(3)
-#: np.allclose(R.T @ R, I, atol=_ORTHONORMAL_ATOL)'s element-wise tolerance (rtol 1e-5).
-_ORTHONORMAL_TOL = _ORTHONORMAL_ATOL + 1e-5 * _EYE3
 
 
 class TransformError(DoorOpenError, LookupError):
@@ -330,11 +327,27 @@ def _checked_se3(T: pin.SE3, what: str) -> pin.SE3:
     """Return a copy of ``T`` after checking it is a finite SE3 with an orthonormal rotation."""
     if not isinstance(T, pin.SE3):
         raise InvalidTransformError(f"transform {what} must be a pin.SE3, got {type(T).__name__}")
-    R, t = T.rotation, T.translation
-    if not (math.isfinite(R.sum()) and math.isfinite(t.sum())):  # NaN or ±inf poison the sum
+    r = T.rotation.tolist()
+    (a, b, c), (d, e, f), (g, h, i) = r
+    x, y, z = T.translation.tolist()
+    if not math.isfinite(a + b + c + d + e + f + g + h + i + x + y + z):  # NaN or ±inf poison it
         raise InvalidTransformError(f"transform {what} is not finite:\n{T}")
-    if (np.abs(R.T @ R - _EYE3) > _ORTHONORMAL_TOL).any() or _det3(R.tolist()) < 0.0:
-        raise InvalidTransformError(f"rotation of {what} is not a proper orthonormal matrix:\n{R}")
+    # R^T R = I within np.allclose(R.T @ R, I, atol=_ORTHONORMAL_ATOL)'s element-wise
+    # tolerance (rtol 1e-5), column by column (Python floats: a 3x3 in numpy costs
+    # more in calls than in arithmetic), and det R > 0.
+    diag, off = _ORTHONORMAL_ATOL + 1e-5, _ORTHONORMAL_ATOL
+    if (
+        abs(a * a + d * d + g * g - 1.0) > diag
+        or abs(b * b + e * e + h * h - 1.0) > diag
+        or abs(c * c + f * f + i * i - 1.0) > diag
+        or abs(a * b + d * e + g * h) > off
+        or abs(a * c + d * f + g * i) > off
+        or abs(b * c + e * f + h * i) > off
+        or _det3(r) < 0.0
+    ):
+        raise InvalidTransformError(
+            f"rotation of {what} is not a proper orthonormal matrix:\n{T.rotation}"
+        )
     return pin.SE3(T)
 
 

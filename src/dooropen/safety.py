@@ -35,7 +35,11 @@ __all__ = ["PERIOD_STEPS", "SafetyLimits", "SafetyMonitor", "SafetyStopError"]
 
 log = logging.getLogger(__name__)
 
-_count = np.count_nonzero  # (a C call: `ndarray.any` goes through Python)
+# (a C call: `ndarray.any` goes through Python)
+try:  # numpy's C function itself: `np.count_nonzero` adds a Python dispatch (~0.3 us a call)
+    from numpy._core._multiarray_umath import count_nonzero as _count
+except ImportError:  # pragma: no cover (another numpy layout)
+    _count = np.count_nonzero
 #: Physics steps per check (one control period of the arm and the base, 20 ms at 2 ms).
 PERIOD_STEPS = 10
 #: A jump of odometry: its pose moved this much farther in one control period than its
@@ -119,7 +123,7 @@ class SafetyMonitor(BackendWrapper):
                 lim = float(model.effortLimit[model.joints[j].idx_v])
                 if lim > 0:
                     self._effort_limit[name] = lim
-        self._base_cmd = np.zeros(3)
+        self._base_cmd = (0.0, 0.0, 0.0)
         self._traj: dict[str, tuple[np.ndarray, np.ndarray]] = {}  # joint -> (times, positions)
         self._since: dict[str, float] = {}
         self._names: tuple[str, ...] | None = None  # the joint-state names indexed below
@@ -150,7 +154,7 @@ class SafetyMonitor(BackendWrapper):
     def set_base_velocity(self, vx: float, vy: float, wz: float) -> None:
         self._refuse()
         super().set_base_velocity(vx, vy, wz)
-        self._base_cmd = np.array([vx, vy, wz], float)
+        self._base_cmd = (float(vx), float(vy), float(wz))
 
     def set_joint_targets(self, targets: Mapping[str, float]) -> None:
         self._refuse()
@@ -290,7 +294,7 @@ class SafetyMonitor(BackendWrapper):
                     f"safety: {table.names[k]} {err[k]:.2f} rad behind its trajectory for "
                     f"more than {lim.tracking_time:.1f} s"
                 )
-        cmd = float(math.hypot(self._base_cmd[0], self._base_cmd[1]))
+        cmd = math.hypot(self._base_cmd[0], self._base_cmd[1])
         watched = cmd > lim.stall_speed
         o = self.inner.odometry()
         speed = o.speed if watched else 0.0

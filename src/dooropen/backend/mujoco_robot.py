@@ -86,13 +86,12 @@ class BaseServo:
 
     def command(self, vx: float, vy: float, wz: float) -> None:
         """Set the body-frame velocity command [m/s, m/s, rad/s]."""
-        cmd = np.array([vx, vy, wz], float)
-        if not np.all(np.isfinite(cmd)):
-            raise InvalidSpecError([f"base velocity must be finite, got {cmd.tolist()}"])
-        self._cmd_xyw = (float(cmd[0]), float(cmd[1]), float(cmd[2]))
-        vx, vy = self._cmd_xyw[0], self._cmd_xyw[1]
+        vx, vy, wz = float(vx), float(vy), float(wz)
+        if not (math.isfinite(vx) and math.isfinite(vy) and math.isfinite(wz)):
+            raise InvalidSpecError([f"base velocity must be finite, got {[vx, vy, wz]}"])
+        self._cmd_xyw = (vx, vy, wz)
         self._turn = np.array([[vx, vy], [-vy, vx]])  # (cos, sin) @ this: the world x, y
-        self._moving = bool(cmd.any())
+        self._moving = vx != 0.0 or vy != 0.0 or wz != 0.0
         self._cmd_time = float(self._d.time)
         self.max_command = (
             max(self.max_command[0], math.hypot(vx, vy)),
@@ -171,6 +170,35 @@ class BaseServo:
         yaw = self._odom[2]
         c, s = math.cos(yaw), math.sin(yaw)
         self._odom += dt * np.array([c * v[0] - s * v[1], s * v[0] + c * v[1], v[2]])
+
+    def integrate_rows(self, rows: np.ndarray, dt: float) -> None:
+        """`integrate` after each of steps already taken, from their state rows (time, qpos,
+        qvel first: `mujoco.rollout`'s), with the same slips and arithmetic [s].
+
+        Args:
+            rows: One row per step, in order. dt: The physics step [s].
+        """
+        n = self.noise
+        if n is None or len(rows) == 0:
+            return
+        slips = self._rng.normal(0.0, n.slip_sigma, size=(len(rows), 2))  # (as step by step)
+        nq = self._m.nq
+        cols = [1 + self.qadr[2], *(1 + nq + a for a in self.dadr)]
+        b0, b1 = self._bias.tolist()
+        x, y, yaw_o = self._odom.tolist()
+        cos, sin = math.cos, math.sin
+        for (yaw, vxw, vyw, wz), (s0, s1) in zip(
+            rows[:, cols].tolist(), slips.tolist(), strict=True
+        ):
+            c, s = cos(yaw), sin(yaw)  # the wheels' reading: `_measured_velocity`
+            f = 1.0 + b0 + s0
+            v0, v1, v2 = (c * vxw + s * vyw) * f, (-s * vxw + c * vyw) * f, wz * (1.0 + b1 + s1)
+            c, s = cos(yaw_o), sin(yaw_o)
+            x += dt * (c * v0 - s * v1)
+            y += dt * (s * v0 + c * v1)
+            yaw_o += dt * v2
+        self._odom[:] = (x, y, yaw_o)
+        self._slip = slips[-1]
 
     def odometry(self, x: float, y: float, yaw: float) -> Odometry:
         """Odometry given the base's true world pose (used only when the odometry is exact).

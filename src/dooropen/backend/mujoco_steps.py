@@ -2,14 +2,15 @@
 
 A call's controls are computed at once, before its steps: the arm's trajectories sampled at
 every step's time (`JointServos.plan`), the base's velocity command turned by its extrapolated
-heading (`BaseServo.controls`), the other controls as they are. With no step hooks and exact
-odometry the steps then run in one `mujoco.rollout` call (no Python per step), which returns
+heading (`BaseServo.controls`), the other controls as they are. With no step hooks the steps
+then run in one `mujoco.rollout` call (no Python per step), which returns
 every step's state and sensor rows; the judge's `TruthWatch` takes its rows from them. Only a
 step that touches the wall or frame before a call's last step needs its contacts listed (the
 per-body force sum): those calls are stepped again one by one from the saved state, to the
 same bits (MuJoCo is deterministic). With hooks (a video, a recording, a watch of the arm) or
-odometry noise, the same controls are applied step by step with the hooks around each step:
-the physics is the same either way.
+watchers the rows cannot serve, the same controls are applied step by step with the hooks
+around each step: the physics is the same either way. Noisy wheel odometry is integrated from
+the rollout's state rows after it, step by step in the same arithmetic.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from mujoco import rollout
 
 from dooropen.backend.base import Backend
 from dooropen.backend.mujoco_robot import LEAD_STEPS, BaseServo, JointServos
-from dooropen.backend.mujoco_watch import ROWS, TruthWatch
+from dooropen.backend.mujoco_watch import ROWS, TruthWatch, _count
 
 __all__ = ["PLAN_STEPS", "Stepper"]
 
@@ -63,7 +64,7 @@ class Stepper:
         if n < PLAN_STEPS:  # (for a step or two, a step at a time costs less)
             self._short(backend, n)
             return
-        each = bool(hooks.before or hooks.after) or self._base.noise is not None
+        each = bool(hooks.before or hooks.after)
         each = each or (bool(watch.watchers) and not watch.rows_ok)
         skip_before = False
         left = n
@@ -120,7 +121,7 @@ class Stepper:
 
     def _plain(self) -> bool:
         """Nothing but the controls drives the physics (rollout resets the other inputs)."""
-        d, count = self._d, np.count_nonzero
+        d, count = self._d, _count
         return not (
             self._mocap
             or count(d.qfrc_applied)
@@ -199,4 +200,6 @@ class Stepper:
             done, _ = self._each(backend, ctrl, False)
             return done
         self._joints.finish(k - 1)
+        if self._base.noise is not None:  # the noisy odometry over the steps, from their rows
+            self._base.integrate_rows(state[0], float(m.opt.timestep))
         return k

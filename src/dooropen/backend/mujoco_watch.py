@@ -27,7 +27,11 @@ __all__ = ["ROWS", "TruthWatch"]
 
 #: Steps gathered before they are handed to the watchers (0.5 s of simulation at 2 ms).
 ROWS = 256
-_count = np.count_nonzero  # (a C call: `ndarray.any` goes through Python every step)
+# (a C call: `ndarray.any` goes through Python)
+try:  # numpy's C function itself: `np.count_nonzero` adds a Python dispatch (~0.3 us a call)
+    from numpy._core._multiarray_umath import count_nonzero as _count
+except ImportError:  # pragma: no cover (another numpy layout)
+    _count = np.count_nonzero
 
 
 class TruthWatch:

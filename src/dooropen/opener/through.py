@@ -337,9 +337,13 @@ def arm_blocked(
     lim = np.array([float(model.effortLimit[i]) for i in idx_v])
     cols = [positions[:, k] for k in range(len(names))]
 
+    where: dict[tuple[str, ...], list[int]] = {}  # the joint state's names -> the watched
+
     def look(backend: Backend) -> str | None:
         js = backend.joint_state()
-        idx = [js.names.index(n) for n in names]
+        idx = where.get(js.names)
+        if idx is None:
+            idx = where[js.names] = [js.names.index(n) for n in names]
         t = backend.time - t0
         want = np.array([np.interp(t, times, c) for c in cols])
         lag = np.abs(js.position[idx] - want)

@@ -123,3 +123,21 @@ def test_a_knob_held_while_driving_is_kept_between_both_pads() -> None:
     assert res.status == "SUCCESS", res.reason
     assert res.hand_on_handle_s > 0.5
     assert res.max_frame_contact_N <= 50.0
+
+
+def test_after_an_ik_failure_the_ready_pose_keeps_the_elbow_in() -> None:
+    # benchmarks/reliability.py faults, ik_fails #0 with the hand kept on the handle: the
+    # machine's IK failed at the ready pose and the planner's goal region gave the arm's other
+    # posture (upper arm rolled out), whose forearm then met the frame at 818 N. The goals
+    # nearest the seed (elbow in) come first.
+    from dooropen.faults import IKFails
+
+    res = open_door(
+        DoorSpec(width=0.8),
+        start=(-1.91, 0.09, -2.97),
+        profile="fast",
+        hold_handle=True,
+        inject=IKFails(1),
+    )
+    assert res.status == "SUCCESS", res.reason
+    assert res.max_frame_contact_N <= 50.0

@@ -321,7 +321,8 @@ class OpenerContext:
             return planner.plan_to_joints(q, np.asarray(r.q))
         except (UnreachableError, PlanningError) as exc:
             log.info("joint goal from IK failed (%s); planning to the pose", exc)
-            return planner.plan_to_pose(q, T, rng=self.rng)
+            # The goals nearest the seed first: the posture asked for (e.g. the elbow in).
+            return planner.plan_to_pose(q, T, rng=self.rng, seed=seed)
 
     def check_motion(self, res: MotionResult, what: str) -> None:
         if not res.reached:

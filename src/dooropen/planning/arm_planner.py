@@ -289,6 +289,7 @@ class ArmPlanner(CartesianPaths):
         time_limit: float = 5.0,
         n_goals: int = 4,
         rng: np.random.Generator | int | None = None,
+        seed: np.ndarray | None = None,
     ) -> JointPath:
         """Plan to put a frame at a pose: a goal region of collision-free IK solutions.
 
@@ -304,6 +305,9 @@ class ArmPlanner(CartesianPaths):
             n_goals: Number of IK goals wanted (the search stops at this many).
             rng: Seeds of the random IK starts (a Generator or a seed; default: the
                 planner's seed).
+            seed: The group's values the first IK solve starts from, and the goals are
+                tried nearest to it first (a posture asked for: e.g. the elbow in); default:
+                the current values, the goals nearest to them first.
 
         Raises:
             PlanningError: ``INVALID_START``; ``INVALID_GOAL`` if no collision-free IK
@@ -338,6 +342,7 @@ class ArmPlanner(CartesianPaths):
             self._in_limits,
             motion.valid,
             lambda: self._q.past_wall_deadline("the IK goals"),
+            seed,
         )
         ik_s = time.perf_counter() - self._q.t0
         if not goals:
@@ -350,11 +355,30 @@ class ArmPlanner(CartesianPaths):
                 collisions=[] if colliding is None else motion.checker.collisions(colliding),
                 elapsed_s=ik_s,
             )
-        goals.sort(key=lambda g: float(np.abs(g - start).max()))
+        if seed is None:
+            goals.sort(key=lambda g: float(np.abs(g - start).max()))
+        else:  # the posture nearest the seed: the sum of the joints' differences
+            cont = self.robot.continuous(self.group)
+            seed = np.asarray(seed, dtype=float)
+
+            def off(g: np.ndarray) -> float:
+                d = g - seed
+                d[cont] = np.remainder(d[cont] + math.pi, 2 * math.pi) - math.pi
+                return float(np.abs(d).sum())
+
+            goals.sort(key=off)
         clear = [g for g in goals if self._clear.is_valid(g)]
         if clear and self._clear.is_valid(start):
             goals = clear
         motion.use_clearance([start, *goals])
+        if seed is not None:  # the posture asked for, directly or by OMPL, before the others
+            if motion.motion_ok(start, goals[0]):
+                self._stats("direct", "EXACT_SOLUTION", 2, ik_s=ik_s, n_goals=len(goals))
+                return self._path([start, goals[0]])
+            try:
+                return self._ompl(start, goals[:1], ik_s)
+            except PlanningError as exc:
+                _LOG.info("no plan to the IK goal nearest the seed (%s); to any goal", exc)
         for g in goals:
             if motion.motion_ok(start, g):
                 self._stats("direct", "EXACT_SOLUTION", 2, ik_s=ik_s, n_goals=len(goals))

@@ -31,6 +31,7 @@ def ik_goals(
     in_limits: Callable[[np.ndarray], bool],
     valid: Callable[[np.ndarray], bool],
     stop: Callable[[], bool],
+    seed: np.ndarray | None = None,
 ) -> tuple[list[np.ndarray], np.ndarray | None]:
     """Return (distinct valid IK goals, the first solution that was not valid, or None).
 
@@ -46,6 +47,7 @@ def ik_goals(
         in_limits: Whether a solution is within the joint limits (else it is skipped).
         valid: Whether a solution within the limits is a goal (collision-free).
         stop: A safety net checked before each solve after the first (True: stop).
+        seed: The group's values the first solve starts from (default: its current ones).
 
     Returns:
         The goals (continuous joints within pi of the start), and a solution that was not
@@ -59,13 +61,14 @@ def ik_goals(
     for attempt in range(3 * n_goals):
         if len(goals) >= n_goals or misses >= n_goals or (attempt > 0 and stop()):
             break
-        seed = start if attempt == 0 else robot.random_configuration(group, rng)
+        first = start if seed is None else seed
+        q0 = first if attempt == 0 else robot.random_configuration(group, rng)
         res = solve_ik(
             robot,
             group,
             frame,
             T_target,
-            robot.with_group(x, group, seed),
+            robot.with_group(x, group, q0),
             rng=rng,
             restarts=_IK_RESTARTS,
             time_limit_s=None,

@@ -51,7 +51,7 @@ from dooropen.collision import CollisionWorld, GroupChecker
 from dooropen.exceptions import InvalidSpecError
 from dooropen.kinematics import BASE_JOINTS, TOOL_FRAMES, RobotModel
 from dooropen.planning.cartesian import CartesianPaths
-from dooropen.planning.goal_region import ik_goals
+from dooropen.planning.goal_region import ik_goals, nearest_first
 from dooropen.planning.ompl_planner import PLANNERS, OmplSolver
 from dooropen.planning.paths import JointPath, PlanningError, PlanStats
 from dooropen.planning.simplify import simplify
@@ -305,9 +305,8 @@ class ArmPlanner(CartesianPaths):
             n_goals: Number of IK goals wanted (the search stops at this many).
             rng: Seeds of the random IK starts (a Generator or a seed; default: the
                 planner's seed).
-            seed: The group's values the first IK solve starts from, and the goals are
-                tried nearest to it first (a posture asked for: e.g. the elbow in); default:
-                the current values, the goals nearest to them first.
+            seed: A posture asked for (e.g. the elbow in): the first IK solve starts from
+                it, the goals nearest it first (default: from and nearest the current values).
 
         Raises:
             PlanningError: ``INVALID_START``; ``INVALID_GOAL`` if no collision-free IK
@@ -355,27 +354,13 @@ class ArmPlanner(CartesianPaths):
                 collisions=[] if colliding is None else motion.checker.collisions(colliding),
                 elapsed_s=ik_s,
             )
-        if seed is None:
-            goals.sort(key=lambda g: float(np.abs(g - start).max()))
-        else:  # the posture nearest the seed: the sum of the joints' differences
-            cont = self.robot.continuous(self.group)
-            seed = np.asarray(seed, dtype=float)
-
-            def off(g: np.ndarray) -> float:
-                d = g - seed
-                d[cont] = np.remainder(d[cont] + math.pi, 2 * math.pi) - math.pi
-                return float(np.abs(d).sum())
-
-            goals.sort(key=off)
+        goals = nearest_first(goals, start, seed, self.robot.continuous(self.group))
         clear = [g for g in goals if self._clear.is_valid(g)]
         if clear and self._clear.is_valid(start):
             goals = clear
         motion.use_clearance([start, *goals])
-        if seed is not None:  # the posture asked for, directly or by OMPL, before the others
-            if motion.motion_ok(start, goals[0]):
-                self._stats("direct", "EXACT_SOLUTION", 2, ik_s=ik_s, n_goals=len(goals))
-                return self._path([start, goals[0]])
-            try:
+        if seed is not None and not motion.motion_ok(start, goals[0]):
+            try:  # the posture asked for (nearest the seed) first, by OMPL
                 return self._ompl(start, goals[:1], ik_s)
             except PlanningError as exc:
                 _LOG.info("no plan to the IK goal nearest the seed (%s); to any goal", exc)

@@ -8,13 +8,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
 
 from dooropen.kinematics import RobotModel, solve_ik
 
-__all__ = ["ik_goals"]
+__all__ = ["ik_goals", "nearest_first"]
 
 _IK_RESTARTS = 2  # restarts of each IK solve for a pose goal (about 2 ms)
 _GOAL_DISTINCT = 0.05  # [rad] IK goals closer than this (max-norm) count as one
@@ -91,3 +92,21 @@ def ik_goals(
         elif colliding is None:
             colliding = g
     return goals, colliding
+
+
+def nearest_first(
+    goals: list[np.ndarray], start: np.ndarray, seed: np.ndarray | None, cont: Any
+) -> list[np.ndarray]:
+    """The goals nearest `start` first (the largest joint difference), or, given a `seed`
+    (a posture asked for, e.g. the elbow in), nearest it first: the sum of the joints'
+    differences, the continuous joints (`cont`, indices) wrapped."""
+    if seed is None:
+        return sorted(goals, key=lambda g: float(np.abs(g - start).max()))
+    s = np.asarray(seed, dtype=float)
+
+    def off(g: np.ndarray) -> float:
+        d = g - s
+        d[cont] = np.remainder(d[cont] + math.pi, 2 * math.pi) - math.pi
+        return float(np.abs(d).sum())
+
+    return sorted(goals, key=off)

@@ -24,7 +24,7 @@ def test_ajar_push_door() -> None:
     res = open_door(door, start=(-2.0, -0.4, 0.6), profile="fast")
     _strict(res, door)
     names = [s["name"] for s in res.states]
-    assert "turning_handle" not in names and "pushing_leaf" in names
+    assert names[-2:] == ["arm_forward", "driving_through"] and "turning_handle" not in names
     assert res.handle_angle_max_rad < 0.05  # nobody touched the handle
 
 

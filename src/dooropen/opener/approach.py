@@ -18,7 +18,7 @@ from dooropen.kinematics import TOOL_FRAMES, TUCK_RIGHT, RobotModel
 from dooropen.messages import PushPull
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import ARM_LINKS, OpenerContext
-from dooropen.planning import Trajectory, time_parameterize
+from dooropen.planning import JointPath, Trajectory, time_parameterize
 
 __all__ = ["LEFT_IDLE", "MIRROR", "approach", "idle_tuck", "prepare"]
 
@@ -66,12 +66,15 @@ def working_side(ctx: OpenerContext) -> Side:
 ELBOW_IN_SEED = np.array([0.0, -0.1, -0.7, -1.57, 1.0, -0.95, 0.75])
 
 
-def prepare(ctx: OpenerContext, deadline: float, elbow_in: bool = False) -> str:
+def prepare(
+    ctx: OpenerContext, deadline: float, elbow_in: bool = False, ready: np.ndarray | None = None
+) -> str:
     """Open the working gripper, look at the handle, tuck the other arm, working arm ready.
 
     With `elbow_in` the working arm's elbow is in and down (`ELBOW_IN_SEED`) and the other arm
     is folded in front of its own shoulder (the right arm's SRDF tuck puts its fingers at the
-    left shoulder, where an elbow-in left arm turns)."""
+    left shoulder, where an elbow-in left arm turns). `ready`: the ready pose as a left arm's
+    joint goal (mirrored for the right arm) instead of the tool pose before the handle."""
     ctx.side = working_side(ctx)
     other: Side = "right" if ctx.side == "left" else "left"
     ctx.backend.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
@@ -98,10 +101,17 @@ def prepare(ctx: OpenerContext, deadline: float, elbow_in: bool = False) -> str:
     seed = seed * (1.0 if s > 0 else MIRROR)
     if elbow_in and s < 0:  # the same tool pose seen mirrored is rolled half a turn
         seed[6] += math.pi
-    path = ctx.plan_pose(T_ready, seed, q_tucked)
+
+    def plan() -> JointPath:
+        if ready is None:
+            return ctx.plan_pose(T_ready, seed, q_tucked)
+        q_from = ctx.q_full() if q_tucked is None else q_tucked
+        return ctx.planner().plan_to_joints(q_from, ready * (1.0 if s > 0 else MIRROR))
+
+    path = plan()
     for attempt in range(READY_PLANS if cfg.arm_while_driving else 0):
         if attempt:  # another plan may keep the arm closer to the body (planning: no sim time)
-            path = ctx.plan_pose(T_ready, seed, q_tucked)
+            path = plan()
         traj = time_parameterize(path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
         if wall_clear_of_arm(ctx, traj):
             # The servos follow the trajectories while `approach` drives to the staging pose;

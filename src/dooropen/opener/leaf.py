@@ -1,77 +1,186 @@
-"""Shared step on the leaf itself (no handle): push it open with the closed hand.
+"""Shared step on the leaf itself (no handle): the arm comes forward onto it, the base drives.
 
-Used where there is no latch to release (ajar doors): the closed gripper's fingertips go to
-the leaf's face below the handle, push it open along the hinge arc, and back off, so that the
-arm in front and the base find the leaf already swinging away.
+Used where there is no latch to release (ajar doors). The working arm gets ready drawn in
+before the base (`LEAF_READY`, the gripper closed) while the base approaches; from the optimal
+pose its move to the front (`through.front_goal`: the hand about 0.85 m in front, inside the
+base's width) reaches beyond the closed leaf's face, so the hand meets the leaf on its way and
+pushes it open; the base starts driving through as soon as the hand is on the leaf and the
+rest of the move is clear of the frame (`through.clear_to_drive`), and the hand, then the
+base, push the leaf the rest of the way while it drives.
+
+The stretch of the move from `CONTACT_MARGIN` before the perceived leaf on is timed for the
+hand at `CONTACT_SPEED` at most, so it meets the leaf as gently as a guarded move (at the arm's
+full speed the fingertips struck it with 250-300 N over 10 ms, the wrist sensor read 660 N).
+
+Before, the hand first pushed the leaf 0.3 rad open along the hinge arc with the base standing,
+backed off, and only then came to the front (3.2-3.8 s of the 7.6 / 13.8 s from the optimal
+pose to 0.5 m past): the base drove only once all that was done.
 """
 
 from __future__ import annotations
 
-import math
+import itertools
+import logging
+from dataclasses import replace
 
 import numpy as np
 import pinocchio as pin
 
-from dooropen.messages import PushPull
+from dooropen.collision.obstacles import Obstacle
+from dooropen.opener.approach import prepare
 from dooropen.opener.context import OpenerContext
+from dooropen.opener.through import LEAF_OBSTACLES, arm_forward, grown_obstacle
+from dooropen.planning import JointPath, Trajectory, time_parameterize
 
-__all__ = ["LEAF_PUSH_ANGLE", "push_leaf"]
+__all__ = [
+    "CONTACT_MARGIN",
+    "CONTACT_SPEED",
+    "LEAF_READY",
+    "arm_onto_leaf",
+    "onto_leaf",
+    "prepare_for_leaf",
+]
 
-LEAF_PUSH_ANGLE = 0.3  # how far the hand pushes the leaf open [rad]
-LEAF_MIN_ANGLE = 0.1  # enough for the arm in front to meet the leaf's face [rad]
-BELOW_HANDLE = 0.15  # contact point below the handle's axis [m]
-FROM_LATCH_EDGE = 0.25  # contact point in from the leaf's latch edge [m]
-LEAF_THICKNESS = 0.04  # the leaf's assumed thickness (not in the description) [m]
-FINGER_REACH = 0.02  # the fingertips are this far beyond the tool frame along its x [m]
+log = logging.getLogger(__name__)
+
+#: The arm slows down this far before the leaf as perceived [m] (perception: 1-2 cm at the
+#: optimal pose; the arm's tracking: under 1 cm).
+CONTACT_MARGIN = 0.05
+#: The fastest any point of the working hand moves from there on [m/s] (as the guarded
+#: moves onto the handle: 0.2 m in `contact_time`).
+CONTACT_SPEED = 0.15
+#: The working arm's ready pose (a left arm's joints, mirrored for the right): the front goal
+#: (`through.front_goal`) drawn in, the hand 0.65 m ahead at 0.97 m, inside the base's width:
+#: at the optimal pose about 0.1 m short of the closed leaf, so the move onto it is a short
+#: reach forward (from the ready pose before a handle it turned the forearm roll by 2.5 rad,
+#: 2 s at full speed, with the elbow near the latch-side jamb: the base waited for it).
+LEAF_READY = np.array([-0.05, 0.6, 0.0, -1.4, 0.0, -0.5, 0.0])
+#: The path is checked at most this far apart in joint space (max-norm) [rad].
+CHECK_STEP = 0.02
 
 
-def leaf_pose(ctx: OpenerContext, offset: float) -> pin.SE3:
-    """Tool pose with the fingertips `offset` before the leaf's robot face (along the door
-    normal), `FROM_LATCH_EDGE` in from the latch edge and `BELOW_HANDLE` below the handle, in
-    base_footprint."""
-    grip = ctx.tree.lookup_transform("doors", "handle_grip").translation
-    side = 1.0 if grip[1] > 0 else -1.0  # the leaf runs from the hinge toward the handle
-    # The leaf's face: the handle's grip sits `standoff` before it; the lever's bar (or the
-    # knob's axis) is at the grip, the leaf (assumed 4 cm thick) behind the hinge plane.
-    face_x = -LEAF_THICKNESS if ctx.description.push_pull is PushPull.PUSH else 0.0
-    y = side * max(ctx.description.width - FROM_LATCH_EDGE, 0.3)
-    p_doors = np.array([face_x + offset - FINGER_REACH, y, grip[2] - BELOW_HANDLE])
-    T_bd = ctx.T_base("doors")
-    x = T_bd.rotation[:, 0]
-    yv = T_bd.rotation[:, 2]
-    R = np.column_stack([x, yv, np.cross(x, yv)])
-    return pin.SE3(R, T_bd.act(p_doors))
+def prepare_for_leaf(ctx: OpenerContext, deadline: float) -> str:
+    """`approach.prepare` with the working arm's ready pose `LEAF_READY`, and the gripper
+    closed (the fingers together push as one)."""
+    outcome = prepare(ctx, deadline, ready=LEAF_READY)
+    ctx.backend.set_gripper(ctx.side, 0.0, ctx.config.gripper_effort)
+    return outcome
 
 
-def push_leaf(ctx: OpenerContext, deadline: float) -> str:
-    """Closed hand onto the leaf's face below the handle, push it open along the hinge arc,
-    back off 0.12 m."""
+def arm_onto_leaf(ctx: OpenerContext, deadline: float) -> str:
+    """`through.arm_forward` with the move timed by `onto_leaf`: the hand meets the leaf at
+    `CONTACT_SPEED`, the base drives on once it is there. The arm may touch the leaf, not
+    its handle (coming from beside it, the forearm pressed a lever down 0.67 rad)."""
+    return arm_forward(ctx, deadline, timing=onto_leaf, touch=("door_leaf",))
+
+
+def onto_leaf(ctx: OpenerContext, path: JointPath) -> tuple[Trajectory, float]:
+    """Time the arm's `path` to the front: at the configuration's arm speed, except from where
+    the arm comes within `CONTACT_MARGIN` of the leaf (or its handle) as perceived to where it
+    reaches `CONTACT_MARGIN` beyond it (the hand on the leaf for sure), slowed so that no point
+    of the hand moves toward the leaf faster than `CONTACT_SPEED`.
+
+    Returns:
+        The trajectory, and the earliest the base may start driving [s after its start]:
+        the configuration's `drive_overlap` of the stretch before the slow one
+        (`through.clear_to_drive` then holds the base back until the arm is on the leaf).
+    """
     cfg = ctx.config
-    ctx.backend.set_gripper(ctx.side, 0.0, cfg.gripper_effort)
-    path = ctx.plan_pose(leaf_pose(ctx, -cfg.pregrasp_distance))
-    ctx.check_motion(ctx.run_path(path, deadline), "to the leaf")
-    touch = ctx.arm_links()
-    with ctx.world.allowed(touch, ["door_leaf"]):
-        line = ctx.planner().cartesian_line(ctx.q_full(), leaf_pose(ctx, 0.01))
-    ctx.run_path(line.path, deadline, duration=cfg.contact_time, tolerance=math.inf)
-    p, axis = ctx.hinge_axis()
-    # As far as the arm can follow the leaf (wide doors take it out of reach), at least
-    # `LEAF_MIN_ANGLE`: the arm in front and the base push it the rest of the way.
-    ctx.door_angle = ctx.arc_and_check(
-        p,
-        axis,
-        LEAF_PUSH_ANGLE,
-        deadline,
-        "pushing the leaf",
-        ["door_leaf", "door_lever"],
-        0.05,
-        whole_arm=True,
-        min_fraction=LEAF_MIN_ANGLE / LEAF_PUSH_ANGLE,
+    rows = _dense(np.asarray(path.positions))
+    near = _first_at_leaf(ctx, rows, CONTACT_MARGIN)
+    if near is None or near >= len(rows) - 1:  # the move never comes near the leaf
+        traj = time_parameterize(path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
+        return traj, (1.0 - cfg.drive_overlap) * traj.duration
+    beyond = _first_at_leaf(ctx, rows, -CONTACT_MARGIN)
+    beyond = len(rows) - 1 if beyond is None else max(beyond, near + 1)
+    names = path.names
+    parts = [rows[: near + 1], rows[near : beyond + 1], rows[beyond:]]
+    timed = []
+    for i, part in enumerate(parts):
+        if len(part) < 2:
+            continue
+        piece = JointPath(names, part)
+        traj = time_parameterize(piece, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
+        if i == 1 and (speed := _speed_to_leaf(ctx, traj)) > CONTACT_SPEED:
+            scale = cfg.arm_speed * max(CONTACT_SPEED / speed, 0.02)
+            traj = time_parameterize(piece, ctx.robot, vel_scale=scale, acc_limit=cfg.arm_acc)
+        timed.append(traj)
+    log.debug(
+        "arm onto the leaf: %s s (the second slowed)",
+        " + ".join(f"{t.duration:.2f}" for t in timed),
     )
-    ctx.refresh_world()
-    T = ctx.tool_pose_measured()
-    back = pin.SE3(T.rotation, T.translation - 0.12 * np.asarray(T.rotation[:, 0]))
-    with ctx.world.allowed(touch, ["door_leaf", "door_lever"]):
-        line = ctx.planner().cartesian_line(ctx.q_full(), back)
-    ctx.run_path(line.path, deadline, duration=0.6 * cfg.contact_time, tolerance=math.inf)
-    return "done"
+    t0 = np.cumsum([0.0] + [t.duration for t in timed[:-1]])
+    traj = Trajectory(
+        names,
+        np.concatenate([timed[0].times] + [t0[i] + t.times[1:] for i, t in enumerate(timed) if i]),
+        np.concatenate([timed[0].positions] + [t.positions[1:] for t in timed[1:]]),
+        np.concatenate([timed[0].velocities] + [t.velocities[1:] for t in timed[1:]]),
+    )
+    before = timed[0].duration if len(parts[0]) >= 2 else 0.0
+    return traj, (1.0 - cfg.drive_overlap) * before
+
+
+def _dense(rows: np.ndarray) -> np.ndarray:
+    """The path's waypoints with points put in between, at most `CHECK_STEP` apart."""
+    out = [rows[0]]
+    for a, b in itertools.pairwise(rows):
+        n = max(1, int(np.ceil(float(np.abs(b - a).max()) / CHECK_STEP)))
+        out.extend(a + (b - a) * (i / n) for i in range(1, n + 1))
+    return np.array(out)
+
+
+def _first_at_leaf(ctx: OpenerContext, rows: np.ndarray, margin: float) -> int | None:
+    """The first row at which the arm touches the leaf or its handle of the planning world
+    grown by `margin` [m] (the wall and frame left out), or None; a negative `margin` moves
+    them `-margin` away from the robot instead (the arm that far into the leaf as perceived)."""
+    world = ctx.world
+    nominal = world.obstacles
+    leaf = [o for o in nominal if o.name in LEAF_OBSTACLES]
+    leaf = [grown_obstacle(o, margin) if margin >= 0 else _moved_away(o, -margin) for o in leaf]
+    try:
+        world.set_obstacles(leaf)
+        checker = world.group_checker(ctx.group)
+        checker.set_fixed(ctx.q_full())
+        return next((k for k, row in enumerate(rows) if not checker.is_valid(row)), None)
+    finally:
+        world.set_obstacles(nominal)
+
+
+def _moved_away(o: Obstacle, by: float) -> Obstacle:
+    """An obstacle moved `by` [m] along the leaf's normal, away from the robot (base_footprint's
+    origin)."""
+    T = o.T_base
+    n = T.rotation[:, int(np.argmin(o.size))] if o.shape == "box" else T.rotation[:, 0]
+    if float(n @ T.translation) < 0:
+        n = -n
+    return replace(o, T_base=pin.SE3(T.rotation, T.translation + by * n))
+
+
+def _leaf_normal(ctx: OpenerContext) -> np.ndarray:
+    """The leaf's normal away from the robot, in base_footprint (the perceived `doors`' x
+    turned by the leaf's perceived angle)."""
+    for o in ctx.world.obstacles:
+        if o.name == "door_leaf" and o.shape == "box":
+            n = o.T_base.rotation[:, int(np.argmin(o.size))]
+            return n if float(n @ o.T_base.translation) >= 0 else -n
+    return np.asarray(ctx.T_base("doors").rotation[:, 0])
+
+
+def _speed_to_leaf(ctx: OpenerContext, traj: Trajectory) -> float:
+    """The fastest any of the working hand's tool, palm and fingertip frames moves toward the
+    leaf (along its normal) on `traj` [m/s] (forward kinematics at its samples)."""
+    q = ctx.q_full()
+    p = ctx.side[0]
+    frames = [
+        ctx.tool,
+        f"{p}_gripper_palm_link",
+        f"{p}_gripper_l_finger_tip_link",
+        f"{p}_gripper_r_finger_tip_link",
+    ]
+    pts = []
+    for row in traj.positions:
+        conf = ctx.configuration(ctx.robot.with_group(q, ctx.group, row))
+        pts.append([conf.T_base_frame(f).translation for f in frames])
+    toward = np.diff(np.array(pts), axis=0) @ _leaf_normal(ctx)
+    dt = np.maximum(np.diff(traj.times), 1e-9)
+    return float(np.max(toward.max(axis=1) / dt, initial=0.0))

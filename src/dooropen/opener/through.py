@@ -75,16 +75,32 @@ FRAME_OBSTACLES = FRAME_OBSTACLE_NAMES
 LEAF_OBSTACLES = ("door_leaf", "door_lever")
 
 
-def arm_forward(ctx: OpenerContext, deadline: float) -> str:
+#: Times an arm path to the front: the trajectory, and how long [s] the base waits at least
+#: once it starts (before `clear_to_drive`'s own wait).
+Timing = Callable[[OpenerContext, JointPath], tuple[Trajectory, float]]
+
+
+def arm_forward(
+    ctx: OpenerContext,
+    deadline: float,
+    timing: Timing | None = None,
+    touch: Sequence[str] = LEAF_OBSTACLES,
+) -> str:
     """Arm straight in front (`front_goal`); the base starts driving once `drive_overlap` of
     the move is done and the rest of it is clear (`clear_to_drive`; the next state drives
-    while the arm moves)."""
+    while the arm moves). `timing` times the planned path instead (e.g. `leaf.onto_leaf`:
+    slowly where the hand meets the leaf); the arm may touch the obstacles named in `touch`.
+    """
     roll = float(ctx.q_full()[ctx.robot.group_indices(ctx.group)][WRIST_ROLL])
     goal = front_goal(ctx.side, roll)
     ctx.refresh_world()
-    path = plan_clear_of_frame(ctx, goal, deadline)
+    path = plan_clear_of_frame(ctx, goal, deadline, touch)
     cfg = ctx.config
-    traj = time_parameterize(path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
+    if timing is None:
+        traj = time_parameterize(path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
+        earliest = (1.0 - cfg.drive_overlap) * traj.duration
+    else:
+        traj, earliest = timing(ctx, path)
     # The arm's servos follow the trajectory while the driver steps the simulation.
     ctx.backend.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
     t0 = ctx.backend.time
@@ -92,9 +108,9 @@ def arm_forward(ctx: OpenerContext, deadline: float) -> str:
     rolling = ctx.rolling  # the base still rolling on after holding the handle
     if rolling is not None:  # already moving: on only if clear however far it drives
         t_clear = clear_however_far(ctx, traj)
-        lead = t0 + max((1.0 - cfg.drive_overlap) * traj.duration, t_clear)
+        lead = t0 + max(earliest, t_clear)
     else:  # from standstill: once clear of as far as it can have driven
-        t_clear = clear_to_drive(ctx, traj, (1.0 - cfg.drive_overlap) * traj.duration)
+        t_clear = clear_to_drive(ctx, traj, earliest)
         lead = t0 + t_clear
     log.debug("arm to the front: %.2f s, base may drive on after %.2f s", traj.duration, t_clear)
     blocked = arm_blocked(ctx, traj.names, traj.times, traj.positions, t0)
@@ -188,7 +204,7 @@ def clear_to_drive(ctx: OpenerContext, traj: Trajectory, earliest: float = 0.0) 
     live = np.flatnonzero(times + ARM_LAG_S > earliest)
     arm = ctx.arm_links()
     leaf = [o for o in nominal if o.name in LEAF_OBSTACLES]
-    grown = [_grown_any(o, SWEEP_CLEARANCE) for o in nominal]
+    grown = [grown_obstacle(o, SWEEP_CLEARANCE) for o in nominal]
     try:
         checker = world.group_checker(ctx.group)
         checker.set_fixed(ctx.q_full())
@@ -235,7 +251,7 @@ def base_reach(t: float | np.ndarray, v_max: float, a_max: float) -> np.ndarray:
     return BASE_REACH_MARGIN * d
 
 
-def _grown_any(o: Obstacle, by: float) -> Obstacle:
+def grown_obstacle(o: Obstacle, by: float) -> Obstacle:
     """An obstacle grown by `by` [m] on every side (a capsule's radius)."""
     if o.shape == "box":
         return replace(o, size=tuple(v + by for v in o.size))
@@ -253,9 +269,15 @@ def swept_frame(o: Obstacle, sweep: float = SWEEP) -> Obstacle:
     return Obstacle(o.name, o.shape, T, (hx + sweep / 2 + c, hy + c, hz + c))
 
 
-def plan_clear_of_frame(ctx: OpenerContext, goal: np.ndarray, deadline: float) -> JointPath:
+def plan_clear_of_frame(
+    ctx: OpenerContext,
+    goal: np.ndarray,
+    deadline: float,
+    touch: Sequence[str] = LEAF_OBSTACLES,
+) -> JointPath:
     """A path of the working arm to the joint `goal` that keeps the first of
-    `FRAME_CLEARANCES` it can from the wall and frame (the leaf and lever may be touched).
+    `FRAME_CLEARANCES` it can from the wall and frame (the obstacles in `touch` may be
+    touched: the leaf and lever).
 
     A hand that starts nearer to the frame than the first clearance (just let go of a knob
     beside the jamb) first moves away from it (`BACK_OFF`, once)."""
@@ -271,7 +293,7 @@ def plan_clear_of_frame(ctx: OpenerContext, goal: np.ndarray, deadline: float) -
                 backed = True
                 world.set_obstacles([_grown(o, clearance) for o in nominal])
             try:
-                with world.allowed(ctx.arm_links(), ["door_leaf", "door_lever"]):
+                with world.allowed(ctx.arm_links(), list(touch)):
                     path = ctx.planner().plan_to_joints(ctx.q_full(), goal)
                 log.debug("arm to the front: %.2f m clear of the frame", clearance)
                 return path

@@ -4,13 +4,13 @@ Run as a script (``python .../frame_worker.py CONFIG``, not ``-m``: importing th
 package would cost a worker more CPU than a hundred frames), it imports only numpy, mujoco
 and the encoder, loads the model and forks the other workers (before any GL context), so
 only one pays the interpreter's start. Worker k of n reads the raw states dealt to it
-(``[time, *qpos]``, float64) from its pipe, draws each with `draw` (the pictures
-`FrameRenderer` draws) and writes the raw RGB frame to a pipe; worker 0 instead interleaves
+(``[time, *qpos]``, float64) from its pipe, draws each with `Painter` (`draw`'s pictures,
+the world's still part drawn once: see `Painter`) and writes the raw RGB frame to a pipe; worker 0 instead interleaves
 its own frames with the others' in the order the states were dealt and encodes the file. The
 frames never pass through the episode's process, whose Python thread keeps its core. On EOF
 each worker prints one JSON line (``role``, ``frames``, ``error``) and exits.
 
-This module imports nothing of `dooropen`, so `FrameRenderer` can share `draw`.
+This module imports nothing of `dooropen`, so `FrameRenderer` can share `Painter`.
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-__all__ = ["draw", "open_writer", "plain_floor"]
+__all__ = ["Painter", "draw", "layered", "open_writer", "plain_floor"]
 
 # The encoder's settings (imageio's ffmpeg writer): libx264 at imageio's quality 7 (CRF 15),
 # its fastest preset without look-ahead: 1.0 instead of 1.6 ms of CPU a 400x300 frame than
@@ -117,6 +117,138 @@ def draw(renderer: Any, model: Any, data: Any, state: Any, camera: str) -> Any:
     return renderer.render()
 
 
+def layered(model: Any, camera: str) -> bool:
+    """Whether `Painter` may draw what is welded to the world once (see `Painter`).
+
+    True when nothing but the moving bodies changes between pictures: the camera and every
+    light fixed in the world, no multisampling (its edges blend with what is behind them),
+    every visible geom opaque.
+    """
+    import mujoco
+
+    fixed = int(mujoco.mjtCamLight.mjCAMLIGHT_FIXED)
+    cam = model.camera(camera)
+    if model.body_weldid[cam.bodyid[0]] != 0 or int(model.cam_mode[cam.id]) != fixed:
+        return False
+    for i in range(model.nlight):
+        if model.body_weldid[model.light_bodyid[i]] != 0 or int(model.light_mode[i]) != fixed:
+            return False
+    shown = model.geom_group < 3  # MuJoCo's default visible groups 0, 1, 2
+    if (model.geom_rgba[shown, 3] < 1).any() or (model.mat_rgba[:, 3] < 1).any():
+        return False
+    return int(model.vis.quality.offsamples) == 0
+
+
+class Painter:
+    """Draws recorded states (``[time, *qpos]``) from a named camera: `draw`'s pictures.
+
+    When `layered` holds, what is welded to the world (walls, frame, floor, sky) looks the
+    same in every picture, so it is drawn once with its depth; each picture then draws only
+    the moving geoms (MuJoCo's `mjCAT_DYNAMIC`) and keeps, pixel by pixel, the nearer of the
+    two, which is what the depth test of one full drawing keeps: the same pixels (measured:
+    tests/test_video_layers.py; the README's episode's 297 frames identical), without
+    rasterising the textured floor and the sky every frame (about 2.5 of 7.3 ms a 400x300
+    frame on the CPU). Otherwise every picture is drawn whole.
+
+    Args:
+        model: The compiled scene (its `vis.quality.offsamples` multisamples).
+        camera: Camera name.
+        width: Image width [px].
+        height: Image height [px].
+
+    Raises:
+        ValueError: The picture is larger than the model's offscreen buffer.
+        RuntimeError: No GL context (from MuJoCo's `GLContext`).
+    """
+
+    def __init__(self, model: Any, camera: str, width: int, height: int) -> None:
+        import mujoco
+        import numpy as np
+
+        buffer = (int(model.vis.global_.offwidth), int(model.vis.global_.offheight))
+        if width > buffer[0] or height > buffer[1]:
+            raise ValueError(
+                f"a {width}x{height} picture needs an offscreen buffer at least as large; "
+                f"the model's is {buffer[0]}x{buffer[1]} (<visual><global offwidth=... "
+                "offheight=.../>)"
+            )
+        self.model, self.camera, self.width, self.height = model, camera, width, height
+        self.layered = layered(model, camera)
+        self._data = mujoco.MjData(model)
+        self._gl = mujoco.GLContext(width, height)
+        self._gl.make_current()
+        self._con = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_150)
+        mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN, self._con)
+        self._con.readDepthMap = mujoco.mjtDepthMap.mjDEPTH_ZEROFAR  # as `mujoco.Renderer`
+        self._scene = mujoco.MjvScene(model, maxgeom=10000)
+        self._option = mujoco.MjvOption()
+        self._cam = mujoco.MjvCamera()
+        self._cam.type = mujoco.mjtCamera.mjCAMERA_FIXED
+        self._cam.fixedcamid = model.camera(camera).id
+        self._rect = mujoco.MjrRect(0, 0, width, height)
+        self._rgb = np.empty((height, width, 3), np.uint8)
+        self._depth = np.empty((height, width), np.float32)
+        self._near = np.empty((height, width), bool)
+        self._back: tuple[Any, Any] | None = None
+        self._updated = False
+
+    def _place(self, state: Any, categories: int, sky: bool) -> None:
+        import mujoco
+
+        data, scene = self._data, self._scene
+        data.time = float(state[0])
+        data.qpos[:] = state[1:]
+        mujoco.mj_forward(self.model, data)  # bodies, cameras, lights, tendons
+        for _ in range(1 if self._updated else 2):  # an infinite plane is placed by the
+            mujoco.mjv_updateScene(  # camera of the update before: the first one misplaces it
+                self.model, data, self._option, None, self._cam, categories, scene
+            )
+        self._updated = True
+        flags = mujoco.mjtRndFlag
+        scene.flags[flags.mjRND_SHADOW] = False  # as `SceneViewer.render`
+        scene.flags[flags.mjRND_REFLECTION] = False
+        scene.flags[flags.mjRND_SKYBOX] = sky
+        plain_floor(self.model, scene)
+
+    def _draw(self, depth: Any) -> None:
+        import mujoco
+
+        mujoco.mjr_render(self._rect, self._scene, self._con)
+        mujoco.mjr_readPixels(self._rgb, depth, self._rect, self._con)
+
+    def __call__(self, state: Any) -> Any:
+        """The RGB image (height, width, 3) uint8 of `state`, top row first (a new array)."""
+        import mujoco
+        import numpy as np
+
+        self._gl.make_current()
+        cats = mujoco.mjtCatBit
+        if not self.layered:
+            self._place(state, int(cats.mjCAT_ALL), True)
+            self._draw(None)
+            return self._rgb[::-1].copy()
+        if self._back is None:
+            self._place(state, int(cats.mjCAT_STATIC), True)
+            self._draw(self._depth)
+            self._back = (self._rgb.copy(), self._depth.copy())
+        self._place(state, int(cats.mjCAT_DYNAMIC | cats.mjCAT_DECOR), False)
+        self._draw(self._depth)
+        rgb, depth = self._back
+        np.greater(self._depth, depth, out=self._near)  # nearer (depth 0 is far)
+        out = rgb.copy()
+        pixel = np.dtype((np.void, 3))  # a pixel's 3 bytes at once: 3x faster than per byte
+        np.copyto(out.view(pixel)[..., 0], self._rgb.view(pixel)[..., 0], where=self._near)
+        return out[::-1].copy()
+
+    def close(self) -> None:
+        """Release the GL context."""
+        if self._gl is not None:
+            with self._gl.as_current():
+                self._con.free()
+            self._gl.free()
+            self._gl = None
+
+
 def _read_exactly(fd: int, n: int) -> bytes | None:
     """`n` bytes from `fd`, or None at EOF."""
     parts, got = [], 0
@@ -137,7 +269,6 @@ def _write_all(fd: int, data: memoryview) -> None:
 def _render(model: Any, cfg: dict[str, Any]) -> dict[str, Any]:
     """One worker's loop: draw the states read from ``stdin_fd``; write the frames to
     ``frames_fd``, or (worker 0) interleave them with those read from ``inputs`` and encode."""
-    import mujoco
     import numpy as np
 
     nrec = 8 * (int(cfg["nq"]) + 1)
@@ -145,8 +276,7 @@ def _render(model: Any, cfg: dict[str, Any]) -> dict[str, Any]:
     inputs = [int(fd) for fd in cfg.get("inputs", [])]  # worker 0: the others' frames
     out_fd = cfg.get("frames_fd")  # the others: where their frames go
     try:
-        data = mujoco.MjData(model)
-        renderer = mujoco.Renderer(model, h, w)
+        painter = Painter(model, cfg["camera"], w, h)
     except Exception as exc:  # no GL context: say how to get one
         return {
             "frames": 0,
@@ -164,9 +294,7 @@ def _render(model: Any, cfg: dict[str, Any]) -> dict[str, Any]:
                 rec = _read_exactly(stdin, nrec)
                 if rec is None:
                     break
-                img = np.ascontiguousarray(
-                    draw(renderer, model, data, np.frombuffer(rec, np.float64), cfg["camera"])
-                )
+                img = painter(np.frombuffer(rec, np.float64))
                 if out_fd is not None:
                     _write_all(int(out_fd), memoryview(img.tobytes()))
                     frames += 1
@@ -187,7 +315,7 @@ def _render(model: Any, cfg: dict[str, Any]) -> dict[str, Any]:
     finally:
         if writer is not None:
             writer.close()
-        renderer.close()
+        painter.close()
     return {"frames": frames, "error": error}
 
 

@@ -18,7 +18,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 import mujoco
 import numpy as np
 
-from dooropen.backend.frame_worker import draw
+from dooropen.backend.frame_worker import Painter
 from dooropen.exceptions import BackendError, InvalidSpecError, UnknownNameError
 
 __all__ = ["FrameRenderer", "GeomShape", "body_poses", "picture_state", "visual_geoms"]
@@ -60,7 +60,6 @@ class FrameRenderer:
             raise InvalidSpecError([f"samples must be None or an integer 0..16, got {samples!r}"])
         self.model, self.camera, self.width, self.height = model, camera, width, height
         self.samples = samples
-        self._data: Any = None
         self._renderer: Any = None
 
     def __getstate__(self) -> dict[str, Any]:
@@ -68,7 +67,7 @@ class FrameRenderer:
 
     def __setstate__(self, state: dict[str, Any]) -> None:
         self.__dict__.update(state)
-        self._data = self._renderer = None
+        self._renderer = None
 
     def __call__(self, state: np.ndarray) -> np.ndarray:
         """The RGB image (height, width, 3) uint8 of one recorded state.
@@ -81,16 +80,15 @@ class FrameRenderer:
             if self.samples is not None and model.vis.quality.offsamples != self.samples:
                 model = self.model = copy.deepcopy(model)  # never the live model's setting
                 model.vis.quality.offsamples = self.samples
-            self._data = mujoco.MjData(model)
             try:
-                self._renderer = mujoco.Renderer(model, self.height, self.width)
+                self._renderer = Painter(model, self.camera, self.width, self.height)
             except Exception as exc:  # no GL context: say how to get one
                 raise BackendError(
                     f"offscreen rendering failed ({exc}); install the EGL libraries "
                     "(apt-get install -y libegl1 libegl-mesa0 libgl1-mesa-dri) and set "
                     "MUJOCO_GL=egl before importing mujoco"
                 ) from None
-        return np.array(draw(self._renderer, self.model, self._data, state, self.camera))
+        return self._renderer(state)  # type: ignore[no-any-return]
 
     def worker_config(self, folder: str) -> dict[str, Any]:
         """Save the model in `folder` for `frame_worker` processes; their settings."""

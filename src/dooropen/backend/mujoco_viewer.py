@@ -31,6 +31,7 @@ class SceneViewer:
         self._m, self._d = model, data
         self.cameras = tuple(model.camera(i).name for i in range(model.ncam))
         self._renderer: mujoco.Renderer | None = None
+        self._camera: str | None = None  # of the last update
         self._viewer: Any = None
 
     def render(
@@ -61,7 +62,10 @@ class SceneViewer:
                     "(apt-get install -y libegl1 libegl-mesa0 libgl1-mesa-dri) and set "
                     "MUJOCO_GL=egl before importing mujoco"
                 ) from exc
-            self._renderer = r
+            self._renderer, self._camera = r, None
+        if camera != self._camera:  # an infinite plane is placed by the camera of the
+            r.update_scene(self._d, camera=camera)  # update before (the floor)
+            self._camera = camera
         r.update_scene(self._d, camera=camera)
         r.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = pretty
         r.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = pretty

@@ -5,10 +5,10 @@ package would cost a worker more CPU than a hundred frames), it imports only num
 and the encoder, loads the model and forks the other workers (before any GL context), so
 only one pays the interpreter's start. Worker k of n reads the raw states dealt to it
 (``[time, *qpos]``, float64) from its pipe, draws each with `Painter` (`draw`'s pictures,
-the world's still part drawn once: see `Painter`) and writes the raw RGB frame to a pipe; worker 0 instead interleaves
-its own frames with the others' in the order the states were dealt and encodes the file. The
-frames never pass through the episode's process, whose Python thread keeps its core. On EOF
-each worker prints one JSON line (``role``, ``frames``, ``error``) and exits.
+the world's still part drawn once) and writes the raw RGB frame to a pipe; worker 0 instead
+interleaves its own frames with the others' in the order the states were dealt and encodes
+the file. The frames never pass through the episode's process, whose Python thread keeps its
+core. On EOF each worker prints one JSON line (``role``, ``frames``, ``error``) and exits.
 
 This module imports nothing of `dooropen`, so `FrameRenderer` can share `Painter`.
 """

@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import copy
+import subprocess
+import sys
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -90,3 +93,66 @@ def test_what_moves_with_the_scene_is_drawn_whole() -> None:
         for got, want in zip(pictures, _reference(model, "side", states), strict=True):
             assert np.array_equal(got, want)
     sim.close()
+
+
+_FORK_THEN_SPAWN = r"""
+import os, sys
+os.environ["MUJOCO_GL"] = "egl"
+from pathlib import Path
+import numpy as np
+from dooropen.backend import MuJoCoBackend
+import dooropen.video as video
+
+class Replay:  # the recorder's view of a backend: a clock, states and their renderer
+    def __init__(self, sim, states):
+        self.sim, self.states, self.k = sim, states, 0
+    @property
+    def time(self):
+        return float(self.states[self.k][0])
+    def picture_state(self):
+        return self.states[self.k]
+    def frame_renderer(self, *a, **k):
+        return self.sim.frame_renderer(*a, **k)
+
+sim = MuJoCoBackend(start=(-1.6, 0.2, 0.4))
+sim.set_base_velocity(0.3, 0.0, 0.4)
+states = []
+for _ in range(12):
+    sim.step(20)
+    states.append(sim.picture_state())
+out = Path(sys.argv[1])
+for name, fork in (("fork", True), ("spawn", False)):
+    assert video._can_fork() == fork, name  # no EGL display here before the first video
+    if not fork:
+        video._can_fork = lambda: False
+    replay = Replay(sim, states)
+    rec = video.VideoRecorder(replay, out / f"{name}.gif", fps=25, size=(64, 48), workers=2)
+    for k in range(len(states)):
+        replay.k = k
+        rec(replay)
+    rec.close()
+    assert rec.error is None and rec.frames == 12, (name, rec.error, rec.frames)
+    if fork:
+        sim.render("overview", 32, 24)  # an EGL display in this process: no forking now
+try:
+    os.waitpid(-1, os.WNOHANG)
+    raise AssertionError("a render process was left behind")
+except ChildProcessError:
+    pass
+print("ok")
+"""
+
+
+def test_forked_render_processes_make_the_spawned_ones_video(tmp_path: Path) -> None:
+    """Render processes forked from the episode's (a fresh interpreter: no EGL display in
+    it yet) write the same file, byte for byte, as those started as a new interpreter, and
+    none is left behind; once the process has an EGL display, they are spawned."""
+    run = subprocess.run(
+        [sys.executable, "-c", _FORK_THEN_SPAWN, str(tmp_path)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert run.returncode == 0 and run.stdout.strip().endswith("ok"), run.stderr[-3000:]
+    fork, spawn = (tmp_path / "fork.gif").read_bytes(), (tmp_path / "spawn.gif").read_bytes()
+    assert fork == spawn and len(fork) > 1000

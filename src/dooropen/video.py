@@ -16,6 +16,7 @@ nothing; `frames` is 0 after `close`.
 from __future__ import annotations
 
 import contextlib
+import gc
 import json
 import logging
 import os
@@ -44,6 +45,90 @@ def _big_pipe(fd: int) -> None:
         import fcntl
 
         fcntl.fcntl(fd, _F_SETPIPE_SZ, 1 << 20)
+
+
+def _can_fork() -> bool:
+    """Whether the render processes may be forked from this one (Linux, MuJoCo on EGL, no
+    EGL display made here yet: a fork would share its driver's state)."""
+    egl = sys.modules.get("mujoco.egl")
+    return (
+        hasattr(os, "fork")
+        and sys.platform.startswith("linux")
+        and os.environ.get("MUJOCO_GL") == "egl"
+        and egl is not None
+        and getattr(egl, "EGL_DISPLAY", True) is None
+    )
+
+
+class _Forked:
+    """A forked render process, as much of `subprocess.Popen` as the recorder uses."""
+
+    def __init__(self, pid: int, stdin: int, stdout: int) -> None:
+        self.pid = pid
+        self.returncode: int | None = None
+        self.stdin = os.fdopen(stdin, "wb", buffering=0)
+        self.stdout = os.fdopen(stdout, "rb")
+
+    def poll(self) -> int | None:
+        if self.returncode is None:
+            pid, status = os.waitpid(self.pid, os.WNOHANG)
+            if pid:
+                self.returncode = os.waitstatus_to_exitcode(status)
+        return self.returncode
+
+    def wait(self) -> int:
+        if self.returncode is None:
+            self.returncode = os.waitstatus_to_exitcode(os.waitpid(self.pid, 0)[1])
+        return int(self.returncode)
+
+
+def _spawn(cfg: dict[str, Any], passed: list[int]) -> subprocess.Popen[bytes]:
+    """Worker 0 in a fresh interpreter (`frame_worker` run as a script on the saved model)."""
+    from dooropen.backend import frame_worker
+
+    env = dict(os.environ)
+    env.setdefault("MUJOCO_GL", "egl")
+    env.setdefault("OPENBLAS_NUM_THREADS", "1")  # (and no BLAS threads when it forks)
+    script = str(Path(frame_worker.__file__).resolve())
+    return subprocess.Popen(
+        [sys.executable, script, json.dumps(cfg)],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        env=env,
+        pass_fds=passed,
+    )
+
+
+def _fork(model: Any, cfg: dict[str, Any], passed: list[int]) -> _Forked:
+    """Worker 0 forked from this process: numpy, mujoco and the model are here already
+    (about 0.3 s of CPU a fresh interpreter spends on them). The child keeps only its pipes,
+    never collects this process' garbage (its finalisers are this process'), and leaves by
+    `os._exit`."""
+    from dooropen.backend import frame_worker
+
+    states_r, states_w = os.pipe()
+    report_r, report_w = os.pipe()
+    cfg = {**cfg, "stdin_fd": states_r, "report_fd": report_w}
+    keep = {0, 1, 2, states_r, report_w, *passed}
+    collecting = gc.isenabled()
+    gc.disable()
+    try:
+        pid = os.fork()
+        if pid == 0:  # pragma: no cover (the child; its frames and report are tested)
+            try:
+                for name in os.listdir("/proc/self/fd"):
+                    if int(name) not in keep:
+                        with contextlib.suppress(OSError):
+                            os.close(int(name))
+                frame_worker.serve(model, cfg)
+            finally:
+                os._exit(0)
+    finally:
+        if collecting:
+            gc.enable()
+    os.close(states_r)
+    os.close(report_w)
+    return _Forked(pid, states_w, report_r)
 
 
 class VideoRecorder:
@@ -79,7 +164,8 @@ class VideoRecorder:
         self.period = 1.0 / fps
         self._next = backend.time
         self._writer: Any = None
-        self._procs: list[subprocess.Popen[bytes]] = []
+        self._procs: list[Any] = []  # subprocess.Popen or _Forked
+        self._tmp: str | None = None
         self.frames = 0
         self.error: str | None = None
         self._sent = 0
@@ -89,13 +175,6 @@ class VideoRecorder:
             self._start_workers(renderer, max(1, int(workers)))
 
     def _start_workers(self, renderer: Any, n: int) -> None:
-        from dooropen.backend import frame_worker
-
-        self._tmp = tempfile.mkdtemp(prefix="dooropen-video-")
-        env = dict(os.environ)
-        env.setdefault("MUJOCO_GL", "egl")
-        base = {**renderer.worker_config(self._tmp), "path": str(self.path), "fps": self.fps}
-        env.setdefault("OPENBLAS_NUM_THREADS", "1")  # (and no BLAS threads when it forks)
         helpers, passed, self._fds = [], [], []
         for _ in range(n - 1):  # worker 0 forks the others; states to each, frames to 0
             states_r, states_w = os.pipe()
@@ -105,19 +184,17 @@ class VideoRecorder:
             helpers.append({"stdin_fd": states_r, "frames_fd": frames_w, "input": frames_r})
             passed += [states_r, frames_r, frames_w]
             self._fds.append(states_w)
+        inputs = [h.pop("input") for h in helpers]
+        fork = _can_fork()
+        self._tmp = None if fork else tempfile.mkdtemp(prefix="dooropen-video-")
         cfg = {
-            **base,
-            "inputs": [h.pop("input") for h in helpers],
+            **renderer.worker_config(self._tmp),
+            "path": str(self.path),
+            "fps": self.fps,
+            "inputs": inputs,
             "helpers": helpers,
         }
-        script = str(Path(frame_worker.__file__).resolve())
-        proc = subprocess.Popen(
-            [sys.executable, script, json.dumps(cfg)],
-            stdin=subprocess.PIPE,
-            stdout=subprocess.PIPE,
-            env=env,
-            pass_fds=passed,
-        )
+        proc = _fork(renderer.model, cfg, passed) if fork else _spawn(cfg, passed)
         for fd in passed:  # the workers hold them now
             os.close(fd)
         assert proc.stdin is not None
@@ -182,7 +259,8 @@ class VideoRecorder:
         else:
             errors.append("the video worker exited early")
         self._procs, self._fds = [], []
-        shutil.rmtree(self._tmp, ignore_errors=True)
+        if self._tmp is not None:
+            shutil.rmtree(self._tmp, ignore_errors=True)
         return errors[0] if errors else None
 
     def close(self) -> None:

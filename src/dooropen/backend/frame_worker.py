@@ -319,17 +319,48 @@ def _render(model: Any, cfg: dict[str, Any]) -> dict[str, Any]:
     return {"frames": frames, "error": error}
 
 
-def _report(role: int, result: dict[str, Any]) -> None:
-    """One line on stdout, in one write (the workers share the pipe; under PIPE_BUF bytes)."""
+def _report(role: int, result: dict[str, Any], fd: int = 1) -> None:
+    """One line on `fd`, in one write (the workers share the pipe; under PIPE_BUF bytes)."""
     if result.get("error"):
         result = {**result, "error": str(result["error"])[:2000]}
-    os.write(1, (json.dumps({"role": role, **result}) + "\n").encode())
+    os.write(fd, (json.dumps({"role": role, **result}) + "\n").encode())
+
+
+def serve(model: Any, cfg: dict[str, Any]) -> None:
+    """Worker 0's work on its copy of the model: fork the other workers (``helpers``: their
+    ``stdin_fd`` and ``frames_fd``; they skip the interpreter's start, the imports and the
+    model), then render and encode; each worker reports its result on ``report_fd``
+    (default stdout). Called in a fresh interpreter (`main`) or in a process forked from the
+    episode's (`dooropen.video`), before any GL context exists in it."""
+    if cfg["samples"] is not None:
+        model.vis.quality.offsamples = int(cfg["samples"])
+    # Only what the video draws: an offscreen buffer of its size and no shadow map (shadows
+    # are off): the same pictures, each GL context about 0.04 s of CPU sooner.
+    model.vis.global_.offwidth, model.vis.global_.offheight = int(cfg["width"]), int(cfg["height"])
+    model.vis.quality.shadowsize = 0
+    report = int(cfg.get("report_fd", 1))
+    helpers = cfg.get("helpers", [])
+    mine = {int(h["stdin_fd"]) for h in helpers} | {int(h["frames_fd"]) for h in helpers}
+    theirs = mine | {int(fd) for fd in cfg.get("inputs", [])} | {int(cfg.get("stdin_fd", 0))}
+    pids = []
+    for role, helper in enumerate(helpers, start=1):
+        pid = os.fork()  # before any GL context exists in this process
+        if pid == 0:
+            for fd in theirs - {int(helper["stdin_fd"]), int(helper["frames_fd"])}:
+                os.close(fd)
+            _report(role, _render(model, {**cfg, **helper, "inputs": []}), report)
+            os._exit(0)
+        pids.append(pid)
+    for fd in mine:  # the helpers hold their ends now
+        os.close(fd)
+    _report(0, _render(model, {**cfg, "frames_fd": None}), report)
+    for pid in pids:
+        os.waitpid(pid, 0)
 
 
 def main(argv: list[str]) -> int:
-    """Worker 0: load the model, fork the other workers (``helpers``: their ``stdin_fd`` and
-    ``frames_fd``; they skip the interpreter's start, the imports and the model, about half
-    a worker's start-up), then render and encode; report each worker's result on stdout."""
+    """Worker 0 in a fresh interpreter: load the model saved by `FrameRenderer.worker_config`
+    and `serve`."""
     cfg = json.loads(argv[1])
     import mujoco
 
@@ -338,29 +369,7 @@ def main(argv: list[str]) -> int:
     except Exception as exc:
         _report(0, {"frames": 0, "error": f"the video's model could not be read ({exc})"})
         return 0
-    if cfg["samples"] is not None:
-        model.vis.quality.offsamples = int(cfg["samples"])
-    # Only what the video draws: an offscreen buffer of its size and no shadow map (shadows
-    # are off): the same pictures, each GL context about 0.04 s of CPU sooner.
-    model.vis.global_.offwidth, model.vis.global_.offheight = int(cfg["width"]), int(cfg["height"])
-    model.vis.quality.shadowsize = 0
-    helpers = cfg.get("helpers", [])
-    mine = {int(h["stdin_fd"]) for h in helpers} | {int(h["frames_fd"]) for h in helpers}
-    pids = []
-    for role, helper in enumerate(helpers, start=1):
-        pid = os.fork()  # before any GL context exists in this process
-        if pid == 0:
-            keep = {int(helper["stdin_fd"]), int(helper["frames_fd"])}
-            for fd in (mine | {int(fd) for fd in cfg.get("inputs", [])} | {0}) - keep:
-                os.close(fd)
-            _report(role, _render(model, {**cfg, **helper, "inputs": []}))
-            os._exit(0)
-        pids.append(pid)
-    for fd in mine:  # the helpers hold their ends now
-        os.close(fd)
-    _report(0, _render(model, {**cfg, "frames_fd": None}))
-    for pid in pids:
-        os.waitpid(pid, 0)
+    serve(model, cfg)
     return 0
 
 

@@ -90,10 +90,13 @@ class FrameRenderer:
                 ) from None
         return self._renderer(state)  # type: ignore[no-any-return]
 
-    def worker_config(self, folder: str) -> dict[str, Any]:
-        """Save the model in `folder` for `frame_worker` processes; their settings."""
-        path = os.path.join(folder, "scene.mjb")
-        mujoco.mj_saveModel(self.model, path, None)
+    def worker_config(self, folder: str | None) -> dict[str, Any]:
+        """The settings of `frame_worker` processes; the model saved in `folder` for a fresh
+        interpreter to load (None: not saved, for processes forked from this one)."""
+        path = None
+        if folder is not None:
+            path = os.path.join(folder, "scene.mjb")
+            mujoco.mj_saveModel(self.model, path, None)
         return {
             "model": path,
             "camera": self.camera,

@@ -25,9 +25,12 @@ import statistics
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 os.environ.setdefault("MUJOCO_GL", "egl")
+
+import numpy as np
 
 from dooropen import DoorSpec, open_door
 from dooropen import video as video_mod
@@ -45,14 +48,40 @@ def run(mode: str, profile: str, tmp: Path) -> float:
     elif mode == "worker1":  # one worker process (before)
         video_mod.VideoRecorder.__init__.__defaults__ = (fps, size, camera, True, False, 1)
     try:
-        t0 = time.perf_counter()
-        r = open_door(DoorSpec(), start=(-1.8, 0.3, 0.0), profile=profile, video=video)
-        wall = time.perf_counter() - t0
+        if mode == "inline":  # its GL context in a child: this process forks the workers
+            wall, sim_s = _in_child(lambda: _episode(profile, video))
+        else:
+            wall, sim_s = _episode(profile, video)
     finally:
         video_mod.VideoRecorder.__init__.__defaults__ = old
-    assert r.status == "SUCCESS", r.reason
-    print(f"{mode:9s}: wall {wall:6.1f} s for {r.sim_time_s:.1f} s sim", flush=True)
+    print(f"{mode:9s}: wall {wall:6.1f} s for {sim_s:.1f} s sim", flush=True)
     return wall
+
+
+def _episode(profile: str, video: Path | None) -> tuple[float, float]:
+    """The README's episode: its wall time [s] (video included) and simulated time [s]."""
+    t0 = time.perf_counter()
+    r = open_door(DoorSpec(), start=(-1.8, 0.3, 0.0), profile=profile, video=video)
+    wall = time.perf_counter() - t0
+    assert r.status == "SUCCESS", r.reason
+    return wall, r.sim_time_s
+
+
+def _in_child(job: Callable[[], tuple[float, float]]) -> tuple[float, float]:
+    """`job` in a forked child (what it leaves behind, such as a GL context, stays there)."""
+    read, write = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # pragma: no cover
+        try:
+            os.write(write, json.dumps(job()).encode())
+        finally:
+            os._exit(0)
+    os.close(write)
+    with os.fdopen(read) as f:
+        out = f.read()
+    os.waitpid(pid, 0)
+    wall, sim_s = json.loads(out)
+    return float(wall), float(sim_s)
 
 
 def _children_cpu() -> float:
@@ -61,8 +90,9 @@ def _children_cpu() -> float:
 
 
 def workers_startup_cpu(tmp: Path) -> float:
-    """CPU [s] of the default render processes (2) that start (one interpreter and import,
-    the model, a fork, two GL contexts) and get no state: the video's cost before any frame."""
+    """CPU [s] of the default render processes (2) that start (forked from this process, or
+    an interpreter started and importing, a GL context each) and get no state: the video's
+    cost before any frame. Measured before this process makes a GL context of its own."""
     from dooropen.backend import MuJoCoBackend
 
     sim = MuJoCoBackend(DoorSpec(), start=(-1.8, 0.3, 0.0))
@@ -74,22 +104,35 @@ def workers_startup_cpu(tmp: Path) -> float:
     return cpu
 
 
-def frame_cost(profile: str, tmp: Path) -> dict[str, float]:
+def _psnr(a: np.ndarray, b: np.ndarray) -> float:
+    """Peak signal-to-noise ratio [dB] of two uint8 pictures (inf: identical)."""
+    mse = float(np.mean((a.astype(np.float64) - b.astype(np.float64)) ** 2))
+    return float("inf") if mse == 0 else 10 * np.log10(255**2 / mse)
+
+
+def frame_cost(profile: str, tmp: Path, video: Path) -> dict[str, float]:
     """CPU per frame of rendering (in this process, no multisampling) and of encoding
     (ffmpeg's) [ms], the video's frames and the episode's CPU time [s], measured on all the
-    states of the episode itself."""
-    from dooropen.backend import MuJoCoBackend
+    states of the episode itself; whether the pictures are MuJoCo's: each frame against
+    MuJoCo's full drawing of the same state (`frame_worker.draw`, `mujoco.Renderer`), and
+    `video` (the episode's, made by the render processes) decoded against the same drawings."""
+    import imageio.v3 as iio
+    import mujoco
 
-    states: list[object] = []
+    from dooropen.backend import MuJoCoBackend
+    from dooropen.backend.frame_worker import draw
+
+    startup = workers_startup_cpu(tmp)
+    states: list[np.ndarray] = []
 
     class Keep(MuJoCoBackend):  # the episode's states at the video's rate, as the video has
         def __init__(self, *a, **k) -> None:  # type: ignore[no-untyped-def]
             super().__init__(*a, **k)
-            every = [0]
+            due = [self.time]
 
-            def keep(b: MuJoCoBackend) -> None:
-                every[0] += 1
-                if every[0] % round(1.0 / (12 * b.timestep)) == 0:
+            def keep(b: MuJoCoBackend) -> None:  # `VideoRecorder`'s clock
+                if b.time + 1e-9 >= due[0]:
+                    due[0] += 1.0 / 12
                     states.append(b.picture_state())
 
             self.add_step_hook(after=keep)
@@ -117,14 +160,29 @@ def frame_cost(profile: str, tmp: Path) -> dict[str, float]:
     w.close()
     encode_ms = (_children_cpu() - c0 + time.process_time() - t0) / len(states) * 1e3
     sim.renderer.close()
+    model = sim.model
+    model.vis.quality.offsamples = 0  # as the video's
+    full = mujoco.Renderer(model, 300, 400)
+    data = mujoco.MjData(model)
+    draw(full, model, data, states[0], "overview")  # (an infinite plane: see `Painter`)
+    ref = [draw(full, model, data, st, "overview").copy() for st in states]
+    full.close()
     sim.close()
+    diff = [int(np.abs(a.astype(int) - b.astype(int)).max()) for a, b in zip(imgs, ref, strict=True)]
+    decoded = iio.imread(video, index=None)
+    n = min(len(decoded), len(ref))
     return {
         "render_cpu_ms": render_ms,
         "encode_cpu_ms": encode_ms,
-        "workers_startup_cpu_s": workers_startup_cpu(tmp),
+        "workers_startup_cpu_s": startup,
         "frames": float(len(states)),
         "episode_cpu_s": cpu,
         "sim_s": r.sim_time_s,
+        "frames_identical_to_mujoco": float(sum(d == 0 for d in diff)),
+        "frames_max_diff": float(max(diff)),
+        "video_frames": float(len(decoded)),
+        "video_psnr_db": min(_psnr(decoded[k], ref[k]) for k in range(n)),
+        "video_psnr_median_db": float(np.median([_psnr(decoded[k], ref[k]) for k in range(n)])),
     }
 
 
@@ -144,7 +202,7 @@ def main() -> int:
         for _ in range(args.repeats):
             for m in modes:
                 walls[m].append(run(m, args.profile, Path(tmp)))
-        cost = frame_cost(args.profile, Path(tmp))
+        cost = frame_cost(args.profile, Path(tmp), Path(tmp) / "worker.mp4")
     med = {m: statistics.median(w) for m, w in walls.items()}
     s = {
         "profile": args.profile,

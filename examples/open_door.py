@@ -45,18 +45,8 @@ def main() -> None:
     start = tuple(float(v) for v in args.start.split(","))
 
     video = None if args.no_video else args.out / "open_door.mp4"
-    if video is not None:
-        try:  # rendering needs an OpenGL context (EGL on a headless machine)
-            from dooropen.backend import MuJoCoBackend
-
-            MuJoCoBackend().render("overview", 64, 48)
-        except dooropen.DoorOpenError as exc:
-            print(f"video skipped: {exc}")
-            print(
-                "  to get it: apt-get install -y libegl1 libegl-mesa0 libgl1-mesa-dri "
-                "(scripts/install.sh does it), and MUJOCO_GL=egl"
-            )
-            video = None
+    if video is not None:  # no GL context made here: the render processes fork from this one
+        video.unlink(missing_ok=True)
 
     door = dooropen.DoorSpec(opening=args.opens, hinge=args.hinge)  # 0.9 m, latched, a lever
     print(
@@ -87,7 +77,12 @@ def main() -> None:
         f"{result.door_angle_max_rad:.2f} rad, latch released: {result.latch_released}, "
         f"max frame contact {result.max_frame_contact_N:.0f} N"
     )
-    if video is not None:
+    if video is not None and not video.exists():  # rendering needs an OpenGL context
+        print(  # (EGL on a headless machine); the warning above says what failed
+            "  video skipped; to get it: apt-get install -y libegl1 libegl-mesa0 "
+            "libgl1-mesa-dri (scripts/install.sh does it), and MUJOCO_GL=egl"
+        )
+    elif video is not None:
         print(f"  video: {video}")
     print(f"  plot: {args.out / 'open_door.png'}")
 

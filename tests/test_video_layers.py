@@ -139,14 +139,26 @@ try:
     raise AssertionError("a render process was left behind")
 except ChildProcessError:
     pass
+import copy, mujoco  # MuJoCo's full drawing of the same states, encoded alike
+from dooropen.backend.frame_worker import draw, open_writer
+model = copy.deepcopy(sim.model)
+model.vis.quality.offsamples = 0
+renderer, data = mujoco.Renderer(model, 48, 64), mujoco.MjData(model)
+draw(renderer, model, data, states[0], "overview")
+writer = open_writer(out / "mujoco.gif", 25)
+for s in states:
+    writer.append_data(draw(renderer, model, data, s, "overview"))
+writer.close()
 print("ok")
 """
 
 
 def test_forked_render_processes_make_the_spawned_ones_video(tmp_path: Path) -> None:
     """Render processes forked from the episode's (a fresh interpreter: no EGL display in
-    it yet) write the same file, byte for byte, as those started as a new interpreter, and
-    none is left behind; once the process has an EGL display, they are spawned."""
+    it yet) write the same file, byte for byte, as those started as a new interpreter and as
+    MuJoCo's full drawings of the same states (the second worker given the still layer by
+    the first, its floor and sky textures dropped), and none is left behind; once the
+    process has an EGL display, they are spawned."""
     run = subprocess.run(
         [sys.executable, "-c", _FORK_THEN_SPAWN, str(tmp_path)],
         capture_output=True,
@@ -156,3 +168,4 @@ def test_forked_render_processes_make_the_spawned_ones_video(tmp_path: Path) -> 
     assert run.returncode == 0 and run.stdout.strip().endswith("ok"), run.stderr[-3000:]
     fork, spawn = (tmp_path / "fork.gif").read_bytes(), (tmp_path / "spawn.gif").read_bytes()
     assert fork == spawn and len(fork) > 1000
+    assert fork == (tmp_path / "mujoco.gif").read_bytes()  # the pictures MuJoCo draws

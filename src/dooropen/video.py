@@ -175,16 +175,20 @@ class VideoRecorder:
             self._start_workers(renderer, max(1, int(workers)))
 
     def _start_workers(self, renderer: Any, n: int) -> None:
-        helpers, passed, self._fds = [], [], []
+        helpers: list[dict[str, int]] = []
+        passed: list[int] = []
+        inputs, backs, self._fds = [], [], []
         for _ in range(n - 1):  # worker 0 forks the others; states to each, frames to 0
             states_r, states_w = os.pipe()
             frames_r, frames_w = os.pipe()
-            _big_pipe(states_w)
-            _big_pipe(frames_r)
-            helpers.append({"stdin_fd": states_r, "frames_fd": frames_w, "input": frames_r})
-            passed += [states_r, frames_r, frames_w]
+            back_r, back_w = os.pipe()  # the still layer (frame_worker.Painter), from 0
+            for fd in (states_w, frames_r, back_w):
+                _big_pipe(fd)
+            helpers.append({"stdin_fd": states_r, "frames_fd": frames_w, "back_fd": back_r})
+            inputs.append(frames_r)
+            backs.append(back_w)
+            passed += [states_r, frames_r, frames_w, back_r, back_w]
             self._fds.append(states_w)
-        inputs = [h.pop("input") for h in helpers]
         fork = _can_fork()
         self._tmp = None if fork else tempfile.mkdtemp(prefix="dooropen-video-")
         cfg = {
@@ -192,6 +196,7 @@ class VideoRecorder:
             "path": str(self.path),
             "fps": self.fps,
             "inputs": inputs,
+            "backs": backs,
             "helpers": helpers,
         }
         proc = _fork(renderer.model, cfg, passed) if fork else _spawn(cfg, passed)

@@ -21,7 +21,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-__all__ = ["Painter", "draw", "layered", "open_writer", "plain_floor"]
+__all__ = ["Painter", "draw", "drop_still_textures", "layered", "open_writer", "plain_floor"]
 
 # The encoder's settings (imageio's ffmpeg writer): libx264 at imageio's quality 7 (CRF 15),
 # its fastest preset without look-ahead: 1.0 instead of 1.6 ms of CPU a 400x300 frame than
@@ -227,18 +227,34 @@ class Painter:
             self._place(state, int(cats.mjCAT_ALL), True)
             self._draw(None)
             return self._rgb[::-1].copy()
-        if self._back is None:
-            self._place(state, int(cats.mjCAT_STATIC), True)
-            self._draw(self._depth)
-            self._back = (self._rgb.copy(), self._depth.copy())
+        rgb, depth = self.background()
         self._place(state, int(cats.mjCAT_DYNAMIC | cats.mjCAT_DECOR), False)
         self._draw(self._depth)
-        rgb, depth = self._back
         np.greater(self._depth, depth, out=self._near)  # nearer (depth 0 is far)
         out = rgb.copy()
         pixel = np.dtype((np.void, 3))  # a pixel's 3 bytes at once: 3x faster than per byte
         np.copyto(out.view(pixel)[..., 0], self._rgb.view(pixel)[..., 0], where=self._near)
         return out[::-1].copy()
+
+    def background(self) -> tuple[Any, Any]:
+        """The still layer, drawn the first time it is asked for (`layered` only): RGB
+        (height, width, 3) uint8 and depth (height, width) float32 (0: far), bottom row
+        first (GL's order)."""
+        import mujoco
+        import numpy as np
+
+        if self._back is None:
+            self._gl.make_current()
+            qpos0 = np.concatenate([[0.0], self.model.qpos0])  # the still part is anywhere
+            self._place(qpos0, int(mujoco.mjtCatBit.mjCAT_STATIC), True)
+            self._draw(self._depth)
+            self._back = (self._rgb.copy(), self._depth.copy())
+        return self._back
+
+    def set_background(self, rgb: Any, depth: Any) -> None:
+        """Take the still layer another `Painter` of the same model, camera and size drew
+        (`background`), instead of drawing it."""
+        self._back = (rgb, depth)
 
     def close(self) -> None:
         """Release the GL context."""
@@ -247,6 +263,19 @@ class Painter:
                 self._con.free()
             self._gl.free()
             self._gl = None
+
+
+def drop_still_textures(model: Any) -> None:
+    """Shrink to one texel (in place) every texture no moving geom, tendon or skin uses: a
+    worker given the still layer (`Painter.set_background`) never draws the others, and
+    MuJoCo's GL context then skips their upload and mipmaps (about 0.14 s of CPU on llvmpipe
+    for the floor's and the sky's)."""
+    moving = model.body_weldid[model.geom_bodyid] != 0
+    mats = [*model.geom_matid[moving], *model.tendon_matid, *model.skin_matid]
+    used = {int(t) for m in mats if m >= 0 for t in model.mat_texid[m] if t >= 0}
+    for t in range(model.ntex):
+        if t not in used:
+            model.tex_width[t] = model.tex_height[t] = 1
 
 
 def _read_exactly(fd: int, n: int) -> bytes | None:
@@ -275,9 +304,15 @@ def _render(model: Any, cfg: dict[str, Any]) -> dict[str, Any]:
     w, h = int(cfg["width"]), int(cfg["height"])
     inputs = [int(fd) for fd in cfg.get("inputs", [])]  # worker 0: the others' frames
     out_fd = cfg.get("frames_fd")  # the others: where their frames go
+    backs = [int(fd) for fd in cfg.get("backs", [])]  # worker 0: the still layer to them
+    back = cfg.get("back_fd")  # the others: the still layer from worker 0
+    if back is not None and layered(model, cfg["camera"]):
+        drop_still_textures(model)  # (this worker's copy of the model)
     try:
         painter = Painter(model, cfg["camera"], w, h)
     except Exception as exc:  # no GL context: say how to get one
+        for fd in backs:  # (the others then stop at once)
+            os.close(fd)
         return {
             "frames": 0,
             "error": f"offscreen rendering failed ({exc}); install the EGL libraries "
@@ -288,6 +323,25 @@ def _render(model: Any, cfg: dict[str, Any]) -> dict[str, Any]:
     stdin = int(cfg.get("stdin_fd", 0))
     k = 0
     try:
+        if backs:
+            if painter.layered:
+                rgb, depth = painter.background()
+                layer = memoryview(rgb.tobytes() + depth.tobytes())
+                for fd in backs:
+                    _write_all(fd, layer)
+            for fd in backs:
+                os.close(fd)
+            backs = []
+        if back is not None:
+            if painter.layered:
+                raw = _read_exactly(int(back), w * h * 7)
+                if raw is None:
+                    raise RuntimeError("the first video worker stopped")
+                painter.set_background(
+                    np.frombuffer(raw[: w * h * 3], np.uint8).reshape(h, w, 3),
+                    np.frombuffer(raw[w * h * 3 :], np.float32).reshape(h, w),
+                )
+            os.close(int(back))
         while True:
             src = k % (len(inputs) + 1)
             if src == 0:
@@ -313,6 +367,8 @@ def _render(model: Any, cfg: dict[str, Any]) -> dict[str, Any]:
     except Exception as exc:  # a broken pipe or encoder ends the video, not the episode
         error = f"the video could not be made ({exc})"
     finally:
+        for fd in backs:
+            os.close(fd)
         if writer is not None:
             writer.close()
         painter.close()
@@ -340,15 +396,17 @@ def serve(model: Any, cfg: dict[str, Any]) -> None:
     model.vis.quality.shadowsize = 0
     report = int(cfg.get("report_fd", 1))
     helpers = cfg.get("helpers", [])
-    mine = {int(h["stdin_fd"]) for h in helpers} | {int(h["frames_fd"]) for h in helpers}
-    theirs = mine | {int(fd) for fd in cfg.get("inputs", [])} | {int(cfg.get("stdin_fd", 0))}
+    ends = ("stdin_fd", "frames_fd", "back_fd")
+    mine = {int(h[e]) for h in helpers for e in ends if e in h}
+    theirs = mine | {int(fd) for key in ("inputs", "backs") for fd in cfg.get(key, [])}
+    theirs.add(int(cfg.get("stdin_fd", 0)))
     pids = []
     for role, helper in enumerate(helpers, start=1):
         pid = os.fork()  # before any GL context exists in this process
         if pid == 0:
-            for fd in theirs - {int(helper["stdin_fd"]), int(helper["frames_fd"])}:
+            for fd in theirs - {int(helper[e]) for e in ends if e in helper}:
                 os.close(fd)
-            _report(role, _render(model, {**cfg, **helper, "inputs": []}), report)
+            _report(role, _render(model, {**cfg, **helper, "inputs": [], "backs": []}), report)
             os._exit(0)
         pids.append(pid)
     for fd in mine:  # the helpers hold their ends now

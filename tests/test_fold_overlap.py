@@ -15,10 +15,12 @@ import pinocchio as pin
 
 from dooropen.collision import CollisionWorld
 from dooropen.collision.obstacles import Obstacle
-from dooropen.kinematics import RobotModel
+from dooropen.driving import FAST, THESIS
+from dooropen.kinematics import Configuration, RobotModel
 from dooropen.opener.approach import idle_tuck
 from dooropen.opener.pull_through import LEAF_SWEEP, clear_to_pass
 from dooropen.opener.swing import clear_of_swing
+from dooropen.opener.through import ARM_LAG_S, base_reach
 from dooropen.planning import Trajectory
 
 ROBOT = RobotModel()
@@ -35,7 +37,13 @@ def _ctx(centre: tuple[float, float], half_length: float = 0.45) -> SimpleNamesp
     world.set_obstacles([Obstacle("door_leaf", "box", T, (half_length, 0.02, 1.0))])
     q = ROBOT.with_group(ROBOT.reference_joints(), GROUP, FOLDED)
     q = ROBOT.with_group(q, "left_arm", idle_tuck(ROBOT, "left", folded=True))
-    return SimpleNamespace(robot=ROBOT, world=world, group=GROUP, q_full=lambda: q.copy())
+    return SimpleNamespace(
+        robot=ROBOT,
+        world=world,
+        group=GROUP,
+        q_full=lambda: q.copy(),
+        config=SimpleNamespace(drive=FAST),
+    )
 
 
 def _still(duration: float) -> Trajectory:
@@ -55,6 +63,46 @@ def test_the_base_may_drive_at_once_unless_the_leaf_slides_back_onto_the_arm() -
     assert clear_to_pass(_ctx((0.6 + LEAF_SWEEP + 0.5, -0.21)), traj) == 0.0  # type: ignore[arg-type]
     assert clear_to_pass(_ctx((-1.2, -0.21)), traj) == 0.0  # type: ignore[arg-type]
     assert clear_to_pass(_ctx((0.6, -0.4)), traj) == 0.0  # type: ignore[arg-type]
+
+
+#: The right arm stretched out to its side (the hand 0.7 m out at shoulder height).
+OUT = np.array([-1.5, 0.0, 0.0, -0.15, 0.0, -0.1, 0.0])
+
+
+def _folding(t_out: float, t_in: float, duration: float) -> Trajectory:
+    """The arm out to its side until `t_out` [s], folding until `t_in`, folded until
+    `duration` (20 ms samples)."""
+    times = np.arange(0.0, duration + 1e-9, 0.02)
+    u = np.clip((times - t_out) / (t_in - t_out), 0.0, 1.0)[:, None]
+    pos = (1 - u) * OUT + u * FOLDED
+    return Trajectory(NAMES, times, pos, np.zeros_like(pos))
+
+
+def test_the_base_drives_on_once_the_leaf_cannot_reach_the_folding_arm_in_time() -> None:
+    q = ROBOT.with_group(_ctx((5.0, 0.0)).q_full(), GROUP, OUT)  # the left arm folded
+    tool = Configuration(ROBOT, q).T_base_frame("r_gripper_tool_frame").translation
+    traj = _folding(0.6, 1.4, 2.5)
+
+    def leaf_ahead(gap: float, drive: object = FAST) -> SimpleNamespace:
+        # A leaf along the base's x in line with the outstretched hand, `gap` ahead of it.
+        ctx = _ctx((float(tool[0]) + gap + 0.45, float(tool[1])))
+        ctx.q_full = lambda: q.copy()
+        ctx.config = SimpleNamespace(drive=drive)
+        return ctx
+
+    near, far = leaf_ahead(0.08), leaf_ahead(0.3)
+    assert near.world.is_valid(q) and far.world.is_valid(q)
+    t_near, t_far = clear_to_pass(near, traj), clear_to_pass(far, traj)  # type: ignore[arg-type]
+    # The base may start while the hand is still out, the later the nearer the leaf (a sweep
+    # of the whole way for every sample waits until the hand is out of the leaf's line,
+    # 0.8 s, wherever the leaf is).
+    assert 0.0 <= t_far < 0.5 and t_far < t_near < 1.4
+    # Not so early that the leaf reaches the hand: by 0.6 s (the hand still out) the base
+    # has driven less than the gap.
+    reach = float(base_reach(0.6 + ARM_LAG_S - t_near, FAST.max_lin, FAST.max_lin_acc))
+    assert reach <= 0.08
+    # The thesis' slower base may start no later.
+    assert clear_to_pass(leaf_ahead(0.08, THESIS), traj) <= t_near  # type: ignore[arg-type]
 
 
 def test_the_swing_waits_for_an_arm_the_leaf_would_turn_into() -> None:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import logging
 import math
+from dataclasses import replace
 
 import numpy as np
 import pinocchio as pin
@@ -21,10 +22,14 @@ from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.swing import release_edge
 from dooropen.opener.through import (
+    ARM_LAG_S,
     FRAME_OBSTACLES,
+    SWEEP_CLEARANCE,
+    SWEEP_STEP,
     arm_blocked,
-    clear_from,
+    base_reach,
     drive_through,
+    grown_obstacle,
     swept_frame,
 )
 from dooropen.planning import PlanningError, Trajectory, time_parameterize
@@ -107,8 +112,9 @@ def pass_leaf(ctx: OpenerContext, deadline: float) -> str:
 LEAF_SWEEP = 1.0
 #: Step of that sweep [m] (the leaf is checked at each shift).
 LEAF_STEP = 0.04
-#: The clearance [m] the sweep keeps (the arm lags its trajectory; the leaf settles).
-LEAF_CLEARANCE = 0.0
+#: The leaf and lever are grown by this [m] for that check (0: the leaf rests on the base's
+#: flank, beside the folded arm; the copies, `through.SWEEP_STEP` apart, overlap along it).
+LEAF_GROW = 0.0
 #: The planning world's leaf and lever (`fold_on_the_way` adds copies of them).
 LEAF_PARTS = ("door_leaf", "door_lever")
 #: A folding arm is held by something when a shoulder or elbow joint is this far behind
@@ -201,26 +207,68 @@ def fold_plans(ctx: OpenerContext, side: Side | None = None) -> list[Trajectory]
 
 
 def clear_to_pass(ctx: OpenerContext, traj: Trajectory) -> float:
-    """When the base may drive on [s after the arm's trajectory starts]: once the rest of the
-    arm's move stays clear of the leaf and its lever (and their copies) shifted back along
-    the base by up to `LEAF_SWEEP`, and of the wall and frame swept toward the robot
-    (`through.swept_frame`), plus `through.ARM_LAG_S`; the whole move if its end is not clear."""
+    """When the base may drive on [s after the arm's trajectory starts]: once every later
+    sample of the arm's move stays clear of the world shifted back along the base as far as
+    the base can have driven by the time the arm is there (`through.base_reach` from rest,
+    the arm lagging its samples by up to `through.ARM_LAG_S`; the leaf and its lever, and
+    their copies, grown by `LEAF_GROW`, the wall and frame by `through.SWEEP_CLEARANCE`,
+    shifted in `through.SWEEP_STEP` levels). A sample the base can reach with more than
+    `LEAF_SWEEP` of driving must be clear of the leaf shifted back by all of `LEAF_SWEEP`
+    (its edge then is past the arm's reach beside the base) and of the wall and frame swept
+    toward the robot (`through.swept_frame`), as the arm's end pose must; the whole move if
+    its end is not clear.
+
+    Sweeping the leaf the whole way for every sample (the arm's whole fold clear of it before
+    the base moves) kept the base standing for 3.9 s of a 6.5 s fold (`fast`): the base
+    covers only centimetres before the arm, folding, is within the flank.
+    """
     world = ctx.world
     nominal = world.obstacles
-    shifted: list[Obstacle] = []
+    cols = [list(traj.names).index(n) for n in ctx.robot.groups[ctx.group]]
+    times, rows, duration = traj.times, traj.positions[:, cols], float(traj.duration)
+    drive = ctx.config.drive
+    far: list[Obstacle] = []
+    grown: list[Obstacle] = []
     for o in nominal:
         if o.name in FRAME_OBSTACLES:
-            shifted.append(swept_frame(o))
+            far.append(swept_frame(o))
+            grown.append(grown_obstacle(o, SWEEP_CLEARANCE))
         elif o.name.startswith(LEAF_PARTS):
-            c = LEAF_CLEARANCE
-            size = tuple(x + c for x in o.size) if o.shape == "box" else (o.size[0] + c, o.size[1])
             for k in range(round(LEAF_SWEEP / LEAF_STEP) + 1):
                 T = pin.SE3(np.eye(3), np.array([-k * LEAF_STEP, 0.0, 0.0])) * o.T_base
-                shifted.append(Obstacle(f"{o.name}_{k}", o.shape, T, size))
+                far.append(Obstacle(f"{o.name}_{k}", o.shape, T, grown_obstacle(o, LEAF_GROW).size))
+            grown.append(grown_obstacle(o, LEAF_GROW))
         else:
-            shifted.append(o)
+            far.append(o)
+            grown.append(o)
+    most = float(base_reach(duration + ARM_LAG_S, drive.max_lin, drive.max_lin_acc))
+    levels = SWEEP_STEP * np.arange(math.ceil(min(most, LEAF_SWEEP) / SWEEP_STEP) + 1)
+    # clear[k]: the longest shift sample k is clear of at every level (-1: not even standing).
+    clear = np.full(len(times), -1.0)
     try:
-        world.set_obstacles(shifted)
-        return clear_from(ctx, traj)
+        checker = world.group_checker(ctx.group)
+        checker.set_fixed(ctx.q_full())
+        world.set_obstacles(far)
+        if not checker.is_valid(rows[-1]):
+            return duration  # the base drives on past where the arm ends: after it
+        part = np.arange(len(times))
+        for level in levels:
+            shift = pin.SE3(np.eye(3), np.array([-level, 0.0, 0.0]))
+            world.set_obstacles([replace(o, T_base=shift * o.T_base) for o in grown])
+            part = np.array([k for k in part if checker.is_valid(rows[k])], int)
+            clear[part] = level
+            if not len(part):
+                break
+        if len(part) and most > LEAF_SWEEP:  # clear of every level: and of the whole way?
+            world.set_obstacles(far)
+            clear[[k for k in part if checker.is_valid(rows[k])]] = math.inf
     finally:
         world.set_obstacles(nominal)
+    t = 0.0
+    while t < duration:
+        need = base_reach(times + ARM_LAG_S - t, drive.max_lin, drive.max_lin_acc)
+        later = times + ARM_LAG_S > t
+        if np.all(~later | (need <= clear + 1e-9)):
+            return t
+        t += drive.control_period
+    return duration

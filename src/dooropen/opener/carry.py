@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import logging
 import math
+from collections.abc import Callable
 
 import numpy as np
 import pinocchio as pin
@@ -133,6 +134,7 @@ def carry_leaf(
     fit_after: float | None = None,
     grip: bool = True,
     ramp: float = RAMP,
+    rel_at: Callable[[float], np.ndarray] | None = None,
 ) -> float:
     """Turn the held leaf by `sweep` [rad] in `duration` [s]; return the angle it turned.
 
@@ -150,6 +152,9 @@ def carry_leaf(
         grip: The hand grips the leaf (checked on the way); False: it props it (a closed
             hand beside a face).
         ramp: Share of the duration of each of the profile's ramps (`profile`, `timing`).
+        rel_at: Where the hand is in front of the base at share u (0–1) of the motion
+            (planar, base frame at the start) [m], instead of on the straight line to
+            `rel_end` (which must be given too: the base moves).
 
     Raises:
         CheckError: The hand lost the leaf, or the deadline passed.
@@ -180,7 +185,10 @@ def carry_leaf(
     def goal(t: float) -> tuple[pin.SE3, np.ndarray, float]:
         u = profile(t / duration, ramp)
         T = rotation_about(p, k, u * sweep - th_anchor) * anchor
-        rel = rel0 if rel_end is None else (1 - u) * rel0 + u * rel_end
+        if rel_at is not None:
+            rel = rel_at(u)
+        else:
+            rel = rel0 if rel_end is None else (1 - u) * rel0 + u * rel_end
         return T, T.translation[:2] - R2 @ rel, u * sweep
 
     i = 0

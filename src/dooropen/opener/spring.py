@@ -123,6 +123,13 @@ IK_SEEDS = 12
 #: the wrist); at 0.25 m/s the wrist felt at most 45 N in the 0.8 and 1.2 m doors of both
 #: hinge sides (0.15 m/s: 45 N), and the hand gives way across the leaf (`carry.GAINS`).
 GAP_SPEED = 0.25
+#: The base's way onto the centre line and into the gap is rounded by up to this much at its
+#: corner [m] (one move instead of two, each from standstill) ...
+CORNER_R = 0.15
+#: ... while its front stays this far behind the leaf's edge until it is on the line [m] ...
+FRONT_MARGIN = 0.05
+#: ... and not at all if less than this would be rounded [m].
+MIN_CORNER_R = 0.03
 #: Fastest the hand lets the leaf down [rad/s].
 LOWER_RATE = 0.3
 #: The open hand slides this far off the edge along its fingers [m].
@@ -389,6 +396,46 @@ def _base_to(
     carry_leaf(ctx, 0.0, duration, deadline, what, rel_end, ramp=ramp)
 
 
+def _rounded(
+    p0: tuple[float, float], p1: tuple[float, float], p2: tuple[float, float], r: float
+) -> np.ndarray:
+    """The polyline p0 -> p1 -> p2 with its corner at p1 rounded: a quadratic Bézier from `r`
+    [m] before the corner to `r` after it (tangent to both legs)."""
+    a, c, b = np.array(p0), np.array(p1), np.array(p2)
+    u0 = (a - c) / max(float(np.linalg.norm(a - c)), 1e-9)
+    u1 = (b - c) / max(float(np.linalg.norm(b - c)), 1e-9)
+    s0, s1 = c + r * u0, c + r * u1
+    tau = np.linspace(0.0, 1.0, 12)[:, None]
+    curve = (1 - tau) ** 2 * s0 + 2 * tau * (1 - tau) * c + tau**2 * s1
+    return np.vstack([a, curve, b])
+
+
+def _base_along(
+    ctx: OpenerContext, T_oL: pin.SE3, pts: np.ndarray, deadline: float, what: str
+) -> None:
+    """Drive the base along the polyline `pts` (n, 2) in the leaf frame (from where it is,
+    heading kept) while the hand holds the edge where it is (`carry.carry_leaf` without
+    turning the leaf), at up to `GAP_SPEED`."""
+    T_bo = ctx.backend.odometry().T_odom_base.inverse()
+    path = np.array([T_bo.act(T_oL.act(np.array([x, y, 0.0])))[:2] for x, y in pts])
+    seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
+    cum = np.concatenate([[0.0], np.cumsum(seg)])
+    length = float(cum[-1])
+    if length < 0.01:
+        return
+    hand = ctx.tool_pose_measured().translation[:2].copy()
+
+    def rel_at(u: float) -> np.ndarray:
+        d = min(max(u, 0.0), 1.0) * length
+        base = np.array([np.interp(d, cum, path[:, 0]), np.interp(d, cum, path[:, 1])])
+        return hand - base
+
+    v = min(SPEED_SHARE * ctx.config.drive.max_lin, GAP_SPEED)
+    duration, ramp = timing(((length, v),), ramp_time(v, ctx.config.drive.max_lin_acc), 1.0)
+    log.info("%s: the base %.2f m in %.1f s, the hand on the edge", what, length, duration)
+    carry_leaf(ctx, 0.0, duration, deadline, what, rel_at(1.0), ramp=ramp, rel_at=rel_at)
+
+
 def land_leaf(ctx: OpenerContext, deadline: float) -> str:
     """Bring the base into the leaf's gap with the hinge-side hand on the edge, let the leaf
     down beside the base's flank, let go.
@@ -429,8 +476,23 @@ def land_leaf(ctx: OpenerContext, deadline: float) -> str:
         a_hold,
         a_land,
     )
-    _base_to(ctx, T_oL, (float(here[0]), y_line), deadline, "onto the centre line")
-    _base_to(ctx, T_oL, (x_goal, y_line), deadline, "into the gap")
+    # Onto the centre line and into the gap in one move, the corner rounded where the base's
+    # front stays behind the leaf's edge until the base is on the line.
+    edge_x = min(-s * math.sin(angle), -s * math.sin(angle) + t * math.cos(angle))
+    corner = (float(here[0]), y_line)
+    r = min(CORNER_R, edge_x - (float(here[0]) + HALF_BASE) - FRONT_MARGIN)
+    r = min(r, abs(float(here[1]) - y_line), abs(x_goal - corner[0]))
+    if r >= MIN_CORNER_R:
+        _base_along(
+            ctx,
+            T_oL,
+            _rounded((float(here[0]), float(here[1])), corner, (x_goal, y_line), r),
+            deadline,
+            "onto the centre line and into the gap",
+        )
+    else:
+        _base_to(ctx, T_oL, corner, deadline, "onto the centre line")
+        _base_to(ctx, T_oL, (x_goal, y_line), deadline, "into the gap")
     if ctx.fold_goal is not None:  # the edge arm folding since `hand_over_edge`, on the
         names, goal = ctx.fold_goal  # side away from the leaf, the wall far ahead
         ctx.fold_goal = None

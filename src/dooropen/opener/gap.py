@@ -1,0 +1,239 @@
+"""A pull door's leaf held by its edge: the base into the gap beside it, the leaf let down.
+
+The last contact change of `pull_spring` (`spring` has the steps before it). The hinge-side
+hand holds the leaf's latch edge, the leaf swung past 90°, the base in front of the edge. The
+base slides onto the doorway's centre line and forward until its front is `LAND_BEHIND` past
+the edge, in one move with the corner rounded (`_rounded`) where its front stays behind the
+edge until it is on the line; the hand holds the edge where it is all the while
+(`carry.carry_leaf`, the base at up to `GAP_SPEED`). Then the hand turns the leaf back until
+its back face is `LAND_MARGIN` off the base's flank, lets go and slides off the edge: a closer
+lays the leaf onto the flank (where it rests while the base drives through), without one it
+stands; the arm folds on the way (`pull_through.fold_on_the_way`).
+
+The geometry comes from what the hands felt, not from the perceived frames alone: the hinge
+from the arc fitted to the hand's path, the leaf's angle from where the hand holding it is
+(`felt_angle`: the frames' heading error cancels).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+
+import numpy as np
+import pinocchio as pin
+
+from dooropen.opener import pull, pull_through
+from dooropen.opener.carry import carry_leaf, hinge_odom, ramp_time, timing
+from dooropen.opener.config import CheckError
+from dooropen.opener.context import ODOM, OpenerContext
+from dooropen.opener.swing import SPEED_SHARE, release_edge
+
+__all__ = ["GAP_SPEED", "felt_angle", "folded", "land_leaf", "leaf_frame"]
+
+log = logging.getLogger(__name__)
+
+#: Half the base's length and width [m] (the PR2's base is 0.668 m square).
+HALF_BASE = 0.334
+#: The base's front ends this far past the leaf's edge: a closer lays the edge onto its
+#: flank [m].
+LAND_BEHIND = 0.05
+#: The hand lets the leaf down until its back face at the edge is this far off the base's
+#: flank [m] (at most half the room a narrow doorway leaves) ...
+LAND_MARGIN = 0.03
+#: ... and at least this far (else the doorway is too narrow) [m].
+MIN_MARGIN = 0.008
+#: The leaf's back face at the edge must be this far off the base's path before the base
+#: drives past its edge [m].
+CORNER_CLEAR = 0.06
+#: Fastest the base drives with the hand holding the edge where it is [m/s]: at 0.35 m/s
+#: the base's 3 cm tracking error once stretched the arm between base and leaf (827 N at
+#: the wrist); at 0.25 m/s the wrist felt at most 45 N in the 0.8 and 1.2 m doors of both
+#: hinge sides (0.15 m/s: 45 N), and the hand gives way across the leaf (`carry.GAINS`).
+GAP_SPEED = 0.25
+#: The base's way onto the centre line and into the gap is rounded by up to this much at its
+#: corner [m] (one move instead of two, each from standstill) ...
+CORNER_R = 0.15
+#: ... while its front stays this far behind the leaf's edge until it is on the line [m] ...
+FRONT_MARGIN = 0.05
+#: ... and not at all if less than this would be rounded [m].
+MIN_CORNER_R = 0.03
+#: Fastest the hand lets the leaf down [rad/s].
+LOWER_RATE = 0.3
+#: The open hand slides this far off the edge along its fingers [m].
+LET_GO_BACK = 0.1
+#: A folded arm is this close to its goal joint by joint [rad] (`ctx.run_path`'s default).
+FOLD_TOL = 0.05
+
+
+def folded(
+    ctx: OpenerContext, names: tuple[str, ...], goal: np.ndarray, deadline: float, what: str
+) -> None:
+    """Wait for a fold sent by `spring._start_fold` to end (and settle), and check it got there."""
+    b = ctx.backend
+    while not b.trajectory_done(list(names)) and b.time < deadline:
+        b.step(10)
+    ctx.wait(ctx.config.settle, deadline)
+    err = float(np.max(np.abs(b.joint_state().positions(list(names)) - goal)))
+    if err > FOLD_TOL:
+        raise CheckError(f"{what}: arm did not get there (joint error {err:.3f} rad)")
+
+
+def felt_angle(ctx: OpenerContext, a: float, b: float) -> float:
+    """The leaf's angle [rad] from where the working hand touches it: at `a` [m] across the
+    leaf (from its front face towards the back) and `b` [m] along it from the hinge (with
+    the leaf shut), about the hinge the hand felt, in `doors`' heading."""
+    sy = 1.0 if ctx.hinge_right() else -1.0
+    T_oL = leaf_frame(ctx)
+    hand = T_oL.actInv((ctx.backend.odometry().T_odom_base * ctx.tool_pose_measured()).translation)
+    return math.atan2(-hand[0], sy * hand[1]) + math.atan2(a, b)
+
+
+def leaf_frame(ctx: OpenerContext) -> pin.SE3:
+    """`doors` turned as perceived but placed at the hinge the hand felt, in odom (the leaf's
+    geometry below is in this frame)."""
+    T_od = ctx.tree.lookup_transform(ODOM, "doors")
+    p, _ = hinge_odom(ctx)
+    return pin.SE3(T_od.rotation, np.array([p[0], p[1], T_od.translation[2]]))
+
+
+def _angle_at(s: float, t: float, y: float) -> float:
+    """The leaf angle (past 0, below pi) at which the back face's latch-edge corner (`s` [m]
+    along the leaf, `t` [m] thick) is `y` [m] from the hinge's plane towards the doorway."""
+    r, phi = math.hypot(s, t), math.atan2(t, s)
+    return phi + math.acos(max(-1.0, min(1.0, y / r)))
+
+
+def _base_to(
+    ctx: OpenerContext,
+    T_oL: pin.SE3,
+    xy: tuple[float, float],
+    deadline: float,
+    what: str,
+) -> None:
+    """Drive the base to `xy` in the leaf frame (heading kept) while the hand holds the edge
+    where it is (`carry.carry_leaf` without turning the leaf)."""
+    T_ob = ctx.backend.odometry().T_odom_base
+    goal_b = T_ob.inverse().act(T_oL.act(np.array([xy[0], xy[1], 0.0])))
+    dist = float(np.linalg.norm(goal_b[:2]))
+    if dist < 0.01:
+        return
+    rel_end = ctx.tool_pose_measured().translation[:2] - goal_b[:2]
+    v = min(SPEED_SHARE * ctx.config.drive.max_lin, GAP_SPEED)
+    duration, ramp = timing(((dist, v),), ramp_time(v, ctx.config.drive.max_lin_acc), 1.0)
+    log.info("%s: the base %.2f m in %.1f s, the hand on the edge", what, dist, duration)
+    carry_leaf(ctx, 0.0, duration, deadline, what, rel_end, ramp=ramp)
+
+
+def _rounded(
+    p0: tuple[float, float], p1: tuple[float, float], p2: tuple[float, float], r: float
+) -> np.ndarray:
+    """The polyline p0 -> p1 -> p2 with its corner at p1 rounded: a quadratic Bézier from `r`
+    [m] before the corner to `r` after it (tangent to both legs)."""
+    a, c, b = np.array(p0), np.array(p1), np.array(p2)
+    u0 = (a - c) / max(float(np.linalg.norm(a - c)), 1e-9)
+    u1 = (b - c) / max(float(np.linalg.norm(b - c)), 1e-9)
+    s0, s1 = c + r * u0, c + r * u1
+    tau = np.linspace(0.0, 1.0, 12)[:, None]
+    curve = (1 - tau) ** 2 * s0 + 2 * tau * (1 - tau) * c + tau**2 * s1
+    return np.vstack([a, curve, b])
+
+
+def _base_along(
+    ctx: OpenerContext, T_oL: pin.SE3, pts: np.ndarray, deadline: float, what: str
+) -> None:
+    """Drive the base along the polyline `pts` (n, 2) in the leaf frame (from where it is,
+    heading kept) while the hand holds the edge where it is (`carry.carry_leaf` without
+    turning the leaf), at up to `GAP_SPEED`."""
+    T_bo = ctx.backend.odometry().T_odom_base.inverse()
+    path = np.array([T_bo.act(T_oL.act(np.array([x, y, 0.0])))[:2] for x, y in pts])
+    seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
+    cum = np.concatenate([[0.0], np.cumsum(seg)])
+    length = float(cum[-1])
+    if length < 0.01:
+        return
+    hand = ctx.tool_pose_measured().translation[:2].copy()
+
+    def rel_at(u: float) -> np.ndarray:
+        d = min(max(u, 0.0), 1.0) * length
+        base = np.array([np.interp(d, cum, path[:, 0]), np.interp(d, cum, path[:, 1])])
+        return hand - base
+
+    v = min(SPEED_SHARE * ctx.config.drive.max_lin, GAP_SPEED)
+    duration, ramp = timing(((length, v),), ramp_time(v, ctx.config.drive.max_lin_acc), 1.0)
+    log.info("%s: the base %.2f m in %.1f s, the hand on the edge", what, length, duration)
+    carry_leaf(ctx, 0.0, duration, deadline, what, rel_at(1.0), ramp=ramp, rel_at=rel_at)
+
+
+def land_leaf(ctx: OpenerContext, deadline: float) -> str:
+    """Bring the base into the leaf's gap with the hinge-side hand on the edge, let the leaf
+    down beside the base's flank, let go.
+
+    All from what the hand felt: the hinge (fitted to the hand's arc) and where the hand
+    holds the edge now give the leaf's angle. The base slides onto the doorway's centre line
+    (the hinge `width / 2` beside it), then forward until its front is `LAND_BEHIND` past the
+    edge; the hand turns the leaf back until its back face at the edge is `LAND_MARGIN` off
+    the base's flank; the hand lets go and slides off the edge (a closer lays the leaf onto
+    the flank, where it rests while the base drives through), and the arm folds.
+    """
+    d = ctx.description
+    t, s = d.leaf_thickness, d.width - pull.GAP
+    sy = 1.0 if ctx.hinge_right() else -1.0
+    flank = d.width / 2 - HALF_BASE  # the base's flank from the hinge's plane on the line
+    margin = min(LAND_MARGIN, (flank - t) / 2)
+    if margin < MIN_MARGIN:
+        raise CheckError(
+            f"entering the gap: a {d.width:.2f} m doorway leaves no room for the leaf beside "
+            f"the base ({100 * (flank - t):.1f} cm)"
+        )
+    T_oL = leaf_frame(ctx)
+    angle = felt_angle(ctx, t / 2, s - pull.EDGE_IN)
+    edge_y = sy * (s * math.cos(angle) + t * math.sin(angle))
+    if flank - sy * edge_y < CORNER_CLEAR:
+        raise CheckError(
+            f"entering the gap: the leaf at {angle:.2f} rad is only "
+            f"{100 * (flank - sy * edge_y):.0f} cm off the base's path"
+        )
+    a_hold = _angle_at(s, t, flank - margin)
+    a_land = _angle_at(s, t, flank)
+    here = T_oL.actInv(ctx.backend.odometry().T_odom_base.translation)
+    y_line = sy * d.width / 2
+    x_goal = -s * math.sin(a_hold) + LAND_BEHIND - HALF_BASE
+    log.info(
+        "entering the gap: the leaf felt at %.2f rad, held at %.2f, lands at %.2f",
+        angle,
+        a_hold,
+        a_land,
+    )
+    # Onto the centre line and into the gap in one move, the corner rounded where the base's
+    # front stays behind the leaf's edge until the base is on the line.
+    edge_x = min(-s * math.sin(angle), -s * math.sin(angle) + t * math.cos(angle))
+    corner = (float(here[0]), y_line)
+    r = min(CORNER_R, edge_x - (float(here[0]) + HALF_BASE) - FRONT_MARGIN)
+    r = min(r, abs(float(here[1]) - y_line), abs(x_goal - corner[0]))
+    if r >= MIN_CORNER_R:
+        _base_along(
+            ctx,
+            T_oL,
+            _rounded((float(here[0]), float(here[1])), corner, (x_goal, y_line), r),
+            deadline,
+            "onto the centre line and into the gap",
+        )
+    else:
+        _base_to(ctx, T_oL, corner, deadline, "onto the centre line")
+        _base_to(ctx, T_oL, (x_goal, y_line), deadline, "into the gap")
+    if ctx.fold_goal is not None:  # the edge arm folding since `hand_over_edge`, on the
+        names, goal = ctx.fold_goal  # side away from the leaf, the wall far ahead
+        ctx.fold_goal = None
+        folded(ctx, names, goal, deadline, "folding the edge arm")
+    sweep = a_hold - angle
+    duration, ramp = timing(((sweep, LOWER_RATE),), least=ctx.config.contact_time)
+    moved = carry_leaf(ctx, sweep, duration, deadline, "letting the leaf down", ramp=ramp)
+    ctx.door_angle = angle + moved
+    release_edge(ctx, deadline, LET_GO_BACK)
+    # Planned round the leaf where it rests on the base and where it stands without a
+    # closer (`LAND_MARGIN` further out); the base drives on as soon as the rest of the fold
+    # stays clear of both.
+    pull_through.fold_on_the_way(ctx, deadline, (ctx.door_angle, a_land))
+    ctx.door_angle = a_land
+    return "done"

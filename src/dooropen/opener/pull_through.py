@@ -123,7 +123,7 @@ LEAF_PARTS = ("door_leaf", "door_lever")
 #: front: 0.12 rad, `through.BLOCKED_LAG`).
 FOLD_LAG = 0.25
 #: Paths planned for a fold, each from other seeds; the quickest is taken.
-FOLD_PLANS = 6
+FOLD_PLANS = 12
 #: The arm waits this long after the hand let go before it folds [s]: a closer lays the leaf
 #: onto the flank (the fold is planned round the leaf where it rests).
 LAND_WAIT = 0.0

@@ -8,8 +8,7 @@ whether there is a closer, so every pull door is opened this way:
 
 1. The base stands on the latch side of the doorway (`approach_latch_side`), and the arm on
    the hinge's side (the *handle arm*) grasps and turns the handle (the shared steps) and
-   pulls the leaf until its latch edge is `PULL_GAP` off the jamb (`pull_gap`), the other
-   arm already on its way to the edge (`_edge_arm_ahead`);
+   pulls the leaf until its latch edge is `PULL_GAP` off the jamb (`pull_gap`);
 2. the other arm (the *edge arm*) takes the leaf's latch edge through the gap below the
    handle while the handle arm still holds the handle (`hook_edge_other`); then the handle
    arm lets go and waits raised (`release_handle_arm`);
@@ -63,7 +62,6 @@ import pinocchio as pin
 
 from dooropen.backend.base import Side
 from dooropen.collision import CollisionWorld
-from dooropen.collision.obstacles import Obstacle
 from dooropen.ik import UnreachableError, solve_ik
 from dooropen.kinematics import TOOL_FRAMES, Configuration
 from dooropen.opener import approach as approach_steps
@@ -106,9 +104,6 @@ RAISED = (0.35, 0.4, 1.15)
 ARMS_APART = 0.03
 #: IK solutions tried for the arm taking the edge over (the first from the arm as it is).
 IK_SEEDS = 12
-#: The edge arm's way to the leaf's edge during the pull is planned round the leaf at this
-#: many angles (from where it stands to where the pull ends).
-AHEAD_ANGLES = 5
 #: A folding arm is clear of the other once its elbow, wrist and tool are this far on its
 #: own side of the base's centre plane [m] (the edge arm ends the swing across the front).
 OWN_SIDE = 0.05
@@ -187,46 +182,7 @@ def pull_gap(ctx: OpenerContext, deadline: float) -> str:
     turns less: its edge stays within the edge arm's reach), at least `MIN_SPRING_PULL`."""
     w = ctx.description.width
     angle = min(pull.PULL_ANGLE, max(MIN_SPRING_PULL, math.asin(min(1.0, PULL_GAP / w))))
-    pull.felt_hinge(ctx)
-    _edge_arm_ahead(ctx, angle)
     return pull.pull_door(ctx, deadline, angle)
-
-
-def _edge_arm_ahead(ctx: OpenerContext, angle: float) -> None:
-    """Send the edge arm on its way to where it will take the leaf's edge
-    (`pull.hook_edge`'s first pre-hook pose at door angle `angle` [rad]) while the handle arm
-    pulls the leaf there, without waiting (`hook_edge_other` waits): the path is planned round
-    the leaf and lever at `AHEAD_ANGLES` angles from where the leaf stands to `angle`. If no
-    such path is found, the edge arm moves after the pull, as before."""
-    keep_side, keep_angle = ctx.side, ctx.door_angle
-    world = ctx.world
-    ctx.side = _other(keep_side)
-    try:
-        leaves: list[Obstacle] = []
-        for k, a in enumerate(np.linspace(keep_angle, angle, AHEAD_ANGLES)):
-            ctx.door_angle = float(a)
-            ctx.refresh_world()
-            leaves += [
-                Obstacle(f"{o.name}_ahead{k}", o.shape, o.T_base, o.size)
-                for o in world.obstacles
-                if o.name in pull_through.LEAF_PARTS
-            ]
-        others = [o for o in world.obstacles if o.name not in pull_through.LEAF_PARTS]
-        world.set_obstacles(others + leaves)
-        T = pull.edge_grasp_pose(ctx, angle, pull.HOOK_OUT)
-        cfg = ctx.config
-        traj = time_parameterize(
-            ctx.plan_pose(T), ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc
-        )
-    except (PlanningError, UnreachableError) as exc:
-        log.info("the edge arm waits for the pull (%s)", exc)
-        return
-    finally:
-        ctx.side, ctx.door_angle = keep_side, keep_angle
-        ctx.refresh_world()
-    ctx.backend.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
-    ctx.moving_arm = (traj, ctx.backend.time)
-    log.info("the edge arm on its way to the leaf's edge during the pull (%.1f s)", traj.duration)
 
 
 def hook_edge_other(ctx: OpenerContext, deadline: float) -> str:
@@ -234,12 +190,6 @@ def hook_edge_other(ctx: OpenerContext, deadline: float) -> str:
     the handle; the swing's end is `WEDGE_HAND_END`."""
     ctx.side = _other(ctx.handle_arm or ctx.side)
     ctx.hand_end = WEDGE_HAND_END
-    if ctx.moving_arm is not None:  # on its way since `pull_gap` (`_edge_arm_ahead`)
-        names = list(ctx.moving_arm[0].names)
-        ctx.moving_arm = None
-        b = ctx.backend
-        while not b.trajectory_done(names) and b.time < deadline:
-            b.step(10)
     return pull.hook_edge(ctx, deadline)
 
 

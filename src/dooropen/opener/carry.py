@@ -63,7 +63,7 @@ PEAK = 1.0 / (1.0 - RAMP)
 #: duration would spend seconds speeding up to a cap the base reaches in a fraction of one.
 RAMP_S = 0.6
 #: Share of the base's acceleration cap a ramp may use (the follower keeps the rest to track).
-ACC_SHARE = 0.6
+ACC_SHARE = 0.8
 #: Refit the hinge every time the hand has swept this much more [rad].
 REFIT_EVERY = 0.12
 #: A fit is taken when its points lie this close to the circle [m] ...

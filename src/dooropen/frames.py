@@ -224,6 +224,11 @@ class FrameTree:
             ConnectivityError: They are in different trees.
             ExtrapolationError: ``time`` lies outside the buffer of some edge of the chain.
         """
+        return pin.SE3(self._lookup(target, source, time))
+
+    def _lookup(self, target: str, source: str, time: float | None) -> pin.SE3:
+        """`lookup_transform` without the copy: the cached product itself (not to be changed
+        or handed out)."""
         key = (target, source)
         chain = self._chains.get(key)
         if chain is None:
@@ -236,13 +241,13 @@ class FrameTree:
         revs = tuple([e.rev for e in edges])
         last = self._last.get(key)
         if last is not None and last[0] == revs and last[1] == time:
-            return pin.SE3(last[2])
+            return last[2]
         at = time
         if at is None:
             at = self._latest_common_time(up_source + up_target)
         T = self._compose(up_target, at).inverse() * self._compose(up_source, at)
         self._last[key] = (revs, time, T)
-        return pin.SE3(T)
+        return T
 
     def latest_common_time(self, target: str, source: str) -> float | None:
         """Return the latest time [s] at which the chain can be looked up; None if all static.
@@ -272,9 +277,9 @@ class FrameTree:
             TransformError: As :meth:`lookup_transform`.
         """
         point = np.asarray(p, dtype=float)
-        if point.shape != (3,) or not np.all(np.isfinite(point)):
+        if point.shape != (3,) or not all(map(math.isfinite, point.tolist())):
             raise InvalidTransformError(f"point must be a finite 3-vector, got {p!r}")
-        return np.asarray(self.lookup_transform(target, source, time).act(point), dtype=float)
+        return np.asarray(self._lookup(target, source, time).act(point), dtype=float)
 
     def frames(self) -> list[str]:
         """Return every known frame name, sorted."""

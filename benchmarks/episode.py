@@ -196,21 +196,26 @@ def main() -> int:
 
 NOTE = """Where an episode's time goes (CPU time per state, warm process, the default door
 from (-1.8, 0.3, 0); the physics timed around `mujoco.rollout` and `mj_step`, the rest is
-Python): besides the physics, Python took 0.30 s of a 16.4 s `fast` episode (0.43 s before
-issue 12's third round) and 0.42 s of a 26.0 s `thesis` one (0.59 s). `MuJoCoBackend.step`
+Python): besides the physics, Python took 0.30 s of a 15.5 s `fast` episode and 0.44 s of a
+25.0 s `thesis` one (0.36 and 0.48 s with the code before issue 12's fourth round, measured
+in the same run; 0.43 and 0.59 s before its third). `MuJoCoBackend.step`
 computes a call's controls at once (the arm's trajectories sampled at every step's time, the
 base's command turned by its heading extrapolated over the call) and steps them in C in one
 `mujoco.rollout`, the judge's rows taken from its state and sensor rows (frame sensors give
 the lever's axis and the palms' attitude; a call that touches the wall or frame before its
-last step is stepped again one by one for the per-body sums); the drive-through's arm watch
-is a hook every 10 steps, no longer one every step. The feel loops (turning the handle,
-pushing the door) sense, check and command once per 10 ms period and step singly only where
-a step matters. What is left per simulated second: the driver's 20 ms ticks (controller,
-frame tree, odometry, limits: about 11-13 ms of Python, ~250 us a tick), the feel loops'
-periods (IK, wrist readings: 35-50 ms while turning and pushing), the safety monitor's checks
-(about 20 us every 20 ms), the stepping's per call work (about 30 us a call), planning; and
-the contacts: an episode's physics costs about 1.2-1.45x the raw stepping's, so even
-without any Python the ratio would stay near 0.8."""
+last step is stepped again one by one for the per-body sums); noisy wheel odometry is
+integrated from the rollout's state rows after the call (the same slips and arithmetic);
+the drive-through's arm watch is a hook every 10 steps, no longer one every step. The feel
+loops (turning the handle, pushing the door) sense, check and command once per 10 ms period
+and step singly only where a step matters. The frame tree answers a lookup of an unchanged
+chain from its last one (the driver's goals in `doors` every tick), and the IK seed library
+and the self-collision pruning are built once a process. What is left per simulated
+second: the driver's 20 ms ticks (controller, frame tree, odometry, limits, the safety
+monitor's checks every 20 ms: about 10-11 ms of Python, ~200 us a tick), the feel loops'
+periods (IK, wrist readings: 40-52 ms while turning and pushing), the stepping's per call
+work, planning (about 30 ms before the approach); and the contacts: an episode's physics
+costs about 1.2-1.45x the raw stepping's, so even without any Python the ratio would stay
+near 0.8."""
 
 
 def write_docs(s: dict, n_starts: int, n_variants: int) -> None:

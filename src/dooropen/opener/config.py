@@ -29,7 +29,7 @@ class State(enum.Enum):
     GRASPING = "grasping"
     TURNING_HANDLE = "turning_handle"
     PUSHING_DOOR = "pushing_door"
-    PUSHING_LEAF = "pushing_leaf"
+    PUSHING_LEAF = "pushing_leaf"  # no strategy since `push_ajar` meets the leaf coming forward
     PULLING_DOOR = "pulling_door"
     HOOKING_EDGE = "hooking_edge"
     SWINGING_DOOR = "swinging_door"

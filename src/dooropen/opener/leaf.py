@@ -55,6 +55,10 @@ CONTACT_SPEED = 0.15
 #: reach forward (from the ready pose before a handle it turned the forearm roll by 2.5 rad,
 #: 2 s at full speed, with the elbow near the latch-side jamb: the base waited for it).
 LEAF_READY = np.array([-0.05, 0.6, 0.0, -1.4, 0.0, -0.5, 0.0])
+#: Timings of the slow stretch tried at most, and the lowest share of the joints' speed
+#: limits it may get.
+SLOW_TRIES = 6
+MIN_SCALE = 0.02
 #: The path is checked at most this far apart in joint space (max-norm) [rad].
 CHECK_STEP = 0.02
 
@@ -100,9 +104,16 @@ def onto_leaf(ctx: OpenerContext, path: JointPath) -> tuple[Trajectory, float]:
         if len(part) < 2:
             continue
         piece = JointPath(names, part)
-        traj = time_parameterize(piece, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
-        if i == 1 and (speed := _speed_to_leaf(ctx, traj)) > CONTACT_SPEED:
-            scale = cfg.arm_speed * max(CONTACT_SPEED / speed, 0.02)
+        scale = cfg.arm_speed
+        traj = time_parameterize(piece, ctx.robot, vel_scale=scale, acc_limit=cfg.arm_acc)
+        # The slow stretch: the speed limits scaled down until the hand keeps to the contact
+        # speed (a stretch too short to reach its limits moves slower than they allow, so one
+        # scaling may not be enough).
+        for _ in range(SLOW_TRIES if i == 1 else 0):
+            speed = _speed_to_leaf(ctx, traj)
+            if speed <= CONTACT_SPEED or scale <= MIN_SCALE:
+                break
+            scale = max(scale * CONTACT_SPEED / speed, MIN_SCALE)
             traj = time_parameterize(piece, ctx.robot, vel_scale=scale, acc_limit=cfg.arm_acc)
         timed.append(traj)
     log.debug(

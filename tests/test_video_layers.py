@@ -169,3 +169,38 @@ def test_forked_render_processes_make_the_spawned_ones_video(tmp_path: Path) -> 
     fork, spawn = (tmp_path / "fork.gif").read_bytes(), (tmp_path / "spawn.gif").read_bytes()
     assert fork == spawn and len(fork) > 1000
     assert fork == (tmp_path / "mujoco.gif").read_bytes()  # the pictures MuJoCo draws
+
+
+def test_a_paced_video_takes_the_frames_of_an_every_step_one() -> None:
+    """The recorder added with ``every=0`` (the steps between its frames stepped in C) takes
+    its frames at the same steps as one run after every step, of the same states (to the
+    rounding of MuJoCo's rollout against stepping one by one, ~1e-11)."""
+    from dooropen.video import VideoRecorder
+
+    taken: dict[int, list[np.ndarray]] = {1: [], 0: []}
+    for every in (1, 0):
+        sim = MuJoCoBackend(start=(-1.6, 0.2, 0.4))
+        rec = VideoRecorder(sim, Path("unused.mp4"), fps=12, worker=False)
+        rec._frame = lambda sim=sim, every=every: taken[every].append(sim.picture_state())  # type: ignore[method-assign]
+        sim.add_step_hook(after=rec, every=every)
+        sim.set_base_velocity(0.3, 0.0, 0.4)
+        for n in (5, 37, 1, 120, 250, 3):  # the episode's calls are of any length
+            sim.step(n)
+        sim.close()
+    assert len(taken[1]) == 10  # 416 steps, 0.832 s: frames at 0.002, 1/12, ..., 9/12 s
+    for a, b in zip(taken[1], taken[0], strict=True):
+        assert a[0] == b[0] and np.abs(a - b).max() < 1e-8
+
+
+def test_a_paced_hook_runs_after_the_steps_it_asks_for() -> None:
+    sim = MuJoCoBackend(start=(-1.6, 0.2, 0.4))
+    ran: list[float] = []
+
+    def hook(backend: MuJoCoBackend) -> int:
+        ran.append(round(backend.time / backend.timestep))
+        return 3
+
+    sim.add_step_hook(after=hook, every=0)
+    sim.step(11)
+    assert ran == [1, 4, 7, 10]
+    sim.close()

@@ -196,7 +196,7 @@ def open_door(
         from dooropen.recording import VideoRecorder
 
         recorder = VideoRecorder(sim, Path(video), fps=video_fps, size=video_size)
-        sim.add_step_hook(after=recorder)
+        sim.add_step_hook(after=recorder, every=0)  # paced: the steps between frames in C
     if viewer:
         sim.open_viewer()
 

@@ -19,6 +19,7 @@ import contextlib
 import gc
 import json
 import logging
+import math
 import os
 import shutil
 import subprocess
@@ -168,6 +169,7 @@ class VideoRecorder:
         self._tmp: str | None = None
         self.frames = 0
         self.error: str | None = None
+        self.reports: list[dict[str, Any]] = []  # each render process': role, frames, CPU
         self._sent = 0
         make = getattr(backend, "frame_renderer", None) if worker else None
         if make is not None:
@@ -212,10 +214,26 @@ class VideoRecorder:
             self.error = error
             log.warning("video skipped: %s", error)
 
-    def __call__(self, backend: Any) -> None:
-        if self.error is not None or self.backend.time + 1e-9 < self._next:
-            return
-        self._next += self.period
+    def __call__(self, backend: Any) -> int:
+        """Take the frame if one is due; return the steps until the next one is (a hook
+        added with ``every=0`` runs then: the steps in between stay in C)."""
+        if self.error is None and self.backend.time + 1e-9 >= self._next:
+            self._next += self.period
+            self._frame()
+        return self.steps_to_next()
+
+    def steps_to_next(self) -> int:
+        """Physics steps until the next frame is due (at least 1; never once it failed)."""
+        if self.error is not None:
+            return 1 << 30
+        dt = getattr(self.backend, "timestep", None)
+        if not dt:
+            return 1
+        # The first step at which `time + 1e-9 >= _next`, never later (a step early is
+        # checked again).
+        return max(1, math.ceil((self._next - 1e-9 - self.backend.time) / dt - 1e-6))
+
+    def _frame(self) -> None:
         if self._procs:
             state = self.backend.picture_state()  # type: ignore[attr-defined]
             try:  # a few hundred bytes: complete at once unless 1 MiB of states wait
@@ -257,6 +275,7 @@ class VideoRecorder:
             for line in out.decode(errors="replace").splitlines():
                 with contextlib.suppress(ValueError):
                     reports.append(json.loads(line))
+        self.reports = sorted(reports, key=lambda r: int(r.get("role", -1)))
         errors = [str(r["error"]) for r in reports if r.get("error")]
         first = [r for r in reports if r.get("role") == 0]
         if first:

@@ -388,7 +388,8 @@ class Backend(abc.ABC):
             before: Run before every step.
             after: Run after every step, or after every `every`-th step counted from now
                 (a backend may then step the steps in between without Python).
-            every: Steps between two runs of `after` (>= 1).
+            every: Steps between two runs of `after` (>= 1), or 0: `after` runs after the
+                next step and returns the steps until its next run each time (int >= 1).
         """
         self._hooks.add(before, after, every)
 

@@ -376,7 +376,16 @@ def _render(model: Any, cfg: dict[str, Any]) -> dict[str, Any]:
 
 
 def _report(role: int, result: dict[str, Any], fd: int = 1) -> None:
-    """One line on `fd`, in one write (the workers share the pipe; under PIPE_BUF bytes)."""
+    """One line on `fd`, in one write (the workers share the pipe; under PIPE_BUF bytes),
+    with the worker's CPU time and its encoder's [s]."""
+    import resource
+
+    own, enc = (resource.getrusage(w) for w in (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN))
+    result = {
+        **result,
+        "cpu_s": own.ru_utime + own.ru_stime,
+        "encoder_cpu_s": enc.ru_utime + enc.ru_stime,  # (ffmpeg's: worker 0's child)
+    }
     if result.get("error"):
         result = {**result, "error": str(result["error"])[:2000]}
     os.write(fd, (json.dumps({"role": role, **result}) + "\n").encode())

@@ -2,7 +2,9 @@
 
 Hooks run before or after every step, or after every `every`-th step (counted from when they
 were added): a backend steps the steps in between without Python (`MuJoCoBackend` in one
-`mujoco.rollout`) and runs the hook on its step.
+`mujoco.rollout`) and runs the hook on its step. A hook added with ``every=0`` paces itself:
+it runs after the next step, then after as many steps as it returns each time (a video's
+frames fall 41 or 42 steps apart).
 """
 
 from __future__ import annotations
@@ -14,8 +16,8 @@ from dooropen.exceptions import InvalidSpecError
 
 __all__ = ["StepHook", "StepHooks"]
 
-#: Called with the backend around a physics step.
-StepHook = Callable[[Any], None]
+#: Called with the backend around a physics step (a paced hook returns its next interval).
+StepHook = Callable[[Any], Any]
 
 
 class StepHooks:
@@ -24,7 +26,8 @@ class StepHooks:
     Attributes:
         before: Run before every step.
         after: Run after every step.
-        every: [hook, every, steps since it last ran] of the hooks run every few steps.
+        every: [hook, every, steps since it last ran, paced] of the hooks run every few
+            steps (`paced`: added with ``every=0``).
     """
 
     def __init__(self) -> None:
@@ -33,17 +36,20 @@ class StepHooks:
         self.every: list[list[Any]] = []
 
     def add(self, before: StepHook | None, after: StepHook | None, every: int = 1) -> None:
-        """Add `before` and/or `after` (after every `every`-th step from now, >= 1)."""
+        """Add `before` and/or `after` (after every `every`-th step from now, >= 1; 0: after
+        the next step, then after as many steps as `after` returns, an int >= 1)."""
         every = int(every)
-        if every < 1:
-            raise InvalidSpecError([f"every must be >= 1 step, got {every}"])
+        if every < 0:
+            raise InvalidSpecError(
+                [f"every must be >= 1 step, or 0 (the hook returns its interval), got {every}"]
+            )
         if before is not None:
             self.before.append(before)
         if after is not None:
             if every == 1:
                 self.after.append(after)
             else:
-                self.every.append([after, every, 0])
+                self.every.append([after, max(1, every), 0, every == 0])
 
     def remove(self, hook: StepHook) -> None:
         """Remove `hook` wherever it was added (a no-op if nowhere)."""
@@ -62,4 +68,6 @@ class StepHooks:
             h[2] += k
             if h[2] >= h[1]:
                 h[2] = 0
-                h[0](backend)
+                steps = h[0](backend)
+                if h[3]:  # paced: its next interval
+                    h[1] = max(1, int(steps))

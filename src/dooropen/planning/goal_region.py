@@ -48,7 +48,8 @@ def ik_goals(
         in_limits: Whether a solution is within the joint limits (else it is skipped).
         valid: Whether a solution within the limits is a goal (collision-free).
         stop: A safety net checked before each solve after the first (True: stop).
-        seed: The group's values the first solve starts from (default: its current ones).
+        seed: The group's values the first solve starts from, and the continuous joints of
+            the goals within pi of (default: its current ones).
 
     Returns:
         The goals (continuous joints within pi of the start), and a solution that was not
@@ -80,8 +81,8 @@ def ik_goals(
             continue
         misses = 0
         g = np.array(res.q)
-        g[cont] = start[cont] + (
-            np.remainder(g[cont] - start[cont] + math.pi, 2 * math.pi) - math.pi
+        g[cont] = first[cont] + (  # (near the seed's turns, as an IK solve from it gives)
+            np.remainder(g[cont] - first[cont] + math.pi, 2 * math.pi) - math.pi
         )
         if not in_limits(g):
             continue

@@ -12,7 +12,9 @@ wall_video_1_worker_s, wall_video_aa_s (4x multisampling), wall_video_inline_s, 
 (target <= 1.5), video_1_worker_ratio, video_aa_ratio, video_inline_ratio, and the cost of the
 video: render_cpu_ms and encode_cpu_ms a frame, workers_startup_cpu_s, frames, episode_cpu_s,
 video_cpu_s, bound_wall_s and bound_ratio (the least 2 cores can do), frame_budget_ms (what a
-frame may cost for 1.5x).
+frame may cost for 1.5x); and whether the pictures are MuJoCo's: frames_identical_to_mujoco
+and frames_max_diff (each frame against MuJoCo's full drawing of its state), video_frames,
+video_psnr_db and video_psnr_median_db (the decoded video against those drawings).
 """
 
 from __future__ import annotations
@@ -231,6 +233,8 @@ def main() -> int:
         sys.path.insert(0, str(Path(__file__).resolve().parent))
         from _docs import machine, replace_section
 
+        fits = s["render_cpu_ms"] + s["encode_cpu_ms"] <= s["frame_budget_ms"]
+        reach = "within" if fits else "over (a GPU, fewer frames or a smaller picture would fit)"
         inline = (
             f"| with the video rendered inline (before) | {s['wall_video_inline_s']:.1f} | "
             f"{s['video_inline_ratio']:.2f}× | |\n"
@@ -256,31 +260,42 @@ before, {s["load_average_after"]:.1f} after (shared machine). The README's main 
 What the video costs, measured in the same run on the episode's own {s["frames"]:.0f} frames
 (CPU time; 2 cores): rendering {s["render_cpu_ms"]:.1f} ms a frame (Mesa's llvmpipe, no
 multisampling), encoding {s["encode_cpu_ms"]:.1f} ms a frame (ffmpeg, libx264 `ultrafast`, `zerolatency`), and
-{s["workers_startup_cpu_s"]:.2f} s for the 2 render processes to start (one interpreter, numpy and
-mujoco, the model, forked once, two GL contexts), so {s["video_cpu_s"]:.1f} s of CPU besides the
-episode's own {s["episode_cpu_s"]:.1f} s. Two idle cores cannot finish both in less than
-{s["bound_wall_s"]:.1f} s, {s["bound_ratio"]:.2f}× the episode's {s["episode_cpu_s"]:.1f} s: ≤ 1.5× would need all
-of a frame (drawing and encoding) in about {s["frame_budget_ms"]:.1f} ms of CPU, which llvmpipe
-does not reach for this scene (the PR2's meshes alone, about 27 000 triangles, take about 3 ms
-a frame); a GPU, fewer frames or a smaller picture would. What is left of a frame: the robot's
-and door's geoms about 4.4 ms (the meshes 2.8), the textured floor about 2 ms (its trilinear
-texture over half the picture), the rest (clearing, reading the pixels back, placing the scene)
-under 1 ms. The wall times above are on a shared machine: when other jobs hold most of a core
-(load average above 2), the video gets less than the second core and the ratios measure the
-load as much as the video; the bound is for 2 idle cores.
+{s["workers_startup_cpu_s"]:.2f} s for the 2 render processes to start (forked from the episode's
+process, two GL contexts, the second without the floor's and sky's textures), so
+{s["video_cpu_s"]:.1f} s of CPU besides the episode's own {s["episode_cpu_s"]:.1f} s. Two idle cores cannot
+finish both in less than {s["bound_wall_s"]:.1f} s, {s["bound_ratio"]:.2f}× the episode's {s["episode_cpu_s"]:.1f} s: ≤ 1.5× would need
+all of a frame (drawing and encoding) in about {s["frame_budget_ms"]:.1f} ms of CPU. A frame draws only what
+moves (the robot and the leaf: the PR2's meshes, about 27 000 triangles, about 2.4 ms to
+transform and 1.5 ms to rasterise on llvmpipe), reads back its colour and depth (0.2 ms) and
+keeps the nearer of it and the still layer pixel by pixel: {s["render_cpu_ms"] + s["encode_cpu_ms"]:.1f} ms in all, {reach}
+the budget in this run. The wall times above are
+on a shared machine: when other jobs hold most of a core (load average above 2), the video
+gets less than the second core and the ratios measure the load as much as the video; the
+bound is for 2 idle cores.
+
+The same pictures, checked in the run: {s["frames_identical_to_mujoco"]:.0f} of the {s["frames"]:.0f} frames identical
+to MuJoCo's full drawing of the same state (largest difference {s["frames_max_diff"]:.0f} of 255;
+`frame_worker.draw` with `mujoco.Renderer`: same camera, size and look), and the video the
+render processes wrote, decoded, {s["video_psnr_db"]:.1f} dB PSNR against those drawings at its worst frame
+({s["video_psnr_median_db"]:.1f} dB median: libx264's loss alone).
 
 Where a frame's time went, and what changed (issue 12): the render processes start with the
-recorder, before the episode, and import only numpy and mujoco (`backend/frame_worker.py`,
-run as a script: importing `dooropen` cost each about 0.4 s of CPU more), and the first forks
-the second once it has loaded the model (one interpreter start and import); the episode's step
-hook writes each state's raw bytes to a worker's pipe (no feeding threads, no pickling) and the
-first worker interleaves the others' frames and encodes them, so no picture passes through the
-episode's process (before, a collector thread there took the GIL for every 360 kB frame); and
-the infinite floor is drawn as MuJoCo's plain 4×4-quad plane instead of its 200×200
-tessellation (`plain_floor`: about 8 of the 19 ms a frame took, the same floor within 2 of 255
-levels). An earlier run of this benchmark, before these changes (and before the episode itself got
-faster: 1.85 s then): 7.7× with 2 workers, 5.5×
-with 1, 19 ms of CPU a frame.
+recorder, before the episode, and the first forks the second once it has the model; the
+episode's step hook writes each state's raw bytes to a worker's pipe (no feeding threads, no
+pickling) and the first worker interleaves the others' frames and encodes them, so no picture
+passes through the episode's process (before, a collector thread there took the GIL for every
+360 kB frame); the infinite floor is drawn as MuJoCo's plain 4×4-quad plane instead of its
+200×200 tessellation (`plain_floor`: about 8 of the 19 ms a frame took, the same floor within
+2 of 255 levels). Then: what is welded to the world (walls, frame, floor, sky)
+is drawn once with its depth and each frame draws only MuJoCo's dynamic geoms
+(`frame_worker.Painter`: the same pixels, about 7.3 -> 4.6 ms a frame); the render processes
+fork from the episode's process (no interpreter start, no numpy and mujoco imports, no saved
+model: 0.59 -> about 0.35 s of CPU with the next change), the second takes the still layer
+from the first and skips the floor's and sky's textures (its GL context 0.16 -> 0.02 s); and
+the recorder runs only at the steps its frames fall on (`every=0`), so the steps between stay
+in `mujoco.rollout` (with a video every step ran in Python before). An earlier run of this
+benchmark, before the third session's changes (and before the episode itself got faster: 1.85 s
+then): 7.7× with 2 workers, 5.5× with 1, 19 ms of CPU a frame.
 """,
         )
     if args.json:

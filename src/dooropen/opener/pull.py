@@ -21,6 +21,7 @@ import math
 import numpy as np
 import pinocchio as pin
 
+from dooropen.backend.base import GripperState
 from dooropen.collision import CollisionWorld
 from dooropen.control import CartesianServo
 from dooropen.messages import RotDir
@@ -66,6 +67,13 @@ EDGE_TRIES = 3
 EDGE_STEP = 0.012
 #: A pad touches above this force [N].
 PAD_TOUCH = 2.0
+#: The closing fingers have stopped once their gap changed by less than this [m] per
+#: 10 physics steps for `CLOSE_STILL_S` [s], at least `CLOSE_LEAST_S` [s] after the command
+#: and at most `CLOSE_LONGEST_S` [s] (a fixed 0.4 s before; they close on a leaf in ~0.1 s).
+CLOSE_STILL_GAP = 0.0002
+CLOSE_STILL_S = 0.1
+CLOSE_LEAST_S = 0.15
+CLOSE_LONGEST_S = 0.4
 #: The lever's bar sits this far beyond the tool frame along the fingers (`handle.grasp_pose`)
 #: [m].
 BAR_DEPTH = 0.004
@@ -232,6 +240,26 @@ def hook_edge(ctx: OpenerContext, deadline: float, below: float = BELOW_HANDLE) 
     return "done"
 
 
+def _wait_closed(ctx: OpenerContext, deadline: float) -> GripperState:
+    """Wait (on simulation time) until the closing fingers have stopped (the gap still for
+    `CLOSE_STILL_S`, at least `CLOSE_LEAST_S` after the command), at most `CLOSE_LONGEST_S`:
+    the fingers' own sense, not a fixed wait. Returns the gripper's state then."""
+    b = ctx.backend
+    t0 = b.time
+    t_end = min(deadline, t0 + CLOSE_LONGEST_S)
+    gs = b.gripper_state(ctx.side)
+    still_since = b.time
+    while b.time < t_end:
+        last = gs.gap
+        b.step(10)
+        gs = b.gripper_state(ctx.side)
+        if abs(gs.gap - last) > CLOSE_STILL_GAP:
+            still_since = b.time
+        elif b.time - t0 >= CLOSE_LEAST_S and b.time - still_since >= CLOSE_STILL_S:
+            break
+    return gs
+
+
 def close_on_edge(ctx: OpenerContext, deadline: float) -> None:
     """Close the working hand on the leaf's edge and feel where the edge is: nothing between
     the fingers, the edge is deeper than believed (go on along the fingers); the leaf between
@@ -246,8 +274,7 @@ def close_on_edge(ctx: OpenerContext, deadline: float) -> None:
     servo = CartesianServo(ctx.backend, ctx.robot, ctx.side)
     for attempt in range(EDGE_TRIES + 1):
         ctx.backend.set_gripper(ctx.side, -0.01, cfg.gripper_effort)
-        ctx.wait(0.4, deadline)
-        gs = ctx.backend.gripper_state(ctx.side)
+        gs = _wait_closed(ctx, deadline)
         pads = min(gs.finger_forces)
         if gs.in_contact and pads > PAD_TOUCH and abs(gs.gap - thick) < 0.015:
             return

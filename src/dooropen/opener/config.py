@@ -93,10 +93,10 @@ class OpenerConfig:
             to be clear of the latch).
         hold_handle: Push doors with a handle keep the hand on it while the base drives
             forward (`push_hold`, `--push hold`; faster, and as reliable as releasing first
-            under the perception error of `benchmarks/robustness.py`, but not the default: a
-            closer knob door of the matrix and an injected IK failure fail with it, see the
-            README) instead of releasing it before driving (`push_lever`, the thesis'
-            sequence).
+            on the matrix' latched push doors and under the perception error of
+            `benchmarks/robustness.py`, but not yet the default: the suite and the
+            benchmarks have not been run with it as the default, see the README) instead of
+            releasing it before driving (`push_lever`, the thesis' sequence).
         hold_angle: Door angle the hand pushes it open to while the base drives [rad].
         pull_prop: Pull doors are never let go of (`pull_spring`, the default: two arms and
             the base take turns holding the leaf, so a closer cannot shut it); False: the

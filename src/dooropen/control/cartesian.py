@@ -14,6 +14,7 @@ frame), so turning the hand does not read as a force.
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numpy as np
@@ -77,6 +78,7 @@ class CartesianServo:
         self._names = [robot.joint_names[i] for i in self._idx]
         self.damping = float(damping)
         self.max_joint_step = float(max_joint_step)
+        self._damped = (math.nan, np.eye(6))  # (damping, damping * I)
         self._conf = Configuration(robot, self.measured_joints())
         self._q_cmd = np.array(self._conf.q_joint)
 
@@ -116,6 +118,9 @@ class CartesianServo:
         """
         q = self._q_cmd.copy()
         err = np.zeros(6)
+        if self._damped[0] != self.damping:  # (the damping term, made once: np.eye costs)
+            self._damped = (self.damping, self.damping * np.eye(6))
+        damped = self._damped[1]
         for _ in range(iterations):
             self._conf.update(q)
             T = self._conf.T_base_frame(self.tool)
@@ -125,7 +130,7 @@ class CartesianServo:
             if np.linalg.norm(err[:3]) < 1e-5 and np.linalg.norm(err[3:]) < 1e-4:
                 break
             J = self._conf.frame_jacobian(self.tool, "local_world_aligned")[:, self._idx]
-            dq = J.T @ np.linalg.solve(J @ J.T + self.damping * np.eye(6), err)
+            dq = J.T @ np.linalg.solve(J @ J.T + damped, err)
             m = float(np.max(np.abs(dq)))
             if m > self.max_joint_step:
                 dq *= self.max_joint_step / m

@@ -55,10 +55,8 @@ HAND_END = (0.55, 0.12)
 FIT_AFTER = 0.45
 #: The shortest partial swing worth its regrasp [rad].
 MIN_PARTIAL = 0.25
-#: Share of the profile's speed caps the base may use along its reference (the velocity
-#: servos track to 0.3 %: at 0.95 the swing's and the gap's tracking error stayed 1-3 mm,
-#: as at 0.85).
-SPEED_SHARE = 0.95
+#: Share of the profile's speed caps the base may use along its reference.
+SPEED_SHARE = 0.85
 #: The gripper's opening when it lets go of the leaf's edge [m].
 EDGE_OPEN = 0.09
 #: Fastest the leaf is swung [rad/s].
@@ -198,10 +196,8 @@ def swing_door(ctx: OpenerContext, deadline: float) -> str:
     length = float(np.sum(np.linalg.norm(np.diff(plan, axis=0), axis=1)))
     drive = ctx.config.drive
     v_max = SPEED_SHARE * drive.max_lin
-    # The base's peak speed: its cap, or less where the leaf's rate sets the pace.
-    v_base = min(v_max, length * MAX_RATE / max(abs(sweep), 1e-9))
     duration, ramp = timing(
-        ((length, v_max), (sweep, MAX_RATE)), ramp_time(v_base, drive.max_lin_acc), 1.0
+        ((length, v_max), (sweep, MAX_RATE)), ramp_time(v_max, drive.max_lin_acc), 1.0
     )
     log.info("swinging the door %.2f rad in %.1f s (base path %.2f m)", sweep, duration, length)
     moving, ctx.moving_arm = ctx.moving_arm, None

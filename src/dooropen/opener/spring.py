@@ -26,16 +26,24 @@ whether there is a closer, so every pull door is opened this way:
 Time (issue 10: optimal pose -> 0.5 m past): arm moves overlap base and leaf moves where
 a check says they may (Chitta et al. 2010 and Jain & Kemp 2010 move arm and base together):
 the swing starts while the handle arm still rises (`swing.clear_of_swing`), the edge arm
-folds while the base slides onto the centre line and into the gap, and the base drives
-through while the last arm still folds (`pull_through.fold_on_the_way`); each fold is the
-quickest of several seeded plans. With the hand on the edge the base drives at up to
-`gap.GAP_SPEED`. Measured on `benchmarks/matrix.py --only 'pull*' --n 3 --first 5` (48
-episodes, σ 1 cm / 0.02 rad, 2026-12-15): median optimal pose -> 0.5 m past 68.8 -> 56.0 s
-(`thesis`), 43.8 -> 32.9 s (`fast`), each episode 0.70–0.85 of its time before; success 39
--> 40 of 48, 0 N on the frame. The base still stands through grasp, turn, pull, hook, the
-take-over, the let-down and most of the last fold (the arm wrapped round the leaf's edge
-needs ~3.5 s to come within the base), and its 3.8 m of path take 25 s at the thesis'
-0.15 m/s: 30 s (`thesis`) and 18 s (`fast`) need the base moving through those steps.
+folds while the base slides onto the centre line and into the gap (one move, its corner
+rounded: `gap.land_leaf`), and the base drives through while the last arm still folds, as
+soon as the leaf cannot reach the folding arm before it is clear
+(`pull_through.fold_on_the_way`, `pull_through.clear_to_pass`); each fold is the quickest
+of several seeded plans. The base's moves with the leaf in hand ramp only as long as its
+acceleration needs (`carry.timing`). With the hand on the edge the base drives at up to
+`gap.GAP_SPEED`. Measured on `benchmarks/matrix.py --only 'pull/*' --n 2` (32 episodes:
+the matrix's own doors 0-1 of each cell, σ 1 cm / 0.02 rad, 2026-12-15, main before these
+changes run the same hour; with the swing's base at 0.95 of its cap, since reverted):
+median optimal pose -> 0.5 m past 53.0 -> 48.6 s (`thesis`, each episode 0.90-0.93 of its
+time before), 32.3 -> 30.1 s (`fast`, 0.89-0.97); the same 31 of 32 succeed, 0 N on the
+frame. On episodes 5-6 (`--first 5`), before `pull._wait_closed`: 56.0 -> 49.6 s and
+33.4 -> 31.2 s, 27 of 32 either way.
+The base still stands through grasp, turn, pull, hook, the take-over, the let-down and
+part of the last fold (the arm wrapped round the leaf's edge), and its ~3.5 m of path take
+~24 s at the thesis' 0.15 m/s: 30 s (`thesis`) and 18 s (`fast`) need the base moving
+through those steps and a shorter path (the base backs 1.2 m in the swing, then comes
+0.6 m back towards the centre line and the gap).
 
 The geometry comes from what the hands felt, not from the perceived frames alone: the hinge
 from the arc fitted to the edge hand's path, the leaf's angle from where the hand holding it

@@ -112,6 +112,6 @@ def test_the_base_drives_on_only_once_the_arm_is_pushing_the_leaf() -> None:
     from dooropen import DoorSpec, open_door
 
     door = DoorSpec(hinge="right", handle_height=0.9, unlatch_angle=1.2)
-    r = open_door(door, start=(-1.8, 0.3, 0.0), profile="thesis")
+    r = open_door(door, start=(-1.8, 0.3, 0.0), profile="thesis", hold_handle=False)
     assert r.status == "SUCCESS", r.reason
     assert r.max_frame_contact_N < 50.0

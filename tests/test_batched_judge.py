@@ -80,7 +80,9 @@ def test_an_episode_judged_in_batches_equals_the_per_step_judge(monkeypatch) -> 
         loads.active = state in (State.TURNING_HANDLE, State.PUSHING_DOOR)
 
     monkeypatch.setattr(episode, "MuJoCoBackend", Watched)
-    res = episode.open_door(DoorSpec(), start=(-1.2, 0.3, 0.0), profile="fast", on_state=on_state)
+    res = episode.open_door(
+        DoorSpec(), start=(-1.2, 0.3, 0.0), profile="fast", on_state=on_state, hold_handle=False
+    )
     assert res.status == "SUCCESS", res.reason
     assert max(batches) > 10 and sum(batches) == ev.n  # batches of many steps, every step
     assert res.max_handle_torque_Nm == loads.max_handle_torque > 0.1

@@ -135,7 +135,8 @@ def test_a_door_forced_open_with_the_latch_engaged_is_refused() -> None:
     guard = TruthGuard()
     sim.guard_ground_truth(guard.view)
     with guard.armed():
-        out = DoorOpener(sim, tree, OpenerConfig.for_profile("fast")).run(desc)
+        cfg = dataclasses.replace(OpenerConfig.for_profile("fast"), hold_handle=False)
+        out = DoorOpener(sim, tree, cfg).run(desc)
     assert out.status.value == "SUCCESS"
     v = ev.verdict(True, sim.ground_truth.base_pose())
     assert not v.success and not v.latch_released

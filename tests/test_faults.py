@@ -101,11 +101,26 @@ def test_a_stiff_knob_slips_in_the_fingers_and_is_named() -> None:
     second slip ends in a FAILURE that says so; the knob was never turned."""
     door = DoorSpec(handle_type="knob", handle_backset=0.09, hinge="right", opening="push")
     fault = make_fault("stiff_lever")
-    res = open_door(door, start=(-1.6, 0.2, 0.0), profile="fast", inject=fault)
+    res = open_door(door, start=(-1.6, 0.2, 0.0), profile="fast", inject=fault, hold_handle=False)
     assert res.status == "FAILURE", res.reason
     assert "the knob slips in the fingers" in res.reason and "in 2 grasps" in res.reason
     assert res.reason.startswith("turning_handle")
     assert [s["name"] for s in res.states].count("grasping") == 2  # one grasp again
     assert not res.latch_released and res.handle_angle_max_rad < 0.05  # it never turned
+    _bounded(res)
+    assert fault.report().fired
+
+
+def test_a_stiff_knob_held_by_the_default_push_hold_is_named_too() -> None:
+    """The same stiff knob under the default strategy (the hand kept on the handle): the slips
+    are named, the grasps are bounded by the retries, and the knob never turned."""
+    door = DoorSpec(handle_type="knob", handle_backset=0.09, hinge="right", opening="push")
+    fault = make_fault("stiff_lever")
+    res = open_door(door, start=(-1.6, 0.2, 0.0), profile="fast", inject=fault)
+    assert res.status == "FAILURE" and res.strategy == "push_hold", res.reason
+    assert res.reason.startswith("turning_handle")
+    assert "the knob slips in the fingers" in res.reason
+    assert [s["name"] for s in res.states].count("grasping") <= 4  # 1 + max_retries
+    assert not res.latch_released and res.handle_angle_max_rad < 0.05
     _bounded(res)
     assert fault.report().fired

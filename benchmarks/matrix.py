@@ -13,11 +13,12 @@ The largest contact with the wall/frame is reported with the episode that made i
     python benchmarks/matrix.py [--n 5] [--workers 2] [--push {default,release,hold}]
                                 [--json] [--write-docs]
 
-`--push` picks the strategy of the push doors with a handle: the configuration's default,
-`release` (let go, then drive) or `hold` (the hand kept on the handle while the base drives,
-issue 10's "push doors (hand on the handle)" times). A `--push hold` run writes its own docs
-section (`matrix-hold`); the pull doors and the handle-less ajar push doors run the same way
-in either.
+`--push` picks the strategy of the push doors with a handle: the configuration's default
+(`hold` since the fifth session), `release` (let go, then drive: the thesis' sequence, the peer)
+or `hold` (the hand kept on the handle while the base drives, issue 10's "push doors (hand on
+the handle)" times). `--push release` and `--push hold` runs write their own docs sections
+(`matrix-release`, `matrix-hold`); the pull doors and the handle-less ajar push doors run the
+same way in each.
 
 With --json the last line of stdout is one JSON object with n, success_rate,
 min_cell_success, cells (name -> success rate), median_optimal_push_thesis_s,
@@ -265,13 +266,18 @@ def main() -> int:
             return "—" if v is None else f"{v:.0%}"
 
         hold = args.push == "hold"
+        release = args.push == "release"
         text = (
             (
                 "## The coverage matrix with the hand kept on the handle (`benchmarks/matrix.py --push hold`)\n\n"
                 "The same doors, starts and seeds as the matrix above; the push doors with a handle\n"
                 "keep the hand on it while the base drives (`push_hold`).\n"
                 if hold
-                else f"## Door kinds: the coverage matrix (`benchmarks/matrix.py{'' if args.push == 'default' else ' --push ' + args.push}`)\n"
+                else "## The coverage matrix releasing the handle first (`benchmarks/matrix.py --push release`)\n\n"
+                "The same doors, starts and seeds as the matrix above; the push doors with a handle\n"
+                "let go of it before the base drives (`push_lever`, the thesis' sequence).\n"
+                if release
+                else "## Door kinds: the coverage matrix (`benchmarks/matrix.py`)\n"
             )
             + f"""
 
@@ -299,6 +305,8 @@ By kind:
         )
         if hold:
             replace_section("matrix-hold", text)
+        elif release:
+            replace_section("matrix-release", text)
         else:
             replace_section("matrix", text)
     if args.json:

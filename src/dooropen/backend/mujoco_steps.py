@@ -6,10 +6,12 @@ heading (`BaseServo.controls`), the other controls as they are. With no step hoo
 then run in one `mujoco.rollout` call (no Python per step), which returns
 every step's state and sensor rows; the judge's `TruthWatch` takes its rows from them. Only a
 step that touches the wall or frame before a call's last step needs its contacts listed (the
-per-body force sum): those calls are stepped again one by one from the saved state, to the
-same bits (MuJoCo is deterministic). With hooks (a video, a recording, a watch of the arm) or
-watchers the rows cannot serve, the same controls are applied step by step with the hooks
-around each step: the physics is the same either way. Noisy wheel odometry is integrated from
+per-body force sum): those calls are stepped again one by one from the saved state (MuJoCo
+is deterministic, so a run repeats to the bit; `mujoco.rollout` and `mj_step` one by one may
+round differently, ~1e-11 in `qpos` after a few hundred steps). With hooks (a video, a
+recording, a watch of the arm) or watchers the rows cannot serve, the same controls are applied
+step by step with the hooks around each step: the physics is the same either way, to that
+rounding. Noisy wheel odometry is integrated from
 the rollout's state rows after it, step by step in the same arithmetic.
 """
 

@@ -14,7 +14,7 @@ The largest contact with the wall/frame is reported with the episode that made i
                                 [--json] [--write-docs]
 
 `--push` picks the strategy of the push doors with a handle: the configuration's default
-(`hold` since the fifth session), `release` (let go, then drive: the thesis' sequence, the peer)
+(`release`), `release` (let go, then drive: the thesis' sequence, the peer)
 or `hold` (the hand kept on the handle while the base drives, issue 10's "push doors (hand on
 the handle)" times). `--push release` and `--push hold` runs write their own docs sections
 (`matrix-release`, `matrix-hold`); the pull doors and the handle-less ajar push doors run the

@@ -33,7 +33,7 @@ def test_spring_closing_push_door_from_the_cli(capsys) -> None:
     out = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert status == 0 and out["status"] == "SUCCESS", out["reason"]
     assert out["door_kind"] == "push/right/lever/latched/closer5"
-    assert out["strategy"] == "push_hold"  # the default for push doors with a handle
+    assert out["strategy"] == "push_lever"
     assert out["base_past_doorway_m"] >= 0.5 and out["inside_corridor"]
     assert out["latch_released"] and out["max_frame_contact_N"] <= 50.0
     assert out["door_angle_max_rad"] > 1.0  # held open against the closer while passing
@@ -80,7 +80,7 @@ def test_push_door_closed_behind(capsys) -> None:
     status = main(argv)
     out = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert status == 0 and out["status"] == "SUCCESS", out["reason"]
-    assert out["strategy"] == "push_hold+close"
+    assert out["strategy"] == "push_lever+close"
     assert out["latch_released"] and out["max_frame_contact_N"] <= 50.0
     assert out["door_angle_max_rad"] > 1.4  # it was wide open to pass ...
     assert out["closed_behind"] is True  # ... and ended shut with the bolt in the strike

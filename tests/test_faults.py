@@ -111,12 +111,12 @@ def test_a_stiff_knob_slips_in_the_fingers_and_is_named() -> None:
     assert fault.report().fired
 
 
-def test_a_stiff_knob_held_by_the_default_push_hold_is_named_too() -> None:
-    """The same stiff knob under the default strategy (the hand kept on the handle): the slips
-    are named, the grasps are bounded by the retries, and the knob never turned."""
+def test_a_stiff_knob_held_by_push_hold_is_named_too() -> None:
+    """The same stiff knob with the hand kept on the handle (`push_hold`): the slips are
+    named, the grasps are bounded by the retries, and the knob never turned."""
     door = DoorSpec(handle_type="knob", handle_backset=0.09, hinge="right", opening="push")
     fault = make_fault("stiff_lever")
-    res = open_door(door, start=(-1.6, 0.2, 0.0), profile="fast", inject=fault)
+    res = open_door(door, start=(-1.6, 0.2, 0.0), profile="fast", inject=fault, hold_handle=True)
     assert res.status == "FAILURE" and res.strategy == "push_hold", res.reason
     assert res.reason.startswith("turning_handle")
     assert "the knob slips in the fingers" in res.reason

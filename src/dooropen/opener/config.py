@@ -92,11 +92,12 @@ class OpenerConfig:
         min_push_fraction: Shortest feasible share of that push accepted (the door only has
             to be clear of the latch).
         hold_handle: Push doors with a handle keep the hand on it while the base drives
-            forward (`push_hold`, `--push hold`, the default: faster, and at least as
-            reliable as releasing first on the matrix' latched push doors, under the
-            perception error of `benchmarks/robustness.py` and the injected faults of
-            `benchmarks/reliability.py`); False: release it before driving (`push_lever`,
-            the thesis' sequence, `--push release`).
+            forward (`push_hold`, `--push hold`: faster, and as reliable as releasing first
+            on the matrix' latched push doors, under the perception error of
+            `benchmarks/robustness.py` and the injected faults of `benchmarks/reliability.py`,
+            but not the default: on doorways narrower than `kinds.HOLD_MIN_WIDTH` the arm
+            holding the handle meets the wall, so those release first whatever this says)
+            instead of releasing it before driving (`push_lever`, the thesis' sequence).
         hold_angle: Door angle the hand pushes it open to while the base drives [rad].
         pull_prop: Pull doors are never let go of (`pull_spring`, the default: two arms and
             the base take turns holding the leaf, so a closer cannot shut it); False: the
@@ -134,7 +135,7 @@ class OpenerConfig:
     pregrasp_distance: float = 0.2
     push_angle: float = 0.12
     min_push_fraction: float = 0.5
-    hold_handle: bool = True
+    hold_handle: bool = False
     hold_angle: float = 0.5
     pull_prop: bool = True
     close_behind: bool = False

@@ -7,6 +7,8 @@ moves.
 
 from __future__ import annotations
 
+import logging
+
 from dooropen.messages import DoorDescription, LatchState, PushPull
 from dooropen.opener.closing import with_close_behind
 from dooropen.opener.config import OpenerConfig
@@ -37,7 +39,17 @@ STRATEGIES: dict[str, Strategy] = {
 STRATEGIES.update(
     {c.name: c for c in (with_close_behind(s) for s in (PUSH_LEVER, PUSH_AJAR, PUSH_HOLD))}
 )
+log = logging.getLogger(__name__)
+
 DEFAULT_STRATEGY = PUSH_LEVER
+
+#: Narrowest doorway [m] on which the hand is kept on the handle while the base drives in
+#: (`push_hold`). Held, the working arm's upper arm stands out beside the base on the latch
+#: side: on doorways of 0.75-0.78 m (the PR2's base is 0.668 m wide) it met the latch-side
+#: wall at 630-770 N as the base drove in; 0.8 m, the narrowest door of the coverage matrix,
+#: is the narrowest on which it has been measured to keep the frame at 0 N. Narrower
+#: doorways release first.
+HOLD_MIN_WIDTH = 0.8
 
 
 def unsupported(d: DoorDescription, config: OpenerConfig | None = None) -> list[str]:
@@ -60,7 +72,15 @@ def select_strategy(d: DoorDescription, config: OpenerConfig | None = None) -> S
     if d.latch_state is LatchState.UNLATCHED:
         s = PUSH_AJAR
     elif config is not None and config.hold_handle:
-        s = PUSH_HOLD
+        if d.width >= HOLD_MIN_WIDTH - 1e-9:
+            s = PUSH_HOLD
+        else:
+            log.warning(
+                "a %.2f m doorway is narrower than the %.2f m the hand is kept on the handle"
+                " through: releasing it first (push_lever)",
+                d.width,
+                HOLD_MIN_WIDTH,
+            )
     if config is not None and config.close_behind:
         s = STRATEGIES[f"{s.name}+close"]
     return s

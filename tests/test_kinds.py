@@ -30,3 +30,18 @@ def test_wide_enough_doorways_keep_the_hand_on_the_handle_when_asked(width: floa
     assert select_strategy(_desc(width), hold).name == "push_hold"
     assert select_strategy(_desc(width), OpenerConfig()).name == "push_lever"  # the default
     assert select_strategy(_desc(width, LatchState.UNLATCHED), hold).name == "push_ajar"
+
+
+def test_a_pull_doorway_too_narrow_for_the_leaf_beside_the_base_is_refused_before_moving() -> None:
+    from dooropen.opener.kinds import unsupported
+
+    def pull(width: float) -> DoorDescription:
+        return DoorDescription(
+            width, 2.0, LatchState.LATCHED, 0.5, RotDir.COUNTERCLOCKWISE, PushPull.PULL
+        )
+
+    (why,) = unsupported(pull(0.76), OpenerConfig())
+    assert "0.76 m pull doorway leaves no room for the leaf" in why and "more than 0.78 m" in why
+    assert unsupported(pull(0.8), OpenerConfig()) == []
+    assert unsupported(_desc(0.76), OpenerConfig()) == []  # a push door passes beside no leaf
+    assert unsupported(pull(0.76), dataclasses.replace(OpenerConfig(), pull_prop=False)) == []

@@ -165,6 +165,17 @@ def _base_along(
     carry_leaf(ctx, 0.0, duration, deadline, what, rel_at(1.0), ramp=ramp, rel_at=rel_at)
 
 
+def leaf_room(width: float, leaf_thickness: float) -> float:
+    """Room left for the leaf between the base's flank and the hinge's plane when the base is
+    on the doorway's centre line [m] (the leaf lands in it; `MIN_MARGIN` either side needed).
+
+    Args:
+        width: Clear width of the doorway [m].
+        leaf_thickness: Thickness of the leaf [m].
+    """
+    return width / 2 - HALF_BASE - leaf_thickness
+
+
 def land_leaf(ctx: OpenerContext, deadline: float) -> str:
     """Bring the base into the leaf's gap with the hinge-side hand on the edge, let the leaf
     down beside the base's flank, let go.
@@ -180,8 +191,8 @@ def land_leaf(ctx: OpenerContext, deadline: float) -> str:
     t, s = d.leaf_thickness, d.width - pull.GAP
     sy = 1.0 if ctx.hinge_right() else -1.0
     flank = d.width / 2 - HALF_BASE  # the base's flank from the hinge's plane on the line
-    margin = min(LAND_MARGIN, (flank - t) / 2)
-    if margin < MIN_MARGIN:
+    margin = min(LAND_MARGIN, leaf_room(d.width, t) / 2)
+    if margin < MIN_MARGIN:  # kinds.unsupported refuses these before anything moves
         raise CheckError(
             f"entering the gap: a {d.width:.2f} m doorway leaves no room for the leaf beside "
             f"the base ({100 * (flank - t):.1f} cm)"

@@ -12,6 +12,7 @@ import logging
 from dooropen.messages import DoorDescription, LatchState, PushPull
 from dooropen.opener.closing import with_close_behind
 from dooropen.opener.config import OpenerConfig
+from dooropen.opener.gap import HALF_BASE, MIN_MARGIN, leaf_room
 from dooropen.opener.pull_ajar import PULL_AJAR
 from dooropen.opener.pull_lever import PULL_LEVER
 from dooropen.opener.pull_spring import PULL_SPRING, PULL_SPRING_AJAR
@@ -59,6 +60,14 @@ def unsupported(d: DoorDescription, config: OpenerConfig | None = None) -> list[
         out.append("closing a pull door behind")
     if d.latch_state is LatchState.LOCKED:
         out.append("locked door")
+    pulled = d.push_pull is PushPull.PULL and (config is None or config.pull_prop)
+    if pulled and leaf_room(d.width, d.leaf_thickness) / 2 < MIN_MARGIN:
+        need = 2 * (HALF_BASE + d.leaf_thickness + 2 * MIN_MARGIN)
+        out.append(
+            f"a {d.width:.2f} m pull doorway leaves no room for the leaf beside the base"
+            f" ({100 * leaf_room(d.width, d.leaf_thickness):.1f} cm; pull_spring needs"
+            f" more than {need:.2f} m with a {100 * d.leaf_thickness:.0f} cm leaf)"
+        )
     return out
 
 

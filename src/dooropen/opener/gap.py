@@ -33,8 +33,7 @@ __all__ = ["GAP_SPEED", "felt_angle", "folded", "land_leaf", "leaf_frame"]
 
 log = logging.getLogger(__name__)
 
-#: Half the base's length and width [m] (the PR2's base is 0.668 m square).
-HALF_BASE = 0.334
+HALF_BASE = pull_through.HALF_BASE  # half the base's length and width [m]
 #: The base's front ends this far past the leaf's edge: a closer lays the edge onto its
 #: flank [m].
 LAND_BEHIND = 0.05

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import logging
 import math
-from dataclasses import replace
 
 import numpy as np
 import pinocchio as pin
@@ -30,6 +29,7 @@ from dooropen.opener.through import (
     base_reach,
     drive_through,
     grown_obstacle,
+    sweep_levels,
     swept_frame,
 )
 from dooropen.planning import PlanningError, Trajectory, time_parameterize
@@ -251,14 +251,7 @@ def clear_to_pass(ctx: OpenerContext, traj: Trajectory) -> float:
         world.set_obstacles(far)
         if not checker.is_valid(rows[-1]):
             return duration  # the base drives on past where the arm ends: after it
-        part = np.arange(len(times))
-        for level in levels:
-            shift = pin.SE3(np.eye(3), np.array([-level, 0.0, 0.0]))
-            world.set_obstacles([replace(o, T_base=shift * o.T_base) for o in grown])
-            part = np.array([k for k in part if checker.is_valid(rows[k])], int)
-            clear[part] = level
-            if not len(part):
-                break
+        part = sweep_levels(world, checker, grown, rows, np.arange(len(times)), levels, clear)
         if len(part) and most > LEAF_SWEEP:  # clear of every level: and of the whole way?
             world.set_obstacles(far)
             clear[[k for k in part if checker.is_valid(rows[k])]] = math.inf

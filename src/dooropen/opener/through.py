@@ -11,6 +11,7 @@ import logging
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import replace
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -162,6 +163,28 @@ def clear_however_far(ctx: OpenerContext, traj: Trajectory) -> float:
         world.set_obstacles(nominal)
 
 
+def sweep_levels(
+    world: Any,
+    checker: Any,
+    grown: list[Any],
+    rows: np.ndarray,
+    part: np.ndarray,
+    levels: np.ndarray,
+    clear: np.ndarray,
+) -> np.ndarray:
+    """Shift the `grown` obstacles toward the robot level by level [m] and mark in `clear`
+    the largest level each sample of `part` (indices into `rows`) stays clear of at every
+    level up to it; return the samples clear of all of them."""
+    for level in levels:
+        shift = pin.SE3(np.eye(3), np.array([-level, 0.0, 0.0]))
+        world.set_obstacles([replace(o, T_base=shift * o.T_base) for o in grown])
+        part = np.array([k for k in part if checker.is_valid(rows[k])], int)
+        clear[part] = level
+        if not len(part):
+            break
+    return part
+
+
 def clear_from(ctx: OpenerContext, traj: Trajectory) -> float:
     """When the rest of the arm's move is clear of the world's obstacles as they are set
     [s after the trajectory starts]: after its last sample in collision, plus `ARM_LAG_S`
@@ -221,13 +244,7 @@ def clear_to_drive(ctx: OpenerContext, traj: Trajectory, earliest: float = 0.0) 
         # than half a level: no gaps); a sample is clear of a sweep if clear at every level.
         for part, allowed in ((live[live < touch], []), (live[live >= touch], LEAF_OBSTACLES)):
             with world.allowed(arm, list(allowed)):
-                for level in levels:
-                    shift = pin.SE3(np.eye(3), np.array([-level, 0.0, 0.0]))
-                    world.set_obstacles([replace(o, T_base=shift * o.T_base) for o in grown])
-                    part = np.array([k for k in part if checker.is_valid(rows[k])], int)
-                    clear[part] = level
-                    if not len(part):
-                        break
+                sweep_levels(world, checker, grown, rows, part, levels, clear)
     finally:
         world.set_obstacles(nominal)
     # The earliest start (on control periods) from which every later sample is clear of the

@@ -186,6 +186,13 @@ class SafetyMonitor(BackendWrapper):
     def step(self, n: int = 1) -> None:
         self._refuse()
         left = int(n)
+        if self._since_check and left >= PERIOD_STEPS and left % PERIOD_STEPS == 0:
+            # A caller stepping whole periods off the checks' phase (after a feel loop's
+            # 5-step periods or an odd wait): check now, fewer than PERIOD_STEPS steps after
+            # the last check, so that the checks fall on its periods' ends and each period is
+            # stepped whole (one rollout, not 7 steps and 3 single ones).
+            self._since_check = 0
+            self._checked()
         while left > 0:
             # every PERIOD_STEPS physics steps, however the caller splits them
             k = min(PERIOD_STEPS - self._since_check, left)
@@ -195,10 +202,14 @@ class SafetyMonitor(BackendWrapper):
             if self._since_check < PERIOD_STEPS:
                 continue
             self._since_check = 0
-            reason = self._check()
-            if reason and self.enforce:
-                self._stop(reason)
-                raise SafetyStopError(reason)
+            self._checked()
+
+    def _checked(self) -> None:
+        """Run the checks; stop the robot and raise if one failed (`enforce`)."""
+        reason = self._check()
+        if reason and self.enforce:
+            self._stop(reason)
+            raise SafetyStopError(reason)
 
     @property
     def worst(self) -> dict[str, float]:

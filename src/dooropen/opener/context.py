@@ -147,6 +147,7 @@ class OpenerContext:
         # and where the swing ends the edge hand in front of the base (None: the swing's).
         self.handle_arm: Side | None = None
         self.hand_end: tuple[float, float] | None = None
+        self.swing_to: float | None = None  # the swing's end angle [rad] (None: the swing's)
         # Where the approach stands off the doorway's centre line (y in `doors`) [m], or None.
         self.approach_y: float | None = None
         # An arm folding while the next step moves on: its joint names and goal, or None.

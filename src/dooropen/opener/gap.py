@@ -10,6 +10,10 @@ its back face is `LAND_MARGIN` off the base's flank, lets go and slides off the 
 lays the leaf onto the flank (where it rests while the base drives through), without one it
 stands; the arm folds on the way (`pull_through.fold_on_the_way`).
 
+The swing need only open the leaf until its back face at the edge clears the base's path on
+the centre line (`swing_end`, the same geometry); a leaf felt short of that is opened a
+little further before the base moves (`MAX_MORE`).
+
 The geometry comes from what the hands felt, not from the perceived frames alone: the hinge
 from the arc fitted to the hand's path, the leaf's angle from where the hand holding it is
 (`felt_angle`: the frames' heading error cancels).
@@ -27,9 +31,9 @@ from dooropen.opener import pull, pull_through
 from dooropen.opener.carry import carry_leaf, hinge_odom, ramp_time, timing
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import ODOM, OpenerContext
-from dooropen.opener.swing import SPEED_SHARE, release_edge
+from dooropen.opener.swing import SPEED_SHARE, SWING_ANGLE, release_edge
 
-__all__ = ["GAP_SPEED", "felt_angle", "folded", "land_leaf", "leaf_frame"]
+__all__ = ["GAP_SPEED", "felt_angle", "folded", "land_leaf", "leaf_frame", "swing_end"]
 
 log = logging.getLogger(__name__)
 
@@ -45,6 +49,16 @@ MIN_MARGIN = 0.008
 #: The leaf's back face at the edge must be this far off the base's path before the base
 #: drives past its edge [m].
 CORNER_CLEAR = 0.06
+#: The swing ends the leaf where its back face at the edge is this much more than
+#: `CORNER_CLEAR` off the base's path on the centre line [m] (perception and the hand's grip
+#: move the felt angle by ~0.01 rad, ~1 cm at the edge) ...
+SWING_MARGIN = 0.06
+#: ... and not nearer the doorway than this [rad]: the take-over (`spring.hand_over_edge`)
+#: was measured from ~1.4 rad on.
+MIN_SWING_END = 1.4
+#: A leaf felt short of that by up to this much is opened further by the hand on its edge
+#: before the base moves [rad].
+MAX_MORE = 0.2
 #: Fastest the base drives with the hand holding the edge where it is [m/s]: at 0.35 m/s
 #: the base's 3 cm tracking error once stretched the arm between base and leaf (827 N at
 #: the wrist); at 0.25 m/s the wrist felt at most 45 N in the 0.8 and 1.2 m doors of both
@@ -164,6 +178,23 @@ def _base_along(
     carry_leaf(ctx, 0.0, duration, deadline, what, rel_at(1.0), ramp=ramp, rel_at=rel_at)
 
 
+def swing_end(width: float, leaf_thickness: float) -> float:
+    """The leaf's angle [rad] at which `swing.swing_door` may stop for this doorway: its back
+    face at the latch edge `CORNER_CLEAR` + `SWING_MARGIN` off the base's path on the centre
+    line, the least `land_leaf` accepts before the base drives past the edge (a wide leaf
+    need not swing as far: less swing, less let-down, and the base ends the swing nearer the
+    centre line); at least `MIN_SWING_END`, at most `swing.SWING_ANGLE`.
+
+    Args:
+        width: Clear width of the doorway [m].
+        leaf_thickness: Thickness of the leaf [m].
+    """
+    s = width - pull.GAP
+    flank = width / 2 - HALF_BASE
+    a = _angle_at(s, leaf_thickness, flank - CORNER_CLEAR - SWING_MARGIN)
+    return min(SWING_ANGLE, max(MIN_SWING_END, a))
+
+
 def leaf_room(width: float, leaf_thickness: float) -> float:
     """Room left for the leaf between the base's flank and the hinge's plane when the base is
     on the doorway's centre line [m] (the leaf lands in it; `MIN_MARGIN` either side needed).
@@ -199,6 +230,14 @@ def land_leaf(ctx: OpenerContext, deadline: float) -> str:
     T_oL = leaf_frame(ctx)
     angle = felt_angle(ctx, t / 2, s - pull.EDGE_IN)
     edge_y = sy * (s * math.cos(angle) + t * math.sin(angle))
+    if flank - sy * edge_y < CORNER_CLEAR:  # short of `swing_end` (the felt angle's error)
+        more = _angle_at(s, t, flank - CORNER_CLEAR - SWING_MARGIN / 2) - angle
+        if more <= MAX_MORE:
+            log.info("entering the gap: the leaf felt at %.2f rad, opened %.2f more", angle, more)
+            duration, ramp = timing(((more, LOWER_RATE),), least=ctx.config.contact_time)
+            carry_leaf(ctx, more, duration, deadline, "opening the leaf further", ramp=ramp)
+            angle = felt_angle(ctx, t / 2, s - pull.EDGE_IN)
+            edge_y = sy * (s * math.cos(angle) + t * math.sin(angle))
     if flank - sy * edge_y < CORNER_CLEAR:
         raise CheckError(
             f"entering the gap: the leaf at {angle:.2f} rad is only "

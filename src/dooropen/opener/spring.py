@@ -12,8 +12,9 @@ whether there is a closer, so every pull door is opened this way:
 2. the other arm (the *edge arm*) takes the leaf's latch edge through the gap below the
    handle while the handle arm still holds the handle (`hook_edge_other`); then the handle
    arm lets go and waits raised (`release_handle_arm`);
-3. the edge arm swings the leaf past 90° with the base (`swing.swing_door`), the base ending
-   in front of the edge on the doorway's side of the leaf's plane;
+3. the edge arm swings the leaf with the base (`swing.swing_door`) only as far as the
+   doorway's width needs (`gap.swing_end`: 84-95°, a wide leaf less), the base ending in
+   front of the edge on the doorway's side of the leaf's plane;
 4. the handle arm takes the edge over `OVER_HANDLE` above the handle, its elbow as far back
    as its IK allows (an elbow ahead of the edge is later caught between the leaf, its lever
    and the base); the edge hand lets go and folds (`hand_over_edge`);
@@ -39,6 +40,11 @@ median optimal pose -> 0.5 m past 53.0 -> 48.6 s (`thesis`, each episode 0.90-0.
 time before), 32.3 -> 30.1 s (`fast`, 0.89-0.97); the same 31 of 32 succeed, 0 N on the
 frame. On episodes 5-6 (`--first 5`), before `pull._wait_closed`: 56.0 -> 49.6 s and
 33.4 -> 31.2 s, 27 of 32 either way.
+The swing ending at `gap.swing_end` instead of 95° for every width (less swing, less
+let-down, the base ending nearer the centre line; `pullbase`, 2026-12-15, the 4 latched
+closer-5 pull cells' matrix episode 0 `thesis` and 1 `fast`, same seeds before/after):
+50.4-61.6 -> 48.4-60.7 s `thesis` (-0.9 to -2.6 s), 30.4-34.1 -> 28.5-33.1 s `fast` (-1.0 to
+-2.8 s), all SUCCESS, 0 N; the base's path in swing + gap 1.94-2.27 -> 1.81-1.99 m.
 The base still stands through grasp, turn, pull, hook, the take-over, the let-down and
 part of the last fold (the arm wrapped round the leaf's edge), and its ~3.5 m of path take
 ~24 s at the thesis' 0.15 m/s: 30 s (`thesis`) and 18 s (`fast`) need the base moving
@@ -73,10 +79,9 @@ from dooropen.collision import CollisionWorld
 from dooropen.ik import UnreachableError, solve_ik
 from dooropen.kinematics import TOOL_FRAMES, Configuration
 from dooropen.opener import approach as approach_steps
-from dooropen.opener import handle, pull, pull_through
+from dooropen.opener import gap, handle, pull, pull_through
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
-from dooropen.opener.gap import felt_angle
 from dooropen.opener.swing import release_edge
 from dooropen.planning import PlanningError, Trajectory, time_parameterize
 
@@ -198,6 +203,7 @@ def hook_edge_other(ctx: OpenerContext, deadline: float) -> str:
     the handle; the swing's end is `WEDGE_HAND_END`."""
     ctx.side = _other(ctx.handle_arm or ctx.side)
     ctx.hand_end = WEDGE_HAND_END
+    ctx.swing_to = gap.swing_end(ctx.description.width, ctx.description.leaf_thickness)
     return pull.hook_edge(ctx, deadline)
 
 
@@ -228,7 +234,7 @@ def hand_over_edge(ctx: OpenerContext, deadline: float) -> str:
     # The leaf's angle from where the edge hand holds it (the perceived frames' heading
     # error cancels: the grasp is placed by the same frames).
     d = ctx.description
-    felt = felt_angle(ctx, d.leaf_thickness / 2, d.width - pull.GAP - pull.EDGE_IN)
+    felt = gap.felt_angle(ctx, d.leaf_thickness / 2, d.width - pull.GAP - pull.EDGE_IN)
     log.info("the leaf felt at %.3f rad (%.3f believed)", felt, ctx.door_angle)
     ctx.door_angle = felt
     ctx.side = hold

@@ -163,13 +163,14 @@ def swing_reach(
 
 
 def swing_door(ctx: OpenerContext, deadline: float) -> str:
-    """Carry the held edge from `ctx.door_angle` to `SWING_ANGLE` with arm and base.
+    """Carry the held edge from `ctx.door_angle` to `ctx.swing_to` (default `SWING_ANGLE`)
+    with arm and base.
 
     A dry run of the servo from the arm's configuration says how much of the swing the arm
     can follow from this grasp; if not all, the hand carries the leaf that far (less a
     margin), lets go and backs off, and the machine takes the edge again (`retry`, counted).
     """
-    sweep = SWING_ANGLE - ctx.door_angle
+    sweep = (ctx.swing_to or SWING_ANGLE) - ctx.door_angle
     if sweep <= 0.05:
         return "done"
     p, k = hinge_odom(ctx)

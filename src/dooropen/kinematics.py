@@ -456,7 +456,11 @@ class Configuration(KinematicState):
 
         Both may be model frames; with the planar base either may be ``odom_combined``.
         """
-        return self.T_world_frame(base).actInv(self.T_world_frame(frame))
+        robot, oMf = self.robot, self.data.oMf  # (the placements themselves: not handed out)
+        T_world_base = pin.SE3.Identity() if robot.is_world(base) else oMf[robot.frame_id(base)]
+        if robot.is_world(frame):
+            return T_world_base.actInv(pin.SE3.Identity())
+        return T_world_base.actInv(oMf[robot.frame_id(frame)])
 
     def T_base_frame(self, frame: str) -> pin.SE3:
         """Return the pose of ``frame`` in ``base_footprint``."""

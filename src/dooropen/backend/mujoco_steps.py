@@ -52,6 +52,10 @@ class Stepper:
         self._m, self._d = model, data
         self._base, self._joints, self._watch = base, joints, watch
         self._rollout = rollout.Rollout(nthread=0)  # (no thread pool: one rollout at a time)
+        # its C function itself, as `Rollout.rollout(..., skip_checks=True)` calls it
+        self._rollout_c = self._rollout.rollout_.rollout
+        self._models, self._datas = [model], [data]
+        self._warm = np.empty((1, model.nv))
         self._state0 = np.empty((1, mujoco.mj_stateSize(model, _STATE)))
         self._rows: dict[int, tuple[np.ndarray, np.ndarray]] = {}
         self._eq0 = model.eq_active0.copy()
@@ -114,7 +118,7 @@ class Stepper:
         times = np.empty(k)  # d.time before each step, accumulated as mj_step does
         times[0] = d.time
         times[1:] = dt
-        np.cumsum(times, out=times)
+        times.cumsum(out=times)  # (the method: `np.cumsum` adds a Python dispatch)
         ctrl = np.empty((k, self._m.nu))
         ctrl[:] = d.ctrl
         self._joints.plan(times, ctrl)
@@ -182,18 +186,12 @@ class Stepper:
         state, sensordata = rows
         state0 = self._state0
         mujoco.mj_getState(m, d, state0[0], _STATE)
-        warm = d.qacc_warmstart[None].copy()
-        self._rollout.rollout(
-            [m],
-            [d],
-            state0,
-            ctrl[None],
-            control_spec=_CTRL,
-            skip_checks=True,
-            nstep=k,
-            initial_warmstart=warm,
-            state=state,
-            sensordata=sensordata,
+        warm = self._warm
+        warm[0] = d.qacc_warmstart
+        # (model, data, nstep, control_spec, initial_state, initial_warmstart, control, state,
+        # sensordata, chunk_size)
+        self._rollout_c(
+            self._models, self._datas, k, _CTRL, state0, warm, ctrl[None], state, sensordata, None
         )
         if self._watch.watchers and not self._watch.take_rows(state[0], sensordata[0]):
             # a wall/frame contact before the last step: again, step by step, to the same bits

@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from dooropen.exceptions import InvalidSpecError
+from dooropen.vec import norm
 
 __all__ = ["Admittance", "AdmittanceGains"]
 
@@ -95,11 +96,11 @@ class Admittance:
         fl = np.sign(fl) * np.maximum(mag - g.deadband, 0.0)
         xl = self.R.T @ self.offset
         v = (fl - np.asarray(g.stiffness) * xl) / np.asarray(g.damping)
-        speed = float(np.linalg.norm(v))
+        speed = norm(v)
         if speed > g.max_speed:
             v *= g.max_speed / speed
         xl = xl + dt * v
-        n = float(np.linalg.norm(xl))
+        n = norm(xl)
         if n > g.max_offset:
             xl *= g.max_offset / n
         self.offset = self.R @ xl

@@ -22,6 +22,7 @@ import pinocchio as pin
 
 from dooropen.backend.base import Backend, Side
 from dooropen.kinematics import TOOL_FRAMES, Configuration, RobotModel
+from dooropen.vec import norm
 
 __all__ = ["CartesianServo", "HandFelt", "HandForce", "HandPoses"]
 
@@ -127,7 +128,7 @@ class CartesianServo:
             err = np.concatenate(
                 [T_target.translation - T.translation, pin.log3(T_target.rotation @ T.rotation.T)]
             )
-            if np.linalg.norm(err[:3]) < 1e-5 and np.linalg.norm(err[3:]) < 1e-4:
+            if norm(err[:3]) < 1e-5 and norm(err[3:]) < 1e-4:
                 break
             J = self._conf.frame_jacobian(self.tool, "local_world_aligned")[:, self._idx]
             dq = J.T @ np.linalg.solve(J @ J.T + damped, err)
@@ -139,7 +140,7 @@ class CartesianServo:
         q[self._idx] = np.clip(q[self._idx], lo, hi)
         self._q_cmd = q
         self.backend.set_joint_targets(dict(zip(self._names, q[self._idx].tolist(), strict=True)))
-        return float(np.linalg.norm(err[:3]))
+        return norm(err[:3])
 
 
 class HandForce:

@@ -26,6 +26,7 @@ from dooropen.backend.base import Odometry
 from dooropen.driving.paths import TimedPath
 from dooropen.driving.profiles import DriveProfile
 from dooropen.driving.results import Reason
+from dooropen.vec import norm
 
 __all__ = [
     "Controller",
@@ -76,7 +77,7 @@ def track_command(
     ey = wrap_angle(float(ref[2]) - o.yaw)
     wz = float(ff[2]) + ky * ey
     v = to_base(ff[:2] + kp * e, o.yaw + 0.5 * wz * dt)
-    return np.array([v[0], v[1], wz]), float(np.linalg.norm(e)), abs(ey)
+    return np.array([v[0], v[1], wz]), norm(e), abs(ey)
 
 
 class Tick(NamedTuple):
@@ -117,9 +118,7 @@ class Turn:
         )
         e = self.hold - np.array([o.x, o.y])
         v = to_base(p.k_lin * e, o.yaw + 0.5 * wz * self.dt)
-        return Tick(
-            np.array([v[0], v[1], wz]), float(np.linalg.norm(e)), abs(rem), abs(rem) <= p.yaw_tol
-        )
+        return Tick(np.array([v[0], v[1], wz]), norm(e), abs(rem), abs(rem) <= p.yaw_tol)
 
 
 class GoTo:
@@ -133,7 +132,7 @@ class GoTo:
     def update(self, o: Odometry) -> Tick:
         p = self.p
         e = self.goal() - np.array([o.x, o.y])
-        d = float(np.linalg.norm(e))
+        d = norm(e)
         speed = approach_speed(d, p.max_lin, p.max_lin_acc, p.k_lin, p.min_lin, p.pos_tol)
         ey = wrap_angle(self.hold_yaw - o.yaw)
         wz = p.k_ang * ey
@@ -161,7 +160,7 @@ class GoToPose:
     def update(self, o: Odometry) -> Tick:
         p = self.p
         e = self.goal() - np.array([o.x, o.y])
-        d = float(np.linalg.norm(e))
+        d = norm(e)
         speed = approach_speed(d, p.max_lin, p.max_lin_acc, p.k_lin, p.min_lin, p.pos_tol)
         ey = wrap_angle(self.goal_yaw() - o.yaw)
         wz = math.copysign(
@@ -223,13 +222,13 @@ class GoVia:
         self.waiting = False
         if not self.passed:
             ev = self.via() - here
-            dv = float(np.linalg.norm(ev))
+            dv = norm(ev)
             if dv <= self.pass_radius and abs(ey) <= self.pass_yaw and self.gate():
                 self.passed = True
                 self.on_via()
                 goal = self.goal()  # (a look on the way may have moved it)
         if not self.passed:
-            rest = float(np.linalg.norm(goal - self.via()))
+            rest = norm(goal - self.via())
             d = dv + rest
             speed = approach_speed(d, p.max_lin, p.max_lin_acc, p.k_lin, p.min_lin, p.pos_tol)
             t_turn = max(0.0, abs(ey) - self.pass_yaw) / p.max_ang
@@ -246,9 +245,9 @@ class GoVia:
             e = ev
         else:
             e = goal - here
-            d = float(np.linalg.norm(e))
+            d = norm(e)
             speed = approach_speed(d, p.max_lin, p.max_lin_acc, p.k_lin, p.min_lin, p.pos_tol)
-        n = float(np.linalg.norm(e))
+        n = norm(e)
         v = to_base(e * (speed / n) if n > 0 else e, o.yaw + 0.5 * wz * self.dt)
         done = self.passed and d <= p.pos_tol and abs(ey) <= p.yaw_tol
         return Tick(np.array([v[0], v[1], wz]), d, abs(ey), done)

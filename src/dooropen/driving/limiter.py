@@ -16,6 +16,7 @@ import numpy.typing as npt
 
 from dooropen.backend.base import Odometry
 from dooropen.driving.profiles import DriveProfile
+from dooropen.vec import norm
 
 __all__ = ["CommandLimiter"]
 
@@ -64,7 +65,7 @@ class CommandLimiter:
         out = self._caps(cmd)
         dt = 0.0 if self.stamp is None else max(stamp - self.stamp, 0.0)
         dv = out[:2] - self.last[:2]
-        n, lim = float(np.linalg.norm(dv)), p.max_lin_acc * dt
+        n, lim = norm(dv), p.max_lin_acc * dt
         if n > lim:
             out[:2] = self.last[:2] + dv * (lim / n)
         dw, lim_w = out[2] - self.last[2], p.max_ang_acc * dt

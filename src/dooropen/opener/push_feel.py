@@ -26,6 +26,7 @@ from dooropen.estimation import EstimationError, estimate_hinge
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.turn import LostGripError, let_go
+from dooropen.vec import norm
 
 __all__ = ["GIVE", "HELD_FORCE", "PushFelt", "push_by_feel"]
 
@@ -143,7 +144,7 @@ def push_by_feel(
         r = p - c
         r = r - (r @ k) * k
         tangent = cross3(k, r)
-        tangent /= max(np.linalg.norm(tangent), 1e-9)
+        tangent /= max(norm(tangent), 1e-9)
         push = -float(f @ tangent)  # the door's resistance to the hand along the arc
         f_t_max = max(f_t_max, push)
         travel = float((p - p_start) @ t_start)  # along the arc as it started
@@ -175,7 +176,7 @@ def push_by_feel(
                     f"along the arc, the hand moved {travel * 1000:.1f} mm)"
                 )
         if i % _EVERY == 0:
-            radial = r / max(np.linalg.norm(r), 1e-9)
+            radial = r / max(norm(r), 1e-9)
             # Only the across-arc part of the force moves the hand off the nominal arc.
             commanded = arc_step(
                 adm,

@@ -36,6 +36,7 @@ from dooropen.control.arc import arc_step, cross3
 from dooropen.estimation import EstimationError, fit_circle
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
+from dooropen.vec import norm
 
 __all__ = [
     "LOCK_ANGLE",
@@ -179,8 +180,8 @@ def turn_by_feel(
             log.debug("turn: %.3f rad commanded, %.3f rad felt, %.2f N·m", th, th_meas, tau)
         if i % _EVERY == 0:
             tangent = cross3(k, r)
-            tangent /= max(np.linalg.norm(tangent), 1e-9)
-            radial = r / max(np.linalg.norm(r), 1e-9)
+            tangent /= max(norm(tangent), 1e-9)
+            radial = r / max(norm(r), 1e-9)
             # Only the across-arc part of the force moves the hand off the nominal arc.
             commanded = arc_step(
                 adm,

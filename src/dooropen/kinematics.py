@@ -409,8 +409,9 @@ class RobotModel:
 class Configuration(KinematicState):
     """The joint state of a :class:`RobotModel` and its forward kinematics (single owner).
 
-    :meth:`update` is the only path that recomputes forward kinematics (frame placements and
-    joint Jacobians); ``q`` and ``q_joint`` are read-only.
+    :meth:`update` is the only path that recomputes forward kinematics (frame placements;
+    the joint Jacobians at the first Jacobian asked for after it); ``q`` and ``q_joint`` are
+    read-only.
 
     Args:
         robot: The model.
@@ -427,9 +428,12 @@ class Configuration(KinematicState):
         """Set the joint values (full vector, or a partial mapping) and recompute FK."""
         x = self.robot.joint_vector(q_joint, reference=self._q_joint)
         q = self.robot.to_pin(x)
-        pin.computeJointJacobians(self.robot.model, self.data, q)
+        # The placements now, the joint Jacobians when a Jacobian is first asked for: most
+        # updates only read poses (Pinocchio's forward pass gives the same placements).
+        pin.forwardKinematics(self.robot.model, self.data, q)
         pin.updateFramePlacements(self.robot.model, self.data)
         self._q_joint, self._q = _readonly(x), _readonly(q)
+        self._jacobians = False
 
     @property
     def q(self) -> np.ndarray:
@@ -478,6 +482,9 @@ class Configuration(KinematicState):
         """
         if reference not in _REFERENCE_FRAMES:
             raise UnknownKinematicNameError("reference frame", reference, list(_REFERENCE_FRAMES))
+        if not self._jacobians:
+            pin.computeJointJacobians(self.robot.model, self.data, self._q)
+            self._jacobians = True
         jac = pin.getFrameJacobian(
             self.robot.model, self.data, self.robot.frame_id(frame), _REFERENCE_FRAMES[reference]
         ).reshape(6, -1)

@@ -222,12 +222,13 @@ class RobotModel:
         self._reference = _readonly(np.clip(np.zeros(m.nv), lower, upper))
         self._chains: dict[str, JointChain] = {}
         self._scratch = m.createData()
+        self._nv = int(m.nv)  # (read by every conversion: Pinocchio's attribute costs)
         self._name_idx: dict[tuple[str, ...], np.ndarray] = {}
 
     @property
     def nv(self) -> int:
         """Number of joint-space coordinates."""
-        return int(self.model.nv)
+        return self._nv
 
     def group_indices(self, group: str | None = None) -> np.ndarray:
         """Return the joint-space indices of a group's joints (all for None; read-only)."""

@@ -85,10 +85,15 @@ class Odometry:
 
     @property
     def T_odom_base(self) -> pin.SE3:
-        """The pose of `base_footprint` in `odom_combined`."""
-        c, s = math.cos(self.yaw), math.sin(self.yaw)
-        R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-        return pin.SE3(R, np.array([self.x, self.y, 0.0]))
+        """The pose of `base_footprint` in `odom_combined` (a copy of one made once: a
+        reading's pose is asked for by several consumers every control tick)."""
+        T = self.__dict__.get("_T_odom_base")
+        if T is None:
+            c, s = math.cos(self.yaw), math.sin(self.yaw)
+            R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+            T = pin.SE3(R, np.array([self.x, self.y, 0.0]))
+            object.__setattr__(self, "_T_odom_base", T)  # (not a field: frozen, equal alike)
+        return T.copy()
 
     @property
     def speed(self) -> float:

@@ -303,9 +303,12 @@ class JointServos:
         return np.array([self.act[n] for n in names], int)
 
     def _cancel(self, act: np.ndarray) -> None:
+        if not self._trajectories:
+            return
+        cancel = set(act.tolist())
         keep = []
         for tr in self._trajectories:
-            mask = ~np.isin(tr.act, act)
+            mask = np.array([a not in cancel for a in tr.act.tolist()], bool)  # (~np.isin)
             if mask.all():
                 keep.append(tr)
             elif mask.any():
@@ -321,7 +324,7 @@ class JointServos:
         names = list(targets)
         act = self.actuators(names)
         vals = np.array([targets[n] for n in names], float)
-        if not np.all(np.isfinite(vals)):
+        if not np.isfinite(vals).all():
             raise InvalidSpecError([f"joint targets must be finite, got {dict(targets)}"])
         self._cancel(act)
         self._d.ctrl[act] = self._clip(act, vals)
@@ -333,7 +336,7 @@ class JointServos:
         act = self.actuators(list(names))
         t = np.asarray(times, float)
         q = np.asarray(positions, float).reshape(len(t), len(act))
-        if len(t) == 0 or np.any(np.diff(t) <= 0) or t[0] < 0 or not np.all(np.isfinite(q)):
+        if len(t) == 0 or (np.diff(t) <= 0).any() or t[0] < 0 or not np.isfinite(q).all():
             raise InvalidSpecError(
                 ["trajectory times must be >= 0 and increasing, positions finite"]
             )

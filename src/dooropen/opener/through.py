@@ -374,7 +374,8 @@ def arm_blocked(
     model = ctx.robot.model
     idx_v = [model.joints[model.getJointId(n)].idx_v for n in names]
     lim = np.array([float(model.effortLimit[i]) for i in idx_v])
-    cols = [positions[:, k] for k in range(len(names))]
+    times = np.asarray(times, float)
+    positions = np.asarray(positions, float)
 
     where: dict[tuple[str, ...], list[int]] = {}  # the joint state's names -> the watched
 
@@ -384,7 +385,15 @@ def arm_blocked(
         if idx is None:
             idx = where[js.names] = [js.names.index(n) for n in names]
         t = backend.time - t0
-        want = np.array([np.interp(t, times, c) for c in cols])
+        # every joint's `np.interp(t, times, column)` at once (its arithmetic, to the bit)
+        if t <= times[0]:
+            want = positions[0]
+        elif t >= times[-1]:
+            want = positions[-1]
+        else:
+            j = int(times.searchsorted(t, side="right")) - 1
+            slope = (positions[j + 1] - positions[j]) / (times[j + 1] - times[j])
+            want = slope * (t - times[j]) + positions[j]
         lag = np.abs(js.position[idx] - want)
         share = np.abs(js.effort[idx]) / np.where(lim > 0, lim, np.inf)
         bad = (lag > lag_limit) & (share >= BLOCKED_EFFORT)

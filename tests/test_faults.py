@@ -120,7 +120,9 @@ def test_a_stiff_knob_held_by_push_hold_is_named_too() -> None:
     assert res.status == "FAILURE" and res.strategy == "push_hold", res.reason
     assert res.reason.startswith("turning_handle")
     assert "the knob slips in the fingers" in res.reason
-    assert [s["name"] for s in res.states].count("grasping") <= 4  # 1 + max_retries
+    # a pad coming off after the torque collapsed is a slip too: two grasps, as releasing
+    # first (it was grasped again as a lost handle, up to 1 + max_retries times)
+    assert [s["name"] for s in res.states].count("grasping") == 2
     assert not res.latch_released and res.handle_angle_max_rad < 0.05
     _bounded(res)
     assert fault.report().fired

@@ -10,6 +10,7 @@ import pinocchio as pin
 import pytest
 
 from dooropen import DoorSpec, open_door
+from dooropen.opener.handle import RELEASE_SHORT
 from dooropen.opener.hold import AJAR_ENOUGH, UNTWIST, _angle_profile, _knob_heading, _profile_time
 from dooropen.opener.letting_go import Rolling
 
@@ -97,7 +98,10 @@ def test_a_held_knob_stays_square_to_the_closing_direction_and_is_turned_back(
         assert abs(float(R[:, 1] @ a)) < 1e-9  # the axis parallel to the pads
         assert np.allclose(R.T @ R, np.eye(3), atol=1e-9)
     R_end = heading(AJAR_ENOUGH + UNTWIST)
-    assert abs(float(R_end[:, 1] @ k)) == pytest.approx(1.0)  # turned back: upright
+    # turned back to `RELEASE_SHORT` before its rest (not pressed into its rest stop)
+    rest = np.cos(min(abs(phi), RELEASE_SHORT))
+    assert abs(float(R_end[:, 1] @ k)) == pytest.approx(rest)
+    assert abs(float(heading(0.6)[:, 1] @ k)) == pytest.approx(rest)
     # still turned until the leaf is ajar enough
     assert abs(float(heading(AJAR_ENOUGH)[:, 1] @ k)) == pytest.approx(np.cos(phi))
 
@@ -122,6 +126,25 @@ def test_a_knob_held_while_driving_is_kept_between_both_pads() -> None:
     )
     assert res.status == "SUCCESS", res.reason
     assert res.hand_on_handle_s > 0.5
+    assert res.max_frame_contact_N <= 50.0
+
+
+def test_a_held_knob_turned_back_is_held_to_the_end_of_the_hold(caplog) -> None:
+    # The default knob door (backset 0.09 m): turned back all the way to its rest as the
+    # leaf opened, the hand pressed the knob into its rest stop (2.6 N·m on it, where the turn
+    # needs 1.6 N·m) and, grasped as before, lost it at 0.20 rad (pad forces 0/63 N); the base
+    # then stopped for the hand to let go.
+    caplog.set_level(logging.INFO, logger="dooropen.opener.hold")
+    res = open_door(
+        DoorSpec(handle_type="knob", handle_backset=0.09),
+        start=(-1.3, 0.0, 0.0),
+        profile="thesis",
+        hold_handle=True,
+    )
+    assert res.status == "SUCCESS", res.reason
+    assert "lost it" not in caplog.text
+    assert "held the handle" in caplog.text
+    assert res.max_handle_torque_Nm < 2.0
     assert res.max_frame_contact_N <= 50.0
 
 

@@ -410,9 +410,12 @@ def _knob_heading(R0: np.ndarray, k: np.ndarray) -> Callable[[float], np.ndarray
     up = kp if float(y0 @ kp) >= 0 else -kp  # the closing direction upright (or rolled over)
     phi = math.atan2(float(np.cross(up, y0) @ a0), float(up @ y0))  # the knob's turn, signed
     R_up = pin.AngleAxis(-phi, a0).matrix() @ R0
+    # Turned back only to `handle.RELEASE_SHORT` before its rest: all the way, the hand
+    # pressed the knob into its rest stop and a pad came off it (0 / 63 N at 0.20 rad).
+    short = math.copysign(min(abs(phi), handle.RELEASE_SHORT), phi)
 
     def heading(th: float) -> np.ndarray:
-        rho = phi * min(1.0, max(0.0, 1.0 - (th - AJAR_ENOUGH) / UNTWIST))
+        rho = short + (phi - short) * min(1.0, max(0.0, 1.0 - (th - AJAR_ENOUGH) / UNTWIST))
         a = pin.AngleAxis(th, k).matrix() @ a0  # the knob's axis as the door turned it
         return pin.AngleAxis(rho, a).matrix() @ R_up
 

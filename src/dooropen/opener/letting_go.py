@@ -131,7 +131,7 @@ def let_go(ctx: OpenerContext, deadline: float) -> str:
     along -= (along @ T.rotation[:, 0]) * T.rotation[:, 0]
     along /= np.linalg.norm(along)
     back = -0.12 * T.rotation[:, 0]
-    moves = (back, KNOB_CLEAR * along) if is_knob(ctx) else (back + SLIDE_OFF * along,)
+    moves = (back + (KNOB_CLEAR if is_knob(ctx) else SLIDE_OFF) * along,)
     steps = max(2, round(0.5 * ctx.config.contact_time / (_EVERY * b.timestep)))
     # The way out in odom_combined (the base may be rolling on under the arm).
     T_ob = b.odometry().T_odom_base

@@ -173,9 +173,11 @@ def turn_by_feel(
             gs = b.gripper_state(ctx.side)
             if not gs.in_contact:
                 servo.command(pin.SE3(pose.tool.rotation, p))
+                pads = f"pad forces {gs.finger_forces[0]:.0f}/{gs.finger_forces[1]:.0f} N"
+                if knob and slips:  # the torque collapsed, then a pad came off: a slip too
+                    _knob_slipped(ctx, servo, tau_max, th_meas, deadline, slips, pads)
                 raise LostGripError(
-                    f"turning the handle: lost the handle at {th_meas:.2f} rad "
-                    f"(pad forces {gs.finger_forces[0]:.0f}/{gs.finger_forces[1]:.0f} N)"
+                    f"turning the handle: lost the handle at {th_meas:.2f} rad ({pads})"
                 )
             log.debug("turn: %.3f rad commanded, %.3f rad felt, %.2f N·m", th, th_meas, tau)
         if i % _EVERY == 0:
@@ -237,14 +239,22 @@ def turn_by_feel(
 
 
 def _knob_slipped(
-    ctx: OpenerContext, servo: CartesianServo, tau_max: float, roll: float, deadline: float
+    ctx: OpenerContext,
+    servo: CartesianServo,
+    tau_max: float,
+    roll: float,
+    deadline: float,
+    count: int = SLIP_COUNT,
+    lost: str = "",
 ) -> None:
-    """The knob slipped in the fingers (`SLIP_COUNT` torque collapses): raise
-    `KnobSlipError` (grasp again) the first time in an episode, else let go and fail."""
+    """The knob slipped in the fingers (`SLIP_COUNT` torque collapses, or `count` and then a
+    pad came off it: `lost` says how): raise `KnobSlipError` (grasp again) the first time in
+    an episode, else let go and fail."""
     ctx.knob_slips += 1
     what = (
         f"the knob slips in the fingers: the wrist felt {tau_max:.1f} N·m give way "
-        f"{SLIP_COUNT} times by {roll:.2f} rad of roll"
+        f"{count} time{'s' if count > 1 else ''} by {roll:.2f} rad of roll"
+        + (f", then a pad came off it ({lost})" if lost else "")
     )
     if ctx.knob_slips < 2:
         raise KnobSlipError(f"turning the handle: {what}; grasping it again")

@@ -204,3 +204,38 @@ def test_a_paced_hook_runs_after_the_steps_it_asks_for() -> None:
     sim.step(11)
     assert ran == [1, 4, 7, 10]
     sim.close()
+
+
+def test_what_occlusion_skips_never_shows() -> None:
+    """Every moving geom `Occlusion` finds hidden behind the other moving geoms (or out of
+    view) leaves the picture the same when left out, and it finds some (the PR2's casters
+    under the base, sensor frames inside the head): a layered picture skips them."""
+    sim = MuJoCoBackend(start=(-1.6, 0.2, 0.4))
+    model = copy.deepcopy(sim.model)
+    model.vis.quality.offsamples = 0
+    states = _states(sim)
+    painter = Painter(model, "overview", 320, 240)
+    cats = mujoco.mjtCatBit
+    try:
+        shown = 0
+        for s in states:
+            painter(s)
+            view = painter._view()
+            still = painter.background()
+            everything = np.ones(len(view.ids), bool)
+            rgb, depth = painter._layer(everything, int(cats.mjCAT_DYNAMIC), *still)
+            hidden = view.hidden(depth, everything)
+            assert 0 < hidden.sum() < len(view.ids)
+            without, _ = painter._layer(~hidden, int(cats.mjCAT_DYNAMIC), *still)
+            assert np.array_equal(without, rgb)
+            for k in np.flatnonzero(~hidden)[::4]:  # and a geom it keeps can show
+                keep = ~hidden
+                keep[k] = False
+                other, _ = painter._layer(keep, int(cats.mjCAT_DYNAMIC), *still)
+                shown += int(not np.array_equal(other, rgb))
+        assert painter.drawn.max() == painter.pictures == len(states)
+        assert painter.drawn.min() < len(states)  # some geom skipped in some picture
+        assert shown > 0
+    finally:
+        painter.close()
+    sim.close()

@@ -10,7 +10,8 @@ interleaves its own frames with the others' in the order the states were dealt a
 the file. The frames never pass through the episode's process, whose Python thread keeps its
 core. On EOF each worker prints one JSON line (``role``, ``frames``, ``error``) and exits.
 
-This module imports nothing of `dooropen`, so `FrameRenderer` can share `Painter`.
+This module and `frame_layers`, `frame_cull` import nothing of `dooropen`, so
+`FrameRenderer` can share `Painter`.
 """
 
 from __future__ import annotations
@@ -20,6 +21,12 @@ import os
 import sys
 from pathlib import Path
 from typing import Any
+
+if __package__:
+    from dooropen.backend.frame_layers import Painter, layered, plain_floor
+else:  # run as a script: this folder last on the path (nothing in it may shadow numpy)
+    sys.path.append(sys.path.pop(0))
+    from frame_layers import Painter, layered, plain_floor  # type: ignore[import-not-found,no-redef]
 
 __all__ = ["Painter", "draw", "drop_still_textures", "layered", "open_writer", "plain_floor"]
 
@@ -48,53 +55,6 @@ def open_writer(path: Path, fps: int) -> Any:
     )
 
 
-def plain_floor(model: Any, scene: Any) -> None:
-    """Draw an infinite textured floor as 4x4 quads instead of MuJoCo's 200x200 (in place).
-
-    MuJoCo tessellates an infinite plane into 200x200 quads so that per-vertex lighting can
-    vary over it: 160 000 vertices, about 8 ms of a 400x300 frame on the CPU (llvmpipe).
-    Under directional lights only (no fog, no reflection) the light on a flat floor is the
-    same at every vertex, so the model's plain 4x4 plane of the same extent draws the same
-    floor; its texture is anchored at its corner, so it is centred on a whole number of
-    texture repeats, half a repeat off MuJoCo's (measured: tests/test_recording.py). Pixels
-    differ by at most 2 of 255 (about 1 % of a frame's). Other floors are left alone.
-    """
-    import math
-
-    import mujoco
-    import numpy as np
-
-    if scene.flags[mujoco.mjtRndFlag.mjRND_FOG] or scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION]:
-        return
-    if any(
-        int(scene.lights[i].type) != int(mujoco.mjtLightType.mjLIGHT_DIRECTIONAL)
-        for i in range(scene.nlight)
-    ):
-        return
-    plane, geom_obj = int(mujoco.mjtGeom.mjGEOM_PLANE), int(mujoco.mjtObj.mjOBJ_GEOM)
-    zfar = float(model.vis.map.zfar * model.stat.extent)
-    for k in range(scene.ngeom):
-        g = scene.geoms[k]
-        if int(g.type) != plane or int(g.objtype) != geom_obj or g.dataid < 0:
-            continue
-        if (model.geom_size[g.objid, :2] > 0).any() or g.matid < 0:
-            continue
-        rep = model.mat_texrepeat[g.matid]
-        tex = int(model.mat_texid[g.matid, int(mujoco.mjtTextureRole.mjTEXROLE_RGB)])
-        if tex < 0 or int(model.tex_type[tex]) != int(mujoco.mjtTexture.mjTEXTURE_2D):
-            continue
-        if not model.mat_texuniform[g.matid] or (rep <= 0).any():
-            continue
-        period = 2.0 / rep  # [m] one texture repeat
-        half = (2.1 * zfar + 2.0 * float(period.max())) / 2.0  # MuJoCo's grid reaches this far
-        axes = np.array(g.mat).reshape(3, 3)  # columns: the plane's x, y, normal
-        shift = -axes[:, 0] / rep[0] + axes[:, 1] / rep[1]
-        g.pos[:] = np.array(g.pos) + shift
-        g.size[0] = math.ceil(half / period[0]) * period[0]
-        g.size[1] = math.ceil(half / period[1]) * period[1]
-        g.dataid = -1  # the model's plain plane list
-
-
 def draw(renderer: Any, model: Any, data: Any, state: Any, camera: str) -> Any:
     """Place the scene at `state` (``[time, *qpos]``) and draw it: the RGB image (h, w, 3).
 
@@ -115,154 +75,6 @@ def draw(renderer: Any, model: Any, data: Any, state: Any, camera: str) -> Any:
     renderer.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = False
     plain_floor(model, renderer.scene)
     return renderer.render()
-
-
-def layered(model: Any, camera: str) -> bool:
-    """Whether `Painter` may draw what is welded to the world once (see `Painter`).
-
-    True when nothing but the moving bodies changes between pictures: the camera and every
-    light fixed in the world, no multisampling (its edges blend with what is behind them),
-    every visible geom opaque.
-    """
-    import mujoco
-
-    fixed = int(mujoco.mjtCamLight.mjCAMLIGHT_FIXED)
-    cam = model.camera(camera)
-    if model.body_weldid[cam.bodyid[0]] != 0 or int(model.cam_mode[cam.id]) != fixed:
-        return False
-    for i in range(model.nlight):
-        if model.body_weldid[model.light_bodyid[i]] != 0 or int(model.light_mode[i]) != fixed:
-            return False
-    shown = model.geom_group < 3  # MuJoCo's default visible groups 0, 1, 2
-    if (model.geom_rgba[shown, 3] < 1).any() or (model.mat_rgba[:, 3] < 1).any():
-        return False
-    return int(model.vis.quality.offsamples) == 0
-
-
-class Painter:
-    """Draws recorded states (``[time, *qpos]``) from a named camera: `draw`'s pictures.
-
-    When `layered` holds, what is welded to the world (walls, frame, floor, sky) looks the
-    same in every picture, so it is drawn once with its depth; each picture then draws only
-    the moving geoms (MuJoCo's `mjCAT_DYNAMIC`) and keeps, pixel by pixel, the nearer of the
-    two, which is what the depth test of one full drawing keeps: the same pixels (measured:
-    tests/test_video_layers.py; the README's episode's 297 frames identical), without
-    rasterising the textured floor and the sky every frame (about 2.5 of 7.3 ms a 400x300
-    frame on the CPU). Otherwise every picture is drawn whole.
-
-    Args:
-        model: The compiled scene (its `vis.quality.offsamples` multisamples).
-        camera: Camera name.
-        width: Image width [px].
-        height: Image height [px].
-
-    Raises:
-        ValueError: The picture is larger than the model's offscreen buffer.
-        RuntimeError: No GL context (from MuJoCo's `GLContext`).
-    """
-
-    def __init__(self, model: Any, camera: str, width: int, height: int) -> None:
-        import mujoco
-        import numpy as np
-
-        buffer = (int(model.vis.global_.offwidth), int(model.vis.global_.offheight))
-        if width > buffer[0] or height > buffer[1]:
-            raise ValueError(
-                f"a {width}x{height} picture needs an offscreen buffer at least as large; "
-                f"the model's is {buffer[0]}x{buffer[1]} (<visual><global offwidth=... "
-                "offheight=.../>)"
-            )
-        self.model, self.camera, self.width, self.height = model, camera, width, height
-        self.layered = layered(model, camera)
-        self._data = mujoco.MjData(model)
-        self._gl = mujoco.GLContext(width, height)
-        self._gl.make_current()
-        self._con = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_150)
-        mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN, self._con)
-        self._con.readDepthMap = mujoco.mjtDepthMap.mjDEPTH_ZEROFAR  # as `mujoco.Renderer`
-        self._scene = mujoco.MjvScene(model, maxgeom=10000)
-        self._option = mujoco.MjvOption()
-        self._cam = mujoco.MjvCamera()
-        self._cam.type = mujoco.mjtCamera.mjCAMERA_FIXED
-        self._cam.fixedcamid = model.camera(camera).id
-        self._rect = mujoco.MjrRect(0, 0, width, height)
-        self._rgb = np.empty((height, width, 3), np.uint8)
-        self._depth = np.empty((height, width), np.float32)
-        self._near = np.empty((height, width), bool)
-        self._back: tuple[Any, Any] | None = None
-        self._updated = False
-
-    def _place(self, state: Any, categories: int, sky: bool) -> None:
-        import mujoco
-
-        data, scene = self._data, self._scene
-        data.time = float(state[0])
-        data.qpos[:] = state[1:]
-        mujoco.mj_forward(self.model, data)  # bodies, cameras, lights, tendons
-        for _ in range(1 if self._updated else 2):  # an infinite plane is placed by the
-            mujoco.mjv_updateScene(  # camera of the update before: the first one misplaces it
-                self.model, data, self._option, None, self._cam, categories, scene
-            )
-        self._updated = True
-        flags = mujoco.mjtRndFlag
-        scene.flags[flags.mjRND_SHADOW] = False  # as `SceneViewer.render`
-        scene.flags[flags.mjRND_REFLECTION] = False
-        scene.flags[flags.mjRND_SKYBOX] = sky
-        plain_floor(self.model, scene)
-
-    def _draw(self, depth: Any) -> None:
-        import mujoco
-
-        mujoco.mjr_render(self._rect, self._scene, self._con)
-        mujoco.mjr_readPixels(self._rgb, depth, self._rect, self._con)
-
-    def __call__(self, state: Any) -> Any:
-        """The RGB image (height, width, 3) uint8 of `state`, top row first (a new array)."""
-        import mujoco
-        import numpy as np
-
-        self._gl.make_current()
-        cats = mujoco.mjtCatBit
-        if not self.layered:
-            self._place(state, int(cats.mjCAT_ALL), True)
-            self._draw(None)
-            return self._rgb[::-1].copy()
-        rgb, depth = self.background()
-        self._place(state, int(cats.mjCAT_DYNAMIC | cats.mjCAT_DECOR), False)
-        self._draw(self._depth)
-        np.greater(self._depth, depth, out=self._near)  # nearer (depth 0 is far)
-        out = rgb.copy()
-        pixel = np.dtype((np.void, 3))  # a pixel's 3 bytes at once: 3x faster than per byte
-        np.copyto(out.view(pixel)[..., 0], self._rgb.view(pixel)[..., 0], where=self._near)
-        return out[::-1].copy()
-
-    def background(self) -> tuple[Any, Any]:
-        """The still layer, drawn the first time it is asked for (`layered` only): RGB
-        (height, width, 3) uint8 and depth (height, width) float32 (0: far), bottom row
-        first (GL's order)."""
-        import mujoco
-        import numpy as np
-
-        if self._back is None:
-            self._gl.make_current()
-            qpos0 = np.concatenate([[0.0], self.model.qpos0])  # the still part is anywhere
-            self._place(qpos0, int(mujoco.mjtCatBit.mjCAT_STATIC), True)
-            self._draw(self._depth)
-            self._back = (self._rgb.copy(), self._depth.copy())
-        return self._back
-
-    def set_background(self, rgb: Any, depth: Any) -> None:
-        """Take the still layer another `Painter` of the same model, camera and size drew
-        (`background`), instead of drawing it."""
-        self._back = (rgb, depth)
-
-    def close(self) -> None:
-        """Release the GL context."""
-        if self._gl is not None:
-            with self._gl.as_current():
-                self._con.free()
-            self._gl.free()
-            self._gl = None
 
 
 def drop_still_textures(model: Any) -> None:
@@ -441,5 +253,4 @@ def main(argv: list[str]) -> int:
 
 
 if __name__ == "__main__":
-    del sys.path[0]  # this file's folder: nothing of it may shadow numpy's or mujoco's imports
     sys.exit(main(sys.argv))

@@ -21,16 +21,20 @@ import math
 import numpy as np
 import pinocchio as pin
 
-from dooropen.backend.base import GripperState
+from dooropen.backend.base import GripperState, Side
 from dooropen.collision import CollisionWorld
+from dooropen.collision.obstacles import Obstacle
 from dooropen.control import CartesianServo
+from dooropen.ik import solve_ik
+from dooropen.kinematics import TOOL_FRAMES
 from dooropen.messages import RotDir
 from dooropen.opener import handle
-from dooropen.opener.carry import PEAK, carry_leaf, hinge_odom
+from dooropen.opener.carry import PEAK, carry_leaf, hinge_odom, rotation_about
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
+from dooropen.opener.pull_through import LEAF_PARTS
 from dooropen.opener.swing import SWING_ANGLE, swing_reach
-from dooropen.planning import JointPath, PlanningError
+from dooropen.planning import JointPath, PlanningError, time_parameterize
 
 __all__ = [
     "EDGE_IN",
@@ -42,6 +46,7 @@ __all__ = [
     "leaf_tool_pose",
     "pull_door",
     "release_handle",
+    "stage_hook",
 ]
 
 log = logging.getLogger(__name__)
@@ -78,6 +83,15 @@ CLOSE_LONGEST_S = 0.4
 #: [m].
 BAR_DEPTH = 0.004
 GAP = 0.003  # the leaf's gap to the jamb (the description has no such field) [m]
+#: While the handle arm pulls, the edge arm waits this far beyond its pre-hook pose (further
+#: out along the leaf, past the edge: beyond the leaf's sweep) [m] (`stage_hook`) ...
+STAGE_OUT = 0.05
+#: ... in the IK branch of the pre-hook pose (no joint further than this from it) [rad] ...
+STAGE_BRANCH = 0.6
+#: ... this far from the handle arm as it will be at the pull's end [m] ...
+STAGE_APART = 0.04
+#: ... its way there planned round the leaf at this many angles from shut to the pull's end.
+STAGE_ANGLES = 4
 
 
 def _axis_doors(ctx: OpenerContext) -> np.ndarray:
@@ -197,19 +211,20 @@ def leaf_tool_pose(
     return pin.SE3(T.rotation, T.translation + shift)
 
 
-def hook_edge(ctx: OpenerContext, deadline: float, below: float = BELOW_HANDLE) -> str:
-    """Reach through the gap beside the latch edge and take the edge between the fingers,
-    `below` [m] below the handle's axis (negative: above it)."""
-    cfg = ctx.config
-    ctx.backend.set_gripper(ctx.side, 0.09, cfg.gripper_effort)
-    ctx.refresh_world()
-    # Both rolls of the hand (z up or down) are planned; the one whose arm can follow the
-    # whole swing from where the approach puts it (a dry run of the swing's servo) is taken:
-    # which one depends on the leaf's width and the arm's redundancy.
+def _hook_ways(
+    ctx: OpenerContext, below: float
+) -> tuple[tuple[float, bool, JointPath, JointPath] | None, str]:
+    """The way of the working arm to the leaf's edge at `ctx.door_angle` in the current world:
+    both rolls of the hand (z up or down) are planned; the one whose arm can follow the most
+    of the swing from there (a dry run of the swing's servo: which one depends on the leaf's
+    width and the arm's redundancy), of two that follow all of it the quicker to get there.
+    Returns (share of the swing followed, rolled, path to the pre-hook pose, line onto the
+    edge), or None and why not."""
     sweep = SWING_ANGLE - ctx.door_angle
     touch = CollisionWorld.GRIPPER_LINKS[ctx.side]
     q = ctx.q_full()
-    best: tuple[float, bool, JointPath, JointPath] | None = None
+    cfg = ctx.config
+    best: tuple[float, float, bool, JointPath, JointPath] | None = None
     why = ""
     for flip in (False, True):
         try:
@@ -226,11 +241,117 @@ def hook_edge(ctx: OpenerContext, deadline: float, below: float = BELOW_HANDLE) 
             continue
         q_grasp = ctx.robot.with_group(q, ctx.group, line.path.positions[-1])
         reach = swing_reach(ctx, T_grasp, sweep, q_grasp)
-        log.info("edge grasp (rolled: %s): the swing's dry run follows %.0f %%", flip, 100 * reach)
-        if best is None or reach > best[0]:
-            best = (reach, flip, path, line.path)
-        if reach >= 1.0:
-            break
+        t = float(
+            time_parameterize(
+                path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc
+            ).duration
+        )
+        log.info(
+            "edge grasp (rolled: %s): the swing's dry run follows %.0f %%, there in %.2f s",
+            flip,
+            100 * reach,
+            t,
+        )
+        if best is None or (reach, -t) > (best[0], -best[1]):
+            best = (reach, t, flip, path, line.path)
+    if best is None:
+        return None, why
+    return (best[0], best[2], best[3], best[4]), why
+
+
+def stage_hook(ctx: OpenerContext, angle: float, below: float = BELOW_HANDLE) -> None:
+    """Send the working arm (the edge arm; the other arm holds the handle) on its way to the
+    leaf's edge as it will be once the leaf is pulled to `angle` [rad], without waiting: to
+    `STAGE_OUT` beyond the pre-hook pose of the way `hook_edge` would take (the same roll
+    and IK branch), planned round the leaf and its lever at `STAGE_ANGLES` angles from where
+    it is to `angle` and clear of the handle arm as it will be at the pull's end. The pull
+    and the arm's move overlap; `hook_edge` waits for the rest of it and plans from there.
+    Sends nothing if there is no such way (`hook_edge` then plans from where the arm is)."""
+    keep = ctx.door_angle
+    hand = ctx.handle_arm
+    try:
+        ctx.door_angle = angle
+        ctx.refresh_world()
+        best, why = _hook_ways(ctx, below)
+        if best is None:
+            log.info("edge arm not sent ahead: %s", why)
+            return
+        _, flip, path, _ = best
+        q = ctx.q_full()
+        q_pre = ctx.robot.with_group(q, ctx.group, path.positions[-1])
+        T_stage = edge_grasp_pose(ctx, angle, HOOK_OUT + STAGE_OUT, flip, below)
+        r = solve_ik(
+            ctx.robot, ctx.group, None, T_stage, q_pre, rng=ctx.rng, raise_on_failure=False
+        )
+        idx = ctx.robot.group_indices(ctx.group)
+        if not r.success or float(np.max(np.abs(np.asarray(r.q) - q_pre[idx]))) > STAGE_BRANCH:
+            log.info("edge arm not sent ahead: no IK near the pre-hook pose's")
+            return
+        q_stage = ctx.robot.with_group(q, ctx.group, np.asarray(r.q))
+        if hand is not None and not _clear_of_pulled_hand(ctx, hand, q_stage, keep, angle):
+            log.info("edge arm not sent ahead: in the way of the handle arm at the pull's end")
+            return
+        leaves: list[Obstacle] = []
+        for k, a in enumerate(np.linspace(keep, angle, STAGE_ANGLES)):
+            ctx.door_angle = float(a)
+            ctx.refresh_world()
+            leaves += [
+                Obstacle(f"{o.name}_at{k}", o.shape, o.T_base, o.size)
+                for o in ctx.world.obstacles
+                if o.name in LEAF_PARTS
+            ]
+        others = [o for o in ctx.world.obstacles if o.name not in LEAF_PARTS]
+        ctx.world.set_obstacles(others + leaves)
+        try:
+            way = ctx.planner().plan_to_joints(q, np.asarray(r.q))
+        except PlanningError as exc:
+            log.info("edge arm not sent ahead: %s", exc)
+            return
+        cfg = ctx.config
+        traj = time_parameterize(way, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
+        ctx.backend.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
+        ctx.moving_arm = (traj, ctx.backend.time)
+        log.info("edge arm sent ahead (rolled: %s), there in %.2f s", flip, traj.duration)
+    finally:
+        ctx.door_angle = keep
+        ctx.refresh_world()
+
+
+def _clear_of_pulled_hand(
+    ctx: OpenerContext, hand: Side, q_stage: np.ndarray, from_angle: float, angle: float
+) -> bool:
+    """Whether the working arm at `q_stage` (full joint vector) keeps `STAGE_APART` from arm
+    `hand` as it will be holding the handle with the leaf pulled from `from_angle` to `angle`
+    [rad] (its tool turned about the hinge, IK from where it is), in the current world (the
+    leaf at `angle`)."""
+    group = f"{hand}_arm"
+    conf = ctx.configuration(q_stage)
+    T_bt = conf.T_base_frame(TOOL_FRAMES[group])
+    p_o, k_o = hinge_odom(ctx)
+    T_ob = ctx.backend.odometry().T_odom_base
+    T_pulled = T_ob.inverse() * rotation_about(p_o, k_o, angle - from_angle) * T_ob * T_bt
+    r = solve_ik(ctx.robot, group, None, T_pulled, q_stage, rng=ctx.rng, raise_on_failure=False)
+    if not r.success:
+        return False
+    q_both = ctx.robot.with_group(q_stage, group, np.asarray(r.q))
+    with ctx.world.allowed(CollisionWorld.GRIPPER_LINKS[hand], list(LEAF_PARTS)):
+        return bool(ctx.world.group_checker(None, STAGE_APART).is_valid(q_both))
+
+
+def hook_edge(ctx: OpenerContext, deadline: float, below: float = BELOW_HANDLE) -> str:
+    """Reach through the gap beside the latch edge and take the edge between the fingers,
+    `below` [m] below the handle's axis (negative: above it); an arm sent ahead
+    (`stage_hook`) first ends its move."""
+    cfg = ctx.config
+    b = ctx.backend
+    if ctx.moving_arm is not None:
+        names = list(ctx.moving_arm[0].names)
+        ctx.moving_arm = None
+        while not b.trajectory_done(names) and b.time < deadline:
+            b.step(10)
+    b.set_gripper(ctx.side, 0.09, cfg.gripper_effort)
+    ctx.refresh_world()
+    best, why = _hook_ways(ctx, below)
     if best is None:
         raise CheckError(f"to the leaf's edge: no way ({why})")
     _, ctx.flip, path, line_path = best
@@ -286,7 +407,7 @@ def close_on_edge(ctx: OpenerContext, deadline: float) -> None:
             step, how = -EDGE_STEP, "the leaf past the pads: back"
         log.info("taking the leaf's edge: %s by %.0f mm", how, 1000 * abs(step))
         ctx.backend.set_gripper(ctx.side, 0.09, cfg.gripper_effort)
-        ctx.wait(0.3, deadline)
+        handle.wait_open(ctx, deadline, 0.09)  # not a fixed wait: the fingers open in ~0.05 s
         servo.sync()
         T = servo.measured_pose()
         T_to = pin.SE3(T.rotation, T.translation + step * T.rotation[:, 0])

@@ -117,6 +117,8 @@ RAISED = (0.35, 0.4, 1.15)
 ARMS_APART = 0.03
 #: IK solutions tried for the arm taking the edge over (the first from the arm as it is).
 IK_SEEDS = 12
+#: Of those, the quickest to reach whose elbow is this close to the furthest back [m].
+ELBOW_SLACK = 0.03
 #: A folding arm is clear of the other once its elbow, wrist and tool are this far on its
 #: own side of the base's centre plane [m] (the edge arm ends the swing across the front).
 OWN_SIDE = 0.05
@@ -127,14 +129,20 @@ def _other(side: Side) -> Side:
 
 
 def _start_fold(ctx: OpenerContext, side: Side) -> tuple[tuple[str, ...], np.ndarray, float]:
-    """Send arm `side` on its way to the folded pose within the base (the quickest of
-    `pull_through.fold_plans`) without waiting; its joint names and goal (for `gap.folded`),
-    and how long [s] until the rest of the move keeps the arm on its own side of the base
-    (`own_side_after`)."""
+    """Send arm `side` on its way to the folded pose within the base (of
+    `pull_through.fold_plans` the one soonest on its own side of the base) without waiting;
+    its joint names and goal (for `gap.folded`), and how long [s] until the rest of the move
+    keeps the arm on its own side of the base (`own_side_after`)."""
     ctx.refresh_world()
-    traj = min(pull_through.fold_plans(ctx, side), key=lambda t: float(t.duration))
+    # The base waits until the arm is on its own side, then the rest of the fold overlaps
+    # its move: the plan soonest there (seeds gave 0.8-2.9 s for the same fold), then the
+    # quickest.
+    own, traj = min(
+        ((own_side_after(ctx, side, t), t) for t in pull_through.fold_plans(ctx, side)),
+        key=lambda c: (c[0], float(c[1].duration)),
+    )
     ctx.backend.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
-    return traj.names, traj.positions[-1], own_side_after(ctx, side, traj)
+    return traj.names, traj.positions[-1], own
 
 
 def own_side_after(ctx: OpenerContext, side: Side, traj: Trajectory) -> float:
@@ -195,6 +203,13 @@ def pull_gap(ctx: OpenerContext, deadline: float) -> str:
     turns less: its edge stays within the edge arm's reach), at least `MIN_SPRING_PULL`."""
     w = ctx.description.width
     angle = min(pull.PULL_ANGLE, max(MIN_SPRING_PULL, math.asin(min(1.0, PULL_GAP / w))))
+    # The edge arm sets off for the edge while the handle arm pulls (`pull.stage_hook`).
+    hand = ctx.side
+    ctx.side, ctx.hand_end = _other(hand), WEDGE_HAND_END
+    try:
+        pull.stage_hook(ctx, angle)
+    finally:
+        ctx.side = hand
     return pull.pull_door(ctx, deadline, angle)
 
 
@@ -286,7 +301,7 @@ def _elbow_back(ctx: OpenerContext, T: pin.SE3, q: np.ndarray) -> np.ndarray:
     the furthest back (of `IK_SEEDS` IK solutions `ARMS_APART` clear of everything): the
     arm later holds the leaf's edge beside the base, where an elbow ahead of the edge would
     be caught between the leaf (or its lever) and the base."""
-    best: tuple[float, np.ndarray] | None = None
+    found: list[tuple[float, np.ndarray]] = []
     idx = ctx.robot.group_indices(ctx.group)
     lo, hi = ctx.robot.limits(ctx.group)
     lo, hi = np.maximum(lo, -math.pi), np.minimum(hi, math.pi)
@@ -311,9 +326,16 @@ def _elbow_back(ctx: OpenerContext, T: pin.SE3, q: np.ndarray) -> np.ndarray:
             if not ctx.world.group_checker(None, ARMS_APART).is_valid(qg):
                 continue
         x = float(Configuration(ctx.robot, qg).T_base_frame(elbow).translation[0])
-        if best is None or x < best[0]:
-            best = (x, np.asarray(r.q))
-    if best is None:
+        found.append((x, np.asarray(r.q)))
+    if not found:
         raise PlanningError("INVALID_GOAL", f"no collision-free IK solution for {ctx.tool}")
-    log.info("taking the edge over: the elbow %.2f m ahead of the base", best[0])
-    return best[1]
+    # Of the solutions with the elbow within `ELBOW_SLACK` of the furthest back, the one the
+    # arm reaches the soonest (its slowest joint's move at the velocity limits).
+    x_back = min(x for x, _ in found)
+    vmax = ctx.robot.velocity_limits(ctx.group)
+    x, goal = min(
+        ((x, g) for x, g in found if x <= x_back + ELBOW_SLACK),
+        key=lambda c: float(np.max(np.abs(c[1] - q[idx]) / vmax)),
+    )
+    log.info("taking the edge over: the elbow %.2f m ahead of the base", x)
+    return goal

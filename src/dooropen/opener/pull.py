@@ -72,6 +72,10 @@ EDGE_TRIES = 3
 EDGE_STEP = 0.012
 #: A pad touches above this force [N].
 PAD_TOUCH = 2.0
+#: The edge is held on the pads once the fingers' gap is this close to the leaf's thickness
+#: [m] (held well: within 2 mm; 15 mm accepted the fingertips closing round the edge's
+#: corner, 26 mm for a 40 mm leaf, which the swing then lost).
+EDGE_GAP_TOL = 0.008
 #: The closing fingers have stopped once their gap changed by less than this [m] per
 #: 10 physics steps for `CLOSE_STILL_S` [s], at least `CLOSE_LEAST_S` [s] after the command
 #: and at most `CLOSE_LONGEST_S` [s] (a fixed 0.4 s before; they close on a leaf in ~0.1 s).
@@ -227,8 +231,11 @@ def _hook_ways(
     best: tuple[float, float, bool, JointPath, JointPath] | None = None
     why = ""
     for flip in (False, True):
+        # The arm sent ahead (`stage_hook`): the IK branch it set off for, with its roll.
+        staged = ctx.hook_seed
+        seed = staged[1] if staged is not None and staged[0] == flip else None
         try:
-            path = ctx.plan_pose(edge_grasp_pose(ctx, ctx.door_angle, HOOK_OUT, flip, below))
+            path = ctx.plan_pose(edge_grasp_pose(ctx, ctx.door_angle, HOOK_OUT, flip, below), seed)
         except PlanningError as exc:
             why = str(exc)
             continue
@@ -311,6 +318,7 @@ def stage_hook(ctx: OpenerContext, angle: float, below: float = BELOW_HANDLE) ->
         traj = time_parameterize(way, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
         ctx.backend.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
         ctx.moving_arm = (traj, ctx.backend.time)
+        ctx.hook_seed = (flip, np.asarray(path.positions[-1]))
         log.info("edge arm sent ahead (rolled: %s), there in %.2f s", flip, traj.duration)
     finally:
         ctx.door_angle = keep
@@ -352,6 +360,7 @@ def hook_edge(ctx: OpenerContext, deadline: float, below: float = BELOW_HANDLE) 
     b.set_gripper(ctx.side, 0.09, cfg.gripper_effort)
     ctx.refresh_world()
     best, why = _hook_ways(ctx, below)
+    ctx.hook_seed = None
     if best is None:
         raise CheckError(f"to the leaf's edge: no way ({why})")
     _, ctx.flip, path, line_path = best
@@ -384,7 +393,9 @@ def _wait_closed(ctx: OpenerContext, deadline: float) -> GripperState:
 def close_on_edge(ctx: OpenerContext, deadline: float) -> None:
     """Close the working hand on the leaf's edge and feel where the edge is: nothing between
     the fingers, the edge is deeper than believed (go on along the fingers); the leaf between
-    the fingers but not on the pads, it reaches past them onto the proximal links (back off).
+    the fingers but not on the pads, it reaches past them onto the proximal links (back off);
+    the fingertips closed round the edge's corner (the gap `EDGE_GAP_TOL` short of the
+    leaf's thickness), deeper.
     Bounded (`EDGE_TRIES`).
 
     Raises:
@@ -397,11 +408,11 @@ def close_on_edge(ctx: OpenerContext, deadline: float) -> None:
         ctx.backend.set_gripper(ctx.side, -0.01, cfg.gripper_effort)
         gs = _wait_closed(ctx, deadline)
         pads = min(gs.finger_forces)
-        if gs.in_contact and pads > PAD_TOUCH and abs(gs.gap - thick) < 0.015:
+        if gs.in_contact and pads > PAD_TOUCH and abs(gs.gap - thick) < EDGE_GAP_TOL:
             return
         if attempt == EDGE_TRIES:
             break
-        if gs.gap < thick - 0.015:
+        if gs.gap < thick - EDGE_GAP_TOL:
             step, how = EDGE_STEP, "nothing between the fingers: deeper"
         else:
             step, how = -EDGE_STEP, "the leaf past the pads: back"

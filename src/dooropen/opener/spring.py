@@ -117,8 +117,6 @@ RAISED = (0.35, 0.4, 1.15)
 ARMS_APART = 0.03
 #: IK solutions tried for the arm taking the edge over (the first from the arm as it is).
 IK_SEEDS = 12
-#: Of those, the quickest to reach whose elbow is this close to the furthest back [m].
-ELBOW_SLACK = 0.03
 #: A folding arm is clear of the other once its elbow, wrist and tool are this far on its
 #: own side of the base's centre plane [m] (the edge arm ends the swing across the front).
 OWN_SIDE = 0.05
@@ -301,7 +299,7 @@ def _elbow_back(ctx: OpenerContext, T: pin.SE3, q: np.ndarray) -> np.ndarray:
     the furthest back (of `IK_SEEDS` IK solutions `ARMS_APART` clear of everything): the
     arm later holds the leaf's edge beside the base, where an elbow ahead of the edge would
     be caught between the leaf (or its lever) and the base."""
-    found: list[tuple[float, np.ndarray]] = []
+    best: tuple[float, np.ndarray] | None = None
     idx = ctx.robot.group_indices(ctx.group)
     lo, hi = ctx.robot.limits(ctx.group)
     lo, hi = np.maximum(lo, -math.pi), np.minimum(hi, math.pi)
@@ -326,16 +324,9 @@ def _elbow_back(ctx: OpenerContext, T: pin.SE3, q: np.ndarray) -> np.ndarray:
             if not ctx.world.group_checker(None, ARMS_APART).is_valid(qg):
                 continue
         x = float(Configuration(ctx.robot, qg).T_base_frame(elbow).translation[0])
-        found.append((x, np.asarray(r.q)))
-    if not found:
+        if best is None or x < best[0]:
+            best = (x, np.asarray(r.q))
+    if best is None:
         raise PlanningError("INVALID_GOAL", f"no collision-free IK solution for {ctx.tool}")
-    # Of the solutions with the elbow within `ELBOW_SLACK` of the furthest back, the one the
-    # arm reaches the soonest (its slowest joint's move at the velocity limits).
-    x_back = min(x for x, _ in found)
-    vmax = ctx.robot.velocity_limits(ctx.group)
-    x, goal = min(
-        ((x, g) for x, g in found if x <= x_back + ELBOW_SLACK),
-        key=lambda c: float(np.max(np.abs(c[1] - q[idx]) / vmax)),
-    )
-    log.info("taking the edge over: the elbow %.2f m ahead of the base", x)
-    return goal
+    log.info("taking the edge over: the elbow %.2f m ahead of the base", best[0])
+    return best[1]

@@ -44,7 +44,6 @@ __all__ = [
     "hinge_in_doors",
     "hook_edge",
     "leaf_tool_pose",
-    "onto_edge_time",
     "pull_door",
     "release_handle",
     "stage_hook",
@@ -62,12 +61,8 @@ MIN_PULL_ANGLE = 0.22
 EDGE_IN = 0.016
 #: The hand takes the edge this far below the handle's axis (clear of the bolt and rose) [m].
 BELOW_HANDLE = 0.2
-#: The pre-hook pose: the fingertips this far beyond the edge, along the leaf's plane [m]
-#: (0.12 before: the line onto the edge then took a whole `contact_time`) ...
-HOOK_OUT = 0.08
-#: ... and the line onto the edge at the contact motions' pace: `contact_time` for this
-#: reach [m].
-CONTACT_REACH = 0.12
+#: The pre-hook pose: the fingertips this far beyond the edge, along the leaf's plane [m].
+HOOK_OUT = 0.12
 #: After letting go of the handle the hand moves this far back along its fingers [m] ...
 CLEAR_BACK = 0.08
 #: ... and this far outwards along the leaf, beyond its edge [m].
@@ -370,15 +365,9 @@ def hook_edge(ctx: OpenerContext, deadline: float, below: float = BELOW_HANDLE) 
         raise CheckError(f"to the leaf's edge: no way ({why})")
     _, ctx.flip, path, line_path = best
     ctx.check_motion(ctx.run_path(path, deadline), "to the leaf's edge")
-    ctx.run_path(line_path, deadline, duration=onto_edge_time(ctx), tolerance=math.inf)
+    ctx.run_path(line_path, deadline, duration=cfg.contact_time, tolerance=math.inf)
     close_on_edge(ctx, deadline)
     return "done"
-
-
-def onto_edge_time(ctx: OpenerContext) -> float:
-    """How long the hand's line from the pre-hook pose onto the leaf's edge takes [s]: the
-    pace of the contact motions (`contact_time` for `CONTACT_REACH`) over `HOOK_OUT`."""
-    return ctx.config.contact_time * HOOK_OUT / CONTACT_REACH
 
 
 def _wait_closed(ctx: OpenerContext, deadline: float) -> GripperState:

@@ -277,7 +277,7 @@ def hand_over_edge(ctx: OpenerContext, deadline: float) -> str:
         if chosen is None:
             raise CheckError(f"taking the edge over: no way ({why})")
         ctx.check_motion(ctx.run_path(chosen[0], deadline), "taking the edge over")
-        ctx.run_path(chosen[1], deadline, duration=pull.onto_edge_time(ctx), tolerance=math.inf)
+        ctx.run_path(chosen[1], deadline, duration=cfg.contact_time, tolerance=math.inf)
         pull.close_on_edge(ctx, deadline)
     finally:
         ctx.side = edge_arm

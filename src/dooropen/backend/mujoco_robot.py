@@ -227,6 +227,12 @@ class BaseServo:
         return Odometry(float(d.time), float(ox), float(oy), float(oyaw), *map(float, v))
 
 
+def _run(idx: np.ndarray) -> slice | np.ndarray:
+    """`idx` as a slice if it is a run of consecutive indices, else itself."""
+    a = int(idx[0]) if len(idx) else 0
+    return slice(a, a + len(idx)) if np.array_equal(idx, np.arange(a, a + len(idx))) else idx
+
+
 @dataclass
 class _Trajectory:
     act: np.ndarray  # actuator ids
@@ -260,6 +266,9 @@ class JointServos:
         )
         self._jq = np.array([model.joint(n).qposadr[0] for n in self.names])
         self._jd = np.array([model.joint(n).dofadr[0] for n in self.names])
+        # the same as slices where they are runs (the PR2's are: a slice's copy costs less)
+        self._jq_at: slice | np.ndarray = _run(self._jq)
+        self._jd_at: slice | np.ndarray = _run(self._jd)
         self.act: dict[str, int] = {}
         for a in range(model.nu):
             if model.actuator_trntype[a] == mujoco.mjtTrn.mjTRN_JOINT:
@@ -289,7 +298,13 @@ class JointServos:
         effort[self._unactuated] = 0.0
         if senses is not None:
             effort = senses.efforts(effort, self._actuated)
-        return JointState(float(d.time), self.names, d.qpos[self._jq], d.qvel[self._jd], effort)
+        return JointState(
+            float(d.time),
+            self.names,
+            d.qpos[self._jq_at].copy(),
+            d.qvel[self._jd_at].copy(),
+            effort,
+        )
 
     def actuators(self, names: Sequence[str]) -> np.ndarray:
         """Actuator ids of named joints.

@@ -159,9 +159,9 @@ class SafetyMonitor(BackendWrapper):
     def set_joint_targets(self, targets: Mapping[str, float]) -> None:
         self._refuse()
         super().set_joint_targets(targets)
-        for n in targets:
-            self._traj.pop(n, None)
-        self._table = None
+        dropped = [n for n in targets if self._traj.pop(n, None) is not None]
+        if dropped:  # (the table holds the trajectories only: a servo's targets keep it)
+            self._table = None
 
     def set_joint_trajectory(
         self, names: Sequence[str], times: Sequence[float], positions: np.ndarray

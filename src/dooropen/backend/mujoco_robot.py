@@ -282,6 +282,7 @@ class JointServos:
         self._hi = np.where(limited, model.actuator_ctrlrange[:, 1], np.inf)
         self._trajectories: list[_Trajectory] = []
         self._plan_times = np.zeros(0)
+        self._act_of: dict[tuple[str, ...], np.ndarray] = {}  # `actuators`, by names
 
     def reset(self) -> None:
         """Drop all trajectories."""
@@ -312,10 +313,15 @@ class JointServos:
         Raises:
             UnknownNameError: A joint has no servo (the message lists those that do).
         """
-        missing = [n for n in names if n not in self.act]
-        if missing:
-            raise UnknownNameError("actuated joint", missing[0], tuple(self.act))
-        return np.array([self.act[n] for n in names], int)
+        key = tuple(names)
+        act = self._act_of.get(key)  # (a servo commands the same joints every period)
+        if act is None:
+            missing = [n for n in names if n not in self.act]
+            if missing:
+                raise UnknownNameError("actuated joint", missing[0], tuple(self.act))
+            act = self._act_of[key] = np.array([self.act[n] for n in names], int)
+            act.setflags(write=False)
+        return act
 
     def _cancel(self, act: np.ndarray) -> None:
         if not self._trajectories:
@@ -361,7 +367,7 @@ class JointServos:
         )
 
     def _clip(self, act: np.ndarray, vals: np.ndarray) -> np.ndarray:
-        return np.clip(vals, self._lo[act], self._hi[act])  # ±inf where not limited
+        return vals.clip(self._lo[act], self._hi[act])  # ±inf where not limited
 
     def plan(self, times: np.ndarray, ctrl: np.ndarray) -> None:
         """Sample the trajectories at the times of the next steps at once (vectorised).

@@ -123,7 +123,7 @@ class CartesianServo:
             self._damped = (self.damping, self.damping * np.eye(6))
         damped = self._damped[1]
         for _ in range(iterations):
-            self._conf.update(q)
+            self._conf.update(q, jacobians=True)
             T = self._conf.T_base_frame(self.tool)
             err = np.concatenate(
                 [T_target.translation - T.translation, pin.log3(T_target.rotation @ T.rotation.T)]

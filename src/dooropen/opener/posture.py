@@ -42,7 +42,7 @@ class PostureServo(CartesianServo):
 
     def _task(self, q: np.ndarray, T_target: pin.SE3) -> tuple[np.ndarray, np.ndarray]:
         """The hand task's error (position, rotation) and Jacobian at `q`."""
-        self._conf.update(q)
+        self._conf.update(q, jacobians=True)
         T = self._conf.T_base_frame(self.tool)
         err = np.concatenate(
             [T_target.translation - T.translation, pin.log3(T_target.rotation @ T.rotation.T)]

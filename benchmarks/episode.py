@@ -215,7 +215,20 @@ monitor's checks every 20 ms: about 10-11 ms of Python, ~200 us a tick), the fee
 periods (IK, wrist readings: 40-52 ms while turning and pushing), the stepping's per call
 work, planning (about 30 ms before the approach); and the contacts: an episode's physics
 costs about 1.2-1.45x the raw stepping's, so even without any Python the ratio would stay
-near 0.8."""
+near 0.8. Issue 12's fifth round: the safety monitor's 20 ms checks fall on the caller's
+20 ms ticks (a check at the start of a call of whole periods that comes off their phase),
+so a tick is one rollout, not 7 steps rolled and 3 stepped singly (a `thesis` episode
+stepped 1518 steps singly in releasing, arm_forward and driving_through, now none); numpy's
+generic dispatch out of the per-tick paths (norms, clips, all/any, isin), the forward
+kinematics without the joint Jacobians unless one is asked for, a reading's odometry pose
+made once, the drive-through's arm watch interpolated at once. Python per physics, CPU
+time, the default door, the old and the new code interleaved in one run (5 processes each,
+medians; load 6-10 on 2 cores): `fast` 1.17 -> 1.03, `thesis` 1.01 -> 0.92 (other start
+poses: within the run's spread of about 10 %); per state, `fast`: approaching 0.24 -> 0.22,
+driving_through 0.19 -> 0.15, pushing 0.18 -> 0.15, turning 0.14 -> 0.13, releasing
+0.09 -> 0.07; `thesis`: approaching 0.24 -> 0.18, driving_through 0.23 -> 0.22. The
+results stay to the bit (8 episodes: push, pull, knob, hold, noisy, thesis and fast) except
+the check alignment's: the same states, times and messages, floats within 1e-4."""
 
 
 def write_docs(s: dict, n_starts: int, n_variants: int) -> None:

@@ -426,20 +426,13 @@ class Configuration(KinematicState):
         self.update(q_joint if q_joint is not None else self._q_joint)
 
     def update(self, q_joint: JointValues, jacobians: bool = False) -> None:
-        """Set the joint values (full vector, or a partial mapping) and recompute FK.
-
-        Args:
-            q_joint: The joint values.
-            jacobians: Compute the joint Jacobians now (an IK step asks for one next);
-                otherwise at the first `frame_jacobian` (most updates read poses only).
-        """
+        """Set the joint values (full vector, or a partial mapping) and recompute FK; the joint
+        Jacobians now with `jacobians`, else at the first `frame_jacobian` (poses only)."""
         x = self.robot.joint_vector(q_joint, reference=self._q_joint)
         q = self.robot.to_pin(x)
         model = self.robot.model
-        if jacobians:  # (its forward pass gives the same placements as forwardKinematics')
-            pin.computeJointJacobians(model, self.data, q)
-        else:
-            pin.forwardKinematics(model, self.data, q)
+        # (computeJointJacobians' forward pass gives forwardKinematics' placements, to the bit)
+        (pin.computeJointJacobians if jacobians else pin.forwardKinematics)(model, self.data, q)
         pin.updateFramePlacements(model, self.data)
         self._q_joint, self._q = _readonly(x), _readonly(q)
         self._jacobians = jacobians

@@ -14,7 +14,10 @@ video: render_cpu_ms and encode_cpu_ms a frame, workers_startup_cpu_s, frames, e
 video_cpu_s, bound_wall_s and bound_ratio (the least 2 cores can do), frame_budget_ms (what a
 frame may cost for 1.5x); and whether the pictures are MuJoCo's: frames_identical_to_mujoco
 and frames_max_diff (each frame against MuJoCo's full drawing of its state), video_frames,
-video_psnr_db and video_psnr_median_db (the decoded video against those drawings).
+video_psnr_db and video_psnr_median_db (the decoded video against those drawings); and what
+skipping the moving geoms no pixel shows saves, on the same states alternating:
+render_all_geoms_cpu_ms (every moving geom drawn), moving_geoms, moving_geoms_drawn,
+moving_triangles and moving_triangles_drawn (a frame's mean).
 """
 
 from __future__ import annotations
@@ -152,9 +155,25 @@ def frame_cost(profile: str, tmp: Path, video: Path) -> dict[str, float]:
         episode.MuJoCoBackend = made  # type: ignore[misc]
     sim = Keep(DoorSpec(), start=(-1.8, 0.3, 0.0))
     sim.renderer(states[0])  # the GL context
+    painter = sim.renderer._renderer  # frame_layers.Painter
     c0 = time.process_time()
     imgs = [sim.renderer(st) for st in states]
-    render_ms = (time.process_time() - c0) / len(states) * 1e3
+    culled = [(time.process_time() - c0) / len(states) * 1e3]
+    drawn, pictures = painter.drawn.copy(), painter.pictures
+    every: list[float] = []  # the same states with every moving geom drawn, alternating
+    for _ in range(2):
+        for mode, times in ((False, every), (True, culled)):
+            painter.cull = mode
+            c0 = time.process_time()
+            for st in states:
+                sim.renderer(st)
+            times.append((time.process_time() - c0) / len(states) * 1e3)
+    render_ms, render_all_ms = statistics.median(culled), statistics.median(every)
+    model = sim.model
+    ids = painter._view().ids
+    tris = np.where(model.geom_type[ids] == mujoco.mjtGeom.mjGEOM_MESH, 1, 0) * np.array(
+        [model.mesh_facenum[model.geom_dataid[g]] for g in ids]
+    )
     c0, t0 = _children_cpu(), time.process_time()
     w = video_mod._writer(tmp / "cost.mp4", 12)
     for img in imgs:
@@ -170,11 +189,18 @@ def frame_cost(profile: str, tmp: Path, video: Path) -> dict[str, float]:
     ref = [draw(full, model, data, st, "overview").copy() for st in states]
     full.close()
     sim.close()
-    diff = [int(np.abs(a.astype(int) - b.astype(int)).max()) for a, b in zip(imgs, ref, strict=True)]
+    diff = [
+        int(np.abs(a.astype(int) - b.astype(int)).max()) for a, b in zip(imgs, ref, strict=True)
+    ]
     decoded = iio.imread(video, index=None)
     n = min(len(decoded), len(ref))
     return {
         "render_cpu_ms": render_ms,
+        "render_all_geoms_cpu_ms": render_all_ms,
+        "moving_geoms": float(len(ids)),
+        "moving_geoms_drawn": float(drawn.sum() / pictures),
+        "moving_triangles": float(tris.sum()),
+        "moving_triangles_drawn": float((drawn * tris).sum() / pictures),
         "encode_cpu_ms": encode_ms,
         "workers_startup_cpu_s": startup,
         "frames": float(len(states)),
@@ -259,15 +285,20 @@ before, {s["load_average_after"]:.1f} after (shared machine). The README's main 
 {inline}
 What the video costs, measured in the same run on the episode's own {s["frames"]:.0f} frames
 (CPU time; 2 cores): rendering {s["render_cpu_ms"]:.1f} ms a frame (Mesa's llvmpipe, no
-multisampling), encoding {s["encode_cpu_ms"]:.1f} ms a frame (ffmpeg, libx264 `ultrafast`, `zerolatency`), and
+multisampling), encoding {s["encode_cpu_ms"]:.1f} ms a frame (ffmpeg, libx264 `ultrafast`, `zerolatency`, one thread), and
 {s["workers_startup_cpu_s"]:.2f} s for the 2 render processes to start (forked from the episode's
 process, two GL contexts, the second without the floor's and sky's textures), so
 {s["video_cpu_s"]:.1f} s of CPU besides the episode's own {s["episode_cpu_s"]:.1f} s. Two idle cores cannot
 finish both in less than {s["bound_wall_s"]:.1f} s, {s["bound_ratio"]:.2f}× the episode's {s["episode_cpu_s"]:.1f} s: ≤ 1.5× would need
 all of a frame (drawing and encoding) in about {s["frame_budget_ms"]:.1f} ms of CPU. A frame draws only what
-moves (the robot and the leaf: the PR2's meshes, about 27 000 triangles, about 2.4 ms to
-transform and 1.5 ms to rasterise on llvmpipe), reads back its colour and depth (0.2 ms) and
-keeps the nearer of it and the still layer pixel by pixel: {s["render_cpu_ms"] + s["encode_cpu_ms"]:.1f} ms in all, {reach}
+moves (the robot and the leaf: {s["moving_geoms"]:.0f} geoms, the PR2's meshes {s["moving_triangles"]:.0f} triangles; on llvmpipe
+about 40 us of CPU a geom and 0.1 us a triangle), and of that only what may show: the geoms
+`frame_cull.Occlusion` cannot prove out of view or hidden behind the others (the casters
+under the base, the far arm, the sensor frames inside the head, the robot behind the wall),
+on average {s["moving_geoms_drawn"]:.1f} geoms and {s["moving_triangles_drawn"]:.0f} triangles a frame: {s["render_cpu_ms"]:.1f} ms a frame against
+{s["render_all_geoms_cpu_ms"]:.1f} ms drawing every moving geom (the same states, alternating, in this run). It reads back
+colour and depth (0.2 ms) and keeps the nearest of its layers and the still one pixel by pixel:
+{s["render_cpu_ms"] + s["encode_cpu_ms"]:.1f} ms in all with the encoding, {reach}
 the budget in this run. The wall times above are
 on a shared machine: when other jobs hold most of a core (load average above 2), the video
 gets less than the second core and the ratios measure the load as much as the video; the
@@ -288,14 +319,16 @@ passes through the episode's process (before, a collector thread there took the 
 200×200 tessellation (`plain_floor`: about 8 of the 19 ms a frame took, the same floor within
 2 of 255 levels). Then: what is welded to the world (walls, frame, floor, sky)
 is drawn once with its depth and each frame draws only MuJoCo's dynamic geoms
-(`frame_worker.Painter`: the same pixels, about 7.3 -> 4.6 ms a frame); the render processes
+(`frame_layers.Painter`: the same pixels, about 7.3 -> 4.6 ms a frame); the render processes
 fork from the episode's process (no interpreter start, no numpy and mujoco imports, no saved
 model: 0.59 -> about 0.35 s of CPU with the next change), the second takes the still layer
 from the first and skips the floor's and sky's textures (its GL context 0.16 -> 0.02 s); and
 the recorder runs only at the steps its frames fall on (`every=0`), so the steps between stay
 in `mujoco.rollout` (with a video every step ran in Python before). An earlier run of this
 benchmark, before the third session's changes (and before the episode itself got faster: 1.85 s
-then): 7.7× with 2 workers, 5.5× with 1, 19 ms of CPU a frame.
+then): 7.7× with 2 workers, 5.5× with 1, 19 ms of CPU a frame. Since then the
+moving geoms no pixel can show are skipped (`frame_cull`; the frames still identical to
+MuJoCo's) and x264 runs in one thread (0.15 ms of CPU a frame less than its slice threads).
 """,
         )
     if args.json:

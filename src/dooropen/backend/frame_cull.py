@@ -35,7 +35,7 @@ GROW = 0.002
 TILE = 4
 #: `Occlusion.hidden` looks pixel by pixel at a geom's tiles only when at most this many
 #: of them may show it (more: it counts as seen).
-REFINE = 24
+REFINE = 8
 _SIGNS = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
 
 

@@ -161,6 +161,7 @@ class Painter:
         self.drawn: Any = None  # how many pictures drew each moving geom (`_view().ids`)
         self.pictures = 0  # layered pictures drawn
         self.test_area = TEST_AREA
+        self.cull = True  # skip what `frame_cull.Occlusion` proves unseen (False: draw all)
 
     def _place(self, state: Any, categories: int, sky: bool, forward: bool = True) -> None:
         import mujoco
@@ -190,6 +191,7 @@ class Painter:
     def __call__(self, state: Any) -> Any:
         """The RGB image (height, width, 3) uint8 of `state`, top row first (a new array)."""
         import mujoco
+        import numpy as np
 
         self._gl.make_current()
         cats = mujoco.mjtCatBit
@@ -203,6 +205,10 @@ class Painter:
         data.qpos[:] = state[1:]
         mujoco.mj_forward(self.model, data)
         view = self._view()
+        if not self.cull:  # (every moving geom in one layer: for comparison)
+            every = np.ones(len(view.ids), bool)
+            rgb, _ = self._layer(every, int(cats.mjCAT_DYNAMIC | cats.mjCAT_DECOR), rgb, depth)
+            return rgb[::-1].copy()
         view.place(data)
         first = view.in_view & self._seen  # what was seen last time: likely seen again
         rest = view.in_view & ~self._seen

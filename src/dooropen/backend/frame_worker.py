@@ -33,8 +33,10 @@ __all__ = ["Painter", "draw", "drop_still_textures", "layered", "open_writer", "
 # The encoder's settings (imageio's ffmpeg writer): libx264 at imageio's quality 7 (CRF 15),
 # its fastest preset without look-ahead: 1.0 instead of 1.6 ms of CPU a 400x300 frame than
 # `veryfast`, as faithful (36.2 dB PSNR to the rendered frames vs 35.8; 45 dB between the
-# two), a file about 3x larger (1.3 MB for the README's 26 s episode).
-FFMPEG_PARAMS = ["-preset", "ultrafast", "-tune", "zerolatency"]
+# two), a file about 3x larger (1.3 MB for the README's 26 s episode). One thread: x264's
+# slice threads cost about 0.15 ms of CPU a frame more (1.1 -> 0.95 ms, 301 frames, same
+# size); the render processes keep the other cores busy anyway.
+FFMPEG_PARAMS = ["-preset", "ultrafast", "-tune", "zerolatency", "-threads", "1"]
 QUALITY = 7
 
 

@@ -59,3 +59,21 @@ def test_pull_lever_lets_go_of_a_pull_door_without_a_closer() -> None:
     for step in ("pulling_door", "releasing", "hooking_edge", "letting_go"):
         assert step in names
     assert res.door_angle_max_rad > 1.5
+
+
+def test_a_partial_swing_where_the_strategy_has_no_retry_is_a_named_failure(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # The swing's dry run says the arm follows only part of it (`swing.swing_reach`): it carries
+    # the leaf that far, lets go and asks to take the edge again; `pull_spring` has no such
+    # retry (the other hand no longer holds the handle), so the protocol ends in a FAILURE
+    # naming the step instead of raising out of the state machine.
+    from dooropen.opener import swing
+
+    monkeypatch.setattr(swing, "swing_reach", lambda *a, **k: 0.6)
+    door = DoorSpec(opening="pull", closing_spring=5.0)
+    res = open_door(door, start=STAGING, profile="fast")
+    assert res.status == "FAILURE" and res.machine_status == "FAILURE"
+    assert res.strategy == "pull_spring"
+    assert "swinging_door" in res.reason and "no retry from swinging_door" in res.reason
+    assert [p["status"] for p in res.progress] == ["STARTING", "FAILURE"]

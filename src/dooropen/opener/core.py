@@ -170,7 +170,10 @@ class DoorOpener:
             outcome, reason, failed = "fail", f"{type(exc).__name__}: {exc}", state.value
         self._records.append(StateRecord(state.value, t_enter, self.backend.time))
         if outcome == "retry":
-            if self._retries >= self.config.max_retries:
+            if not any(t[0] == "retry" and t[1] is state for t in self.strategy.table):
+                outcome, failed = "fail", state.value  # this strategy cannot take it again
+                reason = f"{self.ctx.retry_reason} (no retry from {state.value})"
+            elif self._retries >= self.config.max_retries:
                 outcome, failed = "fail", state.value
                 reason = f"{self.ctx.retry_reason} (after {self._retries} retries)"
             else:

@@ -1,12 +1,14 @@
 """A pull door's leaf held by its edge: the base into the gap beside it, the leaf let down.
 
 The last contact change of `pull_spring` (`spring` has the steps before it). The hinge-side
-hand holds the leaf's latch edge, the leaf swung past 90°, the base in front of the edge. The
-base slides onto the doorway's centre line and forward until its front is `LAND_BEHIND` past
-the edge, in one move with the corner rounded (`_rounded`) where its front stays behind the
-edge until it is on the line; the hand holds the edge where it is all the while
-(`carry.carry_leaf`, the base at up to `GAP_SPEED`). Then the hand turns the leaf back until
-its back face is `LAND_MARGIN` off the base's flank, lets go and slides off the edge: a closer
+hand holds the leaf's latch edge, the leaf swung to `swing_end`, the base in front of the edge.
+The base slides onto the doorway's centre line and forward until its front is `LAND_BEHIND`
+past the edge, in one move with the corner rounded (`_rounded`) where its front stays behind
+the edge until it is on the line; on the way the hand turns the leaf back until its back face
+is `LAND_MARGIN` off the base's flank (`carry.carry_leaf`, the base at up to `GAP_SPEED`, the
+leaf's turn and the base's way on one profile: the base's front is behind the edge until the
+base is on the line, beside which the leaf ends; a let-down after the move cost 0.7-1.0 s
+standing). Then the hand lets go and slides off the edge: a closer
 lays the leaf onto the flank (where it rests while the base drives through), without one it
 stands; the arm folds on the way (`pull_through.fold_on_the_way`).
 
@@ -28,7 +30,7 @@ import numpy as np
 import pinocchio as pin
 
 from dooropen.opener import pull, pull_through
-from dooropen.opener.carry import carry_leaf, hinge_odom, ramp_time, timing
+from dooropen.opener.carry import carry_leaf, hinge_odom, ramp_time, rotation_about, timing
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import ODOM, OpenerContext
 from dooropen.opener.swing import SPEED_SHARE, SWING_ANGLE, release_edge
@@ -153,29 +155,45 @@ def _rounded(
 
 
 def _base_along(
-    ctx: OpenerContext, T_oL: pin.SE3, pts: np.ndarray, deadline: float, what: str
-) -> None:
+    ctx: OpenerContext,
+    T_oL: pin.SE3,
+    pts: np.ndarray,
+    deadline: float,
+    what: str,
+    sweep: float = 0.0,
+) -> float:
     """Drive the base along the polyline `pts` (n, 2) in the leaf frame (from where it is,
-    heading kept) while the hand holds the edge where it is (`carry.carry_leaf` without
-    turning the leaf), at up to `GAP_SPEED`."""
+    heading kept) while the hand on the edge turns the leaf by `sweep` [rad] (0: holds it
+    where it is; `carry.carry_leaf`, the leaf's turn and the base's way on one profile), the
+    base at up to `GAP_SPEED`, the leaf at up to `LOWER_RATE`; the angle the leaf turned."""
     T_bo = ctx.backend.odometry().T_odom_base.inverse()
     path = np.array([T_bo.act(T_oL.act(np.array([x, y, 0.0])))[:2] for x, y in pts])
     seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
     cum = np.concatenate([[0.0], np.cumsum(seg)])
     length = float(cum[-1])
-    if length < 0.01:
-        return
-    hand = ctx.tool_pose_measured().translation[:2].copy()
+    if length < 0.01 and abs(sweep) < 0.01:
+        return 0.0
+    hand = ctx.tool_pose_measured().translation.copy()
+    p_o, k_o = hinge_odom(ctx)
+    turn = (T_bo.act(p_o), T_bo.rotation @ k_o)  # the hinge in the base frame at the start
 
-    def rel_at(u: float) -> np.ndarray:
+    def rel_at(u: float) -> np.ndarray:  # the hand (turned with the leaf) less the base
         d = min(max(u, 0.0), 1.0) * length
         base = np.array([np.interp(d, cum, path[:, 0]), np.interp(d, cum, path[:, 1])])
-        return hand - base
+        return rotation_about(*turn, u * sweep).act(hand)[:2] - base
 
     v = min(SPEED_SHARE * ctx.config.drive.max_lin, GAP_SPEED)
-    duration, ramp = timing(((length, v),), ramp_time(v, ctx.config.drive.max_lin_acc), 1.0)
-    log.info("%s: the base %.2f m in %.1f s, the hand on the edge", what, length, duration)
-    carry_leaf(ctx, 0.0, duration, deadline, what, rel_at(1.0), ramp=ramp, rel_at=rel_at)
+    spans = ((length, v), (sweep, LOWER_RATE))
+    least = ctx.config.contact_time if sweep else 0.0
+    duration, ramp = timing(spans, ramp_time(v, ctx.config.drive.max_lin_acc), least)
+    log.info(
+        "%s: the base %.2f m in %.1f s, the hand on the edge turning it %.2f rad",
+        what,
+        length,
+        duration,
+        sweep,
+    )
+    return carry_leaf(ctx, sweep, duration, deadline, what, rel_at(1.0), ramp=ramp, rel_at=rel_at)
 
 
 def swing_end(width: float, leaf_thickness: float) -> float:
@@ -260,13 +278,15 @@ def land_leaf(ctx: OpenerContext, deadline: float) -> str:
     corner = (float(here[0]), y_line)
     r = min(CORNER_R, edge_x - (float(here[0]) + HALF_BASE) - FRONT_MARGIN)
     r = min(r, abs(float(here[1]) - y_line), abs(x_goal - corner[0]))
-    if r >= MIN_CORNER_R:
-        _base_along(
+    sweep = a_hold - angle
+    if r >= MIN_CORNER_R:  # the leaf let down on the way: the base's front stays behind
+        moved = _base_along(  # its edge until it is on the line, beside which it ends
             ctx,
             T_oL,
             _rounded((float(here[0]), float(here[1])), corner, (x_goal, y_line), r),
             deadline,
             "onto the centre line and into the gap",
+            sweep,
         )
     else:
         _base_to(ctx, T_oL, corner, deadline, "onto the centre line")
@@ -275,9 +295,9 @@ def land_leaf(ctx: OpenerContext, deadline: float) -> str:
         names, goal = ctx.fold_goal  # side away from the leaf, the wall far ahead
         ctx.fold_goal = None
         folded(ctx, names, goal, deadline, "folding the edge arm")
-    sweep = a_hold - angle
-    duration, ramp = timing(((sweep, LOWER_RATE),), least=ctx.config.contact_time)
-    moved = carry_leaf(ctx, sweep, duration, deadline, "letting the leaf down", ramp=ramp)
+    if r < MIN_CORNER_R:
+        duration, ramp = timing(((sweep, LOWER_RATE),), least=ctx.config.contact_time)
+        moved = carry_leaf(ctx, sweep, duration, deadline, "letting the leaf down", ramp=ramp)
     ctx.door_angle = angle + moved
     release_edge(ctx, deadline, LET_GO_BACK)
     # Planned round the leaf where it rests on the base and where it stands without a

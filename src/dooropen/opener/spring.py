@@ -107,7 +107,7 @@ PULL_GAP = 0.27
 MIN_SPRING_PULL = 0.26
 #: Where the edge hand ends the swing in front of the base [m] (forward, and towards the
 #: hinge side): the base in front of the edge, on the doorway's side of the leaf's plane.
-WEDGE_HAND_END = (0.55, -0.12)
+WEDGE_HAND_END = (0.55, -0.2)
 #: The handle arm takes the edge over this far above the handle's axis [m] (clear of the
 #: lever, and of the edge hand below it).
 OVER_HANDLE = 0.15

@@ -45,6 +45,12 @@ let-down, the base ending nearer the centre line; `pullbase`, 2026-12-15, the 4 
 closer-5 pull cells' matrix episode 0 `thesis` and 1 `fast`, same seeds before/after):
 50.4-61.6 -> 48.4-60.7 s `thesis` (-0.9 to -2.6 s), 30.4-34.1 -> 28.5-33.1 s `fast` (-1.0 to
 -2.8 s), all SUCCESS, 0 N; the base's path in swing + gap 1.94-2.27 -> 1.81-1.99 m.
+With that, the leaf let down while the base enters the gap (`gap.land_leaf`) and the
+hand ending the swing 0.2 m beside the base (`WEDGE_HAND_END`), on
+`benchmarks/matrix.py --only 'pull/*' --n 2` (32 episodes, the same doors and seeds; main
+8de8fa1 the same hour, load 8): median optimal pose -> 0.5 m past 50.4 -> 46.7 s (`thesis`,
+each episode 0.64-4.86 s faster), 30.4 -> 28.0 s (`fast`, 0.52-4.14 s faster); the same
+31 of 32 succeed (the other: `handing_over` no take-over IK, before and after), 0 N.
 The base still stands through grasp, turn, pull, hook, the take-over, the let-down and
 part of the last fold (the arm wrapped round the leaf's edge), and its ~3.5 m of path take
 ~24 s at the thesis' 0.15 m/s: 30 s (`thesis`) and 18 s (`fast`) need the base moving
@@ -106,7 +112,10 @@ PULL_GAP = 0.27
 #: ... turning it at least this far [rad] (`pull.MIN_PULL_ANGLE` and a margin).
 MIN_SPRING_PULL = 0.26
 #: Where the edge hand ends the swing in front of the base [m] (forward, and towards the
-#: hinge side): the base in front of the edge, on the doorway's side of the leaf's plane.
+#: hinge side): the base in front of the edge, on the doorway's side of the leaf's plane,
+#: 0.2 m beside the hand (0.12 before: the base then came 8 cm further back towards the
+#: centre line in the gap). 0.45 m forward (the base backing 0.1 m less) left the take-over
+#: no collision-free IK in 3 of 4 `fast` doors.
 WEDGE_HAND_END = (0.55, -0.2)
 #: The handle arm takes the edge over this far above the handle's axis [m] (clear of the
 #: lever, and of the edge hand below it).

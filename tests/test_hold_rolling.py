@@ -66,15 +66,16 @@ def test_a_handle_lost_on_an_unlatched_door_is_pushed_on_with_the_arm(caplog) ->
 
 
 def test_an_open_hand_in_the_perceived_frame_moves_toward_the_centre(caplog) -> None:
-    # benchmarks/robustness.py sigma3 #28 (hold): the arm's way to the front could not be
-    # planned from a start the perceived (3 cm off) jamb put in collision.
+    # benchmarks/robustness.py sigma3 #28 (hold; #2 since the arm is readied at the
+    # pre-grasp): the arm's way to the front could not be planned from a start the perceived
+    # (3 cm off) jamb put in collision.
     caplog.set_level(logging.INFO, logger="dooropen.opener.letting_go")
     res = open_door(
         DoorSpec(),
-        start=(-1.6, 0.0, 1.2),
-        profile="fast",
+        start=(-1.8, 0.3, 0.0),
+        profile="thesis",
         noise=(0.03, 0.087),
-        seed=1028,
+        seed=1002,
         hold_handle=True,
     )
     assert "toward the centre" in caplog.text

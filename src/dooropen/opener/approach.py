@@ -8,17 +8,19 @@ from __future__ import annotations
 
 import logging
 import math
+from collections.abc import Callable
 
 import numpy as np
 import pinocchio as pin
 
 from dooropen.backend.base import Odometry, Side
 from dooropen.collision import CollisionWorld
+from dooropen.ik import UnreachableError
 from dooropen.kinematics import TOOL_FRAMES, TUCK_RIGHT, RobotModel
 from dooropen.messages import PushPull
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import ARM_LINKS, OpenerContext
-from dooropen.planning import JointPath, Trajectory, time_parameterize
+from dooropen.planning import JointPath, PlanningError, Trajectory, time_parameterize
 
 __all__ = ["LEFT_IDLE", "MIRROR", "approach", "idle_tuck", "prepare"]
 
@@ -67,14 +69,20 @@ ELBOW_IN_SEED = np.array([0.0, -0.1, -0.7, -1.57, 1.0, -0.95, 0.75])
 
 
 def prepare(
-    ctx: OpenerContext, deadline: float, elbow_in: bool = False, ready: np.ndarray | None = None
+    ctx: OpenerContext,
+    deadline: float,
+    elbow_in: bool = False,
+    ready: np.ndarray | None = None,
+    tool: Callable[[OpenerContext], pin.SE3] | None = None,
 ) -> str:
     """Open the working gripper, look at the handle, tuck the other arm, working arm ready.
 
     With `elbow_in` the working arm's elbow is in and down (`ELBOW_IN_SEED`) and the other arm
     is folded in front of its own shoulder (the right arm's SRDF tuck puts its fingers at the
     left shoulder, where an elbow-in left arm turns). `ready`: the ready pose as a left arm's
-    joint goal (mirrored for the right arm) instead of the tool pose before the handle."""
+    joint goal (mirrored for the right arm) instead of the tool pose before the handle.
+    `tool`: the ready tool pose [base_footprint] instead of that one (the fixed one if no
+    motion to it is planned), e.g. the pre-grasp as seen from the optimal pose."""
     ctx.side = working_side(ctx)
     other: Side = "right" if ctx.side == "left" else "left"
     ctx.backend.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
@@ -108,7 +116,16 @@ def prepare(
         q_from = ctx.q_full() if q_tucked is None else q_tucked
         return ctx.planner().plan_to_joints(q_from, ready * (1.0 if s > 0 else MIRROR))
 
-    path = plan()
+    if tool is not None:
+        T_fixed, T_ready = T_ready, tool(ctx)
+        try:
+            path = plan()
+        except (PlanningError, UnreachableError) as exc:
+            log.info("ready pose %s not planned (%s): the fixed one", T_ready.translation, exc)
+            T_ready = T_fixed
+            path = plan()
+    else:
+        path = plan()
     for attempt in range(READY_PLANS if cfg.arm_while_driving else 0):
         if attempt:  # another plan may keep the arm closer to the body (planning: no sim time)
             path = plan()

@@ -8,15 +8,39 @@ through: the arm and the base push the leaf the rest of the way.
 
 from __future__ import annotations
 
-import functools
+import numpy as np
+import pinocchio as pin
 
 from dooropen.opener import approach, handle, hold, letting_go, through
 from dooropen.opener.config import State
+from dooropen.opener.context import OpenerContext
 from dooropen.opener.strategy import Strategy, along
 
-__all__ = ["PUSH_HOLD"]
+__all__ = ["PUSH_HOLD", "pregrasp_from_optimal", "prepare_at_pregrasp"]
 
 S = State
+
+
+def pregrasp_from_optimal(ctx: OpenerContext) -> pin.SE3:
+    """The upright pre-grasp tool pose (`handle.grasp_pose` at `-pregrasp_distance`) as seen
+    from the optimal pose the approach drives to [base_footprint there], by the frames now."""
+    T_bd = ctx.T_base("doors")
+    here = T_bd.actInv(np.zeros(3))  # the base's origin in doors (its height kept)
+    grip = ctx.tree.lookup_transform("doors", "handle_grip").translation
+    y = ctx.doorway_centre_y() if ctx.approach_y is None else ctx.approach_y
+    opt = np.array([float(grip[0]) - ctx.config.reach, y, float(here[2])])
+    x, up = np.array([1.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0])
+    p = grip - opt + (-ctx.config.pregrasp_distance - 0.004) * x  # as `grasp_pose`
+    return pin.SE3(np.column_stack([x, up, np.cross(x, up)]), p)
+
+
+def prepare_at_pregrasp(ctx: OpenerContext, deadline: float) -> str:
+    """`approach.prepare` (elbow in) with the working arm's ready pose the pre-grasp as seen
+    from the optimal pose: the arm is there when the base arrives (while it drives when the
+    wall stays out of reach), and the pre-grasp at the optimal pose only corrects it by what
+    the last looks moved the handle."""
+    return approach.prepare(ctx, deadline, elbow_in=True, tool=pregrasp_from_optimal)
+
 
 SEQUENCE = (
     S.PREPARING,
@@ -39,7 +63,7 @@ PUSH_HOLD = Strategy(
         ("retry", S.TURNING_HANDLE, S.PREGRASPING),  # lost the lever: grasp it again by touch
     ),
     steps={
-        S.PREPARING: functools.partial(approach.prepare, elbow_in=True),
+        S.PREPARING: prepare_at_pregrasp,
         S.APPROACHING: approach.approach,
         S.PREGRASPING: handle.pregrasp,
         S.GRASPING: handle.grasp,

@@ -155,9 +155,6 @@ class OpenerContext:
         # An arm trajectory still running while the next step starts, and when it was sent
         # [s, sim], or None.
         self.moving_arm: tuple[Trajectory, float] | None = None
-        # The edge arm's roll and IK seed for its pre-hook pose, as it set off for it while the
-        # leaf was pulled (`pull.stage_hook`), or None.
-        self.hook_seed: tuple[bool, np.ndarray] | None = None
         self._conf = Configuration(robot)  # scratch forward kinematics (see `configuration`)
 
     # -- the door as described --------------------------------------------------------------

@@ -11,6 +11,9 @@ opened in two phases (Jain & Kemp 2010; Chitta et al. 2010 switch contacts the s
    leaf towards the hinge and closing across its faces, below the handle and the bolt. From
    then on the leaf cannot swing away from (or back against) the hand; `swing.swing_door`
    carries it wide open with the base.
+
+The edge counts as held only once the fingers' gap is within `EDGE_GAP_TOL` of the leaf's
+thickness.
 """
 
 from __future__ import annotations
@@ -21,18 +24,14 @@ import math
 import numpy as np
 import pinocchio as pin
 
-from dooropen.backend.base import GripperState, Side
+from dooropen.backend.base import GripperState
 from dooropen.collision import CollisionWorld
-from dooropen.collision.obstacles import Obstacle
 from dooropen.control import CartesianServo
-from dooropen.ik import solve_ik
-from dooropen.kinematics import TOOL_FRAMES
 from dooropen.messages import RotDir
 from dooropen.opener import handle
-from dooropen.opener.carry import PEAK, carry_leaf, hinge_odom, rotation_about
+from dooropen.opener.carry import PEAK, carry_leaf, hinge_odom
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
-from dooropen.opener.pull_through import LEAF_PARTS
 from dooropen.opener.swing import SWING_ANGLE, swing_reach
 from dooropen.planning import JointPath, PlanningError, time_parameterize
 
@@ -46,7 +45,6 @@ __all__ = [
     "leaf_tool_pose",
     "pull_door",
     "release_handle",
-    "stage_hook",
 ]
 
 log = logging.getLogger(__name__)
@@ -87,15 +85,6 @@ CLOSE_LONGEST_S = 0.4
 #: [m].
 BAR_DEPTH = 0.004
 GAP = 0.003  # the leaf's gap to the jamb (the description has no such field) [m]
-#: While the handle arm pulls, the edge arm waits this far beyond its pre-hook pose (further
-#: out along the leaf, past the edge: beyond the leaf's sweep) [m] (`stage_hook`) ...
-STAGE_OUT = 0.05
-#: ... in the IK branch of the pre-hook pose (no joint further than this from it) [rad] ...
-STAGE_BRANCH = 0.6
-#: ... this far from the handle arm as it will be at the pull's end [m] ...
-STAGE_APART = 0.04
-#: ... its way there planned round the leaf at this many angles from shut to the pull's end.
-STAGE_ANGLES = 4
 
 
 def _axis_doors(ctx: OpenerContext) -> np.ndarray:
@@ -231,11 +220,8 @@ def _hook_ways(
     best: tuple[float, float, bool, JointPath, JointPath] | None = None
     why = ""
     for flip in (False, True):
-        # The arm sent ahead (`stage_hook`): the IK branch it set off for, with its roll.
-        staged = ctx.hook_seed
-        seed = staged[1] if staged is not None and staged[0] == flip else None
         try:
-            path = ctx.plan_pose(edge_grasp_pose(ctx, ctx.door_angle, HOOK_OUT, flip, below), seed)
+            path = ctx.plan_pose(edge_grasp_pose(ctx, ctx.door_angle, HOOK_OUT, flip, below))
         except PlanningError as exc:
             why = str(exc)
             continue
@@ -266,101 +252,14 @@ def _hook_ways(
     return (best[0], best[2], best[3], best[4]), why
 
 
-def stage_hook(ctx: OpenerContext, angle: float, below: float = BELOW_HANDLE) -> None:
-    """Send the working arm (the edge arm; the other arm holds the handle) on its way to the
-    leaf's edge as it will be once the leaf is pulled to `angle` [rad], without waiting: to
-    `STAGE_OUT` beyond the pre-hook pose of the way `hook_edge` would take (the same roll
-    and IK branch), planned round the leaf and its lever at `STAGE_ANGLES` angles from where
-    it is to `angle` and clear of the handle arm as it will be at the pull's end. The pull
-    and the arm's move overlap; `hook_edge` waits for the rest of it and plans from there.
-    Sends nothing if there is no such way (`hook_edge` then plans from where the arm is)."""
-    keep = ctx.door_angle
-    hand = ctx.handle_arm
-    try:
-        ctx.door_angle = angle
-        ctx.refresh_world()
-        best, why = _hook_ways(ctx, below)
-        if best is None:
-            log.info("edge arm not sent ahead: %s", why)
-            return
-        _, flip, path, _ = best
-        q = ctx.q_full()
-        q_pre = ctx.robot.with_group(q, ctx.group, path.positions[-1])
-        T_stage = edge_grasp_pose(ctx, angle, HOOK_OUT + STAGE_OUT, flip, below)
-        r = solve_ik(
-            ctx.robot, ctx.group, None, T_stage, q_pre, rng=ctx.rng, raise_on_failure=False
-        )
-        idx = ctx.robot.group_indices(ctx.group)
-        if not r.success or float(np.max(np.abs(np.asarray(r.q) - q_pre[idx]))) > STAGE_BRANCH:
-            log.info("edge arm not sent ahead: no IK near the pre-hook pose's")
-            return
-        q_stage = ctx.robot.with_group(q, ctx.group, np.asarray(r.q))
-        if hand is not None and not _clear_of_pulled_hand(ctx, hand, q_stage, keep, angle):
-            log.info("edge arm not sent ahead: in the way of the handle arm at the pull's end")
-            return
-        leaves: list[Obstacle] = []
-        for k, a in enumerate(np.linspace(keep, angle, STAGE_ANGLES)):
-            ctx.door_angle = float(a)
-            ctx.refresh_world()
-            leaves += [
-                Obstacle(f"{o.name}_at{k}", o.shape, o.T_base, o.size)
-                for o in ctx.world.obstacles
-                if o.name in LEAF_PARTS
-            ]
-        others = [o for o in ctx.world.obstacles if o.name not in LEAF_PARTS]
-        ctx.world.set_obstacles(others + leaves)
-        try:
-            way = ctx.planner().plan_to_joints(q, np.asarray(r.q))
-        except PlanningError as exc:
-            log.info("edge arm not sent ahead: %s", exc)
-            return
-        cfg = ctx.config
-        traj = time_parameterize(way, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
-        ctx.backend.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
-        ctx.moving_arm = (traj, ctx.backend.time)
-        ctx.hook_seed = (flip, np.asarray(path.positions[-1]))
-        log.info("edge arm sent ahead (rolled: %s), there in %.2f s", flip, traj.duration)
-    finally:
-        ctx.door_angle = keep
-        ctx.refresh_world()
-
-
-def _clear_of_pulled_hand(
-    ctx: OpenerContext, hand: Side, q_stage: np.ndarray, from_angle: float, angle: float
-) -> bool:
-    """Whether the working arm at `q_stage` (full joint vector) keeps `STAGE_APART` from arm
-    `hand` as it will be holding the handle with the leaf pulled from `from_angle` to `angle`
-    [rad] (its tool turned about the hinge, IK from where it is), in the current world (the
-    leaf at `angle`)."""
-    group = f"{hand}_arm"
-    conf = ctx.configuration(q_stage)
-    T_bt = conf.T_base_frame(TOOL_FRAMES[group])
-    p_o, k_o = hinge_odom(ctx)
-    T_ob = ctx.backend.odometry().T_odom_base
-    T_pulled = T_ob.inverse() * rotation_about(p_o, k_o, angle - from_angle) * T_ob * T_bt
-    r = solve_ik(ctx.robot, group, None, T_pulled, q_stage, rng=ctx.rng, raise_on_failure=False)
-    if not r.success:
-        return False
-    q_both = ctx.robot.with_group(q_stage, group, np.asarray(r.q))
-    with ctx.world.allowed(CollisionWorld.GRIPPER_LINKS[hand], list(LEAF_PARTS)):
-        return bool(ctx.world.group_checker(None, STAGE_APART).is_valid(q_both))
-
-
 def hook_edge(ctx: OpenerContext, deadline: float, below: float = BELOW_HANDLE) -> str:
     """Reach through the gap beside the latch edge and take the edge between the fingers,
-    `below` [m] below the handle's axis (negative: above it); an arm sent ahead
-    (`stage_hook`) first ends its move."""
+    `below` [m] below the handle's axis (negative: above it)."""
     cfg = ctx.config
     b = ctx.backend
-    if ctx.moving_arm is not None:
-        names = list(ctx.moving_arm[0].names)
-        ctx.moving_arm = None
-        while not b.trajectory_done(names) and b.time < deadline:
-            b.step(10)
     b.set_gripper(ctx.side, 0.09, cfg.gripper_effort)
     ctx.refresh_world()
     best, why = _hook_ways(ctx, below)
-    ctx.hook_seed = None
     if best is None:
         raise CheckError(f"to the leaf's edge: no way ({why})")
     _, ctx.flip, path, line_path = best

@@ -210,13 +210,6 @@ def pull_gap(ctx: OpenerContext, deadline: float) -> str:
     turns less: its edge stays within the edge arm's reach), at least `MIN_SPRING_PULL`."""
     w = ctx.description.width
     angle = min(pull.PULL_ANGLE, max(MIN_SPRING_PULL, math.asin(min(1.0, PULL_GAP / w))))
-    # The edge arm sets off for the edge while the handle arm pulls (`pull.stage_hook`).
-    hand = ctx.side
-    ctx.side, ctx.hand_end = _other(hand), WEDGE_HAND_END
-    try:
-        pull.stage_hook(ctx, angle)
-    finally:
-        ctx.side = hand
     return pull.pull_door(ctx, deadline, angle)
 
 

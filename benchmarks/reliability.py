@@ -284,7 +284,7 @@ def random_door(
     (opening, handle, closer [N·m/rad]) sets those three; the rest is drawn as before."""
     from dooropen.opener.kinds import unsupported
 
-    while True:
+    for tries in itertools.count(1):
         knob = bool(rng.random() < 0.3)
         opening = str(rng.choice(OPENINGS))
         width, hinge = float(rng.uniform(0.75, 1.1)), str(rng.choice(["left", "right"]))
@@ -306,8 +306,11 @@ def random_door(
         )
         if not unsupported(door.description()):
             return door
-        if kind is not None:
+        # A kind set may still be drawn too narrow (a pull doorway with no room for the
+        # leaf beside the base, `kinds.unsupported`): draw again, a bounded number of times.
+        if kind is not None and tries >= 100:
             raise ValueError(f"no strategy opens {door.kind}; kinds: push and {OPENINGS}")
+    raise AssertionError("unreachable")
 
 
 def fault_kind(k: int) -> tuple[str, str, float]:

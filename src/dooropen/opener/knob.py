@@ -57,17 +57,9 @@ SLIDE_EFFORT = 8.0
 SLIDE_SPEED = 0.12
 SLIDE_MAX = 0.07
 PAST_CLOSE = 0.003
-#: Speed of the hand's short moves between the slides [m/s] (the fingers open about the knob
-#: or sliding on it, in the planes of the pads: nothing to strike).
-MOVE_SPEED = 0.3
+#: Speed of the hand's short moves between the slides [m/s].
+MOVE_SPEED = 0.15
 MOVE_SETTLE = 0.04
-#: Between the slides the fingers open this much wider than the knob [m] (5 mm clear of it
-#: on each side), not all the way: they open and close again in a fraction of the time ...
-OFF_GAP = 0.01
-#: ... and are open once the pads are off it and the gap is within this of the target [m],
-#: or after `OFF_LONGEST` [s].
-OFF_NEAR = 0.002
-OFF_LONGEST = 0.12
 #: From where the fingers closed past the knob's front face, in by this [m]: the pads' far
 #: ends are 16 mm in front of the tool frame, and the fingers are felt closing 1-1.5 cm
 #: after they pass the face (at `SLIDE_SPEED`); so the face ends about 1 cm behind the tool
@@ -120,21 +112,6 @@ def _move(servo: CartesianServo, T: pin.SE3, deadline: float) -> None:
         b.step(5)
 
 
-def _open_off(ctx: OpenerContext, knob_gap: float, deadline: float) -> None:
-    """Open the fingers to `OFF_GAP` wider than the knob (`knob_gap` [m]: the gap the pads
-    closed to on it) and wait until they are (the fingers' own sense), at most
-    `OFF_LONGEST` [s]."""
-    b = ctx.backend
-    target = min(0.08, knob_gap + OFF_GAP)
-    b.set_gripper(ctx.side, target, ctx.config.gripper_effort)
-    t_end = min(deadline, b.time + OFF_LONGEST)
-    while b.time < t_end:
-        b.step(5)
-        gs = b.gripper_state(ctx.side)
-        if not gs.in_contact and gs.gap >= target - OFF_NEAR:
-            return
-
-
 def _slide(
     ctx: OpenerContext, servo: CartesianServo, direction: np.ndarray, deadline: float
 ) -> np.ndarray | None:
@@ -173,13 +150,15 @@ def _slide(
 def _centre_along_pads(ctx: OpenerContext, servo: CartesianServo, deadline: float) -> float | None:
     """Slide along the pads past one side of the knob and back past the other; move the hand
     to the middle. Returns the shift [m] along the tool's z, or None if a side was not felt."""
+    b = ctx.backend
     T0 = servo.commanded_pose()
     z = T0.rotation[:, 2]
-    knob_gap = _close(ctx, SLIDE_EFFORT, deadline)[0]
+    _close(ctx, SLIDE_EFFORT, deadline)
     one = _slide(ctx, servo, z, deadline)
     other = None
     if one is not None:  # open, back to the start, close and slide the other way
-        _open_off(ctx, knob_gap, deadline)
+        b.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
+        ctx.wait(0.12, deadline)
         _move(servo, T0, deadline)
         _close(ctx, SLIDE_EFFORT, deadline)
         other = _slide(ctx, servo, -z, deadline)
@@ -187,7 +166,8 @@ def _centre_along_pads(ctx: OpenerContext, servo: CartesianServo, deadline: floa
         _move(servo, T0, deadline)
         return None
     mid = float(((one + other) / 2 - T0.translation) @ z)  # the knob's centre between them
-    _open_off(ctx, knob_gap, deadline)
+    b.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
+    ctx.wait(0.12, deadline)
     _move(servo, pin.SE3(T0.rotation, T0.translation + mid * z), deadline)
     log.info(
         "knob by touch: its sides felt %.1f mm apart; centred %.1f mm along the pads",
@@ -200,12 +180,14 @@ def _centre_along_pads(ctx: OpenerContext, servo: CartesianServo, deadline: floa
 def _find_depth(ctx: OpenerContext, servo: CartesianServo, deadline: float) -> float | None:
     """Slide back along the fingers until they close past the knob's front face, then in by
     `DEPTH_IN`. Returns the change of depth [m] along the tool's x, or None if not felt."""
+    b = ctx.backend
     T0 = servo.commanded_pose()
     x = T0.rotation[:, 0]
-    knob_gap = _close(ctx, SLIDE_EFFORT, deadline)[0]
+    _close(ctx, SLIDE_EFFORT, deadline)
     left = _slide(ctx, servo, -x, deadline)
     out = None if left is None else float((T0.translation - left) @ x)
-    _open_off(ctx, knob_gap, deadline)
+    b.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
+    ctx.wait(0.12, deadline)
     shift = 0.0 if out is None else DEPTH_IN - out
     _move(servo, pin.SE3(T0.rotation, T0.translation + shift * x), deadline)
     if out is None:

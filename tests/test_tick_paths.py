@@ -77,3 +77,20 @@ def test_lazy_jacobians_equal_the_eager_ones() -> None:
             lazy.T_world_frame("l_gripper_tool_frame")
         )
         assert isinstance(T, pin.SE3) and np.array_equal(T.homogeneous, T_world.homogeneous)
+
+
+def test_the_public_rollout_call_steps_to_the_same_bits_as_its_c_function() -> None:
+    def run(public: bool) -> np.ndarray:
+        sim = MuJoCoBackend(DoorSpec(), start=(-1.8, 0.0, 0.0))
+        q0.append(sim.data.qpos.copy())
+        if public:  # as with a mujoco whose rollout has no private C function
+            sim._stepper._rollout_c = None
+        sim.set_base_velocity(0.2, 0.0, 0.1)
+        for _ in range(5):
+            sim.step(PERIOD_STEPS)
+        return np.concatenate([sim.data.qpos, sim.data.qvel])
+
+    q0: list[np.ndarray] = []
+    c, public = run(False), run(True)
+    assert np.abs(c[: len(q0[0])] - q0[0]).max() > 1e-3  # it moved
+    assert np.array_equal(c, public)

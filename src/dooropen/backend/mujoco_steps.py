@@ -52,8 +52,9 @@ class Stepper:
         self._m, self._d = model, data
         self._base, self._joints, self._watch = base, joints, watch
         self._rollout = rollout.Rollout(nthread=0)  # (no thread pool: one rollout at a time)
-        # its C function itself, as `Rollout.rollout(..., skip_checks=True)` calls it
-        self._rollout_c = self._rollout.rollout_.rollout
+        # its C function itself, as `Rollout.rollout(..., skip_checks=True)` calls it (a
+        # private name of mujoco 4.0: without it, the public call, the same numbers)
+        self._rollout_c = getattr(getattr(self._rollout, "rollout_", None), "rollout", None)
         self._models, self._datas = [model], [data]
         self._warm = np.empty((1, model.nv))
         self._state0 = np.empty((1, mujoco.mj_stateSize(model, _STATE)))
@@ -188,11 +189,34 @@ class Stepper:
         mujoco.mj_getState(m, d, state0[0], _STATE)
         warm = self._warm
         warm[0] = d.qacc_warmstart
-        # (model, data, nstep, control_spec, initial_state, initial_warmstart, control, state,
-        # sensordata, chunk_size)
-        self._rollout_c(
-            self._models, self._datas, k, _CTRL, state0, warm, ctrl[None], state, sensordata, None
-        )
+        if self._rollout_c is not None:
+            # (model, data, nstep, control_spec, initial_state, initial_warmstart, control,
+            # state, sensordata, chunk_size)
+            self._rollout_c(
+                self._models,
+                self._datas,
+                k,
+                _CTRL,
+                state0,
+                warm,
+                ctrl[None],
+                state,
+                sensordata,
+                None,
+            )
+        else:
+            self._rollout.rollout(
+                self._models,
+                self._datas,
+                state0,
+                ctrl[None],
+                control_spec=_CTRL,
+                skip_checks=True,
+                nstep=k,
+                initial_warmstart=warm,
+                state=state,
+                sensordata=sensordata,
+            )
         if self._watch.watchers and not self._watch.take_rows(state[0], sensordata[0]):
             # a wall/frame contact before the last step: again, step by step, to the same bits
             mujoco.mj_setState(m, d, state0[0], _STATE)

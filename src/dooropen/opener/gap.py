@@ -243,7 +243,7 @@ def land_leaf(ctx: OpenerContext, deadline: float) -> str:
     if margin < MIN_MARGIN:  # kinds.unsupported refuses these before anything moves
         raise CheckError(
             f"entering the gap: a {d.width:.2f} m doorway leaves no room for the leaf beside "
-            f"the base ({100 * (flank - t):.1f} cm)"
+            f"the base ({100 * leaf_room(d.width, t):.1f} cm)"
         )
     T_oL = leaf_frame(ctx)
     angle = felt_angle(ctx, t / 2, s - pull.EDGE_IN)

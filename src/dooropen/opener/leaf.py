@@ -36,6 +36,7 @@ __all__ = [
     "CONTACT_MARGIN",
     "CONTACT_SPEED",
     "LEAF_READY",
+    "arm_forward_released",
     "arm_onto_leaf",
     "onto_leaf",
     "prepare_for_leaf",
@@ -76,6 +77,18 @@ def arm_onto_leaf(ctx: OpenerContext, deadline: float) -> str:
     `CONTACT_SPEED`, the base drives on once it is there. The arm may touch the leaf, not
     its handle (coming from beside it, the forearm pressed a lever down 0.67 rad)."""
     return arm_forward(ctx, deadline, timing=onto_leaf, touch=("door_leaf",))
+
+
+def arm_forward_released(ctx: OpenerContext, deadline: float) -> str:
+    """`through.arm_forward` after letting go of the handle (release first), timed by
+    `onto_leaf`: the hand meets the leaf, and the handle it let go of, at `CONTACT_SPEED`.
+
+    At the arm's full speed from the released handle onto a leaf opened only `push_angle`
+    (0.12 rad), a fingertip struck the leaf face with 800-1150 N in one 20 ms period (the
+    wrist read 633-890 N: the safety monitor's stop), in about 1 of 40 episodes; the arm may
+    still touch the leaf and the lever (`through.LEAF_OBSTACLES`), as it must to push.
+    """
+    return arm_forward(ctx, deadline, timing=onto_leaf)
 
 
 def onto_leaf(ctx: OpenerContext, path: JointPath) -> tuple[Trajectory, float]:

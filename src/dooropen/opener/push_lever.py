@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import logging
 
-from dooropen.opener import approach, handle, through
+from dooropen.opener import approach, handle, leaf, through
 from dooropen.opener.config import CheckError, State
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.push_feel import push_by_feel
@@ -105,7 +105,7 @@ PUSH_LEVER = Strategy(
         S.TURNING_HANDLE: handle.turn_handle,
         S.PUSHING_DOOR: push_door,
         S.RELEASING: handle.release_clear,
-        S.ARM_FORWARD: through.arm_forward,
+        S.ARM_FORWARD: leaf.arm_forward_released,
         S.DRIVING_THROUGH: through.drive_through,
     },
     summary="push door, lever: grasp, turn, push a little, release, arm in front, drive through",

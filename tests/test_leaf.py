@@ -9,12 +9,14 @@ from dooropen.backend import MuJoCoBackend
 from dooropen.detector import DoorDetector
 from dooropen.opener import OpenerConfig
 from dooropen.opener.context import OpenerContext
-from dooropen.opener.leaf import CONTACT_SPEED, LEAF_READY, onto_leaf
+from dooropen.opener.leaf import CONTACT_SPEED, LEAF_READY, onto_leaf, toward_leaf_capped
 from dooropen.opener.through import front_goal
 from dooropen.planning import JointPath, time_parameterize
 
 
-def test_the_hand_meets_the_leaf_slowly_and_moves_fast_elsewhere() -> None:
+def _at_optimal_pose() -> tuple[OpenerContext, tuple[str, ...], np.ndarray]:
+    """The context at the optimal pose before the closed leaf, the working arm's names, and
+    a straight joint path from `LEAF_READY` to the front goal (through the leaf)."""
     door = DoorSpec(latch="unlatched")  # hinge right: the left arm works
     cfg = OpenerConfig.for_profile("fast")
     # The base at the optimal pose: the grip `reach` ahead, on the doorway's centre line.
@@ -26,21 +28,30 @@ def test_the_hand_meets_the_leaf_slowly_and_moves_fast_elsewhere() -> None:
     ctx.refresh_world()
     names = tuple(ctx.robot.groups[ctx.group])
     rows = np.linspace(LEAF_READY, front_goal("left", 0.0), 30)
-    traj, earliest = onto_leaf(ctx, JointPath(names, rows))
+    return ctx, names, rows
 
-    # The tool frame's distance along the door normal [m, in doors] at every sample.
+
+def _tool_x(ctx: OpenerContext, positions: np.ndarray) -> np.ndarray:
+    """The tool frame's distance along the door normal [m, in doors] at each row."""
     q = ctx.q_full()
     T_bd = ctx.T_base("doors")
-    x = np.array(
+    return np.array(
         [
             T_bd.actInv(
                 ctx.configuration(ctx.robot.with_group(q, ctx.group, r))
                 .T_base_frame(ctx.tool)
                 .translation
             )[0]
-            for r in traj.positions
+            for r in positions
         ]
     )
+
+
+def test_the_hand_meets_the_leaf_slowly_and_moves_fast_elsewhere() -> None:
+    ctx, names, rows = _at_optimal_pose()
+    traj, earliest = onto_leaf(ctx, JointPath(names, rows))
+
+    x = _tool_x(ctx, traj.positions)
     speed = np.diff(x) / np.diff(traj.times)
     face = -0.04  # the leaf's robot face (4 cm thick, behind the hinge plane)
     assert x[0] < face - 0.05 < face + 0.05 < x[-1]  # from short of the leaf to beyond it
@@ -55,3 +66,44 @@ def test_the_hand_meets_the_leaf_slowly_and_moves_fast_elsewhere() -> None:
     assert 0.0 <= earliest < traj.duration
     # The move is the path: same ends.
     np.testing.assert_allclose(traj.positions[[0, -1]], rows[[0, -1]], atol=1e-9)
+
+
+def test_the_capped_timing_meets_the_leaf_slowly_without_stopping_and_sooner() -> None:
+    """`toward_leaf_capped` (the arm forward after letting go of the handle): toward the leaf
+    at `CONTACT_SPEED` at most where it meets it, at the arm's speed elsewhere, never at rest
+    on the way, and sooner than `onto_leaf`'s slowed stretch with its stops."""
+    ctx, names, rows = _at_optimal_pose()
+    traj, earliest = toward_leaf_capped(ctx, JointPath(names, rows))
+    x = _tool_x(ctx, traj.positions)
+    speed = np.diff(x) / np.diff(traj.times)
+    face = -0.04
+    at_leaf = (x[:-1] > face - 0.03) & (x[1:] < face + 0.02)
+    assert at_leaf.sum() >= 5
+    assert speed[at_leaf].max() <= CONTACT_SPEED * 1.05
+    assert speed.max() > 2 * CONTACT_SPEED
+    assert np.linalg.norm(traj.velocities[1:-1], axis=1).min() > 0.0
+    slowed, _ = onto_leaf(ctx, JointPath(names, rows))
+    assert traj.duration < slowed.duration
+    assert 0.0 <= earliest < traj.duration
+    np.testing.assert_allclose(traj.positions[[0, -1]], rows[[0, -1]], atol=1e-9)
+
+
+def test_after_letting_go_the_fingertip_meets_a_narrowly_opened_leaf_softly() -> None:
+    """The release-first push through a 0.78 m doorway from (-2, -0.5, 1.0), `fast` (the
+    reliability benchmark's safety door): the leaf opened 0.12 rad, the arm comes forward
+    from the released lever. At the arm's full speed the left fingertip struck the leaf with
+    1050 N (the wrist 797 N, the safety monitor's stop); met at `CONTACT_SPEED` it reads
+    55 N. The wrist limit is set to 300 N here: any such strike ends the episode."""
+    from dooropen import DoorSpec, SafetyLimits, open_door
+
+    door = DoorSpec(width=0.78, hinge="right", opening="push", handle_type="lever")
+    r = open_door(
+        door,
+        start=(-2.0, -0.5, 1.0),
+        profile="fast",
+        hold_handle=False,
+        safety=SafetyLimits(wrist_force=300.0),
+    )
+    assert r.status == "SUCCESS", r.reason
+    assert r.strategy == "push_lever"
+    assert r.max_frame_contact_N < 50.0

@@ -544,3 +544,26 @@ def test_a_spent_check_budget_ends_the_query(
         planner.plan_to_joints(q_full, goal)
     assert err.value.status == "TIMEOUT"
     assert planner.last_stats is not None and not planner.last_stats.wall_capped
+
+
+def test_segment_speed_caps_slow_only_their_segments_without_stopping(robot: RobotModel) -> None:
+    names = robot.groups[GROUP]
+    a, b = np.zeros(7), np.full(7, 0.6)
+    rows = np.linspace(a, b, 31)  # a straight line: no corners
+    free = time_parameterize(JointPath(names, rows), robot, vel_scale=1.0, acc_limit=5.0)
+    cap = np.full(30, np.inf)
+    cap[10:20] = 0.1  # [rad/s of joint-space arc length] on the middle third
+    capped = time_parameterize(
+        JointPath(names, rows), robot, vel_scale=1.0, acc_limit=5.0, seg_speed=cap
+    )
+    speed = np.linalg.norm(np.diff(capped.positions, axis=0), axis=1) / np.diff(capped.times)
+    arc = np.linalg.norm(capped.positions[1:] - a, axis=1)
+    mid = (arc > np.linalg.norm(rows[10] - a) + 1e-9) & (arc <= np.linalg.norm(rows[20] - a))
+    assert speed[mid].max() <= 0.1 * (1 + 1e-6)
+    assert speed[~mid].max() > 0.3  # fast before and after it
+    # It never comes to rest inside the path (only at its ends).
+    inner = np.linalg.norm(capped.velocities[1:-1], axis=1)
+    assert inner.min() > 0.05
+    assert capped.duration > free.duration + 0.5 * np.linalg.norm(rows[20] - rows[10]) / 0.1
+    with pytest.raises(InvalidSpecError, match="seg_speed"):
+        time_parameterize(JointPath(names, rows), robot, seg_speed=np.ones(3))

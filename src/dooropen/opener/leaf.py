@@ -40,6 +40,7 @@ __all__ = [
     "arm_onto_leaf",
     "onto_leaf",
     "prepare_for_leaf",
+    "toward_leaf_capped",
 ]
 
 log = logging.getLogger(__name__)
@@ -81,14 +82,65 @@ def arm_onto_leaf(ctx: OpenerContext, deadline: float) -> str:
 
 def arm_forward_released(ctx: OpenerContext, deadline: float) -> str:
     """`through.arm_forward` after letting go of the handle (release first), timed by
-    `onto_leaf`: the hand meets the leaf, and the handle it let go of, at `CONTACT_SPEED`.
+    `toward_leaf_capped`: where the hand meets the leaf, and the handle it let go of, it moves
+    toward the leaf at `CONTACT_SPEED` at most. The arm may touch both
+    (`through.LEAF_OBSTACLES`), as it must to push.
 
-    At the arm's full speed from the released handle onto a leaf opened only `push_angle`
-    (0.12 rad), a fingertip struck the leaf face with 800-1150 N in one 20 ms period (the
-    wrist read 633-890 N: the safety monitor's stop), in about 1 of 40 episodes; the arm may
-    still touch the leaf and the lever (`through.LEAF_OBSTACLES`), as it must to push.
+    At the arm's full speed from the released lever onto a leaf opened only `push_angle`
+    (0.12 rad), a fingertip met the leaf face at 0.5 m/s (0.9 m/s in all, sliding down off
+    the lever) and struck it with 800-1150 N in one 20 ms period: the wrist read 633-890 N,
+    the safety monitor's stop (the first touch at 0.23 m/s: 100-130 N).
     """
-    return arm_forward(ctx, deadline, timing=onto_leaf)
+    return arm_forward(ctx, deadline, timing=toward_leaf_capped)
+
+
+def toward_leaf_capped(ctx: OpenerContext, path: JointPath) -> tuple[Trajectory, float]:
+    """Time the arm's `path` to the front at the configuration's arm speed, capped on each
+    segment from where the arm comes within `CONTACT_MARGIN` of the leaf (or its handle) as
+    perceived to where it is `CONTACT_MARGIN` into it, so that none of the hand's tool, palm
+    and fingertip frames moves toward the leaf (along its normal) faster than `CONTACT_SPEED`
+    (forward kinematics at the path's points, at most `CHECK_STEP` apart). Unlike `onto_leaf`
+    the motion along the leaf is not slowed and the arm does not stop where the cap begins
+    or ends.
+
+    Returns:
+        The trajectory, and the earliest the base may start driving [s after its start]:
+        the configuration's `drive_overlap` of the time before the capped stretch
+        (`through.clear_to_drive` then holds the base back until the arm is on the leaf).
+    """
+    cfg = ctx.config
+    rows = _dense(np.asarray(path.positions))
+    near = _first_at_leaf(ctx, rows, CONTACT_MARGIN)
+    if near is None or near >= len(rows) - 1:  # the move never comes near the leaf
+        traj = time_parameterize(path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
+        return traj, (1.0 - cfg.drive_overlap) * traj.duration
+    beyond = _first_at_leaf(ctx, rows, -CONTACT_MARGIN)
+    beyond = len(rows) - 1 if beyond is None else max(beyond, near + 1)
+    # How far [m] the hand's fastest point moves toward the leaf per radian along each segment.
+    pts = _hand_points(ctx, rows)
+    toward = (np.diff(pts, axis=0) @ _leaf_normal(ctx)).max(axis=1)
+    length = np.maximum(np.linalg.norm(np.diff(rows, axis=0), axis=1), 1e-12)
+    rate = np.maximum(toward, 0.0) / length
+    cap = np.full(len(rows) - 1, np.inf)
+    band = slice(near, beyond)
+    with np.errstate(divide="ignore"):
+        cap[band] = np.where(rate[band] > 0, CONTACT_SPEED / rate[band], np.inf)
+    names = path.names
+    traj = time_parameterize(
+        JointPath(names, rows),
+        ctx.robot,
+        vel_scale=cfg.arm_speed,
+        acc_limit=cfg.arm_acc,
+        seg_speed=cap,
+    )
+    k = int(np.argmin(np.abs(traj.positions - rows[near]).max(axis=1)))
+    log.debug(
+        "arm toward the leaf: %.2f s, capped from %.2f s to %.2f s",
+        traj.duration,
+        traj.times[k],
+        traj.times[int(np.argmin(np.abs(traj.positions - rows[beyond]).max(axis=1)))],
+    )
+    return traj, (1.0 - cfg.drive_overlap) * float(traj.times[k])
 
 
 def onto_leaf(ctx: OpenerContext, path: JointPath) -> tuple[Trajectory, float]:
@@ -190,9 +242,9 @@ def _leaf_normal(ctx: OpenerContext) -> np.ndarray:
     return np.asarray(ctx.T_base("doors").rotation[:, 0])
 
 
-def _speed_to_leaf(ctx: OpenerContext, traj: Trajectory) -> float:
-    """The fastest any of the working hand's tool, palm and fingertip frames moves toward the
-    leaf (along its normal) on `traj` [m/s] (forward kinematics at its samples)."""
+def _hand_points(ctx: OpenerContext, rows: np.ndarray) -> np.ndarray:
+    """The working hand's tool, palm and fingertip frames' origins at each row of the arm's
+    joints [m, base_footprint], shape (rows, 4, 3)."""
     q = ctx.q_full()
     p = ctx.side[0]
     frames = [
@@ -202,9 +254,15 @@ def _speed_to_leaf(ctx: OpenerContext, traj: Trajectory) -> float:
         f"{p}_gripper_r_finger_tip_link",
     ]
     pts = []
-    for row in traj.positions:
+    for row in rows:
         conf = ctx.configuration(ctx.robot.with_group(q, ctx.group, row))
         pts.append([conf.T_base_frame(f).translation for f in frames])
-    toward = np.diff(np.array(pts), axis=0) @ _leaf_normal(ctx)
+    return np.array(pts)
+
+
+def _speed_to_leaf(ctx: OpenerContext, traj: Trajectory) -> float:
+    """The fastest any of the working hand's tool, palm and fingertip frames moves toward the
+    leaf (along its normal) on `traj` [m/s] (forward kinematics at its samples)."""
+    toward = np.diff(_hand_points(ctx, traj.positions), axis=0) @ _leaf_normal(ctx)
     dt = np.maximum(np.diff(traj.times), 1e-9)
     return float(np.max(toward.max(axis=1) / dt, initial=0.0))

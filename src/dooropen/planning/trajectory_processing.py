@@ -8,6 +8,7 @@ synchronised, so the trajectory stays on the checked path.
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -56,6 +57,7 @@ def time_parameterize(
     acc_limit: float | np.ndarray = 2.0,
     min_duration: float = 0.0,
     sample_dt: float = 0.02,
+    seg_speed: np.ndarray | None = None,
 ) -> Trajectory:
     r"""Time a joint path under velocity and acceleration limits (synchronised trapezoids).
 
@@ -72,6 +74,10 @@ def time_parameterize(
         acc_limit: Acceleration limit [rad/s^2] (a scalar or one per joint).
         min_duration: Stretch the trajectory to last at least this long [s].
         sample_dt: Largest time between samples [s] (the backend interpolates linearly).
+        seg_speed: Optional largest speed along the path on each of its segments (between
+            consecutive waypoints) [rad/s of joint-space arc length; inf: no cap], e.g. from
+            a Cartesian speed limit near a contact; the speed changes within the acceleration
+            limit, without stopping.
 
     Returns:
         Samples at every waypoint and at most ``sample_dt`` apart.
@@ -89,6 +95,13 @@ def time_parameterize(
         problems.append(f"min_duration must be finite and >= 0 s, got {min_duration!r}")
     if not (math.isfinite(sample_dt) and sample_dt > 0):
         problems.append(f"sample_dt must be finite and > 0 s, got {sample_dt!r}")
+    if seg_speed is not None:
+        seg_speed = np.asarray(seg_speed, dtype=float)
+        if seg_speed.shape != (max(len(path.positions) - 1, 0),) or not np.all(seg_speed > 0):
+            problems.append(
+                f"seg_speed must hold one speed > 0 per segment ({len(path.positions) - 1}), "
+                f"got shape {seg_speed.shape}"
+            )
     if problems:
         raise InvalidSpecError(problems)
     idx = np.array([robot.joint_index(n) for n in path.names], dtype=int)
@@ -109,6 +122,8 @@ def time_parameterize(
     with np.errstate(divide="ignore"):
         V = np.min(vel / np.abs(U), axis=1)
         A = np.min(acc / np.abs(U), axis=1)
+    if seg_speed is not None:  # each kept segment: the caps of the input segments it spans
+        V = np.minimum(V, [seg_speed[a:b].min() for a, b in itertools.pairwise(keep)])
     # Waypoint speeds: 0 at the ends and at corners, else limited by both neighbours.
     n_seg = len(D)
     W = U / vel

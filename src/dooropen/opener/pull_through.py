@@ -181,7 +181,7 @@ def fold_plans(ctx: OpenerContext, side: Side | None = None) -> list[Trajectory]
     keep = ctx.side
     ctx.side = side or keep
     try:
-        goal = idle_tuck(ctx.robot, ctx.side, folded=True)
+        goal = nearest_turns(ctx, idle_tuck(ctx.robot, ctx.side, folded=True))
         cfg = ctx.config
         out: list[Trajectory] = []
         error: PlanningError | None = None
@@ -204,6 +204,18 @@ def fold_plans(ctx: OpenerContext, side: Side | None = None) -> list[Trajectory]
         return out
     finally:
         ctx.side = keep
+
+
+def nearest_turns(ctx: OpenerContext, goal: np.ndarray) -> np.ndarray:
+    """`goal` (the working group's joint values) with its continuous joints (forearm and
+    wrist roll) turned by whole turns to within pi of where they are: the same pose, and the
+    planner turns them by `goal - start` (a hand that took the edge rolled had its forearm
+    4.3 rad from the fold's literal goal, 2.0 rad from the same pose a turn away)."""
+    cont = ctx.robot.continuous(ctx.group)
+    now = ctx.q_full()[ctx.robot.group_indices(ctx.group)]
+    out = np.array(goal, dtype=float)
+    out[cont] = now[cont] + np.remainder(out[cont] - now[cont] + math.pi, 2 * math.pi) - math.pi
+    return out
 
 
 def clear_to_pass(ctx: OpenerContext, traj: Trajectory) -> float:

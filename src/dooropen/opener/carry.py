@@ -135,6 +135,7 @@ def carry_leaf(
     grip: bool = True,
     ramp: float = RAMP,
     rel_at: Callable[[float], np.ndarray] | None = None,
+    on_tick: Callable[[float], None] | None = None,
 ) -> float:
     """Turn the held leaf by `sweep` [rad] in `duration` [s]; return the angle it turned.
 
@@ -155,6 +156,8 @@ def carry_leaf(
         rel_at: Where the hand is in front of the base at share u (0–1) of the motion
             (planar, base frame at the start) [m], instead of on the straight line to
             `rel_end` (which must be given too: the base moves).
+        on_tick: Called at each control tick with the motion's time [s] before the tick's
+            commands (e.g. to send the other arm on its way at a planned time).
 
     Raises:
         CheckError: The hand lost the leaf, or the deadline passed.
@@ -194,6 +197,8 @@ def carry_leaf(
     i = 0
     while True:
         t = b.time - t0
+        if on_tick is not None:
+            on_tick(t)
         T_goal, xy, th = goal(t)
         if follower is not None:
             xy_next = goal(t + period)[1]

@@ -88,13 +88,14 @@ from dooropen.opener import approach as approach_steps
 from dooropen.opener import gap, handle, pull, pull_through
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
-from dooropen.opener.swing import release_edge
-from dooropen.planning import PlanningError, Trajectory, time_parameterize
+from dooropen.opener.swing import arm_arrived, release_edge
+from dooropen.planning import JointPath, PlanningError, Trajectory, time_parameterize
 
 __all__ = [
     "LATCH_SIDE",
     "WEDGE_HAND_END",
     "approach_latch_side",
+    "elbow_back",
     "hand_over_edge",
     "hook_edge_other",
     "prepare_spring",
@@ -124,6 +125,9 @@ OVER_HANDLE = 0.15
 RAISED = (0.35, 0.4, 1.15)
 #: The arm taking the edge over keeps this far from the other arm [m].
 ARMS_APART = 0.03
+#: The arm that came during the swing (`takeover`) comes onto the edge along a line if its
+#: tool is at most this much further from the grasp than the pre-hook pose is [m].
+AHEAD_OFF = 0.05
 #: IK solutions tried for the arm taking the edge over (the first from the arm as it is).
 IK_SEEDS = 12
 #: A folding arm is clear of the other once its elbow, wrist and tool are this far on its
@@ -256,14 +260,15 @@ def hand_over_edge(ctx: OpenerContext, deadline: float) -> str:
     below = -OVER_HANDLE
     try:
         ctx.backend.set_gripper(hold, 0.09, cfg.gripper_effort)
-        ctx.refresh_world()
         touch = CollisionWorld.GRIPPER_LINKS[hold]
+        chosen: tuple[JointPath | None, JointPath] | None = _came_ahead(ctx, deadline, touch, below)
+        ctx.refresh_world()
         q = ctx.q_full()
-        why, chosen = "", None
-        for flip in (False, True):  # the hand's roll: z up, or down
+        why = ""
+        for flip in (False, True) if chosen is None else ():  # the hand's roll: z up, or down
             try:
                 T_pre = pull.edge_grasp_pose(ctx, ctx.door_angle, pull.HOOK_OUT, flip, below)
-                path = ctx.planner().plan_to_joints(q, _elbow_back(ctx, T_pre, q))
+                path = ctx.planner().plan_to_joints(q, elbow_back(ctx, T_pre, q))
             except (PlanningError, UnreachableError) as exc:
                 why = str(exc)
                 continue
@@ -278,7 +283,8 @@ def hand_over_edge(ctx: OpenerContext, deadline: float) -> str:
             break
         if chosen is None:
             raise CheckError(f"taking the edge over: no way ({why})")
-        ctx.check_motion(ctx.run_path(chosen[0], deadline), "taking the edge over")
+        if chosen[0] is not None:
+            ctx.check_motion(ctx.run_path(chosen[0], deadline), "taking the edge over")
         ctx.run_path(chosen[1], deadline, duration=cfg.contact_time, tolerance=math.inf)
         pull.close_on_edge(ctx, deadline)
     finally:
@@ -296,7 +302,39 @@ def hand_over_edge(ctx: OpenerContext, deadline: float) -> str:
     return "done"
 
 
-def _elbow_back(ctx: OpenerContext, T: pin.SE3, q: np.ndarray) -> np.ndarray:
+def _came_ahead(
+    ctx: OpenerContext, deadline: float, touch: tuple[str, ...], below: float
+) -> tuple[JointPath | None, JointPath] | None:
+    """If the arm taking the edge over set off during the swing (`takeover`, in
+    `ctx.moving_arm`): wait for it, and the line from where it is onto the edge at the
+    angle the leaf is felt at (either roll of the hand, the first whose line is clear); None
+    if it did not set off, or did not get there, or neither line is clear (then the caller
+    plans from where the arm is)."""
+    moving, ctx.moving_arm = ctx.moving_arm, None
+    if moving is None:
+        return None
+    try:
+        arm_arrived(ctx, moving[0], deadline, "taking the edge over during the swing")
+    except CheckError as exc:
+        log.info("%s: planned again from here", exc)
+        return None
+    ctx.refresh_world()
+    q = ctx.q_full()
+    here = ctx.tool_pose_measured().translation
+    for flip in (False, True):
+        T_grasp = pull.edge_grasp_pose(ctx, ctx.door_angle, 0.0, flip, below)
+        if float(np.linalg.norm(T_grasp.translation - here)) > pull.HOOK_OUT + AHEAD_OFF:
+            continue  # not the pre-hook pose of this roll (or the leaf not where predicted)
+        with ctx.world.allowed(touch, ["door_leaf"]):
+            line = ctx.planner().cartesian_line(q, T_grasp)
+        if line.fraction >= 0.999:
+            log.info("taking the edge over: the arm came during the swing (rolled: %s)", flip)
+            return None, line.path
+    log.info("taking the edge over: no line from where the arm came during the swing")
+    return None
+
+
+def elbow_back(ctx: OpenerContext, T: pin.SE3, q: np.ndarray) -> np.ndarray:
     """Joint goal of the working arm putting its tool at `T` [base_footprint] with the elbow
     the furthest back (of `IK_SEEDS` IK solutions `ARMS_APART` clear of everything): the
     arm later holds the leaf's edge beside the base, where an elbow ahead of the edge would

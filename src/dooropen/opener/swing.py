@@ -39,6 +39,7 @@ from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.handle import wait_open
 from dooropen.opener.posture import PostureServo
+from dooropen.opener.takeover import plan_ahead
 from dooropen.planning import Trajectory
 
 __all__ = ["HAND_END", "SWING_ANGLE", "arm_arrived", "base_plan", "clear_of_swing", "swing_door"]
@@ -136,13 +137,19 @@ class _DryArm:
 
 
 def swing_reach(
-    ctx: OpenerContext, T_bh0: pin.SE3, sweep: float, q_grasp: np.ndarray, ticks: int = 150
+    ctx: OpenerContext,
+    T_bh0: pin.SE3,
+    sweep: float,
+    q_grasp: np.ndarray,
+    ticks: int = 150,
+    track: list[tuple[float, np.ndarray]] | None = None,
 ) -> float:
     """Share of the swing the working arm follows from the grasp `T_bh0` (base frame): a dry
     run of the swing's own servo (`PostureServo`) on the kinematic model, from the arm's
     configuration at the grasp `q_grasp` (full joint vector) along the hand's goals, until its
     residual passes 1 cm or a joint comes within 0.02 rad of a limit (kinematics only:
-    nothing moves)."""
+    nothing moves); `track`, if given, gets the arm's (share of the swing, joints) at every
+    tick."""
     p_o, k_o = hinge_odom(ctx)
     T_bo = ctx.backend.odometry().T_odom_base.inverse()
     p, k = T_bo.act(p_o), T_bo.rotation @ k_o
@@ -153,10 +160,14 @@ def swing_reach(
     dry.position[idx] = q_grasp[ctx.robot.group_indices(ctx.group)]
     servo = PostureServo(dry, ctx.robot, ctx.side)  # type: ignore[arg-type]
     lo, hi = ctx.robot.limits(ctx.group)
+    if track is not None:
+        track.append((0.0, dry.position[idx].copy()))
     for i in range(1, ticks + 1):
         u = 0.5 * (1 - math.cos(math.pi * i / ticks))
         res = servo.command(hand_in_base(T_bh0, p, k, sweep, rel1, u))
         qa = dry.position[idx]
+        if track is not None:
+            track.append((u, qa.copy()))
         if res > 0.01 or float(np.min(np.minimum(qa - lo, hi - qa))) < 0.02:
             return (i - 1) / ticks
     return 1.0
@@ -179,7 +190,8 @@ def swing_door(ctx: OpenerContext, deadline: float) -> str:
     T_oh0 = o.T_odom_base * T_bh
     rel0 = T_bh.translation[:2]
     rel1 = hand_end(ctx)
-    share = swing_reach(ctx, T_bh, sweep, ctx.q_full())
+    track: list[tuple[float, np.ndarray]] = []
+    share = swing_reach(ctx, T_bh, sweep, ctx.q_full(), track=track)
     partial = share < 1.0
     if partial:  # as far as the arm follows (the cosine profile's share at that time)
         u = max(0.5 * (1 - math.cos(math.pi * share)) - 0.08, 0.0)
@@ -202,14 +214,56 @@ def swing_door(ctx: OpenerContext, deadline: float) -> str:
     )
     log.info("swinging the door %.2f rad in %.1f s (base path %.2f m)", sweep, duration, length)
     moving, ctx.moving_arm = ctx.moving_arm, None
+    wait = 0.0
     if moving is not None:  # the other arm still on its way (`spring.release_handle_arm`)
         wait = clear_of_swing(ctx, moving[0], moving[1], plan, (p, k), sweep, duration, ramp)
         log.info("swinging the door: waits %.2f s for the other arm's move", wait)
         ctx.wait(wait, deadline)
+    ahead, sent = None, None
+    if moving is not None and not partial and ctx.handle_arm not in (None, ctx.side):
+        # The other arm's move to the take-over, sent during the swing (`takeover`).
+        rest = float(moving[0].duration) - (ctx.backend.time - moving[1])
+        ahead = plan_ahead(
+            ctx,
+            plan,
+            (p, k),
+            sweep,
+            duration,
+            ramp,
+            track,
+            moving[0].positions[-1],
+            max(0.0, rest) + ctx.config.settle,
+        )
+
+    def on_tick(t: float) -> None:
+        nonlocal sent
+        if ahead is None or sent is not None or t < ahead.start:
+            return
+        if t - ahead.start <= ctx.config.drive.control_period + 1e-9 and _raised(ctx, moving):
+            b = ctx.backend
+            assert ctx.handle_arm is not None
+            b.set_gripper(ctx.handle_arm, 0.09, ctx.config.gripper_effort)
+            names = list(ahead.traj.names)
+            b.set_joint_trajectory(names, ahead.traj.times.tolist(), ahead.traj.positions)
+            sent = (ahead.traj, b.time)
+        else:  # late, or the arm not raised: its checks no longer hold; after the swing
+            log.info("taking the edge over during the swing: not sent (late or not raised)")
+            sent = ()  # type: ignore[assignment]
+
     moved = carry_leaf(
-        ctx, sweep, duration, deadline, "swinging the door", rel1, FIT_AFTER, ramp=ramp
+        ctx,
+        sweep,
+        duration,
+        deadline,
+        "swinging the door",
+        rel1,
+        FIT_AFTER,
+        ramp=ramp,
+        on_tick=on_tick,
     )
-    if moving is not None:
+    if sent:
+        ctx.moving_arm = sent  # `spring.hand_over_edge` waits for it
+    elif moving is not None:
         arm_arrived(ctx, moving[0], deadline, "the other arm during the swing")
     ctx.door_angle += moved
     log.info("door swung to %.2f rad", ctx.door_angle)
@@ -223,6 +277,16 @@ def swing_door(ctx: OpenerContext, deadline: float) -> str:
         )
         return "retry"
     return "done"
+
+
+def _raised(ctx: OpenerContext, moving: tuple[Trajectory, float] | None) -> bool:
+    """Whether the other arm's move `moving` has ended within 0.05 rad of its goal."""
+    if moving is None:
+        return True
+    names = list(moving[0].names)
+    b = ctx.backend
+    err = float(np.max(np.abs(b.joint_state().positions(names) - moving[0].positions[-1])))
+    return b.trajectory_done(names) and err <= 0.05
 
 
 def release_edge(ctx: OpenerContext, deadline: float, back: float = 0.12) -> None:

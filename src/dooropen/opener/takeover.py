@@ -1,0 +1,191 @@
+"""The arm that takes a pull door's edge over sets off during the swing (`pull_spring`).
+
+After the edge arm has taken the leaf's latch edge and the handle arm has let go of the
+handle, the swing (`swing.swing_door`) carries the leaf wide with the edge arm and the base,
+and the handle arm then takes the edge over above the handle (`spring.hand_over_edge`). Its
+move to the take-over's pre-hook pose took 2.1 s (`fast`) to 2.5 s (`thesis`) with the base
+standing, after a swing of 4-12 s in which it only waited raised.
+
+Here that move is planned before the swing starts, in the world as it will be at the
+swing's end (the leaf turned to its end angle about the hinge as the hands felt it, seen from
+where the base's reference ends; the edge arm where a dry run of the swing's servo puts it,
+`swing.swing_reach`), and sent during the swing so that it ends when the swing does: at
+the latest start, not before the handle arm is raised, for which every sample of the move
+still inside the swing is clear, by `AHEAD_CLEARANCE`, of the leaf and its lever where the
+swing will have turned them then and of the edge arm where the dry run has it then; if none
+is, the move runs after the swing as before. `spring.hand_over_edge` then comes onto the
+edge from where the arm is, along a line to the grasp at the angle the leaf is felt at (if
+that line is blocked, it plans from there as before).
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Callable
+
+import numpy as np
+import pinocchio as pin
+
+from dooropen.collision.checker import GroupChecker
+from dooropen.collision.obstacles import Obstacle
+from dooropen.ik import UnreachableError
+from dooropen.opener import pull
+from dooropen.opener.carry import profile, rotation_about
+from dooropen.opener.context import OpenerContext
+from dooropen.planning import PlanningError, Trajectory, time_parameterize
+
+__all__ = ["AHEAD_CLEARANCE", "Ahead", "plan_ahead"]
+
+log = logging.getLogger(__name__)
+
+#: The move's samples inside the swing keep this far from the leaf, its lever and the edge
+#: arm as predicted [m] (the base tracks its reference to ~2 mm, the hinge refit moves the leaf
+#: by ~1 cm).
+AHEAD_CLEARANCE = 0.03
+#: Later starts are tried in these steps [s] ...
+START_STEP = 0.1
+#: ... and the move is checked at samples this far apart [s].
+SAMPLE_DT = 0.05
+LEAF_PARTS = ("door_leaf", "door_lever")
+
+
+class Ahead:
+    """A take-over move to send during the swing: `traj` at swing time `start` [s]."""
+
+    def __init__(self, traj: Trajectory, start: float) -> None:
+        self.traj, self.start = traj, start
+
+
+def _edge_at(track: list[tuple[float, np.ndarray]], u: float) -> np.ndarray:
+    """The edge arm's joints at share `u` of the swing, interpolated in the dry run's
+    (share, joints) samples `track`."""
+    us = np.array([t[0] for t in track])
+    qs = np.array([t[1] for t in track])
+    return np.array([np.interp(u, us, qs[:, j]) for j in range(qs.shape[1])])
+
+
+def plan_ahead(
+    ctx: OpenerContext,
+    plan: np.ndarray,
+    hinge: tuple[np.ndarray, np.ndarray],
+    sweep: float,
+    duration: float,
+    ramp: float,
+    track: list[tuple[float, np.ndarray]],
+    q_hold: np.ndarray,
+    after: float,
+) -> Ahead | None:
+    """Plan the handle arm's move to the take-over's pre-hook pose for the swing's end and
+    when in the swing to send it (see the module docstring); None if no start is clear.
+
+    Args:
+        ctx: The context (`ctx.side` the edge arm, `ctx.handle_arm` the other).
+        plan: The base's reference positions (n, 2) in odom along the swing.
+        hinge: A point and the direction of the hinge axis in odom.
+        sweep: Angle the swing turns the leaf [rad].
+        duration: The swing's duration [s]. ramp: Its profile's ramp share (`carry.profile`).
+        track: The edge arm's joints at shares of the swing (the servo's dry run), at least
+            the start and the end.
+        q_hold: The handle arm's joints when the move may start (raised).
+        after: Swing time before which the move may not start [s] (the arm still rises).
+    """
+    assert ctx.handle_arm is not None
+    edge_arm, hold = ctx.side, ctx.handle_arm
+    b, world = ctx.backend, ctx.world
+    o = b.odometry()
+    T_ob0 = o.T_odom_base
+    n = len(plan)
+
+    def T_rel(u: float, leaf: bool) -> pin.SE3:  # base at the start -> base at share u
+        xy = plan[min(n - 1, round(u * (n - 1)))]
+        T_ob = pin.SE3(T_ob0.rotation, np.array([xy[0], xy[1], T_ob0.translation[2]]))
+        turn = rotation_about(*hinge, u * sweep) if leaf else pin.SE3.Identity()
+        return T_ob.inverse() * turn * T_ob0
+
+    ctx.refresh_world()
+    nominal = world.obstacles
+
+    def world_at(u: float) -> list[Obstacle]:
+        Tl, Ts = T_rel(u, True), T_rel(u, False)
+        return [
+            Obstacle(x.name, x.shape, (Tl if x.name in LEAF_PARTS else Ts) * x.T_base, x.size)
+            for x in nominal
+        ]
+
+    q0 = ctx.q_full()
+    q_end = ctx.robot.with_group(q0, f"{edge_arm}_arm", _edge_at(track, 1.0))
+    q_start = ctx.robot.with_group(q_end, f"{hold}_arm", q_hold)
+    a_end = ctx.door_angle + sweep
+    cfg = ctx.config
+    from dooropen.opener.spring import OVER_HANDLE, elbow_back  # (spring imports this module)
+
+    ctx.side = hold
+    try:
+        world.set_obstacles(world_at(1.0))
+        traj: Trajectory | None = None
+        why = ""
+        for flip in (False, True):  # the hand's roll as `spring.hand_over_edge` tries them
+            T_pre = T_rel(1.0, False) * pull.edge_grasp_pose(
+                ctx, a_end, pull.HOOK_OUT, flip, -OVER_HANDLE
+            )
+            try:
+                goal = elbow_back(ctx, T_pre, q_start)
+                path = ctx.planner().plan_to_joints(q_start, goal)
+            except (PlanningError, UnreachableError) as exc:
+                why = str(exc)
+                continue
+            traj = time_parameterize(
+                path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc
+            )
+            break
+        if traj is None:
+            log.info("taking the edge over during the swing: no way (%s)", why)
+            return None
+        cols = [list(traj.names).index(x) for x in ctx.robot.groups[ctx.group]]
+        k = np.unique(np.searchsorted(traj.times, np.arange(0.0, float(traj.duration), SAMPLE_DT)))
+        checker = world.group_checker(ctx.group, AHEAD_CLEARANCE)
+        start = max(after, duration - float(traj.duration))
+        while start < duration:
+            if _clear(ctx, checker, traj, cols, k, start, duration, ramp, world_at, q_start, track):
+                log.info(
+                    "taking the edge over during the swing: the arm sets off at %.2f s of "
+                    "%.2f s, there in %.2f s",
+                    start,
+                    duration,
+                    traj.duration,
+                )
+                return Ahead(traj, start)
+            start += START_STEP
+        log.info("taking the edge over during the swing: no start clear of the leaf")
+        return None
+    finally:
+        ctx.side = edge_arm
+        ctx.refresh_world()
+
+
+def _clear(
+    ctx: OpenerContext,
+    checker: GroupChecker,
+    traj: Trajectory,
+    cols: list[int],
+    k: np.ndarray,
+    start: float,
+    duration: float,
+    ramp: float,
+    world_at: Callable[[float], list[Obstacle]],
+    q_start: np.ndarray,
+    track: list[tuple[float, np.ndarray]],
+) -> bool:
+    """Whether the move's samples `k` sent at swing time `start` [s] are clear of the leaf
+    and of the edge arm where they are at each sample's time inside the swing."""
+    other = "left_arm" if ctx.group == "right_arm" else "right_arm"
+    for i in k:
+        t = start + float(traj.times[i])
+        if t >= duration:
+            break  # the rest is planned in the swing's end world
+        u = profile(t / duration, ramp)
+        ctx.world.set_obstacles(world_at(u))
+        checker.set_fixed(ctx.robot.with_group(q_start, other, _edge_at(track, u)))
+        if not checker.is_valid(traj.positions[i, cols]):
+            return False
+    return True

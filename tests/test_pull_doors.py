@@ -11,6 +11,7 @@ pose.
 from __future__ import annotations
 
 import dataclasses
+import logging
 
 import pytest
 
@@ -31,15 +32,21 @@ def _strict(res: EpisodeResult) -> None:
 
 
 @pytest.mark.parametrize("hinge", ["right", "left"])
-def test_latched_pull_door_with_a_closer_is_never_let_go_of(hinge: str) -> None:
+def test_latched_pull_door_with_a_closer_is_never_let_go_of(
+    hinge: str, caplog: pytest.LogCaptureFixture
+) -> None:
     # The default for pull doors (`pull_spring`): a 5 N·m/rad closer shuts the leaf the moment
     # nothing holds it, so the arms and the base take turns holding it: the hinge-side arm on
     # the handle while the other takes the edge, the swing, the first arm taking the edge over,
     # the base entering the gap, the leaf let down onto the base's flank.
     door = DoorSpec(opening="pull", hinge=hinge, closing_spring=5.0)  # type: ignore[arg-type]
-    res = open_door(door, start=STAGING, profile="fast")
+    with caplog.at_level(logging.INFO, logger="dooropen.opener"):
+        res = open_door(door, start=STAGING, profile="fast")
     _strict(res)
     assert res.strategy == "pull_spring"
+    # The arm taking the edge over set off during the swing and came onto the edge from there
+    # (`takeover`), not after it with the base standing.
+    assert "the arm came during the swing" in caplog.text
     names = [s["name"] for s in res.states]
     for step in ("turning_handle", "hooking_edge", "swinging_door", "handing_over"):
         assert step in names

@@ -126,8 +126,11 @@ RAISED = (0.35, 0.4, 1.15)
 #: The arm taking the edge over keeps this far from the other arm [m].
 ARMS_APART = 0.03
 #: The arm that came during the swing (`takeover`) comes onto the edge along a line if its
-#: tool is at most this much further from the grasp than the pre-hook pose is [m].
+#: tool is at most this much further from the grasp than the pre-hook pose is [m] ...
 AHEAD_OFF = 0.05
+#: ... and its hand turned at most this much from the grasp's (a line that rolls the hand
+#: half a turn put its elbow against the other hand) [rad].
+AHEAD_TURN = 0.3
 #: IK solutions tried for the arm taking the edge over (the first from the arm as it is).
 IK_SEEDS = 12
 #: A folding arm is clear of the other once its elbow, wrist and tool are this far on its
@@ -320,10 +323,17 @@ def _came_ahead(
         return None
     ctx.refresh_world()
     q = ctx.q_full()
-    here = ctx.tool_pose_measured().translation
+    other = CollisionWorld.GRIPPER_LINKS[_other(ctx.side)]
+    with ctx.world.allowed(other, ["door_leaf"]):  # the other hand holds the leaf
+        if not ctx.world.group_checker(None, ARMS_APART).is_valid(q):
+            log.info("taking the edge over: the arm came during the swing too near the other")
+            return None
+    here = ctx.tool_pose_measured()
     for flip in (False, True):
         T_grasp = pull.edge_grasp_pose(ctx, ctx.door_angle, 0.0, flip, below)
-        if float(np.linalg.norm(T_grasp.translation - here)) > pull.HOOK_OUT + AHEAD_OFF:
+        far = float(np.linalg.norm(T_grasp.translation - here.translation))
+        turn = float(np.linalg.norm(pin.log3(here.rotation.T @ T_grasp.rotation)))
+        if far > pull.HOOK_OUT + AHEAD_OFF or turn > AHEAD_TURN:
             continue  # not the pre-hook pose of this roll (or the leaf not where predicted)
         with ctx.world.allowed(touch, ["door_leaf"]):
             line = ctx.planner().cartesian_line(q, T_grasp)

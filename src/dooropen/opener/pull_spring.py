@@ -15,7 +15,7 @@ thesis' start poses; 2026-12-15, see docs/benchmarks.md and `spring` for what st
 
 from __future__ import annotations
 
-from dooropen.opener import gap, handle, pull_through, spring, swing
+from dooropen.opener import gap, handle, pull_through, spring
 from dooropen.opener.config import State
 from dooropen.opener.strategy import Strategy, along
 
@@ -48,7 +48,7 @@ STEPS = {
     S.PULLING_DOOR: spring.pull_gap,
     S.HOOKING_EDGE: spring.hook_edge_other,
     S.RELEASING: spring.release_handle_arm,
-    S.SWINGING_DOOR: swing.swing_door,
+    S.SWINGING_DOOR: spring.swing_wide,
     S.HANDING_OVER: spring.hand_over_edge,
     S.ENTERING_GAP: gap.land_leaf,
     S.DRIVING_THROUGH: pull_through.pass_leaf,

@@ -26,7 +26,8 @@ whether there is a closer, so every pull door is opened this way:
 
 Time (issue 10: optimal pose -> 0.5 m past): arm moves overlap base and leaf moves where
 a check says they may (Chitta et al. 2010 and Jain & Kemp 2010 move arm and base together):
-the swing starts while the handle arm still rises (`swing.clear_of_swing`), the edge arm
+the swing starts while the handle arm still rises (`swing.clear_of_swing`), the handle arm
+sets off for the take-over during the swing (`swing_wide`, `takeover`), the edge arm
 folds while the base slides onto the centre line and into the gap (one move, its corner
 rounded: `gap.land_leaf`), and the base drives through while the last arm still folds, as
 soon as the leaf cannot reach the folding arm before it is clear
@@ -85,7 +86,7 @@ from dooropen.collision import CollisionWorld
 from dooropen.ik import UnreachableError, solve_ik
 from dooropen.kinematics import TOOL_FRAMES, Configuration
 from dooropen.opener import approach as approach_steps
-from dooropen.opener import gap, handle, pull, pull_through
+from dooropen.opener import gap, handle, pull, pull_through, swing, takeover
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.swing import arm_arrived, release_edge
@@ -101,6 +102,7 @@ __all__ = [
     "prepare_spring",
     "pull_gap",
     "release_handle_arm",
+    "swing_wide",
 ]
 
 log = logging.getLogger(__name__)
@@ -243,6 +245,16 @@ def release_handle_arm(ctx: OpenerContext, deadline: float) -> str:
     if not ctx.backend.gripper_state(edge_arm).in_contact:
         raise CheckError("letting go of the handle: the edge hand lost the leaf")
     return "done"
+
+
+def swing_wide(ctx: OpenerContext, deadline: float) -> str:
+    """`swing.swing_door`, the handle arm setting off for the take-over during it
+    (`takeover`: its move planned for the swing's end, sent when it stays clear)."""
+
+    def goal_of(T: pin.SE3, q: np.ndarray) -> np.ndarray:
+        return elbow_back(ctx, T, q)
+
+    return swing.swing_door(ctx, deadline, takeover.during_swing(ctx, goal_of, -OVER_HANDLE))
 
 
 def hand_over_edge(ctx: OpenerContext, deadline: float) -> str:

@@ -19,6 +19,9 @@ from __future__ import annotations
 
 import logging
 import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 import pinocchio as pin
@@ -39,10 +42,19 @@ from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.handle import wait_open
 from dooropen.opener.posture import PostureServo
-from dooropen.opener.takeover import plan_ahead
 from dooropen.planning import Trajectory
 
-__all__ = ["HAND_END", "SWING_ANGLE", "arm_arrived", "base_plan", "clear_of_swing", "swing_door"]
+__all__ = [
+    "HAND_END",
+    "SWING_ANGLE",
+    "DuringSwing",
+    "SwingPlan",
+    "arm_arrived",
+    "base_plan",
+    "clear_of_swing",
+    "raised",
+    "swing_door",
+]
 
 log = logging.getLogger(__name__)
 
@@ -173,9 +185,51 @@ def swing_reach(
     return 1.0
 
 
-def swing_door(ctx: OpenerContext, deadline: float) -> str:
+@dataclass(frozen=True)
+class SwingPlan:
+    """A swing about to start, for what runs during it (`swing_door`'s `during`).
+
+    Attributes:
+        plan: The base's reference positions (n, 2) in odom along the swing [m].
+        hinge: A point and the direction of the hinge axis in odom.
+        sweep: Angle the leaf turns [rad].
+        duration: The swing's duration [s]. ramp: Its profile's ramp share
+            (`carry.profile`: the leaf at `profile(t / duration, ramp)` of `sweep` at time t).
+        track: The working arm's (share of the swing, joints) along it, from the servo's dry
+            run (`swing_reach`).
+        moving: The other arm's trajectory still running, and when it was sent [s, sim].
+    """
+
+    plan: np.ndarray
+    hinge: tuple[np.ndarray, np.ndarray]
+    sweep: float
+    duration: float
+    ramp: float
+    track: tuple[tuple[float, np.ndarray], ...]
+    moving: tuple[Trajectory, float]
+
+
+class DuringSwing(Protocol):
+    """Called at each control tick of the swing with its time [s]; `sent`: the other arm's
+    trajectory it sent and when [s, sim], or None."""
+
+    sent: tuple[Trajectory, float] | None
+
+    def __call__(self, t: float) -> None: ...
+
+
+def swing_door(
+    ctx: OpenerContext,
+    deadline: float,
+    during: Callable[[SwingPlan], DuringSwing | None] | None = None,
+) -> str:
     """Carry the held edge from `ctx.door_angle` to `ctx.swing_to` (default `SWING_ANGLE`)
     with arm and base.
+
+    `during`, given the swing about to start while the other arm still moves, may return
+    what runs at each of its control ticks (`spring.swing_wide`); if that sends the other
+    arm on, `ctx.moving_arm` is that move when the swing ends (else the other arm is checked
+    to have arrived).
 
     A dry run of the servo from the arm's configuration says how much of the swing the arm
     can follow from this grasp; if not all, the hand carries the leaf that far (less a
@@ -214,42 +268,14 @@ def swing_door(ctx: OpenerContext, deadline: float) -> str:
     )
     log.info("swinging the door %.2f rad in %.1f s (base path %.2f m)", sweep, duration, length)
     moving, ctx.moving_arm = ctx.moving_arm, None
-    wait = 0.0
     if moving is not None:  # the other arm still on its way (`spring.release_handle_arm`)
         wait = clear_of_swing(ctx, moving[0], moving[1], plan, (p, k), sweep, duration, ramp)
         log.info("swinging the door: waits %.2f s for the other arm's move", wait)
         ctx.wait(wait, deadline)
-    ahead, sent = None, None
-    if moving is not None and not partial and ctx.handle_arm not in (None, ctx.side):
-        # The other arm's move to the take-over, sent during the swing (`takeover`).
-        rest = float(moving[0].duration) - (ctx.backend.time - moving[1])
-        ahead = plan_ahead(
-            ctx,
-            plan,
-            (p, k),
-            sweep,
-            duration,
-            ramp,
-            track,
-            moving[0].positions[-1],
-            max(0.0, rest) + ctx.config.settle,
-        )
-
-    def on_tick(t: float) -> None:
-        nonlocal sent
-        if ahead is None or sent is not None or t < ahead.start:
-            return
-        if t - ahead.start <= ctx.config.drive.control_period + 1e-9 and _raised(ctx, moving):
-            b = ctx.backend
-            assert ctx.handle_arm is not None
-            b.set_gripper(ctx.handle_arm, 0.09, ctx.config.gripper_effort)
-            names = list(ahead.traj.names)
-            b.set_joint_trajectory(names, ahead.traj.times.tolist(), ahead.traj.positions)
-            sent = (ahead.traj, b.time)
-        else:  # late, or the arm not raised: its checks no longer hold; after the swing
-            log.info("taking the edge over during the swing: not sent (late or not raised)")
-            sent = ()  # type: ignore[assignment]
-
+    tick = None
+    if during is not None and moving is not None and not partial:
+        # Something to send on its way during the swing (`spring.swing_wide`).
+        tick = during(SwingPlan(plan, (p, k), sweep, duration, ramp, tuple(track), moving))
     moved = carry_leaf(
         ctx,
         sweep,
@@ -259,10 +285,10 @@ def swing_door(ctx: OpenerContext, deadline: float) -> str:
         rel1,
         FIT_AFTER,
         ramp=ramp,
-        on_tick=on_tick,
+        on_tick=tick,
     )
-    if sent:
-        ctx.moving_arm = sent  # `spring.hand_over_edge` waits for it
+    if tick is not None and tick.sent is not None:
+        ctx.moving_arm = tick.sent  # the next step waits for it
     elif moving is not None:
         arm_arrived(ctx, moving[0], deadline, "the other arm during the swing")
     ctx.door_angle += moved
@@ -279,7 +305,7 @@ def swing_door(ctx: OpenerContext, deadline: float) -> str:
     return "done"
 
 
-def _raised(ctx: OpenerContext, moving: tuple[Trajectory, float] | None) -> bool:
+def raised(ctx: OpenerContext, moving: tuple[Trajectory, float] | None) -> bool:
     """Whether the other arm's move `moving` has ended within 0.05 rad of its goal."""
     if moving is None:
         return True

@@ -32,9 +32,10 @@ from dooropen.ik import UnreachableError
 from dooropen.opener import pull
 from dooropen.opener.carry import profile, rotation_about
 from dooropen.opener.context import OpenerContext
+from dooropen.opener.swing import SwingPlan, raised
 from dooropen.planning import PlanningError, Trajectory, time_parameterize
 
-__all__ = ["AHEAD_CLEARANCE", "Ahead", "plan_ahead"]
+__all__ = ["AHEAD_CLEARANCE", "Ahead", "Sender", "during_swing", "plan_ahead"]
 
 log = logging.getLogger(__name__)
 
@@ -64,32 +65,76 @@ def _edge_at(track: list[tuple[float, np.ndarray]], u: float) -> np.ndarray:
     return np.array([np.interp(u, us, qs[:, j]) for j in range(qs.shape[1])])
 
 
+class Sender:
+    """Sends the take-over move `ahead` at its start during the swing (a `swing.DuringSwing`);
+    a tick late, or the other arm not raised then, it is not sent (its checks would not hold)
+    and the move runs after the swing."""
+
+    def __init__(self, ctx: OpenerContext, ahead: Ahead, raising: tuple[Trajectory, float]):
+        self.ctx, self.ahead, self.raising = ctx, ahead, raising
+        self.sent: tuple[Trajectory, float] | None = None
+        self.done = False
+
+    def __call__(self, t: float) -> None:
+        ctx, ahead = self.ctx, self.ahead
+        if self.done or t < ahead.start:
+            return
+        self.done = True
+        if t - ahead.start > ctx.config.drive.control_period + 1e-9 or not raised(
+            ctx, self.raising
+        ):
+            log.info("taking the edge over during the swing: not sent (late or not raised)")
+            return
+        b = ctx.backend
+        assert ctx.handle_arm is not None
+        b.set_gripper(ctx.handle_arm, 0.09, ctx.config.gripper_effort)
+        b.set_joint_trajectory(
+            list(ahead.traj.names), ahead.traj.times.tolist(), ahead.traj.positions
+        )
+        self.sent = (ahead.traj, b.time)
+
+
+def during_swing(
+    ctx: OpenerContext, goal_of: Callable[[pin.SE3, np.ndarray], np.ndarray], below: float
+) -> Callable[[SwingPlan], Sender | None]:
+    """For `swing.swing_door`'s `during`: the take-over move planned (`plan_ahead`) to the
+    edge `below` [m] below the handle's axis (negative: above), its joint goal for a tool
+    pose and a whole-robot configuration from `goal_of`, sent during the swing; None if no
+    start is clear."""
+
+    def make(sp: SwingPlan) -> Sender | None:
+        traj, t_sent = sp.moving
+        rest = float(traj.duration) - (ctx.backend.time - t_sent)
+        after = max(0.0, rest) + ctx.config.settle
+        ahead = plan_ahead(ctx, sp, traj.positions[-1], after, goal_of, below)
+        return None if ahead is None else Sender(ctx, ahead, sp.moving)
+
+    return make
+
+
 def plan_ahead(
     ctx: OpenerContext,
-    plan: np.ndarray,
-    hinge: tuple[np.ndarray, np.ndarray],
-    sweep: float,
-    duration: float,
-    ramp: float,
-    track: list[tuple[float, np.ndarray]],
+    sp: SwingPlan,
     q_hold: np.ndarray,
     after: float,
+    goal_of: Callable[[pin.SE3, np.ndarray], np.ndarray],
+    below: float,
 ) -> Ahead | None:
     """Plan the handle arm's move to the take-over's pre-hook pose for the swing's end and
     when in the swing to send it (see the module docstring); None if no start is clear.
 
     Args:
         ctx: The context (`ctx.side` the edge arm, `ctx.handle_arm` the other).
-        plan: The base's reference positions (n, 2) in odom along the swing.
-        hinge: A point and the direction of the hinge axis in odom.
-        sweep: Angle the swing turns the leaf [rad].
-        duration: The swing's duration [s]. ramp: Its profile's ramp share (`carry.profile`).
-        track: The edge arm's joints at shares of the swing (the servo's dry run), at least
-            the start and the end.
+        sp: The swing about to start.
         q_hold: The handle arm's joints when the move may start (raised).
         after: Swing time before which the move may not start [s] (the arm still rises).
+        goal_of: The handle arm's joint goal for a tool pose [base_footprint] and a
+            whole-robot configuration (`spring.elbow_back`).
+        below: The grasp this far below the handle's axis [m] (negative: above it).
     """
     assert ctx.handle_arm is not None
+    plan, hinge, sweep, duration, ramp = sp.plan, sp.hinge, sp.sweep, sp.duration, sp.ramp
+    track = list(sp.track)
     edge_arm, hold = ctx.side, ctx.handle_arm
     b, world = ctx.backend, ctx.world
     o = b.odometry()
@@ -117,19 +162,15 @@ def plan_ahead(
     q_start = ctx.robot.with_group(q_end, f"{hold}_arm", q_hold)
     a_end = ctx.door_angle + sweep
     cfg = ctx.config
-    from dooropen.opener.spring import OVER_HANDLE, elbow_back  # (spring imports this module)
-
     ctx.side = hold
     try:
         world.set_obstacles(world_at(1.0))
         traj: Trajectory | None = None
         why = ""
         for flip in (False, True):  # the hand's roll as `spring.hand_over_edge` tries them
-            T_pre = T_rel(1.0, False) * pull.edge_grasp_pose(
-                ctx, a_end, pull.HOOK_OUT, flip, -OVER_HANDLE
-            )
+            T_pre = T_rel(1.0, False) * pull.edge_grasp_pose(ctx, a_end, pull.HOOK_OUT, flip, below)
             try:
-                goal = elbow_back(ctx, T_pre, q_start)
+                goal = goal_of(T_pre, q_start)
                 path = ctx.planner().plan_to_joints(q_start, goal)
             except (PlanningError, UnreachableError) as exc:
                 why = str(exc)

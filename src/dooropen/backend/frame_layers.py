@@ -153,7 +153,10 @@ class Painter:
         self._rect = mujoco.MjrRect(0, 0, width, height)
         self._rgb = np.empty((height, width, 3), np.uint8)
         self._depth = np.empty((height, width), np.float32)
-        self._near = np.empty((height, width), bool)
+        self._rgb_flat = np.empty(height * width * 3, np.uint8)  # (`_layer`'s rectangles)
+        self._depth_flat = np.empty(height * width, np.float32)
+        self._near_flat = np.empty(height * width, bool)
+        self._lookup = np.zeros(model.ngeom, bool)  # (`_bounded`'s)
         self._back: tuple[Any, Any] | None = None
         self._updated = False
         self._occlusion: Any = None  # frame_cull.Occlusion, once drawn layered
@@ -207,7 +210,8 @@ class Painter:
         view = self._view()
         if not self.cull:  # (every moving geom in one layer: for comparison)
             every = np.ones(len(view.ids), bool)
-            rgb, _ = self._layer(every, int(cats.mjCAT_DYNAMIC | cats.mjCAT_DECOR), rgb, depth)
+            cats_all = int(cats.mjCAT_DYNAMIC | cats.mjCAT_DECOR)
+            rgb, _ = self._layer(every, cats_all, rgb, depth, spans=False)
             return rgb[::-1].copy()
         view.place(data)
         first = view.in_view & self._seen  # what was seen last time: likely seen again
@@ -251,27 +255,69 @@ class Painter:
             self.drawn = np.zeros(len(ids), int)
         return self._occlusion
 
-    def _layer(self, which: Any, categories: int, rgb: Any, depth: Any) -> tuple[Any, Any]:
+    def _layer(
+        self, which: Any, categories: int, rgb: Any, depth: Any, spans: bool = True
+    ) -> tuple[Any, Any]:
         """`rgb`, `depth` (GL's rows) with the geoms of `which` (a mask of the moving geoms)
         drawn over them, each pixel the nearer (a new pair; the same one if nothing is
-        drawn)."""
+        drawn). With `spans` (the geoms placed by `frame_cull.Occlusion.place`), only the
+        rectangle round their spans is read back and compared: outside it no fragment of
+        them falls (the spans bound every triangle), so the layer is the cleared far depth
+        there and the pixels below stay."""
+        import mujoco
         import numpy as np
 
-        m, ids = self.model, self._occlusion.ids
+        m, view = self.model, self._occlusion
+        ids = view.ids
         groups = m.geom_group[ids].copy()
         try:  # the others in a group MuJoCo does not show (put back at once: a live model)
             m.geom_group[ids[~which]] = HIDDEN_GROUP
             self._place(None, categories, False, forward=False)
         finally:
             m.geom_group[ids] = groups
-        if self._scene.ngeom == 0:
+        scene = self._scene
+        if scene.ngeom == 0:
             return rgb, depth
-        self._draw(self._depth)
-        np.greater(self._depth, depth, out=self._near)  # nearer (depth 0 is far)
+        x0, x1, y0, y1 = 0, self.width, 0, self.height
+        if spans and self._bounded(which):
+            r = view.rects[which]
+            r = r[(r[:, 0] < r[:, 1]) & (r[:, 2] < r[:, 3])]
+            if not len(r):
+                return rgb, depth
+            x0, x1 = int(r[:, 0].min()), int(r[:, 1].max())
+            y0, y1 = int(r[:, 2].min()), int(r[:, 3].max())
+        w, h = x1 - x0, y1 - y0
+        got_rgb = self._rgb_flat[: w * h * 3].reshape(h, w, 3)
+        got_depth = self._depth_flat[: w * h].reshape(h, w)
+        mujoco.mjr_render(self._rect, scene, self._con)
+        mujoco.mjr_readPixels(got_rgb, got_depth, mujoco.MjrRect(x0, y0, w, h), self._con)
+        below = depth[y0:y1, x0:x1]
+        near = np.greater(got_depth, below, out=self._near_flat[: w * h].reshape(h, w))
         out = rgb.copy()
         pixel = np.dtype((np.void, 3))  # a pixel's 3 bytes at once: 3x faster than per byte
-        np.copyto(out.view(pixel)[..., 0], self._rgb.view(pixel)[..., 0], where=self._near)
-        return out, np.maximum(depth, self._depth)
+        np.copyto(out[y0:y1, x0:x1].view(pixel)[..., 0], got_rgb.view(pixel)[..., 0], where=near)
+        nearest = depth.copy()
+        np.maximum(below, got_depth, out=nearest[y0:y1, x0:x1])
+        return out, nearest
+
+    def _bounded(self, which: Any) -> bool:
+        """Whether every geom of the scene is one of the moving geoms of `which` (whose
+        spans `frame_cull.Occlusion.place` has bounded): nothing else (a decor, a tendon, a
+        mocap body's geom) is drawn."""
+        import mujoco
+
+        ids = self._occlusion.ids[which]
+        lookup = self._lookup
+        lookup[ids] = True
+        try:
+            geom, scene = int(mujoco.mjtObj.mjOBJ_GEOM), self._scene
+            for k in range(scene.ngeom):
+                g = scene.geoms[k]
+                if int(g.objtype) != geom or not lookup[g.objid]:
+                    return False
+            return True
+        finally:
+            lookup[ids] = False
 
     def background(self) -> tuple[Any, Any]:
         """The still layer, drawn the first time it is asked for (`layered` only): RGB

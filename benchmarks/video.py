@@ -40,9 +40,35 @@ import numpy as np
 from dooropen import DoorSpec, open_door
 from dooropen import video as video_mod
 
+#: The last video run's timeline and its render processes' reports (`_watch`).
+WATCHED: dict[str, object] = {}
 
-def run(mode: str, profile: str, tmp: Path) -> float:
+
+def _watch() -> None:
+    """Stamp when the episode hands its video to `VideoRecorder.close` (the physics done)
+    and when the file is finished, and keep the render processes' reports (their CPU)."""
+    close, finish = video_mod.VideoRecorder.close, video_mod.VideoRecorder._finish
+
+    def timed_close(self: video_mod.VideoRecorder) -> None:
+        WATCHED["closing"] = time.perf_counter()
+        close(self)
+        WATCHED["closed"] = time.perf_counter()
+
+    def kept_finish(self: video_mod.VideoRecorder) -> str | None:
+        error = finish(self)
+        WATCHED["reports"] = self.reports
+        return error
+
+    video_mod.VideoRecorder.close = timed_close  # type: ignore[method-assign]
+    video_mod.VideoRecorder._finish = kept_finish  # type: ignore[method-assign]
+
+
+def run(mode: str, profile: str, tmp: Path) -> dict[str, float]:
+    """One episode in `mode`: its wall time [s]; with a video in worker processes also the
+    wall time until the episode closed its video (`episode_s`), the video's tail after that
+    (`tail_s`) and the render processes' CPU time with their encoder's (`video_cpu_s`)."""
     video = None if mode == "none" else tmp / f"{mode}.mp4"
+    WATCHED.clear()
     old = video_mod.VideoRecorder.__init__.__defaults__
     assert old is not None
     fps, size, camera, _worker, _antialias, workers = old
@@ -56,11 +82,19 @@ def run(mode: str, profile: str, tmp: Path) -> float:
         if mode == "inline":  # its GL context in a child: this process forks the workers
             wall, sim_s = _in_child(lambda: _episode(profile, video))
         else:
+            t0 = time.perf_counter()
             wall, sim_s = _episode(profile, video)
     finally:
         video_mod.VideoRecorder.__init__.__defaults__ = old
-    print(f"{mode:9s}: wall {wall:6.1f} s for {sim_s:.1f} s sim", flush=True)
-    return wall
+    out = {"wall_s": wall}
+    reports = WATCHED.get("reports")
+    if mode != "inline" and isinstance(reports, list) and reports:
+        out["episode_s"] = float(WATCHED["closing"]) - t0  # type: ignore[arg-type]
+        out["tail_s"] = float(WATCHED["closed"]) - float(WATCHED["closing"])  # type: ignore[arg-type]
+        out["video_cpu_s"] = sum(float(r["cpu_s"]) + float(r["encoder_cpu_s"]) for r in reports)
+    extra = "".join(f", {k} {v:.2f}" for k, v in out.items() if k != "wall_s")
+    print(f"{mode:9s}: wall {wall:6.2f} s for {sim_s:.1f} s sim{extra}", flush=True)
+    return out
 
 
 def _episode(profile: str, video: Path | None) -> tuple[float, float]:
@@ -154,6 +188,8 @@ def frame_cost(profile: str, tmp: Path, video: Path) -> dict[str, float]:
     finally:
         episode.MuJoCoBackend = made  # type: ignore[misc]
     sim = Keep(DoorSpec(), start=(-1.8, 0.3, 0.0))
+    vis = sim.model.vis  # the render processes' settings (`frame_worker.serve`)
+    vis.global_.offwidth, vis.global_.offheight, vis.quality.shadowsize = 400, 300, 0
     sim.renderer(states[0])  # the GL context
     painter = sim.renderer._renderer  # frame_layers.Painter
     c0 = time.process_time()
@@ -223,17 +259,31 @@ def main() -> int:
     ap.add_argument("--write-docs", action="store_true")
     args = ap.parse_args()
     modes = ["none", "worker", "worker1", "worker_aa"] + ([] if args.no_inline else ["inline"])
-    walls: dict[str, list[float]] = {m: [] for m in modes}
+    runs: dict[str, list[dict[str, float]]] = {m: [] for m in modes}
     load0 = os.getloadavg()[0]
+    _watch()
     with tempfile.TemporaryDirectory() as tmp:
         open_door(DoorSpec(), start=(-1.8, 0.3, 0.0), profile=args.profile)  # compiles the scene
         for _ in range(args.repeats):
             for m in modes:
-                walls[m].append(run(m, args.profile, Path(tmp)))
+                runs[m].append(run(m, args.profile, Path(tmp)))
+        load1 = os.getloadavg()[0]
         cost = frame_cost(args.profile, Path(tmp), Path(tmp) / "worker.mp4")
-    med = {m: statistics.median(w) for m, w in walls.items()}
+    med = {m: statistics.median(r["wall_s"] for r in rs) for m, rs in runs.items()}
+    parts = {  # the default video's runs: where its wall time went
+        f"video_{k}": statistics.median(r[k] for r in runs["worker"])
+        for k in ("episode_s", "tail_s", "video_cpu_s")
+    }
     s = {
         "profile": args.profile,
+        "repeats": args.repeats,
+        "walls_no_video_s": [r["wall_s"] for r in runs["none"]],
+        "walls_video_s": [r["wall_s"] for r in runs["worker"]],
+        "video_ratios": [
+            v["wall_s"] / n["wall_s"] for v, n in zip(runs["worker"], runs["none"], strict=True)
+        ],
+        **parts,
+        "video_1_worker_cpu_s": statistics.median(r["video_cpu_s"] for r in runs["worker1"]),
         "wall_no_video_s": med["none"],
         "wall_video_s": med["worker"],
         "video_ratio": med["worker"] / med["none"],
@@ -243,7 +293,7 @@ def main() -> int:
         "video_aa_ratio": med["worker_aa"] / med["none"],
         **cost,
         "load_average_before": load0,
-        "load_average_after": os.getloadavg()[0],
+        "load_average_after": load1,
     }
     # The least 2 idle cores can do: the episode's CPU time on one core, the video's beside it
     # and after it on both (the shared machine's load only adds to this).
@@ -267,6 +317,7 @@ def main() -> int:
             if "inline" in med
             else ""
         )
+        ratios = ", ".join(f"{r:.2f}×" for r in s["video_ratios"])
         replace_section(
             "video",
             f"""## Video off the critical path (benchmarks/video.py)
@@ -283,9 +334,19 @@ before, {s["load_average_after"]:.1f} after (shared machine). The README's main 
 | the same in 1 worker process | {s["wall_video_1_worker_s"]:.1f} | {s["video_1_worker_ratio"]:.2f}× | |
 | 2 workers with 4× multisampling (`antialias=True`, as the live renderer) | {s["wall_video_aa_s"]:.1f} | {s["video_aa_ratio"]:.2f}× | |
 {inline}
+Each run's ratio (no video and the default video alternating): {ratios}. Where the default
+video's wall time went (medians of its runs): the episode until it handed its video to
+`VideoRecorder.close` {s["video_episode_s"]:.2f} s (without a video the whole episode took
+{s["wall_no_video_s"]:.2f} s: the rest is the render processes taking CPU from the episode's
+process), then {s["video_tail_s"]:.2f} s until the render processes had drawn and encoded the
+frames left; the render processes and their encoder counted {s["video_cpu_s"]:.2f} s of CPU
+({s["video_1_worker_cpu_s"]:.2f} s with one render process). CPU counts inflate when the cores are
+shared with other jobs (caches, switches), so the same work counted on a quiet machine is less.
+
 What the video costs, measured in the same run on the episode's own {s["frames"]:.0f} frames
 (CPU time; 2 cores): rendering {s["render_cpu_ms"]:.1f} ms a frame (Mesa's llvmpipe, no
-multisampling), encoding {s["encode_cpu_ms"]:.1f} ms a frame (ffmpeg, libx264 `ultrafast`, `zerolatency`, one thread), and
+multisampling, the render processes' settings: a 400×300 offscreen buffer, no shadow map;
+in this process, with nothing else of the benchmark running), encoding {s["encode_cpu_ms"]:.1f} ms a frame (ffmpeg, libx264 `ultrafast`, `zerolatency`, one thread), and
 {s["workers_startup_cpu_s"]:.2f} s for the 2 render processes to start (forked from the episode's
 process, two GL contexts, the second without the floor's and sky's textures), so
 {s["video_cpu_s"]:.1f} s of CPU besides the episode's own {s["episode_cpu_s"]:.1f} s. Two idle cores cannot

@@ -157,6 +157,8 @@ class Painter:
         self._depth_flat = np.empty(height * width, np.float32)
         self._near_flat = np.empty(height * width, bool)
         self._lookup = np.zeros(model.ngeom, bool)  # (`_bounded`'s)
+        moving = model.body_weldid[model.geom_bodyid] != 0
+        self._moving_planes = bool((model.geom_type[moving] == mujoco.mjtGeom.mjGEOM_PLANE).any())
         self._back: tuple[Any, Any] | None = None
         self._updated = False
         self._occlusion: Any = None  # frame_cull.Occlusion, once drawn layered
@@ -183,7 +185,8 @@ class Painter:
         scene.flags[flags.mjRND_SHADOW] = False  # as `SceneViewer.render`
         scene.flags[flags.mjRND_REFLECTION] = False
         scene.flags[flags.mjRND_SKYBOX] = sky
-        plain_floor(self.model, scene)
+        if categories & int(mujoco.mjtCatBit.mjCAT_STATIC) or self._moving_planes:
+            plain_floor(self.model, scene)  # (a layer of moving geoms has no floor)
 
     def _draw(self, depth: Any) -> None:
         import mujoco

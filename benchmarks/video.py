@@ -4,12 +4,15 @@
     python benchmarks/video.py [--profile thesis] [--json] [--write-docs]
 
 Runs the episode of examples/open_door.py (default door, start (-1.8, 0.3, 0), 12 fps,
-400x300) without a video, with the video rendered in 2 worker processes (the default, no
-multisampling), in 1 worker process, in 2 with 4x multisampling, and rendered inline,
+400x300) without a video, with the video rendered in 1 worker process (the default, no
+multisampling), in 2 worker processes, in 1 with 4x multisampling, and rendered inline,
 alternating, and reports the wall times and their ratios.
 With --json the last line is one JSON object with wall_no_video_s, wall_video_s,
-wall_video_1_worker_s, wall_video_aa_s (4x multisampling), wall_video_inline_s, video_ratio
-(target <= 1.5), video_1_worker_ratio, video_aa_ratio, video_inline_ratio, and the cost of the
+wall_video_2_workers_s, wall_video_aa_s (4x multisampling), wall_video_inline_s, video_ratio
+(target <= 1.5), video_2_workers_ratio, video_aa_ratio, video_inline_ratio, each run's
+(walls_no_video_s, walls_video_s, video_ratios), where the default video's wall time went
+(video_episode_s: until the episode closed its video, video_tail_s: after, video_cpu_s: its
+render processes' and encoder's CPU, video_2_workers_cpu_s the same with 2), and the cost of the
 video: render_cpu_ms and encode_cpu_ms a frame, workers_startup_cpu_s, frames, episode_cpu_s,
 video_cpu_s, bound_wall_s and bound_ratio (the least 2 cores can do), frame_budget_ms (what a
 frame may cost for 1.5x); and whether the pictures are MuJoCo's: frames_identical_to_mujoco
@@ -76,8 +79,8 @@ def run(mode: str, profile: str, tmp: Path) -> dict[str, float]:
         video_mod.VideoRecorder.__init__.__defaults__ = (fps, size, camera, False, True, 1)
     elif mode == "worker_aa":  # in the workers, with the live renderer's 4x multisampling
         video_mod.VideoRecorder.__init__.__defaults__ = (fps, size, camera, True, True, workers)
-    elif mode == "worker1":  # one worker process (before)
-        video_mod.VideoRecorder.__init__.__defaults__ = (fps, size, camera, True, False, 1)
+    elif mode == "worker2":  # two worker processes (before)
+        video_mod.VideoRecorder.__init__.__defaults__ = (fps, size, camera, True, False, 2)
     try:
         if mode == "inline":  # its GL context in a child: this process forks the workers
             wall, sim_s = _in_child(lambda: _episode(profile, video))
@@ -129,7 +132,7 @@ def _children_cpu() -> float:
 
 
 def workers_startup_cpu(tmp: Path) -> float:
-    """CPU [s] of the default render processes (2) that start (forked from this process, or
+    """CPU [s] of the default render processes (1) that start (forked from this process, or
     an interpreter started and importing, a GL context each) and get no state: the video's
     cost before any frame. Measured before this process makes a GL context of its own."""
     from dooropen.backend import MuJoCoBackend
@@ -258,7 +261,7 @@ def main() -> int:
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--write-docs", action="store_true")
     args = ap.parse_args()
-    modes = ["none", "worker", "worker1", "worker_aa"] + ([] if args.no_inline else ["inline"])
+    modes = ["none", "worker", "worker2", "worker_aa"] + ([] if args.no_inline else ["inline"])
     runs: dict[str, list[dict[str, float]]] = {m: [] for m in modes}
     load0 = os.getloadavg()[0]
     _watch()
@@ -283,12 +286,12 @@ def main() -> int:
             v["wall_s"] / n["wall_s"] for v, n in zip(runs["worker"], runs["none"], strict=True)
         ],
         **parts,
-        "video_1_worker_cpu_s": statistics.median(r["video_cpu_s"] for r in runs["worker1"]),
+        "video_2_workers_cpu_s": statistics.median(r["video_cpu_s"] for r in runs["worker2"]),
         "wall_no_video_s": med["none"],
         "wall_video_s": med["worker"],
         "video_ratio": med["worker"] / med["none"],
-        "wall_video_1_worker_s": med["worker1"],
-        "video_1_worker_ratio": med["worker1"] / med["none"],
+        "wall_video_2_workers_s": med["worker2"],
+        "video_2_workers_ratio": med["worker2"] / med["none"],
         "wall_video_aa_s": med["worker_aa"],
         "video_aa_ratio": med["worker_aa"] / med["none"],
         **cost,
@@ -330,9 +333,9 @@ before, {s["load_average_after"]:.1f} after (shared machine). The README's main 
 | episode | wall [s] | ratio to no video | target |
 |---|---|---|---|
 | without video | {s["wall_no_video_s"]:.1f} | 1 | |
-| with the video rendered in 2 worker processes (the default: no multisampling) | {s["wall_video_s"]:.1f} | {s["video_ratio"]:.2f}× | ≤ 1.5× |
-| the same in 1 worker process | {s["wall_video_1_worker_s"]:.1f} | {s["video_1_worker_ratio"]:.2f}× | |
-| 2 workers with 4× multisampling (`antialias=True`, as the live renderer) | {s["wall_video_aa_s"]:.1f} | {s["video_aa_ratio"]:.2f}× | |
+| with the video rendered in 1 worker process (the default: no multisampling) | {s["wall_video_s"]:.1f} | {s["video_ratio"]:.2f}× | ≤ 1.5× |
+| the same in 2 worker processes (the default before) | {s["wall_video_2_workers_s"]:.1f} | {s["video_2_workers_ratio"]:.2f}× | |
+| 1 worker with 4× multisampling (`antialias=True`, as the live renderer) | {s["wall_video_aa_s"]:.1f} | {s["video_aa_ratio"]:.2f}× | |
 {inline}
 Each run's ratio (no video and the default video alternating): {ratios}. Where the default
 video's wall time went (medians of its runs): the episode until it handed its video to
@@ -340,15 +343,15 @@ video's wall time went (medians of its runs): the episode until it handed its vi
 {s["wall_no_video_s"]:.2f} s: the rest is the render processes taking CPU from the episode's
 process), then {s["video_tail_s"]:.2f} s until the render processes had drawn and encoded the
 frames left; the render processes and their encoder counted {s["video_cpu_s"]:.2f} s of CPU
-({s["video_1_worker_cpu_s"]:.2f} s with one render process). CPU counts inflate when the cores are
+({s["video_2_workers_cpu_s"]:.2f} s with two render processes). CPU counts inflate when the cores are
 shared with other jobs (caches, switches), so the same work counted on a quiet machine is less.
 
 What the video costs, measured in the same run on the episode's own {s["frames"]:.0f} frames
 (CPU time; 2 cores): rendering {s["render_cpu_ms"]:.1f} ms a frame (Mesa's llvmpipe, no
 multisampling, the render processes' settings: a 400×300 offscreen buffer, no shadow map;
 in this process, with nothing else of the benchmark running), encoding {s["encode_cpu_ms"]:.1f} ms a frame (ffmpeg, libx264 `ultrafast`, `zerolatency`, one thread), and
-{s["workers_startup_cpu_s"]:.2f} s for the 2 render processes to start (forked from the episode's
-process, two GL contexts, the second without the floor's and sky's textures), so
+{s["workers_startup_cpu_s"]:.2f} s for the render process to start (forked from the episode's
+process: its GL context, with the floor's and sky's textures), so
 {s["video_cpu_s"]:.1f} s of CPU besides the episode's own {s["episode_cpu_s"]:.1f} s. Two idle cores cannot
 finish both in less than {s["bound_wall_s"]:.1f} s, {s["bound_ratio"]:.2f}× the episode's {s["episode_cpu_s"]:.1f} s: ≤ 1.5× would need
 all of a frame (drawing and encoding) in about {s["frame_budget_ms"]:.1f} ms of CPU. A frame draws only what
@@ -390,6 +393,11 @@ benchmark, before the third session's changes (and before the episode itself got
 then): 7.7× with 2 workers, 5.5× with 1, 19 ms of CPU a frame. Since then the
 moving geoms no pixel can show are skipped (`frame_cull`; the frames still identical to
 MuJoCo's) and x264 runs in one thread (0.15 ms of CPU a frame less than its slice threads).
+Then (seventh session): a layer reads back and composites only the rectangle round its geoms'
+spans (29 % of the picture on average in this episode; the frames still identical), and one
+render process is the default: in the earlier runs of this benchmark and in this session's
+interleaved ones one process was faster than two (last session 1.51× against 1.57×), and it
+counts less CPU (no second GL context, no frames passed between the processes).
 """,
         )
     if args.json:

@@ -145,9 +145,11 @@ class VideoRecorder:
         antialias: Multisample the workers' frames as the live renderer does (about 3x the
             CPU time per frame); False draws the same scene with hard edges.
         workers: Render processes (states dealt to them in turn; the first encodes the
-            frames in order): the episode's core alone cannot draw a frame in the 2 ms steps
-            it takes to simulate one, so once the episode ends every core renders what is
-            left.
+            frames in order, its encoder in a process of its own). One by default: its GL
+            driver (Mesa's llvmpipe) rasterises in a thread a core and the encoder runs
+            beside it, so once the episode ends it has the cores to itself, without a
+            second GL context to start and every other frame to pass between the processes
+            (benchmarks/video.py measures 1 and 2 in the same run).
     """
 
     def __init__(
@@ -159,7 +161,7 @@ class VideoRecorder:
         camera: str = "overview",
         worker: bool = True,
         antialias: bool = False,
-        workers: int = 2,
+        workers: int = 1,
     ) -> None:
         self.backend, self.path, self.fps, self.size, self.camera = backend, path, fps, size, camera
         self.period = 1.0 / fps

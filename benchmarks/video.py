@@ -11,8 +11,9 @@ With --json the last line is one JSON object with wall_no_video_s, wall_video_s,
 wall_video_2_workers_s, wall_video_aa_s (4x multisampling), wall_video_inline_s, video_ratio
 (target <= 1.5), video_2_workers_ratio, video_aa_ratio, video_inline_ratio, each run's
 (walls_no_video_s, walls_video_s, video_ratios), where the default video's wall time went
-(video_episode_s: until the episode closed its video, video_tail_s: after, video_cpu_s: its
-render processes' and encoder's CPU, video_2_workers_cpu_s the same with 2), and the cost of the
+(video_episode_s: until the episode closed its video, video_tail_s: after,
+video_processes_cpu_s: its render processes' and encoder's CPU as they counted it,
+video_2_workers_cpu_s the same with 2), and the cost of the
 video: render_cpu_ms and encode_cpu_ms a frame, workers_startup_cpu_s, frames, episode_cpu_s,
 video_cpu_s, bound_wall_s and bound_ratio (the least 2 cores can do), frame_budget_ms (what a
 frame may cost for 1.5x); and whether the pictures are MuJoCo's: frames_identical_to_mujoco
@@ -69,7 +70,7 @@ def _watch() -> None:
 def run(mode: str, profile: str, tmp: Path) -> dict[str, float]:
     """One episode in `mode`: its wall time [s]; with a video in worker processes also the
     wall time until the episode closed its video (`episode_s`), the video's tail after that
-    (`tail_s`) and the render processes' CPU time with their encoder's (`video_cpu_s`)."""
+    (`tail_s`) and the render processes' CPU time with their encoder's (`processes_cpu_s`)."""
     video = None if mode == "none" else tmp / f"{mode}.mp4"
     WATCHED.clear()
     old = video_mod.VideoRecorder.__init__.__defaults__
@@ -94,7 +95,7 @@ def run(mode: str, profile: str, tmp: Path) -> dict[str, float]:
     if mode != "inline" and isinstance(reports, list) and reports:
         out["episode_s"] = float(WATCHED["closing"]) - t0  # type: ignore[arg-type]
         out["tail_s"] = float(WATCHED["closed"]) - float(WATCHED["closing"])  # type: ignore[arg-type]
-        out["video_cpu_s"] = sum(float(r["cpu_s"]) + float(r["encoder_cpu_s"]) for r in reports)
+        out["processes_cpu_s"] = sum(float(r["cpu_s"]) + float(r["encoder_cpu_s"]) for r in reports)
     extra = "".join(f", {k} {v:.2f}" for k, v in out.items() if k != "wall_s")
     print(f"{mode:9s}: wall {wall:6.2f} s for {sim_s:.1f} s sim{extra}", flush=True)
     return out
@@ -275,7 +276,7 @@ def main() -> int:
     med = {m: statistics.median(r["wall_s"] for r in rs) for m, rs in runs.items()}
     parts = {  # the default video's runs: where its wall time went
         f"video_{k}": statistics.median(r[k] for r in runs["worker"])
-        for k in ("episode_s", "tail_s", "video_cpu_s")
+        for k in ("episode_s", "tail_s", "processes_cpu_s")
     }
     s = {
         "profile": args.profile,
@@ -286,7 +287,7 @@ def main() -> int:
             v["wall_s"] / n["wall_s"] for v, n in zip(runs["worker"], runs["none"], strict=True)
         ],
         **parts,
-        "video_2_workers_cpu_s": statistics.median(r["video_cpu_s"] for r in runs["worker2"]),
+        "video_2_workers_cpu_s": statistics.median(r["processes_cpu_s"] for r in runs["worker2"]),
         "wall_no_video_s": med["none"],
         "wall_video_s": med["worker"],
         "video_ratio": med["worker"] / med["none"],
@@ -342,7 +343,7 @@ video's wall time went (medians of its runs): the episode until it handed its vi
 `VideoRecorder.close` {s["video_episode_s"]:.2f} s (without a video the whole episode took
 {s["wall_no_video_s"]:.2f} s: the rest is the render processes taking CPU from the episode's
 process), then {s["video_tail_s"]:.2f} s until the render processes had drawn and encoded the
-frames left; the render processes and their encoder counted {s["video_cpu_s"]:.2f} s of CPU
+frames left; the render processes and their encoder counted {s["video_processes_cpu_s"]:.2f} s of CPU
 ({s["video_2_workers_cpu_s"]:.2f} s with two render processes). CPU counts inflate when the cores are
 shared with other jobs (caches, switches), so the same work counted on a quiet machine is less.
 

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import logging
 import math
+from bisect import bisect_right
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
@@ -353,14 +354,15 @@ class _TrajTable:
         keys: Their keys in `SafetyMonitor.worst` (`track:<joint>`).
         pos: Each key's index in `keys`.
         idx: Their indices in the joint state.
-        groups: (times [s], positions (n, k) [rad], columns in `names`) per command.
+        groups: Per command: its times [s] (a list), positions (n, k) [rad], each segment's
+            slope (n - 1, k) [rad/s] and its columns in `names` (None: all, in order).
     """
 
     names: tuple[str, ...]
     keys: tuple[str, ...]
     pos: Mapping[str, int]
     idx: np.ndarray
-    groups: tuple[tuple[np.ndarray, np.ndarray, np.ndarray], ...]
+    groups: tuple[tuple[list[float], np.ndarray, np.ndarray, np.ndarray | None], ...]
 
     @staticmethod
     def build(
@@ -374,21 +376,31 @@ class _TrajTable:
             g = cols.setdefault(id(t), (t, [], []))
             g[1].append(q)
             g[2].append(c)
-        groups = tuple((t, np.stack(qs, axis=1), np.array(cs, int)) for t, qs, cs in cols.values())
+        groups = []
+        for t, qs, cs in cols.values():
+            q = np.stack(qs, axis=1)
+            # (each segment's slope as `want` computed it per call: the same numbers)
+            slope = (q[1:] - q[:-1]) / (t[1:] - t[:-1])[:, None]
+            whole = len(cols) == 1 and cs == list(range(len(names)))
+            groups.append((t.tolist(), q, slope, None if whole else np.array(cs, int)))
         keys = tuple(f"track:{n}" for n in names)
         pos = {key: k for k, key in enumerate(keys)}
-        return _TrajTable(names, keys, pos, np.array([index[n] for n in names], int), groups)
+        return _TrajTable(names, keys, pos, np.array([index[n] for n in names], int), tuple(groups))
 
     def want(self, t: float) -> np.ndarray:
         """Every joint's trajectory position at time `t`, as `np.interp` gives it [rad]."""
-        out = np.empty(len(self.names))
-        for times, q, cols in self.groups:
+        out = None
+        for times, q, slope, cols in self.groups:
             if t <= times[0]:
-                out[cols] = q[0]
+                v = q[0]
             elif t >= times[-1]:
-                out[cols] = q[-1]
+                v = q[-1]
             else:
-                j = int(np.searchsorted(times, t, side="right")) - 1
-                slope = (q[j + 1] - q[j]) / (times[j + 1] - times[j])
-                out[cols] = slope * (t - times[j]) + q[j]
-        return out
+                j = bisect_right(times, t) - 1
+                v = slope[j] * (t - times[j]) + q[j]
+            if cols is None:
+                return v.copy() if v.base is q else v
+            if out is None:
+                out = np.empty(len(self.names))
+            out[cols] = v
+        return out if out is not None else np.empty(0)

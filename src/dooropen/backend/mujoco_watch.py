@@ -77,6 +77,9 @@ class TruthWatch:
         self._wrist = np.zeros((ROWS, 6))
         self._zrow = np.zeros((ROWS, 2, 3))
         self._body = [""] * ROWS
+        # a rollout's sensor rows, kept whole and read at `flush` (`_raw`: rows taken so)
+        self._sd_rows = np.zeros((ROWS, model.nsensordata))
+        self._raw = np.zeros(ROWS, bool)
         self._n = 0
         self._hand = False
         # where `take_rows` finds its columns: rollout's state rows (time, qpos, qvel) and
@@ -129,7 +132,9 @@ class TruthWatch:
 
     def take_rows(self, state: np.ndarray, sensordata: np.ndarray) -> bool:
         """Take the steps of a `mujoco.rollout` (its state rows: time, qpos, qvel; its sensor
-        rows), as `sample` after each; the data holds the last step.
+        rows), as `sample` after each; the data holds the last step. The rows are copied
+        whole; the columns the judge reads from the sensor rows (the lever's wrench and axis,
+        the wrists and palms) are picked at `flush`, for all the rows at once.
 
         Returns:
             False, taking nothing, when the robot touched the wall or frame before the last
@@ -143,9 +148,6 @@ class TruthWatch:
                 return False
             touch_last = True
         k, width = len(state), self._s.shape[1]
-        h = int(self._hadr or 0)  # (set: `rows_ok`)
-        handle = sensordata[:, h]
-        touching = bool(_count(handle))
         done = 0
         while done < k:
             i = self._n
@@ -153,28 +155,45 @@ class TruthWatch:
                 self.flush()
                 i = 0
             j = min(k - done, ROWS - i)
-            rows = slice(done, done + j)
-            self._s[i : i + j] = state[rows, :width]
-            if touching and _count(handle[rows]):
-                on = np.flatnonzero(handle[rows])
-                self._touch_handle[i + on] = True
-                self._w[i + on] = sensordata[done + on, h : h + 10]
-                self._axis[i + on] = sensordata[done + on][:, self._handle_cols].reshape(-1, 2, 3)
+            if j == k:
+                self._s[i : i + j] = state[:, :width]
+                self._sd_rows[i : i + j] = sensordata
+            else:
+                self._s[i : i + j] = state[done : done + j, :width]
+                self._sd_rows[i : i + j] = sensordata[done : done + j]
+            self._raw[i : i + j] = True
             if self._hand:
                 self._hand_rows[i : i + j] = True
-                self._wrist[i : i + j] = sensordata[rows][:, self._wrists]
-                self._zrow[i : i + j] = sensordata[rows][:, self._zcols].reshape(-1, 2, 3)
             self._n = i + j
             done += j
         if touch_last:  # the last step's contacts are the data's
             self._f[self._n - 1], self._body[self._n - 1] = self._truth.frame_contact_peak()
         return True
 
+    def _read_raw(self, k: int) -> None:
+        """Fill the judge's columns of the first `k` rows taken whole by `take_rows`."""
+        raw = np.flatnonzero(self._raw[:k])
+        if not len(raw):
+            return
+        sd = self._sd_rows
+        h = int(self._hadr or 0)  # (set: `rows_ok`)
+        on = raw[sd[raw, h] != 0]
+        if len(on):
+            self._touch_handle[on] = True
+            self._w[on] = sd[on, h : h + 10]
+            self._axis[on] = sd[on][:, self._handle_cols].reshape(-1, 2, 3)
+        hand = raw[self._hand_rows[raw]]
+        if len(hand):
+            self._wrist[hand] = sd[hand][:, self._wrists]
+            self._zrow[hand] = sd[hand][:, self._zcols].reshape(-1, 2, 3)
+        self._raw[:k] = False
+
     def flush(self) -> None:
         """Hand the steps gathered so far to the watchers, in order."""
         k = self._n
         if k == 0:
             return
+        self._read_raw(k)
         nq = self._nq
         q, v = self._s[:k, 1 : 1 + nq], self._s[:k, 1 + nq :]
         judge = np.empty((k, 8))

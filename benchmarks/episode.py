@@ -228,7 +228,22 @@ poses: within the run's spread of about 10 %); per state, `fast`: approaching 0.
 driving_through 0.19 -> 0.15, pushing 0.18 -> 0.15, turning 0.14 -> 0.13, releasing
 0.09 -> 0.07; `thesis`: approaching 0.24 -> 0.18, driving_through 0.23 -> 0.22. The
 results stay to the bit (8 episodes: push, pull, knob, hold, noisy, thesis and fast) except
-the check alignment's: the same states, times and messages, floats within 1e-4."""
+the check alignment's: the same states, times and messages, floats within 1e-4. Issue 12's
+sixth round measured where the rest goes (py-spy at 500 Hz over about 30 warm episodes a
+profile, the default door): physics 45 % of a `fast` episode's time (49 % `thesis`); the
+stepping under the opener (safety checks 6 %, the judge's rows 4 %, the controls 3.5-4 %,
+the rest of the layers 3 %: 18 % together) is the largest block of Python, then the feel
+loops (9-11 %), planning and collision checks (6-9 %), the driver's controller (6-7 %), the
+opener's other per-tick work (5 %). By instruction count (callgrind) an episode's physics is
+1.11x the raw stepping's (548 k against 495 k instructions a step), so the ratio without any
+Python would be about 0.9; without the stepping's Python about 0.53, and also without the
+driver's and the feel loops' about 0.67-0.68: 0.7 needs every per-tick path out of Python,
+not only the monitors. The steps that are open loop (an arm trajectory followed, a wait) are
+12 % of a `fast` episode's step calls and about 3 % of its time: stepping them several ticks
+a call would save at most about 2 %. Landed: the judge's sensor rows copied whole and read at
+`flush`, the safety monitor's trajectory table with its slopes precomputed (2 % fewer
+instructions outside the physics, the same physics instructions to the one, 10 episodes'
+JSON identical)."""
 
 
 def write_docs(s: dict, n_starts: int, n_variants: int) -> None:

@@ -341,8 +341,8 @@ before, {s["load_average_after"]:.1f} after (shared machine). The README's main 
 Each run's ratio (no video and the default video alternating): {ratios}. Where the default
 video's wall time went (medians of its runs): the episode until it handed its video to
 `VideoRecorder.close` {s["video_episode_s"]:.2f} s (without a video the whole episode took
-{s["wall_no_video_s"]:.2f} s: the rest is the render processes taking CPU from the episode's
-process), then {s["video_tail_s"]:.2f} s until the render processes had drawn and encoded the
+{s["wall_no_video_s"]:.2f} s: the difference is CPU the render processes took from the
+episode's process, and on a loaded machine the other jobs' share), then {s["video_tail_s"]:.2f} s until the render processes had drawn and encoded the
 frames left; the render processes and their encoder counted {s["video_processes_cpu_s"]:.2f} s of CPU
 ({s["video_2_workers_cpu_s"]:.2f} s with two render processes). CPU counts inflate when the cores are
 shared with other jobs (caches, switches), so the same work counted on a quiet machine is less.
@@ -362,7 +362,8 @@ about 40 us of CPU a geom and 0.1 us a triangle), and of that only what may show
 under the base, the far arm, the sensor frames inside the head, the robot behind the wall),
 on average {s["moving_geoms_drawn"]:.1f} geoms and {s["moving_triangles_drawn"]:.0f} triangles a frame: {s["render_cpu_ms"]:.1f} ms a frame against
 {s["render_all_geoms_cpu_ms"]:.1f} ms drawing every moving geom (the same states, alternating, in this run). It reads back
-colour and depth (0.2 ms) and keeps the nearest of its layers and the still one pixel by pixel:
+colour and depth only in the rectangle round the spans of the geoms a layer draws (29 % of the
+picture on average) and keeps there the nearest of its layers and the still one, pixel by pixel:
 {s["render_cpu_ms"] + s["encode_cpu_ms"]:.1f} ms in all with the encoding, {reach}
 the budget in this run. The wall times above are
 on a shared machine: when other jobs hold most of a core (load average above 2), the video

@@ -15,9 +15,9 @@ fingers feel tells where the knob is:
 3. centre along the pads: squeezing lightly, slide along them until the fingers close past the
    knob's side, then straight back across it until they close past the other side (the
    fingers eased to just under the knob's width first, so that its round side pushes them
-   open instead of the pads' corners sticking on its rim), and back to the middle the same
-   way; the knob's centre is midway (the pads and the fingers' closing are symmetric, so
-   neither the knob's size nor the pads' needs to be known);
+   open instead of the pads' corners sticking on its rim); the knob's centre is midway (the
+   pads and the fingers' closing are symmetric, so neither the knob's size nor the pads'
+   needs to be known);
 4. the depth: slide back along the fingers until they close past the knob's front face, then
    in by `DEPTH_IN` (the pads over the knob's first 2.5 cm, clear of the fingers' inner links);
    not on an unlatched pull door, which the slide would pull open;
@@ -202,36 +202,10 @@ def _ease(ctx: OpenerContext, width: float, deadline: float) -> None:
         b.step(5)
 
 
-def _slide_to(
-    ctx: OpenerContext, servo: CartesianServo, T: pin.SE3, width: float, deadline: float
-) -> bool:
-    """From just past a side of the knob of `width` [m], the fingers eased (`_ease`), slide
-    the hand back across it to `T` at `SLIDE_SPEED` (the knob's round side opens the fingers
-    the last millimetre); False (the fingers opened and the hand moved there) if the hand
-    lagged by more than `WEDGED`."""
-    b = ctx.backend
-    T0 = servo.commanded_pose()
-    _ease(ctx, width, deadline)
-    n = max(1, int(np.linalg.norm(T.translation - T0.translation) / (SLIDE_SPEED * 0.02)))
-    for k in range(1, n + 1):
-        if b.time >= deadline:
-            break
-        p_cmd = T0.translation + (k / n) * (T.translation - T0.translation)
-        servo.command(pin.SE3(T.rotation, p_cmd))
-        b.step(10)
-        if float(np.linalg.norm(servo.measured_pose().translation - p_cmd)) > WEDGED:
-            log.info("knob by touch: the pads stuck on the knob's rim; opening")
-            b.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
-            wait_open(ctx, deadline)
-            _move(servo, T, deadline)
-            return False
-    return True
-
-
 def _centre_along_pads(ctx: OpenerContext, servo: CartesianServo, deadline: float) -> float | None:
     """Slide along the pads past one side of the knob and back across it past the other;
-    slide back to the middle. Returns the shift [m] along the tool's z, or None if a side was
-    not felt.
+    move the hand (the fingers open) to the middle. Returns the shift [m] along the tool's z,
+    or None if a side was not felt.
 
     From past the first side the hand slides straight back across the knob still squeezing
     (`_slide` with the knob's width): its round side opens the fingers again. Should the pads
@@ -260,7 +234,9 @@ def _centre_along_pads(ctx: OpenerContext, servo: CartesianServo, deadline: floa
         _move(servo, T0, deadline)
         return None
     mid = float(((one + other) / 2 - T0.translation) @ z)  # the knob's centre between them
-    _slide_to(ctx, servo, pin.SE3(T0.rotation, T0.translation + mid * z), width, deadline)
+    b.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
+    wait_open(ctx, deadline)
+    _move(servo, pin.SE3(T0.rotation, T0.translation + mid * z), deadline)
     log.info(
         "knob by touch: its sides felt %.1f mm apart; centred %.1f mm along the pads",
         float((one - other) @ z) * 1000,

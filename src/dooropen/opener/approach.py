@@ -29,6 +29,9 @@ __all__ = ["LEFT_IDLE", "MIRROR", "approach", "idle_tuck", "prepare"]
 ARM_WALL_MARGIN = 0.3
 #: Plans of the ready motion tried for one that keeps the wall out of the arm's reach.
 READY_PLANS = 3
+#: An arm still moving reaches at most this farther than where it ends [m]
+#: (`within_final_reach`).
+REACH_SLACK = 0.01
 #: The approach's last stretch (staging line to optimal pose) comes in at most this far
 #: across per metre toward the wall (1: 45° off the door's normal) [m/m].
 VIA_SLOPE = 1.0
@@ -74,6 +77,7 @@ def prepare(
     elbow_in: bool = False,
     ready: np.ndarray | None = None,
     tool: Callable[[OpenerContext], pin.SE3] | None = None,
+    early: bool = False,
 ) -> str:
     """Open the working gripper, look at the handle, tuck the other arm, working arm ready.
 
@@ -82,7 +86,10 @@ def prepare(
     left shoulder, where an elbow-in left arm turns). `ready`: the ready pose as a left arm's
     joint goal (mirrored for the right arm) instead of the tool pose before the handle.
     `tool`: the ready tool pose [base_footprint] instead of that one (the fixed one if no
-    motion to it is planned), e.g. the pre-grasp as seen from the optimal pose."""
+    motion to it is planned), e.g. the pre-grasp as seen from the optimal pose. `early`: the
+    base may pass the staging pose while the arms still move once the rest of their motions
+    reaches no farther from the base than where they end (`within_final_reach`;
+    `ctx.arm_clear_time`), instead of once they have ended."""
     ctx.side = working_side(ctx)
     other: Side = "right" if ctx.side == "left" else "left"
     ctx.backend.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
@@ -146,6 +153,15 @@ def prepare(
             )
             ctx.arm_goal = (tuple(names), np.concatenate(goals))
             ctx.arm_goal_time = ctx.backend.time + t0 + traj.duration
+            if early:
+                clear = t0 + within_final_reach(ctx, traj)
+                if tuck_driving:
+                    clear = max(clear, within_final_reach(ctx, tuck))
+                ctx.arm_clear_time = ctx.backend.time + clear
+                log.info(
+                    "the base may pass the staging pose %.2f s before the arm is ready",
+                    ctx.arm_goal_time - ctx.arm_clear_time,
+                )
             return "done"
         if tuck_driving:  # no ready plan keeps the wall out of reach: one motion at a time
             ctx.check_motion(ctx.run_path(path_tuck, deadline), "tucking the other arm")
@@ -154,9 +170,9 @@ def prepare(
     return "done"
 
 
-def arm_extent(ctx: OpenerContext, traj: Trajectory) -> float:
+def arm_extents(ctx: OpenerContext, traj: Trajectory) -> np.ndarray:
     """Farthest horizontal distance from base_footprint's origin of an arm's link frames and
-    tool (the arm `traj` moves) over every sample of `traj` [m]."""
+    tool (the arm `traj` moves) at each sample of `traj` [m]."""
     groups = [
         g for g in ("left_arm", "right_arm") if tuple(ctx.robot.groups[g]) == tuple(traj.names)
     ]
@@ -167,12 +183,26 @@ def arm_extent(ctx: OpenerContext, traj: Trajectory) -> float:
     q = ctx.q_full()
     links = [f"{side[0]}_{n}_link" for n in ARM_LINKS]
     frames = [*links, *CollisionWorld.GRIPPER_LINKS[side], TOOL_FRAMES[group]]
-    far = 0.0
-    for row in traj.positions:
+    out = np.zeros(len(traj.positions))
+    for i, row in enumerate(traj.positions):
         conf = ctx.configuration(ctx.robot.with_group(q, group, row))
-        for f in frames:
-            far = max(far, float(np.hypot(*conf.T_base_frame(f).translation[:2])))
-    return far
+        out[i] = max(float(np.hypot(*conf.T_base_frame(f).translation[:2])) for f in frames)
+    return out
+
+
+def arm_extent(ctx: OpenerContext, traj: Trajectory) -> float:
+    """Farthest horizontal distance from base_footprint's origin of an arm's link frames and
+    tool (the arm `traj` moves) over every sample of `traj` [m]."""
+    return float(arm_extents(ctx, traj).max())
+
+
+def within_final_reach(ctx: OpenerContext, traj: Trajectory) -> float:
+    """From when on [s, from the trajectory's start] no arm point of `traj` reaches farther
+    from the base than where the arm ends (`arm_extents`, `REACH_SLACK`): the base may drive
+    on toward the wall meanwhile as it may with the arm where it ends."""
+    ext = arm_extents(ctx, traj)
+    over = np.flatnonzero(ext > ext[-1] + REACH_SLACK)
+    return 0.0 if len(over) == 0 else float(traj.times[min(over[-1] + 1, len(ext) - 1)])
 
 
 def wall_clear_of_arm(ctx: OpenerContext, traj: Trajectory) -> bool:
@@ -351,7 +381,7 @@ def approach_via_staging(ctx: OpenerContext, deadline: float) -> str:
         frame="doors",
         deadline=deadline - ctx.backend.time,
         track=True,
-        gate=lambda: arm_ready(ctx),
+        gate=lambda: arm_ready(ctx) or ctx.backend.time >= ctx.arm_clear_time,
         on_via=glance,
         on_tick=head_on_marker,
     )

@@ -127,6 +127,9 @@ class OpenerContext:
         self.flip = False  # the wrist rolled half a turn for the grasp
         self.arm_goal: tuple[tuple[str, ...], np.ndarray] = ((), np.zeros(0))
         self.arm_goal_time = 0.0  # when the arm's trajectories to `arm_goal` end [s, sim]
+        # From when on the base may pass the staging pose with the arm still moving to
+        # `arm_goal` [s, sim] (`approach.prepare(early=True)`; inf: once it is there).
+        self.arm_clear_time = math.inf
         # Looks at the arm coming forward for a block (see `through.arm_blocked`).
         self.arm_watch: Callable[[Backend], str | None] | None = None
         self.rng = np.random.default_rng(0)

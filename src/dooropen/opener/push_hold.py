@@ -38,8 +38,9 @@ def prepare_at_pregrasp(ctx: OpenerContext, deadline: float) -> str:
     """`approach.prepare` (elbow in) with the working arm's ready pose the pre-grasp as seen
     from the optimal pose: the arm is there when the base arrives (while it drives when the
     wall stays out of reach), and the pre-grasp at the optimal pose only corrects it by what
-    the last looks moved the handle."""
-    return approach.prepare(ctx, deadline, elbow_in=True, tool=pregrasp_from_optimal)
+    the last looks moved the handle. The base passes the staging pose while the arm still
+    moves once the rest of its motion reaches no farther than the pre-grasp (`early`)."""
+    return approach.prepare(ctx, deadline, elbow_in=True, tool=pregrasp_from_optimal, early=True)
 
 
 SEQUENCE = (

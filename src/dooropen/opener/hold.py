@@ -43,6 +43,7 @@ from dooropen.control import Admittance, AdmittanceGains, CartesianServo, HandFo
 from dooropen.estimation import EstimationError, estimate_hinge
 from dooropen.kinematics import Configuration
 from dooropen.opener import handle, turn
+from dooropen.opener.frame_guard import FrameGuard
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.letting_go import ROLL_SPEED, Rolling
@@ -240,6 +241,7 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
     th = 0.0
     d = dd = 0.0
     p_cmd = p0.copy()
+    guard = FrameGuard(ctx)  # nothing planned this move: the arm is watched near the frame
     while True:
         t = b.time - t0
         th, rate_now = _angle_profile(rate, acc, t)
@@ -311,7 +313,8 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
                 log.info("hold: hinge not estimated yet (%s)", exc)
         if o.speed > 0.01:
             held += _EVERY * b.timestep
-        if i % 5 == 0:
+        near = guard.look()
+        if i % 5 == 0 or near:
             log.debug(
                 "hold: t %.2f th %.3f d %.3f base %.3f,%.3f hand err %.3f off %s f %.0f",
                 t,
@@ -324,8 +327,10 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
                 float(np.linalg.norm(f_odom)),
             )
             gs = b.gripper_state(ctx.side)
-            why = ""
-            if not gs.in_contact:
+            why = near or ""
+            if why:
+                pass
+            elif not gs.in_contact:
                 why = (
                     f"lost it at {th:.2f} rad "
                     f"(pad forces {gs.finger_forces[0]:.0f}/{gs.finger_forces[1]:.0f} N)"

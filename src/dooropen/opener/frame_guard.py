@@ -1,0 +1,64 @@
+"""A watch on the working arm near the door frame during a move no planner checked.
+
+`hold.drive_holding` moves the hand along the door's arc by a Cartesian servo: no path is
+planned, so nothing keeps the gripper off the wall and frame. Holding a knob near the
+latch-side jamb, the hand turning with the door swung a finger into the jamb's edge at
+231 N (knob, thesis, odometry noise, seed 3; the wrist's force/torque sensor read 26 N,
+the rest went through the knob into the leaf, so no force stop sees it in time).
+`FrameGuard` checks the measured arm against the planning world's wall and frame (grown by
+a clearance; the leaf and handle allowed) every control period, with the world rebuilt where
+odometry puts the base now; the arm entering it is why the move stops.
+"""
+
+from __future__ import annotations
+
+import logging
+
+from dooropen.collision.door_scene import FRAME_OBSTACLE_NAMES
+from dooropen.opener.context import OpenerContext
+
+__all__ = ["CLEARANCES", "FrameGuard"]
+
+log = logging.getLogger(__name__)
+
+#: Clearances [m] from the perceived wall and frame the arm keeps, the largest its start is
+#: clear of (the frame is known to 1-2 cm and the hand lags its target by millimetres): a
+#: hand moving at 0.15 m/s covers 3 mm a control period, so 2 cm is several periods' warning.
+CLEARANCES = (0.03, 0.02, 0.01)
+
+
+class FrameGuard:
+    """The working arm's clearance from the perceived wall and frame, watched.
+
+    Args:
+        ctx: The opener's context (its planning world is rebuilt at each look).
+    """
+
+    def __init__(self, ctx: OpenerContext) -> None:
+        self.ctx = ctx
+        self.clearance: float | None = None
+        ctx.refresh_world()
+        for c in (*CLEARANCES, 0.0):
+            if self._clear(c):
+                self.clearance = c
+                break
+        log.debug("frame guard: %.2f m from the perceived frame", self.clearance)
+
+    def _clear(self, clearance: float) -> bool:
+        ctx = self.ctx
+        world = ctx.world
+        others = [o.name for o in world.obstacles if o.name not in FRAME_OBSTACLE_NAMES]
+        with world.allowed(ctx.arm_links(), others):
+            checker = world.group_checker(ctx.group, clearance)
+            q = ctx.q_full()
+            checker.set_fixed(q)
+            return bool(checker.is_valid(q[ctx.robot.group_indices(ctx.group)]))
+
+    def look(self) -> str | None:
+        """Why the arm must stop (it came within the clearance of the frame), or None."""
+        if self.clearance is None:  # the start is in the perceived frame: nothing to keep
+            return None
+        self.ctx.refresh_world()
+        if self._clear(self.clearance):
+            return None
+        return f"the hand came within {self.clearance * 100:.0f} cm of the door frame"

@@ -43,9 +43,9 @@ from dooropen.control import Admittance, AdmittanceGains, CartesianServo, HandFo
 from dooropen.estimation import EstimationError, estimate_hinge
 from dooropen.kinematics import Configuration
 from dooropen.opener import handle, turn
-from dooropen.opener.frame_guard import FrameGuard
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
+from dooropen.opener.frame_guard import FrameGuard
 from dooropen.opener.letting_go import ROLL_SPEED, Rolling
 from dooropen.opener.push_feel import FIT_AFTER, GIVE, HELD_FORCE
 

@@ -21,10 +21,11 @@ __all__ = ["CLEARANCES", "FrameGuard"]
 
 log = logging.getLogger(__name__)
 
-#: Clearances [m] from the perceived wall and frame the arm keeps, the largest its start is
-#: clear of (the frame is known to 1-2 cm and the hand lags its target by millimetres): a
-#: hand moving at 0.15 m/s covers 3 mm a control period, so 2 cm is several periods' warning.
-CLEARANCES = (0.03, 0.02, 0.01)
+#: Clearances [m] from the perceived wall and frame the arm keeps, the first its start is
+#: clear of: the detector places the frame to about a centimetre, and a hand moving at
+#: 0.15 m/s covers 3 mm a control period. (A knob held with a 9 cm backset comes within
+#: 1.5 cm of the perceived latch-side jamb as the hand turns with the door, and clears it.)
+CLEARANCES = (0.01, 0.0)
 
 
 class FrameGuard:
@@ -37,12 +38,22 @@ class FrameGuard:
     def __init__(self, ctx: OpenerContext) -> None:
         self.ctx = ctx
         self.clearance: float | None = None
-        ctx.refresh_world()
-        for c in (*CLEARANCES, 0.0):
+        self._refresh()
+        for c in CLEARANCES:
             if self._clear(c):
                 self.clearance = c
                 break
         log.debug("frame guard: %.2f m from the perceived frame", self.clearance)
+
+    def _refresh(self) -> None:
+        """The planning world where odometry puts the base now, the frame where the detector
+        saw it (not moved with the hinge the hand felt: that is the leaf's axis)."""
+        ctx = self.ctx
+        felt, ctx.hinge_estimate = ctx.hinge_estimate, None
+        try:
+            ctx.refresh_world()
+        finally:
+            ctx.hinge_estimate = felt
 
     def _clear(self, clearance: float) -> bool:
         ctx = self.ctx
@@ -58,7 +69,7 @@ class FrameGuard:
         """Why the arm must stop (it came within the clearance of the frame), or None."""
         if self.clearance is None:  # the start is in the perceived frame: nothing to keep
             return None
-        self.ctx.refresh_world()
+        self._refresh()
         if self._clear(self.clearance):
             return None
         return f"the hand came within {self.clearance * 100:.0f} cm of the door frame"

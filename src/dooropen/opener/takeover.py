@@ -16,6 +16,14 @@ swing will have turned them then and of the edge arm where the dry run has it th
 is, the move runs after the swing as before. `spring.hand_over_edge` then comes onto the
 edge from where the arm is, along a line to the grasp at the angle the leaf is felt at (if
 that line is blocked, it plans from there as before).
+
+Measured (2026-12-16, `benchmarks/matrix.py --only 'pull/*' --n 2`, the matrix's doors 0-1
+of each pull cell, σ 1 cm / 0.02 rad; main d0bf43e against this with
+`pull_through.nearest_turns`, the same doors and seeds, run the same hour): the same 30 of 32
+succeed (the other two fail on both: `hooking_edge` not held, `handing_over` no take-over
+IK), 0 N on the frame; median optimal pose -> 0.5 m past 46.2 -> 43.5 s (`thesis`, each
+episode 0.98-4.50 s faster) and 27.6 -> 25.4 s (`fast`, -3.28 to +0.12 s, median -2.13 s);
+the base stands 2.4-2.9 s in `handing_over` instead of 4.6-6.0 s.
 """
 
 from __future__ import annotations

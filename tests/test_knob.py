@@ -3,19 +3,14 @@ turn about the axis the fingers found, and the arm in front clear of the knob.""
 
 from __future__ import annotations
 
-import logging
-
-import pytest
-
 from dooropen import DoorSpec, open_door
 
 
-def test_knob_off_the_pads_on_a_spring_closing_push_door(caplog: pytest.LogCaptureFixture) -> None:
+def test_knob_off_the_pads_on_a_spring_closing_push_door() -> None:
     # The handle reported 2 cm along the leaf from the truth: beyond the pads' ±11 mm, the
     # fingers would close with their corners on the knob's side. The closer swings the leaf
     # back onto the arm coming forward once the hand lets go.
     door = DoorSpec(handle_type="knob", handle_backset=0.09, hinge="right", closing_spring=5.0)
-    caplog.set_level(logging.INFO, logger="dooropen.opener.knob")
     res = open_door(door, start=(-1.6, 0.2, 0.0), profile="fast", handle_bias=(0.0, 0.02, 0.0))
     assert res.status == "SUCCESS", res.reason
     assert res.base_past_doorway_m >= 0.5 and res.inside_corridor
@@ -24,10 +19,6 @@ def test_knob_off_the_pads_on_a_spring_closing_push_door(caplog: pytest.LogCaptu
     names = [s["name"] for s in res.states]
     assert names.count("grasping") == 1  # held at the first attempt, centred by touch
     assert "arm_forward" in names and "driving_through" in names
-    # Centred along the pads sliding back across the knob from past its first side: its
-    # round side opened the eased fingers (the pads did not stick on its rim).
-    said = caplog.text
-    assert "its sides felt" in said and "stuck on the knob's rim" not in said
 
 
 def test_a_locked_knob_described_latched_is_felt_slipping_and_named() -> None:

@@ -13,11 +13,9 @@ fingers feel tells where the knob is:
    pads by `SEARCH_Z` (one side, then the other) and close again;
 2. centre across the fingers (`touch.centre_on_bar`: the force across the fingers);
 3. centre along the pads: squeezing lightly, slide along them until the fingers close past the
-   knob's side, then straight back across it until they close past the other side (the
-   fingers eased to just under the knob's width first, so that its round side pushes them
-   open instead of the pads' corners sticking on its rim); the knob's centre is midway (the
-   pads and the fingers' closing are symmetric, so neither the knob's size nor the pads'
-   needs to be known);
+   knob's side, then back across it until they close past the other side; the knob's centre is
+   midway (the pads and the fingers' closing are symmetric, so neither the knob's size nor
+   the pads' needs to be known);
 4. the depth: slide back along the fingers until they close past the knob's front face, then
    in by `DEPTH_IN` (the pads over the knob's first 2.5 cm, clear of the fingers' inner links);
    not on an unlatched pull door, which the slide would pull open;
@@ -37,15 +35,7 @@ import pinocchio as pin
 from dooropen.control import CartesianServo
 from dooropen.messages import LatchState, PushPull
 from dooropen.opener.context import OpenerContext
-from dooropen.opener.touch import (
-    GENTLE,
-    PAD_TOUCH,
-    _close,
-    _servo_line,
-    centre_on_bar,
-    hold_arm,
-    wait_open,
-)
+from dooropen.opener.touch import GENTLE, PAD_TOUCH, _close, _servo_line, centre_on_bar, hold_arm
 
 __all__ = ["DEPTH_IN", "KNOB_SHORT", "SEARCH_X", "SEARCH_Z", "hold_knob", "room_to_jamb"]
 
@@ -67,14 +57,6 @@ SLIDE_EFFORT = 8.0
 SLIDE_SPEED = 0.12
 SLIDE_MAX = 0.07
 PAST_CLOSE = 0.003
-#: Sliding back across the knob from past its side, the hand lagging its command by more
-#: than this [m] means the pads' corners stick on the knob's rim (it is pushed, not felt);
-#: sliding freely at `SLIDE_SPEED` the hand lags its command by 8-9 mm.
-WEDGED = 0.02
-#: ... and before it the fingers closed past the side open to this short of the knob's width
-#: [m]: the rim then meets the pads' corners at 13° from the closing direction (a 40 mm knob),
-#: far inside the friction cone's complement (friction 1.2: 40°), so it pushes them open.
-EASE = 0.001
 #: Speed of the hand's short moves between the slides [m/s].
 MOVE_SPEED = 0.15
 MOVE_SETTLE = 0.04
@@ -131,58 +113,32 @@ def _move(servo: CartesianServo, T: pin.SE3, deadline: float) -> None:
 
 
 def _slide(
-    ctx: OpenerContext,
-    servo: CartesianServo,
-    direction: np.ndarray,
-    deadline: float,
-    width: float | None = None,
-    longest: float = SLIDE_MAX,
+    ctx: OpenerContext, servo: CartesianServo, direction: np.ndarray, deadline: float
 ) -> np.ndarray | None:
     """Squeezing lightly, slide the hand from its commanded pose along `direction` until the
     fingers close `PAST_CLOSE` past the widest gap of the slide; return where the tool was
     then [m, base_footprint], or None if they kept the knob for `SLIDE_MAX` (less along the
     pads toward the latch-side jamb: `room_to_jamb`), or if nothing was between them (the
-    fingers closing further then says nothing about the knob). `longest`: the slide's
-    length instead of `SLIDE_MAX` [m].
-
-    `width`: the slide starts just past one side of the knob, the pads on its rim, and goes
-    back across it: the knob's round side opens the squeezing fingers again, and closing past
-    the other side counts only once they are back within `PAST_CLOSE` of this width [m] (the
-    knob's, felt on the slide before). The hand lagging its command by more than `WEDGED`
-    (the pads' corners stuck on the rim instead of riding over it) ends it with None.
-    """
+    fingers closing further then says nothing about the knob)."""
     b = ctx.backend
     T0 = servo.commanded_pose()
     widest = b.gripper_state(ctx.side).gap
     if widest < MIN_KNOB:
         log.debug("slide: nothing between the fingers (gap %.4f): nothing to feel", widest)
         return None
-    on = width is None  # the pads are on the knob (not only on its rim)
-    if width is not None:
-        _ease(ctx, width, deadline)
     along = abs(float(direction @ T0.rotation[:, 2]))  # the tips' width counts along the pads
     room = room_to_jamb(ctx, T0.translation, direction, along * TIP_HALF_Z)
-    n = int(longest / (SLIDE_SPEED * 10 * b.timestep))
-    if room < longest:
+    n = int(SLIDE_MAX / (SLIDE_SPEED * 10 * b.timestep))
+    if room < SLIDE_MAX:
         log.info("knob by touch: slide toward the jamb limited to %.1f cm", room * 100)
     lost = 0
     for k in range(1, n + 1):
-        s = longest * k / n
+        s = SLIDE_MAX * k / n
         if s > room:  # the fingertips would come within `JAMB_CLEAR` of the jamb
             break
-        p_cmd = T0.translation + s * direction
-        servo.command(pin.SE3(T0.rotation, p_cmd))
+        servo.command(pin.SE3(T0.rotation, T0.translation + s * direction))
         b.step(10)
         gap = b.gripper_state(ctx.side).gap
-        if not on:
-            if float(np.linalg.norm(servo.measured_pose().translation - p_cmd)) > WEDGED:
-                log.info("knob by touch: the pads stuck on the knob's rim")
-                return None
-            on = width is not None and gap >= width - EASE / 2  # the knob pushes them open
-            if on:  # squeeze again
-                b.set_gripper(ctx.side, -0.01, SLIDE_EFFORT)
-                widest = gap
-            continue
         widest = max(widest, gap)
         lost = lost + 1 if gap < widest - PAST_CLOSE else 0
         log.debug("slide %.3f: gap %.4f (widest %.4f)", s, gap, widest)
@@ -191,51 +147,27 @@ def _slide(
     return None
 
 
-def _ease(ctx: OpenerContext, width: float, deadline: float) -> None:
-    """Open the fingers closed past the knob's side to `EASE` short of its `width` [m] (its
-    rim then meets the pads' corners at a shallow angle: the hand sliding back pushes them
-    open instead of sticking), at most 0.1 s."""
-    b = ctx.backend
-    b.set_gripper(ctx.side, width - EASE, SLIDE_EFFORT)
-    t_end = min(deadline, b.time + 0.1)
-    while b.time < t_end and b.gripper_state(ctx.side).gap < width - 2 * EASE:
-        b.step(5)
-
-
 def _centre_along_pads(ctx: OpenerContext, servo: CartesianServo, deadline: float) -> float | None:
-    """Slide along the pads past one side of the knob and back across it past the other;
-    move the hand (the fingers open) to the middle. Returns the shift [m] along the tool's z,
-    or None if a side was not felt.
-
-    From past the first side the hand slides straight back across the knob still squeezing
-    (`_slide` with the knob's width): its round side opens the fingers again. Should the pads
-    stick on the rim instead, they open, the hand goes back to the start and slides from
-    there (the fingers closed again)."""
+    """Slide along the pads past one side of the knob and back past the other; move the hand
+    to the middle. Returns the shift [m] along the tool's z, or None if a side was not felt."""
     b = ctx.backend
     T0 = servo.commanded_pose()
     z = T0.rotation[:, 2]
     _close(ctx, SLIDE_EFFORT, deadline)
-    width = b.gripper_state(ctx.side).gap
     one = _slide(ctx, servo, z, deadline)
     other = None
-    if one is not None:
-        # (as far back as the slide from the start would have gone)
-        back = float((servo.commanded_pose().translation - T0.translation) @ z) + SLIDE_MAX
-        other = _slide(ctx, servo, -z, deadline, width=width, longest=back)
-        if other is None:  # open, back to the start, close and slide the other way
-            b.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
-            wait_open(ctx, deadline)
-            _move(servo, T0, deadline)
-            _close(ctx, SLIDE_EFFORT, deadline)
-            other = _slide(ctx, servo, -z, deadline)
-    if one is None or other is None:
+    if one is not None:  # open, back to the start, close and slide the other way
         b.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
-        wait_open(ctx, deadline)
+        ctx.wait(0.12, deadline)
+        _move(servo, T0, deadline)
+        _close(ctx, SLIDE_EFFORT, deadline)
+        other = _slide(ctx, servo, -z, deadline)
+    if one is None or other is None:
         _move(servo, T0, deadline)
         return None
     mid = float(((one + other) / 2 - T0.translation) @ z)  # the knob's centre between them
     b.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
-    wait_open(ctx, deadline)
+    ctx.wait(0.12, deadline)
     _move(servo, pin.SE3(T0.rotation, T0.translation + mid * z), deadline)
     log.info(
         "knob by touch: its sides felt %.1f mm apart; centred %.1f mm along the pads",
@@ -255,7 +187,7 @@ def _find_depth(ctx: OpenerContext, servo: CartesianServo, deadline: float) -> f
     left = _slide(ctx, servo, -x, deadline)
     out = None if left is None else float((T0.translation - left) @ x)
     b.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
-    wait_open(ctx, deadline)
+    ctx.wait(0.12, deadline)
     shift = 0.0 if out is None else DEPTH_IN - out
     _move(servo, pin.SE3(T0.rotation, T0.translation + shift * x), deadline)
     if out is None:

@@ -94,6 +94,18 @@ def arm_forward_released(ctx: OpenerContext, deadline: float) -> str:
     return arm_forward(ctx, deadline, timing=toward_leaf_capped)
 
 
+def _leaf_band(ctx: OpenerContext, path: JointPath) -> tuple[np.ndarray, int, int] | None:
+    """The path's dense rows and the indices where the hand comes within `CONTACT_MARGIN` of
+    the leaf as perceived and where it is `CONTACT_MARGIN` into it (None: it never comes near)."""
+    rows = _dense(np.asarray(path.positions))
+    near = _first_at_leaf(ctx, rows, CONTACT_MARGIN)
+    if near is None or near >= len(rows) - 1:
+        return None
+    beyond = _first_at_leaf(ctx, rows, -CONTACT_MARGIN)
+    beyond = len(rows) - 1 if beyond is None else max(beyond, near + 1)
+    return rows, near, beyond
+
+
 def toward_leaf_capped(ctx: OpenerContext, path: JointPath) -> tuple[Trajectory, float]:
     """Time the arm's `path` to the front at the configuration's arm speed, capped on each
     segment from where the arm comes within `CONTACT_MARGIN` of the leaf (or its handle) as
@@ -109,22 +121,20 @@ def toward_leaf_capped(ctx: OpenerContext, path: JointPath) -> tuple[Trajectory,
         (`through.clear_to_drive` then holds the base back until the arm is on the leaf).
     """
     cfg = ctx.config
-    rows = _dense(np.asarray(path.positions))
-    near = _first_at_leaf(ctx, rows, CONTACT_MARGIN)
-    if near is None or near >= len(rows) - 1:  # the move never comes near the leaf
+    band = _leaf_band(ctx, path)
+    if band is None:  # the move never comes near the leaf
         traj = time_parameterize(path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
         return traj, (1.0 - cfg.drive_overlap) * traj.duration
-    beyond = _first_at_leaf(ctx, rows, -CONTACT_MARGIN)
-    beyond = len(rows) - 1 if beyond is None else max(beyond, near + 1)
+    rows, near, beyond = band
     # How far [m] the hand's fastest point moves toward the leaf per radian along each segment.
     pts = _hand_points(ctx, rows)
     toward = (np.diff(pts, axis=0) @ _leaf_normal(ctx)).max(axis=1)
     length = np.maximum(np.linalg.norm(np.diff(rows, axis=0), axis=1), 1e-12)
     rate = np.maximum(toward, 0.0) / length
     cap = np.full(len(rows) - 1, np.inf)
-    band = slice(near, beyond)
+    seg = slice(near, beyond)
     with np.errstate(divide="ignore"):
-        cap[band] = np.where(rate[band] > 0, CONTACT_SPEED / rate[band], np.inf)
+        cap[seg] = np.where(rate[seg] > 0, CONTACT_SPEED / rate[seg], np.inf)
     names = path.names
     traj = time_parameterize(
         JointPath(names, rows),
@@ -155,13 +165,11 @@ def onto_leaf(ctx: OpenerContext, path: JointPath) -> tuple[Trajectory, float]:
         (`through.clear_to_drive` then holds the base back until the arm is on the leaf).
     """
     cfg = ctx.config
-    rows = _dense(np.asarray(path.positions))
-    near = _first_at_leaf(ctx, rows, CONTACT_MARGIN)
-    if near is None or near >= len(rows) - 1:  # the move never comes near the leaf
+    band = _leaf_band(ctx, path)
+    if band is None:  # the move never comes near the leaf
         traj = time_parameterize(path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
         return traj, (1.0 - cfg.drive_overlap) * traj.duration
-    beyond = _first_at_leaf(ctx, rows, -CONTACT_MARGIN)
-    beyond = len(rows) - 1 if beyond is None else max(beyond, near + 1)
+    rows, near, beyond = band
     names = path.names
     parts = [rows[: near + 1], rows[near : beyond + 1], rows[beyond:]]
     timed = []

@@ -11,7 +11,7 @@ import pytest
 
 from dooropen import DoorSpec, open_door
 from dooropen.opener.handle import RELEASE_SHORT
-from dooropen.opener.hold import AJAR_ENOUGH, UNTWIST, _angle_profile, _knob_heading, _profile_time
+from dooropen.opener.hold import AJAR_ENOUGH, UNTWIST, _angle_profile, _profile_time, knob_heading
 from dooropen.opener.letting_go import Rolling
 
 
@@ -91,7 +91,7 @@ def test_a_held_knob_stays_square_to_the_closing_direction_and_is_turned_back(
     a0 = np.array([0.8, 0.6, 0.0])  # the knob's axis (the door's normal), in odom
     up = np.column_stack([a0, k, np.cross(a0, k)])  # the hand upright, fingers along it
     R0 = pin.AngleAxis(phi, a0).matrix() @ up  # ... rolled by the knob's turn
-    heading = _knob_heading(R0, k)
+    heading = knob_heading(R0, k)
     assert heading(0.0) == pytest.approx(R0)
     for th in np.linspace(0.0, 0.6, 25):
         R = heading(float(th))

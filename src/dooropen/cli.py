@@ -135,8 +135,9 @@ def _parser() -> argparse.ArgumentParser:
         "--push",
         choices=("hold", "release"),
         default=None,
-        help="push doors with a handle: keep the hand on it while the base drives (hold) or let "
-        "go first (release); default: the profile's",
+        help="latched push doors: keep the hand on the handle while the base drives (hold, the "
+        "default where the held hand clears the latch-side jamb and the doorway is >= 0.8 m; "
+        "else release) or always let go first (release)",
     )
     o.add_argument(
         "--close-behind",

@@ -130,9 +130,10 @@ def open_door(
         safety: The robot-side safety monitor's limits (True: the defaults; False: off).
         inject: Faults to inject (`dooropen.faults`): into the world, the perception and
             the robot side; the machine cannot tell.
-        hold_handle: Push doors with a handle: keep the hand on it while the base drives
-            forward (`push_hold`, True) or let go before driving (`push_lever`, False); None:
-            the configuration's `hold_handle`.
+        hold_handle: Latched push doors: keep the hand on the handle while the base drives
+            forward (`push_hold`, True: where it is safe, else release first) or let go
+            before driving (`push_lever`, False); None: the configuration's `hold_handle`
+            (True).
         close_behind: Once through a push door, close it behind (`closed_behind` in the
             result says whether it ended shut with the bolt in the strike).
 

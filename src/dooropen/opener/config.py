@@ -91,13 +91,16 @@ class OpenerConfig:
             front and the base push it the rest of the way.
         min_push_fraction: Shortest feasible share of that push accepted (the door only has
             to be clear of the latch).
-        hold_handle: Push doors with a handle keep the hand on it while the base drives
-            forward (`push_hold`, `--push hold`: faster, and as reliable as releasing first
-            on the matrix' latched push doors, under the perception error of
-            `benchmarks/robustness.py` and the injected faults of `benchmarks/reliability.py`,
-            but not the default: on doorways narrower than `kinds.HOLD_MIN_WIDTH` the arm
-            holding the handle meets the wall, so those release first whatever this says)
-            instead of releasing it before driving (`push_lever`, the thesis' sequence).
+        hold_handle: Latched push doors keep the hand on the handle while the base drives
+            forward (`push_hold`, the default, `--push hold`: faster, and as reliable as
+            releasing first on the matrix' latched push doors and under the perception error
+            of `benchmarks/robustness.py`) wherever that is safe, decided from the geometry
+            before anything moves (`kinds.select_strategy`): doorways narrower than
+            `kinds.HOLD_MIN_WIDTH` (the arm holding the handle meets the wall) and handles the
+            held hand would swing within the frame guard's clearance of the latch-side jamb
+            (`hold_reach.hold_problem`: a knob with a small backset, a lever turned far)
+            release first. False (`--push release`): every latched push door releases the
+            handle before driving (`push_lever`, the thesis' sequence).
         hold_angle: Door angle the hand pushes it open to while the base drives [rad].
         pull_prop: Pull doors are never let go of (`pull_spring`, the default: two arms and
             the base take turns holding the leaf, so a closer cannot shut it); False: the
@@ -135,7 +138,7 @@ class OpenerConfig:
     pregrasp_distance: float = 0.2
     push_angle: float = 0.12
     min_push_fraction: float = 0.5
-    hold_handle: bool = False
+    hold_handle: bool = True
     hold_angle: float = 0.5
     pull_prop: bool = True
     close_behind: bool = False

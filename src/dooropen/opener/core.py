@@ -30,6 +30,7 @@ from dooropen.opener.config import (
     StateRecord,
 )
 from dooropen.opener.context import ODOM, OpenerContext, Perception
+from dooropen.opener.hold_reach import HandleSeen
 from dooropen.opener.kinds import DEFAULT_STRATEGY, select_strategy, unsupported
 from dooropen.opener.strategy import Strategy
 
@@ -123,7 +124,7 @@ class DoorOpener:
         if not problems:
             self._unsupported = unsupported(description, self.config)
             if not self._unsupported:
-                strategy = select_strategy(description, self.config)
+                strategy = select_strategy(description, self.config, self._handle_seen())
         self._build(strategy)
         self.ctx.desc = description
         self.trigger("receive")
@@ -194,6 +195,12 @@ class DoorOpener:
             self.strategy.name if status is not ProgressStatus.BAD_INFO else "",
             self.ctx.hand_on_handle_s,
         )
+
+    def _handle_seen(self) -> HandleSeen:
+        """The handle as the detector published it (the frames are there: validated)."""
+        T_dh = self.tree.lookup_transform("doors", "handle_axis")
+        grip = self.tree.lookup_transform("handle_axis", "handle_grip").translation
+        return HandleSeen(T_dh, float(grip[1]))
 
     def _validate(self, d: DoorDescription) -> list[str]:
         problems = (

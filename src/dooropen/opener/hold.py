@@ -49,7 +49,7 @@ from dooropen.opener.frame_guard import FrameGuard
 from dooropen.opener.letting_go import ROLL_SPEED, Rolling
 from dooropen.opener.push_feel import FIT_AFTER, GIVE, HELD_FORCE
 
-__all__ = ["BASE_HALF_LENGTH", "BASE_HALF_WIDTH", "base_advance", "drive_holding"]
+__all__ = ["BASE_HALF_LENGTH", "BASE_HALF_WIDTH", "base_advance", "drive_holding", "knob_heading"]
 
 log = logging.getLogger(__name__)
 
@@ -87,7 +87,7 @@ REFIT_EVERY = 0.06
 #: lets go and the arm in front pushes the leaf on, as when releasing first.
 AJAR_ENOUGH = 0.05
 #: Holding a knob, the hand turns it back over this much door angle once the leaf is
-#: `AJAR_ENOUGH` open [rad] (`_knob_heading`).
+#: `AJAR_ENOUGH` open [rad] (`knob_heading`).
 UNTWIST = 0.15
 
 
@@ -160,7 +160,7 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
     k = T_ob0.rotation @ k_b
     p0 = T_ob0.act(T_b_tool0.translation)
     R0 = T_ob0.rotation @ T_b_tool0.rotation
-    heading = _knob_heading(R0, k) if handle.is_knob(ctx) else None
+    heading = knob_heading(R0, k) if handle.is_knob(ctx) else None
     u = T_ob0.rotation @ T_bd.rotation[:, 0]
     u[2] = 0.0
     u /= np.linalg.norm(u)
@@ -389,7 +389,7 @@ def _angle_about(c: np.ndarray, k: np.ndarray, a: np.ndarray, b: np.ndarray) -> 
     return math.atan2(float(np.cross(u, v) @ k), float(u @ v))
 
 
-def _knob_heading(R0: np.ndarray, k: np.ndarray) -> Callable[[float], np.ndarray]:
+def knob_heading(R0: np.ndarray, k: np.ndarray) -> Callable[[float], np.ndarray]:
     """The hand's heading [odom] at door angle θ while it holds a turned knob.
 
     A knob is held between two flat pads, its axis along them: it may turn between the pads

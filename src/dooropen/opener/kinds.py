@@ -2,7 +2,9 @@
 
 `select_strategy` maps a valid door description to the strategy that opens it, or names what
 is not supported; the machine answers that with `FAILURE: unsupported: …` before anything
-moves.
+moves. Latched push doors keep the hand on the handle (`push_hold`, the default) where the
+doorway is wide enough and the held hand clears the latch-side jamb as the detector's frames
+place the handle (`hold_reach.hold_problem`); the others release first (`push_lever`).
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ from dooropen.messages import DoorDescription, LatchState, PushPull
 from dooropen.opener.closing import with_close_behind
 from dooropen.opener.config import OpenerConfig
 from dooropen.opener.gap import HALF_BASE, MIN_MARGIN, leaf_room
+from dooropen.opener.hold_reach import HandleSeen, hold_problem
 from dooropen.opener.pull_ajar import PULL_AJAR
 from dooropen.opener.pull_lever import PULL_LEVER
 from dooropen.opener.pull_spring import PULL_SPRING, PULL_SPRING_AJAR
@@ -71,25 +74,38 @@ def unsupported(d: DoorDescription, config: OpenerConfig | None = None) -> list[
     return out
 
 
-def select_strategy(d: DoorDescription, config: OpenerConfig | None = None) -> Strategy:
-    """The strategy for a (valid, supported) door (`config.hold_handle` picks `push_hold`)."""
+def select_strategy(
+    d: DoorDescription,
+    config: OpenerConfig | None = None,
+    handle: HandleSeen | None = None,
+) -> Strategy:
+    """The strategy for a (valid, supported) door.
+
+    A latched push door keeps the hand on the handle (`push_hold`) when `config.hold_handle`
+    (the default) asks for it, the doorway is at least `HOLD_MIN_WIDTH` wide and, if the
+    detector's `handle` is given (the opener gives it), the held hand clears the latch-side
+    jamb (`hold_reach.hold_problem`); else it releases first
+    (`push_lever`).
+    """
     if d.push_pull is PushPull.PULL:
         if config is not None and not config.pull_prop:
             return PULL_AJAR if d.latch_state is LatchState.UNLATCHED else PULL_LEVER
         return PULL_SPRING_AJAR if d.latch_state is LatchState.UNLATCHED else PULL_SPRING
     s = PUSH_LEVER
+    cfg = config or OpenerConfig()
     if d.latch_state is LatchState.UNLATCHED:
         s = PUSH_AJAR
-    elif config is not None and config.hold_handle:
-        if d.width >= HOLD_MIN_WIDTH - 1e-9:
+    elif cfg.hold_handle:
+        why = None
+        if d.width < HOLD_MIN_WIDTH - 1e-9:
+            why = f"a {d.width:.2f} m doorway is narrower than the {HOLD_MIN_WIDTH:.2f} m"
+            why += " the hand is kept on the handle through"
+        elif handle is not None:
+            why = hold_problem(d, handle, cfg.hold_angle)
+        if why is None:
             s = PUSH_HOLD
         else:
-            log.warning(
-                "a %.2f m doorway is narrower than the %.2f m the hand is kept on the handle"
-                " through: releasing it first (push_lever)",
-                d.width,
-                HOLD_MIN_WIDTH,
-            )
-    if config is not None and config.close_behind:
+            log.warning("%s: releasing it first (push_lever)", why)
+    if cfg.close_behind:
         s = STRATEGIES[f"{s.name}+close"]
     return s

@@ -3,7 +3,9 @@
 Grasp the handle and turn it as the thesis did; then the base drives forward while the hand
 keeps the handle turned and the arm follows the door's arc (`hold.drive_holding`) until the
 door is `hold_angle` open; let go (the lever springs back), put the arm in front and drive
-through: the arm and the base push the leaf the rest of the way.
+through: the arm and the base push the leaf the rest of the way. The arm comes to the front
+as after releasing first (`leaf.arm_forward_released`): no point of the hand moves toward the
+leaf faster than `leaf.CONTACT_SPEED` where it meets it.
 """
 
 from __future__ import annotations
@@ -11,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from dooropen.opener import approach, handle, hold, letting_go, through
+from dooropen.opener import approach, handle, hold, leaf, letting_go, through
 from dooropen.opener.config import State
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.strategy import Strategy, along
@@ -71,7 +73,7 @@ PUSH_HOLD = Strategy(
         S.TURNING_HANDLE: handle.turn_handle,
         S.DRIVING_HOLDING: hold.drive_holding,
         S.RELEASING: letting_go.let_go,
-        S.ARM_FORWARD: through.arm_forward,
+        S.ARM_FORWARD: leaf.arm_forward_released,
         S.DRIVING_THROUGH: through.drive_through,
     },
     summary="push door, latched: grasp, turn, drive forward with the hand on the handle "

@@ -1,23 +1,46 @@
 """The hand kept on a knob beside the latch-side jamb (`push_hold`): the hold's Cartesian
 move is watched against the perceived frame (`frame_guard.FrameGuard`), so the finger is
-not driven into the jamb (issue 11's rule: nothing pushes the wall or frame above 50 N)."""
+not driven into the jamb (issue 11's rule: nothing pushes the wall or frame above 50 N); and
+which handles are held at all is decided from the detected handle before anything moves
+(`hold_reach.hold_problem`)."""
 
 from __future__ import annotations
 
+import dataclasses
+
 from dooropen import DoorSpec, open_door
 from dooropen.evaluation import MAX_FRAME_CONTACT_N
+from dooropen.opener import OpenerConfig, State
 
 
 def test_a_knob_held_beside_the_jamb_does_not_push_a_finger_into_it() -> None:
     # Before the guard: FAILURE "robot hit the wall/frame with 231 N (l_gripper_r_finger_link)",
-    # the finger meeting the jamb's edge 0.29 s into the hold (the wrist read 26 N).
+    # the finger meeting the jamb's edge 0.29 s into the hold (the wrist read 26 N). The
+    # detector places the 6.5 cm knob 2.5 cm nearer the hinge than it is: it looks clear of
+    # the jamb held (9 cm), so it is held; the fingers find the real knob.
     r = open_door(
         DoorSpec(handle_type="knob"),
         profile="thesis",
-        hold_handle=True,
         odometry_noise=True,
         seed=3,
+        handle_bias=(0.0, -0.025, 0.0),
     )
+    assert r.strategy == "push_hold"
     assert r.max_frame_contact_N <= MAX_FRAME_CONTACT_N, r.reason
     # A success, or a failure the robot names itself (not the judge's ground truth).
     assert r.status == "SUCCESS" or not r.reason.startswith("ground truth"), r.reason
+
+
+def test_whether_the_hand_is_kept_on_the_handle_follows_the_detected_handle() -> None:
+    # The same 9 cm knob, its detection true or 3 cm nearer the latch edge (a 6 cm backset,
+    # which the held hand would swing within the frame guard's clearance of the jamb). The
+    # episodes end at approaching's (shortened) deadline: the strategy is chosen before.
+    cfg = OpenerConfig.for_profile("fast")
+    cfg = dataclasses.replace(cfg, deadlines={**cfg.deadlines, State.APPROACHING: 0.3})
+    door = DoorSpec(handle_type="knob", handle_backset=0.09)
+    seen_true = open_door(door, config=cfg)
+    seen_near = open_door(door, config=cfg, handle_bias=(0.0, 0.03, 0.0))
+    assert (seen_true.strategy, seen_near.strategy) == ("push_hold", "push_lever")
+    assert seen_true.status == seen_near.status == "FAILURE"
+    for r in (seen_true, seen_near):
+        assert r.reason.startswith("approaching:") and "deadline" in r.reason, r.reason

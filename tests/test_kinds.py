@@ -92,3 +92,18 @@ def test_a_pull_doorway_too_narrow_for_the_leaf_beside_the_base_is_refused_befor
     assert unsupported(pull(0.8), OpenerConfig()) == []
     assert unsupported(_desc(0.76), OpenerConfig()) == []  # a push door passes beside no leaf
     assert unsupported(pull(0.76), dataclasses.replace(OpenerConfig(), pull_prop=False)) == []
+
+
+def test_after_a_hold_cut_short_the_arm_comes_forward_as_after_releasing_first(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    from types import SimpleNamespace
+
+    from dooropen.opener import leaf, push_hold, through
+
+    calls: list[str] = []
+    monkeypatch.setattr(leaf, "arm_forward_released", lambda ctx, dl: calls.append("capped"))
+    monkeypatch.setattr(through, "arm_forward", lambda ctx, dl: calls.append("full"))
+    push_hold.arm_forward_held(SimpleNamespace(rolling=None), 1.0)  # type: ignore[arg-type]
+    push_hold.arm_forward_held(SimpleNamespace(rolling=object()), 1.0)  # type: ignore[arg-type]
+    assert calls == ["capped", "full"]

@@ -3,9 +3,7 @@
 Grasp the handle and turn it as the thesis did; then the base drives forward while the hand
 keeps the handle turned and the arm follows the door's arc (`hold.drive_holding`) until the
 door is `hold_angle` open; let go (the lever springs back), put the arm in front and drive
-through: the arm and the base push the leaf the rest of the way. The arm comes to the front
-as after releasing first (`leaf.arm_forward_released`): no point of the hand moves toward the
-leaf faster than `leaf.CONTACT_SPEED` where it meets it.
+through: the arm and the base push the leaf the rest of the way (`arm_forward_held`).
 """
 
 from __future__ import annotations
@@ -18,7 +16,7 @@ from dooropen.opener.config import State
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.strategy import Strategy, along
 
-__all__ = ["PUSH_HOLD", "pregrasp_from_optimal", "prepare_at_pregrasp"]
+__all__ = ["PUSH_HOLD", "arm_forward_held", "pregrasp_from_optimal", "prepare_at_pregrasp"]
 
 S = State
 
@@ -43,6 +41,22 @@ def prepare_at_pregrasp(ctx: OpenerContext, deadline: float) -> str:
     the last looks moved the handle. The base passes the staging pose while the arm still
     moves once the rest of its motion reaches no farther than the pre-grasp (`early`)."""
     return approach.prepare(ctx, deadline, elbow_in=True, tool=pregrasp_from_optimal, early=True)
+
+
+def arm_forward_held(ctx: OpenerContext, deadline: float) -> str:
+    """The arm to the front after holding the handle.
+
+    After a whole hold the base rolls on (`ctx.rolling`) beside a leaf the hand opened
+    `hold_angle`, and the arm comes forward at full speed (`through.arm_forward`): on the 16
+    held episodes of `benchmarks/push_hold.py`'s cells (n 2) the wrist read at most 124 N
+    while it did, against 600-1150 N when a released arm met a leaf opened 0.12 rad head-on.
+    A hold cut short (the handle lost once the leaf was ajar: the base stopped, the leaf
+    perhaps only `hold.AJAR_ENOUGH` open) goes on as releasing first, the hand moving toward
+    the leaf at `leaf.CONTACT_SPEED` at most where it meets it (`leaf.arm_forward_released`).
+    """
+    if ctx.rolling is None:
+        return leaf.arm_forward_released(ctx, deadline)
+    return through.arm_forward(ctx, deadline)
 
 
 SEQUENCE = (
@@ -73,7 +87,7 @@ PUSH_HOLD = Strategy(
         S.TURNING_HANDLE: handle.turn_handle,
         S.DRIVING_HOLDING: hold.drive_holding,
         S.RELEASING: letting_go.let_go,
-        S.ARM_FORWARD: leaf.arm_forward_released,
+        S.ARM_FORWARD: arm_forward_held,
         S.DRIVING_THROUGH: through.drive_through,
     },
     summary="push door, latched: grasp, turn, drive forward with the hand on the handle "

@@ -33,7 +33,7 @@ def test_spring_closing_push_door_from_the_cli(capsys) -> None:
     out = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert status == 0 and out["status"] == "SUCCESS", out["reason"]
     assert out["door_kind"] == "push/right/lever/latched/closer5"
-    assert out["strategy"] == "push_lever"
+    assert out["strategy"] == "push_hold"  # the default: the hand kept on the lever
     assert out["base_past_doorway_m"] >= 0.5 and out["inside_corridor"]
     assert out["latch_released"] and out["max_frame_contact_N"] <= 50.0
     assert out["door_angle_max_rad"] > 1.0  # held open against the closer while passing
@@ -77,7 +77,7 @@ def test_push_door_with_the_hand_kept_on_the_handle(capsys) -> None:
 
 def test_push_door_closed_behind(capsys) -> None:
     argv = ["open", "--close-behind", "--profile", "fast", "--json", "--start=-1.3,0.0,0.0"]
-    status = main(argv)
+    status = main([*argv, "--push", "release"])  # the thesis' sequence, still selectable
     out = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert status == 0 and out["status"] == "SUCCESS", out["reason"]
     assert out["strategy"] == "push_lever+close"

@@ -51,8 +51,10 @@ def _seen(spec: DoorSpec) -> tuple[DoorDescription, HandleSeen]:
         (DoorSpec(handle_type="knob"), False),  # DoorSpec's 6.5 cm backset
         (DoorSpec(handle_type="knob", handle_backset=0.07, hinge="left"), False),
         # turned 1.35 rad the lever's grip swings 5 cm toward the latch edge: held it put a
-        # finger on the jamb at 351 N (episode.py's `fast` variant door, no noise)
+        # finger on the jamb at 351 N (episode.py's `fast` variant door, no noise); turned
+        # 1.15 rad held, 0 N
         (DoorSpec(unlatch_angle=1.2), False),
+        (DoorSpec(unlatch_angle=1.0), True),
     ],
 )
 def test_the_hand_is_kept_only_on_handles_it_holds_clear_of_the_latch_side_jamb(

@@ -16,12 +16,13 @@ from dooropen.collision import CollisionWorld
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.knob import KNOB_SHORT, hold_knob
-from dooropen.opener.touch import close_centred, grasp_by_touch
+from dooropen.opener.touch import OPEN_GAP, close_centred, grasp_by_touch, wait_open
 from dooropen.opener.turn import LostGripError, turn_by_feel
 from dooropen.planning import PlanningError
 
 __all__ = [
     "KNOB_CLEAR",
+    "OPEN_GAP",
     "grasp",
     "grasp_pose",
     "is_knob",
@@ -45,14 +46,6 @@ KNOB_GRIP = 0.02
 #: 5.5 cm wide), and the arm coming forward to push the leaf would strike the knob; from
 #: here it passes beside it.
 KNOB_CLEAR = 0.10
-#: The gripper's opening when letting go [m] ...
-OPEN_GAP = 0.08
-#: ... is there once the fingertips report this much of it, not both touching, and the gap
-#: changed by less than `OPEN_STILL` [m] in the last 20 ms ...
-OPEN_SHARE = 0.95
-OPEN_STILL = 0.001
-#: ... or after this long [s] at most (the fingers open in about 0.04 s).
-OPEN_LONGEST = 0.25
 
 
 def is_knob(ctx: OpenerContext) -> bool:
@@ -192,21 +185,6 @@ def release(ctx: OpenerContext, deadline: float) -> str:
     if ctx.backend.gripper_state(ctx.side).in_contact:
         raise CheckError("could not let go of the handle")
     return "done"
-
-
-def wait_open(ctx: OpenerContext, deadline: float, gap: float = OPEN_GAP) -> None:
-    """Wait (on simulation time) until the working gripper has opened (`OPEN_SHARE` of
-    `gap` [m], the pads not both touching, the gap still), at most `OPEN_LONGEST` [s]:
-    the fingers' own sense, not a fixed wait."""
-    t_end = min(deadline, ctx.backend.time + OPEN_LONGEST)
-    last = ctx.backend.gripper_state(ctx.side).gap
-    while ctx.backend.time < t_end:
-        ctx.backend.step(10)
-        gs = ctx.backend.gripper_state(ctx.side)
-        still = abs(gs.gap - last) < OPEN_STILL
-        if not gs.in_contact and gs.gap >= OPEN_SHARE * gap and still:
-            return
-        last = gs.gap
 
 
 def release_clear(ctx: OpenerContext, deadline: float) -> str:

@@ -35,7 +35,16 @@ import pinocchio as pin
 from dooropen.control import CartesianServo
 from dooropen.messages import LatchState, PushPull
 from dooropen.opener.context import OpenerContext
-from dooropen.opener.touch import GENTLE, PAD_TOUCH, _close, _servo_line, centre_on_bar, hold_arm
+from dooropen.opener.touch import (
+    GENTLE,
+    OPEN_GAP,
+    PAD_TOUCH,
+    _close,
+    _servo_line,
+    centre_on_bar,
+    hold_arm,
+    wait_open,
+)
 
 __all__ = ["DEPTH_IN", "KNOB_SHORT", "SEARCH_X", "SEARCH_Z", "hold_knob", "room_to_jamb"]
 
@@ -95,6 +104,13 @@ def room_to_jamb(ctx: OpenerContext, p: np.ndarray, direction: np.ndarray, half:
     return max(0.0, left / rate)
 
 
+def _let_go(ctx: OpenerContext, deadline: float) -> None:
+    """Open the fingers and wait until they have (`touch.wait_open`: the fingers' own sense,
+    about 0.05 s) before the hand moves on; it waited a fixed 0.12-0.2 s."""
+    ctx.backend.set_gripper(ctx.side, OPEN_GAP, ctx.config.gripper_effort)
+    wait_open(ctx, deadline)
+
+
 def _move(servo: CartesianServo, T: pin.SE3, deadline: float) -> None:
     """Straight to `T` at `MOVE_SPEED` (the fingers open or sliding: nothing to strike), and
     `MOVE_SETTLE` for the servo to catch up."""
@@ -150,15 +166,13 @@ def _slide(
 def _centre_along_pads(ctx: OpenerContext, servo: CartesianServo, deadline: float) -> float | None:
     """Slide along the pads past one side of the knob and back past the other; move the hand
     to the middle. Returns the shift [m] along the tool's z, or None if a side was not felt."""
-    b = ctx.backend
     T0 = servo.commanded_pose()
     z = T0.rotation[:, 2]
     _close(ctx, SLIDE_EFFORT, deadline)
     one = _slide(ctx, servo, z, deadline)
     other = None
     if one is not None:  # open, back to the start, close and slide the other way
-        b.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
-        ctx.wait(0.12, deadline)
+        _let_go(ctx, deadline)
         _move(servo, T0, deadline)
         _close(ctx, SLIDE_EFFORT, deadline)
         other = _slide(ctx, servo, -z, deadline)
@@ -166,8 +180,7 @@ def _centre_along_pads(ctx: OpenerContext, servo: CartesianServo, deadline: floa
         _move(servo, T0, deadline)
         return None
     mid = float(((one + other) / 2 - T0.translation) @ z)  # the knob's centre between them
-    b.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
-    ctx.wait(0.12, deadline)
+    _let_go(ctx, deadline)
     _move(servo, pin.SE3(T0.rotation, T0.translation + mid * z), deadline)
     log.info(
         "knob by touch: its sides felt %.1f mm apart; centred %.1f mm along the pads",
@@ -180,14 +193,12 @@ def _centre_along_pads(ctx: OpenerContext, servo: CartesianServo, deadline: floa
 def _find_depth(ctx: OpenerContext, servo: CartesianServo, deadline: float) -> float | None:
     """Slide back along the fingers until they close past the knob's front face, then in by
     `DEPTH_IN`. Returns the change of depth [m] along the tool's x, or None if not felt."""
-    b = ctx.backend
     T0 = servo.commanded_pose()
     x = T0.rotation[:, 0]
     _close(ctx, SLIDE_EFFORT, deadline)
     left = _slide(ctx, servo, -x, deadline)
     out = None if left is None else float((T0.translation - left) @ x)
-    b.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
-    ctx.wait(0.12, deadline)
+    _let_go(ctx, deadline)
     shift = 0.0 if out is None else DEPTH_IN - out
     _move(servo, pin.SE3(T0.rotation, T0.translation + shift * x), deadline)
     if out is None:
@@ -209,14 +220,12 @@ def hold_knob(ctx: OpenerContext, deadline: float) -> str:
         `ctx.retry_reason`; the fingers open).
     """
     cfg = ctx.config
-    b = ctx.backend
     servo, hand = hold_arm(ctx, deadline)
     T0 = servo.commanded_pose()
     z = T0.rotation[:, 2]
     gap, l_pad, r_pad = _close(ctx, GENTLE, deadline)
     if l_pad > PAD_TOUCH and r_pad > PAD_TOUCH and gap < MIN_KNOB:  # on the neck: too deep
-        b.set_gripper(ctx.side, 0.08, cfg.gripper_effort)
-        ctx.wait(0.2, deadline)
+        _let_go(ctx, deadline)
         T0 = pin.SE3(T0.rotation, T0.translation - NECK_BACK * T0.rotation[:, 0])
         ctx.grip_shift = ctx.grip_shift - NECK_BACK * T0.rotation[:, 0]
         _move(servo, T0, deadline)
@@ -227,8 +236,7 @@ def hold_knob(ctx: OpenerContext, deadline: float) -> str:
             break
         if room_to_jamb(ctx, T0.translation, np.sign(dz) * z, TIP_HALF_Z) < abs(dz):
             continue  # the fingertips would reach the latch-side jamb
-        b.set_gripper(ctx.side, 0.08, cfg.gripper_effort)
-        ctx.wait(0.2, deadline)
+        _let_go(ctx, deadline)
         _move(servo, pin.SE3(T0.rotation, T0.translation + dz * z), deadline)
         tried.append(dz)
         gap, l_pad, r_pad = _close(ctx, GENTLE, deadline)
@@ -274,8 +282,7 @@ def hold_knob(ctx: OpenerContext, deadline: float) -> str:
 
 def _open(ctx: OpenerContext, servo: CartesianServo, deadline: float) -> str:
     """Open and draw the hand 8 cm back along the fingers (for the next attempt)."""
-    ctx.backend.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
-    ctx.wait(0.2, deadline)
+    _let_go(ctx, deadline)
     T = servo.measured_pose()
     _servo_line(servo, pin.SE3(T.rotation, T.translation - 0.08 * T.rotation[:, 0]), 0.6, deadline)
     return "retry"

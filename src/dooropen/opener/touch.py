@@ -32,7 +32,7 @@ from dooropen.control import CartesianServo, GuardedMove, GuardLimits, HandForce
 from dooropen.control.moves import guarded_approach
 from dooropen.opener.context import OpenerContext
 
-__all__ = ["BAR_RADIUS", "centre_on_bar", "grasp_by_touch"]
+__all__ = ["BAR_RADIUS", "OPEN_GAP", "centre_on_bar", "grasp_by_touch", "wait_open"]
 
 log = logging.getLogger(__name__)
 
@@ -59,6 +59,14 @@ SLIDE_MAX = 0.08
 SLIDE_CLOSES = 0.005  # the fingers closed this much more: the bar has left them [m]
 LEAVE_PAST = 0.022
 END_INSET = 0.045
+#: The gripper's opening when letting go [m] ...
+OPEN_GAP = 0.08
+#: ... is there once the fingertips report this much of it, not both touching, and the gap
+#: changed by less than `OPEN_STILL` [m] in the last 20 ms ...
+OPEN_SHARE = 0.95
+OPEN_STILL = 0.001
+#: ... or after this long [s] at most (the fingers open in about 0.04 s).
+OPEN_LONGEST = 0.25
 #: The fingers first close this gently [N]; the squeeze follows once the hand is centred.
 GENTLE = 20.0
 #: Centring: the hand follows the force across the fingers at 1/`CENTRE_DAMPING` m/s per N
@@ -207,6 +215,21 @@ def find_bar_end(ctx: OpenerContext, servo: CartesianServo, deadline: float) -> 
         END_INSET * 100,
     )
     return target
+
+
+def wait_open(ctx: OpenerContext, deadline: float, gap: float = OPEN_GAP) -> None:
+    """Wait (on simulation time) until the working gripper has opened (`OPEN_SHARE` of
+    `gap` [m], the pads not both touching, the gap still), at most `OPEN_LONGEST` [s]:
+    the fingers' own sense, not a fixed wait."""
+    t_end = min(deadline, ctx.backend.time + OPEN_LONGEST)
+    last = ctx.backend.gripper_state(ctx.side).gap
+    while ctx.backend.time < t_end:
+        ctx.backend.step(10)
+        gs = ctx.backend.gripper_state(ctx.side)
+        still = abs(gs.gap - last) < OPEN_STILL
+        if not gs.in_contact and gs.gap >= OPEN_SHARE * gap and still:
+            return
+        last = gs.gap
 
 
 def hold_arm(ctx: OpenerContext, deadline: float) -> tuple[CartesianServo, HandForce]:

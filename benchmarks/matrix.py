@@ -24,7 +24,8 @@ With --json the last line of stdout is one JSON object with n, success_rate,
 min_cell_success, cells (name -> success rate), median_optimal_push_thesis_s,
 median_optimal_push_fast_s, median_optimal_pull_thesis_s, median_optimal_pull_fast_s,
 closed_behind_rate, closed_behind_20s_rate, median_closing_behind_s (None where nothing was
-measured).
+measured), median_state_s (opening/handle/profile -> state -> median time in it [s], over the
+successful episodes: where the time goes).
 """
 
 from __future__ import annotations
@@ -123,6 +124,27 @@ def episode(
         "closed": r.closed_behind,
         "closing_s": r.closing_behind_s,
         "wall_s": time.perf_counter() - t0,
+        # where the time went (out/matrix_episodes.jsonl): each state and its duration [s]
+        "states": [[s["name"], round(s["t_end_s"] - s["t_start_s"], 3)] for s in r.states],
+    }
+
+
+def _state_medians(rows: list[dict[str, Any]]) -> dict[str, dict[str, float]]:
+    """Where the time goes: for each opening/handle/profile, the median time [s] of each state
+    over its successful episodes (a state passed twice counts its total)."""
+    out: dict[str, dict[str, list[float]]] = {}
+    for r in rows:
+        if r["status"] != "SUCCESS":
+            continue
+        per: dict[str, float] = {}
+        for name, dt in r["states"]:
+            per[name] = per.get(name, 0.0) + dt
+        group = out.setdefault(f"{r['opening']}/{r['cell'].split('/')[2]}/{r['profile']}", {})
+        for name, dt in per.items():
+            group.setdefault(name, []).append(dt)
+    return {
+        g: {name: round(float(np.median(v)), 3) for name, v in states.items()}
+        for g, states in sorted(out.items())
     }
 
 
@@ -216,6 +238,7 @@ def main() -> int:
         "max_frame_contact_N": max(r["frame_N"] for r in rows),
         "max_frame_contact_episode": max(rows, key=lambda r: r["frame_N"])["cell"]
         + f" seed {max(rows, key=lambda r: r['frame_N'])['seed']}",
+        "median_state_s": _state_medians(rows),
         "wall_s": wall,
     }
     lines = ["| cell | success | median optimal → 0.5 m past [s] | failures |", "|---|---|---|---|"]

@@ -148,6 +148,20 @@ def _state_medians(rows: list[dict[str, Any]]) -> dict[str, dict[str, float]]:
     }
 
 
+def _state_table(medians: dict[str, dict[str, float]]) -> list[str]:
+    """`median_state_s` as a markdown table: a row per opening/handle/profile, a column per
+    state (in the order the machines pass them; states of no time anywhere left out)."""
+    names: list[str] = []
+    for states in medians.values():
+        names += [n for n in states if n not in names]
+    names = [n for n in names if any(m.get(n, 0.0) > 0.0 for m in medians.values())]
+    out = ["| doors | " + " | ".join(names) + " |", "|---|" + "---|" * len(names)]
+    for g, states in medians.items():
+        cells = ["" if n not in states else f"{states[n]:.2f}" for n in names]
+        out.append(f"| {g} | " + " | ".join(cells) + " |")
+    return out
+
+
 def _rate(xs: list[bool]) -> float | None:
     return sum(xs) / len(xs) if xs else None
 
@@ -325,6 +339,8 @@ By kind:
             + "\n".join(kind_lines)
             + "\n\nBy cell:\n\n"
             + "\n".join(lines)
+            + "\n\nWhere the time goes: median seconds in each state (successful episodes):\n\n"
+            + "\n".join(_state_table(summary["median_state_s"]))
         )
         if hold:
             replace_section("matrix-hold", text)

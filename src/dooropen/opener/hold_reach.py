@@ -10,10 +10,17 @@ published them) and the description (width, jambs) say where the handle and the 
 before anything moves, and the PR2's own collision boxes of its palm and fingers
 (`collision.robot_boxes`, the fingers opened to the widest the grasp accepts) say how far the
 hand reaches past the grip. `jamb_clearance` sweeps those boxes' corners over every door
-angle up to the hold's, with the hand rolled by every handle angle up to the unlatch angle,
-turned with the leaf or kept in the room (both bound what `hold.drive_holding` commands),
-and returns how near the hand comes to the perceived latch-side jamb; `select_strategy`
-holds only where that leaves the frame guard's clearance.
+angle up to the hold's, the hand rolled by every handle angle up to the unlatch angle and
+headed as `hold.drive_holding` commands it (a lever's heading kept in the room, a knob's by
+`hold.knob_heading`), and returns how near the hand comes to the perceived latch-side jamb;
+`select_strategy` holds only where that leaves the frame guard's clearance.
+
+Checked against held episodes (no noise, `fast` and `thesis`): the 6.5 cm knob (−0.6 cm
+here) was stopped by the guard, a 9 cm knob (1.9 cm) opens; levers turned 0.95-1.25 rad
+(3.1 to 0.5 cm here; below 1 cm, 1.25 rad, is released first all the same) opened at 0 N
+held, one turned 1.35 rad (−0.2 cm) put a finger on the jamb
+at 351 N as the hand let go. Only the hand is swept: the arm behind it is the base's and the
+servo's (the frame guard watches the whole arm while holding).
 """
 
 from __future__ import annotations
@@ -74,7 +81,7 @@ class HandleSeen:
     grip_offset: float
 
 
-def _finger_angle(robot: RobotModel, side: str, gap: float) -> tuple[np.ndarray, list[int]]:
+def _finger_angle(robot: RobotModel, side: str, gap: float) -> np.ndarray:
     """The arm's reference joints with the gripper's finger joints (coupled equal in the
     MJCF) opened until the fingertip boxes' facing sides are `gap` apart."""
     s = side[0]
@@ -103,13 +110,13 @@ def _finger_angle(robot: RobotModel, side: str, gap: float) -> tuple[np.ndarray,
         lo, hi = (mid, hi) if pad_gap(mid) < gap else (lo, mid)
     q = np.array(robot.reference_joints(), dtype=float)
     q[idx] = hi
-    return q, idx
+    return q
 
 
 @cache
 def _hand_points(side: str) -> np.ndarray:
     robot = RobotModel()
-    q, _ = _finger_angle(robot, side, WIDEST_HELD)
+    q = _finger_angle(robot, side, WIDEST_HELD)
     c = Configuration(robot, q)
     T_tb = c.T_base_frame(TOOL_FRAMES[f"{side}_arm"]).inverse()
     pts = []

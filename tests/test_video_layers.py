@@ -239,3 +239,38 @@ def test_what_occlusion_skips_never_shows() -> None:
     finally:
         painter.close()
     sim.close()
+
+
+_THREADS = """
+import os, sys
+os.environ["MUJOCO_GL"] = "egl"
+os.environ.pop("LP_NUM_THREADS", None)
+from pathlib import Path
+from dooropen.backend import MuJoCoBackend
+import dooropen.backend.frame_worker as frame_worker
+import dooropen.video as video
+out = Path(sys.argv[1])
+sim = MuJoCoBackend(start=(-1.6, 0.2, 0.4))
+for raster in ("0", None):  # the default; Mesa's own (a rasteriser thread a core)
+    frame_worker.RASTER_THREADS = raster  # (the forked render processes see it)
+    rec = video.VideoRecorder(sim, out / f"{raster}.mp4", fps=25, size=(64, 48), workers=2)
+    sim.add_step_hook(after=rec, every=0)
+    sim.step(60)
+    rec.close()
+    sim.remove_step_hook(rec)
+    assert rec.error is None and rec.frames >= 3, (rec.error, rec.frames)
+    print(raster, *(r["threads"] for r in rec.reports))
+"""
+
+
+def test_render_processes_rasterise_in_their_own_thread(tmp_path: Path) -> None:
+    """The render processes draw with llvmpipe's rasteriser in their drawing thread
+    (`frame_worker.RASTER_THREADS`): fewer threads than with Mesa's default, one a core."""
+    run = subprocess.run(
+        [sys.executable, "-c", _THREADS, str(tmp_path)], capture_output=True, text=True, timeout=300
+    )
+    assert run.returncode == 0, run.stderr[-3000:]
+    rows = [line.split() for line in run.stdout.splitlines()]
+    counts = {row[0]: [int(n) for n in row[1:]] for row in rows}
+    assert len(counts["0"]) == len(counts["None"]) == 2  # both render processes reported
+    assert max(counts["0"]) < min(counts["None"])

@@ -38,6 +38,14 @@ __all__ = ["Painter", "draw", "drop_still_textures", "layered", "open_writer", "
 # size); the render processes keep the other cores busy anyway.
 FFMPEG_PARAMS = ["-preset", "ultrafast", "-tune", "zerolatency", "-threads", "1"]
 QUALITY = 7
+#: Mesa's llvmpipe rasterises in this many threads of a render process (`LP_NUM_THREADS`,
+#: unless the user set it): 0 rasterises in the drawing thread itself. Its default, a
+#: thread a core, hands each frame's few thousand pixels to threads that then compete with
+#: the episode's process and the encoder for the same cores, and waits for them at every
+#: read-back: the README episode's 306 frames drew in 4.3 ms of CPU a frame with 0 against
+#: 4.4 with 2, and 4.1 against 5.7-10 ms of wall time on a loaded machine (the same pixels:
+#: the threads split the work, they do not change it).
+RASTER_THREADS: str | None = "0"
 
 
 def open_writer(path: Path, fps: int) -> Any:
@@ -181,12 +189,21 @@ def _render(model: Any, cfg: dict[str, Any]) -> dict[str, Any]:
     except Exception as exc:  # a broken pipe or encoder ends the video, not the episode
         error = f"the video could not be made ({exc})"
     finally:
+        threads = _threads()  # (its GL driver's among them)
         for fd in backs:
             os.close(fd)
         if writer is not None:
             writer.close()
         painter.close()
-    return {"frames": frames, "error": error}
+    return {"frames": frames, "error": error, "threads": threads}
+
+
+def _threads() -> int | None:
+    """This process' threads (Linux; else None)."""
+    try:
+        return len(os.listdir("/proc/self/task"))
+    except OSError:
+        return None
 
 
 def _report(role: int, result: dict[str, Any], fd: int = 1) -> None:
@@ -210,7 +227,10 @@ def serve(model: Any, cfg: dict[str, Any]) -> None:
     ``stdin_fd`` and ``frames_fd``; they skip the interpreter's start, the imports and the
     model), then render and encode; each worker reports its result on ``report_fd``
     (default stdout). Called in a fresh interpreter (`main`) or in a process forked from the
-    episode's (`dooropen.video`), before any GL context exists in it."""
+    episode's (`dooropen.video`), before any GL context exists in it (Mesa reads
+    `RASTER_THREADS` when it makes the first)."""
+    if RASTER_THREADS is not None:  # (a user's own LP_NUM_THREADS stays)
+        os.environ.setdefault("LP_NUM_THREADS", RASTER_THREADS)
     if cfg["samples"] is not None:
         model.vis.quality.offsamples = int(cfg["samples"])
     # Only what the video draws: an offscreen buffer of its size and no shadow map (shadows

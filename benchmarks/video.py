@@ -96,6 +96,7 @@ def run(mode: str, profile: str, tmp: Path) -> dict[str, float]:
         out["episode_s"] = float(WATCHED["closing"]) - t0  # type: ignore[arg-type]
         out["tail_s"] = float(WATCHED["closed"]) - float(WATCHED["closing"])  # type: ignore[arg-type]
         out["processes_cpu_s"] = sum(float(r["cpu_s"]) + float(r["encoder_cpu_s"]) for r in reports)
+        out["threads"] = max(int(r.get("threads") or 0) for r in reports)
     extra = "".join(f", {k} {v:.2f}" for k, v in out.items() if k != "wall_s")
     print(f"{mode:9s}: wall {wall:6.2f} s for {sim_s:.1f} s sim{extra}", flush=True)
     return out
@@ -162,9 +163,11 @@ def frame_cost(profile: str, tmp: Path, video: Path) -> dict[str, float]:
     import imageio.v3 as iio
     import mujoco
 
-    from dooropen.backend import MuJoCoBackend
+    from dooropen.backend import MuJoCoBackend, frame_worker
     from dooropen.backend.frame_worker import draw
 
+    if frame_worker.RASTER_THREADS is not None:  # as the render processes draw (before the
+        os.environ.setdefault("LP_NUM_THREADS", frame_worker.RASTER_THREADS)  # first context)
     startup = workers_startup_cpu(tmp)
     states: list[np.ndarray] = []
 
@@ -288,6 +291,7 @@ def main() -> int:
         ],
         **parts,
         "video_2_workers_cpu_s": statistics.median(r["processes_cpu_s"] for r in runs["worker2"]),
+        "video_render_threads": max(r.get("threads", 0) for r in runs["worker"]),
         "wall_no_video_s": med["none"],
         "wall_video_s": med["worker"],
         "video_ratio": med["worker"] / med["none"],
@@ -349,8 +353,8 @@ shared with other jobs (caches, switches), so the same work counted on a quiet m
 
 What the video costs, measured in the same run on the episode's own {s["frames"]:.0f} frames
 (CPU time; 2 cores): rendering {s["render_cpu_ms"]:.1f} ms a frame (Mesa's llvmpipe, no
-multisampling, the render processes' settings: a 400×300 offscreen buffer, no shadow map;
-in this process, with nothing else of the benchmark running), encoding {s["encode_cpu_ms"]:.1f} ms a frame (ffmpeg, libx264 `ultrafast`, `zerolatency`, one thread), and
+multisampling, the render processes' settings: a 400×300 offscreen buffer, no shadow map,
+llvmpipe rasterising in the drawing thread; in this process, with nothing else of the benchmark running), encoding {s["encode_cpu_ms"]:.1f} ms a frame (ffmpeg, libx264 `ultrafast`, `zerolatency`, one thread), and
 {s["workers_startup_cpu_s"]:.2f} s for the render process to start (forked from the episode's
 process: its GL context, with the floor's and sky's textures), so
 {s["video_cpu_s"]:.1f} s of CPU besides the episode's own {s["episode_cpu_s"]:.1f} s. Two idle cores cannot
@@ -400,6 +404,17 @@ spans (29 % of the picture on average in this episode; the frames still identica
 render process is the default: in the earlier runs of this benchmark and in this session's
 interleaved ones one process was faster than two (last session 1.51× against 1.57×), and it
 counts less CPU (no second GL context, no frames passed between the processes).
+Then (eighth session): the render processes rasterise in their drawing thread
+(`frame_worker.RASTER_THREADS`: `LP_NUM_THREADS=0` unless the user set it; a render process
+ran {s["video_render_threads"]:.0f} threads in this run). Mesa's default, a rasteriser thread a core, handed
+each frame's pixels to threads competing with the episode's process and the encoder for the
+same 2 cores and waited for them at every read-back (the same pixels; measured on this
+episode's frames under load: 4.3 against 4.4 ms of CPU a frame, 4.1 against 5.7-10 ms of
+wall time). Not worth it, measured: a tighter test of what is hidden (each mesh's projected
+vertices instead of its box) proves the casters' and the far arm's hidden only in some
+frames: 9000 of the 15900 triangles drawn a frame show no pixel (MuJoCo's segmentation),
+mostly the casters, whose boxes reach into the gap under the base; `mj_kinematics` instead
+of `mj_forward` for a state saves 0.05 ms a frame.
 """,
         )
     if args.json:

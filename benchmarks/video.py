@@ -410,7 +410,10 @@ ran {s["video_render_threads"]:.0f} threads in this run). Mesa's default, a rast
 each frame's pixels to threads competing with the episode's process and the encoder for the
 same 2 cores and waited for them at every read-back (the same pixels; measured on this
 episode's frames under load: 4.3 against 4.4 ms of CPU a frame, 4.1 against 5.7-10 ms of
-wall time). Not worth it, measured: a tighter test of what is hidden (each mesh's projected
+wall time); and `frame_cull.Occlusion.hidden` takes the tiles' farthest depths only round the
+geoms it tests, not the whole picture at every call (1.10 -> 0.65 ms of CPU a call, about
+1.2 calls a frame; the same answers in all 714 calls of two passes over this episode's
+frames). Not worth it, measured: a tighter test of what is hidden (each mesh's projected
 vertices instead of its box) proves the casters' and the far arm's hidden only in some
 frames: 9000 of the 15900 triangles drawn a frame show no pixel (MuJoCo's segmentation),
 mostly the casters, whose boxes reach into the gap under the base; `mj_kinematics` instead

@@ -176,9 +176,9 @@ class Occlusion:
         off = np.arange(len(ray)) - np.repeat(np.cumsum(n) - n, n)
         tx, ty = x0[ray] + off % w[ray], y0[ray] + off // w[ray]
         spread = (t - 1) / np.sqrt(2.0) * self._pixel * self._zfar[test]  # [m]
-        shows = self._shows(
-            test, ray, self._xt[tx], self._yt[ty], spread, self.farthest(depth)[ty, tx]
-        )
+        bx, by = int(tx.min()), int(ty.min())  # the farthest depths only of the tiles tested
+        tiles = self.farthest(depth[by * t : (ty.max() + 1) * t, bx * t : (tx.max() + 1) * t])
+        shows = self._shows(test, ray, self._xt[tx], self._yt[ty], spread, tiles[ty - by, tx - bx])
         count = np.bincount(ray, weights=shows, minlength=len(test))
         out[test[count == 0]] = True
         fine = (count > 0) & (count <= REFINE)  # the others: seen

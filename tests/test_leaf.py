@@ -107,3 +107,62 @@ def test_after_letting_go_the_fingertip_meets_a_narrowly_opened_leaf_softly() ->
     assert r.status == "SUCCESS", r.reason
     assert r.strategy == "push_lever"
     assert r.max_frame_contact_N < 50.0
+
+
+def test_the_hand_in_front_pushes_the_leaf_below_a_lever_at_its_height() -> None:
+    """`through.below_lever`: at the front goal the hand (fingertips at about 0.88 m) would
+    push the leaf at a 0.9 m lever's height, so the shoulder lifts it down until every corner
+    of the hand's collision boxes is `LEVER_CLEARANCE` below the bar; a lever at 1.0 m leaves
+    the goal as it is."""
+    import itertools
+
+    from dooropen.collision.robot_boxes import robot_collision_boxes
+    from dooropen.opener.through import LEVER_CLEARANCE, below_lever
+
+    signs = np.array(list(itertools.product((-1.0, 1.0), repeat=3)))
+    boxes = [b for b in robot_collision_boxes() if b.link.startswith("l_gripper")]
+    for height, lowered in ((0.9, True), (1.0, False)):
+        door = DoorSpec(latch="unlatched", handle_height=height)
+        cfg = OpenerConfig.for_profile("fast")
+        sim = MuJoCoBackend(door, start=(-0.1 - cfg.reach, 0.0, 0.0))
+        tree = FrameTree()
+        desc = DoorDetector(sim, door).detect(tree)
+        ctx = OpenerContext(sim, tree, cfg, RobotModel())
+        ctx.desc, ctx.side = desc, "left"
+        ctx.refresh_world()
+        goal = front_goal("left", 0.0)
+        out = below_lever(ctx, goal)
+        assert bool(out[1] > goal[1]) is lowered
+        np.testing.assert_array_equal(np.delete(out, 1), np.delete(goal, 1))
+        lever = next(o for o in ctx.world.obstacles if o.name == "door_lever")
+        bottom = lever.T_base.translation[2] - lever.size[0]  # a level bar
+        conf = ctx.configuration(ctx.robot.with_group(ctx.q_full(), ctx.group, goal))
+        corners_z = [
+            float((conf.T_base_frame(b.link) * b.T_link_box).act(c)[2])
+            for b in boxes
+            for c in signs * np.array(b.half_extents)
+        ]
+        # At the goal as it was the hand reaches the bar's height band only for the 0.9 m bar.
+        assert bool(max(corners_z) > bottom - LEVER_CLEARANCE) is lowered
+        if lowered:
+            conf = ctx.configuration(ctx.robot.with_group(ctx.q_full(), ctx.group, out))
+            top = max(
+                float((conf.T_base_frame(b.link) * b.T_link_box).act(c)[2])
+                for b in boxes
+                for c in signs * np.array(b.half_extents)
+            )
+            assert top <= bottom - LEVER_CLEARANCE + 1e-9
+
+
+def test_the_benchmark_door_with_its_lever_at_the_hands_height_is_driven_through() -> None:
+    """`benchmarks/episode.py`'s variant door (hinge right, handle at 0.9 m, unlatched at
+    1.2 rad) from (-1.8, 0.3, 0), `fast`, releasing first: pushing the leaf at the lever's
+    height, the hand slid along it into the bar as the leaf swung open and the bar held the
+    fingertips (`driving_through: the arm is blocked`); the hand now pushes below it."""
+    from dooropen import open_door
+
+    door = DoorSpec(hinge="right", handle_height=0.9, unlatch_angle=1.2)
+    r = open_door(door, start=(-1.8, 0.3, 0.0), profile="fast", hold_handle=False)
+    assert r.status == "SUCCESS", r.reason
+    assert r.strategy == "push_lever"
+    assert r.max_frame_contact_N < 50.0

@@ -117,7 +117,7 @@ def test_the_hand_in_front_pushes_the_leaf_below_a_lever_at_its_height() -> None
     import itertools
 
     from dooropen.collision.robot_boxes import robot_collision_boxes
-    from dooropen.opener.through import LEVER_CLEARANCE, below_lever
+    from dooropen.opener.front_height import LEVER_CLEARANCE, below_lever
 
     signs = np.array(list(itertools.product((-1.0, 1.0), repeat=3)))
     boxes = [b for b in robot_collision_boxes() if b.link.startswith("l_gripper")]

@@ -7,7 +7,6 @@ the corridor (what the protocol needs), not when it reaches an exact point: the 
 
 from __future__ import annotations
 
-import itertools
 import logging
 import math
 from collections.abc import Callable, Sequence
@@ -20,9 +19,9 @@ import pinocchio as pin
 from dooropen.backend.base import Backend
 from dooropen.collision.door_scene import FRAME_OBSTACLE_NAMES
 from dooropen.collision.obstacles import Obstacle
-from dooropen.collision.robot_boxes import robot_collision_boxes
 from dooropen.opener.config import CheckError, OpenerConfig
 from dooropen.opener.context import OpenerContext
+from dooropen.opener.front_height import below_lever
 from dooropen.planning import JointPath, PlanningError, Trajectory, time_parameterize
 
 log = logging.getLogger(__name__)
@@ -31,7 +30,6 @@ __all__ = [
     "arm_blocked",
     "arm_forward",
     "base_reach",
-    "below_lever",
     "clear_however_far",
     "clear_to_drive",
     "drive_through",
@@ -77,13 +75,6 @@ BACK_OFF = (0.04, 0.06)
 FRAME_OBSTACLES = FRAME_OBSTACLE_NAMES
 #: The obstacles the arm may push (the leaf, by the lever too).
 LEAF_OBSTACLES = ("door_leaf", "door_lever")
-#: The hand in front keeps this far below the lever's height [m] (perception of the handle's
-#: height: 1-2 cm; the arm sags a little pushing the leaf) ...
-LEVER_CLEARANCE = 0.03
-#: ... by lifting the shoulder down from `front_goal`'s in steps of this [rad] ...
-SHOULDER_LIFT_STEP = 0.05
-#: ... to at most this [rad] (the hand about 0.6 m above the floor).
-SHOULDER_LIFT_MAX = 0.6
 
 
 #: Times an arm path to the front: the trajectory, and how long [s] the base waits at least
@@ -154,51 +145,6 @@ def front_goal(side: str, wrist_roll: float) -> np.ndarray:
     s = 1.0 if side == "left" else -1.0
     goal = np.array([-0.05 * s, 0.25, 0.0, -0.5, 0.0, -0.5, 0.0])
     goal[WRIST_ROLL] = math.pi * round(wrist_roll / math.pi)
-    return goal
-
-
-def below_lever(ctx: OpenerContext, goal: np.ndarray) -> np.ndarray:
-    """The front `goal` with the shoulder lifted down (`SHOULDER_LIFT_STEP` at a time, up to
-    `SHOULDER_LIFT_MAX`) until the hand's collision boxes there are `LEVER_CLEARANCE` below
-    the door's lever as perceived, when at `goal` they are within it of the lever's height
-    (a lever at 0.9 m: the hand pushing the leaf at that height slid along it into the bar
-    as the leaf swung open, and the bar held the fingertips: `the arm is blocked`).
-
-    The lever's height comes from the planning world (the detector's handle frame); the hand
-    pushes the leaf lower, which the leaf does not mind. Otherwise `goal` as it is."""
-    lever = next((o for o in ctx.world.obstacles if o.name == "door_lever"), None)
-    if lever is None:
-        return goal
-    z = lever.T_base.translation[2]
-    half = abs(lever.T_base.rotation[2, 2]) * lever.size[1] + lever.size[0]  # vertical extent
-    low, high = z - half - LEVER_CLEARANCE, z + half + LEVER_CLEARANCE
-    q = ctx.q_full()
-    p = ctx.side[0]
-    boxes = [b for b in robot_collision_boxes() if b.link.startswith(f"{p}_gripper")]
-    signs = np.array(list(itertools.product((-1.0, 1.0), repeat=3)))
-
-    def hand_z(g: np.ndarray) -> tuple[float, float]:
-        conf = ctx.configuration(ctx.robot.with_group(q, ctx.group, g))
-        zs = []
-        for b in boxes:
-            T = conf.T_base_frame(b.link) * b.T_link_box
-            zs.extend((T.rotation @ (signs * np.array(b.half_extents)).T)[2] + T.translation[2])
-        return min(zs), max(zs)
-
-    bottom, top = hand_z(goal)
-    if top <= low or bottom >= high:
-        return goal
-    out = goal.copy()
-    while out[1] < SHOULDER_LIFT_MAX - 1e-9:
-        out[1] = min(out[1] + SHOULDER_LIFT_STEP, SHOULDER_LIFT_MAX)
-        bottom, top = hand_z(out)
-        if top <= low:
-            log.info(
-                "arm to the front: the hand %.2f m lower, below the lever at %.2f m",
-                float(hand_z(goal)[1] - top),
-                float(z),
-            )
-            return out
     return goal
 
 

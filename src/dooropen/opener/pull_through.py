@@ -33,6 +33,7 @@ from dooropen.opener.through import (
     swept_frame,
 )
 from dooropen.planning import PlanningError, Trajectory, time_parameterize
+from dooropen.planning.corners import round_corners
 
 __all__ = ["clear_to_pass", "fold_on_the_way", "fold_plans", "let_go", "pass_leaf"]
 
@@ -173,7 +174,10 @@ def fold_on_the_way(ctx: OpenerContext, deadline: float, angles: tuple[float, ..
 def fold_plans(ctx: OpenerContext, side: Side | None = None) -> list[Trajectory]:
     """Timed paths of arm `side` (default the working arm) to its folded pose within the base,
     planned in the current world with `FOLD_PLANS` planner seeds (a sampling planner's path
-    round the leaf may wind: seeds gave 4.5–10.8 s for the same fold); at least one.
+    round the leaf may wind: seeds gave 4.5–10.8 s for the same fold); at least one. Each is
+    timed with its corners rounded where the planner's check allows
+    (`planning.corners.round_corners`: stopping at each corner, 5–8 waypoints, cost the
+    folds of the matrix's pull doors 0.4–1.3 s).
 
     Raises:
         PlanningError: No seed found a path.
@@ -193,8 +197,18 @@ def fold_plans(ctx: OpenerContext, side: Side | None = None) -> list[Trajectory]
             except PlanningError as exc:
                 error = exc
                 continue
+            q = ctx.q_full()
+            path, caps = round_corners(
+                path,
+                ctx.robot,
+                lambda a, b, p=planner, q=q: p.segment_valid(q, a, b),  # type: ignore[misc]
+                vel_scale=cfg.arm_speed,
+                acc=cfg.arm_acc,
+            )
             out.append(
-                time_parameterize(path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
+                time_parameterize(
+                    path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc, seg_speed=caps
+                )
             )
             if len(path.positions) == 2:  # the direct move: nothing is quicker
                 break

@@ -32,8 +32,7 @@ from dooropen.opener.through import (
     sweep_levels,
     swept_frame,
 )
-from dooropen.planning import PlanningError, Trajectory, time_parameterize
-from dooropen.planning.corners import round_corners
+from dooropen.planning import PlanningError, Trajectory, round_corners, time_parameterize
 
 __all__ = ["clear_to_pass", "fold_on_the_way", "fold_plans", "let_go", "pass_leaf"]
 

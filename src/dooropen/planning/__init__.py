@@ -12,7 +12,9 @@ The rooms, in pipeline order (MoveIt's names where they fit):
 * :mod:`~dooropen.planning.cartesian`: Cartesian lines and arcs by dense IK;
 * :mod:`~dooropen.planning.arm_planner`: :class:`ArmPlanner`, which ties them together
   (direct segment, OMPL, lazy edge repair, simplification);
-* :mod:`~dooropen.planning.trajectory_processing`: :func:`time_parameterize`.
+* :mod:`~dooropen.planning.trajectory_processing`: :func:`time_parameterize`;
+* :mod:`~dooropen.planning.corners`: :func:`round_corners`, a path's corners rounded where the
+  check allows, so that its timing need not stop at each.
 
 Poses are ``pin.SE3`` in ``base_footprint``. No MuJoCo here. See ``docs/planning.md``.
 """
@@ -20,6 +22,7 @@ Poses are ``pin.SE3`` in ``base_footprint``. No MuJoCo here. See ``docs/planning
 from __future__ import annotations
 
 from dooropen.planning.arm_planner import ArmPlanner
+from dooropen.planning.corners import round_corners
 from dooropen.planning.ompl_planner import PLANNERS
 from dooropen.planning.paths import CartesianResult, JointPath, PlanningError, PlanStats, Trajectory
 from dooropen.planning.trajectory_processing import time_parameterize
@@ -32,5 +35,6 @@ __all__ = [
     "PlanStats",
     "PlanningError",
     "Trajectory",
+    "round_corners",
     "time_parameterize",
 ]

@@ -176,7 +176,11 @@ def fold_plans(ctx: OpenerContext, side: Side | None = None) -> list[Trajectory]
     round the leaf may wind: seeds gave 4.5–10.8 s for the same fold); at least one. Each is
     timed with its corners rounded where the planner's check allows
     (`planning.corners.round_corners`: stopping at each corner, 5–8 waypoints, cost the
-    folds of the matrix's pull doors 0.4–1.3 s).
+    folds of the matrix's pull doors 0.4–1.3 s). Measured on `benchmarks/matrix.py --only
+    'pull/*' --n 2` (32 episodes, the same doors and seeds, paired against 85f04e7 in the
+    same hour, 2026-12-16, load ~8): the same 30 of 32 succeed (the same two failures), 0 N
+    on the frame; 29 of the 30 faster by 0.02–1.02 s (one 0.04 s slower); medians optimal
+    pose -> 0.5 m past 43.5 -> 42.9 s (`thesis`), 25.4 -> 24.9 s (`fast`).
 
     Raises:
         PlanningError: No seed found a path.

@@ -74,10 +74,13 @@ def prepare_for_leaf(ctx: OpenerContext, deadline: float) -> str:
 
 
 def arm_onto_leaf(ctx: OpenerContext, deadline: float) -> str:
-    """`through.arm_forward` with the move timed by `onto_leaf`: the hand meets the leaf at
-    `CONTACT_SPEED`, the base drives on once it is there. The arm may touch the leaf, not
-    its handle (coming from beside it, the forearm pressed a lever down 0.67 rad)."""
-    return arm_forward(ctx, deadline, timing=onto_leaf, touch=("door_leaf",))
+    """`through.arm_forward` with the move timed by `toward_leaf_capped`: the hand meets the
+    leaf at `CONTACT_SPEED` at most, the base drives on once it is there. The arm may touch
+    the leaf, not its handle (coming from beside it, the forearm pressed a lever down 0.67 rad).
+
+    `onto_leaf` (slowed all along the stretch near the leaf, stopping at its ends) was 0.08 s
+    (`fast`) and 0.12 s (`thesis`) later onto the default ajar door."""
+    return arm_forward(ctx, deadline, timing=toward_leaf_capped, touch=("door_leaf",))
 
 
 def arm_forward_released(ctx: OpenerContext, deadline: float) -> str:

@@ -1,7 +1,8 @@
 """Push door that is not latched (ajar, or closed with the bolt held back).
 
 There is no handle to turn: after preparing the arms and reaching the optimal pose, the arm
-comes to the front and meets the leaf on the way, slowly (`leaf.arm_onto_leaf`); the base
+comes to the front and meets the leaf on the way, its speed toward the leaf capped where it
+meets it (`leaf.arm_onto_leaf`); the base
 drives through as soon as the hand is on the leaf, and the hand, then the base, push it open
 the rest of the way.
 """

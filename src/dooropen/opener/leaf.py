@@ -47,6 +47,17 @@ log = logging.getLogger(__name__)
 
 #: The arm slows down this far before the leaf as perceived [m] (perception: 1-2 cm at the
 #: optimal pose; the arm's tracking: under 1 cm).
+#:
+#: Measured after letting go of the handle (release first, 85f04e7): where the hand's box
+#: corners were, against the leaf as felt, at their first touch of the real leaf: 20 latched
+#: doors without a closer (σ 1 cm) -2.7 to +0.8 cm before it, 22 lever doors at σ 3-5 cm
+#: -4.2 to +3.8 cm; with a 5 N·m/rad closer the leaf swings back toward the hand after the
+#: release, touched 1.7 to 8.4 cm before where it was felt (5 of 20 before this margin: the
+#: first touch then at the arm's speed, 260-280 N between fingertip and leaf). Slowing only
+#: from 2 cm before the leaf cut 0.10-0.32 s on the default door and the known strikes (the
+#: 0.78 m safety door, robustness σ 3 cm #20 and σ 5 cm #0) and kept them at 73-92 N, from
+#: 1 cm it gave 123-180 N; but the touches measured reach 3.8 cm before the leaf under noise,
+#: so the margin stays.
 CONTACT_MARGIN = 0.05
 #: The fastest any point of the working hand moves from there on [m/s] (as the guarded
 #: moves onto the handle: 0.2 m in `contact_time`).

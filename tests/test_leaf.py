@@ -14,10 +14,9 @@ from dooropen.opener.through import front_goal
 from dooropen.planning import JointPath, time_parameterize
 
 
-def _at_optimal_pose() -> tuple[OpenerContext, tuple[str, ...], np.ndarray]:
-    """The context at the optimal pose before the closed leaf, the working arm's names, and
-    a straight joint path from `LEAF_READY` to the front goal (through the leaf)."""
-    door = DoorSpec(latch="unlatched")  # hinge right: the left arm works
+def _context_at_optimal(door: DoorSpec) -> OpenerContext:
+    """The `fast` context at the optimal pose before `door`'s closed leaf (hinge right: the
+    left arm works), its world built from the detector's frames."""
     cfg = OpenerConfig.for_profile("fast")
     # The base at the optimal pose: the grip `reach` ahead, on the doorway's centre line.
     sim = MuJoCoBackend(door, start=(-0.1 - cfg.reach, 0.0, 0.0))
@@ -26,6 +25,13 @@ def _at_optimal_pose() -> tuple[OpenerContext, tuple[str, ...], np.ndarray]:
     ctx = OpenerContext(sim, tree, cfg, RobotModel())
     ctx.desc, ctx.side = desc, "left"
     ctx.refresh_world()
+    return ctx
+
+
+def _at_optimal_pose() -> tuple[OpenerContext, tuple[str, ...], np.ndarray]:
+    """The context at the optimal pose before the closed leaf, the working arm's names, and
+    a straight joint path from `LEAF_READY` to the front goal (through the leaf)."""
+    ctx = _context_at_optimal(DoorSpec(latch="unlatched"))
     names = tuple(ctx.robot.groups[ctx.group])
     rows = np.linspace(LEAF_READY, front_goal("left", 0.0), 30)
     return ctx, names, rows
@@ -122,14 +128,7 @@ def test_the_hand_in_front_pushes_the_leaf_below_a_lever_at_its_height() -> None
     signs = np.array(list(itertools.product((-1.0, 1.0), repeat=3)))
     boxes = [b for b in robot_collision_boxes() if b.link.startswith("l_gripper")]
     for height, lowered in ((0.9, True), (1.0, False)):
-        door = DoorSpec(latch="unlatched", handle_height=height)
-        cfg = OpenerConfig.for_profile("fast")
-        sim = MuJoCoBackend(door, start=(-0.1 - cfg.reach, 0.0, 0.0))
-        tree = FrameTree()
-        desc = DoorDetector(sim, door).detect(tree)
-        ctx = OpenerContext(sim, tree, cfg, RobotModel())
-        ctx.desc, ctx.side = desc, "left"
-        ctx.refresh_world()
+        ctx = _context_at_optimal(DoorSpec(latch="unlatched", handle_height=height))
         goal = front_goal("left", 0.0)
         out = below_lever(ctx, goal)
         assert bool(out[1] > goal[1]) is lowered

@@ -44,3 +44,40 @@ def test_whether_the_hand_is_kept_on_the_handle_follows_the_detected_handle() ->
     assert seen_true.status == seen_near.status == "FAILURE"
     for r in (seen_true, seen_near):
         assert r.reason.startswith("approaching:") and "deadline" in r.reason, r.reason
+
+
+def test_the_held_arm_stops_short_of_the_frame_where_the_moving_base_would_carry_it() -> None:
+    # The one-process soak's episode 25 (2026-12-16): a 0.81 m lever door with a closer, the
+    # base driving at about 0.35 m/s (`fast`) with the hand on the handle. The guard saw the
+    # forearm within 1 cm of the perceived frame and stopped the base, but the braking base
+    # carried it on into the jamb: FAILURE "robot hit the wall/frame with 541 N
+    # (r_forearm_link)". Checked also from where the base will stand once braked
+    # (`frame_guard.stopping_offset`), the hold is cut before that.
+    door = DoorSpec(
+        width=0.8144548314591742,
+        hinge="left",
+        handle_height=0.9004315556358967,
+        unlatch_angle=0.7693728564478779,
+        closing_spring=5.0,
+    )
+    r = open_door(
+        door,
+        start=(-1.9351304797898712, -0.8085581442612644, 0.3406547422559689),
+        profile="fast",
+        noise=(0.006241677145870827, 0.014989309356362624),
+        seed=25,
+    )
+    assert r.strategy == "push_hold"
+    assert r.max_frame_contact_N <= MAX_FRAME_CONTACT_N, r.reason
+    assert r.status == "SUCCESS" or not r.reason.startswith("ground truth"), r.reason
+
+
+def test_a_braking_base_stands_farther_on_the_faster_it_moves() -> None:
+    from dooropen.opener.frame_guard import stopping_offset
+
+    slow, fast = stopping_offset(0.1, 0.0, 0.02, 1.0), stopping_offset(0.3, 0.0, 0.02, 1.0)
+    assert slow[1] == fast[1] == 0.0 and 0.0 < slow[0] < fast[0]
+    assert abs(fast[0] - (0.3 * 0.02 + 0.3**2 / 2.0)) < 1e-12  # a period, then braking
+    side = stopping_offset(0.0, -0.2, 0.02, 1.0)  # along the velocity, in base_footprint
+    assert side[0] == 0.0 and side[1] < 0.0
+    assert not stopping_offset(0.0, 0.0, 0.02, 1.0).any()

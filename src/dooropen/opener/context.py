@@ -251,10 +251,17 @@ class OpenerContext:
             self.backend.step(10)
 
     # -- planning world ---------------------------------------------------------------------
-    def refresh_world(self) -> None:
+    def refresh_world(self, ahead: np.ndarray | None = None) -> None:
         """Rebuild the planning world in base_footprint from the frames (the base moved), the
-        door moved to the hinge the hand felt (`hinge_estimate`) once it has."""
+        door moved to the hinge the hand felt (`hinge_estimate`) once it has.
+
+        Args:
+            ahead: Where the base will be, from where odometry puts it now, in base_footprint
+                [m] (x, y): the world as it will be seen from there (None: from here).
+        """
         T_bd = self.T_base("doors")
+        if ahead is not None:
+            T_bd = pin.SE3(T_bd.rotation, T_bd.translation - np.array([ahead[0], ahead[1], 0.0]))
         if self.hinge_estimate is not None:
             shift = self.backend.odometry().T_odom_base.actInv(self.hinge_estimate[0])
             shift = shift - T_bd.translation

@@ -7,17 +7,22 @@ latch-side jamb, the hand turning with the door swung a finger into the jamb's e
 the rest went through the knob into the leaf, so no force stop sees it in time).
 `FrameGuard` checks the measured arm against the planning world's wall and frame (grown by
 a clearance; the leaf and handle allowed) every control period, with the world rebuilt where
-odometry puts the base now; the arm entering it is why the move stops.
+odometry puts the base now, and again from where the base will stand once braked from its
+speed (`stopping_offset`: a 0.81 m lever door held at about 0.35 m/s, `fast`, had the guard
+stop the base with the forearm 1 cm from the jamb, and the braking base carried it on into
+the jamb at 541 N); the arm entering it is why the move stops.
 """
 
 from __future__ import annotations
 
 import logging
 
+import numpy as np
+
 from dooropen.collision.door_scene import FRAME_OBSTACLE_NAMES
 from dooropen.opener.context import OpenerContext
 
-__all__ = ["CLEARANCES", "FrameGuard"]
+__all__ = ["CLEARANCES", "FrameGuard", "stopping_offset"]
 
 log = logging.getLogger(__name__)
 
@@ -45,13 +50,14 @@ class FrameGuard:
                 break
         log.debug("frame guard: %.2f m from the perceived frame", self.clearance)
 
-    def _refresh(self) -> None:
-        """The planning world where odometry puts the base now, the frame where the detector
-        saw it (not moved with the hinge the hand felt: that is the leaf's axis)."""
+    def _refresh(self, ahead: np.ndarray | None = None) -> None:
+        """The planning world where odometry puts the base now (or `ahead` of it [m], in
+        base_footprint), the frame where the detector saw it (not moved with the hinge the
+        hand felt: that is the leaf's axis)."""
         ctx = self.ctx
         felt, ctx.hinge_estimate = ctx.hinge_estimate, None
         try:
-            ctx.refresh_world()
+            ctx.refresh_world(ahead)
         finally:
             ctx.hinge_estimate = felt
 
@@ -65,11 +71,37 @@ class FrameGuard:
             checker.set_fixed(q)
             return bool(checker.is_valid(q[ctx.robot.group_indices(ctx.group)]))
 
-    def look(self) -> str | None:
-        """Why the arm must stop (it came within the clearance of the frame), or None."""
+    def look(self, ahead: np.ndarray | None = None) -> str | None:
+        """Why the arm must stop (it came within the clearance of the frame), or None.
+
+        Args:
+            ahead: Where the base stands once told to stop now, from where odometry puts it,
+                in base_footprint [m] (x, y; `stopping_offset`): the arm is checked from
+                there too, so that it stops short of the frame, not in it.
+        """
         if self.clearance is None:  # the start is in the perceived frame: nothing to keep
             return None
         self._refresh()
-        if self._clear(self.clearance):
+        if not self._clear(self.clearance):
+            return f"the hand came within {self.clearance * 100:.0f} cm of the door frame"
+        if ahead is None or not np.any(ahead):
             return None
-        return f"the hand came within {self.clearance * 100:.0f} cm of the door frame"
+        self._refresh(ahead)
+        try:
+            if self._clear(self.clearance):
+                return None
+        finally:
+            self._refresh()
+        return (
+            f"the hand would come within {self.clearance * 100:.0f} cm of the door frame "
+            f"as the base stops ({np.linalg.norm(ahead) * 100:.0f} cm on)"
+        )
+
+
+def stopping_offset(vx: float, vy: float, period: float, acc: float) -> np.ndarray:
+    """Where a base moving at (`vx`, `vy`) [m/s] in its own frame stands once told to stop:
+    one control `period` [s] on before the stop is sent, then braking at `acc` [m/s²]; in
+    base_footprint [m] (x, y)."""
+    v = np.array([vx, vy])
+    speed = float(np.linalg.norm(v))
+    return v * (period + speed / (2.0 * acc))

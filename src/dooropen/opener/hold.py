@@ -45,7 +45,7 @@ from dooropen.kinematics import Configuration
 from dooropen.opener import handle, turn
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
-from dooropen.opener.frame_guard import FrameGuard
+from dooropen.opener.frame_guard import FrameGuard, stopping_offset
 from dooropen.opener.letting_go import ROLL_SPEED, Rolling
 from dooropen.opener.push_feel import FIT_AFTER, GIVE, HELD_FORCE
 
@@ -313,7 +313,8 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
                 log.info("hold: hinge not estimated yet (%s)", exc)
         if o.speed > 0.01:
             held += _EVERY * b.timestep
-        near = guard.look()
+        drive = ctx.driver.profile
+        near = guard.look(stopping_offset(o.vx, o.vy, _EVERY * b.timestep, drive.max_lin_acc))
         if i % 5 == 0 or near:
             log.debug(
                 "hold: t %.2f th %.3f d %.3f base %.3f,%.3f hand err %.3f off %s f %.0f",

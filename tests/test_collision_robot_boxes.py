@@ -67,3 +67,14 @@ def test_the_geometries_sit_where_the_links_carry_the_boxes() -> None:
         actual = data.oMi[g.parentJoint] * g.placement
         assert actual.isApprox(expected, 1e-9), g.name
         assert np.asarray(g.geometry.halfSide) == pytest.approx(boxes[g.name].half_extents)
+
+
+def test_a_box_has_its_eight_corners_about_its_centre() -> None:
+    from dooropen.collision.robot_boxes import robot_collision_boxes
+
+    b = robot_collision_boxes()[0]
+    c = b.corners()
+    h = np.asarray(b.half_extents)
+    assert c.shape == (8, 3)
+    assert len({tuple(r) for r in np.sign(c)}) == 8  # every sign combination once
+    np.testing.assert_allclose(np.abs(c), np.broadcast_to(h, (8, 3)))

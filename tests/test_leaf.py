@@ -120,12 +120,9 @@ def test_the_hand_in_front_pushes_the_leaf_below_a_lever_at_its_height() -> None
     push the leaf at a 0.9 m lever's height, so the shoulder lifts it down until every corner
     of the hand's collision boxes is `LEVER_CLEARANCE` below the bar; a lever at 1.0 m leaves
     the goal as it is."""
-    import itertools
-
     from dooropen.collision.robot_boxes import robot_collision_boxes
     from dooropen.opener.front_height import LEVER_CLEARANCE, below_lever
 
-    signs = np.array(list(itertools.product((-1.0, 1.0), repeat=3)))
     boxes = [b for b in robot_collision_boxes() if b.link.startswith("l_gripper")]
     for height, lowered in ((0.9, True), (1.0, False)):
         ctx = _context_at_optimal(DoorSpec(latch="unlatched", handle_height=height))
@@ -139,7 +136,7 @@ def test_the_hand_in_front_pushes_the_leaf_below_a_lever_at_its_height() -> None
         corners_z = [
             float((conf.T_base_frame(b.link) * b.T_link_box).act(c)[2])
             for b in boxes
-            for c in signs * np.array(b.half_extents)
+            for c in b.corners()
         ]
         # At the goal as it was the hand reaches the bar's height band only for the 0.9 m bar.
         assert bool(max(corners_z) > bottom - LEVER_CLEARANCE) is lowered
@@ -148,7 +145,7 @@ def test_the_hand_in_front_pushes_the_leaf_below_a_lever_at_its_height() -> None
             top = max(
                 float((conf.T_base_frame(b.link) * b.T_link_box).act(c)[2])
                 for b in boxes
-                for c in signs * np.array(b.half_extents)
+                for c in b.corners()
             )
             assert top <= bottom - LEVER_CLEARANCE + 1e-9
 

@@ -41,6 +41,15 @@ class RobotBox:
     T_link_box: pin.SE3
     half_extents: tuple[float, float, float]
 
+    def corners(self) -> np.ndarray:
+        """The box's 8 corners in its own frame (about its centre) [m], shape (8, 3); in the
+        link frame: `T_link_box.act` each."""
+        return _CORNER_SIGNS * np.asarray(self.half_extents)
+
+
+#: The signs of the 8 corners of a box about its centre.
+_CORNER_SIGNS = np.array([(x, y, z) for x in (-1.0, 1.0) for y in (-1.0, 1.0) for z in (-1.0, 1.0)])
+
 
 def _floats(text: str | None, default: str, n: int, what: str) -> np.ndarray:
     values = np.array([float(v) for v in (text or default).split()], dtype=float)

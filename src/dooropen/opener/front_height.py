@@ -11,7 +11,6 @@ the goal is lowered then, from the geometry: the hand's collision boxes against 
 
 from __future__ import annotations
 
-import itertools
 import logging
 
 import numpy as np
@@ -50,18 +49,17 @@ def below_lever(ctx: OpenerContext, goal: np.ndarray) -> np.ndarray:
     q = ctx.q_full()
     p = ctx.side[0]
     boxes = [b for b in robot_collision_boxes() if b.link.startswith(f"{p}_gripper")]
-    signs = np.array(list(itertools.product((-1.0, 1.0), repeat=3)))
 
     def hand_z(g: np.ndarray) -> tuple[float, float]:
         conf = ctx.configuration(ctx.robot.with_group(q, ctx.group, g))
         zs = []
         for b in boxes:
             T = conf.T_base_frame(b.link) * b.T_link_box
-            zs.extend((T.rotation @ (signs * np.array(b.half_extents)).T)[2] + T.translation[2])
+            zs.extend((T.rotation @ b.corners().T)[2] + T.translation[2])
         return min(zs), max(zs)
 
-    bottom, top = hand_z(goal)
-    if top <= low or bottom >= high:
+    bottom, top0 = hand_z(goal)
+    if top0 <= low or bottom >= high:
         return goal
     out = goal.copy()
     while out[1] < SHOULDER_LIFT_MAX - 1e-9:
@@ -70,7 +68,7 @@ def below_lever(ctx: OpenerContext, goal: np.ndarray) -> np.ndarray:
         if top <= low:
             log.info(
                 "arm to the front: the hand %.2f m lower, below the lever at %.2f m",
-                float(hand_z(goal)[1] - top),
+                float(top0 - top),
                 float(z),
             )
             return out

@@ -242,6 +242,7 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
     d = dd = 0.0
     p_cmd = p0.copy()
     guard = FrameGuard(ctx)  # nothing planned this move: the arm is watched near the frame
+    brake = ctx.driver.profile.max_lin_acc  # how the base stops when the guard says so
     while True:
         t = b.time - t0
         th, rate_now = _angle_profile(rate, acc, t)
@@ -313,8 +314,7 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
                 log.info("hold: hinge not estimated yet (%s)", exc)
         if o.speed > 0.01:
             held += _EVERY * b.timestep
-        drive = ctx.driver.profile
-        near = guard.look(stopping_offset(o.vx, o.vy, _EVERY * b.timestep, drive.max_lin_acc))
+        near = guard.look(stopping_offset(o.vx, o.vy, _EVERY * b.timestep, brake))
         if i % 5 == 0 or near:
             log.debug(
                 "hold: t %.2f th %.3f d %.3f base %.3f,%.3f hand err %.3f off %s f %.0f",
@@ -329,14 +329,12 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
             )
             gs = b.gripper_state(ctx.side)
             why = near or ""
-            if why:
-                pass
-            elif not gs.in_contact:
+            if not why and not gs.in_contact:
                 why = (
                     f"lost it at {th:.2f} rad "
                     f"(pad forces {gs.finger_forces[0]:.0f}/{gs.finger_forces[1]:.0f} N)"
                 )
-            elif f_max > MAX_HAND_FORCE:
+            elif not why and f_max > MAX_HAND_FORCE:
                 why = f"the hand pushes {f_max:.0f} N at {th:.2f} rad (the door is stuck?)"
             if why:
                 servo.command(servo.measured_pose())  # relax at once

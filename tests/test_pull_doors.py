@@ -84,3 +84,17 @@ def test_a_partial_swing_where_the_strategy_has_no_retry_is_a_named_failure(
     assert res.strategy == "pull_spring"
     assert "swinging_door" in res.reason and "no retry from swinging_door" in res.reason
     assert [p["status"] for p in res.progress] == ["STARTING", "FAILURE"]
+
+
+def test_thesis_pull_door_keeps_the_drive_caps_with_the_leaf_in_hand() -> None:
+    # With the thesis profile the base sets the swing's and the gap's pace: its reference runs
+    # at `swing.SPEED_SHARE` (0.95) of the 0.15 m/s cap, leaving the path follower 5 % to
+    # correct with the leaf in hand; the episode must still succeed strictly, with the
+    # commands never past the caps (0.15 m/s, 0.75 rad/s).
+    door = DoorSpec(opening="pull", hinge="right", closing_spring=5.0)
+    res = open_door(door, start=STAGING, profile="thesis")
+    _strict(res)
+    assert res.strategy == "pull_spring"
+    assert res.max_base_command_mps <= 0.15 + 1e-9
+    assert res.max_base_command_yaw_radps <= 0.75 + 1e-9
+    assert res.door_angle_max_rad > 1.4

@@ -57,6 +57,14 @@ part of the last fold (the arm wrapped round the leaf's edge), and its ~3.5 m of
 ~24 s at the thesis' 0.15 m/s: 30 s (`thesis`) and 18 s (`fast`) need the base moving
 through those steps and a shorter path (the base backs 1.2 m in the swing, then comes
 0.6 m back towards the centre line and the gap).
+The swing's and the gap's base reference at 0.95 of the cap (`swing.SPEED_SHARE`, 0.85
+before: only `thesis`, where the base sets the pace), the swing ending with the base 0.28 m
+beside the edge hand (`WEDGE_HAND_END`, 0.2 before: 8 cm nearer the centre line, the path
+in swing and gap 0.1-0.15 m shorter) and the fingers sliding off the edge in half the time
+(`swing.SLIDE_SHARE`), on `benchmarks/matrix.py --only 'pull/*' --n 2` (2026-12-16, main
+84f6483 the same hour, the same doors and seeds): the same 30 of 32 succeed (the same two
+failures), 0 N; optimal pose -> 0.5 m past 42.8 -> 39.8 s (`thesis`, each episode 2.5-3.6 s
+faster), 24.8 -> 24.3 s (`fast`, 0.04-1.28 s faster).
 
 The geometry comes from what the hands felt, not from the perceived frames alone: the hinge
 from the arc fitted to the edge hand's path, the leaf's angle from where the hand holding it
@@ -118,8 +126,11 @@ MIN_SPRING_PULL = 0.26
 #: hinge side): the base in front of the edge, on the doorway's side of the leaf's plane,
 #: 0.2 m beside the hand (0.12 before: the base then came 8 cm further back towards the
 #: centre line in the gap). 0.45 m forward (the base backing 0.1 m less) left the take-over
-#: no collision-free IK in 3 of 4 `fast` doors.
-WEDGE_HAND_END = (0.55, -0.2)
+#: no collision-free IK in 3 of 4 `fast` doors. 0.28 m beside it (0.2 before) the base ends
+#: the swing 8 cm nearer the centre line: its path in swing and gap 0.1-0.15 m shorter;
+#: 0.35 m left the take-over's move during the swing not clear (planned after it, the base
+#: standing 2 s longer) in 2 of 4 doors.
+WEDGE_HAND_END = (0.55, -0.28)
 #: The handle arm takes the edge over this far above the handle's axis [m] (clear of the
 #: lever, and of the edge hand below it).
 OVER_HANDLE = 0.15

@@ -68,12 +68,21 @@ HAND_END = (0.55, 0.12)
 FIT_AFTER = 0.45
 #: The shortest partial swing worth its regrasp [rad].
 MIN_PARTIAL = 0.25
-#: Share of the profile's speed caps the base may use along its reference.
-SPEED_SHARE = 0.85
+#: Share of the profile's speed caps the base may use along its reference (the command is
+#: clamped at the cap; the rest is the path follower's room to correct). 0.95 binds only
+#: where the base sets the pace (`thesis`; with `fast` the leaf's `MAX_RATE` does): 0.85
+#: before; 0.95 was reverted once (f96d03f) when, together with `pull._wait_closed`, a `fast`
+#: episode lost the leaf; measured again on its own (2026-12-16, see `spring`): the base
+#: tracks its reference to 1 mm in swing and gap (`thesis`).
+SPEED_SHARE = 0.95
 #: The gripper's opening when it lets go of the leaf's edge [m].
 EDGE_OPEN = 0.09
 #: Fastest the leaf is swung [rad/s].
 MAX_RATE = 0.45
+#: The open fingers slide off the leaf's edge in this share of `contact_time` (`release_edge`):
+#: 0.1-0.12 m along the fingers, away from the leaf (0.6 before: the base stood 0.3-0.4 s
+#: longer at each of the pull doors' two let-goes).
+SLIDE_SHARE = 0.3
 
 
 def hand_end(ctx: OpenerContext) -> np.ndarray:
@@ -326,7 +335,7 @@ def release_edge(ctx: OpenerContext, deadline: float, back: float = 0.12) -> Non
     n = 25
     for a in np.linspace(0.0, 1.0, n + 1)[1:]:
         servo.command(pin.SE3(T.rotation, T.translation - a * back * T.rotation[:, 0]))
-        b.step(max(1, round(0.6 * ctx.config.contact_time / n / b.timestep)))
+        b.step(max(1, round(SLIDE_SHARE * ctx.config.contact_time / n / b.timestep)))
     if b.gripper_state(ctx.side).in_contact:
         raise CheckError("letting go of the leaf's edge: still held")
 

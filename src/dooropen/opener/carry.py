@@ -136,6 +136,8 @@ def carry_leaf(
     ramp: float = RAMP,
     rel_at: Callable[[float], np.ndarray] | None = None,
     on_tick: Callable[[float], None] | None = None,
+    twist: Callable[[float], pin.SE3] | None = None,
+    reach_ends: float | None = None,
 ) -> float:
     """Turn the held leaf by `sweep` [rad] in `duration` [s]; return the angle it turned.
 
@@ -158,6 +160,11 @@ def carry_leaf(
             `rel_end` (which must be given too: the base moves).
         on_tick: Called at each control tick with the motion's time [s] before the tick's
             commands (e.g. to send the other arm on its way at a planned time).
+        twist: The hand's goal moved by this transform in its own frame at share u (0-1)
+            of the motion (e.g. a held knob turned back once the bolt is clear); None: none.
+        reach_ends: Stop where the arm's servo is this far [m] from the hand's goal (the
+            arm's reach ends: pulling on wrenches the grip), holding the hand where it is;
+            None: go on (the caller checks the angle turned).
 
     Raises:
         CheckError: The hand lost the leaf, or the deadline passed.
@@ -200,6 +207,8 @@ def carry_leaf(
         if on_tick is not None:
             on_tick(t)
         T_goal, xy, th = goal(t)
+        if twist is not None:
+            T_goal = T_goal * twist(profile(t / duration, ramp))
         if follower is not None:
             xy_next = goal(t + period)[1]
             v = (xy_next - xy) / period
@@ -215,7 +224,12 @@ def carry_leaf(
         adm.set_frame(np.column_stack([radial, tangent, k_b]))
         f = hand.force()
         off = adm.update(period, f - (f @ tangent) * tangent)
-        servo.command(pin.SE3(T_bg.rotation, T_bg.translation + off))
+        residual = servo.command(pin.SE3(T_bg.rotation, T_bg.translation + off))
+        if reach_ends is not None and residual > reach_ends:
+            servo.sync()
+            servo.command(servo.measured_pose())
+            log.info("%s: the arm's reach ends at %.2f rad of %.2f", what, th, sweep)
+            break
         b.step(steps)
         i += 1
         if i % 5 == 0:

@@ -13,10 +13,11 @@ import numpy as np
 import pinocchio as pin
 
 from dooropen.collision import CollisionWorld
+from dooropen.messages import PushPull
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.knob import KNOB_SHORT, hold_knob
-from dooropen.opener.touch import OPEN_GAP, close_centred, grasp_by_touch, wait_open
+from dooropen.opener.touch import BAR_RADIUS, OPEN_GAP, close_centred, grasp_by_touch, wait_open
 from dooropen.opener.turn import LostGripError, turn_by_feel
 from dooropen.planning import PlanningError
 
@@ -46,6 +47,15 @@ KNOB_GRIP = 0.02
 #: 5.5 cm wide), and the arm coming forward to push the leaf would strike the knob; from
 #: here it passes beside it.
 KNOB_CLEAR = 0.10
+#: A pull door's lever is pulled along the fingers and held there by the pads' friction
+#: alone: a bar held this much thinner than it is (`touch.BAR_RADIUS`) lies at the
+#: fingertips, which close round it (a bar 8 mm shallower than a good grasp read 15.5 mm for
+#: 22 mm, and slid out of the fingers as soon as the pull began) [m] ...
+SHALLOW_GAP = 0.004
+#: ... so the hand opens, goes this much deeper along the fingers and closes again [m], at
+#: most `DEEPER_TRIES` times.
+DEEPER_STEP = 0.008
+DEEPER_TRIES = 2
 
 
 def is_knob(ctx: OpenerContext) -> bool:
@@ -117,6 +127,8 @@ def grasp(ctx: OpenerContext, deadline: float) -> str:
     if knob:  # every attempt straight onto the knob (the learnt shift), then by touch
         return hold_knob(ctx, deadline)
     close_centred(ctx, deadline)  # gently, centred on the bar by feel, then the squeeze
+    if ctx.description.push_pull is PushPull.PULL:
+        _deeper_on_bar(ctx, deadline)
     gs = ctx.backend.gripper_state(ctx.side)
     if not (gs.in_contact and 0.008 < gs.gap < 0.045):
         ctx.retry_reason = (
@@ -129,6 +141,35 @@ def grasp(ctx: OpenerContext, deadline: float) -> str:
         ctx.run_path(retreat.path, deadline, duration=cfg.contact_time)
         return "retry"
     return "done"
+
+
+def _deeper_on_bar(ctx: OpenerContext, deadline: float) -> None:
+    """While the closed fingers hold the bar `SHALLOW_GAP` thinner than a bar is (on the
+    fingertips), open, move `DEEPER_STEP` further along the fingers and close again (centred
+    by feel), at most `DEEPER_TRIES` times (a thinner bar than assumed ends as it was)."""
+    cfg = ctx.config
+    for _ in range(DEEPER_TRIES):
+        gs = ctx.backend.gripper_state(ctx.side)
+        if not gs.in_contact or gs.gap >= 2 * BAR_RADIUS - SHALLOW_GAP:
+            return
+        log.info(
+            "grasp: the bar on the fingertips (gap %.1f mm): %.0f mm deeper",
+            gs.gap * 1000,
+            DEEPER_STEP * 1000,
+        )
+        ctx.backend.set_gripper(ctx.side, OPEN_GAP, cfg.gripper_effort)
+        wait_open(ctx, deadline)
+        T = ctx.tool_pose_measured()
+        deeper = pin.SE3(T.rotation, T.translation + DEEPER_STEP * T.rotation[:, 0])
+        with ctx.world.allowed(CollisionWorld.GRIPPER_LINKS[ctx.side], ["door_lever"]):
+            line = ctx.planner().cartesian_line(ctx.q_full(), deeper)
+        if line.fraction < 0.999:
+            log.info("grasp: deeper blocked at %.0f%% (%s)", 100 * line.fraction, line.reason)
+            close_centred(ctx, deadline)
+            return
+        ctx.run_path(line.path, deadline, duration=0.5 * cfg.contact_time, tolerance=0.08)
+        ctx.grip_shift = ctx.grip_shift + DEEPER_STEP * T.rotation[:, 0]
+        close_centred(ctx, deadline)
 
 
 def turn_handle(ctx: OpenerContext, deadline: float) -> str:

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import logging
 import math
+from collections.abc import Callable
 
 import numpy as np
 import pinocchio as pin
@@ -29,7 +30,7 @@ from dooropen.collision import CollisionWorld
 from dooropen.control import CartesianServo
 from dooropen.messages import RotDir
 from dooropen.opener import handle
-from dooropen.opener.carry import PEAK, carry_leaf, hinge_odom
+from dooropen.opener.carry import PEAK, carry_leaf, hinge_odom, rotation_about
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.swing import SWING_ANGLE, swing_reach
@@ -53,8 +54,14 @@ log = logging.getLogger(__name__)
 PULL_ANGLE = 0.34
 #: Fastest the hand pulls the leaf [rad/s].
 PULL_RATE = 0.45
-#: Shortest pull accepted: the gap beside the latch edge must take the fingers [rad].
+#: Shortest pull accepted: the gap beside the latch edge must take the fingers [rad] ...
 MIN_PULL_ANGLE = 0.22
+#: ... or the gap that angle leaves beside an 0.8 m leaf [m], whichever is the smaller angle.
+MIN_GAP = 0.8 * math.sin(MIN_PULL_ANGLE)
+#: The pull stops where the arm's servo is this far from the hand's goal [m] (its reach
+#: ends: a 1.19 m knob door's arm fell 4 mm, 27 mm, 48 mm, 64 mm behind at 0.18-0.21 rad,
+#: 60 ms apart, and the knob slipped out of the fingers; the swing's dry run uses 1 cm too).
+REACH_ENDS = 0.01
 #: The pads' centre this far in from the leaf's latch edge [m].
 EDGE_IN = 0.016
 #: The hand takes the edge this far below the handle's axis (clear of the bolt and rose) [m].
@@ -68,6 +75,10 @@ CLEAR_OUT = 0.12
 #: Corrections of the edge grasp by feel, and their step along the fingers [m].
 EDGE_TRIES = 3
 EDGE_STEP = 0.012
+#: A correction across the fingers when one pad alone met a face [m] (the 9 cm opening
+#: takes a 4 cm leaf 2.5 cm off-centre; a leaf 2.7 cm off, from the frames' heading error at
+#: the edge, met one pad while the other finger closed past it, three times deeper).
+EDGE_ACROSS = 0.02
 #: A pad touches above this force [N].
 PAD_TOUCH = 2.0
 #: The edge is held on the pads once the fingers' gap is this close to the leaf's thickness
@@ -85,6 +96,14 @@ CLOSE_LONGEST_S = 0.4
 #: [m].
 BAR_DEPTH = 0.004
 GAP = 0.003  # the leaf's gap to the jamb (the description has no such field) [m]
+#: A knob is held turned by the pads' friction alone (about 1.4 N·m of its spring at 20 mm:
+#: some 70 N of the pads' grip), and the pull along the fingers needs that grip too: a
+#: knob held turned 0.6 rad crept back in the fingers while pulled and slipped out of them
+#: at 0.24 rad of a 0.27 rad pull. Once the leaf has turned `EASE_FROM` [rad] (the bolt out
+#: of the strike), the hand turns the knob back as `handle.release` would, by
+#: `EASE_TO` [rad] of the leaf's turn, while the pull goes on.
+EASE_FROM = 0.05
+EASE_TO = 0.15
 
 
 def _axis_doors(ctx: OpenerContext) -> np.ndarray:
@@ -129,15 +148,46 @@ def pull_door(ctx: OpenerContext, deadline: float, angle: float = PULL_ANGLE) ->
     at least `MIN_PULL_ANGLE` (the bolt far past the strike, the fingers fit the gap)."""
     felt_hinge(ctx)
     duration = max(ctx.config.contact_time, PEAK * angle / PULL_RATE)
-    ctx.door_angle = carry_leaf(ctx, angle, duration, deadline, "pulling the door")
+    twist, eased = _knob_ease(ctx, angle)
+    ctx.door_angle = carry_leaf(
+        ctx, angle, duration, deadline, "pulling the door", twist=twist, reach_ends=REACH_ENDS
+    )
+    ctx.handle_angle -= eased
     ctx.refresh_world()
     ctx.holding("pulling the door")
-    if ctx.door_angle < MIN_PULL_ANGLE:
+    # The gap beside the edge the narrowest leaf has at `MIN_PULL_ANGLE`; a wider one has it
+    # sooner (where the arm's reach may end).
+    least = min(MIN_PULL_ANGLE, math.asin(min(1.0, MIN_GAP / ctx.description.width)))
+    if ctx.door_angle < least:
         raise CheckError(
             f"pulling the door: it opened only {ctx.door_angle:.2f} rad (still latched?)"
         )
     log.info("pulled the door to %.3f rad", ctx.door_angle)
     return "done"
+
+
+def _knob_ease(ctx: OpenerContext, angle: float) -> tuple[Callable[[float], pin.SE3] | None, float]:
+    """For a held, turned knob and a pull of `angle` [rad]: the hand's twist at share u of
+    the pull (`carry.carry_leaf`'s `twist`: the knob turned back about its axis as the hand
+    found it, smoothly between the leaf at `EASE_FROM` and `EASE_TO`), and how far it turns
+    the knob back [rad] (`handle.release`'s turn back); (None, 0) for a lever or an unturned
+    knob."""
+    if not handle.is_knob(ctx) or ctx.handle_angle <= 0.0 or ctx.handle_axis_point is None:
+        return None, 0.0
+    if angle <= EASE_TO:
+        return None, 0.0
+    back = max(ctx.handle_angle - handle.RELEASE_SHORT, 0.5 * ctx.handle_angle)
+    T_bh = ctx.tool_pose_measured()
+    axis = T_bh.rotation.T @ ctx.T_base("handle_axis").rotation[:, 0]
+    c = T_bh.actInv(ctx.handle_axis_point)
+    u0, u1 = EASE_FROM / angle, EASE_TO / angle
+
+    def twist(u: float) -> pin.SE3:
+        s = min(max((u - u0) / (u1 - u0), 0.0), 1.0)
+        return rotation_about(c, axis, -back * 0.5 * (1.0 - math.cos(math.pi * s)))
+
+    log.info("pulling the door: the knob turned back %.2f rad on the way", back)
+    return twist, back
 
 
 def release_handle(ctx: OpenerContext, deadline: float) -> str:
@@ -311,16 +361,25 @@ def close_on_edge(ctx: OpenerContext, deadline: float) -> None:
             return
         if attempt == EDGE_TRIES:
             break
-        if gs.gap < thick - EDGE_GAP_TOL:
+        felt = [f > PAD_TOUCH for f in gs.finger_forces]
+        across = 0.0
+        if gs.gap < thick - EDGE_GAP_TOL and felt[0] != felt[1]:
+            # One pad on a face, the other finger closed past the leaf: the leaf is off
+            # across the fingers towards the pad that felt it (the left finger on +y).
+            # The fingers, coming in beside it, were stopped at the edge: deeper too.
+            step, across = 2 * EDGE_STEP, EDGE_ACROSS if felt[0] else -EDGE_ACROSS
+            how = "one pad on a face: across and deeper"
+        elif gs.gap < thick - EDGE_GAP_TOL:
             step, how = EDGE_STEP, "nothing between the fingers: deeper"
         else:
             step, how = -EDGE_STEP, "the leaf past the pads: back"
-        log.info("taking the leaf's edge: %s by %.0f mm", how, 1000 * abs(step))
+        log.info("taking the leaf's edge: %s by %.0f mm", how, 1000 * abs(across or step))
         ctx.backend.set_gripper(ctx.side, 0.09, cfg.gripper_effort)
         handle.wait_open(ctx, deadline, 0.09)  # not a fixed wait: the fingers open in ~0.05 s
         servo.sync()
         T = servo.measured_pose()
-        T_to = pin.SE3(T.rotation, T.translation + step * T.rotation[:, 0])
+        move = step * T.rotation[:, 0] + across * T.rotation[:, 1]
+        T_to = pin.SE3(T.rotation, T.translation + move)
         for a in np.linspace(0.0, 1.0, 16)[1:]:
             servo.command(pin.SE3(T.rotation, (1 - a) * T.translation + a * T_to.translation))
             ctx.backend.step(10)

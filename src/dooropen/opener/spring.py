@@ -74,11 +74,17 @@ Measured (2026-12-15, the coverage matrix's own episodes of the 16 pull cells, �
 0.02 rad, widths 0.8–1.2 m, the thesis' start poses, 5 per cell, seeds 0–4 of
 `benchmarks/matrix.py`; the `fast` ones rerun with `gap.GAP_SPEED`): with a 5 N·m/rad closer
 36 of 40 (every cell 80–100 %; `pull_lever` 0 of 40), without one 39 of 40 (`pull_lever`
-34 of 40); frame contact 0 N throughout. What still fails: the pull by the handle losing
-the lever (`pulling_door`, 3 of 80), no collision-free IK for the take-over with the arms
-3 cm apart (`handing_over`, 2 of 80). The pull stops when the latch edge is `PULL_GAP` off
-the jamb: a full 0.34 rad on a wide leaf put the edge out of the edge arm's reach and often
-lost the lever at its end (7 of the 8 such failures of a first run pass now).
+34 of 40); frame contact 0 N throughout. The pull stops when the latch edge is `PULL_GAP`
+off the jamb: a full 0.34 rad on a wide leaf put the edge out of the edge arm's reach and
+often lost the lever at its end (7 of the 8 such failures of a first run pass now).
+The six failures of the matrix's 80 pull episodes on 84f6483 (2026-12-16), each fixed at
+its cause: a lever taken on the fingertips slid out as the pull began (`handle.DEEPER_STEP`);
+a knob held turned by the pads' friction slipped out near the pull's end
+(`pull.EASE_FROM`); a wide leaf's pull went on past the arm's reach and wrenched the knob
+out of the fingers (`pull.REACH_ENDS`); the edge hand, let go after the take-over, stood
+within the planner's clearance of the other arm, so its fold was refused (`INVALID_START`,
+`FREE_MOVE`); the frames' heading error put the edge 2.7 cm across from where the fingers
+closed (`pull.EDGE_ACROSS`).
 """
 
 from __future__ import annotations
@@ -149,27 +155,71 @@ IK_SEEDS = 12
 #: A folding arm is clear of the other once its elbow, wrist and tool are this far on its
 #: own side of the base's centre plane [m] (the edge arm ends the swing across the front).
 OWN_SIDE = 0.05
+#: The edge hand, let go of the leaf after the take-over, may end within the planner's
+#: clearance of the arm now on the edge (a fold from there is refused, `INVALID_START`: the
+#: take-over came 3 cm off the other arm's wrist). It then moves this far [m] straight away
+#: (further back along its fingers, down, out to its own side, or back and down, the first
+#: that ends clear) before the fold is planned again.
+FREE_MOVE = 0.08
 
 
 def _other(side: Side) -> Side:
     return "right" if side == "left" else "left"
 
 
-def _start_fold(ctx: OpenerContext, side: Side) -> tuple[tuple[str, ...], np.ndarray, float]:
+def _start_fold(
+    ctx: OpenerContext, side: Side, deadline: float
+) -> tuple[tuple[str, ...], np.ndarray, float]:
     """Send arm `side` on its way to the folded pose within the base (of
     `pull_through.fold_plans` the one soonest on its own side of the base) without waiting;
     its joint names and goal (for `gap.folded`), and how long [s] until the rest of the move
     keeps the arm on its own side of the base (`own_side_after`)."""
     ctx.refresh_world()
+    try:
+        plans = pull_through.fold_plans(ctx, side)
+    except PlanningError as exc:
+        if exc.status != "INVALID_START" or not _free_start(ctx, side, deadline):
+            raise
+        plans = pull_through.fold_plans(ctx, side)
     # The base waits until the arm is on its own side, then the rest of the fold overlaps
     # its move: the plan soonest there (seeds gave 0.8-2.9 s for the same fold), then the
     # quickest.
     own, traj = min(
-        ((own_side_after(ctx, side, t), t) for t in pull_through.fold_plans(ctx, side)),
+        ((own_side_after(ctx, side, t), t) for t in plans),
         key=lambda c: (c[0], float(c[1].duration)),
     )
     ctx.backend.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
     return traj.names, traj.positions[-1], own
+
+
+def _free_start(ctx: OpenerContext, side: Side, deadline: float) -> bool:
+    """Move arm `side`'s open hand `FREE_MOVE` straight away from where it let go of the
+    leaf (the first of back along its fingers, down, out to its own side, back and down
+    whose line keeps its end clear of everything by the planner's check) and wait for it;
+    whether one was clear. The line itself is not checked: the arm starts within the
+    clearance, and each way leads off the leaf and away from the other arm."""
+    keep = ctx.side
+    ctx.side = side
+    try:
+        ctx.refresh_world()
+        q = ctx.q_full()
+        T = ctx.tool_pose_measured()
+        own = np.array([0.0, 1.0 if side == "left" else -1.0, 0.0])
+        back, down = -T.rotation[:, 0], np.array([0.0, 0.0, -1.0])
+        checker = ctx.world.group_checker(ctx.group)
+        checker.set_fixed(q)
+        for way in (back, down, own, (back + down) / math.sqrt(2.0)):
+            T_to = pin.SE3(T.rotation, T.translation + FREE_MOVE * way)
+            line = ctx.planner().cartesian_line(q, T_to, check_collisions=False)
+            if line.fraction < 0.999 or not checker.is_valid(line.path.positions[-1]):
+                continue
+            log.info("folding: the hand first %.0f mm away %s", 1000 * FREE_MOVE, np.round(way, 2))
+            ctx.run_path(line.path, deadline, duration=0.5 * ctx.config.contact_time)
+            return True
+        log.info("folding: no way off the other arm")
+        return False
+    finally:
+        ctx.side = keep
 
 
 def own_side_after(ctx: OpenerContext, side: Side, traj: Trajectory) -> float:
@@ -319,7 +369,7 @@ def hand_over_edge(ctx: OpenerContext, deadline: float) -> str:
     # The edge arm folds while the base slides onto the centre line and into the gap
     # (`gap.land_leaf`): the base moves away from the leaf and then along it, the hand on the
     # edge away from the folding arm.
-    names, goal, t_own = _start_fold(ctx, edge_arm)
+    names, goal, t_own = _start_fold(ctx, edge_arm, deadline)
     ctx.fold_goal = (names, goal)
     ctx.wait(t_own, deadline)  # a folding arm that crosses in front of the other: not yet
     ctx.side = hold

@@ -265,6 +265,28 @@ def test_drive_to_target_in_the_doors_frame(target: tuple[float, float], branch:
     mon.check()
 
 
+@pytest.mark.parametrize("face", [True, False])
+def test_a_far_target_without_facing_it_first_is_driven_to_without_a_stop(face: bool) -> None:
+    start = (-2.0, 0.0, 0.0)
+    b, d, mon = _setup(start=start)
+    target = (1.2, 0.03)  # in the start's base frame: far, 1.4 degrees off the heading
+    r = d.drive_to_target(target, BASE_FRAME, face=face)
+    assert r.reached, r
+    moved = _true_in_start_frame(b, start)
+    assert math.hypot(moved[0] - target[0], moved[1] - target[1]) < 0.01
+    assert abs(_wrap(moved[2] - math.atan2(target[1], target[0]))) < 1 * DEG
+    c = np.array(mon.commands)
+    speed = np.hypot(c[:, 1], c[:, 2])
+    under_way = float(c[int(np.argmax(speed > 0.015)), 0] - c[0, 0])  # [s] after the start
+    top = int(np.argmax(speed))
+    if face:  # turned in place first (0.72 s): nothing linear until the turn is done
+        assert under_way > 0.3
+    else:  # under way from the first commands, and never slower again until at speed
+        assert under_way < 0.1
+        assert np.all(np.diff(speed[: top + 1]) >= -1e-9)
+    mon.check()
+
+
 def test_go_to_pose_in_front_of_the_door_facing_it() -> None:
     b, d, mon = _detected((-2.2, -0.6, 0.8))
     g = DoorSpec().geometry

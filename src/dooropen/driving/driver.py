@@ -122,6 +122,7 @@ class BaseDriver(DriveLoop):
         frame: str = ODOM_FRAME,
         deadline: float | None = None,
         track: bool = False,
+        face: bool = True,
     ) -> DriveResult:
         """Drive to `point` as the thesis did.
 
@@ -133,8 +134,10 @@ class BaseDriver(DriveLoop):
             frame: Frame of `point`.
             deadline: Longest duration of the whole motion [s of simulation time].
             track: Look the target up at every tick instead of once at the start.
+            face: False: no stop to face a far target first: driven to omnidirectionally,
+                turning to face it on the way.
         """
-        return self._reach("drive_to_target", point, frame, None, deadline, track)
+        return self._reach("drive_to_target", point, frame, None, deadline, track, face)
 
     def go_to_pose(
         self,
@@ -246,6 +249,7 @@ class BaseDriver(DriveLoop):
         yaw: float | None,
         deadline: float | None,
         track: bool,
+        face: bool = True,
     ) -> DriveResult:
         goal = self._goal(point, frame, track)
         if yaw is None:
@@ -259,14 +263,16 @@ class BaseDriver(DriveLoop):
         e = goal() - np.array([o.x, o.y])
         dist = float(np.linalg.norm(e))
         far = dist >= self.profile.near_radius
-        face = wrap_angle(math.atan2(e[1], e[0]) - o.yaw) if far else 0.0
-        t_end = self._deadline(deadline, dist, abs(face) + (math.pi if yaw is not None else 0.0))
+        bearing = wrap_angle(math.atan2(e[1], e[0]) - o.yaw) if far else 0.0
+        t_end = self._deadline(deadline, dist, abs(bearing) + (math.pi if yaw is not None else 0.0))
         parts: list[DriveResult] = []
         hold = o.yaw
-        if far:
+        if far and face:
             parts.append(self._run(op, self._facing(goal, o, track), t_end))
             o = self.observe()
             e = goal() - np.array([o.x, o.y])
+            hold = math.atan2(e[1], e[0])
+        elif far:  # turned to on the way, by the heading's feedback
             hold = math.atan2(e[1], e[0])
         if not parts or parts[-1].reached:
             parts.append(self._run(op, GoTo(self.profile, self.period, goal, hold), t_end))

@@ -66,8 +66,11 @@ SLIDE_EFFORT = 8.0
 SLIDE_SPEED = 0.12
 SLIDE_MAX = 0.07
 PAST_CLOSE = 0.003
-#: Speed of the hand's short moves between the slides [m/s].
-MOVE_SPEED = 0.15
+#: Speed of the hand's short moves between the slides [m/s]: the fingers open (8 cm) about
+#: the knob (40-65 mm) along the pads, or back to a depth found by touch. At 0.15 m/s the
+#: moves (2-4 cm each, four a grasp) took 0.24-0.29 s; at 0.3 m/s 0.35 s less a knob grasp
+#: (the 20 latched push knob episodes of the coverage matrix, 20/20 held, 0 N on the frame).
+MOVE_SPEED = 0.3
 MOVE_SETTLE = 0.04
 #: From where the fingers closed past the knob's front face, in by this [m]: the pads' far
 #: ends are 16 mm in front of the tool frame, and the fingers are felt closing 1-1.5 cm

@@ -49,6 +49,10 @@ BLOCKED_LAG = 0.15
 WATCHED = ("shoulder_pan_joint", "shoulder_lift_joint", "upper_arm_roll_joint", "elbow_flex_joint")
 #: The wrist roll's place in an arm's joint group.
 WRIST_ROLL = 6
+#: Driving through, a target within this of the base's bearing [rad] is driven to without
+#: facing it first if the base still rolls on faster than `ROLLING` [m/s]: the facing turn
+#: (to 0.002 rad, holding the position) stopped it for about 0.25 s to turn about 0.01 rad.
+FACE_WITHIN, ROLLING = 0.1, 0.05
 #: Physics steps between two looks at the arm while the base drives through.
 WATCH_STEPS = 10
 #: Clearances [m] from the wall and the door frame the arm's path to the front keeps, tried
@@ -462,12 +466,18 @@ def drive_through(ctx: OpenerContext, deadline: float) -> str:
             _hold(b, names)
             raise CheckError(f"the arm is blocked while driving through ({why})")
 
+    target = (ctx.config.drive_past + wall, ctx.doorway_centre_y())
+    T_db = ctx.T_base("doors").inverse()  # the target's bearing from the base's heading:
+    e = T_db.rotation.T[:2, :2] @ (np.array(target) - T_db.translation[:2])
+    # (from standstill the turn costs no braking, and gives an arm still coming forward time)
+    rolling = ctx.backend.odometry().speed > ROLLING
     ctx.backend.add_step_hook(after=look, every=WATCH_STEPS)
     try:
         res = ctx.driver.drive_to_target(
-            (ctx.config.drive_past + wall, ctx.doorway_centre_y()),
+            target,
             frame="doors",
             deadline=deadline - ctx.backend.time,
+            face=abs(math.atan2(e[1], e[0])) > FACE_WITHIN or not rolling,
         )
     finally:
         ctx.backend.remove_step_hook(look)

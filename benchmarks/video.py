@@ -4,16 +4,21 @@
     python benchmarks/video.py [--profile thesis] [--json] [--write-docs]
 
 Runs the episode of examples/open_door.py (default door, start (-1.8, 0.3, 0), 12 fps,
-400x300) without a video, with the video rendered in 1 worker process (the default, no
-multisampling), in 2 worker processes, in 1 with 4x multisampling, and rendered inline,
-alternating, and reports the wall times and their ratios.
+400x300) without a video, with the video rendered in 1 worker process and a standby one
+that takes its share of the frames left when the episode ends (the default, no
+multisampling), in 1 worker process alone (the default before), in 2 worker processes, in
+1 with its standby and 4x multisampling, and rendered inline, alternating, and reports the
+wall times and their ratios.
 With --json the last line is one JSON object with wall_no_video_s, wall_video_s,
-wall_video_2_workers_s, wall_video_aa_s (4x multisampling), wall_video_inline_s, video_ratio
+wall_video_1_worker_s (no standby), video_1_worker_ratio, wall_video_2_workers_s, wall_video_aa_s (4x multisampling), wall_video_inline_s, video_ratio
 (target <= 1.5), video_2_workers_ratio, video_aa_ratio, video_inline_ratio, each run's
 (walls_no_video_s, walls_video_s, video_ratios), where the default video's wall time went
 (video_episode_s: until the episode closed its video, video_tail_s: after,
-video_processes_cpu_s: its render processes' and encoder's CPU as they counted it,
-video_2_workers_cpu_s the same with 2), and the cost of the
+video_left_frames: the frames not drawn yet when it closed, video_standby_frames: those the
+standby process drew, video_processes_cpu_s: its render processes' and encoder's CPU as
+they counted it, video_2_workers_cpu_s the same with 2; video_1_worker_episode_s,
+video_1_worker_tail_s and video_1_worker_left_frames the same without the standby), and the
+cost of the
 video: render_cpu_ms and encode_cpu_ms a frame, workers_startup_cpu_s, frames, episode_cpu_s,
 video_cpu_s, bound_wall_s and bound_ratio (the least 2 cores can do), frame_budget_ms (what a
 frame may cost for 1.5x); and whether the pictures are MuJoCo's: frames_identical_to_mujoco
@@ -75,13 +80,17 @@ def run(mode: str, profile: str, tmp: Path) -> dict[str, float]:
     WATCHED.clear()
     old = video_mod.VideoRecorder.__init__.__defaults__
     assert old is not None
-    fps, size, camera, _worker, _antialias, workers = old
+    fps, size, camera, _worker, _antialias, workers, standby = old
     if mode == "inline":  # `worker` off: render in the episode's process (as before)
-        video_mod.VideoRecorder.__init__.__defaults__ = (fps, size, camera, False, True, 1)
+        video_mod.VideoRecorder.__init__.__defaults__ = (fps, size, camera, False, True, 1, 0)
     elif mode == "worker_aa":  # in the workers, with the live renderer's 4x multisampling
-        video_mod.VideoRecorder.__init__.__defaults__ = (fps, size, camera, True, True, workers)
-    elif mode == "worker2":  # two worker processes (before)
-        video_mod.VideoRecorder.__init__.__defaults__ = (fps, size, camera, True, False, 2)
+        video_mod.VideoRecorder.__init__.__defaults__ = (
+            *(fps, size, camera, True, True, workers, standby),
+        )
+    elif mode == "worker1":  # one worker process, no standby (the default before)
+        video_mod.VideoRecorder.__init__.__defaults__ = (fps, size, camera, True, False, 1, 0)
+    elif mode == "worker2":  # two worker processes, no standby (the default before that)
+        video_mod.VideoRecorder.__init__.__defaults__ = (fps, size, camera, True, False, 2, 0)
     try:
         if mode == "inline":  # its GL context in a child: this process forks the workers
             wall, sim_s = _in_child(lambda: _episode(profile, video))
@@ -97,6 +106,11 @@ def run(mode: str, profile: str, tmp: Path) -> dict[str, float]:
         out["tail_s"] = float(WATCHED["closed"]) - float(WATCHED["closing"])  # type: ignore[arg-type]
         out["processes_cpu_s"] = sum(float(r["cpu_s"]) + float(r["encoder_cpu_s"]) for r in reports)
         out["threads"] = max(int(r.get("threads") or 0) for r in reports)
+        first = [r for r in reports if r.get("role") == 0]
+        out["left_frames"] = float(first[0].get("left") or 0) if first else 0.0
+        out["standby_frames"] = float(
+            sum(int(r.get("frames") or 0) for r in reports if r.get("role", 0) != 0)
+        )
     extra = "".join(f", {k} {v:.2f}" for k, v in out.items() if k != "wall_s")
     print(f"{mode:9s}: wall {wall:6.2f} s for {sim_s:.1f} s sim{extra}", flush=True)
     return out
@@ -134,7 +148,7 @@ def _children_cpu() -> float:
 
 
 def workers_startup_cpu(tmp: Path) -> float:
-    """CPU [s] of the default render processes (1) that start (forked from this process, or
+    """CPU [s] of the default render processes (1 and its standby) that start (forked from this process, or
     an interpreter started and importing, a GL context each) and get no state: the video's
     cost before any frame. Measured before this process makes a GL context of its own."""
     from dooropen.backend import MuJoCoBackend
@@ -265,21 +279,26 @@ def main() -> int:
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--write-docs", action="store_true")
     args = ap.parse_args()
-    modes = ["none", "worker", "worker2", "worker_aa"] + ([] if args.no_inline else ["inline"])
+    modes = ["none", "worker", "worker1", "worker2", "worker_aa"]
+    modes += [] if args.no_inline else ["inline"]
     runs: dict[str, list[dict[str, float]]] = {m: [] for m in modes}
     load0 = os.getloadavg()[0]
     _watch()
     with tempfile.TemporaryDirectory() as tmp:
         open_door(DoorSpec(), start=(-1.8, 0.3, 0.0), profile=args.profile)  # compiles the scene
-        for _ in range(args.repeats):
-            for m in modes:
+        for k in range(args.repeats):  # each variant after each other one, in turn
+            for m in modes if k % 2 == 0 else modes[::-1]:
                 runs[m].append(run(m, args.profile, Path(tmp)))
         load1 = os.getloadavg()[0]
         cost = frame_cost(args.profile, Path(tmp), Path(tmp) / "worker.mp4")
     med = {m: statistics.median(r["wall_s"] for r in rs) for m, rs in runs.items()}
     parts = {  # the default video's runs: where its wall time went
         f"video_{k}": statistics.median(r[k] for r in runs["worker"])
-        for k in ("episode_s", "tail_s", "processes_cpu_s")
+        for k in ("episode_s", "tail_s", "processes_cpu_s", "left_frames", "standby_frames")
+    }
+    parts |= {  # the same without the standby process
+        f"video_1_worker_{k}": statistics.median(r[k] for r in runs["worker1"])
+        for k in ("episode_s", "tail_s", "left_frames")
     }
     s = {
         "profile": args.profile,
@@ -295,6 +314,11 @@ def main() -> int:
         "wall_no_video_s": med["none"],
         "wall_video_s": med["worker"],
         "video_ratio": med["worker"] / med["none"],
+        "wall_video_1_worker_s": med["worker1"],
+        "video_1_worker_ratio": med["worker1"] / med["none"],
+        "video_1_worker_ratios": [
+            v["wall_s"] / n["wall_s"] for v, n in zip(runs["worker1"], runs["none"], strict=True)
+        ],
         "wall_video_2_workers_s": med["worker2"],
         "video_2_workers_ratio": med["worker2"] / med["none"],
         "wall_video_aa_s": med["worker_aa"],
@@ -326,6 +350,7 @@ def main() -> int:
             else ""
         )
         ratios = ", ".join(f"{r:.2f}×" for r in s["video_ratios"])
+        ratios_1 = ", ".join(f"{r:.2f}×" for r in s["video_1_worker_ratios"])
         replace_section(
             "video",
             f"""## Video off the critical path (benchmarks/video.py)
@@ -338,16 +363,19 @@ before, {s["load_average_after"]:.1f} after (shared machine). The README's main 
 | episode | wall [s] | ratio to no video | target |
 |---|---|---|---|
 | without video | {s["wall_no_video_s"]:.1f} | 1 | |
-| with the video rendered in 1 worker process (the default: no multisampling) | {s["wall_video_s"]:.1f} | {s["video_ratio"]:.2f}× | ≤ 1.5× |
-| the same in 2 worker processes (the default before) | {s["wall_video_2_workers_s"]:.1f} | {s["video_2_workers_ratio"]:.2f}× | |
-| 1 worker with 4× multisampling (`antialias=True`, as the live renderer) | {s["wall_video_aa_s"]:.1f} | {s["video_aa_ratio"]:.2f}× | |
+| with the video rendered in 1 worker process and a standby one for the frames left (the default: no multisampling) | {s["wall_video_s"]:.1f} | {s["video_ratio"]:.2f}× | ≤ 1.5× |
+| the same in 1 worker process alone (the default before) | {s["wall_video_1_worker_s"]:.1f} | {s["video_1_worker_ratio"]:.2f}× | |
+| the same in 2 worker processes, no standby (the default before that) | {s["wall_video_2_workers_s"]:.1f} | {s["video_2_workers_ratio"]:.2f}× | |
+| 1 worker and its standby with 4× multisampling (`antialias=True`, as the live renderer) | {s["wall_video_aa_s"]:.1f} | {s["video_aa_ratio"]:.2f}× | |
 {inline}
-Each run's ratio (no video and the default video alternating): {ratios}. Where the default
+Each run's ratio (no video and the default video alternating): {ratios} (1 worker process
+alone: {ratios_1}). Where the default
 video's wall time went (medians of its runs): the episode until it handed its video to
 `VideoRecorder.close` {s["video_episode_s"]:.2f} s (without a video the whole episode took
 {s["wall_no_video_s"]:.2f} s: the difference is CPU the render processes took from the
 episode's process, and on a loaded machine the other jobs' share), then {s["video_tail_s"]:.2f} s until the render processes had drawn and encoded the
-frames left; the render processes and their encoder counted {s["video_processes_cpu_s"]:.2f} s of CPU
+{s["video_left_frames"]:.0f} frames left, the standby process {s["video_standby_frames"]:.0f} of them (1 worker alone: {s["video_1_worker_episode_s"]:.2f} s, then
+{s["video_1_worker_tail_s"]:.2f} s for {s["video_1_worker_left_frames"]:.0f} frames left); the render processes and their encoder counted {s["video_processes_cpu_s"]:.2f} s of CPU
 ({s["video_2_workers_cpu_s"]:.2f} s with two render processes). CPU counts inflate when the cores are
 shared with other jobs (caches, switches), so the same work counted on a quiet machine is less.
 
@@ -355,8 +383,8 @@ What the video costs, measured in the same run on the episode's own {s["frames"]
 (CPU time; 2 cores): rendering {s["render_cpu_ms"]:.1f} ms a frame (Mesa's llvmpipe, no
 multisampling, the render processes' settings: a 400×300 offscreen buffer, no shadow map,
 llvmpipe rasterising in the drawing thread; in this process, with nothing else of the benchmark running), encoding {s["encode_cpu_ms"]:.1f} ms a frame (ffmpeg, libx264 `ultrafast`, `zerolatency`, one thread), and
-{s["workers_startup_cpu_s"]:.2f} s for the render process to start (forked from the episode's
-process: its GL context, with the floor's and sky's textures), so
+{s["workers_startup_cpu_s"]:.2f} s for the render processes to start (forked from the episode's
+process: the first's GL context, with the floor's and sky's textures, and the standby's), so
 {s["video_cpu_s"]:.1f} s of CPU besides the episode's own {s["episode_cpu_s"]:.1f} s. Two idle cores cannot
 finish both in less than {s["bound_wall_s"]:.1f} s, {s["bound_ratio"]:.2f}× the episode's {s["episode_cpu_s"]:.1f} s: ≤ 1.5× would need
 all of a frame (drawing and encoding) in about {s["frame_budget_ms"]:.1f} ms of CPU. A frame draws only what

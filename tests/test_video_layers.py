@@ -121,18 +121,22 @@ for _ in range(12):
     sim.step(20)
     states.append(sim.picture_state())
 out = Path(sys.argv[1])
-for name, fork in (("fork", True), ("spawn", False)):
+# (the states come at once: worker 0 is still starting when they end, so the standby
+# worker takes every other one)
+for name, fork, workers in (("fork", True, 1), ("fork2", True, 2), ("spawn", False, 1)):
     assert video._can_fork() == fork, name  # no EGL display here before the first video
     if not fork:
         video._can_fork = lambda: False
     replay = Replay(sim, states)
-    rec = video.VideoRecorder(replay, out / f"{name}.gif", fps=25, size=(64, 48), workers=2)
+    rec = video.VideoRecorder(replay, out / f"{name}.gif", fps=25, size=(64, 48), workers=workers)
     for k in range(len(states)):
         replay.k = k
         rec(replay)
     rec.close()
     assert rec.error is None and rec.frames == 12, (name, rec.error, rec.frames)
-    if fork:
+    drew = [r["frames"] for r in rec.reports]
+    assert len(drew) == workers + 1 and drew[0] == 12 and drew[-1] > 0, (name, rec.reports)
+    if name == "fork2":
         sim.render("overview", 32, 24)  # an EGL display in this process: no forking now
 try:
     os.waitpid(-1, os.WNOHANG)
@@ -156,9 +160,10 @@ print("ok")
 def test_forked_render_processes_make_the_spawned_ones_video(tmp_path: Path) -> None:
     """Render processes forked from the episode's (a fresh interpreter: no EGL display in
     it yet) write the same file, byte for byte, as those started as a new interpreter and as
-    MuJoCo's full drawings of the same states (the second worker given the still layer by
-    the first, its floor and sky textures dropped), and none is left behind; once the
-    process has an EGL display, they are spawned."""
+    MuJoCo's full drawings of the same states (the other workers given the still layer by
+    the first, their floor and sky textures dropped; the standby worker drawing every other
+    frame left when the states end, with one worker or two), and none is left behind; once
+    the process has an EGL display, they are spawned."""
     run = subprocess.run(
         [sys.executable, "-c", _FORK_THEN_SPAWN, str(tmp_path)],
         capture_output=True,
@@ -167,7 +172,7 @@ def test_forked_render_processes_make_the_spawned_ones_video(tmp_path: Path) -> 
     )
     assert run.returncode == 0 and run.stdout.strip().endswith("ok"), run.stderr[-3000:]
     fork, spawn = (tmp_path / "fork.gif").read_bytes(), (tmp_path / "spawn.gif").read_bytes()
-    assert fork == spawn and len(fork) > 1000
+    assert fork == spawn == (tmp_path / "fork2.gif").read_bytes() and len(fork) > 1000
     assert fork == (tmp_path / "mujoco.gif").read_bytes()  # the pictures MuJoCo draws
 
 
@@ -253,7 +258,7 @@ out = Path(sys.argv[1])
 sim = MuJoCoBackend(start=(-1.6, 0.2, 0.4))
 for raster in ("0", None):  # the default; Mesa's own (a rasteriser thread a core)
     frame_worker.RASTER_THREADS = raster  # (the forked render processes see it)
-    rec = video.VideoRecorder(sim, out / f"{raster}.mp4", fps=25, size=(64, 48), workers=2)
+    rec = video.VideoRecorder(sim, out / f"{raster}.mp4", fps=25, size=(64, 48))
     sim.add_step_hook(after=rec, every=0)
     sim.step(60)
     rec.close()

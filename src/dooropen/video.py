@@ -6,6 +6,9 @@ states in turn to render processes (`dooropen.backend.frame_worker`), started wi
 recorder so that their start-up overlaps the episode. They draw the states with the backend's
 `FrameRenderer` code while the episode runs on; the first of them interleaves the others'
 frames in order and encodes the file, so no picture passes through the episode's process.
+A standby render process, started with them, waits idle (no CPU taken from the episode)
+until the episode ends; then the first deals it every other frame not drawn yet, so the
+frames left are drawn on two cores.
 The pictures are the ones the live renderer draws (same model, camera and size). A backend
 without `frame_renderer` is rendered inline.
 
@@ -144,12 +147,14 @@ class VideoRecorder:
         worker: Render in worker processes when the backend can (False: inline).
         antialias: Multisample the workers' frames as the live renderer does (about 3x the
             CPU time per frame); False draws the same scene with hard edges.
-        workers: Render processes (states dealt to them in turn; the first encodes the
-            frames in order, its encoder in a process of its own). One by default: its GL
-            driver (Mesa's llvmpipe) rasterises in a thread a core and the encoder runs
-            beside it, so once the episode ends it has the cores to itself, without a
-            second GL context to start and every other frame to pass between the processes
-            (benchmarks/video.py measures 1 and 2 in the same run).
+        workers: Render processes while the episode runs (states dealt to them in turn;
+            the first encodes the frames in order, its encoder in a process of its own).
+            One by default: with the episode on one core, it and its encoder take the
+            other; a second would take CPU from the episode.
+        standby: Render processes that wait idle while the episode runs; once it ends,
+            the first deals its frames not drawn yet in turn to itself and to them (one by
+            default: the frames left drawn on two cores; benchmarks/video.py measures 1
+            with and without it and 2 in the same run).
     """
 
     def __init__(
@@ -162,6 +167,7 @@ class VideoRecorder:
         worker: bool = True,
         antialias: bool = False,
         workers: int = 1,
+        standby: int = 1,
     ) -> None:
         self.backend, self.path, self.fps, self.size, self.camera = backend, path, fps, size, camera
         self.period = 1.0 / fps
@@ -176,12 +182,13 @@ class VideoRecorder:
         make = getattr(backend, "frame_renderer", None) if worker else None
         if make is not None:
             renderer = make(camera, *size, samples=None if antialias else 0)
-            self._start_workers(renderer, max(1, int(workers)))
+            self._start_workers(renderer, max(1, int(workers)), max(0, int(standby)))
 
-    def _start_workers(self, renderer: Any, n: int) -> None:
+    def _start_workers(self, renderer: Any, n: int, standby: int = 0) -> None:
         helpers: list[dict[str, int]] = []
         passed: list[int] = []
         inputs, backs, self._fds = [], [], []
+        tail_states, tail_frames = [], []
         for _ in range(n - 1):  # worker 0 forks the others; states to each, frames to 0
             states_r, states_w = os.pipe()
             frames_r, frames_w = os.pipe()
@@ -193,6 +200,17 @@ class VideoRecorder:
             backs.append(back_w)
             passed += [states_r, frames_r, frames_w, back_r, back_w]
             self._fds.append(states_w)
+        for _ in range(standby):  # idle until worker 0's input ends, then its share of the rest
+            states_r, states_w = os.pipe()
+            frames_r, frames_w = os.pipe()
+            back_r, back_w = os.pipe()
+            for fd in (states_w, frames_r, back_w):
+                _big_pipe(fd)
+            helpers.append({"stdin_fd": states_r, "frames_fd": frames_w, "back_fd": back_r})
+            tail_states.append(states_w)
+            tail_frames.append(frames_r)
+            backs.append(back_w)
+            passed += [states_r, states_w, frames_r, frames_w, back_r, back_w]
         fork = _can_fork()
         self._tmp = None if fork else tempfile.mkdtemp(prefix="dooropen-video-")
         cfg = {
@@ -202,6 +220,8 @@ class VideoRecorder:
             "inputs": inputs,
             "backs": backs,
             "helpers": helpers,
+            "tail_states": tail_states,
+            "tail_frames": tail_frames,
         }
         proc = _fork(renderer.model, cfg, passed) if fork else _spawn(cfg, passed)
         for fd in passed:  # the workers hold them now

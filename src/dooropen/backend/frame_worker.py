@@ -7,8 +7,11 @@ only one pays the interpreter's start. Worker k of n reads the raw states dealt 
 (``[time, *qpos]``, float64) from its pipe, draws each with `Painter` (`draw`'s pictures,
 the world's still part drawn once) and writes the raw RGB frame to a pipe; worker 0 instead
 interleaves its own frames with the others' in the order the states were dealt and encodes
-the file. The frames never pass through the episode's process, whose Python thread keeps its
-core. On EOF each worker prints one JSON line (``role``, ``frames``, ``error``) and exits.
+the file. Standby workers (``tail_states``, ``tail_frames``) wait idle until worker 0's input
+ends; worker 0 then deals them, in turn with itself, the states it has not drawn yet
+(`_Share`). The frames never pass through the episode's process, whose Python thread keeps
+its core. On EOF each worker prints one JSON line (``role``, ``frames``, ``error``; worker 0
+also ``left``: its states not drawn yet when its input ended) and exits.
 
 This module and `frame_layers`, `frame_cull` import nothing of `dooropen`, so
 `FrameRenderer` can share `Painter`.
@@ -19,6 +22,7 @@ from __future__ import annotations
 import json
 import os
 import sys
+from collections import deque
 from pathlib import Path
 from typing import Any
 
@@ -117,9 +121,84 @@ def _write_all(fd: int, data: memoryview) -> None:
         data = data[os.write(fd, data) :]
 
 
+class _Share:
+    """Worker 0's own states, read as they come: at each `next` it takes everything its pipe
+    holds (non-blocking), so it sees the end of the episode (EOF) as soon as the episode
+    closes the pipe, not once it has drawn the states before it. Then it deals the states
+    it has not drawn yet in turn to itself and the standby workers (``standby``: their pipes
+    of states, closed once dealt), which waited idle while the episode ran.
+
+    Args:
+        fd: The pipe of states (made non-blocking).
+        nrec: Bytes a state.
+        standby: The standby workers' pipes of states.
+    """
+
+    def __init__(self, fd: int, nrec: int, standby: list[int]) -> None:
+        self.fd, self.nrec, self.standby = fd, nrec, standby
+        self.left: int | None = None  # states not drawn yet when the input ended
+        self._eof = False
+        self._buf = bytearray()
+        self._queue: deque[bytes | int] = deque()
+        os.set_blocking(fd, False)
+
+    def next(self) -> bytes | int | None:
+        """The next state to draw (bytes), or the standby worker (its index) whose next
+        frame comes next, or None: no more."""
+        self._pull(wait=not self._queue)
+        if self._eof and self.left is None:
+            self.left = len(self._queue)
+            self._deal()
+        return self._queue.popleft() if self._queue else None
+
+    def _pull(self, wait: bool) -> None:
+        """Take what the pipe holds; with `wait`, block until a state or EOF is there."""
+        import select
+
+        while not self._eof:
+            try:
+                chunk = os.read(self.fd, 1 << 16)
+            except BlockingIOError:
+                if not wait or self._queue:
+                    return
+                select.select([self.fd], [], [])
+                continue
+            if not chunk:
+                self._eof = True
+                return
+            self._buf += chunk
+            n = len(self._buf) // self.nrec * self.nrec
+            if n:
+                raw = bytes(self._buf[:n])
+                del self._buf[:n]
+                self._queue.extend(raw[i : i + self.nrec] for i in range(0, n, self.nrec))
+
+    def _deal(self) -> None:
+        n = len(self.standby) + 1
+        queue: deque[bytes | int] = deque()
+        for i, state in enumerate(self._queue):
+            if i % n == 0 or isinstance(state, int):
+                queue.append(state)
+            else:
+                _write_all(self.standby[i % n - 1], memoryview(state))
+                queue.append(i % n - 1)
+        self._queue = queue
+        self.close()
+
+    def close(self) -> None:
+        """End the standby workers' input (once)."""
+        for fd in self.standby:
+            os.close(fd)
+        self.standby = []
+
+
 def _render(model: Any, cfg: dict[str, Any]) -> dict[str, Any]:
     """One worker's loop: draw the states read from ``stdin_fd``; write the frames to
-    ``frames_fd``, or (worker 0) interleave them with those read from ``inputs`` and encode."""
+    ``frames_fd``, or (worker 0) interleave them with those read from ``inputs`` and encode.
+
+    Worker 0 deals, once its input ends, the states it has not drawn yet in turn to itself
+    and the standby workers (``tail_states``: each one's pipe of states; ``tail_frames``:
+    their frames), which waited idle until then, and takes their frames in order."""
     import numpy as np
 
     nrec = 8 * (int(cfg["nq"]) + 1)
@@ -128,12 +207,14 @@ def _render(model: Any, cfg: dict[str, Any]) -> dict[str, Any]:
     out_fd = cfg.get("frames_fd")  # the others: where their frames go
     backs = [int(fd) for fd in cfg.get("backs", [])]  # worker 0: the still layer to them
     back = cfg.get("back_fd")  # the others: the still layer from worker 0
+    tail_states = [int(fd) for fd in cfg.get("tail_states", [])]  # worker 0: standby workers'
+    tail_frames = [int(fd) for fd in cfg.get("tail_frames", [])]
     if back is not None and layered(model, cfg["camera"]):
         drop_still_textures(model)  # (this worker's copy of the model)
     try:
         painter = Painter(model, cfg["camera"], w, h)
     except Exception as exc:  # no GL context: say how to get one
-        for fd in backs:  # (the others then stop at once)
+        for fd in backs + tail_states:  # (the others then stop at once)
             os.close(fd)
         return {
             "frames": 0,
@@ -144,6 +225,7 @@ def _render(model: Any, cfg: dict[str, Any]) -> dict[str, Any]:
     writer, frames, error = None, 0, None
     stdin = int(cfg.get("stdin_fd", 0))
     k = 0
+    share = _Share(stdin, nrec, tail_states) if out_fd is None else None  # worker 0's
     try:
         if backs:
             if painter.layered:
@@ -166,16 +248,26 @@ def _render(model: Any, cfg: dict[str, Any]) -> dict[str, Any]:
             os.close(int(back))
         while True:
             src = k % (len(inputs) + 1)
-            if src == 0:
+            if src == 0 and share is not None:  # worker 0's own share
+                item = share.next()
+                if item is None:
+                    break
+                if isinstance(item, int):  # a standby worker's frame
+                    raw = _read_exactly(tail_frames[item], w * h * 3)
+                    if raw is None:
+                        raise RuntimeError("a standby video worker stopped")
+                    img = np.frombuffer(raw, np.uint8).reshape(h, w, 3)
+                else:
+                    img = painter(np.frombuffer(item, np.float64))
+            elif src == 0 and out_fd is not None:  # a worker beside worker 0
                 rec = _read_exactly(stdin, nrec)
                 if rec is None:
                     break
                 img = painter(np.frombuffer(rec, np.float64))
-                if out_fd is not None:
-                    _write_all(int(out_fd), memoryview(img.tobytes()))
-                    frames += 1
-                    k += 1
-                    continue
+                _write_all(int(out_fd), memoryview(img.tobytes()))
+                frames += 1
+                k += 1
+                continue
             else:
                 raw = _read_exactly(inputs[src - 1], w * h * 3)
                 if raw is None:
@@ -192,10 +284,30 @@ def _render(model: Any, cfg: dict[str, Any]) -> dict[str, Any]:
         threads = _threads()  # (its GL driver's among them)
         for fd in backs:
             os.close(fd)
+        if share is not None:
+            share.close()
         if writer is not None:
             writer.close()
         painter.close()
-    return {"frames": frames, "error": error, "threads": threads}
+    left = share.left if share is not None else None
+    return {"frames": frames, "error": error, "threads": threads, "left": left}
+
+
+def _deal(own: list[Any], tail_states: list[int]) -> list[Any]:
+    """Deal worker 0's states not drawn yet in turn to itself and the standby workers
+    (writing theirs to their pipes, which then end): what worker 0 takes in order, its own
+    states (bytes) or the index of the standby worker whose next frame is the one."""
+    n = len(tail_states) + 1
+    order: list[Any] = []
+    for i, item in enumerate(own):
+        if isinstance(item, int) or i % n == 0:
+            order.append(item)
+        else:
+            _write_all(tail_states[i % n - 1], memoryview(item))
+            order.append(i % n - 1)
+    for fd in tail_states:
+        os.close(fd)
+    return order
 
 
 def _threads() -> int | None:
@@ -241,7 +353,8 @@ def serve(model: Any, cfg: dict[str, Any]) -> None:
     helpers = cfg.get("helpers", [])
     ends = ("stdin_fd", "frames_fd", "back_fd")
     mine = {int(h[e]) for h in helpers for e in ends if e in h}
-    theirs = mine | {int(fd) for key in ("inputs", "backs") for fd in cfg.get(key, [])}
+    worker0 = ("inputs", "backs", "tail_states", "tail_frames")
+    theirs = mine | {int(fd) for key in worker0 for fd in cfg.get(key, [])}
     theirs.add(int(cfg.get("stdin_fd", 0)))
     pids = []
     for role, helper in enumerate(helpers, start=1):
@@ -249,7 +362,8 @@ def serve(model: Any, cfg: dict[str, Any]) -> None:
         if pid == 0:
             for fd in theirs - {int(helper[e]) for e in ends if e in helper}:
                 os.close(fd)
-            _report(role, _render(model, {**cfg, **helper, "inputs": [], "backs": []}), report)
+            alone: dict[str, list[int]] = {key: [] for key in worker0}
+            _report(role, _render(model, {**cfg, **helper, **alone}), report)
             os._exit(0)
         pids.append(pid)
     for fd in mine:  # the helpers hold their ends now

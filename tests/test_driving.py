@@ -270,7 +270,7 @@ def test_a_far_target_without_facing_it_first_is_driven_to_without_a_stop(face: 
     start = (-2.0, 0.0, 0.0)
     b, d, mon = _setup(start=start)
     target = (1.2, 0.03)  # in the start's base frame: far, 1.4 degrees off the heading
-    r = d.drive_to_target(target, BASE_FRAME, face=face)
+    r = d.drive_to_target(target, BASE_FRAME, face_within=0.0 if face else 0.1)
     assert r.reached, r
     moved = _true_in_start_frame(b, start)
     assert math.hypot(moved[0] - target[0], moved[1] - target[1]) < 0.01

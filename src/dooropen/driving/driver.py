@@ -122,7 +122,7 @@ class BaseDriver(DriveLoop):
         frame: str = ODOM_FRAME,
         deadline: float | None = None,
         track: bool = False,
-        face: bool = True,
+        face_within: float = 0.0,
     ) -> DriveResult:
         """Drive to `point` as the thesis did.
 
@@ -134,10 +134,11 @@ class BaseDriver(DriveLoop):
             frame: Frame of `point`.
             deadline: Longest duration of the whole motion [s of simulation time].
             track: Look the target up at every tick instead of once at the start.
-            face: False: no stop to face a far target first: driven to omnidirectionally,
-                turning to face it on the way.
+            face_within: A far target within this of the base's heading [rad] is driven to
+                without stopping to face it first, turning to face it on the way (0: always
+                faced first, as the thesis did).
         """
-        return self._reach("drive_to_target", point, frame, None, deadline, track, face)
+        return self._reach("drive_to_target", point, frame, None, deadline, track, face_within)
 
     def go_to_pose(
         self,
@@ -249,7 +250,7 @@ class BaseDriver(DriveLoop):
         yaw: float | None,
         deadline: float | None,
         track: bool,
-        face: bool = True,
+        face_within: float = 0.0,
     ) -> DriveResult:
         goal = self._goal(point, frame, track)
         if yaw is None:
@@ -267,7 +268,7 @@ class BaseDriver(DriveLoop):
         t_end = self._deadline(deadline, dist, abs(bearing) + (math.pi if yaw is not None else 0.0))
         parts: list[DriveResult] = []
         hold = o.yaw
-        if far and face:
+        if far and abs(bearing) > face_within:
             parts.append(self._run(op, self._facing(goal, o, track), t_end))
             o = self.observe()
             e = goal() - np.array([o.x, o.y])

@@ -466,18 +466,15 @@ def drive_through(ctx: OpenerContext, deadline: float) -> str:
             _hold(b, names)
             raise CheckError(f"the arm is blocked while driving through ({why})")
 
-    target = (ctx.config.drive_past + wall, ctx.doorway_centre_y())
-    T_db = ctx.T_base("doors").inverse()  # the target's bearing from the base's heading:
-    e = T_db.rotation.T[:2, :2] @ (np.array(target) - T_db.translation[:2])
-    # (from standstill the turn costs no braking, and gives an arm still coming forward time)
+    # From standstill the turn costs no braking, and gives an arm still coming forward time.
     rolling = ctx.backend.odometry().speed > ROLLING
     ctx.backend.add_step_hook(after=look, every=WATCH_STEPS)
     try:
         res = ctx.driver.drive_to_target(
-            target,
+            (ctx.config.drive_past + wall, ctx.doorway_centre_y()),
             frame="doors",
             deadline=deadline - ctx.backend.time,
-            face=abs(math.atan2(e[1], e[0])) > FACE_WITHIN or not rolling,
+            face_within=FACE_WITHIN if rolling else 0.0,
         )
     finally:
         ctx.backend.remove_step_hook(look)

@@ -52,7 +52,9 @@ def test_the_held_arm_stops_short_of_the_frame_where_the_moving_base_would_carry
     # forearm within 1 cm of the perceived frame and stopped the base, but the braking base
     # carried it on into the jamb: FAILURE "robot hit the wall/frame with 541 N
     # (r_forearm_link)". Checked also from where the base will stand once braked
-    # (`frame_guard.stopping_offset`), the hold is cut before that.
+    # (`frame_guard.stopping_offset`), the hold was cut before that, and the arm was then
+    # blocked coming forward (a named FAILURE); now the hold is foreseen to be one the guard
+    # stops (`FrameGuard.foresee`): the base stands while the hand pushes the leaf ajar.
     door = DoorSpec(
         width=0.8144548314591742,
         hinge="left",
@@ -72,12 +74,44 @@ def test_the_held_arm_stops_short_of_the_frame_where_the_moving_base_would_carry
     assert r.status == "SUCCESS" or not r.reason.startswith("ground truth"), r.reason
 
 
+def test_the_arm_is_not_carried_into_the_jamb_by_a_hold_the_guard_would_stop() -> None:
+    # The fresh soak's episode 394 (2026-12-16): a 0.81 m latched lever door, hinge left,
+    # odometry noise, `fast`. The right arm held the lever with the upper arm out beside the
+    # base, the forearm running in to the hand from outside the doorway's width; as the base
+    # drove in, the guard stopped it with the forearm 0.2 cm from the perceived jamb (its
+    # braked point was checked only from a stop sent now, and moved 1.2 cm a control period),
+    # and the forearm met the real jamb at 44 N, then 219 N as the hand let go: FAILURE
+    # "robot hit the wall/frame with 219 N (r_forearm_link)" where the machine said SUCCESS.
+    # The hold, predicted from the measured arm before the base moves, is one the guard would
+    # stop: the base stands, the hand pushes the leaf ajar and lets go (released first).
+    door = DoorSpec(
+        width=0.8103512703461381,
+        hinge="left",
+        handle_height=0.919396614077088,
+        unlatch_angle=0.7947270662197683,
+    )
+    r = open_door(
+        door,
+        start=(-1.3414709242516838, -0.4137364075329892, 0.7313658902968774),
+        profile="fast",
+        noise=(0.009495541169320566, 0.01512498206834403),
+        odometry_noise=True,
+        seed=394,
+    )
+    assert r.strategy == "push_hold"
+    assert r.max_frame_contact_N <= MAX_FRAME_CONTACT_N, r.reason
+    assert r.status == "SUCCESS" or not r.reason.startswith("ground truth"), r.reason
+    held = next(s for s in r.states if s["name"] == "driving_holding")
+    assert held["t_end_s"] - held["t_start_s"] < 0.7  # the hand alone pushed the leaf ajar
+
+
 def test_a_braking_base_stands_farther_on_the_faster_it_moves() -> None:
     from dooropen.opener.frame_guard import stopping_offset
 
     slow, fast = stopping_offset(0.1, 0.0, 0.02, 1.0), stopping_offset(0.3, 0.0, 0.02, 1.0)
     assert slow[1] == fast[1] == 0.0 and 0.0 < slow[0] < fast[0]
-    assert abs(fast[0] - (0.3 * 0.02 + 0.3**2 / 2.0)) < 1e-12  # a period, then braking
+    # Stopped only at the next look: this period and the next, speeding up, then braking.
+    assert abs(fast[0] - (0.3 * 0.02 + 0.32 * 0.02 + 0.32**2 / 2.0)) < 1e-12
     side = stopping_offset(0.0, -0.2, 0.02, 1.0)  # along the velocity, in base_footprint
     assert side[0] == 0.0 and side[1] < 0.0
     assert not stopping_offset(0.0, 0.0, 0.02, 1.0).any()

@@ -110,7 +110,10 @@ def test_a_held_knob_stays_square_to_the_closing_direction_and_is_turned_back(
 def test_a_knob_held_while_driving_is_kept_between_both_pads() -> None:
     # benchmarks/matrix.py --push hold, push/left/knob/latched/noclose seed 4001: kept in the
     # room, the hand rolled by the knob's turn tilted the knob toward one pad as the door
-    # turned, and lost it at 0.03 rad (pad forces 0/61 N).
+    # turned, and lost it at 0.03 rad (pad forces 0/61 N). (`thesis` here: at `fast` the
+    # frame guard stops this hold at 0.15-0.18 rad, the forearm within 1 cm of the jamb from
+    # where the 0.4 m/s base would stand braked, 11 cm on; so the base now stands and the
+    # hand only pushes the leaf ajar: `FrameGuard.foresee`.)
     res = open_door(
         DoorSpec(
             width=0.827,
@@ -120,7 +123,7 @@ def test_a_knob_held_while_driving_is_kept_between_both_pads() -> None:
             handle_backset=0.09,
         ),
         start=(-2.4, -0.35, 0.0),
-        profile="fast",
+        profile="thesis",
         noise=(0.01, 0.02),
         seed=4001,
         hold_handle=True,

@@ -21,6 +21,14 @@ pr2_doors' MOVE_THROUGH ∥ PUSH_DOOR), then the hand lets go while the base rol
   in the fingers about the closing direction) so the forearm swings away from the latch-side
   jamb as the grip advances, instead of toward it.
 
+Before the base moves, the arm over the whole hold is predicted from its measured joints
+(`hold_posture.held_postures`, the base at its reference) and checked as the frame guard will
+check it every period (`FrameGuard.foresee`). A hold the guard would stop is not driven: the
+base stands, the hand pushes the leaf ajar (`OpenerConfig.push_angle`) and the sequence goes
+on as releasing first. (Driven, the guard stopped the base from 0.34 m/s with a forearm
+beside the jamb's edge; the base carried deep into the doorway trapped the arm there: the arm
+was blocked coming forward, fresh soak episode 394.)
+
 The door moves only because the hand pushes it through the handle. A bolt still in the strike
 (too small a turn) is felt as `push_by_feel` feels it: the hand pushing `HELD_FORCE` along the
 arc before it has moved `GIVE` ends in FAILURE `still latched`, the hand let go, nothing
@@ -46,10 +54,18 @@ from dooropen.opener import handle, turn
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.frame_guard import FrameGuard, stopping_offset
+from dooropen.opener.hold_posture import HOLD_STEP, predict_hold
 from dooropen.opener.letting_go import ROLL_SPEED, Rolling
 from dooropen.opener.push_feel import FIT_AFTER, GIVE, HELD_FORCE
 
-__all__ = ["BASE_HALF_LENGTH", "BASE_HALF_WIDTH", "base_advance", "drive_holding", "knob_heading"]
+__all__ = [
+    "BASE_HALF_LENGTH",
+    "BASE_HALF_WIDTH",
+    "base_advance",
+    "drive_holding",
+    "knob_heading",
+    "robot_points",
+]
 
 log = logging.getLogger(__name__)
 
@@ -109,8 +125,13 @@ def base_advance(theta: float, radius: float, points: np.ndarray) -> float:
 
 def _robot_points(ctx: OpenerContext, T_bd: pin.SE3) -> np.ndarray:
     """The base's front corners and the idle arm's joints as `base_advance` points."""
-    conf = Configuration(ctx.robot, ctx.q_full())
-    other = "r" if ctx.side == "left" else "l"
+    return robot_points(Configuration(ctx.robot, ctx.q_full()), ctx.side, T_bd)
+
+
+def robot_points(conf: Configuration, side: str, T_bd: pin.SE3) -> np.ndarray:
+    """The base's front corners and the idle arm's joints (the working arm on `side`, the
+    robot at `conf`, `doors` at `T_bd` in base_footprint) as `base_advance` points."""
+    other = "r" if side == "left" else "l"
     pts = [np.array([BASE_HALF_LENGTH, s * BASE_HALF_WIDTH, 0.0]) for s in (-1.0, 1.0)]
     pts += [
         conf.T_base_frame(f"{other}_{n}").translation + np.array([ARM_RADIUS, 0.0, 0.0])
@@ -186,9 +207,13 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
     v_base = BASE_SHARE * cfg.drive.max_lin
     a_base = 0.8 * cfg.drive.max_lin_acc
 
+    standing = False  # the base stays where it is (the arm would meet the frame)
+
     def base_ref(th: float, t: float) -> float:
         """The base's reference along the normal [m]: behind the leaf and the grip, and
         no farther than it can drive from rest within its caps by time `t` [s]."""
+        if standing:
+            return 0.0
         t_a = v_base / a_base
         reachable = 0.5 * a_base * t * t if t < t_a else v_base * t - 0.5 * v_base * t_a
         return min(advance(th), reachable)
@@ -222,6 +247,25 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
             f"holding the handle while driving: the hand can follow the door only to "
             f"{theta_end:.2f} rad (needs {MIN_HOLD_ANGLE} rad)"
         )
+    guard = FrameGuard(ctx)  # nothing planned this move: the arm is watched near the frame
+    brake = ctx.driver.profile.max_lin_acc  # how the base stops when the guard says so
+    period = _EVERY * b.timestep
+
+    # Where the guard would stop the arm on this hold (`hold_posture`: from the measured
+    # joints), the base stays where it is: the hand pushes the leaf ajar (`push_angle`) and
+    # lets go, and the arm in front pushes it on, as when releasing first.
+    def base_at(th: float) -> tuple[float, float]:
+        """The base's reference at door angle `th` [m] and its speed then [m/s]."""
+        t_a, t_b = _profile_time(th, rate, acc), _profile_time(th + HOLD_STEP, rate, acc)
+        d_a = base_ref(th, t_a)
+        return d_a, (base_ref(th + HOLD_STEP, t_b) - d_a) / max(t_b - t_a, 1e-9)
+
+    postures = predict_hold(ctx, T_ob0, T_bd, (c, k, p0, R0), heading, theta_end, base_at)
+    stop = guard.foresee(postures, period, brake)
+    if stop is not None:
+        standing = True
+        theta_end = min(theta_end, cfg.push_angle)
+        log.warning("hold: %s: the base stands, the hand pushes the leaf ajar", stop[1])
     o0 = b.odometry()
     x0, y0, yaw0 = o0.x, o0.y, o0.yaw
     adm = Admittance(GAINS)
@@ -241,8 +285,28 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
     th = 0.0
     d = dd = 0.0
     p_cmd = p0.copy()
-    guard = FrameGuard(ctx)  # nothing planned this move: the arm is watched near the frame
-    brake = ctx.driver.profile.max_lin_acc  # how the base stops when the guard says so
+
+    def released_first(why: str) -> str:
+        """Relax, stop the base and go on as releasing first (the latch gave way and the
+        leaf is ajar: let go, the arm in front pushes it), else raise."""
+        servo.command(servo.measured_pose())  # relax at once
+        opened = _angle_about(c, k, p0, T_ob.act(servo.measured_pose().translation))
+        if not (gave and opened >= AJAR_ENOUGH):
+            raise CheckError(f"holding the handle while driving: {why}")
+        for _ in range(60):  # the base stops where it is
+            if not any(follower.stop()):
+                break
+            b.step(_EVERY)
+        log.info(
+            "hold: %s; the leaf is %.2f rad ajar: letting go, the arm pushes it on", why, opened
+        )
+        ctx.rolling = None
+        ctx.hinge_estimate = (c.copy(), k.copy())
+        ctx.hand_on_handle_s += held
+        ctx.door_angle = opened
+        ctx.refresh_world()
+        return "done"
+
     while True:
         t = b.time - t0
         th, rate_now = _angle_profile(rate, acc, t)
@@ -337,28 +401,10 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
             elif not why and f_max > MAX_HAND_FORCE:
                 why = f"the hand pushes {f_max:.0f} N at {th:.2f} rad (the door is stuck?)"
             if why:
-                servo.command(servo.measured_pose())  # relax at once
-                opened = _angle_about(c, k, p0, T_ob.act(servo.measured_pose().translation))
-                if not (gave and opened >= AJAR_ENOUGH):
-                    raise CheckError(f"holding the handle while driving: {why}")
-                # The latch gave way and the leaf is ajar: let go and push it with the arm
-                # in front, as when releasing first (the base stops where it is).
-                for _ in range(60):
-                    if not any(follower.stop()):
-                        break
-                    b.step(_EVERY)
-                log.info(
-                    "hold: %s; the leaf is %.2f rad ajar: letting go, the arm pushes it on",
-                    why,
-                    opened,
-                )
-                ctx.rolling = None
-                ctx.hinge_estimate = (c.copy(), k.copy())
-                ctx.hand_on_handle_s += held
-                ctx.door_angle = opened
-                ctx.refresh_world()
-                return "done"
+                return released_first(why)
         if th >= theta_end or t > t_end + 1.0:
+            if standing and stop is not None:
+                return released_first(stop[1])
             break
         if b.time >= deadline:
             raise CheckError(f"holding the handle while driving: deadline at {th:.2f} rad")

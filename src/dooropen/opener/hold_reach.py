@@ -19,8 +19,13 @@ Checked against held episodes (no noise, `fast` and `thesis`): the 6.5 cm knob (
 here) was stopped by the guard, a 9 cm knob (1.9 cm) opens; levers turned 0.95-1.25 rad
 (3.1 to 0.5 cm here; below 1 cm, 1.25 rad, is released first all the same) opened at 0 N
 held, one turned 1.35 rad (−0.2 cm) put a finger on the jamb
-at 351 N as the hand let go. Only the hand is swept: the arm behind it is the base's and the
-servo's (the frame guard watches the whole arm while holding).
+at 351 N as the hand let go. Only the hand is swept here: the arm behind it takes the posture
+the ready pose's IK gives (`approach.prepare`), whose branch changes with millimetres of the
+target, so it is known only once the arm holds the handle. `hold.drive_holding` predicts the
+arm over the hold from its measured joints then, before the base moves (`hold_posture`), and
+checks it as the frame guard will (`FrameGuard.foresee`): a 0.81 m lever door held with the
+forearm 2.7 cm beside the jamb's edge (fresh soak episode 394, 219 N) is pushed ajar with the
+base standing and released first.
 """
 
 from __future__ import annotations

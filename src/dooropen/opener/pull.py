@@ -13,7 +13,8 @@ opened in two phases (Jain & Kemp 2010; Chitta et al. 2010 switch contacts the s
    carries it wide open with the base.
 
 The edge counts as held only once the fingers' gap is within `EDGE_GAP_TOL` of the leaf's
-thickness.
+thickness; an uneven squeeze on it (the arm pushing the leaf across its faces) is evened out
+by `edge_grip.recenter`.
 """
 
 from __future__ import annotations
@@ -29,7 +30,7 @@ from dooropen.backend.base import GripperState
 from dooropen.collision import CollisionWorld
 from dooropen.control import CartesianServo
 from dooropen.messages import RotDir
-from dooropen.opener import handle
+from dooropen.opener import edge_grip, handle
 from dooropen.opener.carry import PEAK, carry_leaf, hinge_odom, rotation_about
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
@@ -339,6 +340,13 @@ def _wait_closed(ctx: OpenerContext, deadline: float) -> GripperState:
     return gs
 
 
+def _held(gs: GripperState, thick: float) -> bool:
+    """Whether the closed fingers hold a leaf `thick` [m] thick on both pads."""
+    return (
+        gs.in_contact and min(gs.finger_forces) > PAD_TOUCH and abs(gs.gap - thick) < EDGE_GAP_TOL
+    )
+
+
 def close_on_edge(ctx: OpenerContext, deadline: float) -> None:
     """Close the working hand on the leaf's edge and feel where the edge is: nothing between
     the fingers, the edge is deeper than believed (go on along the fingers); the leaf between
@@ -353,24 +361,35 @@ def close_on_edge(ctx: OpenerContext, deadline: float) -> None:
     cfg = ctx.config
     thick = ctx.description.leaf_thickness
     servo = CartesianServo(ctx.backend, ctx.robot, ctx.side)
+    shallow = False  # the last correction went deeper from an edge beyond the fingertips
     for attempt in range(EDGE_TRIES + 1):
         ctx.backend.set_gripper(ctx.side, -0.01, cfg.gripper_effort)
         gs = _wait_closed(ctx, deadline)
-        pads = min(gs.finger_forces)
-        if gs.in_contact and pads > PAD_TOUCH and abs(gs.gap - thick) < EDGE_GAP_TOL:
+        held = _held(gs, thick)
+        if held and not shallow and not edge_grip.pads_even(gs.finger_forces):
+            # The arm pushes the leaf across its faces: re-centre the closed hand.
+            _, gs = edge_grip.recenter(ctx, deadline)
+            held = _held(gs, thick)
+        if held and not shallow:
             return
         if attempt == EDGE_TRIES:
+            if held:
+                return
             break
         felt = [f > PAD_TOUCH for f in gs.finger_forces]
         across = 0.0
-        if gs.gap < thick - EDGE_GAP_TOL and felt[0] != felt[1]:
+        if held:
+            # Held, but the edge was beyond the fingertips one step shallower: it is on the
+            # tips' ends, not the pads; a half step more puts the pads on the leaf.
+            step, how, shallow = EDGE_STEP / 2, "held on the fingertips: deeper", False
+        elif gs.gap < thick - EDGE_GAP_TOL and felt[0] != felt[1]:
             # One pad on a face, the other finger closed past the leaf: the leaf is off
             # across the fingers towards the pad that felt it (the left finger on +y).
             # The fingers, coming in beside it, were stopped at the edge: deeper too.
             step, across = 2 * EDGE_STEP, EDGE_ACROSS if felt[0] else -EDGE_ACROSS
             how = "one pad on a face: across and deeper"
         elif gs.gap < thick - EDGE_GAP_TOL:
-            step, how = EDGE_STEP, "nothing between the fingers: deeper"
+            step, how, shallow = EDGE_STEP, "nothing between the fingers: deeper", True
         else:
             step, how = -EDGE_STEP, "the leaf past the pads: back"
         log.info("taking the leaf's edge: %s by %.0f mm", how, 1000 * abs(across or step))

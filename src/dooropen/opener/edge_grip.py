@@ -1,0 +1,117 @@
+"""Even out the squeeze on a leaf's edge: compliant re-centering of the closed hand.
+
+The PR2's two fingers are coupled by one tendon: closed on a free leaf they press its faces
+equally. An uneven squeeze (10 N on one pad, 30 N on the other) therefore means the arm pushes
+the leaf across its faces, with the difference of the pad forces: its servo's equilibrium lies
+beyond where the leaf lets the hand be (the frames' error of the edge's place, the leaf held
+by the other hand or by its closer). Once whatever holds the leaf lets go, that push swings
+the leaf away from the hand and it slips out of the weaker pad.
+
+`recenter` moves the closed hand's goal across the leaf the way the leaf pushes the hand (the
+left finger on the tool's +y: a stronger left pad means the leaf pushes the hand towards +y),
+by a compliance times the difference, until the pads even out: bounded steps, a bounded
+total move, the simulation's deadline.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from dooropen.backend.base import GripperState
+from dooropen.control import CartesianServo
+from dooropen.opener.context import OpenerContext
+
+__all__ = ["EvenPads", "pads_even", "recenter"]
+
+log = logging.getLogger(__name__)
+
+#: Pads count as even when their forces differ by at most this [N] ...
+EVEN_N = 6.0
+#: ... or by at most this share of their sum, whichever is larger.
+EVEN_SHARE = 0.3
+#: The goal moves this far across per newton of the difference [m/N] (the arm and the leaf
+#: held by the other hand take a few millimetres per ten newtons) ...
+COMPLIANCE = 0.0002
+#: ... at most this far per step [m] ...
+STEP_MAX = 0.004
+#: ... and at most this far in all [m] (the leaf's faces are within 2.5 cm of the fingers'
+#: centre when both pads touch).
+TOTAL_MAX = 0.02
+#: Re-centering steps at most.
+TRIES = 6
+#: Each step: the goal moved over this many control ticks of 10 physics steps, then this many
+#: ticks' wait for the pads to settle.
+MOVE_TICKS = 4
+SETTLE_TICKS = 3
+
+
+@dataclass(frozen=True)
+class EvenPads:
+    """What `recenter` did.
+
+    Attributes:
+        steps: Steps taken.
+        moved: The goal's total move along the tool's y [m].
+        before: The pad forces (left, right) before [N].
+        after: The pad forces (left, right) after [N].
+    """
+
+    steps: int
+    moved: float
+    before: tuple[float, float]
+    after: tuple[float, float]
+
+
+def pads_even(forces: tuple[float, float]) -> bool:
+    """Whether the pad forces (left, right) [N] differ by at most `EVEN_N` or `EVEN_SHARE` of
+    their sum."""
+    left, right = forces
+    return abs(left - right) <= max(EVEN_N, EVEN_SHARE * (left + right))
+
+
+def recenter(ctx: OpenerContext, deadline: float) -> tuple[EvenPads, GripperState]:
+    """Move the closed working hand across the leaf (along the tool's y) by `COMPLIANCE` times
+    the pads' difference, the way the leaf pushes it, until the pads are even (`pads_even`),
+    both no longer touch, `TRIES` steps, `TOTAL_MAX` or the deadline [s, simulation time].
+
+    Returns:
+        What it did, and the gripper's state at the end.
+    """
+    b = ctx.backend
+    gs = b.gripper_state(ctx.side)
+    before = gs.finger_forces
+    servo = CartesianServo(b, ctx.robot, ctx.side)
+    moved = 0.0
+    steps = 0
+    while steps < TRIES and b.time < deadline:
+        if not gs.in_contact or pads_even(gs.finger_forces):
+            break
+        left, right = gs.finger_forces
+        dy = float(np.clip(COMPLIANCE * (left - right), -STEP_MAX, STEP_MAX))
+        dy = float(np.clip(moved + dy, -TOTAL_MAX, TOTAL_MAX)) - moved
+        if abs(dy) < 1e-4:
+            break
+        servo.sync()
+        T = servo.measured_pose()
+        y = T.rotation[:, 1]
+        for a in np.linspace(0.0, 1.0, MOVE_TICKS + 1)[1:]:
+            servo.command(pin.SE3(T.rotation, T.translation + a * dy * y))
+            b.step(10)
+        b.step(10 * SETTLE_TICKS)
+        moved += dy
+        steps += 1
+        gs = b.gripper_state(ctx.side)
+    out = EvenPads(steps, moved, before, gs.finger_forces)
+    if steps:
+        log.info(
+            "edge grasp re-centred: pads %.0f/%.0f N -> %.0f/%.0f N, %d steps, %.1f mm across",
+            *before,
+            *gs.finger_forces,
+            steps,
+            1000 * moved,
+        )
+    return out, gs

@@ -221,6 +221,24 @@ FINDINGS = [
     "profiles, 10 SUCCESS, 2 FAILURE in the grasp before any turn) nor in the test "
     "suite's. The benchmark now counts only `locked`, `slips in the fingers` or the safety "
     "monitor as naming `stiff_lever`.",
+    "- **A knob searched for in the door frame** (fresh soak episode 405, 144 N: an ajar "
+    "pull door, knob 9 cm from the latch edge, odometry noise): the marker is on the far "
+    "face of a pull door, so after the first look the frames drifted with odometry (the "
+    "base turned half round and drove 1.6 m): by the grasp they put the knob 9 cm along the "
+    "leaf towards the latch-side jamb and 3.4 cm too deep. Nothing between the fingers, the "
+    "knob search went 2 cm deeper each attempt at the approach's pace; the third pressed "
+    "the fingertips on the jamb's face (73 N), whose friction held the fingers apart like "
+    "a knob, and the search squeezed, centred and slid on it for 3000 steps. The part of "
+    "an attempt deeper than the frames put the knob is now felt for "
+    "(`opener/knob_approach.py`): the open fingers advance through it at 2 cm/s and stop on "
+    "anything pushing back along them (a knob they straddle pushes nothing), draw 2 cm back "
+    "off it and search no deeper; nothing between the fingers then is FAILURE `... the "
+    "knob is not where the frames put it`. Episode 405: 33.6 N for one 2 ms impact, "
+    "FAILURE named after 2 retries.",
+    "- **Letting go of a held knob grazed the jamb** (soak episode 132, 16.2 N for 30 ms): "
+    "the wrist is rolled by the knob's turn, so the fingers opening in full moved the "
+    "latch-side finger across the leaf into the jamb beside the knob. They now open only "
+    "2 cm wider than they held the knob (`letting_go.KNOB_RELEASE`): 0 N, SUCCESS.",
     "- **The fault episodes left door kinds out**: drawn at random, `detector_stale` got "
     "no knob door and `stiff_lever` no push door with a knob. Each class's episodes now "
     "cycle through push/pull x lever/knob x no closer/closer (the table by door kind).",

@@ -37,6 +37,8 @@ from dooropen.driving import (
 )
 from dooropen.exceptions import InvalidSpecError
 from dooropen.frames import FrameTree, planar_se3
+from dooropen.kinematics import RobotModel
+from dooropen.safety import SafetyLimits, SafetyMonitor
 
 DEG = math.pi / 180
 MEASURED_REL_TOL = 0.01  # the velocity servos' response may exceed a command by this share ...
@@ -357,6 +359,23 @@ def test_a_blocked_base_stalls_with_a_clear_reason() -> None:
     with pytest.raises(DriveError, match="stalled"):
         r.check()
     mon.check()
+
+
+@pytest.mark.parametrize("p", [THESIS, FAST], ids=["thesis", "fast"])
+def test_the_driver_gives_up_on_a_blocked_base_before_the_safety_monitor(
+    p: DriveProfile,
+) -> None:
+    """Blocked, the driver's named `stalled` ends the drive; the monitor's stall stop (2 s of
+    the base below a tenth of its command) never trips."""
+    assert p.stall_time + p.max_lin / p.max_lin_acc < SafetyLimits().stall_time
+    sim = MuJoCoBackend(start=(-1.0, 1.5, 0.0))  # facing the wall, 0.62 m away
+    mon = SafetyMonitor(sim, SafetyLimits(), RobotModel())
+    r = BaseDriver(mon, FrameTree(), p).drive(1.5, 0.0, deadline=20.0)
+    assert not r.reached and r.reason == "stalled", r
+    assert mon.t_tripped is None
+    assert any(c.kind == "wall" for c in sim.ground_truth.robot_contacts())
+    mon.step(250)  # half a second on: the base is stopped and nothing trips
+    assert mon.t_tripped is None and sim.odometry().speed < 0.01
 
 
 def test_a_blocked_base_without_stall_detection_stops_at_its_deadline() -> None:

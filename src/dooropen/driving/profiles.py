@@ -34,7 +34,11 @@ class DriveProfile:
             closer than this, else it faces them and drives forward [m] (thesis: 0.5).
         stall_time: Stop with `stalled` when the remaining error (distance plus
             `STALL_RADIUS` times the remaining yaw) has not shrunk by `stall_progress` for
-            this long [s]; `math.inf` turns stall detection off.
+            this long [s]; `math.inf` turns stall detection off. With the braking after it
+            (0.6 s from `FAST`'s 0.5 m/s) shorter than the safety monitor's stall stop
+            (`SafetyLimits.stall_time`, 2 s of the base below a tenth of its command), so
+            that a base blocked (e.g. against a fully open leaf) ends with the driver's
+            named `stalled`, not the monitor's stop of everything (both were 2 s and raced).
         stall_progress: See `stall_time` [m].
         k_path: Position feedback gain of path following [1/s].
         k_path_yaw: Heading feedback gain of path following [1/s].
@@ -56,7 +60,7 @@ class DriveProfile:
     yaw_tol: float = 0.002
     control_period: float = 0.02
     near_radius: float = 0.5
-    stall_time: float = 2.0
+    stall_time: float = 1.2
     stall_progress: float = 0.005
     k_path: float = 3.0
     k_path_yaw: float = 3.0

@@ -140,6 +140,11 @@ class OpenerContext:
         self.rolling: Rolling | None = None
         self.grip_shift = np.zeros(3)  # correction of the grip point learnt by touch [m, base]
         self.grasp_attempts = 0
+        # A knob searched for deeper than the frames put it (`knob_approach`): how far of
+        # `grip_shift` along the fingers is that blind search [m], and why it can go no
+        # deeper (the open fingertips met something that is not the knob), or None.
+        self.knob_blind = 0.0
+        self.knob_blocked: str | None = None
         self.knob_slips = 0  # turns in which a knob slipped in the fingers (`turn`)
         self.handle_axis_point: np.ndarray | None = None  # fitted while turning [m, base]
         # The hinge axis fitted to the hand's path while it carried the leaf: a point and the

@@ -32,8 +32,9 @@ import logging
 import numpy as np
 import pinocchio as pin
 
-from dooropen.control import CartesianServo
+from dooropen.control import CartesianServo, GuardLimits
 from dooropen.messages import LatchState, PushPull
+from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.touch import (
     GENTLE,
@@ -46,7 +47,16 @@ from dooropen.opener.touch import (
     wait_open,
 )
 
-__all__ = ["DEPTH_IN", "KNOB_SHORT", "SEARCH_X", "SEARCH_Z", "hold_knob", "room_to_jamb"]
+__all__ = [
+    "DEEP",
+    "DEEP_BACK",
+    "DEPTH_IN",
+    "KNOB_SHORT",
+    "SEARCH_X",
+    "SEARCH_Z",
+    "hold_knob",
+    "room_to_jamb",
+]
 
 log = logging.getLogger(__name__)
 
@@ -60,6 +70,17 @@ SEARCH_Z = 0.025
 #: ... and then this much deeper at the next attempt [m] (a knob not between the pads nor
 #: beside them is further in: a knob too deep holds the fingers apart on their inner links).
 SEARCH_X = 0.02
+#: That deeper part is blind (the frames put nothing there), so the open fingers feel their
+#: way through it: a guarded move along the fingers that stops when the wrist feels this
+#: much against them. A knob straddled by the open fingers pushes nothing along them until
+#: its face meets the fingers' inner links; the fingertips meeting the leaf or the door frame
+#: do. Fresh soak episode 405 (an ajar pull door, its frames 9 cm off along the leaf from
+#: odometry drift, the marker unseen since the start): the third attempt went 4 cm deeper
+#: at the approach's pace and pressed the fingertips on the latch-side jamb's face (73 N on
+#: the impact), then squeezed, centred and slid on it for 3000 steps (144 N at most).
+DEEP = GuardLimits(speed=0.02, contact_force=5.0, max_force=30.0, max_travel=0.1)
+#: After such a contact the hand draws back this far along the fingers [m] (off the face).
+DEEP_BACK = 0.02
 #: Sliding on the knob: squeeze [N], speed [m/s], longest slide [m]; the fingers closed this
 #: much more than the widest they were on this slide: they are past the knob [m].
 SLIDE_EFFORT = 8.0
@@ -215,8 +236,14 @@ def _find_depth(ctx: OpenerContext, servo: CartesianServo, deadline: float) -> f
     return shift
 
 
-def hold_knob(ctx: OpenerContext, deadline: float) -> str:
+def hold_knob(ctx: OpenerContext, deadline: float, felt: float | None = None) -> str:
     """Close on the knob the open fingers straddle, centre on it by touch, squeeze, verify.
+
+    Args:
+        ctx: The opener's context.
+        deadline: Simulation time to give up [s].
+        felt: How far into the blind search the open fingertips met something (`approach_knob`)
+            [m], or None.
 
     Returns:
         `done` (the knob held, its axis in `ctx.handle_axis_point`) or `retry` (with
@@ -245,11 +272,21 @@ def hold_knob(ctx: OpenerContext, deadline: float) -> str:
         gap, l_pad, r_pad = _close(ctx, GENTLE, deadline)
     if gap < MIN_KNOB:  # not beside the pads either: in front of them (deeper inside, a
         # knob too deep for the pads held the fingers' links apart, or one pad pressed)
-        ctx.grip_shift = ctx.grip_shift + SEARCH_X * T0.rotation[:, 0]
-        ctx.retry_reason = (
+        nothing = (
             f"knob by touch: nothing between the fingers (gap {gap * 1000:.0f} mm) within "
-            f"{SEARCH_Z * 100:.1f} cm along the pads; searching {SEARCH_X * 100:.0f} cm further in"
+            f"{SEARCH_Z * 100:.1f} cm along the pads"
         )
+        if ctx.knob_blocked is not None:  # deeper is no search: the fingers are stopped
+            _open(ctx, servo, deadline)
+            raise CheckError(
+                f"{nothing}, and no deeper search is free ({ctx.knob_blocked}): the knob is "
+                "not where the frames put it"
+            )
+        ctx.grip_shift = ctx.grip_shift + SEARCH_X * T0.rotation[:, 0]
+        ctx.knob_blind += SEARCH_X
+        ctx.retry_reason = f"{nothing}; searching {SEARCH_X * 100:.0f} cm further in"
+        if felt is not None:
+            ctx.retry_reason += f" (the fingertips met something {felt * 100:.1f} cm in)"
         return _open(ctx, servo, deadline)
     ctx.grip_shift = ctx.grip_shift + tried[-1] * z
     ctx.grip_shift = ctx.grip_shift + centre_on_bar(ctx, servo, hand, deadline) * T0.rotation[:, 1]
@@ -279,6 +316,7 @@ def hold_knob(ctx: OpenerContext, deadline: float) -> str:
         )
         return _open(ctx, servo, deadline)
     ctx.handle_axis_point = servo.measured_pose().translation.copy()
+    ctx.knob_blind = 0.0  # held: this depth is known by touch now
     log.info("knob by touch: holding (gap %.1f mm, pads %.0f/%.0f N)", gap * 1000, l_pad, r_pad)
     return "done"
 

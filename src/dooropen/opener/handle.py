@@ -18,7 +18,14 @@ from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.knob import KNOB_SHORT
 from dooropen.opener.knob_approach import approach_knob
-from dooropen.opener.touch import BAR_RADIUS, OPEN_GAP, close_centred, grasp_by_touch, wait_open
+from dooropen.opener.touch import (
+    BAR_RADIUS,
+    OPEN_GAP,
+    close_centred,
+    grasp_by_touch,
+    straight_onto,
+    wait_open,
+)
 from dooropen.opener.turn import LostGripError, turn_by_feel
 from dooropen.planning import PlanningError
 
@@ -117,15 +124,8 @@ def grasp(ctx: OpenerContext, deadline: float) -> str:
         return approach_knob(ctx, grasp_pose(ctx, -KNOB_SHORT), deadline)
     if ctx.grasp_attempts > 1:
         return grasp_by_touch(ctx, grasp_pose(ctx, 0.0), deadline)
-    touch = CollisionWorld.GRIPPER_LINKS[ctx.side]
-    with ctx.world.allowed(touch, ["door_lever"]):
-        line = ctx.planner().cartesian_line(ctx.q_full(), grasp_pose(ctx, 0.0))
-    if line.fraction < 0.999:
-        raise CheckError(f"approach to the handle blocked at {line.fraction:.0%} ({line.reason})")
-    res = ctx.run_path(line.path, deadline, duration=cfg.contact_time, tolerance=0.08)
-    if not res.reached:  # the hand met something early: the frames are off, feel for it
-        ctx.retry_reason = f"grasp: the approach was stopped short ({res.reason})"
-        return "retry"
+    if not straight_onto(ctx, grasp_pose(ctx, 0.0), deadline):  # met something early
+        return "retry"  # the frames are off: the next attempt feels for the bar
     close_centred(ctx, deadline)  # gently, centred on the bar by feel, then the squeeze
     if ctx.description.push_pull is PushPull.PULL:
         _deeper_on_bar(ctx, deadline)

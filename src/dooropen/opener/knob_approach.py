@@ -19,9 +19,9 @@ import pinocchio as pin
 from dooropen.collision import CollisionWorld
 from dooropen.control import CartesianServo, GuardedMove, GuardLimits, HandForce
 from dooropen.control.moves import guarded_approach
-from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.knob import DEEP, DEEP_BACK, _move, hold_knob
+from dooropen.opener.touch import straight_onto
 
 __all__ = ["approach_knob"]
 
@@ -39,20 +39,13 @@ def approach_knob(ctx: OpenerContext, T_grip: pin.SE3, deadline: float) -> str:
     Raises:
         CheckError: The approach is blocked in the planning world.
     """
-    cfg = ctx.config
     b = ctx.backend
     x = T_grip.rotation[:, 0]
     blind = max(ctx.knob_blind, 0.0)
     hand = HandForce(b, ctx.robot, ctx.side)
     hand.zero()  # at the pre-grasp pose: the open hand touches nothing
     T_fast = pin.SE3(T_grip.rotation, T_grip.translation - blind * x)
-    with ctx.world.allowed(CollisionWorld.GRIPPER_LINKS[ctx.side], ["door_lever"]):
-        line = ctx.planner().cartesian_line(ctx.q_full(), T_fast)
-    if line.fraction < 0.999:
-        raise CheckError(f"approach to the handle blocked at {line.fraction:.0%} ({line.reason})")
-    res = ctx.run_path(line.path, deadline, duration=cfg.contact_time, tolerance=0.08)
-    if not res.reached:  # the hand met something early: the frames are off, feel for it
-        ctx.retry_reason = f"grasp: the approach was stopped short ({res.reason})"
+    if not straight_onto(ctx, T_fast, deadline):  # met something early: feel for it
         return "retry"
     push = -float(hand.force() @ x)  # against the fingers: 0 +- 0.5 N when nothing is met
     log.debug("knob approach: %.1f N along the fingers at its end", push)

@@ -28,8 +28,10 @@ import logging
 
 import pinocchio as pin
 
+from dooropen.collision import CollisionWorld
 from dooropen.control import CartesianServo, GuardedMove, GuardLimits, HandForce
 from dooropen.control.moves import guarded_approach
+from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 
 __all__ = ["BAR_RADIUS", "OPEN_GAP", "centre_on_bar", "grasp_by_touch", "wait_open"]
@@ -215,6 +217,28 @@ def find_bar_end(ctx: OpenerContext, servo: CartesianServo, deadline: float) -> 
         END_INSET * 100,
     )
     return target
+
+
+def straight_onto(ctx: OpenerContext, T_grip: pin.SE3, deadline: float) -> bool:
+    """Move the tool in a straight line to `T_grip` (the fingers may touch the handle in the
+    planning world), at the approach's contact pace.
+
+    Returns:
+        True if it got there; False if the hand met something early (the frames are off:
+        `ctx.retry_reason` says so).
+
+    Raises:
+        CheckError: The line is blocked in the planning world.
+    """
+    with ctx.world.allowed(CollisionWorld.GRIPPER_LINKS[ctx.side], ["door_lever"]):
+        line = ctx.planner().cartesian_line(ctx.q_full(), T_grip)
+    if line.fraction < 0.999:
+        raise CheckError(f"approach to the handle blocked at {line.fraction:.0%} ({line.reason})")
+    res = ctx.run_path(line.path, deadline, duration=ctx.config.contact_time, tolerance=0.08)
+    if not res.reached:
+        ctx.retry_reason = f"grasp: the approach was stopped short ({res.reason})"
+        return False
+    return True
 
 
 def wait_open(ctx: OpenerContext, deadline: float, gap: float = OPEN_GAP) -> None:

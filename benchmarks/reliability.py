@@ -237,8 +237,10 @@ FINDINGS = [
     "FAILURE named after 2 retries.",
     "- **Letting go of a held knob grazed the jamb** (soak episode 132, 16.2 N for 30 ms): "
     "the wrist is rolled by the knob's turn, so the fingers opening in full moved the "
-    "latch-side finger across the leaf into the jamb beside the knob. They now open only "
-    "2 cm wider than they held the knob (`letting_go.KNOB_RELEASE`): 0 N, SUCCESS.",
+    "latch-side finger across the leaf into the jamb beside the knob. Since the hold is "
+    "foreseen (c867c87) the same episode lets go clear of it: 0 N, SUCCESS. (Opening only "
+    "2 cm wider than the knob, e851c86, was reverted: after a hold cut short the fingers "
+    "caught the knob as the arm came forward, a 710 N wrist stop, matrix seed 12001.)",
     "- **The fault episodes left door kinds out**: drawn at random, `detector_stale` got "
     "no knob door and `stiff_lever` no push door with a knob. Each class's episodes now "
     "cycle through push/pull x lever/knob x no closer/closer (the table by door kind).",

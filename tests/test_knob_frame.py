@@ -1,16 +1,11 @@
 """Knob grasps beside the door frame: a search deeper than the frames feels its way and stops
-on what is not the knob; letting go of a held knob opens the fingers only as wide as needed."""
+on what is not the knob; letting go of a held knob beside the jamb stays off it."""
 
 from __future__ import annotations
 
-from types import SimpleNamespace
+import math
 
-import numpy as np
-import pinocchio as pin
-import pytest
-
-from dooropen import open_door
-from dooropen.opener.letting_go import FULL_OPEN, KNOB_RELEASE, release_gap
+from dooropen import DoorSpec, open_door
 from dooropen.sweeps.spec import EpisodeSpec
 
 #: Fresh soak episode 405: an ajar pull door, a knob 9 cm from its latch edge, the marker on
@@ -82,30 +77,23 @@ def test_a_knob_far_from_drifted_frames_is_not_searched_for_in_the_jamb() -> Non
 def test_letting_go_of_a_held_knob_keeps_the_fingers_off_the_jamb() -> None:
     # On 45eedd1 the fingers opened in full with the wrist rolled by the knob's turn, and the
     # latch-side finger's outer side grazed the jamb beside the knob (16.2 N for 30 ms). Since
-    # c867c87 (the hold ends 0.08 s sooner) this episode stays clear even opening in full:
-    # `test_the_release_gap` pins the narrower opening itself.
+    # c867c87 (the hold foreseen, ending 0.08 s sooner) the hand lets go clear of it.
     res = _run(EPISODE_132)
     assert res.status == "SUCCESS", res.reason
     assert res.strategy == "push_hold"
     assert res.max_frame_contact_N < 5.0
 
 
-def _ctx(grip_along: float, gap: float) -> SimpleNamespace:
-    T = pin.SE3(np.eye(3), np.array([0.0, grip_along, 0.0]))
-    return SimpleNamespace(
-        tree=SimpleNamespace(lookup_transform=lambda parent, child: T),
-        backend=SimpleNamespace(gripper_state=lambda side: SimpleNamespace(gap=gap)),
-        side="left",
+def test_a_knob_let_go_after_a_hold_cut_short_does_not_catch_the_fingers() -> None:
+    # The coverage matrix's push/right/knob/latched/noclose seed 12001 (`fast`): the hold is
+    # foreseen to come within 1 cm of the frame, the base stands, the hand pushes the leaf
+    # ajar and lets go. With the fingers opened only 2 cm wider than the knob (e851c86) they
+    # caught it as the arm came forward: the wrist's safety stop at 710 N in driving_through.
+    door = DoorSpec(
+        width=0.943, handle_height=1.017, hinge="right", handle_type="knob", handle_backset=0.09
     )
-
-
-@pytest.mark.parametrize(
-    ("grip_along", "gap", "want"),
-    [
-        (0.0, 0.042, 0.042 + KNOB_RELEASE),  # a knob: just clear of it
-        (0.0, 0.07, FULL_OPEN),  # never wider than the fingers open
-        (0.10, 0.02, FULL_OPEN),  # a lever: the hand slides off its bar, open in full
-    ],
-)
-def test_the_release_gap(grip_along: float, gap: float, want: float) -> None:
-    assert release_gap(_ctx(grip_along, gap)) == pytest.approx(want)  # type: ignore[arg-type]
+    res = open_door(
+        door, start=(-2.4, 0.35, math.pi), profile="fast", noise=(0.01, 0.02), seed=12001
+    )
+    assert res.status == "SUCCESS", res.reason
+    assert res.max_frame_contact_N <= 50.0

@@ -22,16 +22,7 @@ from dooropen.opener.context import OpenerContext
 from dooropen.opener.handle import KNOB_CLEAR, is_knob
 from dooropen.opener.through import start_clear
 
-__all__ = [
-    "FULL_OPEN",
-    "KNOB_RELEASE",
-    "OPEN_ALONG",
-    "ROLL_SPEED",
-    "SLIDE_OFF",
-    "Rolling",
-    "let_go",
-    "release_gap",
-]
+__all__ = ["OPEN_ALONG", "ROLL_SPEED", "SLIDE_OFF", "Rolling", "let_go"]
 
 log = logging.getLogger(__name__)
 
@@ -50,13 +41,10 @@ OPEN_ALONG = 0.2
 #: Letting go of a lever, the hand slides this far along the bar toward its free end [m]: past
 #: it from the grip (3.5 cm from the end), with the fingers' half width and a margin.
 SLIDE_OFF = 0.08
-#: Letting go of a knob, the fingers open only this much wider than they held it [m] (1 cm
-#: clear of the knob on each side), not to the full 8 cm: the wrist is rolled by the knob's
-#: turn, so each finger opening moves partly across the leaf, and the one on the latch side
-#: towards the jamb beside the knob (soak episode 132, a 0.87 m knob door held: opening in
-#: full swung the finger's outer side into the jamb, 16 N for 30 ms).
-KNOB_RELEASE = 0.02
-#: The fingers' full opening [m].
+#: Letting go, the fingers open in full [m]. (Opened only 2 cm wider than a held knob, the
+#: fingers caught the knob as the arm came forward after a hold cut short: 710 N on the wrist,
+#: coverage matrix seed 12001; the graze that narrower opening was for, soak episode 132, is
+#: gone since the hold is foreseen, c867c87.)
 FULL_OPEN = 0.08
 
 
@@ -126,7 +114,7 @@ def let_go(ctx: OpenerContext, deadline: float) -> str:
     servo = CartesianServo(b, ctx.robot, ctx.side)
     servo.sync()
     rolling = ctx.rolling if isinstance(ctx.rolling, Rolling) else None
-    b.set_gripper(ctx.side, release_gap(ctx), ctx.config.gripper_effort)
+    b.set_gripper(ctx.side, FULL_OPEN, ctx.config.gripper_effort)
     if rolling is None:
         ctx.wait(0.2, deadline)
     else:
@@ -166,14 +154,6 @@ def let_go(ctx: OpenerContext, deadline: float) -> str:
     ctx.refresh_world()
     _clear_of_frame(ctx, rolling)
     return "done"
-
-
-def release_gap(ctx: OpenerContext) -> float:
-    """How wide the fingers open to let go [m]: a knob's held gap and `KNOB_RELEASE`, else
-    (a lever, whose bar the hand slides off) the full opening."""
-    if not is_knob(ctx):
-        return FULL_OPEN
-    return min(FULL_OPEN, ctx.backend.gripper_state(ctx.side).gap + KNOB_RELEASE)
 
 
 def _clear_of_frame(ctx: OpenerContext, rolling: Rolling | None) -> None:

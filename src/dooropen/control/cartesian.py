@@ -118,29 +118,57 @@ class CartesianServo:
             iterations: Least-squares steps (each bounded by `max_joint_step`).
         """
         q = self._q_cmd.copy()
-        err = np.zeros(6)
         if self._damped[0] != self.damping:  # (the damping term, made once: np.eye costs)
             self._damped = (self.damping, self.damping * np.eye(6))
-        damped = self._damped[1]
-        for _ in range(iterations):
-            self._conf.update(q, jacobians=True)
-            T = self._conf.T_base_frame(self.tool)
-            err = np.concatenate(
-                [T_target.translation - T.translation, pin.log3(T_target.rotation @ T.rotation.T)]
-            )
-            if norm(err[:3]) < 1e-5 and norm(err[3:]) < 1e-4:
-                break
-            J = self._conf.frame_jacobian(self.tool, "local_world_aligned")[:, self._idx]
-            dq = J.T @ np.linalg.solve(J @ J.T + damped, err)
-            m = float(np.max(np.abs(dq)))
-            if m > self.max_joint_step:
-                dq *= self.max_joint_step / m
-            q[self._idx] += dq
         lo, hi = self.robot.limits(self.group)
-        q[self._idx] = np.clip(q[self._idx], lo, hi)
+        err = dls_toward(
+            self._conf,
+            self.tool,
+            self._idx,
+            q,
+            T_target,
+            iterations,
+            self._damped[1],
+            self.max_joint_step,
+            (lo, hi),
+        )
         self._q_cmd = q
         self.backend.set_joint_targets(dict(zip(self._names, q[self._idx].tolist(), strict=True)))
         return norm(err[:3])
+
+
+def dls_toward(
+    conf: Configuration,
+    tool: str,
+    idx: np.ndarray,
+    q: np.ndarray,
+    T_target: pin.SE3,
+    iterations: int,
+    damped: np.ndarray,
+    max_step: float,
+    limits: tuple[np.ndarray, np.ndarray],
+) -> np.ndarray:
+    """Move the full joint vector `q` (in place) toward the tool pose `T_target` [base_footprint]
+    by at most `iterations` damped least-squares steps (`damped`: the damping times the 6x6
+    identity; each step's largest joint change at most `max_step` [rad]), then clip the joints
+    `idx` to `limits`; return the last pose error (translation [m], rotation [rad])."""
+    err = np.zeros(6)
+    for _ in range(iterations):
+        conf.update(q, jacobians=True)
+        T = conf.T_base_frame(tool)
+        err = np.concatenate(
+            [T_target.translation - T.translation, pin.log3(T_target.rotation @ T.rotation.T)]
+        )
+        if norm(err[:3]) < 1e-5 and norm(err[3:]) < 1e-4:
+            break
+        J = conf.frame_jacobian(tool, "local_world_aligned")[:, idx]
+        dq = J.T @ np.linalg.solve(J @ J.T + damped, err)
+        m = float(np.max(np.abs(dq)))
+        if m > max_step:
+            dq *= max_step / m
+        q[idx] += dq
+    q[idx] = np.clip(q[idx], *limits)
+    return err
 
 
 class HandForce:

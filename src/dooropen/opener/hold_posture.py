@@ -33,6 +33,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pinocchio as pin
 
+from dooropen.control.cartesian import dls_toward
 from dooropen.kinematics import TOOL_FRAMES, Configuration, RobotModel
 
 if TYPE_CHECKING:
@@ -83,26 +84,12 @@ def follow(
     least squares, as `CartesianServo.command` moves its equilibrium point, within the
     group's joint limits."""
     q = np.array(q, dtype=float)
-    idx = robot.group_indices(group)
-    tool = TOOL_FRAMES[group]
     conf = Configuration(robot, q)
+    idx = robot.group_indices(group)
     damped = DAMPING * np.eye(6)
-    for _ in range(steps):
-        conf.update(q, jacobians=True)
-        T_now = conf.T_base_frame(tool)
-        err = np.concatenate(
-            [T.translation - T_now.translation, pin.log3(T.rotation @ T_now.rotation.T)]
-        )
-        if np.linalg.norm(err[:3]) < 1e-5 and np.linalg.norm(err[3:]) < 1e-4:
-            break
-        J = conf.frame_jacobian(tool, "local_world_aligned")[:, idx]
-        dq = J.T @ np.linalg.solve(J @ J.T + damped, err)
-        m = float(np.max(np.abs(dq)))
-        if m > MAX_JOINT_STEP:
-            dq *= MAX_JOINT_STEP / m
-        q[idx] += dq
-    lo, hi = robot.limits(group)
-    q[idx] = np.clip(q[idx], lo, hi)
+    dls_toward(
+        conf, TOOL_FRAMES[group], idx, q, T, steps, damped, MAX_JOINT_STEP, robot.limits(group)
+    )
     return q
 
 

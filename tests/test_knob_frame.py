@@ -77,7 +77,10 @@ def test_a_knob_far_from_drifted_frames_is_not_searched_for_in_the_jamb() -> Non
 def test_letting_go_of_a_held_knob_keeps_the_fingers_off_the_jamb() -> None:
     # On 45eedd1 the fingers opened in full with the wrist rolled by the knob's turn, and the
     # latch-side finger's outer side grazed the jamb beside the knob (16.2 N for 30 ms). Since
-    # c867c87 (the hold foreseen, ending 0.08 s sooner) the hand lets go clear of it.
+    # c867c87 (the hold foreseen, ending 0.08 s sooner) the hand lets go clear of it. Centred
+    # on the knob within a millimetre (one slide, `knob_sweep`) the hand pushing the leaf
+    # ajar, the base standing, came 9.7 mm from the perceived jamb and the frame guard stopped
+    # it (FAILURE); held `knob.ASIDE` towards the hinge, 12.4 mm.
     res = _run(EPISODE_132)
     assert res.status == "SUCCESS", res.reason
     assert res.strategy == "push_hold"
@@ -89,6 +92,8 @@ def test_a_knob_let_go_after_a_hold_cut_short_does_not_catch_the_fingers() -> No
     # foreseen to come within 1 cm of the frame, the base stands, the hand pushes the leaf
     # ajar and lets go. With the fingers opened only 2 cm wider than the knob (e851c86) they
     # caught it as the arm came forward: the wrist's safety stop at 710 N in driving_through.
+    # (Held `knob.ASIDE` towards the hinge, this hold is driven now; episode 132's still
+    # stands and lets go, above.)
     door = DoorSpec(
         width=0.943, handle_height=1.017, hinge="right", handle_type="knob", handle_backset=0.09
     )

@@ -19,7 +19,8 @@ pr2_doors' MOVE_THROUGH ∥ PUSH_DOOR), then the hand lets go while the base rol
   `REFIT_EVERY` of travel): the rest of the arc turns about it, and the leaf the base keeps
   clear of is where the hand found it. The hand keeps its heading in the room (the bar turns
   in the fingers about the closing direction) so the forearm swings away from the latch-side
-  jamb as the grip advances, instead of toward it.
+  jamb as the grip advances, instead of toward it. A knob's grip is its axis where the
+  fingers found it (`knob.ASIDE` beside the tool frame): the hand turns about that.
 
 Before the base moves, the arm over the whole hold is predicted from its measured joints
 (`hold_posture.held_postures`, the base at its reference) and checked as the frame guard will
@@ -179,9 +180,14 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
     T_b_tool0 = servo.measured_pose()
     c = T_ob0.act(p_h)
     k = T_ob0.rotation @ k_b
-    p0 = T_ob0.act(T_b_tool0.translation)
     R0 = T_ob0.rotation @ T_b_tool0.rotation
     heading = knob_heading(R0, k) if handle.is_knob(ctx) else None
+    # The grip on the arc is the knob's axis where the fingers found it (held `knob.ASIDE`
+    # off the pads' middle): the hand turns relative to the knob about it, not about the
+    # tool frame 4-6 mm beside it, which pressed the knob into one pad and off the other as
+    # the hand turned it back (matrix seed 5001: 66 / 0 N, lost at 0.18 rad).
+    aside = _tool_from_axis(ctx, T_b_tool0)
+    p0 = T_ob0.act(T_b_tool0.translation) - R0 @ aside
     u = T_ob0.rotation @ T_bd.rotation[:, 0]
     u[2] = 0.0
     u /= np.linalg.norm(u)
@@ -260,7 +266,7 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
         d_a = base_ref(th, t_a)
         return d_a, (base_ref(th + HOLD_STEP, t_b) - d_a) / max(t_b - t_a, 1e-9)
 
-    postures = predict_hold(ctx, T_ob0, T_bd, (c, k, p0, R0), heading, theta_end, base_at)
+    postures = predict_hold(ctx, T_ob0, T_bd, (c, k, p0, R0), heading, theta_end, base_at, aside)
     stop = guard.foresee(postures, period, brake)
     if stop is not None:
         standing = True
@@ -286,11 +292,16 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
     d = dd = 0.0
     p_cmd = p0.copy()
 
+    def grip_at(T_ob: pin.SE3) -> np.ndarray:
+        """The grip's measured position [m, odom] (the knob's axis between the pads)."""
+        T = servo.measured_pose()
+        return T_ob.act(T.translation - T.rotation @ aside)
+
     def released_first(why: str) -> str:
         """Relax, stop the base and go on as releasing first (the latch gave way and the
         leaf is ajar: let go, the arm in front pushes it), else raise."""
         servo.command(servo.measured_pose())  # relax at once
-        opened = _angle_about(c, k, p0, T_ob.act(servo.measured_pose().translation))
+        opened = _angle_about(c, k, p0, grip_at(T_ob))
         if not (gave and opened >= AJAR_ENOUGH):
             raise CheckError(f"holding the handle while driving: {why}")
         for _ in range(60):  # the base stops where it is
@@ -325,7 +336,7 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
         tangent = np.cross(k, radial)
         f_odom = T_ob.rotation @ hand.force()
         f_max = max(f_max, float(np.linalg.norm(f_odom)))
-        p_hand = T_ob.act(servo.measured_pose().translation)
+        p_hand = grip_at(T_ob)
         travel = float((p_hand - p0) @ t_start)
         if not gave:  # the bolt may still hold (too small a turn): feel it, force nothing
             push = -float(f_odom @ t_start)
@@ -347,7 +358,7 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
         p_cmd = p_nom + off
         # (a knob is turned back only once the latch has given way)
         R_cmd = R0 if heading is None else heading(th if gave else min(th, AJAR_ENOUGH))
-        T_target = T_ob.inverse() * pin.SE3(R_cmd, p_cmd)
+        T_target = T_ob.inverse() * pin.SE3(R_cmd, p_cmd + R_cmd @ aside)
         servo.command(T_target)
         b.step(_EVERY)
         i += 1
@@ -411,6 +422,7 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
     # The base rolls on (the door is not braked): `let_go` and the arm coming forward
     # keep it going, at most `ROLL_SPEED`.
     o = b.odometry()
+    R_end = R0 if heading is None else heading(th)
     ctx.rolling = Rolling(
         np.array([o.x, o.y]),  # from where it is (the base lags its reference)
         min(max(dd, 0.0), ROLL_SPEED),
@@ -418,13 +430,21 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
         yaw0,
         b.time,
         follower,
-        (c, k, anchor, R0 if heading is None else heading(th), th_anchor, rate, th),
+        (c, k, anchor + R_end @ aside, R_end, th_anchor, rate, th),
     )
     ctx.hand_on_handle_s += held
     ctx.door_angle = th
     log.info("held the handle %.2f s while driving; door at %.2f rad, %.0f N", held, th, f_max)
     ctx.refresh_world()
     return "done"
+
+
+def _tool_from_axis(ctx: OpenerContext, T_b_tool: pin.SE3) -> np.ndarray:
+    """The tool frame's offset from a held knob's axis (`ctx.handle_axis_point`), in the
+    hand's frame [m]; zero for a lever."""
+    if not handle.is_knob(ctx) or ctx.handle_axis_point is None:
+        return np.zeros(3)
+    return T_b_tool.rotation.T @ (T_b_tool.translation - ctx.handle_axis_point)
 
 
 def _angle_about(c: np.ndarray, k: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:

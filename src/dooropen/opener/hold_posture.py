@@ -139,6 +139,7 @@ def predict_hold(
     heading: Callable[[float], np.ndarray] | None,
     theta_end: float,
     base_at: Callable[[float], tuple[float, float]],
+    aside: np.ndarray | None = None,
 ) -> list[HeldPosture]:
     """The arm over `hold.drive_holding`'s hold (`held_postures` every `HOLD_STEP`), from its
     measured joints now.
@@ -154,13 +155,16 @@ def predict_hold(
         theta_end: The hold's last door angle [rad].
         base_at: The base's reference along the door's normal at a door angle [m] and its
             speed then [m/s].
+        aside: The tool frame's offset from the grip (a knob's axis), in the hand's frame
+            [m]; None: the tool frame is the grip.
     """
     c, k, p0, R0 = arc
+    off = np.zeros(3) if aside is None else aside
     T_do = (T_ob0 * T_bd).inverse()
 
     def hand_at(th: float) -> pin.SE3:
         R = R0 if heading is None else heading(th)
-        return T_do * pin.SE3(R, c + pin.AngleAxis(th, k).matrix() @ (p0 - c))
+        return T_do * pin.SE3(R, c + pin.AngleAxis(th, k).matrix() @ (p0 - c) + R @ off)
 
     n = max(2, math.ceil(theta_end / HOLD_STEP) + 1)
     return held_postures(

@@ -12,15 +12,29 @@ fingers feel tells where the knob is:
 1. close gently; nothing between the fingers: the knob is beside the pads, shift along the
    pads by `SEARCH_Z` (one side, then the other) and close again;
 2. centre across the fingers (`touch.centre_on_bar`: the force across the fingers);
-3. centre along the pads: squeezing lightly, slide along them until the fingers close past the
-   knob's side, then back across it until they close past the other side; the knob's centre is
-   midway (the pads and the fingers' closing are symmetric, so neither the knob's size nor
-   the pads' needs to be known);
-4. the depth: slide back along the fingers until they close past the knob's front face, then
-   in by `DEPTH_IN` (the pads over the knob's first 2.5 cm, clear of the fingers' inner links);
-   not on an unlatched pull door, which the slide would pull open;
+3. centre along the pads: squeezing lightly, slide along them away from the latch-side jamb
+   until the fingers close past the knob's side; the gap's fall as the pads' trailing edges
+   leave the knob's top places its centre (`knob_sweep`: the pads' length is the PR2's, the
+   knob's size the gap on its top). Only if that slide began with the pads' edges on the
+   knob's flank (the gap falling from the start) does a second slide go the other way,
+   across the whole knob; if neither tells the centre but both felt a side, it is midway
+   between them (the way it was always found before: slide past one side, back past the
+   other; `_centre_along_pads` still does it if the first slides found nothing, and on pull
+   doors: an unlatched one's leaf swings with the pads, one slide's travel is not the knob's;
+   a latched one's pull loads the grip along the knob). Between the touches the fingers
+   open only `REOPEN` wider than the knob and close again quickly to `KNOB_NEAR` short of
+   it (its size known);
+4. the depth: on the centre, slide back along the fingers until they close past the knob's
+   front face, then in by `DEPTH_IN` (the pads over the knob's first 2.5 cm, clear of the
+   fingers' inner links); not on an unlatched pull door, which the slide would pull open;
+   the centre found, the hand goes `ASIDE` along the pads towards the hinge (off the jamb);
 5. squeeze, verify (both pads, a gap of a knob's size), and tell the turn the knob's axis: the
-   tool's x through the tool frame (`ctx.handle_axis_point`).
+   tool's x through the centre felt (`ctx.handle_axis_point`; the hold turns about it too).
+
+Two slides and two regrips instead of three and three: on the coverage matrix' 20 latched
+push knob doors a knob grasp by touch took 1.6-2.1 s instead of 2.5-3.0 s (1 s less from the
+optimal pose to 0.5 m past), every knob held at the first attempt, centred along the pads
+within 1.5 mm of its axis (the ground truth; 2.5 mm before).
 
 What was learnt goes into `ctx.grip_shift` for the next attempt.
 """
@@ -36,6 +50,7 @@ from dooropen.control import CartesianServo, GuardLimits
 from dooropen.messages import LatchState, PushPull
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
+from dooropen.opener.knob_sweep import sweep_centre
 from dooropen.opener.touch import (
     GENTLE,
     OPEN_GAP,
@@ -48,6 +63,7 @@ from dooropen.opener.touch import (
 )
 
 __all__ = [
+    "ASIDE",
     "DEEP",
     "DEEP_BACK",
     "DEPTH_IN",
@@ -93,6 +109,14 @@ PAST_CLOSE = 0.003
 #: (the 20 latched push knob episodes of the coverage matrix, 20/20 held, 0 N on the frame).
 MOVE_SPEED = 0.3
 MOVE_SETTLE = 0.04
+#: Between two touches of a knob whose size the fingers have felt, they open this much wider
+#: than it [m] (not to `OPEN_GAP`): 6 mm clear of it each side once centred across them, and
+#: closed on it again in 0.1 s rather than 0.19 s.
+REOPEN = 0.012
+#: ... and close on it again quickly to this much wider than it [m], then at the gentle
+#: `touch.CLOSE_SPEED` (from `touch.SLOW_FROM`, 50 mm, while its size is not known), for
+#: the next slide (not for the grip: see `hold_knob`).
+KNOB_NEAR = 0.003
 #: From where the fingers closed past the knob's front face, in by this [m]: the pads' far
 #: ends are 16 mm in front of the tool frame, and the fingers are felt closing 1-1.5 cm
 #: after they pass the face (at `SLIDE_SPEED`); so the face ends about 1 cm behind the tool
@@ -111,6 +135,18 @@ MAX_KNOB = 0.07
 #: pads with nothing felt swept the fingertip into that jamb with 89 N.
 TIP_HALF_Z = 0.0112
 JAMB_CLEAR = 0.015
+#: Centred by touch, the hand then holds the knob this far off the pads' middle towards the
+#: hinge [m]: the latch-side jamb is where the hand's contact with the frame comes from, and
+#: the pads hold the knob anywhere its centre is between their ends (±11.2 mm). The knob's
+#: top then runs 5.0-6.4 mm off their middle (the ground truth on the coverage matrix' 20
+#: latched push knob doors: the slide's lag adds 1-2 mm), and swings ±3.4 mm across them at
+#: its 1.3 cm ends as the door turns 0.27 rad about them while the hand holds it: inside the
+#: pads. Rolled with the knob's turn (0.7-1.0 rad) the hand stands 3 mm farther from the
+#: jamb: soak episode 132 (a 0.87 m door, the knob 9 cm from its edge, the hold foreseen to
+#: meet the frame guard's 1 cm, the base standing) had a fingertip link 9.7 mm from the
+#: perceived jamb as the hand pushed the leaf ajar, and the guard stopped it (12.4 mm now);
+#: 4 of the 8 `fast` held knobs of the coverage matrix were foreseen within 1 cm and stood.
+ASIDE = 0.004
 
 
 def room_to_jamb(ctx: OpenerContext, p: np.ndarray, direction: np.ndarray, half: float) -> float:
@@ -126,6 +162,21 @@ def room_to_jamb(ctx: OpenerContext, p: np.ndarray, direction: np.ndarray, half:
         return float("inf")
     left = ctx.description.width - side * float(T_bd.actInv(p)[1]) - half - JAMB_CLEAR
     return max(0.0, left / rate)
+
+
+def aside(ctx: OpenerContext, z: np.ndarray) -> float:
+    """The hand's offset [m] along the unit `z` (the pads' length, base_footprint) from the
+    knob's centre where it holds it: on a push door `ASIDE` towards the hinge (away from the
+    latch-side jamb), signed along `z`; on a pull door none (its leaf swings towards the
+    robot, the hand away from the jamb's face, and the pull loads the grip along the knob's
+    axis: held aside, soak-fresh episode 162, a closer, lost the leaf, and 161, ajar, struck
+    it with the wrist at 655 N)."""
+    if ctx.description.push_pull is PushPull.PULL:
+        return 0.0
+    T_bd = ctx.T_base("doors")
+    side = 1.0 if ctx.hinge_right() else -1.0  # the latch side's y in `doors`
+    toward = side * T_bd.rotation[:, 1]  # base_footprint: from the doorway into that jamb
+    return -ASIDE if float(z @ toward) > 0.0 else ASIDE
 
 
 def _let_go(ctx: OpenerContext, deadline: float) -> None:
@@ -205,7 +256,7 @@ def _centre_along_pads(ctx: OpenerContext, servo: CartesianServo, deadline: floa
         return None
     mid = float(((one + other) / 2 - T0.translation) @ z)  # the knob's centre between them
     _let_go(ctx, deadline)
-    _move(servo, pin.SE3(T0.rotation, T0.translation + mid * z), deadline)
+    _move(servo, pin.SE3(T0.rotation, T0.translation + (mid + aside(ctx, z)) * z), deadline)
     log.info(
         "knob by touch: its sides felt %.1f mm apart; centred %.1f mm along the pads",
         float((one - other) @ z) * 1000,
@@ -234,6 +285,75 @@ def _find_depth(ctx: OpenerContext, servo: CartesianServo, deadline: float) -> f
         return None
     log.info("knob by touch: its face %.1f cm back; %.1f mm deeper", out * 100, shift * 1000)
     return shift
+
+
+def _loosen(ctx: OpenerContext, knob: float, deadline: float) -> None:
+    """Open the fingers `REOPEN` wider than a knob `knob` [m] across (at most `OPEN_GAP`)
+    and wait until they have: free of it, and soon closed on it again."""
+    gap = min(OPEN_GAP, knob + REOPEN)
+    ctx.backend.set_gripper(ctx.side, gap, ctx.config.gripper_effort)
+    wait_open(ctx, deadline, gap)
+
+
+def _feel_in_one_sweep(
+    ctx: OpenerContext, servo: CartesianServo, deadline: float
+) -> tuple[float, float | None] | None:
+    """The knob's centre along the pads from one slide (`knob_sweep`: a knob that stays put,
+    the door latched), away from the jamb first; then, closed lightly on the centre, its face
+    by a slide back along the fingers; the hand then on the knob's centre at `DEPTH_IN`
+    behind its face, the fingers open `REOPEN` wider than the knob.
+
+    Returns:
+        (the shift along the tool's z [m], along its x [m] or None: the face not felt), or
+        None if the centre was not found either way (the hand where it began, holding
+        lightly: `_centre_along_pads` and `_find_depth` take over).
+    """
+    T0 = servo.commanded_pose()
+    x, z = T0.rotation[:, 0], T0.rotation[:, 2]
+    _close(ctx, SLIDE_EFFORT, deadline)
+    room_plus, room_minus = (room_to_jamb(ctx, T0.translation, s * z, TIP_HALF_Z) for s in (1, -1))
+    away = 1.0 if room_plus >= room_minus else -1.0  # the first slide away from the jamb
+    rooms = (room_plus, room_minus) if away > 0 else (room_minus, room_plus)
+
+    def regrip(T: pin.SE3) -> None:
+        _loosen(ctx, gap_top, deadline)
+        _move(servo, T, deadline)
+        _close(ctx, SLIDE_EFFORT, deadline, slow_from=gap_top + KNOB_NEAR)
+
+    gap_top = ctx.backend.gripper_state(ctx.side).gap
+    found = sweep_centre(
+        ctx,
+        servo,
+        away * z,
+        (min(rooms[0], SLIDE_MAX), min(rooms[1], SLIDE_MAX)),
+        deadline,
+        speed=SLIDE_SPEED,
+        longest=SLIDE_MAX,
+        past=PAST_CLOSE,
+        half=TIP_HALF_Z,
+        regrip=regrip,
+    )
+    if found is None:
+        return None
+    c, knob = found
+    mid = c * away
+    Tc = pin.SE3(T0.rotation, T0.translation + mid * z)
+    depth = None
+    regrip(Tc)  # on the knob's centre, holding lightly: back along the fingers
+    left = _slide(ctx, servo, -x, deadline)
+    if left is not None:
+        out = float((Tc.translation - left) @ x)
+        depth = DEPTH_IN - out
+        log.info("knob by touch: its face %.1f cm back; %.1f mm deeper", out * 100, depth * 1000)
+    else:
+        log.info("knob by touch: its face was not felt sliding back along the fingers")
+    _loosen(ctx, knob, deadline)
+    off = aside(ctx, z) * z
+    _move(servo, pin.SE3(T0.rotation, Tc.translation + (depth or 0.0) * x + off), deadline)
+    log.info(
+        "knob by touch: %.0f mm across; centred %.1f mm along the pads", knob * 1000, mid * 1000
+    )
+    return mid, depth
 
 
 def hold_knob(ctx: OpenerContext, deadline: float, felt: float | None = None) -> str:
@@ -290,22 +410,36 @@ def hold_knob(ctx: OpenerContext, deadline: float, felt: float | None = None) ->
         return _open(ctx, servo, deadline)
     ctx.grip_shift = ctx.grip_shift + tried[-1] * z
     ctx.grip_shift = ctx.grip_shift + centre_on_bar(ctx, servo, hand, deadline) * T0.rotation[:, 1]
-    # Along the pads first: on a pad's corner the squeeze pushes the hand sideways, and a
-    # slide along the fingers would drift with it. Then the depth; then along the pads again
-    # if the first try did not feel both sides (too deep: the inner links held the knob).
-    mid = _centre_along_pads(ctx, servo, deadline)
     # Sliding back along the fingers pulls on the knob: an unlatched pull door would swing
-    # after them. There the depth stays where the frames put it.
+    # after them. There the depth stays where the frames put it; nor does one slide along
+    # the pads place the knob's centre there (the leaf swung with the pads for 5 cm of the
+    # slide: matrix seed 22001): the middle between its two sides does. Nor on a latched
+    # pull door, whose pull loads the grip along the knob's axis: held after one slide,
+    # soak-fresh episode 103's pull lost the leaf (pads 0 / 0 N; SUCCESS with both sides
+    # felt). The one slide is for push doors, where its time counts.
     d = ctx.description
     free = d.push_pull is PushPull.PULL and d.latch_state is LatchState.UNLATCHED
-    depth = None if free else _find_depth(ctx, servo, deadline)
-    if mid is None and depth is not None:
+    swept = None if d.push_pull is PushPull.PULL else _feel_in_one_sweep(ctx, servo, deadline)
+    mid: float | None
+    if swept is not None:
+        mid, depth = swept
+    else:
+        # Along the pads first: on a pad's corner the squeeze pushes the hand sideways, and a
+        # slide along the fingers would drift with it. Then the depth; then along the pads
+        # again if the first try did not feel both sides (too deep: the inner links held it).
         mid = _centre_along_pads(ctx, servo, deadline)
+        depth = None if free else _find_depth(ctx, servo, deadline)
+        if mid is None and depth is not None:
+            mid = _centre_along_pads(ctx, servo, deadline)
     if mid is not None:
         ctx.grip_shift = ctx.grip_shift + mid * z
     if depth is not None:
         ctx.grip_shift = ctx.grip_shift + depth * T0.rotation[:, 0]
     hand.zero()  # the fingers open: touching nothing
+    # The grip closes at the gentle pace from `SLOW_FROM` whatever the knob's size: closed
+    # fast to `KNOB_NEAR` short of it, the fingers left the hand 1-2 mm farther out along
+    # them (the ground truth), and a pull door's pull drew the knob out of the pads (soak
+    # episode 43, `lost the leaf`).
     _close(ctx, GENTLE, deadline)
     ctx.grip_shift = ctx.grip_shift + centre_on_bar(ctx, servo, hand, deadline) * T0.rotation[:, 1]
     gap, l_pad, r_pad = _close(ctx, cfg.gripper_effort, deadline, longest=0.25)
@@ -315,7 +449,9 @@ def hold_knob(ctx: OpenerContext, deadline: float, felt: float | None = None) ->
             f"pads {l_pad:.0f}/{r_pad:.0f} N)"
         )
         return _open(ctx, servo, deadline)
-    ctx.handle_axis_point = servo.measured_pose().translation.copy()
+    # The knob's axis: through the tool frame, less the hand's offset from the centre felt.
+    off = 0.0 if mid is None else aside(ctx, z)
+    ctx.handle_axis_point = servo.measured_pose().translation - off * z
     ctx.knob_blind = 0.0  # held: this depth is known by touch now
     log.info("knob by touch: holding (gap %.1f mm, pads %.0f/%.0f N)", gap * 1000, l_pad, r_pad)
     return "done"

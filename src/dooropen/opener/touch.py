@@ -98,20 +98,24 @@ def _servo_line(
 
 
 def _close(
-    ctx: OpenerContext, effort: float, deadline: float, longest: float = 0.35
+    ctx: OpenerContext,
+    effort: float,
+    deadline: float,
+    longest: float = 0.35,
+    slow_from: float = SLOW_FROM,
 ) -> tuple[float, float, float]:
     """Close the fingers with `effort` [N] until they stop (the gap still for 20 ms) or
     `longest` [s]; return (gap [m], left pad [N], right pad [N]).
 
-    The fingers close quickly to `SLOW_FROM`, then at `CLOSE_SPEED`: a finger that meets the
-    bar off-centre strikes it gently (the lever's rest stop takes the blow).
+    The fingers close quickly to `slow_from` [m], then at `CLOSE_SPEED`: a finger that meets
+    the bar off-centre strikes it gently (the lever's rest stop takes the blow).
     """
     b = ctx.backend
     t_end = min(deadline, b.time + longest)
     gap = b.gripper_state(ctx.side).gap
-    target = min(gap, SLOW_FROM)
+    target = min(gap, slow_from)
     b.set_gripper(ctx.side, target, effort)
-    while b.time < t_end and gap > SLOW_FROM + 0.003:
+    while b.time < t_end and gap > slow_from + 0.003:
         b.step(5)
         gap = b.gripper_state(ctx.side).gap
     last, still = gap, 0

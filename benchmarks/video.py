@@ -6,7 +6,8 @@
 Runs the episode of examples/open_door.py (default door, start (-1.8, 0.3, 0), 12 fps,
 400x300) without a video, with the video rendered in 1 worker process and a standby one
 that takes its share of the frames left when the episode ends (the default, no
-multisampling), in 1 worker process alone (the default before), in 2 worker processes, in
+multisampling), the same with each moving geom bounded by its box for the occlusion test
+(the default before), in 1 worker process alone (the default before), in 2 worker processes, in
 1 with its standby and 4x multisampling, and rendered inline, alternating, and reports the
 wall times and their ratios.
 With --json the last line is one JSON object with wall_no_video_s, wall_video_s,
@@ -26,7 +27,10 @@ and frames_max_diff (each frame against MuJoCo's full drawing of its state), vid
 video_psnr_db and video_psnr_median_db (the decoded video against those drawings); and what
 skipping the moving geoms no pixel shows saves, on the same states alternating:
 render_all_geoms_cpu_ms (every moving geom drawn), moving_geoms, moving_geoms_drawn,
-moving_triangles and moving_triangles_drawn (a frame's mean).
+moving_triangles and moving_triangles_drawn (a frame's mean); and what bounding each geom by
+its slabs rather than its box saves (the default before: wall_video_boxes_s,
+video_boxes_ratio, video_boxes_ratios; render_boxes_cpu_ms, moving_geoms_drawn_boxes,
+moving_triangles_drawn_boxes).
 """
 
 from __future__ import annotations
@@ -48,6 +52,7 @@ import numpy as np
 
 from dooropen import DoorSpec, open_door
 from dooropen import video as video_mod
+from dooropen.backend import frame_layers
 
 #: The last video run's timeline and its render processes' reports (`_watch`).
 WATCHED: dict[str, object] = {}
@@ -91,6 +96,8 @@ def run(mode: str, profile: str, tmp: Path) -> dict[str, float]:
         video_mod.VideoRecorder.__init__.__defaults__ = (fps, size, camera, True, False, 1, 0)
     elif mode == "worker2":  # two worker processes, no standby (the default before that)
         video_mod.VideoRecorder.__init__.__defaults__ = (fps, size, camera, True, False, 2, 0)
+    elif mode == "worker_boxes":  # the default, each geom bounded by its box (as before)
+        frame_layers.SLABS = False  # (the forked render processes see it)
     try:
         if mode == "inline":  # its GL context in a child: this process forks the workers
             wall, sim_s = _in_child(lambda: _episode(profile, video))
@@ -99,6 +106,7 @@ def run(mode: str, profile: str, tmp: Path) -> dict[str, float]:
             wall, sim_s = _episode(profile, video)
     finally:
         video_mod.VideoRecorder.__init__.__defaults__ = old
+        frame_layers.SLABS = True
     out = {"wall_s": wall}
     reports = WATCHED.get("reports")
     if mode != "inline" and isinstance(reports, list) and reports:
@@ -217,15 +225,24 @@ def frame_cost(profile: str, tmp: Path, video: Path) -> dict[str, float]:
     imgs = [sim.renderer(st) for st in states]
     culled = [(time.process_time() - c0) / len(states) * 1e3]
     drawn, pictures = painter.drawn.copy(), painter.pictures
+    boxes = frame_layers.Painter(painter.model, "overview", 400, 300)  # each geom by its box
+    boxes.slabs = False
+    boxes.set_background(*painter.background())
+    boxes(states[0])
+    boxes.drawn[:], boxes.pictures = 0, 0
+    by_box: list[float] = []
     every: list[float] = []  # the same states with every moving geom drawn, alternating
-    for _ in range(2):
-        for mode, times in ((False, every), (True, culled)):
-            painter.cull = mode
+    for k in range(2):
+        for mode, times in (("all", every), ("box", by_box), ("slabs", culled))[:: 1 - 2 * k]:
+            painter.cull = mode != "all"
+            draw_one = boxes if mode == "box" else sim.renderer
             c0 = time.process_time()
             for st in states:
-                sim.renderer(st)
+                draw_one(st)
             times.append((time.process_time() - c0) / len(states) * 1e3)
+    boxes.close()
     render_ms, render_all_ms = statistics.median(culled), statistics.median(every)
+    render_box_ms = statistics.median(by_box)
     model = sim.model
     ids = painter._view().ids
     tris = np.where(model.geom_type[ids] == mujoco.mjtGeom.mjGEOM_MESH, 1, 0) * np.array(
@@ -254,6 +271,9 @@ def frame_cost(profile: str, tmp: Path, video: Path) -> dict[str, float]:
     return {
         "render_cpu_ms": render_ms,
         "render_all_geoms_cpu_ms": render_all_ms,
+        "render_boxes_cpu_ms": render_box_ms,
+        "moving_geoms_drawn_boxes": float(boxes.drawn.sum() / boxes.pictures),
+        "moving_triangles_drawn_boxes": float((boxes.drawn * tris).sum() / boxes.pictures),
         "moving_geoms": float(len(ids)),
         "moving_geoms_drawn": float(drawn.sum() / pictures),
         "moving_triangles": float(tris.sum()),
@@ -279,7 +299,7 @@ def main() -> int:
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--write-docs", action="store_true")
     args = ap.parse_args()
-    modes = ["none", "worker", "worker1", "worker2", "worker_aa"]
+    modes = ["none", "worker", "worker_boxes", "worker1", "worker2", "worker_aa"]
     modes += [] if args.no_inline else ["inline"]
     runs: dict[str, list[dict[str, float]]] = {m: [] for m in modes}
     load0 = os.getloadavg()[0]
@@ -314,6 +334,12 @@ def main() -> int:
         "wall_no_video_s": med["none"],
         "wall_video_s": med["worker"],
         "video_ratio": med["worker"] / med["none"],
+        "wall_video_boxes_s": med["worker_boxes"],
+        "video_boxes_ratio": med["worker_boxes"] / med["none"],
+        "video_boxes_ratios": [
+            v["wall_s"] / n["wall_s"]
+            for v, n in zip(runs["worker_boxes"], runs["none"], strict=True)
+        ],
         "wall_video_1_worker_s": med["worker1"],
         "video_1_worker_ratio": med["worker1"] / med["none"],
         "video_1_worker_ratios": [
@@ -351,6 +377,7 @@ def main() -> int:
         )
         ratios = ", ".join(f"{r:.2f}×" for r in s["video_ratios"])
         ratios_1 = ", ".join(f"{r:.2f}×" for r in s["video_1_worker_ratios"])
+        ratios_box = ", ".join(f"{r:.2f}×" for r in s["video_boxes_ratios"])
         replace_section(
             "video",
             f"""## Video off the critical path (benchmarks/video.py)
@@ -364,12 +391,13 @@ before, {s["load_average_after"]:.1f} after (shared machine). The README's main 
 |---|---|---|---|
 | without video | {s["wall_no_video_s"]:.1f} | 1 | |
 | with the video rendered in 1 worker process and a standby one for the frames left (the default: no multisampling) | {s["wall_video_s"]:.1f} | {s["video_ratio"]:.2f}× | ≤ 1.5× |
-| the same in 1 worker process alone (the default before) | {s["wall_video_1_worker_s"]:.1f} | {s["video_1_worker_ratio"]:.2f}× | |
+| the same, each moving geom bounded by its box for the occlusion test (the default before) | {s["wall_video_boxes_s"]:.1f} | {s["video_boxes_ratio"]:.2f}× | |
+| the same in 1 worker process alone (the default before that) | {s["wall_video_1_worker_s"]:.1f} | {s["video_1_worker_ratio"]:.2f}× | |
 | the same in 2 worker processes, no standby (the default before that) | {s["wall_video_2_workers_s"]:.1f} | {s["video_2_workers_ratio"]:.2f}× | |
 | 1 worker and its standby with 4× multisampling (`antialias=True`, as the live renderer) | {s["wall_video_aa_s"]:.1f} | {s["video_aa_ratio"]:.2f}× | |
 {inline}
-Each run's ratio (no video and the default video alternating): {ratios} (1 worker process
-alone: {ratios_1}). Where the default
+Each run's ratio (no video and the default video alternating): {ratios} (each geom bounded
+by its box: {ratios_box}; 1 worker process alone: {ratios_1}). Where the default
 video's wall time went (medians of its runs): the episode until it handed its video to
 `VideoRecorder.close` {s["video_episode_s"]:.2f} s (without a video the whole episode took
 {s["wall_no_video_s"]:.2f} s: the difference is CPU the render processes took from the
@@ -393,7 +421,8 @@ about 40 us of CPU a geom and 0.1 us a triangle), and of that only what may show
 `frame_cull.Occlusion` cannot prove out of view or hidden behind the others (the casters
 under the base, the far arm, the sensor frames inside the head, the robot behind the wall),
 on average {s["moving_geoms_drawn"]:.1f} geoms and {s["moving_triangles_drawn"]:.0f} triangles a frame: {s["render_cpu_ms"]:.1f} ms a frame against
-{s["render_all_geoms_cpu_ms"]:.1f} ms drawing every moving geom (the same states, alternating, in this run). It reads back
+{s["render_all_geoms_cpu_ms"]:.1f} ms drawing every moving geom, and {s["render_boxes_cpu_ms"]:.1f} ms with each geom bounded by its box
+in the occlusion test ({s["moving_geoms_drawn_boxes"]:.1f} geoms and {s["moving_triangles_drawn_boxes"]:.0f} triangles a frame; the same states, alternating, in this run). It reads back
 colour and depth only in the rectangle round the spans of the geoms a layer draws (29 % of the
 picture on average) and keeps there the nearest of its layers and the still one, pixel by pixel:
 {s["render_cpu_ms"] + s["encode_cpu_ms"]:.1f} ms in all with the encoding, {reach}
@@ -446,6 +475,27 @@ vertices instead of its box) proves the casters' and the far arm's hidden only i
 frames: 9000 of the 15900 triangles drawn a frame show no pixel (MuJoCo's segmentation),
 mostly the casters, whose boxes reach into the gap under the base; `mj_kinematics` instead
 of `mj_forward` for a state saves 0.05 ms a frame.
+Then (eleventh session): `frame_cull.Occlusion` bounds each geom by 13 slabs instead of its
+box (its box's 3 and the 10 face and corner diagonals, each as thin as the mesh's vertices
+allow: `frame_cull.slabs`), tested on the rays the box alone lets show: about 3 800 more triangles a frame proven
+hidden, mostly the casters' wheels (the frames still identical to MuJoCo's; measured on this episode's frames, interleaved frame by frame under load: 18 100
+-> 14 200 triangles drawn a frame, llvmpipe's part 3.60 -> 3.20 ms, the test 0.73 -> 0.89 ms,
+5.26 -> 5.01 ms a frame in all). Still drawn though no pixel shows them: about 6 400
+triangles a frame (the casters' swivel housings, the roll links inside the forearms), whose
+slabs reach past what hides them; 25 or 37 slab directions leave 6 200 and 5 900 and cost
+more in the test. Not worth it, measured: keeping a layer of the moving geoms that stood
+still since the last frame (the camera is fixed, so they would give the same pixels): no
+geom of the robot stands still from one frame to the next (the base on its casters moves
+at least 0.1 um a frame, and every link with it); exactly still are only the door's leaf,
+bolt, rose and marker while it is shut (6 of the 18 100 triangles drawn a frame), and even
+at a 1 mm tolerance (not the same pixels) the geoms standing still hold 2 800 of them.
+Nor libx264's other settings: `quality` 6 or 5 instead of 7 (CRF 20, 25 instead of 15)
+makes a 26 % smaller file at about the same worst PSNR (34.5 against 34.7 dB: the chroma
+subsampling's loss, not x264's) but no less CPU a frame (1.0-1.1 ms for all three, medians
+of 5 encodes of the 259 frames with ffmpeg's 25 ms start); `superfast` costs 2 ms a frame,
+CABAC 0.3 ms more. The render processes' start (the first's GL context 0.2 s, 0.1 s of it
+the sky's 512×3072 texture and the floor's): the sky shows in 1 721 pixels of the still
+layer, so its texture stays.
 """,
         )
     if args.json:

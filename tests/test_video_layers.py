@@ -6,11 +6,14 @@ import copy
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import mujoco
 import numpy as np
+import pytest
 
 from dooropen.backend import MuJoCoBackend
+from dooropen.backend.frame_cull import DIRECTIONS, slabs
 from dooropen.backend.frame_worker import Painter, draw, layered
 
 
@@ -39,10 +42,15 @@ def _states(sim: MuJoCoBackend) -> list[np.ndarray]:
     return out
 
 
-def _reference(model: mujoco.MjModel, camera: str, states: list[np.ndarray]) -> list[np.ndarray]:
-    """`draw` with `mujoco.Renderer`, each scene updated once before (an infinite plane takes
-    its place from the camera of the update before)."""
-    renderer = mujoco.Renderer(model, 120, 160)
+def _reference(
+    model: mujoco.MjModel,
+    camera: str,
+    states: list[np.ndarray],
+    size: tuple[int, int] = (120, 160),
+) -> list[np.ndarray]:
+    """`draw` with `mujoco.Renderer` ((height, width) `size`), each scene updated once
+    before (an infinite plane takes its place from the camera of the update before)."""
+    renderer = mujoco.Renderer(model, *size)
     data = mujoco.MjData(model)
     try:
         draw(renderer, model, data, states[0], camera)
@@ -279,3 +287,68 @@ def test_render_processes_rasterise_in_their_own_thread(tmp_path: Path) -> None:
     counts = {row[0]: [int(n) for n in row[1:]] for row in rows}
     assert len(counts["0"]) == len(counts["None"]) == 2  # both render processes reported
     assert max(counts["0"]) < min(counts["None"])
+
+
+def _episode_states(monkeypatch: pytest.MonkeyPatch, every_s: float) -> list[np.ndarray]:
+    """The README episode's states (`picture_state`), one every `every_s` of sim time."""
+    import dooropen.episode as episode
+    from dooropen import DoorSpec, open_door
+
+    states: list[np.ndarray] = []
+
+    class Keep(MuJoCoBackend):
+        def __init__(self, *a: Any, **k: Any) -> None:
+            super().__init__(*a, **k)
+            due = [self.time]
+
+            def keep(b: MuJoCoBackend) -> None:
+                if b.time + 1e-9 >= due[0]:
+                    due[0] += every_s
+                    states.append(b.picture_state())
+
+            self.add_step_hook(after=keep)
+
+    monkeypatch.setattr(episode, "MuJoCoBackend", Keep)
+    result = open_door(DoorSpec(), start=(-1.8, 0.3, 0.0), profile="fast")
+    assert result.status == "SUCCESS", result.reason
+    return states
+
+
+def test_slabs_hold_every_vertex_and_cut_the_boxes() -> None:
+    """Each geom's slabs hold all its mesh's vertices, its box's axes are its box, and the
+    diagonal ones cut off the empty corners of a wheel's box."""
+    model = MuJoCoBackend(start=(-1.6, 0.2, 0.4)).model
+    meshes = np.flatnonzero(model.geom_type == mujoco.mjtGeom.mjGEOM_MESH)
+    lo, hi = slabs(model, meshes)
+    for k, g in enumerate(meshes):
+        i = model.geom_dataid[g]
+        v = model.mesh_vert[model.mesh_vertadr[i] : model.mesh_vertadr[i] + model.mesh_vertnum[i]]
+        along = (v - model.geom_aabb[g, :3]) @ DIRECTIONS.T
+        assert (along >= lo[k] - 1e-12).all() and (along <= hi[k] + 1e-12).all()
+        np.testing.assert_allclose(hi[k, :3], model.geom_aabb[g, 3:], atol=1e-9)
+    wheel = list(meshes).index(model.geom("fl_caster_l_wheel_link_urdf0").id)
+    corner = np.abs(DIRECTIONS[9:]) @ model.geom_aabb[meshes[wheel], 3:]  # the box's reach
+    assert (hi[wheel, 9:] < 0.95 * corner).all()
+
+
+def test_an_episodes_pictures_with_slabs_are_mujocos(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A recorded episode's states drawn with each geom bounded by its slabs: every picture
+    MuJoCo's full drawing, with fewer geoms drawn than bounded by their boxes (the same
+    pictures too)."""
+    sim = MuJoCoBackend(start=(-1.8, 0.3, 0.0))
+    states = _episode_states(monkeypatch, 0.75)
+    model = copy.deepcopy(sim.model)
+    model.vis.quality.offsamples = 0
+    painters = [Painter(model, "overview", 200, 150) for _ in range(2)]
+    painters[1].slabs = False
+    try:
+        drawn = [[p(s) for s in states] for p in painters]
+        want = _reference(model, "overview", states, (150, 200))
+        for slab, box, ref in zip(*drawn, want, strict=True):
+            assert np.array_equal(slab, ref) and np.array_equal(box, ref)
+        slab_drawn, box_drawn = (int(p.drawn.sum()) for p in painters)
+        assert slab_drawn < box_drawn
+    finally:
+        for p in painters:
+            p.close()
+    sim.close()

@@ -8,11 +8,15 @@ once it has driven through. `Occlusion` bounds each moving geom by its bounding 
 (`geom_aabb`) in the picture: the pixels its corners' projections span (a convex hull holds
 every triangle of the geom, so a pixel outside the span never gets a fragment of it), and
 the depth of its nearest corner. A geom is skipped only when that span misses the picture,
-or when every pixel of it already holds something nearer than the nearest corner (by
+or when no pixel's ray can reach the geom before what that pixel already holds (by
 `MARGIN`): then no fragment of the geom would pass the depth test of one full drawing either,
-and the picture is the same pixel for pixel.
+and the picture is the same pixel for pixel. For those rays a geom is bounded tighter than
+by its box: by 13 slabs (`DIRECTIONS`: its box's 3 and 10 diagonal ones, each as thin as its
+mesh's vertices allow), which cut off the empty corners of a wheel's or a rounded link's
+box (the README episode: 14 200 instead of 18 100 triangles drawn a frame, the same pixels).
 
-Imports only numpy: `frame_worker` runs as a script without the `dooropen` package.
+Imports only numpy (and mujoco's enums): `frame_worker` runs as a script without the
+`dooropen` package.
 """
 
 from __future__ import annotations
@@ -21,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["GROW", "MARGIN", "PAD", "REFINE", "TILE", "Occlusion"]
+__all__ = ["DIRECTIONS", "GROW", "MARGIN", "PAD", "REFINE", "TILE", "Occlusion", "slabs"]
 
 #: [m] what a geom's nearest corner must be behind the depth already drawn, along the view,
 #: to count as hidden (the depth buffer resolves about 0.03 mm at 5 m: far finer).
@@ -37,6 +41,42 @@ TILE = 4
 #: of them may show it (more: it counts as seen).
 REFINE = 8
 _SIGNS = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
+#: Unit directions (in a geom's frame) of the slabs `Occlusion.hidden` bounds a geom by: its
+#: box's 3 axes, then the 6 face and 4 corner diagonals, which cut off the box's corners
+#: and edges (a wheel's, a rounded link's: where most of its box is empty).
+DIRECTIONS = np.array(
+    [
+        *([1, 0, 0], [0, 1, 0], [0, 0, 1]),
+        *([1, 1, 0], [1, -1, 0], [1, 0, 1], [1, 0, -1], [0, 1, 1], [0, 1, -1]),
+        *([1, 1, 1], [1, 1, -1], [1, -1, 1], [-1, 1, 1]),
+    ],
+    float,
+)
+DIRECTIONS /= np.linalg.norm(DIRECTIONS, axis=1, keepdims=True)
+
+
+def slabs(model: Any, ids: Any, directions: Any = DIRECTIONS) -> tuple[Any, Any]:
+    """Each geom's extent along `directions` (geom frame), from its box's centre [m]: the
+    least and the most (len(ids), len(directions)) of its mesh's vertices (a mesh's
+    triangles lie in their convex hull, inside every slab), or of its box's corners
+    (other shapes: the slabs bound the box)."""
+    import mujoco
+
+    ids = np.asarray(ids, int)
+    lo, hi = np.zeros((len(ids), len(directions))), np.zeros((len(ids), len(directions)))
+    mesh = int(mujoco.mjtGeom.mjGEOM_MESH)
+    for k, g in enumerate(ids):
+        aabb = np.asarray(model.geom_aabb[g])
+        if int(model.geom_type[g]) == mesh and model.geom_dataid[g] >= 0:
+            i = int(model.geom_dataid[g])
+            adr, n = int(model.mesh_vertadr[i]), int(model.mesh_vertnum[i])
+            points = np.asarray(model.mesh_vert[adr : adr + n], float)
+        else:
+            points = aabb[3:] * _SIGNS
+            points = points + aabb[:3]
+        along = (points - aabb[:3]) @ directions.T
+        lo[k], hi[k] = along.min(axis=0), along.max(axis=0)
+    return lo, hi
 
 
 class Occlusion:
@@ -50,15 +90,27 @@ class Occlusion:
         zfar: Far clipping distance [m].
         width: Picture width [px].
         height: Picture height [px].
+        kdop: Bound each geom by all of `DIRECTIONS`' slabs (False: by its box's 3 alone).
     """
 
     def __init__(
-        self, model: Any, ids: Any, camera: Any, znear: float, zfar: float, width: int, height: int
+        self,
+        model: Any,
+        ids: Any,
+        camera: Any,
+        znear: float,
+        zfar: float,
+        width: int,
+        height: int,
+        kdop: bool = True,
     ) -> None:
         self.ids = np.asarray(ids, int)
         aabb = np.asarray(model.geom_aabb)[self.ids]  # (center, half size) in the geom frame
         self._corners = aabb[:, None, :3] + _SIGNS[None] * aabb[:, None, 3:]  # (G, 8, 3)
-        self._center, self._half = aabb[:, :3], aabb[:, 3:] + GROW
+        self._center = aabb[:, :3]
+        self._dirs = DIRECTIONS if kdop else DIRECTIONS[:3]
+        lo, hi = slabs(model, self.ids, self._dirs)
+        self._lo, self._hi = lo - GROW, hi + GROW
         self._rot = np.zeros((len(self.ids), 3, 3))
         self._origin = np.zeros((len(self.ids), 3))
         self._pos = np.array(camera.pos, float)
@@ -143,14 +195,15 @@ class Occlusion:
         """Which geoms of the mask `which` no pixel of a picture can show (a bool mask).
 
         A geom's fragment at a pixel lies on the ray through the pixel's centre, inside the
-        geom's box (widened by `GROW`): no nearer along the view than where that ray enters
-        the box. A pixel can show the geom only if its ray meets the box and what is drawn
-        there is not nearer than that entry (by `MARGIN`); the geom is hidden when no pixel
-        can. Tested by `TILE` x `TILE` tiles first: every pixel centre of a tile is within
-        half its diagonal of the tile centre's ray (at the box's farthest corner and
-        nearer), so a tile whose centre's ray misses the box widened by that much, or
-        enters it behind the tile's farthest drawn depth, shows nothing of it; then pixel by
-        pixel in the other tiles, for the geoms with at most `REFINE` of them.
+        geom's slabs (`slabs`, widened by `GROW`): no nearer along the view than where that
+        ray enters all of them. A pixel can show the geom only if its ray meets the slabs'
+        intersection and what is drawn there is not nearer than that entry (by `MARGIN`);
+        the geom is hidden when no pixel can. Tested by `TILE` x `TILE` tiles first: every
+        pixel centre of a tile is within half its diagonal of the tile centre's ray (at the
+        box's farthest corner and nearer), so a tile whose centre's ray misses the slabs
+        widened by that much, or enters them behind the tile's farthest drawn depth, shows
+        nothing of it; then pixel by pixel in the other tiles, for the geoms with at most
+        `REFINE` of them.
 
         Args:
             depth: The depth drawn so far ((height, width) float32, GL's rows, MuJoCo's
@@ -203,16 +256,30 @@ class Occlusion:
 
     def _shows(self, test: Any, ray: Any, xs: Any, ys: Any, spread: Any, drawn: Any) -> Any:
         """Whether each ray (``forward + xs * right + ys * up``, of the geom ``test[ray]``)
-        can show its geom over the `drawn` depth (reversed) there, the box widened by
-        ``GROW + spread[ray]`` [m]."""
+        can show its geom over the `drawn` depth (reversed) there, the geom's slabs widened
+        by ``GROW + spread[ray]`` [m]. Its box's 3 slabs first, then all of them for the
+        rays the box alone lets show (the others meet more slabs no sooner)."""
         frame = np.einsum("gji,aj->gai", self._rot[test], self._axes)  # the axes, geom frame
         d = frame[ray, 2] + xs[:, None] * frame[ray, 0] + ys[:, None] * frame[ray, 1]
-        half = (self._half[test] + (GROW + spread)[:, None])[ray]
-        o = self._origin[test][ray]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t1, t2 = (-half - o) / d, (half - o) / d
-        enter = np.maximum(np.minimum(t1, t2).max(axis=1), 0.0)  # [m] along the view
-        meets = ~(np.maximum(t1, t2).min(axis=1) < enter)  # (NaN: counted as meeting)
         a, b = self._depth
         z = a / (drawn + np.float32(b))  # [m] along the view (far: nothing drawn)
-        return meets & ~(z < enter - MARGIN)
+        widen = (GROW + spread)[:, None]
+        lo, hi = self._lo[test] - widen, self._hi[test] + widen  # (len(test), slabs)
+        o = self._origin[test] @ self._dirs.T
+        box = slice(0, 3)  # (the first 3 directions: the box's axes)
+        shows = _enters(d, o[ray, box], lo[ray, box], hi[ray, box], z)
+        if len(self._dirs) > 3:
+            k = np.flatnonzero(shows)
+            r = ray[k]
+            shows[k] = _enters(d[k] @ self._dirs.T, o[r], lo[r], hi[r], z[k])
+        return shows
+
+
+def _enters(d: Any, o: Any, lo: Any, hi: Any, z: Any) -> Any:
+    """Whether rays of rates `d` along the slabs from `o` meet the slabs' intersection
+    [`lo`, `hi`] (per ray and slab) no farther along the view than `z` [m] (+ `MARGIN`)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t1, t2 = (lo - o) / d, (hi - o) / d
+    enter = np.maximum(np.minimum(t1, t2).max(axis=1), 0.0)  # [m] along the view
+    meets = ~(np.maximum(t1, t2).min(axis=1) < enter)  # (NaN: counted as meeting)
+    return meets & ~(z < enter - MARGIN)

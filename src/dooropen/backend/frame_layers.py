@@ -16,7 +16,7 @@ if __package__:
 else:  # (`frame_worker` run as a script)
     from frame_cull import Occlusion  # type: ignore[import-not-found,no-redef]
 
-__all__ = ["HIDDEN_GROUP", "SEEN_EVERY", "TEST_AREA", "Painter", "layered", "plain_floor"]
+__all__ = ["HIDDEN_GROUP", "SEEN_EVERY", "SLABS", "TEST_AREA", "Painter", "layered", "plain_floor"]
 
 #: A geom group MuJoCo's default `mjvOption` does not show: `Painter` hides the moving geoms
 #: a layer does not draw in it.
@@ -26,6 +26,8 @@ HIDDEN_GROUP = 5
 TEST_AREA = 2000
 #: `Painter` looks for moving geoms hidden in the first layer every this many pictures.
 SEEN_EVERY = 6
+#: `Painter` bounds each moving geom by `frame_cull.DIRECTIONS`' 13 slabs (False: its box).
+SLABS = True
 
 
 def plain_floor(model: Any, scene: Any) -> None:
@@ -112,8 +114,9 @@ class Painter:
     (looked for every `SEEN_EVERY` pictures), then, of the others, those that
     `frame_cull.Occlusion` cannot prove hidden behind the first layer or out of view (the
     PR2's casters under its base, the far arm behind the torso, the sensor frames inside the
-    head, the robot behind the wall): about 40 us and 0.1 us a triangle of CPU each geom
-    skipped (llvmpipe). `drawn` counts the pictures each geom was drawn in.
+    head, the robot behind the wall; each geom bounded by its slabs, `slabs` False: by its
+    box): about 40 us and 0.1 us a triangle of CPU each geom skipped (llvmpipe). `drawn`
+    counts the pictures each geom was drawn in.
 
     Args:
         model: The compiled scene (its `vis.quality.offsamples` multisamples).
@@ -167,6 +170,7 @@ class Painter:
         self.pictures = 0  # layered pictures drawn
         self.test_area = TEST_AREA
         self.cull = True  # skip what `frame_cull.Occlusion` proves unseen (False: draw all)
+        self.slabs = SLABS  # (read at the first layered picture)
 
     def _place(self, state: Any, categories: int, sky: bool, forward: bool = True) -> None:
         import mujoco
@@ -253,6 +257,7 @@ class Painter:
                 float(m.vis.map.zfar) * extent,
                 self.width,
                 self.height,
+                kdop=self.slabs,
             )
             self._seen = np.ones(len(ids), bool)
             self.drawn = np.zeros(len(ids), int)

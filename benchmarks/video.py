@@ -481,20 +481,23 @@ Then (eleventh session): `frame_cull.Occlusion` bounds each geom by 13 slabs ins
 frame proven hidden, mostly the casters' wheels (the frames still identical to MuJoCo's;
 measured on this episode's frames, interleaved frame by frame under load: 18 100 -> 14 200
 triangles drawn a frame, llvmpipe's part 3.60 -> 3.20 ms, the test 0.73 -> 0.89 ms, 5.26 ->
-5.01 ms a frame in all). Still drawn though no pixel shows them: about 6 400 triangles a frame
-(the casters' swivel housings, the roll links inside the forearms), whose slabs reach past what
-hides them; 25 or 37 slab directions leave 6 200 and 5 900 and cost more in the test. Not worth
-it, measured: keeping a layer of the moving geoms that stood still since the last frame (the
-camera is fixed, so they would give the same pixels): no geom of the robot stands still from
-one frame to the next (the base on its casters moves at least 0.1 um a frame, and every link
-with it); exactly still are only the door's leaf, bolt, rose and marker while it is shut (6 of
-the 18 100 triangles drawn a frame), and even at a 1 mm tolerance (not the same pixels) the
-geoms standing still hold 2 800 of them. Nor libx264's other settings: `quality` 6 instead of 7
-(CRF 20 instead of 15) makes a 26 % smaller file at about the same worst PSNR (34.5 against
-34.7 dB: mostly the chroma subsampling's loss) but no less CPU (1.08 against 1.05 ms a frame,
-1.13 with `quality` 5; medians of 5 encodes of the 259 frames, ffmpeg's 25 ms start included);
-`superfast` costs about 2 ms a frame, CABAC about 0.3 ms more. Nor skipping textures in the
-first render process (its GL context 0.2 s of CPU, about 0.1 s of it the sky's 512×3072
+5.01 ms a frame in all). The wall ratios above cannot show a change of this size (about 70 ms
+of the video's 1.7-2.1 s of CPU): their spread from run to run is larger; and the render times
+measured pass by pass (above) move with the load between the passes, so the frame-by-frame
+interleaved ones are the measure. Still drawn though no pixel shows them: about 6 400 triangles
+a frame (the casters' swivel housings, the roll links inside the forearms), whose slabs reach
+past what hides them; 25 or 37 slab directions leave 6 200 and 5 900 and cost more in the test.
+Not worth it, measured: keeping a layer of the moving geoms that stood still since the last
+frame (the camera is fixed, so they would give the same pixels): no geom of the robot stands
+still from one frame to the next (the base on its casters moves at least 0.1 um a frame, and
+every link with it); exactly still are only the door's leaf, bolt, rose and marker while it is
+shut (6 of the 18 100 triangles drawn a frame), and even at a 1 mm tolerance (not the same
+pixels) the geoms standing still hold 2 800 of them. Nor libx264's other settings: `quality` 6
+instead of 7 (CRF 20 instead of 15) makes a 26 % smaller file at about the same worst PSNR
+(34.5 against 34.7 dB: mostly the chroma subsampling's loss) but no less CPU (1.08 against 1.05
+ms a frame, 1.13 with `quality` 5; medians of 5 encodes of the 259 frames, ffmpeg's 25 ms start
+included); `superfast` costs about 2 ms a frame, CABAC about 0.3 ms more. Nor skipping textures
+in the first render process (its GL context 0.2 s of CPU, about 0.1 s of it the sky's 512×3072
 texture): the sky shows in 1 721 pixels of the still layer.
 """,
         )

@@ -33,6 +33,7 @@ from dooropen.opener import pull, pull_through
 from dooropen.opener.carry import carry_leaf, hinge_odom, ramp_time, rotation_about, timing
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import ODOM, OpenerContext
+from dooropen.opener.gap_start import GapMove, earliest_start
 from dooropen.opener.swing import SPEED_SHARE, SWING_ANGLE, release_edge
 
 __all__ = ["GAP_SPEED", "felt_angle", "folded", "land_leaf", "leaf_frame", "swing_end"]
@@ -92,6 +93,22 @@ def folded(
     err = float(np.max(np.abs(b.joint_state().positions(list(names)) - goal)))
     if err > FOLD_TOL:
         raise CheckError(f"{what}: arm did not get there (joint error {err:.3f} rad)")
+
+
+def _fold_underway(ctx: OpenerContext, deadline: float, move: GapMove | None = None) -> None:
+    """Before the hand on the edge moves relative to the base, wait for an arm folding since
+    `spring.hand_over_edge` (`ctx.fold_underway`): until the base may set off on `move`
+    (`gap_start.earliest_start`), or with no move given until the rest of the fold keeps
+    the arm on its own side of the base."""
+    fold, ctx.fold_underway = ctx.fold_underway, None
+    if fold is None:
+        return
+    at = fold.latest
+    if move is not None:
+        assert ctx.handle_arm is not None
+        other = "left" if ctx.handle_arm == "right" else "right"
+        at = earliest_start(ctx, fold, move, other, ctx.handle_arm)
+    ctx.wait(fold.sent + at - ctx.backend.time, deadline)
 
 
 def felt_angle(ctx: OpenerContext, a: float, b: float) -> float:
@@ -186,6 +203,7 @@ def _base_along(
     spans = ((length, v), (sweep, LOWER_RATE))
     least = ctx.config.contact_time if sweep else 0.0
     duration, ramp = timing(spans, ramp_time(v, ctx.config.drive.max_lin_acc), least)
+    _fold_underway(ctx, deadline, GapMove(path, turn, sweep, duration, ramp))
     log.info(
         "%s: the base %.2f m in %.1f s, the hand on the edge turning it %.2f rad",
         what,
@@ -251,6 +269,7 @@ def land_leaf(ctx: OpenerContext, deadline: float) -> str:
     if flank - sy * edge_y < CORNER_CLEAR:  # short of `swing_end` (the felt angle's error)
         more = _angle_at(s, t, flank - CORNER_CLEAR - SWING_MARGIN / 2) - angle
         if more <= MAX_MORE:
+            _fold_underway(ctx, deadline)
             log.info("entering the gap: the leaf felt at %.2f rad, opened %.2f more", angle, more)
             duration, ramp = timing(((more, LOWER_RATE),), least=ctx.config.contact_time)
             carry_leaf(ctx, more, duration, deadline, "opening the leaf further", ramp=ramp)
@@ -289,12 +308,14 @@ def land_leaf(ctx: OpenerContext, deadline: float) -> str:
             sweep,
         )
     else:
+        _fold_underway(ctx, deadline)
         _base_to(ctx, T_oL, corner, deadline, "onto the centre line")
         _base_to(ctx, T_oL, (x_goal, y_line), deadline, "into the gap")
     if ctx.fold_goal is not None:  # the edge arm folding since `hand_over_edge`, on the
         names, goal = ctx.fold_goal  # side away from the leaf, the wall far ahead
         ctx.fold_goal = None
         folded(ctx, names, goal, deadline, "folding the edge arm")
+    ctx.fold_underway = None  # (done by now, if the base did not move)
     if r < MIN_CORNER_R:
         duration, ramp = timing(((sweep, LOWER_RATE),), least=ctx.config.contact_time)
         moved = carry_leaf(ctx, sweep, duration, deadline, "letting the leaf down", ramp=ramp)

@@ -66,6 +66,17 @@ in swing and gap 0.1-0.15 m shorter) and the fingers sliding off the edge in hal
 failures), 0 N; optimal pose -> 0.5 m past 42.8 -> 39.8 s (`thesis`, each episode 2.5-3.6 s
 faster), 24.8 -> 24.3 s (`fast`, 0.04-1.28 s faster).
 
+The base sets off into the gap while the edge arm still folds after the take-over
+(`gap_start`: once every later sample of the fold is 3 cm clear of the leaf, the wall and
+the other arm as the move carries them relative to the base, the other arm where a dry run
+of its servo puts it; before, it stood until the fold kept the arm on its own side, 0.9-1.2
+s), on `benchmarks/matrix.py --only 'pull/*/*/*/*' --n 3` (48 episodes, the same doors and
+seeds as main ebef4ad, 2026-12-16): the same 48 of 48 succeed, 0 N; median optimal pose ->
+0.5 m past 40.36 -> 39.90 s (`thesis`), 24.08 -> 23.57 s (`fast`), 46 of 48 faster by up to
+1.26 s (two 0.02-0.06 s slower: the last fold planned from another state). The base still
+stands ~2.5-3.7 s for that last fold: the hand-holding arm's elbow is 0.3 m out beside the
+leaf after the take-over, and of 12 (or 36) plans the soonest clears the leaf after 2.2 s.
+
 The geometry comes from what the hands felt, not from the perceived frames alone: the hinge
 from the arc fitted to the edge hand's path, the leaf's angle from where the hand holding it
 is (`gap.felt_angle`: the frames' heading error cancels).
@@ -100,7 +111,7 @@ from dooropen.collision import CollisionWorld
 from dooropen.ik import UnreachableError, solve_ik
 from dooropen.kinematics import TOOL_FRAMES, Configuration
 from dooropen.opener import approach as approach_steps
-from dooropen.opener import gap, handle, pull, pull_through, swing, takeover
+from dooropen.opener import gap, gap_start, handle, pull, pull_through, swing, takeover
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.swing import arm_arrived, release_edge
@@ -167,13 +178,11 @@ def _other(side: Side) -> Side:
     return "right" if side == "left" else "left"
 
 
-def _start_fold(
-    ctx: OpenerContext, side: Side, deadline: float
-) -> tuple[tuple[str, ...], np.ndarray, float]:
+def _start_fold(ctx: OpenerContext, side: Side, deadline: float) -> tuple[Trajectory, float]:
     """Send arm `side` on its way to the folded pose within the base (of
     `pull_through.fold_plans` the one soonest on its own side of the base) without waiting;
-    its joint names and goal (for `gap.folded`), and how long [s] until the rest of the move
-    keeps the arm on its own side of the base (`own_side_after`)."""
+    its trajectory, and how long [s] until the rest of the move keeps the arm on its own side
+    of the base (`own_side_after`)."""
     ctx.refresh_world()
     try:
         plans = pull_through.fold_plans(ctx, side)
@@ -189,7 +198,7 @@ def _start_fold(
         key=lambda c: (c[0], float(c[1].duration)),
     )
     ctx.backend.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
-    return traj.names, traj.positions[-1], own
+    return traj, own
 
 
 def _free_start(ctx: OpenerContext, side: Side, deadline: float) -> bool:
@@ -368,10 +377,13 @@ def hand_over_edge(ctx: OpenerContext, deadline: float) -> str:
     release_edge(ctx, deadline, 0.1)
     # The edge arm folds while the base slides onto the centre line and into the gap
     # (`gap.land_leaf`): the base moves away from the leaf and then along it, the hand on the
-    # edge away from the folding arm.
-    names, goal, t_own = _start_fold(ctx, edge_arm, deadline)
-    ctx.fold_goal = (names, goal)
-    ctx.wait(t_own, deadline)  # a folding arm that crosses in front of the other: not yet
+    # edge away from the folding arm. The base sets off once the rest of the fold is clear
+    # of the leaf and the other arm as the move carries them (`gap_start`), at the latest
+    # once it keeps the folding arm on its own side of the base.
+    traj, t_own = _start_fold(ctx, edge_arm, deadline)
+    sent = ctx.backend.time  # (sent last thing in `_start_fold`)
+    ctx.fold_goal = (traj.names, traj.positions[-1])
+    ctx.fold_underway = gap_start.FoldUnderway(traj, sent, t_own)
     ctx.side = hold
     if not ctx.backend.gripper_state(hold).in_contact:
         raise CheckError("taking the edge over: the hand lost the leaf")

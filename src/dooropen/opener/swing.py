@@ -142,7 +142,7 @@ def hand_in_base(
     return pin.SE3(T.rotation, T.translation - base)
 
 
-class _DryArm:
+class DryArm:
     """Stands in for the backend in a dry run of the servo: the arm is where it is commanded."""
 
     def __init__(self, names: tuple[str, ...], position: np.ndarray) -> None:
@@ -176,7 +176,7 @@ def swing_reach(
     p, k = T_bo.act(p_o), T_bo.rotation @ k_o
     rel1 = hand_end(ctx)
     js = ctx.backend.joint_state()
-    dry = _DryArm(js.names, js.position)
+    dry = DryArm(js.names, js.position)
     idx = [js.names.index(n) for n in ctx.robot.groups[ctx.group]]
     dry.position[idx] = q_grasp[ctx.robot.group_indices(ctx.group)]
     servo = PostureServo(dry, ctx.robot, ctx.side)  # type: ignore[arg-type]

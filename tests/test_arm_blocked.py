@@ -49,7 +49,7 @@ def test_the_path_to_the_front_keeps_clear_of_the_frame_not_of_the_leaf() -> Non
     import pinocchio as pin
 
     from dooropen.collision.obstacles import Obstacle
-    from dooropen.opener.through import FRAME_CLEARANCES, _grown
+    from dooropen.opener.front_path import FRAME_CLEARANCES, _grown
 
     jamb = Obstacle("frame_jamb_left", "box", pin.SE3.Identity(), (0.03, 0.05, 1.0))
     leaf = Obstacle("door_leaf", "box", pin.SE3.Identity(), (0.02, 0.45, 1.0))

@@ -29,6 +29,7 @@ import pinocchio as pin
 from dooropen.collision.obstacles import Obstacle
 from dooropen.opener.approach import prepare
 from dooropen.opener.context import OpenerContext
+from dooropen.opener.leaf_ready import ready_clear_of_lever
 from dooropen.opener.through import LEAF_OBSTACLES, arm_forward, grown_obstacle
 from dooropen.planning import JointPath, Trajectory, time_parameterize
 
@@ -77,9 +78,11 @@ CHECK_STEP = 0.02
 
 
 def prepare_for_leaf(ctx: OpenerContext, deadline: float) -> str:
-    """`approach.prepare` with the working arm's ready pose `LEAF_READY`, and the gripper
-    closed (the fingers together push as one)."""
-    outcome = prepare(ctx, deadline, ready=LEAF_READY)
+    """`approach.prepare` with the working arm's ready pose `LEAF_READY` (lowered or drawn
+    back where the base will stand if the lever is in its way: `leaf_ready`), and the
+    gripper closed (the fingers together push as one)."""
+    ctx.refresh_world()
+    outcome = prepare(ctx, deadline, ready=ready_clear_of_lever(ctx, LEAF_READY))
     ctx.backend.set_gripper(ctx.side, 0.0, ctx.config.gripper_effort)
     return outcome
 

@@ -19,8 +19,8 @@ from dooropen.control import CartesianServo
 from dooropen.driving import PathFollower
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
+from dooropen.opener.front_path import start_clear
 from dooropen.opener.handle import KNOB_CLEAR, is_knob
-from dooropen.opener.through import start_clear
 
 __all__ = ["OPEN_ALONG", "ROLL_SPEED", "SLIDE_OFF", "Rolling", "let_go"]
 

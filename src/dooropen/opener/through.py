@@ -17,12 +17,18 @@ import numpy as np
 import pinocchio as pin
 
 from dooropen.backend.base import Backend
-from dooropen.collision.door_scene import FRAME_OBSTACLE_NAMES
 from dooropen.collision.obstacles import Obstacle
 from dooropen.opener.config import CheckError, OpenerConfig
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.front_height import below_lever
-from dooropen.planning import JointPath, PlanningError, Trajectory, time_parameterize
+from dooropen.opener.front_path import (
+    FRAME_OBSTACLES,
+    LEAF_OBSTACLES,
+    hand_near_hinge_until,
+    plan_clear_of_frame,
+    start_clear,
+)
+from dooropen.planning import JointPath, Trajectory, time_parameterize
 
 log = logging.getLogger(__name__)
 
@@ -55,11 +61,6 @@ WRIST_ROLL = 6
 FACE_WITHIN, ROLLING = 0.1, 0.05
 #: Physics steps between two looks at the arm while the base drives through.
 WATCH_STEPS = 10
-#: Clearances [m] from the wall and the door frame the arm's path to the front keeps, tried
-#: in turn (a start already nearer than one needs the next): the frame is known to 1-2 cm
-#: (perception) and the arm lags its trajectory, so the planner's 1 cm let the forearm hit
-#: the latch-side jamb as it came forward from the handle (231 N).
-FRAME_CLEARANCES = (0.04, 0.02, 0.0)
 #: How far toward the robot the frame is swept for the check that the base may drive on
 #: while the arm still comes forward [m] (the base's whole way through).
 SWEEP = 2.0
@@ -72,13 +73,6 @@ SWEEP_STEP = 0.02
 BASE_REACH_MARGIN = 1.1
 #: How long the arm may lag its trajectory [s] (nominal moves: under 0.1 s).
 ARM_LAG_S = 0.1
-#: How far a hand near the frame moves back toward the robot and toward the doorway's
-#: centre line before it comes forward [m].
-BACK_OFF = (0.04, 0.06)
-#: The planning world's wall and frame obstacles.
-FRAME_OBSTACLES = FRAME_OBSTACLE_NAMES
-#: The obstacles the arm may push (the leaf, by the lever too).
-LEAF_OBSTACLES = ("door_leaf", "door_lever")
 
 
 #: Times an arm path to the front: the trajectory, and how long [s] the base waits at least
@@ -111,12 +105,14 @@ def arm_forward(
     ctx.backend.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
     t0 = ctx.backend.time
     # The base drives on only once the rest of the move keeps the arm between the jambs.
+    # (and keeps the hand away from the hinge: the leaf pushed there must turn fast).
     rolling = ctx.rolling  # the base still rolling on after holding the handle
+    near_hinge = hand_near_hinge_until(ctx, traj, ARM_LAG_S)
     if rolling is not None:  # already moving: on only if clear however far it drives
-        t_clear = clear_however_far(ctx, traj)
+        t_clear = max(clear_however_far(ctx, traj), near_hinge)
         lead = t0 + max(earliest, t_clear)
     else:  # from standstill: once clear of as far as it can have driven
-        t_clear = clear_to_drive(ctx, traj, earliest)
+        t_clear = max(clear_to_drive(ctx, traj, earliest), near_hinge)
         lead = t0 + t_clear
     log.debug("arm to the front: %.2f s, base may drive on after %.2f s", traj.duration, t_clear)
     blocked = arm_blocked(ctx, traj.names, traj.times, traj.positions, t0)
@@ -289,74 +285,6 @@ def swept_frame(o: Obstacle, sweep: float = SWEEP) -> Obstacle:
     hx, hy, hz = o.size
     T = o.T_base * pin.SE3(np.eye(3), np.array([-sweep / 2, 0.0, 0.0]))
     return Obstacle(o.name, o.shape, T, (hx + sweep / 2 + c, hy + c, hz + c))
-
-
-def plan_clear_of_frame(
-    ctx: OpenerContext,
-    goal: np.ndarray,
-    deadline: float,
-    touch: Sequence[str] = LEAF_OBSTACLES,
-) -> JointPath:
-    """A path of the working arm to the joint `goal` that keeps the first of
-    `FRAME_CLEARANCES` it can from the wall and frame (the obstacles in `touch` may be
-    touched: the leaf and lever).
-
-    A hand that starts nearer to the frame than the first clearance (just let go of a knob
-    beside the jamb) first moves away from it (`BACK_OFF`, once)."""
-    world = ctx.world
-    nominal = world.obstacles
-    backed = False
-    try:
-        for k, clearance in enumerate(FRAME_CLEARANCES):
-            world.set_obstacles([_grown(o, clearance) for o in nominal])
-            if not backed and clearance > 0 and not start_clear(ctx):
-                world.set_obstacles(nominal)
-                _back_off(ctx, deadline)
-                backed = True
-                world.set_obstacles([_grown(o, clearance) for o in nominal])
-            try:
-                with world.allowed(ctx.arm_links(), list(touch)):
-                    path = ctx.planner().plan_to_joints(ctx.q_full(), goal)
-                log.debug("arm to the front: %.2f m clear of the frame", clearance)
-                return path
-            except PlanningError as exc:
-                log.debug("arm to the front %.2f m clear of the frame: %s", clearance, exc)
-                if k == len(FRAME_CLEARANCES) - 1:
-                    raise
-    finally:
-        world.set_obstacles(nominal)
-    raise AssertionError("unreachable")  # pragma: no cover
-
-
-def start_clear(ctx: OpenerContext) -> bool:
-    """Whether the arm is clear of the planning world now (the leaf and lever allowed)."""
-    with ctx.world.allowed(ctx.arm_links(), ["door_leaf", "door_lever"]):
-        checker, q = ctx.world.group_checker(ctx.group), ctx.q_full()
-        checker.set_fixed(q)
-        return bool(checker.is_valid(q[ctx.robot.group_indices(ctx.group)]))
-
-
-def _back_off(ctx: OpenerContext, deadline: float) -> None:
-    """Move the hand away from the latch-side jamb: toward the doorway's centre line and
-    back toward the robot (`BACK_OFF`, as far as the nominal planning world lets it)."""
-    T_bd = ctx.T_base("doors")
-    T = ctx.tool_pose_measured()
-    y_hand = float(T_bd.actInv(T.translation)[1])
-    toward = float(np.sign(ctx.doorway_centre_y() - y_hand))
-    away = T_bd.rotation @ np.array([-BACK_OFF[0], toward * BACK_OFF[1], 0.0])
-    goal = pin.SE3(T.rotation, T.translation + away)
-    with ctx.world.allowed(ctx.arm_links(), ["door_leaf", "door_lever"]):
-        line = ctx.planner().cartesian_line(ctx.q_full(), goal)
-    log.debug("arm to the front: backing off %.0f%% (%s)", 100 * line.fraction, line.reason)
-    if line.fraction > 0:
-        ctx.run_path(line.path, deadline, tolerance=math.inf)
-
-
-def _grown(o: Obstacle, by: float) -> Obstacle:
-    """A wall or frame box grown by `by` [m] on every side; other obstacles as they are."""
-    if by <= 0 or o.name not in FRAME_OBSTACLES or o.shape != "box":
-        return o
-    return Obstacle(o.name, o.shape, o.T_base, tuple(s + by for s in o.size))
 
 
 def arm_blocked(

@@ -811,14 +811,7 @@ def soak(n: int, warmup: int = 10, budget_s: float = math.inf) -> dict[str, Any]
     over: list[dict[str, Any]] = []  # the episodes above the frame limit, to replay
     for job in soak_jobs(n, 11):
         spec = EpisodeSpec.from_dict(job)
-        kind, res = _episode(
-            door_spec=spec.door_spec(),
-            start=spec.start,
-            profile=spec.profile,
-            noise=(spec.noise_pos, spec.noise_ang),
-            odometry_noise=spec.odometry_noise,
-            seed=spec.seed,
-        )
+        kind, res = _episode(**spec.open_door_kwargs())
         done += 1
         if kind == "crash":
             crashes += 1

@@ -95,14 +95,7 @@ def test_soak_episode_39_comes_forward_clear_of_the_jamb_and_the_hinge() -> None
     from dooropen import open_door
 
     s = EpisodeSpec.from_dict(EPISODE_39)
-    res = open_door(
-        s.door_spec(),
-        start=s.start,
-        profile=s.profile,
-        noise=(s.noise_pos, s.noise_ang),
-        odometry_noise=s.odometry_noise,
-        seed=s.seed,
-    )
+    res = open_door(**s.open_door_kwargs())
     assert res.status == "SUCCESS", res.reason
     assert res.strategy == "push_lever"
     assert res.max_frame_contact_N < 1.0

@@ -51,14 +51,7 @@ EPISODE_132 = {
 
 def _run(spec: dict[str, object]):  # type: ignore[no-untyped-def]
     s = EpisodeSpec.from_dict(spec)
-    return open_door(
-        s.door_spec(),
-        start=s.start,
-        profile=s.profile,
-        noise=(s.noise_pos, s.noise_ang),
-        odometry_noise=s.odometry_noise,
-        seed=s.seed,
-    )
+    return open_door(**s.open_door_kwargs())
 
 
 def test_a_knob_far_from_drifted_frames_is_not_searched_for_in_the_jamb() -> None:

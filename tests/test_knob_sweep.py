@@ -152,14 +152,7 @@ def test_a_latched_pull_doors_knob_is_centred_between_its_two_sides(
         }
     )
     with caplog.at_level(logging.INFO, logger="dooropen.opener"):
-        res = open_door(
-            spec.door_spec(),
-            start=spec.start,
-            profile=spec.profile,
-            noise=(spec.noise_pos, spec.noise_ang),
-            odometry_noise=spec.odometry_noise,
-            seed=spec.seed,
-        )
+        res = open_door(**spec.open_door_kwargs())
     assert res.status == "SUCCESS", res.reason
     assert res.max_frame_contact_N <= 50.0
     assert not [m for m in caplog.messages if "along the pads: centre" in m]

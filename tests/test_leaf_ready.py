@@ -91,14 +91,7 @@ def test_soak_episode_13_comes_forward_from_a_ready_pose_clear_of_the_lever() ->
     from dooropen import open_door
 
     s = EpisodeSpec.from_dict(EPISODE_13)
-    res = open_door(
-        s.door_spec(),
-        start=s.start,
-        profile=s.profile,
-        noise=(s.noise_pos, s.noise_ang),
-        odometry_noise=s.odometry_noise,
-        seed=s.seed,
-    )
+    res = open_door(**s.open_door_kwargs())
     assert res.status == "SUCCESS", res.reason
     assert res.strategy == "push_ajar"
     assert res.max_frame_contact_N < 1.0

@@ -62,6 +62,31 @@ def test_bad_sweeps_say_what_is_wrong(kwargs: dict[str, Any], needle: str) -> No
     assert needle in str(exc.value)
 
 
+def test_an_episode_spec_gives_open_door_its_arguments() -> None:
+    import inspect
+
+    from dooropen import DoorSpec, open_door
+    from dooropen.sweeps.spec import EpisodeSpec
+
+    spec = EpisodeSpec.from_dict(
+        {
+            "index": 3,
+            "door": {"width": 0.85, "hinge": "left", "opening": "pull"},
+            "start": [-2.0, 0.4, 0.5],
+            "profile": "fast",
+            "noise_pos": 0.01,
+            "noise_ang": 0.02,
+            "odometry_noise": True,
+            "seed": 7,
+        }
+    )
+    kw = spec.open_door_kwargs()
+    assert kw["door_spec"] == DoorSpec(width=0.85, hinge="left", opening="pull")
+    assert kw["start"] == (-2.0, 0.4, 0.5) and kw["profile"] == "fast"
+    assert kw["noise"] == (0.01, 0.02) and kw["odometry_noise"] is True and kw["seed"] == 7
+    assert set(kw) <= set(inspect.signature(open_door).parameters)
+
+
 def test_toml_file(tmp_path: Path) -> None:
     p = tmp_path / "s.toml"
     p.write_text('mode = "random"\nn = 5\nseed = 2\n[params]\nwidth = { min = 0.8, max = 1.0 }\n')

@@ -90,6 +90,18 @@ class EpisodeSpec:
         """JSON-ready dict."""
         return asdict(self)
 
+    def open_door_kwargs(self) -> dict[str, Any]:
+        """The keyword arguments of `dooropen.open_door` that run this episode:
+        ``open_door(**spec.open_door_kwargs())``."""
+        return {
+            "door_spec": self.door_spec(),
+            "start": self.start,
+            "profile": self.profile,
+            "noise": (self.noise_pos, self.noise_ang),
+            "odometry_noise": self.odometry_noise,
+            "seed": self.seed,
+        }
+
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> EpisodeSpec:
         """Inverse of `to_dict`."""

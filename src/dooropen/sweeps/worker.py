@@ -56,15 +56,7 @@ def run_episode(spec: EpisodeSpec, record: Path | None = None) -> dict[str, Any]
     if record is not None:
         kwargs["record"] = record
     try:
-        res = open_door(
-            spec.door_spec(),
-            start=spec.start,
-            profile=spec.profile,
-            noise=(spec.noise_pos, spec.noise_ang),
-            odometry_noise=spec.odometry_noise,
-            seed=spec.seed,
-            **kwargs,
-        )
+        res = open_door(**spec.open_door_kwargs(), **kwargs)
         result, error = res.to_dict(), None
     except Exception as exc:  # a sweep reports every episode, whatever happened
         result, error = None, f"{type(exc).__name__}: {exc}"

@@ -131,3 +131,20 @@ def test_the_described_frame_width_sizes_the_jambs_and_header() -> None:
     # The wall starts where the jamb ends.
     wall, half = _in_doorway(obs["wall_left"], T_doorway)
     assert wall[1] - half[1] == pytest.approx(door.width / 2 + 0.12)
+
+
+def test_carried_moves_the_leaf_with_its_turn_and_the_rest_with_the_base() -> None:
+    from dooropen.collision.door_scene import LEAF_OBSTACLE_NAMES, carried
+
+    obstacles = [
+        Obstacle(name, "box", pin.SE3(np.eye(3), np.array([1.0, float(i), 0.5])), (0.1, 0.1, 0.1))
+        for i, name in enumerate(("wall_left", *LEAF_OBSTACLE_NAMES))
+    ]
+    T_rest = pin.SE3(np.eye(3), np.array([-0.2, 0.0, 0.0]))
+    T_leaf = pin.SE3(pin.rpy.rpyToMatrix(0.0, 0.0, 0.3), np.array([0.0, 0.1, 0.0]))
+    out = carried(obstacles, T_leaf, T_rest)
+    assert [o.name for o in out] == [o.name for o in obstacles]
+    assert np.allclose(out[0].T_base.translation, [0.8, 0.0, 0.5])
+    for o, before in zip(out[1:], obstacles[1:], strict=True):
+        assert np.allclose(o.T_base.homogeneous, (T_leaf * before.T_base).homogeneous)
+        assert o.size == before.size and o.shape == before.shape

@@ -18,7 +18,13 @@ from dooropen.collision.obstacles import Obstacle
 from dooropen.exceptions import InvalidSpecError
 from dooropen.messages import DoorDescription, PushPull, RotDir
 
-__all__ = ["DOOR_OBSTACLE_NAMES", "FRAME_OBSTACLE_NAMES", "door_obstacles"]
+__all__ = [
+    "DOOR_OBSTACLE_NAMES",
+    "FRAME_OBSTACLE_NAMES",
+    "LEAF_OBSTACLE_NAMES",
+    "carried",
+    "door_obstacles",
+]
 
 #: The wall and frame among the obstacles :func:`door_obstacles` returns (fixed; the robot
 #: must never push them above 50 N).
@@ -30,13 +36,22 @@ FRAME_OBSTACLE_NAMES: Final = (
     "frame_jamb_right",
     "frame_header",
 )
+#: The leaf and its handle among them (they turn with the door; the robot may push them).
+LEAF_OBSTACLE_NAMES: Final = ("door_leaf", "door_lever")
 #: Names of the obstacles :func:`door_obstacles` returns.
-DOOR_OBSTACLE_NAMES: Final = (
-    *FRAME_OBSTACLE_NAMES,
-    "door_leaf",
-    "door_lever",
-)
+DOOR_OBSTACLE_NAMES: Final = (*FRAME_OBSTACLE_NAMES, *LEAF_OBSTACLE_NAMES)
 _FRAME_PROUD = 0.005  # the door frame stands out of each wall face [m] (as in the scene)
+
+
+def carried(obstacles: Sequence[Obstacle], T_leaf: pin.SE3, T_rest: pin.SE3) -> list[Obstacle]:
+    """`obstacles` (poses in one base frame) seen from another: the leaf and its handle
+    (`LEAF_OBSTACLE_NAMES`) moved by `T_leaf`, the rest by `T_rest` (the old base frame ->
+    the new one, `T_leaf` with the leaf's turn about its hinge too)."""
+    out = []
+    for o in obstacles:
+        T = T_leaf if o.name in LEAF_OBSTACLE_NAMES else T_rest
+        out.append(Obstacle(o.name, o.shape, T * o.T_base, o.size))
+    return out
 
 
 def _box(name: str, T_base_frame: pin.SE3, lo: Sequence[float], hi: Sequence[float]) -> Obstacle:

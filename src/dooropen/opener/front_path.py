@@ -29,7 +29,7 @@ from collections.abc import Sequence
 import numpy as np
 import pinocchio as pin
 
-from dooropen.collision.door_scene import FRAME_OBSTACLE_NAMES
+from dooropen.collision.door_scene import FRAME_OBSTACLE_NAMES, LEAF_OBSTACLE_NAMES
 from dooropen.collision.obstacles import Obstacle
 from dooropen.messages import PushPull
 from dooropen.opener.context import OpenerContext
@@ -65,7 +65,7 @@ LINE_STEP = 0.02
 #: The planning world's wall and frame obstacles.
 FRAME_OBSTACLES = FRAME_OBSTACLE_NAMES
 #: The obstacles the arm may push (the leaf, by the lever too).
-LEAF_OBSTACLES = ("door_leaf", "door_lever")
+LEAF_OBSTACLES = LEAF_OBSTACLE_NAMES
 #: The hand is kept this far from the hinge axis (horizontally) while the base may drive on
 #: [m] (the leaf pushed there at the base's 0.5 m/s turns at 1.4 rad/s): a hand in front of
 #: the base (`through.front_goal`) is at least 0.47 m from the hinge of the narrowest doorway
@@ -138,7 +138,7 @@ def line_clear(ctx: OpenerContext, goal: np.ndarray, touch: Sequence[str] = LEAF
 
 def start_clear(ctx: OpenerContext) -> bool:
     """Whether the arm is clear of the planning world now (the leaf and lever allowed)."""
-    with ctx.world.allowed(ctx.arm_links(), ["door_leaf", "door_lever"]):
+    with ctx.world.allowed(ctx.arm_links(), list(LEAF_OBSTACLES)):
         checker, q = ctx.world.group_checker(ctx.group), ctx.q_full()
         checker.set_fixed(q)
         return bool(checker.is_valid(q[ctx.robot.group_indices(ctx.group)]))
@@ -153,7 +153,7 @@ def _back_off(ctx: OpenerContext, deadline: float) -> None:
     toward = float(np.sign(ctx.doorway_centre_y() - y_hand))
     away = T_bd.rotation @ np.array([-BACK_OFF[0], toward * BACK_OFF[1], 0.0])
     goal = pin.SE3(T.rotation, T.translation + away)
-    with ctx.world.allowed(ctx.arm_links(), ["door_leaf", "door_lever"]):
+    with ctx.world.allowed(ctx.arm_links(), list(LEAF_OBSTACLES)):
         line = ctx.planner().cartesian_line(ctx.q_full(), goal)
     log.debug("arm to the front: backing off %.0f%% (%s)", 100 * line.fraction, line.reason)
     if line.fraction > 0:

@@ -21,15 +21,17 @@ from __future__ import annotations
 
 import logging
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import pinocchio as pin
 
+from dooropen.collision.door_scene import carried
 from dooropen.collision.obstacles import Obstacle
 from dooropen.opener.carry import profile, rotation_about
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.posture import PostureServo
-from dooropen.opener.swing import DryArm
+from dooropen.opener.swing import DryArm, track_at
 from dooropen.planning import Trajectory
 
 __all__ = ["CLEARANCE", "FoldUnderway", "GapMove", "earliest_start"]
@@ -50,7 +52,6 @@ START_STEP = 0.1
 SAMPLE_DT = 0.05
 #: The folded arm is checked against every this many ticks of the rest of the move.
 TRACK_STEP = 5
-LEAF_PARTS = ("door_leaf", "door_lever")
 
 
 @dataclass(frozen=True)
@@ -85,10 +86,15 @@ class GapMove:
     duration: float
     ramp: float
 
+    @cached_property
+    def _cum(self) -> np.ndarray:
+        """The path's length from its start at each position [m]."""
+        seg = np.linalg.norm(np.diff(self.path, axis=0), axis=1)
+        return np.concatenate([[0.0], np.cumsum(seg)])
+
     def base_at(self, u: float) -> np.ndarray:
         """The base's position (x, y) at share `u` of the move (by path length) [m]."""
-        seg = np.linalg.norm(np.diff(self.path, axis=0), axis=1)
-        cum = np.concatenate([[0.0], np.cumsum(seg)])
+        cum = self._cum
         d = min(max(u, 0.0), 1.0) * float(cum[-1])
         return np.array([np.interp(d, cum, self.path[:, 0]), np.interp(d, cum, self.path[:, 1])])
 
@@ -121,18 +127,6 @@ def hand_track(ctx: OpenerContext, move: GapMove, side: str) -> list[tuple[float
     return track
 
 
-def _at(track: list[tuple[float, np.ndarray]], t: float) -> np.ndarray:
-    times = [s for s, _ in track]
-    k = int(np.searchsorted(times, t))
-    if k <= 0:
-        return track[0][1]
-    if k >= len(track):
-        return track[-1][1]
-    (t0, a), (t1, b) = track[k - 1], track[k]
-    w = (t - t0) / max(t1 - t0, 1e-9)
-    return (1 - w) * a + w * b
-
-
 def earliest_start(
     ctx: OpenerContext, fold: FoldUnderway, move: GapMove, fold_side: str, hold_side: str
 ) -> float:
@@ -151,11 +145,7 @@ def earliest_start(
     q0 = ctx.q_full()
 
     def world_at(u: float) -> list[Obstacle]:
-        Tl, Ts = move.T_rel(u, True), move.T_rel(u, False)
-        return [
-            Obstacle(o.name, o.shape, (Tl if o.name in LEAF_PARTS else Ts) * o.T_base, o.size)
-            for o in nominal
-        ]
+        return carried(nominal, move.T_rel(u, True), move.T_rel(u, False))
 
     def clear(start: float) -> bool:
         for i in k_all:
@@ -167,14 +157,14 @@ def earliest_start(
                 max(0.0, min(tau - start - LAG, move.duration)),
             }:
                 world.set_obstacles(world_at(profile(t / move.duration, move.ramp)))
-                checker.set_fixed(ctx.robot.with_group(q0, hold_group, _at(track, t)))
+                checker.set_fixed(ctx.robot.with_group(q0, hold_group, track_at(track, t)))
                 if not checker.is_valid(traj.positions[i, cols]):
                     return False
         # The folded arm where it ends, for the rest of the move.
         rest = [t for t, _ in track[::TRACK_STEP] if t > float(traj.duration) - start]
         for t in [*rest, move.duration]:
             world.set_obstacles(world_at(profile(t / move.duration, move.ramp)))
-            checker.set_fixed(ctx.robot.with_group(q0, hold_group, _at(track, t)))
+            checker.set_fixed(ctx.robot.with_group(q0, hold_group, track_at(track, t)))
             if not checker.is_valid(traj.positions[-1, cols]):
                 return False
         return True

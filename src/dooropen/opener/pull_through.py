@@ -15,6 +15,7 @@ import numpy as np
 import pinocchio as pin
 
 from dooropen.backend.base import Side
+from dooropen.collision.door_scene import LEAF_OBSTACLE_NAMES
 from dooropen.collision.obstacles import Obstacle
 from dooropen.opener.approach import idle_tuck
 from dooropen.opener.config import CheckError
@@ -116,7 +117,7 @@ LEAF_STEP = 0.04
 #: flank, beside the folded arm; the copies, `through.SWEEP_STEP` apart, overlap along it).
 LEAF_GROW = 0.0
 #: The planning world's leaf and lever (`fold_on_the_way` adds copies of them).
-LEAF_PARTS = ("door_leaf", "door_lever")
+LEAF_PARTS = LEAF_OBSTACLE_NAMES
 #: A folding arm is held by something when a shoulder or elbow joint is this far behind
 #: at its effort limit [rad]: a fold at the `fast` profile's full joint speeds lags up to
 #: 0.16 rad where the 30 N·m shoulder lift saturates, free of any contact (moves to the

@@ -27,6 +27,7 @@ import numpy as np
 import pinocchio as pin
 
 from dooropen.backend.base import JointState
+from dooropen.collision.door_scene import LEAF_OBSTACLE_NAMES
 from dooropen.collision.obstacles import Obstacle
 from dooropen.control import CartesianServo
 from dooropen.opener.carry import (
@@ -54,6 +55,7 @@ __all__ = [
     "clear_of_swing",
     "raised",
     "swing_door",
+    "track_at",
 ]
 
 log = logging.getLogger(__name__)
@@ -155,6 +157,14 @@ class DryArm:
     def set_joint_targets(self, targets: dict[str, float]) -> None:
         for n, v in targets.items():
             self.position[self.names.index(n)] = v
+
+
+def track_at(track: list[tuple[float, np.ndarray]], s: float) -> np.ndarray:
+    """The joints at `s` in a dry run's (time [s] or share, joints) samples `track`, in
+    order: linear between samples, the first or last beyond them."""
+    ss = np.array([t[0] for t in track])
+    qs = np.array([t[1] for t in track])
+    return np.array([np.interp(s, ss, qs[:, j]) for j in range(qs.shape[1])])
 
 
 def swing_reach(
@@ -365,7 +375,7 @@ def clear_of_swing(
     rest of the trajectory if no earlier start is clear."""
     b, world = ctx.backend, ctx.world
     nominal = world.obstacles
-    leaf = [o for o in nominal if o.name in ("door_leaf", "door_lever")]
+    leaf = [o for o in nominal if o.name in LEAF_OBSTACLE_NAMES]
     group = "right_arm" if traj.names[0].startswith("r_") else "left_arm"
     cols = [list(traj.names).index(n) for n in ctx.robot.groups[group]]
     o = b.odometry()

@@ -35,12 +35,13 @@ import numpy as np
 import pinocchio as pin
 
 from dooropen.collision.checker import GroupChecker
+from dooropen.collision.door_scene import carried
 from dooropen.collision.obstacles import Obstacle
 from dooropen.ik import UnreachableError
 from dooropen.opener import pull
 from dooropen.opener.carry import profile, rotation_about
 from dooropen.opener.context import OpenerContext
-from dooropen.opener.swing import SwingPlan, raised
+from dooropen.opener.swing import SwingPlan, raised, track_at
 from dooropen.planning import PlanningError, Trajectory, time_parameterize
 
 __all__ = ["AHEAD_CLEARANCE", "Ahead", "Sender", "during_swing", "plan_ahead"]
@@ -55,7 +56,6 @@ AHEAD_CLEARANCE = 0.03
 START_STEP = 0.1
 #: ... and the move is checked at samples this far apart [s].
 SAMPLE_DT = 0.05
-LEAF_PARTS = ("door_leaf", "door_lever")
 
 
 class Ahead:
@@ -63,14 +63,6 @@ class Ahead:
 
     def __init__(self, traj: Trajectory, start: float) -> None:
         self.traj, self.start = traj, start
-
-
-def _edge_at(track: list[tuple[float, np.ndarray]], u: float) -> np.ndarray:
-    """The edge arm's joints at share `u` of the swing, interpolated in the dry run's
-    (share, joints) samples `track`."""
-    us = np.array([t[0] for t in track])
-    qs = np.array([t[1] for t in track])
-    return np.array([np.interp(u, us, qs[:, j]) for j in range(qs.shape[1])])
 
 
 class Sender:
@@ -159,14 +151,10 @@ def plan_ahead(
     nominal = world.obstacles
 
     def world_at(u: float) -> list[Obstacle]:
-        Tl, Ts = T_rel(u, True), T_rel(u, False)
-        return [
-            Obstacle(x.name, x.shape, (Tl if x.name in LEAF_PARTS else Ts) * x.T_base, x.size)
-            for x in nominal
-        ]
+        return carried(nominal, T_rel(u, True), T_rel(u, False))
 
     q0 = ctx.q_full()
-    q_end = ctx.robot.with_group(q0, f"{edge_arm}_arm", _edge_at(track, 1.0))
+    q_end = ctx.robot.with_group(q0, f"{edge_arm}_arm", track_at(track, 1.0))
     q_start = ctx.robot.with_group(q_end, f"{hold}_arm", q_hold)
     a_end = ctx.door_angle + sweep
     cfg = ctx.config
@@ -234,7 +222,7 @@ def _clear(
             break  # the rest is planned in the swing's end world
         u = profile(t / duration, ramp)
         ctx.world.set_obstacles(world_at(u))
-        checker.set_fixed(ctx.robot.with_group(q_start, other, _edge_at(track, u)))
+        checker.set_fixed(ctx.robot.with_group(q_start, other, track_at(track, u)))
         if not checker.is_valid(traj.positions[i, cols]):
             return False
     return True

@@ -38,16 +38,3 @@ def test_a_wider_leaf_swings_less_and_a_narrow_one_all_the_way() -> None:
     assert angles == sorted(angles, reverse=True)
     assert angles[0] == SWING_ANGLE  # 0.8 m: the full swing is needed
     assert angles[-1] < SWING_ANGLE - 0.15  # 1.2 m: ~0.2 rad less swing and let-down
-
-
-def test_track_at_interpolates_a_dry_runs_samples_and_holds_its_ends() -> None:
-    import numpy as np
-
-    from dooropen.opener.swing import track_at
-
-    track = [(0.0, np.array([0.0, 1.0])), (0.5, np.array([1.0, 1.0])), (1.0, np.array([1.0, 3.0]))]
-    assert np.allclose(track_at(track, 0.25), [0.5, 1.0])
-    assert np.allclose(track_at(track, 0.75), [1.0, 2.0])
-    assert np.allclose(track_at(track, 0.5), [1.0, 1.0])
-    assert np.allclose(track_at(track, -1.0), [0.0, 1.0])
-    assert np.allclose(track_at(track, 2.0), [1.0, 3.0])

@@ -14,7 +14,7 @@ import numpy as np
 from dooropen.kinematics import RobotModel
 from dooropen.opener.approach import idle_tuck
 from dooropen.opener.pull_through import nearest_turns
-from dooropen.opener.takeover import _edge_at
+from dooropen.opener.swing import track_at
 
 ROBOT = RobotModel()
 
@@ -44,7 +44,7 @@ def test_a_folds_goal_is_the_same_pose_a_whole_turn_nearer() -> None:
 def test_the_edge_arm_along_the_swing_is_interpolated_by_share() -> None:
     a, b = np.zeros(7), np.arange(7.0)
     track = [(0.0, a), (0.5, b), (1.0, 2 * b)]
-    assert np.allclose(_edge_at(track, 0.25), 0.5 * b)
-    assert np.allclose(_edge_at(track, 0.75), 1.5 * b)
-    assert np.allclose(_edge_at(track, 1.0), 2 * b)
-    assert np.allclose(_edge_at(track, 1.5), 2 * b)  # held at the ends
+    assert np.allclose(track_at(track, 0.25), 0.5 * b)
+    assert np.allclose(track_at(track, 0.75), 1.5 * b)
+    assert np.allclose(track_at(track, 1.0), 2 * b)
+    assert np.allclose(track_at(track, 1.5), 2 * b)  # held at the ends

@@ -243,7 +243,16 @@ not only the monitors. The steps that are open loop (an arm trajectory followed,
 a call would save at most about 2 %. Landed: the judge's sensor rows copied whole and read at
 `flush`, the safety monitor's trajectory table with its slopes precomputed (2 % fewer
 instructions outside the physics, the same physics instructions to the one, 10 episodes'
-JSON identical)."""
+JSON identical). Issue 12's seventh round (cProfile on CPU time, the default door `fast`
+and `thesis` and a pull door, before and after interleaved): the planning world's upkeep.
+The world keeps its last 4 compiled geometries and each checker its data of them (a pull
+door's fold check switched obstacle sets a dozen times: 54 compiles and 74 data rebuilds of
+6 ms an episode, now 6 and 12), an allowance change toggles only the pairs it changes, many
+rows are checked in one call, the door's boxes are made once per door in its own frames (the
+same products: the same poses to the bit), obstacles are validated without numpy's dispatch.
+Python per raw physics (CPU, 3 interleaved processes each, load ~6): `fast` 1.83 -> 1.77,
+`thesis` 1.64 -> 1.43, a variant 1.56 -> 1.52, the pull door 8.5 -> 6.4; 18 episodes'
+whole results byte-identical."""
 
 
 def write_docs(s: dict, n_starts: int, n_variants: int) -> None:

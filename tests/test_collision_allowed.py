@@ -55,3 +55,9 @@ def test_the_touch_links_are_the_grippers_links_of_the_model() -> None:
         assert set(links) <= frames
     with pytest.raises(TypeError):
         GRIPPER_LINKS["left"] = ()  # type: ignore[index]
+
+
+def test_iterating_gives_the_allowed_pairs() -> None:
+    acm = AllowedCollisions()
+    acm.allow(["a", "b"], ["leaf"])
+    assert sorted(acm) == [("a", "leaf"), ("b", "leaf")]

@@ -141,3 +141,46 @@ def test_what_a_checker_refuses(robot: RobotModel) -> None:
         world.group_checker(None).set_fixed(np.zeros(3))
     with pytest.raises(InvalidSpecError, match="clearance"):
         world.group_checker(GROUP, clearance=-0.01)
+
+
+def test_valid_rows_agree_with_is_valid_row_by_row(robot: RobotModel, q_tuck: np.ndarray) -> None:
+    world = CollisionWorld(robot)
+    checker = world.group_checker(GROUP)
+    checker.set_fixed(q_tuck)
+    rng = np.random.default_rng(3)
+    rows = np.array([robot.random_configuration(GROUP, rng) for _ in range(200)])
+    world.set_obstacles([_slab(0.45)])
+    ok = checker.valid_rows(rows)
+    assert ok.dtype == bool and 0 < ok.sum() < len(rows)  # both kinds among them
+    assert ok.tolist() == [checker.is_valid(r) for r in rows]
+    with world.allowed(list(world.links), ["slab"]):  # the allowances are followed too
+        assert checker.valid_rows(rows).tolist() == [checker.is_valid(r) for r in rows]
+    assert checker.valid_rows(rows[:0]).shape == (0,)
+
+
+def test_a_world_back_at_earlier_shapes_checks_as_a_new_one(
+    robot: RobotModel, q_tuck: np.ndarray
+) -> None:
+    world = CollisionWorld(robot)
+    checker = world.group_checker(GROUP)
+    checker.set_fixed(q_tuck)
+    rng = np.random.default_rng(4)
+    rows = np.array([robot.random_configuration(GROUP, rng) for _ in range(100)])
+    thin = Obstacle("post", "box", pin.SE3(np.eye(3), np.array([0.5, 0.3, 0.9])), (0.05, 0.05, 1))
+    world.set_obstacles([_slab(0.6)])
+    first = world.compiled
+    assert not all(checker.valid_rows(rows))  # the checker made the slab's data
+    world.set_obstacles([_slab(0.6), thin])  # other shapes: another geometry
+    assert world.compiled is not first
+    assert not all(checker.valid_rows(rows))
+    with world.allowed(["l_forearm_link"], ["slab"]):
+        world.set_obstacles([_slab(0.4)])  # the slab's shapes again, moved, other allowances
+        assert world.compiled is first
+        fresh = CollisionWorld(robot)
+        fresh.set_obstacles([_slab(0.4)])
+        fresh.allow(["l_forearm_link"], ["slab"])
+        other = fresh.group_checker(GROUP)
+        other.set_fixed(q_tuck)
+        assert [checker.is_valid(r) for r in rows] == [other.is_valid(r) for r in rows]
+        assert checker.n_pairs == other.n_pairs
+    assert checker.n_pairs > other.n_pairs  # the allowance left with the block

@@ -74,3 +74,10 @@ def test_bad_obstacles_are_refused_with_the_reason(kwargs: dict, message: str) -
 
 def test_a_capsule_may_be_a_sphere() -> None:
     assert Obstacle("s", "capsule", POSE, (0.05, 0.0)).size == (0.05, 0.0)
+
+
+def test_sizes_of_any_sequence_shape_are_flattened_to_floats() -> None:
+    for size in ((0.1, 0.2, 0.3), [0.1, 0.2, 0.3], np.array([0.1, 0.2, 0.3]), ((0.1, 0.2, 0.3),)):
+        box = Obstacle("b", "box", POSE, size)  # type: ignore[arg-type]
+        assert box.size == (0.1, 0.2, 0.3)
+        assert all(type(s) is float for s in box.size)

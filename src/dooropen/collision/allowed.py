@@ -42,6 +42,9 @@ class AllowedCollisions:
     def __contains__(self, pair: object) -> bool:
         return pair in self._pairs
 
+    def __iter__(self) -> Iterator[tuple[str, str]]:
+        return iter(self._pairs)
+
     def __len__(self) -> int:
         return len(self._pairs)
 

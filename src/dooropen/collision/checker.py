@@ -13,6 +13,7 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Any, Protocol
 
 import numpy as np
@@ -38,6 +39,23 @@ def _joint_axis(shortname: str) -> np.ndarray:
     raise CollisionError(f"joint type {shortname} has no single axis")
 
 
+#: Data of this many geometries a checker left is kept for when the world returns to one.
+_KEPT_STATES = 4
+
+
+@dataclass
+class _State:
+    """A checker's data of one compiled geometry (kept while the world uses another)."""
+
+    compiled: CompiledGeometry
+    gd: pin.GeometryData
+    relevant: np.ndarray
+    index: dict[tuple[str, str], list[int]]
+    active: np.ndarray | None
+    manager: Any
+    allow_version: int
+
+
 class CheckedWorld(Protocol):
     """What a checker reads of its world (:class:`~dooropen.collision.world.CollisionWorld`)."""
 
@@ -48,7 +66,8 @@ class CheckedWorld(Protocol):
 
     @property
     def compiled(self) -> CompiledGeometry:
-        """The geometry model and its pairs; a new object after every change of shapes."""
+        """The geometry model and its pairs; another object after every change of shapes (one
+        the world had before may come back: a checker keeps the data of a few)."""
         ...
 
     @property
@@ -111,6 +130,12 @@ class GroupChecker:
         self._lever_arms: np.ndarray | None = None
         self._compiled: CompiledGeometry | None = None
         self._allow_version = -1
+        self._active: np.ndarray | None = None
+        self._gd: Any = None  # (pin.GeometryData)
+        self._relevant = np.zeros(0, bool)
+        self._pair_index: dict[tuple[str, str], list[int]] = {}
+        self._manager: Any = None
+        self._states: dict[int, _State] = {}  # of the geometries left, by id (they are held)
         self._sync()
 
     def lever_arms(self, n_samples: int = 200) -> np.ndarray:
@@ -185,38 +210,75 @@ class GroupChecker:
         return False
 
     def _sync(self) -> None:
-        """Follow the world: rebuild data and broadphase after geometry or allowance changes."""
+        """Follow the world: its data and broadphase after geometry or allowance changes (a
+        geometry seen before, as the world keeps a few, gets its data back)."""
         compiled = self.world.compiled
         if self._compiled is not compiled:
-            self._gd = compiled.model.createData()
-            pg = compiled.pair_geoms
-            moving = np.append(self._moving, np.zeros(compiled.n_obstacles, bool))
-            self._relevant = moving[pg[:, 0]] | moving[pg[:, 1]] if len(pg) else np.zeros(0, bool)
-            for k, margin in enumerate(compiled.pair_margins):
-                self._gd.collisionRequests[k].security_margin = float(margin) + self.clearance
+            if self._compiled is not None:
+                self._states[id(self._compiled)] = _State(
+                    self._compiled,
+                    self._gd,
+                    self._relevant,
+                    self._pair_index,
+                    self._active,
+                    self._manager,
+                    self._allow_version,
+                )
+            state = self._states.pop(id(compiled), None)
+            if state is not None and state.compiled is compiled:
+                self._gd, self._relevant, self._pair_index = state.gd, state.relevant, state.index
+                self._active, self._manager = state.active, state.manager
+                self._allow_version = state.allow_version
+            else:
+                self._fresh(compiled)
             self._compiled = compiled
-            self._allow_version = -1
+            while len(self._states) > _KEPT_STATES:  # the oldest first (dicts keep order)
+                del self._states[next(iter(self._states))]
         if self._allow_version != self._acm.version:
-            gd = self._gd
             active = self._relevant.copy()
-            for k, pair in enumerate(compiled.pair_names):
-                if active[k] and pair in self._acm:
+            index = self._pair_index
+            for pair in self._acm:
+                for k in index.get(pair, ()):
                     active[k] = False
-            for k, a in enumerate(active):
-                if a:
-                    gd.activateCollisionPair(k)
-                else:
-                    gd.deactivateCollisionPair(k)
+            gd = self._gd
+            if self._active is None:
+                for k, a in enumerate(active.tolist()):
+                    if a:
+                        gd.activateCollisionPair(k)
+                    else:
+                        gd.deactivateCollisionPair(k)
+            else:
+                for k in np.flatnonzero(active != self._active).tolist():
+                    if active[k]:
+                        gd.activateCollisionPair(k)
+                    else:
+                        gd.deactivateCollisionPair(k)
             self._active = active
             self._manager = pin.BroadPhaseManager_NaiveCollisionManager(
                 self._model, compiled.model, gd
             )
             self._allow_version = self._acm.version
 
+    def _fresh(self, compiled: CompiledGeometry) -> None:
+        """New data of a geometry: its pairs' margins, the pairs the group moves."""
+        self._gd = compiled.model.createData()
+        pg = compiled.pair_geoms
+        moving = np.append(self._moving, np.zeros(compiled.n_obstacles, bool))
+        self._relevant = moving[pg[:, 0]] | moving[pg[:, 1]] if len(pg) else np.zeros(0, bool)
+        for k, margin in enumerate(compiled.pair_margins):
+            self._gd.collisionRequests[k].security_margin = float(margin) + self.clearance
+        index: dict[tuple[str, str], list[int]] = {}
+        for k, pair in enumerate(compiled.pair_names):
+            index.setdefault(pair, []).append(k)
+        self._pair_index = index
+        self._active = None  # (every pair of new data is active: each is set once)
+        self._allow_version = -1
+
     @property
     def n_pairs(self) -> int:
         """Number of pairs this checker tests."""
         self._sync()
+        assert self._active is not None
         return int(self._active.sum())
 
     def _full(self, q_joint: np.ndarray) -> np.ndarray:
@@ -253,6 +315,26 @@ class GroupChecker:
         q = self._fill(values)
         return not pin.computeCollisions(self._model, self._data, self._manager, q, True)
 
+    def valid_rows(self, rows: np.ndarray) -> np.ndarray:
+        """Return whether each row of a (k, n) array of the group's values is free (as
+        :meth:`is_valid` of each, in one call: the configurations filled at once)."""
+        rows = np.asarray(rows, dtype=float)
+        if self.group is None:
+            return np.array([self.is_valid(row) for row in rows], bool)
+        if self._allow_version != self._acm.version or self._compiled is not self.world.compiled:
+            self._sync()
+        qs = np.repeat(self._q[None, :], len(rows), axis=0)
+        if self._direct:
+            iq, iv = (list(c) for c in zip(*self._direct, strict=True))
+            qs[:, iq] = rows[:, iv]
+        for iq_, iv_ in self._angles:  # (math's cos and sin, as `_fill`: the same bits)
+            a = rows[:, iv_].tolist()
+            qs[:, iq_] = list(map(math.cos, a))
+            qs[:, iq_ + 1] = list(map(math.sin, a))
+        model, data, manager = self._model, self._data, self._manager
+        hit = pin.computeCollisions
+        return np.array([not hit(model, data, manager, q, True) for q in qs], bool)
+
     def first_invalid(self, rows: np.ndarray, order: Sequence[int] | np.ndarray) -> int:
         """Return the first row (in ``order``) of a (k, n) array that collides, or -1."""
         for k in order:
@@ -267,6 +349,7 @@ class GroupChecker:
         compiled = self.world.compiled
         pin.computeCollisions(self._model, self._data, compiled.model, self._gd, q, False)
         names = compiled.pair_names
+        assert self._active is not None
         return [
             names[k]
             for k, res in enumerate(self._gd.collisionResults)

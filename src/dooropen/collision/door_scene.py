@@ -7,8 +7,10 @@ robot's belief, not the ground truth.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Final
 
 import numpy as np
@@ -41,6 +43,7 @@ LEAF_OBSTACLE_NAMES: Final = ("door_leaf", "door_lever")
 #: Names of the obstacles :func:`door_obstacles` returns.
 DOOR_OBSTACLE_NAMES: Final = (*FRAME_OBSTACLE_NAMES, *LEAF_OBSTACLE_NAMES)
 _FRAME_PROUD = 0.005  # the door frame stands out of each wall face [m] (as in the scene)
+_Box = tuple[str, pin.SE3, tuple[float, ...]]  # name, centre in a frame, half extents [m]
 
 
 def carried(obstacles: Sequence[Obstacle], T_leaf: pin.SE3, T_rest: pin.SE3) -> list[Obstacle]:
@@ -54,11 +57,76 @@ def carried(obstacles: Sequence[Obstacle], T_leaf: pin.SE3, T_rest: pin.SE3) -> 
     return out
 
 
-def _box(name: str, T_base_frame: pin.SE3, lo: Sequence[float], hi: Sequence[float]) -> Obstacle:
-    """A box spanning [lo, hi] (corners in a frame whose pose in base_footprint is given)."""
+def _box_in(name: str, lo: Sequence[float], hi: Sequence[float]) -> _Box:
+    """A box spanning [lo, hi] in some frame: its name, centre's pose and half extents."""
     lo_, hi_ = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
-    centre = T_base_frame * pin.SE3(np.eye(3), (lo_ + hi_) / 2)
-    return Obstacle(name, "box", centre, tuple((hi_ - lo_) / 2))
+    return name, pin.SE3(np.eye(3), (lo_ + hi_) / 2), tuple((hi_ - lo_) / 2)
+
+
+@dataclass(frozen=True)
+class _Layout:
+    """What of a door's obstacles does not move with the frames: each wall and frame box in
+    the doorway frame (that in `doors`), the leaf's box in the leaf frame, the hinge axis."""
+
+    T_doors_doorway: pin.SE3
+    frame_boxes: tuple[_Box, ...]
+    leaf_box: _Box
+    hinge_axis: np.ndarray
+
+
+@functools.lru_cache(maxsize=8)
+def _valid(description: DoorDescription) -> DoorDescription:
+    """`description.require_valid()`, once per description (a frozen value)."""
+    return description.require_valid()
+
+
+def _checked(description: DoorDescription) -> None:
+    """Raise `InvalidSpecError` if the description is invalid (see `_valid`)."""
+    try:
+        hash(description)
+    except TypeError:  # (a field that is no number or member: invalid, named by the check)
+        description.require_valid()
+    else:
+        _valid(description)
+
+
+@functools.lru_cache(maxsize=32)
+def _layout(
+    description: DoorDescription,
+    leaf_thickness: float,
+    wall_thickness: float,
+    frame_width: float,
+    wall_half_length: float,
+    wall_height: float,
+) -> _Layout:
+    """The boxes of a door in its own frames (made once per door and sizes: the planning
+    world is rebuilt every control period while the base moves)."""
+    push = description.push_pull is PushPull.PUSH
+    clockwise = description.rot_dir is RotDir.CLOCKWISE
+    sx = 1.0 if push else -1.0
+    sy = 1.0 if clockwise == push else -1.0  # +1: hinge on the right, leaf toward +y
+    hw, h, f = description.width / 2, description.height, frame_width
+    t, L = wall_thickness / 2, wall_half_length
+    top = max(wall_height, h + f + 0.1)
+    tf = t + _FRAME_PROUD
+    frame_boxes = (
+        _box_in("wall_left", [-t, hw + f, 0.0], [t, L, top]),
+        _box_in("wall_right", [-t, -L, 0.0], [t, -hw - f, top]),
+        _box_in("wall_top", [-t, -hw - f, h + f], [t, hw + f, top]),
+        _box_in("frame_jamb_left", [-tf, hw, 0.0], [tf, hw + f, h + f]),
+        _box_in("frame_jamb_right", [-tf, -hw - f, 0.0], [tf, -hw, h + f]),
+        _box_in("frame_header", [-tf, -hw, h], [tf, hw, h + f]),
+    )
+    x0, x1 = (-leaf_thickness, 0.0) if push else (0.0, leaf_thickness)
+    y0, y1 = sorted((0.0, sy * description.width))
+    axis = np.array([0.0, 0.0, -1.0 if clockwise else 1.0])
+    axis.setflags(write=False)
+    return _Layout(
+        pin.SE3(np.eye(3), np.array([-sx * t, sy * hw, 0.0])),
+        frame_boxes,
+        _box_in("door_leaf", [x0, y0, 0.0], [x1, y1, h]),
+        axis,
+    )
 
 
 def door_obstacles(
@@ -108,7 +176,7 @@ def door_obstacles(
     Raises:
         InvalidSpecError: If the description is invalid or a size is not positive.
     """
-    description.require_valid()
+    _checked(description)
     if leaf_thickness is None:
         leaf_thickness = description.leaf_thickness
     if wall_thickness is None:
@@ -129,31 +197,20 @@ def door_obstacles(
         bad.append(f"door_angle must be finite, got {door_angle!r}")
     if bad:
         raise InvalidSpecError(bad)
-    push = description.push_pull is PushPull.PUSH
-    clockwise = description.rot_dir is RotDir.CLOCKWISE
-    sx = 1.0 if push else -1.0
-    sy = 1.0 if clockwise == push else -1.0  # +1: hinge on the right, leaf toward +y
-    hw, h, f = description.width / 2, description.height, frame_width
-    t, L = wall_thickness / 2, wall_half_length
-    top = max(wall_height, h + f + 0.1)
-    # The doorway frame (wall mid-plane, doorway centre, on the floor) in doors.
-    T_base_doorway = T_base_doors * pin.SE3(np.eye(3), np.array([-sx * t, sy * hw, 0.0]))
-    tf = t + _FRAME_PROUD
+    layout = _layout(
+        description, leaf_thickness, wall_thickness, frame_width, wall_half_length, wall_height
+    )
+    # The doorway frame (wall mid-plane, doorway centre, on the floor) in base_footprint.
+    T_base_doorway = T_base_doors * layout.T_doors_doorway
     obstacles = [
-        _box("wall_left", T_base_doorway, [-t, hw + f, 0.0], [t, L, top]),
-        _box("wall_right", T_base_doorway, [-t, -L, 0.0], [t, -hw - f, top]),
-        _box("wall_top", T_base_doorway, [-t, -hw - f, h + f], [t, hw + f, top]),
-        _box("frame_jamb_left", T_base_doorway, [-tf, hw, 0.0], [tf, hw + f, h + f]),
-        _box("frame_jamb_right", T_base_doorway, [-tf, -hw - f, 0.0], [tf, -hw, h + f]),
-        _box("frame_header", T_base_doorway, [-tf, -hw, h], [tf, hw, h + f]),
+        Obstacle(name, "box", T_base_doorway * T_centre, size)
+        for name, T_centre, size in layout.frame_boxes
     ]
     # The leaf frame: at the hinge, doorway-aligned when closed, turned by door_angle.
-    axis = np.array([0.0, 0.0, -1.0 if clockwise else 1.0])
-    T_doors_leaf = pin.SE3(pin.AngleAxis(door_angle, axis).matrix(), np.zeros(3))
+    T_doors_leaf = pin.SE3(pin.AngleAxis(door_angle, layout.hinge_axis).matrix(), np.zeros(3))
     T_base_leaf = T_base_doors * T_doors_leaf
-    x0, x1 = (-leaf_thickness, 0.0) if push else (0.0, leaf_thickness)
-    y0, y1 = sorted((0.0, sy * description.width))
-    obstacles.append(_box("door_leaf", T_base_leaf, [x0, y0, 0.0], [x1, y1, h]))
+    _, T_centre, size = layout.leaf_box
+    obstacles.append(Obstacle("door_leaf", "box", T_base_leaf * T_centre, size))
     length = grip_offset + 0.035
     # Capsule z along handle_axis +y: a rotation of -90 deg about x.
     T_axis_capsule = pin.SE3(

@@ -46,6 +46,9 @@ __all__ = ["MIN_MARGIN", "CollisionWorld"]
 #: `prune_self_pairs` of the worlds built in this process, by robot, boxes and pruning (its
 #: geometries are only ever copied, never changed).
 _PAIRS: dict[tuple[Any, ...], SelfCollisionPairs] = {}
+#: A world keeps this many compiled geometries (obstacle sets) for when it returns to one (a
+#: sweep of the frame toward the robot switches between three or four sets, each many times).
+_KEPT_GEOMETRIES = 4
 
 
 class CollisionWorld:
@@ -99,6 +102,8 @@ class CollisionWorld:
         self._geom_link = list(pairs.geom_links)
         self._self_pairs = list(pairs.pairs)
         self._obstacles: tuple[Obstacle, ...] = ()
+        # compiled geometries by their obstacles' names, shapes and sizes (the newest last)
+        self._compiled_shapes: dict[tuple[Any, ...], CompiledGeometry] = {}
         #: The allowed-collision list (names checked by :meth:`allow`; checkers follow it).
         self.allowed_collisions = AllowedCollisions()
         self._build_geometry()
@@ -106,16 +111,32 @@ class CollisionWorld:
 
     # -- construction ---------------------------------------------------------------------
     def _build_geometry(self) -> None:
-        """Compile the geometry again (a new :attr:`compiled`: checkers rebuild their data)."""
+        """Compile the geometry of the obstacles' shapes (a new :attr:`compiled`: checkers
+        make its data), or take it back from the last few compiled (poses set in place)."""
+        key = tuple((o.name, o.shape, o.size) for o in self._obstacles)
+        compiled = self._compiled_shapes.pop(key, None)
+        if compiled is None:
+            compiled = compile_geometry(
+                self._geoms,
+                self._geom_link,
+                len(self.links),
+                self._self_pairs,
+                self._obstacles,
+                self.padding,
+            )
+        else:
+            self._place(compiled)
+        self._compiled_shapes[key] = compiled  # (the newest last)
+        while len(self._compiled_shapes) > _KEPT_GEOMETRIES:
+            del self._compiled_shapes[next(iter(self._compiled_shapes))]
         #: The compiled geometry model the checkers read (replaced when shapes change).
-        self.compiled: CompiledGeometry = compile_geometry(
-            self._geoms,
-            self._geom_link,
-            len(self.links),
-            self._self_pairs,
-            self._obstacles,
-            self.padding,
-        )
+        self.compiled: CompiledGeometry = compiled
+
+    def _place(self, compiled: CompiledGeometry) -> None:
+        """Set the obstacles' poses in `compiled` (of their shapes)."""
+        gm, n = compiled.model, compiled.n_robot
+        for k, obs in enumerate(self._obstacles):
+            gm.geometryObjects[n + k].placement = obs.T_base
 
     # -- obstacles and allowances ----------------------------------------------------------
     @property
@@ -149,9 +170,7 @@ class CollisionWorld:
         )
         self._obstacles = obstacles
         if same:
-            gm, n = self.compiled.model, self.compiled.n_robot
-            for k, obs in enumerate(obstacles):
-                gm.geometryObjects[n + k].placement = obs.T_base
+            self._place(self.compiled)
             return
         self._build_geometry()
 

@@ -183,10 +183,14 @@ def arm_extents(ctx: OpenerContext, traj: Trajectory) -> np.ndarray:
     q = ctx.q_full()
     links = [f"{side[0]}_{n}_link" for n in ARM_LINKS]
     frames = [*links, *CollisionWorld.GRIPPER_LINKS[side], TOOL_FRAMES[group]]
+    robot = ctx.robot
+    ids = [robot.frame_id(f) for f in frames]
+    base = None if robot.is_world("base_footprint") else robot.frame_id("base_footprint")
     out = np.zeros(len(traj.positions))
     for i, row in enumerate(traj.positions):
-        conf = ctx.configuration(ctx.robot.with_group(q, group, row))
-        out[i] = max(float(np.hypot(*conf.T_base_frame(f).translation[:2])) for f in frames)
+        oMf = ctx.configuration(robot.with_group(q, group, row)).data.oMf
+        oMb = pin.SE3.Identity() if base is None else oMf[base]  # (as T_base_frame, cheaper)
+        out[i] = max(float(np.hypot(*oMb.actInv(oMf[k]).translation[:2])) for k in ids)
     return out
 
 

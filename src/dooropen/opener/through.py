@@ -179,7 +179,7 @@ def sweep_levels(
     for level in levels:
         shift = pin.SE3(np.eye(3), np.array([-level, 0.0, 0.0]))
         world.set_obstacles([replace(o, T_base=shift * o.T_base) for o in grown])
-        part = np.array([k for k in part if checker.is_valid(rows[k])], int)
+        part = part[checker.valid_rows(rows[part])] if len(part) else part
         clear[part] = level
         if not len(part):
             break

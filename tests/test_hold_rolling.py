@@ -10,6 +10,7 @@ import pinocchio as pin
 import pytest
 
 from dooropen import DoorSpec, open_door
+from dooropen.opener import letting_go
 from dooropen.opener.handle import RELEASE_SHORT
 from dooropen.opener.hold import AJAR_ENOUGH, UNTWIST, _angle_profile, _profile_time, knob_heading
 from dooropen.opener.letting_go import Rolling
@@ -65,11 +66,23 @@ def test_a_handle_lost_on_an_unlatched_door_is_pushed_on_with_the_arm(caplog) ->
     assert res.max_frame_contact_N <= 50.0
 
 
-def test_an_open_hand_in_the_perceived_frame_moves_toward_the_centre(caplog) -> None:
+def test_an_open_hand_in_the_perceived_frame_moves_toward_the_centre(caplog, monkeypatch) -> None:
     # benchmarks/robustness.py sigma3 #28 (hold; #2 since the arm is readied at the
     # pre-grasp): the arm's way to the front could not be planned from a start the perceived
-    # (3 cm off) jamb put in collision.
+    # (3 cm off) jamb put in collision. Since the approach sets off from near the pre-grasp
+    # and the hold takes over from the turn's last command (`handle.near_pregrasp`,
+    # `turn.take_over`), that episode lets go elsewhere (nor do 24 others tried: seeds
+    # 1000-1011, both profiles, two starts): here the perceived frame holds the open hand at
+    # the first look.
     caplog.set_level(logging.INFO, logger="dooropen.opener.letting_go")
+    looks: list[bool] = []
+
+    def start_clear(ctx) -> bool:  # type: ignore[no-untyped-def]
+        looks.append(real(ctx))
+        return len(looks) > 1 and looks[-1]
+
+    real = letting_go.start_clear
+    monkeypatch.setattr(letting_go, "start_clear", start_clear)
     res = open_door(
         DoorSpec(),
         start=(-1.8, 0.3, 0.0),
@@ -79,6 +92,7 @@ def test_an_open_hand_in_the_perceived_frame_moves_toward_the_centre(caplog) -> 
         hold_handle=True,
     )
     assert "toward the centre" in caplog.text
+    assert len(looks) >= 2  # looked again after the step toward the centre
     assert res.status == "SUCCESS", res.reason
     assert res.max_frame_contact_N <= 50.0
 

@@ -106,9 +106,16 @@ class CartesianServo:
         self._conf.update(self._q_cmd)
         return self._conf.T_base_frame(self.tool)
 
-    def sync(self) -> None:
-        """Take the measured joints as the command (before the servo takes over an arm)."""
-        self._q_cmd = self.measured_joints()
+    def sync(self, commanded: np.ndarray | None = None) -> None:
+        """Take the measured joints as the command (before the servo takes over an arm), or
+        `commanded`: the full joint vector another servo of this arm last commanded
+        (`commanded_joints`), so that the arm goes on toward where it was sent instead of
+        stopping where it lags behind."""
+        self._q_cmd = self.measured_joints() if commanded is None else np.array(commanded)
+
+    def commanded_joints(self) -> np.ndarray:
+        """The full joint vector last commanded (the equilibrium point; a copy)."""
+        return self._q_cmd.copy()
 
     def command(self, T_target: pin.SE3, iterations: int = 3) -> float:
         """Move the equilibrium point towards `T_target` and send it; return the residual [m].

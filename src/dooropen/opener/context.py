@@ -147,6 +147,9 @@ class OpenerContext:
         self.knob_blocked: str | None = None
         self.knob_slips = 0  # turns in which a knob slipped in the fingers (`turn`)
         self.handle_axis_point: np.ndarray | None = None  # fitted while turning [m, base]
+        # The working arm's joints last commanded by a motion that left the hand catching up
+        # with them, and when [s, sim] (`turn.take_over`), or None.
+        self.arm_command: tuple[float, np.ndarray] | None = None
         # The hinge axis fitted to the hand's path while it carried the leaf: a point and the
         # direction (positive opens) in odom_combined [m], or None.
         self.hinge_estimate: tuple[np.ndarray, np.ndarray] | None = None

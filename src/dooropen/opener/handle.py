@@ -32,9 +32,11 @@ from dooropen.planning import PlanningError
 __all__ = [
     "KNOB_CLEAR",
     "OPEN_GAP",
+    "PREGRASP_NEAR",
     "grasp",
     "grasp_pose",
     "is_knob",
+    "near_pregrasp",
     "pregrasp",
     "release",
     "release_clear",
@@ -64,6 +66,15 @@ SHALLOW_GAP = 0.004
 #: most `DEEPER_TRIES` times.
 DEEPER_STEP = 0.008
 DEEPER_TRIES = 2
+#: A first grasp starts its straight approach from where the hand is if that is this near
+#: the pre-grasp pose [m, rad] (an arm prepared at the pre-grasp as seen from the optimal
+#: pose: `push_hold.prepare_at_pregrasp`, off it by what the last looks moved the handle,
+#: 3-19 mm): the approach line onto the handle is then tilted at most 7° off the handle's
+#: normal (2.5 cm over `pregrasp_distance`), its end the same, so the open fingers (8 cm)
+#: still meet a bar (2.2 cm) or a knob (40-65 mm) squarely, and the hand does not stop
+#: for a correction of a centimetre (0.16-0.28 s and a settle from the optimal pose).
+PREGRASP_NEAR = 0.025
+PREGRASP_NEAR_ANGLE = 0.05
 
 
 def is_knob(ctx: OpenerContext) -> bool:
@@ -90,8 +101,12 @@ def grasp_pose(ctx: OpenerContext, offset: float) -> pin.SE3:
 
 
 def pregrasp(ctx: OpenerContext, deadline: float) -> str:
-    """Plan (collision-aware) to `pregrasp_distance` before the handle; upright or rolled."""
+    """Plan (collision-aware) to `pregrasp_distance` before the handle; upright or rolled.
+    Nothing moves on a first attempt with the hand upright within `PREGRASP_NEAR` of it:
+    the approach (`grasp`) sets off from there."""
     ctx.backend.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
+    if ctx.grasp_attempts == 0 and near_pregrasp(ctx):
+        return "done"
     path = None
     # After a felt attempt the fingers may still touch the lever: they may, on the way back.
     near = ctx.grasp_attempts > 0
@@ -109,6 +124,24 @@ def pregrasp(ctx: OpenerContext, deadline: float) -> str:
     assert path is not None
     ctx.check_motion(ctx.run_path(path, deadline), "pre-grasp")
     return "done"
+
+
+def near_pregrasp(ctx: OpenerContext) -> bool:
+    """Whether the hand is within `PREGRASP_NEAR` (and `PREGRASP_NEAR_ANGLE`) of the upright
+    pre-grasp pose (`ctx.flip` is then False)."""
+    ctx.flip = False
+    T = ctx.tool_pose_measured()
+    G = grasp_pose(ctx, -ctx.config.pregrasp_distance)
+    off = float(np.linalg.norm(T.translation - G.translation))
+    turn = float(np.linalg.norm(pin.log3(T.rotation.T @ G.rotation)))
+    near = off < PREGRASP_NEAR and turn < PREGRASP_NEAR_ANGLE
+    log.info(
+        "pre-grasp: the hand %.1f mm / %.3f rad from it%s",
+        off * 1000,
+        turn,
+        ": the approach sets off from here" if near else "",
+    )
+    return near
 
 
 def grasp(ctx: OpenerContext, deadline: float) -> str:
@@ -172,14 +205,22 @@ def _deeper_on_bar(ctx: OpenerContext, deadline: float) -> None:
         close_centred(ctx, deadline)
 
 
-def turn_handle(ctx: OpenerContext, deadline: float) -> str:
+def turn_handle(ctx: OpenerContext, deadline: float, caught_up: float | None = None) -> str:
     """Turn the held lever by the described unlatch angle, by feel (`turn.turn_by_feel`):
-    compliant across the arc, the axis fitted on the way, a locked lever felt and let go."""
+    compliant across the arc, the axis fitted on the way, a locked lever felt and let go.
+    `caught_up`: end the turn once the hand is this close to the arc's end [rad] (the next
+    step's servo goes on from the joints commanded, `turn.take_over`); None: after
+    `turn.SETTLE`."""
     # A knob centred by touch turns about the axis the fingers found.
     centre = ctx.handle_axis_point if is_knob(ctx) else None
     try:
         turn_by_feel(
-            ctx, ctx.description.handle_rot_angle, deadline, ctx.config.contact_time, centre
+            ctx,
+            ctx.description.handle_rot_angle,
+            deadline,
+            ctx.config.contact_time,
+            centre,
+            caught_up=caught_up,
         )
     except LostGripError as exc:  # the lever springs back: open, and grasp it again by touch
         ctx.retry_reason = str(exc)

@@ -171,13 +171,12 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
     b = ctx.backend
     servo = CartesianServo(b, ctx.robot, ctx.side)
     hand = HandForce(b, ctx.robot, ctx.side)
-    servo.sync()
+    T_b_tool0 = turn.take_over(ctx, servo)  # the hand still catching up with the turn's end
     follower = ctx.driver.path_follower()
     # Everything in odom_combined, from the start.
     T_ob0 = b.odometry().T_odom_base
     p_h, k_b = ctx.hinge_axis()
     T_bd = ctx.T_base("doors")
-    T_b_tool0 = servo.measured_pose()
     c = T_ob0.act(p_h)
     k = T_ob0.rotation @ k_b
     R0 = T_ob0.rotation @ T_b_tool0.rotation

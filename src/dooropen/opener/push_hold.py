@@ -11,12 +11,18 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from dooropen.opener import approach, handle, hold, leaf, letting_go, through
+from dooropen.opener import approach, handle, hold, leaf, letting_go, through, turn
 from dooropen.opener.config import State
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.strategy import Strategy, along
 
-__all__ = ["PUSH_HOLD", "arm_forward_held", "pregrasp_from_optimal", "prepare_at_pregrasp"]
+__all__ = [
+    "PUSH_HOLD",
+    "arm_forward_held",
+    "pregrasp_from_optimal",
+    "prepare_at_pregrasp",
+    "turn_to_hold",
+]
 
 S = State
 
@@ -41,6 +47,16 @@ def prepare_at_pregrasp(ctx: OpenerContext, deadline: float) -> str:
     the last looks moved the handle. The base passes the staging pose while the arm still
     moves once the rest of its motion reaches no farther than the pre-grasp (`early`)."""
     return approach.prepare(ctx, deadline, elbow_in=True, tool=pregrasp_from_optimal, early=True)
+
+
+def turn_to_hold(ctx: OpenerContext, deadline: float) -> str:
+    """`handle.turn_handle` ended as soon as the hand is within `turn.CAUGHT_UP` of the arc's
+    end: the hold's servo takes the arm over from the turn's last command (`turn.take_over`),
+    so the hand goes on catching up with the turn's end (0.04-0.07 rad behind it after a 1 s
+    turn) while the hold sets off, instead of the base waiting `turn.SETTLE` for it. The bolt
+    is clear by then (0.58-0.61 rad of the matrix' 0.65 rad turns, the bolt free at 0.50), and
+    the hold feels it if not (`hold.drive_holding`: `still latched`)."""
+    return handle.turn_handle(ctx, deadline, caught_up=turn.CAUGHT_UP)
 
 
 def arm_forward_held(ctx: OpenerContext, deadline: float) -> str:
@@ -84,7 +100,7 @@ PUSH_HOLD = Strategy(
         S.APPROACHING: approach.approach,
         S.PREGRASPING: handle.pregrasp,
         S.GRASPING: handle.grasp,
-        S.TURNING_HANDLE: handle.turn_handle,
+        S.TURNING_HANDLE: turn_to_hold,
         S.DRIVING_HOLDING: hold.drive_holding,
         S.RELEASING: letting_go.let_go,
         S.ARM_FORWARD: arm_forward_held,

@@ -48,6 +48,7 @@ __all__ = [
     "KnobSlipError",
     "LostGripError",
     "let_go",
+    "take_over",
     "turn_by_feel",
 ]
 
@@ -88,6 +89,18 @@ LOCK_WINDOW = 1.5
 SLIP_MIN = 1.0
 SLIP_DROP = 0.5
 SLIP_COUNT = 2
+#: A servo takes the arm over from the joints the turn commanded last (`take_over`) only if
+#: nothing has moved since and the arm lags them by less than this, joint by joint [rad].
+TAKE_OVER = 0.15
+#: After the commanded arc's end the hand is given this long to catch up with it [s] (the
+#: arm lags the command by 0.04-0.07 rad at the end of a 1 s turn: `turn_by_feel`'s `settle`).
+SETTLE = 0.15
+#: ... or, where the next step's servo goes on from the turn's last command (`take_over`),
+#: until it is this close to the arc's end [rad] (`turn_by_feel`'s `caught_up`): then at
+#: once after a 1 s turn of 0.65 rad, but a `fast` turn of a lever turned 1.0 rad lags 0.13
+#: rad, and the hold taken over that far behind lost the lever (soak episode 135: a pad
+#: came off at 0.20 rad): it waits, at most `SETTLE`, as every turn did.
+CAUGHT_UP = 0.07
 
 
 class LostGripError(Exception):
@@ -105,11 +118,17 @@ def turn_by_feel(
     deadline: float,
     duration: float,
     centre: np.ndarray | None = None,
+    settle: float = SETTLE,
+    caught_up: float | None = None,
 ) -> float:
     """Turn the held lever by `angle` [rad] over `duration` [s]; return the angle turned.
 
     `centre`: a point of the handle's axis found by touch [m, base_footprint] (a knob centred
-    between the fingers), else the frames' `handle_axis`.
+    between the fingers), else the frames' `handle_axis`. `settle`: how long the hand is
+    given after the commanded arc's end to catch up with it [s]; `caught_up`: the turn ends
+    as soon as the hand is this close to the arc's end [rad] (None: after `settle`). The
+    joints last commanded are left in `ctx.arm_command`: a servo that takes the arm over
+    next goes on from them (`take_over`), the hand still catching up.
 
     Raises:
         CheckError: The handle is locked (reason contains `locked`), a knob slipped in the
@@ -136,7 +155,7 @@ def turn_by_feel(
     t0, th0 = b.time, 0.0
     path = [p0.copy()]
     fitted, tried = False, 0
-    tau_max = 0.0
+    tau_max = th_meas = 0.0
     lock_before = min(LOCK_FRACTION * angle, LOCK_ANGLE)
     knob = centre is not None
     tau_period, slips = 0.0, 0  # a knob's torque at the last control period; its collapses
@@ -223,7 +242,7 @@ def turn_by_feel(
         # while the hand may pass `FIT_ANGLE` with a path to fit (the fit re-centres the arc
         # the step it succeeds) and while the lever's torque nears `TAU_LOCK` early in the turn
         # (a locked door felt at the step it resists).
-        t_end = t0 + (angle - th0) / omega + 0.15
+        t_end = t0 + (angle - th0) / omega + settle
         near_fit = can_fit and th_meas > FIT_ANGLE - FIT_WINDOW
         near_lock = th_meas < lock_before and tau > TAU_LOCK - LOCK_WINDOW
         n = 1 if near_fit or near_lock else _EVERY - i % _EVERY
@@ -232,10 +251,31 @@ def turn_by_feel(
         i += n
         if th >= angle and b.time > t_end:
             break
+        if th >= angle and caught_up is not None and angle - th_meas < caught_up:
+            break
     if b.time >= deadline:
         raise CheckError("turning the handle: deadline passed")
-    log.info("handle turned: felt at most %.1f N·m", tau_max)
+    ctx.arm_command = (b.time, servo.commanded_joints())
+    log.info("handle turned: felt at most %.1f N·m (%.3f rad felt)", tau_max, th_meas)
     return angle
+
+
+def take_over(ctx: OpenerContext, servo: CartesianServo) -> pin.SE3:
+    """Let `servo` take the working arm over from the joints the turn commanded last
+    (`ctx.arm_command`, consumed), the hand still catching up with the arc's end, and return
+    the tool pose it goes on toward: the turn's end [base_footprint]. From the measured
+    joints (and their pose) if there is no such command, if the simulation has stepped since
+    it was left, or if the arm lags it by `TAKE_OVER` or more."""
+    left, ctx.arm_command = ctx.arm_command, None
+    servo.sync()
+    if left is not None and left[0] == ctx.backend.time:
+        idx = ctx.robot.group_indices(servo.group)
+        lag = float(np.max(np.abs(left[1][idx] - servo.measured_joints()[idx])))
+        if lag < TAKE_OVER:
+            servo.sync(left[1])
+            return servo.commanded_pose()
+        log.info("take-over: the arm lags the turn's last command by %.2f rad", lag)
+    return servo.measured_pose()
 
 
 def _knob_slipped(

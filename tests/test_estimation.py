@@ -15,6 +15,7 @@ from dooropen.estimation import (
     fit_circle,
     project_upright,
 )
+from dooropen.estimation.hinge import GRIP_SLIP, PRIOR_SIGMA, circle_weight
 
 
 def _arc(centre, axis, radius, start_angle, swept, n, sigma, seed):  # type: ignore[no-untyped-def]
@@ -138,18 +139,80 @@ def test_a_short_push_corrects_the_hinges_direction_not_its_distance(seed: int) 
     # The hinge is put back on the line through the hand perpendicular to its path ...
     assert abs(float((est.centre - c) @ t)) < 0.01
     # ... at the prior's distance (the path is too short to tell the radius).
-    assert est.radius == pytest.approx(float(np.linalg.norm((prior - p[0])[:2])), abs=1e-6)
+    assert est.radius == pytest.approx(float(np.linalg.norm((prior - p[0])[:2])), abs=1e-3)
+    assert est.weight < 0.01
     assert est.moved > 0.07
     assert est.axis @ [0.0, 0.0, 1.0] > 0.99  # the path turns positively about +z
 
 
-def test_a_long_push_trusts_the_circle() -> None:
-    p, c = _door_path(0.6, 3e-4)
-    est = estimate_hinge(p, [0.0, 0.0, -1.0], c + np.array([0.1, 0.05, 0.0]))
-    assert est.method == "circle"
-    assert np.linalg.norm((est.centre - c)[:2]) < 0.01
-    assert est.radius == pytest.approx(0.8, abs=0.01)
+def test_a_long_arc_trusts_the_circle() -> None:
+    p, c = _door_path(1.5, 3e-4)
+    prior = c + np.array([0.04, 0.03, 0.0])  # the frames 5 cm off
+    est = estimate_hinge(p, [0.0, 0.0, -1.0], prior)
+    assert est.method == "circle" and est.weight > 0.7
+    assert np.linalg.norm((est.centre - c)[:2]) < 0.02
+    assert est.radius == pytest.approx(0.8, abs=0.015)
     assert est.axis @ [0.0, 0.0, 1.0] > 0.99
+
+
+def test_the_circles_weight_grows_with_the_arc() -> None:
+    ws = [circle_weight(0.8, sw, 3e-4, PRIOR_SIGMA, GRIP_SLIP) for sw in (0.05, 0.3, 0.6, 1.2, 2.0)]
+    assert ws == sorted(ws)
+    assert ws[1] < 0.01  # a hold's arc: the frames' radius
+    assert ws[-1] > 0.9  # most of a quarter turn and more: the circle's
+    assert circle_weight(0.8, 0.0, 3e-4, PRIOR_SIGMA, GRIP_SLIP) == 0.0
+    # Without the path's smooth error the residual alone would trust a hold's arc.
+    assert circle_weight(0.8, 0.3, 3e-4, PRIOR_SIGMA, 0.0) > 0.3
+
+
+def _held_path(
+    radius: float, swept: float, slip: float, odom_bias: float, seed: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A hand holding a handle `radius` from a hinge at the origin while the base drives.
+
+    The door turns by `swept` from closed (the hand starts on +y, the doorway normal is +x);
+    the grip slides along the leaf toward the hinge by `slip` per metre of the arc (smoothly
+    and faster as it goes, as a hand slides along a lever's bar: soak episode 186 slid
+    2.4 mm over 0.155 m), and the base, driving along +x behind the leaf by the hand's
+    advance, is measured by odometry with a scale bias `odom_bias` (the hand's measured
+    position is the base's measured position plus the arm's). White noise 0.2 mm.
+    """
+    rng = np.random.default_rng(seed)
+    s = np.linspace(0.0, 1.0, 20)
+    th = swept * s
+    r = radius - slip * radius * swept * s**2 * rng.uniform(0.5, 1.0)
+    hand = np.column_stack([r * np.sin(th), r * np.cos(th), np.full(len(s), 1.0)])
+    base_x = 0.8 * hand[:, 0]  # the base follows the leaf
+    hand[:, 0] += odom_bias * base_x
+    hand += rng.normal(0.0, 2e-4, hand.shape)
+    centre = np.zeros(3)
+    prior = centre + rng.normal(0.0, 0.01, 3) * [1, 1, 0]  # the frames, 1 cm σ
+    return hand, centre, prior
+
+
+@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize("radius", [0.7, 0.85, 1.1])
+@pytest.mark.parametrize("swept", [0.05, 0.13, 0.3])
+@pytest.mark.parametrize(("slip", "odom_bias"), [(0.02, 0.0), (0.005, 0.03), (0.02, -0.03)])
+def test_a_held_handle_on_a_short_arc_keeps_the_radius_under_slip_and_odometry_bias(
+    seed: int, radius: float, swept: float, slip: float, odom_bias: float
+) -> None:
+    p, c, prior = _held_path(radius, swept, slip, odom_bias, seed)
+    est = estimate_hinge(p, [0.0, 0.0, 1.0], prior)
+    prior_err = float(np.linalg.norm((prior - c)[:2]))
+    assert abs(est.radius - radius) < 0.02 + prior_err
+    assert float(np.linalg.norm((est.centre - c)[:2])) < 0.02 + prior_err
+    assert est.axis @ [0.0, 0.0, -1.0] > 0.99  # from +y toward +x: clockwise seen from above
+
+
+def test_the_circle_alone_is_bent_by_a_grip_sliding_along_the_bar() -> None:
+    """Soak episode 186's path in miniature: a 0.13 rad arc, the grip sliding 2.5 mm."""
+    p, _, prior = _held_path(0.85, 0.13, 0.02, 0.0, 1)
+    fit = fit_circle(p, axis=[0.0, 0.0, 1.0], min_swept=0.0)
+    assert abs(fit.radius - 0.85) > 0.1  # what the fit alone reads (186: 1.17 m)
+    est = estimate_hinge(p, [0.0, 0.0, 1.0], prior)
+    assert est.method == "tangent" and est.weight < 0.01
+    assert abs(est.radius - 0.85) < 0.02
 
 
 def test_a_hinge_needs_a_path() -> None:

@@ -4,10 +4,20 @@ While the hand pushes a door open by a tenth of a radian, its path at 0.8 m from
 bends by about a millimetre: the circle's radius is barely observable, but the path's
 direction is, and a door turns about a vertical axis, so the hinge lies on the horizontal
 line through the path perpendicular to it. `estimate_hinge` puts the hinge on that line at
-the prior's distance (the described door's radius at the hand), and when the arc is long and
-clean enough for a circle (`fit_circle` with the known axis, Jain & Kemp 2010) trusts the
-circle instead. A prior that points the wrong way (the door turned about another hinge) is
-corrected in direction; its distance stays the prior's until the arc says otherwise.
+the prior's distance (the described door's radius at the hand), and moves it toward the
+circle fitted to the path (`fit_circle` with the known axis, Jain & Kemp 2010) by how much
+better the circle knows the radius than the frames do.
+
+The circle's radius comes from the path's sagitta, and the path's errors are not only white:
+a hand on a lever's bar slides along it (the bar runs along the leaf, so a slide is radial)
+and odometry drifts with the base, by millimetres over an arc and smoothly, so a smooth
+millimetre of the path's bend is indistinguishable from curvature (soak episode 186: a
+0.85 m leaf read as 1.17 m from a 0.13 rad arc with 0.2 mm of residual, the planning world's
+wall on the arm). The sagitta is therefore known to `GRIP_SLIP` at best, however many points
+the path has, and the frames' hinge to `PRIOR_SIGMA`: the two radii are weighed by their
+variances. Over a hold's arc (a few tenths of a radian) the frames' radius wins; past about a
+radian the circle does. A prior that points the wrong way (the door turned about another
+hinge) is corrected in direction by the path.
 """
 
 from __future__ import annotations
@@ -20,10 +30,15 @@ from numpy.typing import ArrayLike
 
 from dooropen.estimation.circle import EstimationError, fit_circle
 
-__all__ = ["HingeEstimate", "estimate_hinge"]
+__all__ = ["GRIP_SLIP", "PRIOR_SIGMA", "HingeEstimate", "circle_weight", "estimate_hinge"]
 
-#: The circle is trusted when its sagitta is this many times the fit's residual.
-SAGITTA_RATIO = 8.0
+#: 1 σ of the frames' hinge in the horizontal plane [m]: the detector's noise (about 1 cm at
+#: 2 m) and the odometry's drift since the marker was seen.
+PRIOR_SIGMA = 0.02
+#: 1 σ of the smooth error of the path's bend [m]: the grip sliding along a lever's bar (up to
+#: 2.5 mm over a hold in the soak) and the odometry's drift while the base moves; it does not
+#: average out over the path's points.
+GRIP_SLIP = 0.003
 
 
 @dataclass(frozen=True)
@@ -34,10 +49,12 @@ class HingeEstimate:
         centre: A point of the hinge axis, at the height of the path's start [m], shape (3,).
         axis: Unit axis (the given one, oriented so that the path turns positively).
         radius: Distance of the path's start from the axis [m].
-        method: `circle` (fitted to the path's curvature) or `tangent` (the path's direction
-            and the prior's radius).
+        method: `circle` (the path's curvature weighs more than the prior's radius) or
+            `tangent` (the path's direction and mostly the prior's radius).
         travel: Length of the path's chord [m].
         moved: Distance of `centre` from the prior's centre (in the horizontal plane) [m].
+        weight: The circle's share of the estimate, 0 (the prior's radius) to 1 (the
+            circle's centre).
     """
 
     centre: np.ndarray
@@ -46,6 +63,7 @@ class HingeEstimate:
     method: str
     travel: float
     moved: float
+    weight: float = 0.0
 
 
 def _flat(v: np.ndarray, k: np.ndarray) -> np.ndarray:
@@ -59,6 +77,8 @@ def estimate_hinge(
     *,
     min_travel: float = 0.01,
     radius_range: tuple[float, float] = (0.3, 2.0),
+    prior_sigma: float = PRIOR_SIGMA,
+    slip: float = GRIP_SLIP,
 ) -> HingeEstimate:
     """Estimate the hinge from the hand's path while it pushes the door.
 
@@ -68,7 +88,9 @@ def estimate_hinge(
         prior_centre: A point of the hinge axis as described (the frames) [m].
         min_travel: Shortest chord that gives a direction [m].
         radius_range: Plausible distances of the hand from a hinge [m]; a circle outside
-            them is not trusted.
+            them is not used.
+        prior_sigma: 1 σ of the prior's hinge in the horizontal plane [m].
+        slip: 1 σ of the smooth error of the path's bend (sagitta) [m].
 
     Returns:
         The estimate.
@@ -107,17 +129,46 @@ def estimate_hinge(
     mid = start + chord / 2
     depth = math.sqrt(max(radius**2 - (travel / 2) ** 2, 0.0))
     centre = mid + math.copysign(depth, side) * normal
-    method = "tangent"
+    weight = 0.0
     try:
         fit = fit_circle(p, axis=k, min_swept=0.0)
-        sagitta = fit.radius * (1 - math.cos(fit.swept / 2))
         lo, hi = radius_range
-        if lo <= fit.radius <= hi and sagitta > SAGITTA_RATIO * max(fit.rms, 1e-4):
-            centre = fit.centre + ((start - fit.centre) @ k) * k
+        on_axis = fit.centre + ((start - fit.centre) @ k) * k
+        # (a path bent away from the prior's side is bent by its errors, not by this hinge)
+        if lo <= fit.radius <= hi and float(_flat(on_axis - start, k) @ normal) * side > 0:
+            weight = circle_weight(fit.radius, fit.swept, fit.rms, prior_sigma, slip)
+            centre = centre + weight * _flat(on_axis - centre, k)
             radius = float(np.linalg.norm(_flat(start - centre, k)))
-            method = "circle"
     except EstimationError:
         pass
+    method = "circle" if weight > 0.5 else "tangent"
     sign = 1.0 if float(np.cross(_flat(start - centre, k), chord) @ k) > 0 else -1.0
     moved = float(np.linalg.norm(_flat(centre - c0, k)))
-    return HingeEstimate(centre, sign * k, radius, method, travel, moved)
+    return HingeEstimate(centre, sign * k, radius, method, travel, moved, weight)
+
+
+def circle_weight(
+    radius: float, swept: float, rms: float, prior_sigma: float, slip: float
+) -> float:
+    """The circle's share against the prior: the inverse-variance weight of its radius.
+
+    The radius follows from the sagitta `s = radius (1 - cos(swept / 2))`, so an error `ds`
+    of the sagitta is an error `radius ds / s` of the radius; the sagitta is known to
+    `hypot(rms, slip)` (the residual and the path's smooth error).
+
+    Args:
+        radius: The circle's radius [m].
+        swept: The angle the path sweeps about its centre [rad].
+        rms: The fit's residual [m].
+        prior_sigma: 1 σ of the prior's radius [m].
+        slip: 1 σ of the smooth error of the path's bend [m].
+
+    Returns:
+        The weight in [0, 1]: 0 for a straight path, toward 1 as the arc bends far beyond
+        its errors.
+    """
+    sagitta = radius * (1.0 - math.cos(swept / 2.0))
+    if sagitta <= 0.0:
+        return 0.0
+    sigma = radius * math.hypot(rms, slip) / sagitta
+    return prior_sigma**2 / (prior_sigma**2 + sigma**2)

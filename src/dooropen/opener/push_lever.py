@@ -26,6 +26,11 @@ S = State
 #: the bevelled tip against the lip's edge, which pushes the door further open, never holds it.
 #: (1.5 cm leaves room for an arc about a hinge the frames got a few centimetres wrong.)
 LATCH_CLEAR = 0.015
+#: The arc is checked in steps that move the latch edge by this share of `LATCH_CLEAR`: the
+#: feasible end is known to a step, and the planner's default step (0.01 rad, about 1 cm at
+#: the latch edge) is most of the clearance itself (fresh soak episodes 233 and 247: the arc
+#: free for about 1.5 cm at the latch edge, counted as 0.9 cm: FAILURE at 8 % of the arc).
+ARC_STEP_SHARE = 0.1
 
 
 def push_door(ctx: OpenerContext, deadline: float) -> str:
@@ -45,10 +50,13 @@ def push_door(ctx: OpenerContext, deadline: float) -> str:
     # feel (`push_by_feel`): compliant across the arc, the door felt giving way, the hinge
     # estimated from the hand's path on the way.
     cfg = ctx.config
-    clear = LATCH_CLEAR / (ctx.description.width * cfg.push_angle)
+    width = ctx.description.width
+    clear = LATCH_CLEAR / (width * cfg.push_angle)
     planner = ctx.planner()
     with ctx.world.allowed(ctx.arm_links(), ["door_lever", "door_leaf"]):
-        arc = planner.cartesian_arc(ctx.q_full(), p, axis, cfg.push_angle)
+        arc = planner.cartesian_arc(
+            ctx.q_full(), p, axis, cfg.push_angle, step=ARC_STEP_SHARE * LATCH_CLEAR / width
+        )
     if arc.fraction < min(cfg.min_push_fraction, clear):
         raise CheckError(
             f"pushing the door: the arc is only {arc.fraction:.0%} feasible ({arc.reason})"

@@ -26,7 +26,7 @@ from dooropen.opener.touch import (
     straight_onto,
     wait_open,
 )
-from dooropen.opener.turn import LostGripError, turn_by_feel
+from dooropen.opener.turn import LockedError, LostGripError, turn_by_feel
 from dooropen.planning import PlanningError
 
 __all__ = [
@@ -60,8 +60,10 @@ KNOB_CLEAR = 0.10
 #: A pull door's lever is pulled along the fingers and held there by the pads' friction
 #: alone: a bar held this much thinner than it is (`touch.BAR_RADIUS`) lies at the
 #: fingertips, which close round it (a bar 8 mm shallower than a good grasp read 15.5 mm for
-#: 22 mm, and slid out of the fingers as soon as the pull began) [m] ...
-SHALLOW_GAP = 0.004
+#: 22 mm, and slid out of the fingers as soon as the pull began; soak episode 185: a bar
+#: 20 mm shallower, 6 mm beyond the fingertips' ends, read 18.6 mm, which 4 mm took for a
+#: grasp; a bar on the pads reads 21.9-22.5 mm) [m] ...
+SHALLOW_GAP = 0.0025
 #: ... so the hand opens, goes this much deeper along the fingers and closes again [m], at
 #: most `DEEPER_TRIES` times.
 DEEPER_STEP = 0.008
@@ -226,6 +228,15 @@ def turn_handle(ctx: OpenerContext, deadline: float, caught_up: float | None = N
         ctx.retry_reason = str(exc)
         ctx.backend.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
         ctx.wait(0.3, deadline)
+        return "retry"
+    except LockedError as exc:
+        if centre is not None or ctx.grasp_attempts > 1:
+            raise
+        # Felt through a grasp placed by the frames alone: where along the bar the hand is,
+        # and so the axis the torque is taken about, are as wrong as the frames (a bar held
+        # near its axis about an axis 5 cm beyond it reads its spring as `locked`). The hand
+        # has let go: once more by touch, which finds the bar's end; locked again is locked.
+        ctx.retry_reason = f"{exc}; felt through a grasp by the frames: grasping by touch"
         return "retry"
     ctx.holding("turning the handle")
     ctx.handle_angle = ctx.description.handle_rot_angle

@@ -8,9 +8,13 @@ the same way):
    (3 cm/s) until the wrist feels contact (the fingertips on the door's face, the bar on a
    fingertip) or 6 cm past the believed grip;
 2. close gently (20 N) and read the gap and the pads: a bar's thickness between the fingers
-   and both pads pressed — found; a bar between the fingers but not on the pads (deeper, on
-   the fingers' inner links) — slide back, squeezing gently, until the pads feel it; one pad
-   only — the bar is `gap/2 - BAR_RADIUS` off-centre towards it: open, centre, close;
+   and both pads pressed — found; stopped on something, but not a bar on both pads (the
+   fingertips on the leaf's face read it as a touch) — draw back off the face and close
+   again, and if nothing is on the pads, the bar lies deeper: take it the frames' standoff
+   in front of the face (`_onto_bar_from_face`); a bar between the fingers but not on the
+   pads (deeper, on the fingers' inner links) — slide back, squeezing gently, until the
+   pads feel it; one pad only — the bar is `gap/2 - BAR_RADIUS` off-centre towards it:
+   open, centre, close;
    nothing between the fingers — shift `SEARCH_STEP` towards the finger that felt the bar
    (its pad, or the force across the fingers while closing), else alternately, and retry;
 3. close gently and let the hand follow the force across the fingers (`centre_on_bar`),
@@ -31,6 +35,7 @@ import pinocchio as pin
 from dooropen.collision import CollisionWorld
 from dooropen.control import CartesianServo, GuardedMove, GuardLimits, HandForce
 from dooropen.control.moves import guarded_approach
+from dooropen.messages import PushPull
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 
@@ -46,6 +51,22 @@ START_BACK = 0.06
 REACH_PAST = 0.06
 #: A pad touches above this force [N].
 PAD_TOUCH = 2.0
+#: Once the guarded approach has stopped on something and the fingers closed on something
+#: not on both pads, the hand draws back this far along the fingers and closes again [m]:
+#: stopped by the fingertips on the leaf's face, the bar lies on the fingers' inner links,
+#: and the fingertips, still on the face, press on it as the fingers close: the pads read
+#: the face, not the bar (soak episode 15: a grasp "verified" by the face, 42 mm deeper
+#: than the pads, lost as soon as the leaf moved).
+FACE_CLEAR = 0.012
+#: Both pads on something this much thicker or thinner than a bar are not on the bar [m]
+#: (soak episode 155: 43 mm, the fingertips on the rose round the lever's axis).
+BAR_GAP_TOL = 0.008
+#: The fingertips' ends lie this far beyond the tool frame along the fingers [m] (the pads'
+#: contacts with the leaf's face at 17.3-17.5 mm, measured).
+TIP_REACH = 0.0175
+#: The bar sits this far beyond the tool frame along the fingers in a good grasp [m]
+#: (`handle.grasp_pose`).
+BAR_AHEAD = 0.004
 #: Vertical step of the search when the bar is not between the fingers [m].
 SEARCH_STEP = 0.03
 TOUCH = GuardLimits(speed=0.03, contact_force=5.0, max_force=80.0, max_travel=0.2)
@@ -55,9 +76,11 @@ CLOSE_SPEED = 0.12
 #: Feeling along the bar: squeeze [N], speed [m/s], longest slide [m]; the fingers let the
 #: bar go this far past its end (their links are 5 cm wide along the bar: 2-3 cm measured)
 #: [m]; the grip is taken this far in from the free end [m] (where a lever is held).
+#: The slide goes as far as the longest lever is long (0.2 m): 8 cm left a hand that held
+#: the bar near its axis there (the frames 5-8 cm off along the bar, soak episodes 26, 155).
 SLIDE_EFFORT = 8.0
 SLIDE_SPEED = 0.05
-SLIDE_MAX = 0.08
+SLIDE_MAX = 0.2
 SLIDE_CLOSES = 0.005  # the fingers closed this much more: the bar has left them [m]
 LEAVE_PAST = 0.022
 END_INSET = 0.045
@@ -297,6 +320,54 @@ def _retract_until_felt(
     return gs.gap, gs.finger_forces[0], gs.finger_forces[1]
 
 
+def bar_standoff(ctx: OpenerContext) -> float:
+    """How far the lever's bar (the frames' grip point) stands in front of the leaf's face
+    on the robot's side [m], from the door frames (their error moves both together)."""
+    grip = ctx.tree.lookup_transform("doors", "handle_grip").translation
+    face = -ctx.description.leaf_thickness if ctx.description.push_pull is PushPull.PUSH else 0.0
+    return face - float(grip[0])
+
+
+def _off_the_face(
+    ctx: OpenerContext, servo: CartesianServo, T_stop: pin.SE3, deadline: float
+) -> tuple[float, float, float]:
+    """Open, draw the hand `FACE_CLEAR` back from where the guarded approach stopped at
+    `T_stop`, close gently again.
+
+    Returns:
+        (gap [m], left pad [N], right pad [N]) after the close.
+    """
+    ctx.backend.set_gripper(ctx.side, OPEN_GAP, ctx.config.gripper_effort)
+    wait_open(ctx, deadline)
+    back = T_stop.translation - FACE_CLEAR * T_stop.rotation[:, 0]
+    _servo_line(servo, pin.SE3(T_stop.rotation, back), FACE_CLEAR / TOUCH.speed, deadline)
+    return _close(ctx, GENTLE, deadline)
+
+
+def _onto_bar_from_face(
+    ctx: OpenerContext, servo: CartesianServo, T_stop: pin.SE3, deadline: float
+) -> tuple[float, float, float]:
+    """The fingertips stopped on the leaf's face at `T_stop` and the bar lies deeper than the
+    pads: open, draw the hand back until the bar is where a grasp holds it (`bar_standoff`
+    in front of the face), close gently. Sliding back with the fingers closed on the bar
+    (`_retract_until_felt`) drags an unlatched leaf open with it (soak episode 15: 6 cm, 0.07
+    rad, which nothing measured: the edge was then sought 5 cm off).
+
+    Returns:
+        (gap [m], left pad [N], right pad [N]) after the close.
+    """
+    x = T_stop.rotation[:, 0]
+    ctx.backend.set_gripper(ctx.side, OPEN_GAP, ctx.config.gripper_effort)
+    wait_open(ctx, deadline)
+    depth = TIP_REACH - bar_standoff(ctx) - BAR_AHEAD  # the tool's goal from T_stop [m]
+    T_to = pin.SE3(T_stop.rotation, T_stop.translation + depth * x)
+    here = servo.measured_pose().translation
+    far = float(abs((T_to.translation - here) @ x))
+    _servo_line(servo, T_to, max(0.2, far / TOUCH.speed), deadline)
+    log.info("grasp by touch: the face felt; the bar %.0f mm in front of it", -1000 * depth)
+    return _close(ctx, GENTLE, deadline)
+
+
 def grasp_by_touch(ctx: OpenerContext, T_believed: pin.SE3, deadline: float) -> str:
     """Feel for the bar around `T_believed` (the grasp pose from the frames).
 
@@ -327,6 +398,8 @@ def grasp_by_touch(ctx: OpenerContext, T_believed: pin.SE3, deadline: float) -> 
         servo, hand, GuardedMove(T0.translation, x, limits, b.time), R, deadline
     )
     tip_pads = b.gripper_state(ctx.side).finger_forces
+    stopped = step.state in ("contact", "overload")
+    T_stop = servo.measured_pose()
     gap, l_pad, r_pad = _close(ctx, 20.0, deadline)
     push = float(hand.force() @ y)  # the bar pushes back on the finger that closed on it
     if not 0.008 < gap < 0.045:  # the bar is not between the pads at this height
@@ -346,6 +419,15 @@ def grasp_by_touch(ctx: OpenerContext, T_believed: pin.SE3, deadline: float) -> 
         )
         _back_off(ctx, servo, deadline)
         return "retry"
+    on_bar = l_pad > PAD_TOUCH and r_pad > PAD_TOUCH and abs(gap - 2 * BAR_RADIUS) < BAR_GAP_TOL
+    if stopped and not on_bar:
+        # Something between the fingers, not a bar on both pads, the hand stopped: if the
+        # fingertips are on the leaf's face (or the rose), they read it. Off the face,
+        # closed again: if no pad feels anything, the bar lies deeper, the frames' standoff
+        # in front of the face. (A bar on one pad is centred on below.)
+        gap, l_pad, r_pad = _off_the_face(ctx, servo, T_stop, deadline)
+        if 0.008 < gap < 0.045 and max(l_pad, r_pad) <= PAD_TOUCH:
+            gap, l_pad, r_pad = _onto_bar_from_face(ctx, servo, T_stop, deadline)
     if not (l_pad > PAD_TOUCH and r_pad > PAD_TOUCH):  # the bar is deeper than the pads
         gap, l_pad, r_pad = _retract_until_felt(ctx, servo, deadline)
     T_here = servo.measured_pose()

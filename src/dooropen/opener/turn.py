@@ -5,7 +5,14 @@ an admittance: stiff along the arc's tangent (the hand drives the lever), soft a
 (radially and along the axis), so a wrong axis costs a few newtons, not the grip. As the hand
 moves, the lever's axis is fitted to the hand's measured path (`fit_circle`, with the door's
 normal as the known axis direction: Jain & Kemp 2010) and the rest of the arc follows the
-fitted centre. Every control period (10 ms) the torque the hand applies about the axis is
+fitted centre; it is fitted again to the whole path every `REFIT_EVERY` of the turn once a
+later fit disagrees with the first by `REFIT_MOVES`, and the turn goes on until the hand has
+turned the lever the described angle about the last fit (a grasp far along the bar from
+where the frames put it turned the lever 0.34 rad short about a wrong first fit). Before any
+fit the arc of a grasp by touch is about the frames' axis moved by what the fingers learnt
+of the frames' error (`ctx.grip_shift`). A lock felt through a grasp the
+frames alone placed is felt again through one by touch (`handle.turn_handle`). Every
+control period (10 ms) the torque the hand applies about the axis is
 computed from the wrist's force; beyond `TAU_LOCK` before `LOCK_FRACTION` of the unlatch angle
 the door is locked (pr2_doors: 3.5 N·m before 30°): the hand relaxes, lets go and backs off,
 and the machine fails with `locked`.
@@ -46,6 +53,7 @@ __all__ = [
     "SLIP_MIN",
     "TAU_LOCK",
     "KnobSlipError",
+    "LockedError",
     "LostGripError",
     "let_go",
     "take_over",
@@ -76,6 +84,19 @@ _EVERY = 5
 _GRIP_EVERY = 5  # control periods between checks of the fingers' contact
 FIT_ANGLE = 0.25  # the lever's axis is fitted once the hand has turned this far [rad] ...
 FIT_WINDOW = 0.05  # ... watched every step from this much before [rad] (< 0.01 a period)
+#: ... and fitted again to the whole path every time the hand has turned this much more
+#: [rad]. The first fit's short arc (0.25 rad, the lever's free play in it) may take a wrong
+#: centre within the rms limit (soak episode 11: 0.083 m about the frames' axis, where the
+#: hand held the bar 0.12 m from its true axis, 35 mm away): the arc went on about it, the
+#: lever turned 0.34 rad less than the wrist rolled and stayed latched (the bar rolling
+#: between the pads), and the pull tore it out of the fingers. The whole path of 0.6 rad
+#: and more fits within a few millimetres.
+REFIT_EVERY = 0.2
+#: A later fit is taken only if its centre is this far from the one the arc turns about
+#: [m] (the first fit was wrong: episode 11, 41 mm), and then every later one; refits
+#: within it turn the lever no better (refits 6 mm apart left a lever held 57 mm from its
+#: axis 0.14 rad short of its unlatch angle: fresh-soak episode 64).
+REFIT_MOVES = 0.015
 #: The lock is watched every step from this much below `TAU_LOCK` [N·m] (a locked lever's
 #: torque rises by about 0.3 N·m a period).
 LOCK_WINDOW = 1.5
@@ -105,6 +126,10 @@ CAUGHT_UP = 0.07
 
 class LostGripError(Exception):
     """The fingers lost the lever while turning (both pads went slack)."""
+
+
+class LockedError(CheckError):
+    """The lever resisted `TAU_LOCK` early in the turn (`locked`); the hand has let go."""
 
 
 class KnobSlipError(LostGripError):
@@ -146,15 +171,27 @@ def turn_by_feel(
     hand.zero()  # ... and the sensor is zeroed once that hand-over has settled
     T_ax = ctx.T_base("handle_axis")
     c, k = T_ax.translation.copy(), T_ax.rotation[:, 0].copy()
+    c_frames = c.copy()
     if centre is not None:
         c = np.asarray(centre, dtype=float).copy()
+    elif ctx.grasp_attempts > 1:
+        # What the fingers learnt of the frames' error by touch (`ctx.grip_shift`: the bar
+        # found across and along it) moves the axis too, the door's parts keep their places
+        # (soak episode 155: the bar held 33 mm from its axis, the frames' 52 mm beyond it;
+        # about their axis the wrist read the lever's 2 N·m spring as 3.5: `locked`). (A
+        # first grasp's few millimetres of centring do not: soak episode 76 lost the lever
+        # at the turn's start about an axis moved 6 mm.)
+        shift = ctx.grip_shift - float(ctx.grip_shift @ k) * k
+        c = c + shift
     T0 = servo.measured_pose()
     p0, R0 = T0.translation.copy(), T0.rotation.copy()
     adm = Admittance(GAINS)
     omega = angle / duration
     t0, th0 = b.time, 0.0
     path = [p0.copy()]
-    fitted, tried = False, 0
+    p_start = p0.copy()
+    fitted_at, tried = -math.inf, 0  # the angle felt at the last fit taken; the path's length
+    doubted = False  # a later fit moved the centre by more than `REFIT_MOVES`
     tau_max = th_meas = 0.0
     lock_before = min(LOCK_FRACTION * angle, LOCK_ANGLE)
     knob = centre is not None
@@ -176,7 +213,7 @@ def turn_by_feel(
         if tau > TAU_LOCK and th_meas < lock_before:
             servo.command(pin.SE3(pose.tool.rotation, p))  # relax at once
             let_go(ctx, servo, deadline)
-            raise CheckError(
+            raise LockedError(
                 f"turning the handle: locked: it resists {tau:.1f} N·m at {th_meas:.2f} rad "
                 f"(limit {TAU_LOCK} N·m before {lock_before:.2f} rad)"
             )
@@ -220,22 +257,38 @@ def turn_by_feel(
             if i % (2 * _EVERY) == 0:
                 path.append(p.copy())
         # (a path that did not fit does not fit again: try once more when it has grown)
-        can_fit = not knob and not fitted and len(path) >= 8 and len(path) != tried
-        if can_fit and th_meas > FIT_ANGLE:
+        fit_from = max(FIT_ANGLE, fitted_at + REFIT_EVERY)
+        can_fit = not knob and len(path) >= 8 and len(path) != tried
+        if can_fit and th_meas > fit_from and th < angle:
             tried = len(path)
             try:
                 fit = fit_circle(np.array(path), axis=k)
-                if fit.rms < 0.004 and 0.03 < fit.radius < 0.2:
+                moved = fit.centre - c
+                moved -= float(moved @ k) * k
+                first = fitted_at == -math.inf
+                if (
+                    fit.rms < 0.004
+                    and 0.03 < fit.radius < 0.2
+                    and (first or doubted or norm(moved) > REFIT_MOVES)
+                ):
+                    doubted = not first  # a wrong first fit: every later one is taken
+                    off = fit.centre - c_frames
                     log.info(
                         "handle axis fitted: %.1f mm from the frames', radius %.3f m",
-                        1000 * np.linalg.norm((fit.centre - c) - ((fit.centre - c) @ k) * k),
+                        1000 * np.linalg.norm(off - (off @ k) * k),
                         fit.radius,
                     )
                     ctx.handle_axis_point = fit.centre
+                    # The lever has turned as far as the hand's position did about the new
+                    # centre, not the old: the rest of the turn makes up the difference.
                     R0 = pin.AngleAxis(th - th0, k).matrix() @ R0
-                    c, p0, th0, t0 = fit.centre, commanded, th, b.time
+                    th_new = _turned(p_start, p, fit.centre, k)
+                    back = 0.0 if first else th_meas - th_new  # (the first as it was)
+                    c, p0, th0, t0 = fit.centre, commanded, th - back, b.time
                     adm.reset()
-                    fitted = True
+                    fitted_at = th_new
+                elif not first:  # agrees with the arc's centre: try again `REFIT_EVERY` on
+                    fitted_at = th_meas
             except EstimationError as exc:
                 log.info("handle axis not fitted yet (%s)", exc)
         # To the next control period, or to the end of the turn and its settle; step by step
@@ -243,7 +296,7 @@ def turn_by_feel(
         # the step it succeeds) and while the lever's torque nears `TAU_LOCK` early in the turn
         # (a locked door felt at the step it resists).
         t_end = t0 + (angle - th0) / omega + settle
-        near_fit = can_fit and th_meas > FIT_ANGLE - FIT_WINDOW
+        near_fit = can_fit and th_meas > fit_from - FIT_WINDOW and th < angle
         near_lock = th_meas < lock_before and tau > TAU_LOCK - LOCK_WINDOW
         n = 1 if near_fit or near_lock else _EVERY - i % _EVERY
         n = max(1, min(n, math.floor((t_end - b.time) / b.timestep) + 1))
@@ -276,6 +329,13 @@ def take_over(ctx: OpenerContext, servo: CartesianServo) -> pin.SE3:
             return servo.commanded_pose()
         log.info("take-over: the arm lags the turn's last command by %.2f rad", lag)
     return servo.measured_pose()
+
+
+def _turned(p_start: np.ndarray, p: np.ndarray, c: np.ndarray, k: np.ndarray) -> float:
+    """The angle [rad] a point moved from `p_start` to `p` [m] about the axis through `c`
+    along `k` (positive about `k`)."""
+    u, v = p_start - c, p - c
+    return math.atan2(float(cross3(u, v) @ k), float(u @ v))
 
 
 def _knob_slipped(

@@ -158,8 +158,6 @@ class OpenerContext:
         # and where the swing ends the edge hand in front of the base (None: the swing's).
         self.handle_arm: Side | None = None
         self.hand_end: tuple[float, float] | None = None
-        # Hand ends tried before `hand_end`, nearest the gap first (`swing.swing_door`).
-        self.hand_ends_nearer: tuple[tuple[float, float], ...] = ()
         self.swing_to: float | None = None  # the swing's end angle [rad] (None: the swing's)
         # Where the approach stands off the doorway's centre line (y in `doors`) [m], or None.
         self.approach_y: float | None = None

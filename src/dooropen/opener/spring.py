@@ -77,26 +77,6 @@ seeds as main ebef4ad, 2026-12-16): the same 48 of 48 succeed, 0 N; median optim
 stands ~2.5-3.7 s for that last fold: the hand-holding arm's elbow is 0.3 m out beside the
 leaf after the take-over, and of 12 (or 36) plans the soonest clears the leaf after 2.2 s.
 
-The swing ends the hand nearer the base (`NEARER_HAND_ENDS`: 0.5 m ahead of it and 0.32 m
-beside it, not `WEDGE_HAND_END`'s 0.55 / 0.28; the base ends the swing nearer the doorway and
-its centre line, its path in swing and gap shorter) where that swing is shorter (where the
-base sets its pace, `thesis`; with `fast` the leaf's `swing.MAX_RATE` mostly does, and the
-end stays), the take-over has a goal with the leaf 0.03 rad short of or past its predicted
-end (`takeover.reachable_around`: once the leaf was felt 0.02 rad off and no goal was
-collision-free) and its move is clear to send during that swing (`swing.swing_door`); else
-as before, the IK's random draws restored. On `benchmarks/matrix.py --only 'pull/*' --n 3`
-(48 episodes, the same doors and seeds as main 6359a6c, 2026-12-16): the same 48 of 48
-succeed, 0 N; `thesis` 29 of 32 faster by 0.12-3.34 s (median -0.94 s), two the same, one
-2.06 s slower (the arm come for the take-over during the swing was too near the other arm
-and planned again), median optimal pose -> 0.5 m past 39.90 -> 39.51 s; `fast` 14 of 16
-the same, one 0.24 s faster, one 0.44 s slower (a 1.19 m door: the swing 0.12 s shorter,
-the last fold's wait longer), 23.57 -> 23.60 s. Doors no benchmark lists (`--first 5 --n
-2`, 8 cells, 16 episodes): the same 13 succeed (the same three failures), `thesis` 0 to
--0.86 s, `fast` 0 to -0.42 s, 0 N; 10 noisy soak pull episodes (`fast`): identical.
-The base still stands ~3 s for the last fold in the gap: the elbow is out beside the leaf
-(no IK of that hand pose has it inside the flank) and each fold plan passes within 2 cm of
-where the leaf slides back; a base creeping on slower meanwhile found no schedule better.
-
 The geometry comes from what the hands felt, not from the perceived frames alone: the hinge
 from the arc fitted to the edge hand's path, the leaf's angle from where the hand holding it
 is (`gap.felt_angle`: the frames' heading error cancels).
@@ -168,10 +148,6 @@ MIN_SPRING_PULL = 0.26
 #: 0.35 m left the take-over's move during the swing not clear (planned after it, the base
 #: standing 2 s longer) in 2 of 4 doors.
 WEDGE_HAND_END = (0.55, -0.28)
-#: Hand ends tried first, nearest the gap first (`swing.swing_door`: each if the take-over's
-#: move is clear to send during that swing): the base ends the swing nearer the centre line
-#: and the gap.
-NEARER_HAND_ENDS: tuple[tuple[float, float], ...] = ((0.5, -0.32),)
 #: The handle arm takes the edge over this far above the handle's axis [m] (clear of the
 #: lever, and of the edge hand below it).
 OVER_HANDLE = 0.15
@@ -321,7 +297,6 @@ def hook_edge_other(ctx: OpenerContext, deadline: float) -> str:
     the handle; the swing's end is `WEDGE_HAND_END`."""
     ctx.side = _other(ctx.handle_arm or ctx.side)
     ctx.hand_end = WEDGE_HAND_END
-    ctx.hand_ends_nearer = NEARER_HAND_ENDS
     ctx.swing_to = gap.swing_end(ctx.description.width, ctx.description.leaf_thickness)
     return pull.hook_edge(ctx, deadline)
 
@@ -349,12 +324,7 @@ def swing_wide(ctx: OpenerContext, deadline: float) -> str:
     def goal_of(T: pin.SE3, q: np.ndarray) -> np.ndarray:
         return elbow_back(ctx, T, q)
 
-    def nearer_ok(sp: swing.SwingPlan) -> bool:  # the take-over's goal however the leaf is felt
-        return takeover.reachable_around(ctx, sp, goal_of, -OVER_HANDLE)
-
-    return swing.swing_door(
-        ctx, deadline, takeover.during_swing(ctx, goal_of, -OVER_HANDLE), nearer_ok
-    )
+    return swing.swing_door(ctx, deadline, takeover.during_swing(ctx, goal_of, -OVER_HANDLE))
 
 
 def hand_over_edge(ctx: OpenerContext, deadline: float) -> str:

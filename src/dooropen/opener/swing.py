@@ -174,18 +174,17 @@ def swing_reach(
     q_grasp: np.ndarray,
     ticks: int = 150,
     track: list[tuple[float, np.ndarray]] | None = None,
-    rel1: np.ndarray | None = None,
 ) -> float:
     """Share of the swing the working arm follows from the grasp `T_bh0` (base frame): a dry
     run of the swing's own servo (`PostureServo`) on the kinematic model, from the arm's
     configuration at the grasp `q_grasp` (full joint vector) along the hand's goals, until its
     residual passes 1 cm or a joint comes within 0.02 rad of a limit (kinematics only:
     nothing moves); `track`, if given, gets the arm's (share of the swing, joints) at every
-    tick; `rel1`: where the hand ends in front of the base (default `hand_end`)."""
+    tick."""
     p_o, k_o = hinge_odom(ctx)
     T_bo = ctx.backend.odometry().T_odom_base.inverse()
     p, k = T_bo.act(p_o), T_bo.rotation @ k_o
-    rel1 = hand_end(ctx) if rel1 is None else rel1
+    rel1 = hand_end(ctx)
     js = ctx.backend.joint_state()
     dry = DryArm(js.names, js.position)
     idx = [js.names.index(n) for n in ctx.robot.groups[ctx.group]]
@@ -229,70 +228,6 @@ class SwingPlan:
     moving: tuple[Trajectory, float]
 
 
-@dataclass(frozen=True)
-class _Swing:
-    """A swing as planned from here to the hand's end `rel1` (base frame, planar) [m]:
-    `share` of it the arm follows (`swing_reach`; `partial` if not all: then `sweep` and
-    `rel1` are cut to that share), the base's reference `plan` (n, 2) in odom, `duration`
-    [s] and `ramp`, the arm's `track`, the hinge (point, direction) in odom."""
-
-    share: float
-    partial: bool
-    sweep: float
-    rel1: np.ndarray
-    plan: np.ndarray
-    duration: float
-    ramp: float
-    track: tuple[tuple[float, np.ndarray], ...]
-    hinge: tuple[np.ndarray, np.ndarray]
-
-    def swing_plan(self, moving: tuple[Trajectory, float]) -> SwingPlan:
-        return SwingPlan(
-            self.plan, self.hinge, self.sweep, self.duration, self.ramp, self.track, moving
-        )
-
-
-def _mirrored(ctx: OpenerContext, fwd: float, side: float) -> np.ndarray:
-    """A hand end (forward, towards the hinge for a hinge on the right) mirrored for a hinge
-    on the left [m]."""
-    return np.array([fwd, (1.0 if ctx.hinge_right() else -1.0) * side])
-
-
-def _swing(ctx: OpenerContext, sweep: float, rel1: np.ndarray) -> _Swing:
-    """The swing of `sweep` [rad] from here ending the hand at `rel1` (see `_Swing`)."""
-    p, k = hinge_odom(ctx)
-    o = ctx.backend.odometry()
-    T_bh = ctx.tool_pose_measured()
-    T_oh0 = o.T_odom_base * T_bh
-    rel0 = T_bh.translation[:2]
-    track: list[tuple[float, np.ndarray]] = []
-    share = swing_reach(ctx, T_bh, sweep, ctx.q_full(), track=track, rel1=rel1)
-    partial = share < 1.0
-    if partial:  # as far as the arm follows (the cosine profile's share at that time)
-        u = max(0.5 * (1 - math.cos(math.pi * share)) - 0.08, 0.0)
-        rel1 = (1 - u) * rel0 + u * rel1
-        sweep *= u
-    plan = base_plan(T_oh0.translation, rel0, rel1, p, k, sweep, o.yaw)
-    # The sweep's duration: the base's path at SPEED_SHARE of the caps, the leaf at MAX_RATE,
-    # at the profile's peak, its ramps as short as the base's acceleration allows
-    # (`carry.timing`).
-    length = float(np.sum(np.linalg.norm(np.diff(plan, axis=0), axis=1)))
-    drive = ctx.config.drive
-    v_max = SPEED_SHARE * drive.max_lin
-    duration, ramp = timing(
-        ((length, v_max), (sweep, MAX_RATE)), ramp_time(v_max, drive.max_lin_acc), 1.0
-    )
-    log.info("a swing of %.2f rad: %.1f s, base path %.2f m", sweep, duration, length)
-    return _Swing(share, partial, sweep, rel1, plan, duration, ramp, tuple(track), (p, k))
-
-
-def _wait_for(ctx: OpenerContext, moving: tuple[Trajectory, float], sw: _Swing) -> float:
-    """How long the swing `sw` waits for the other arm's move `moving` (`clear_of_swing`)."""
-    return clear_of_swing(
-        ctx, moving[0], moving[1], sw.plan, sw.hinge, sw.sweep, sw.duration, sw.ramp
-    )
-
-
 class DuringSwing(Protocol):
     """Called at each control tick of the swing with its time [s]; `sent`: the other arm's
     trajectory it sent and when [s, sim], or None."""
@@ -306,7 +241,6 @@ def swing_door(
     ctx: OpenerContext,
     deadline: float,
     during: Callable[[SwingPlan], DuringSwing | None] | None = None,
-    nearer_ok: Callable[[SwingPlan], bool] | None = None,
 ) -> str:
     """Carry the held edge from `ctx.door_angle` to `ctx.swing_to` (default `SWING_ANGLE`)
     with arm and base.
@@ -316,13 +250,6 @@ def swing_door(
     arm on, `ctx.moving_arm` is that move when the swing ends (else the other arm is checked
     to have arrived).
 
-    The hand ends the swing at the first of `ctx.hand_ends_nearer` (the base then ends it
-    nearer the doorway's centre line and the gap) whose swing is shorter than to `hand_end`
-    (where the base, not the leaf's `MAX_RATE`, sets its pace), for which the arm follows all
-    of it, the swing need not wait for the other arm, `nearer_ok` holds for it (if given) and
-    `during` has something to send (the take-over's move clear during that swing,
-    `takeover.plan_ahead`); else at `hand_end`.
-
     A dry run of the servo from the arm's configuration says how much of the swing the arm
     can follow from this grasp; if not all, the hand carries the leaf that far (less a
     margin), lets go and backs off, and the machine takes the edge again (`retry`, counted).
@@ -330,54 +257,53 @@ def swing_door(
     sweep = (ctx.swing_to or SWING_ANGLE) - ctx.door_angle
     if sweep <= 0.05:
         return "done"
-    moving, ctx.moving_arm = ctx.moving_arm, None
-    tick = None
-    sw: _Swing | None = None
-    if during is not None and moving is not None and ctx.hand_ends_nearer:
-        # A hand end nearer the base first (the base ends the swing nearer the gap), if that
-        # swing is shorter (the base sets its pace), the arm follows all of it, it need not
-        # wait for the other arm, and the take-over's move is clear to send during it
-        # (`during`); else the strategy's end, as if none had been tried (the IK's random
-        # restarts drawn as before).
-        drawn = ctx.rng.bit_generator.state
-        usual = _swing(ctx, sweep, hand_end(ctx)).duration
-        for fwd, side in ctx.hand_ends_nearer:
-            near = _swing(ctx, sweep, _mirrored(ctx, fwd, side))
-            if near.partial or near.duration >= usual or _wait_for(ctx, moving, near) > 0.0:
-                continue  # (not shorter: the leaf's rate sets the swing's pace)
-            if nearer_ok is not None and not nearer_ok(near.swing_plan(moving)):
-                continue
-            tick = during(near.swing_plan(moving))
-            if tick is not None:
-                log.info("swinging the door: the hand ends at %.2f, %.2f", fwd, side)
-                sw = near
-                break
-        if sw is None:
-            ctx.rng.bit_generator.state = drawn
-    if sw is None:
-        sw = _swing(ctx, sweep, hand_end(ctx))
-        if sw.partial and sw.sweep < MIN_PARTIAL:
+    p, k = hinge_odom(ctx)
+    o = ctx.backend.odometry()
+    T_bh = ctx.tool_pose_measured()
+    T_oh0 = o.T_odom_base * T_bh
+    rel0 = T_bh.translation[:2]
+    rel1 = hand_end(ctx)
+    track: list[tuple[float, np.ndarray]] = []
+    share = swing_reach(ctx, T_bh, sweep, ctx.q_full(), track=track)
+    partial = share < 1.0
+    if partial:  # as far as the arm follows (the cosine profile's share at that time)
+        u = max(0.5 * (1 - math.cos(math.pi * share)) - 0.08, 0.0)
+        if u * sweep < MIN_PARTIAL:
             raise CheckError(
                 f"swinging the door: the arm cannot follow the leaf from this grasp "
-                f"({sw.sweep:.2f} rad of {sweep:.2f})"
+                f"({u * sweep:.2f} rad of {sweep:.2f})"
             )
-        if moving is not None:  # the other arm still on its way (`spring.release_handle_arm`)
-            wait = _wait_for(ctx, moving, sw)
-            log.info("swinging the door: waits %.2f s for the other arm's move", wait)
-            ctx.wait(wait, deadline)
-        if during is not None and moving is not None and not sw.partial:
-            # Something to send on its way during the swing (`spring.swing_wide`).
-            tick = during(sw.swing_plan(moving))
-    log.info("swinging the door %.2f rad in %.1f s", sw.sweep, sw.duration)
+        rel1 = (1 - u) * rel0 + u * rel1
+        sweep *= u
+    plan = base_plan(T_oh0.translation, rel0, rel1, p, k, sweep, o.yaw)
+    # The sweep's duration: the base's path at SPEED_SHARE of the caps, the leaf at MAX_RATE,
+    # at the profile's peak, its ramps as short as the base's acceleration allows
+    # (`carry.timing`).
+    length = float(np.sum(np.linalg.norm(np.diff(plan, axis=0), axis=1)))
+    drive = ctx.config.drive
+    v_max = SPEED_SHARE * drive.max_lin
+    duration, ramp = timing(
+        ((length, v_max), (sweep, MAX_RATE)), ramp_time(v_max, drive.max_lin_acc), 1.0
+    )
+    log.info("swinging the door %.2f rad in %.1f s (base path %.2f m)", sweep, duration, length)
+    moving, ctx.moving_arm = ctx.moving_arm, None
+    if moving is not None:  # the other arm still on its way (`spring.release_handle_arm`)
+        wait = clear_of_swing(ctx, moving[0], moving[1], plan, (p, k), sweep, duration, ramp)
+        log.info("swinging the door: waits %.2f s for the other arm's move", wait)
+        ctx.wait(wait, deadline)
+    tick = None
+    if during is not None and moving is not None and not partial:
+        # Something to send on its way during the swing (`spring.swing_wide`).
+        tick = during(SwingPlan(plan, (p, k), sweep, duration, ramp, tuple(track), moving))
     moved = carry_leaf(
         ctx,
-        sw.sweep,
-        sw.duration,
+        sweep,
+        duration,
         deadline,
         "swinging the door",
-        sw.rel1,
+        rel1,
         FIT_AFTER,
-        ramp=sw.ramp,
+        ramp=ramp,
         on_tick=tick,
     )
     if tick is not None and tick.sent is not None:
@@ -386,12 +312,12 @@ def swing_door(
         arm_arrived(ctx, moving[0], deadline, "the other arm during the swing")
     ctx.door_angle += moved
     log.info("door swung to %.2f rad", ctx.door_angle)
-    if moved < 0.8 * sw.sweep:
+    if moved < 0.8 * sweep:
         raise CheckError(f"swinging the door: the hand carried it only {moved:.2f} rad")
-    if sw.partial:
+    if partial:
         release_edge(ctx, deadline)
         ctx.retry_reason = (
-            f"swinging the door: the arm follows only {sw.share:.0%} of the swing from its "
+            f"swinging the door: the arm follows only {share:.0%} of the swing from its "
             f"grasp; the edge taken again at {ctx.door_angle:.2f} rad"
         )
         return "retry"

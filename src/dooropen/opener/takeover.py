@@ -44,15 +44,7 @@ from dooropen.opener.context import OpenerContext
 from dooropen.opener.swing import SwingPlan, raised, track_at
 from dooropen.planning import PlanningError, Trajectory, time_parameterize
 
-__all__ = [
-    "AHEAD_CLEARANCE",
-    "FELT_SPREAD",
-    "Ahead",
-    "Sender",
-    "during_swing",
-    "plan_ahead",
-    "reachable_around",
-]
+__all__ = ["AHEAD_CLEARANCE", "Ahead", "Sender", "during_swing", "plan_ahead"]
 
 log = logging.getLogger(__name__)
 
@@ -60,11 +52,6 @@ log = logging.getLogger(__name__)
 #: arm as predicted [m] (the base tracks its reference to ~2 mm, the hinge refit moves the leaf
 #: by ~1 cm).
 AHEAD_CLEARANCE = 0.03
-#: A swing ends the hand nearer the base (`swing.swing_door`'s `nearer_ok`) only if the
-#: take-over has a goal with the leaf this far short of and past its predicted end [rad]
-#: (the hand felt it 0.02 rad from where it was believed once; from there no goal was
-#: collision-free).
-FELT_SPREAD = 0.03
 #: Later starts are tried in these steps [s] ...
 START_STEP = 0.1
 #: ... and the move is checked at samples this far apart [s].
@@ -146,11 +133,20 @@ def plan_ahead(
         below: The grasp this far below the handle's axis [m] (negative: above it).
     """
     assert ctx.handle_arm is not None
-    sweep, duration, ramp = sp.sweep, sp.duration, sp.ramp
+    plan, hinge, sweep, duration, ramp = sp.plan, sp.hinge, sp.sweep, sp.duration, sp.ramp
     track = list(sp.track)
     edge_arm, hold = ctx.side, ctx.handle_arm
-    world = ctx.world
-    T_rel = _frames(ctx, sp)
+    b, world = ctx.backend, ctx.world
+    o = b.odometry()
+    T_ob0 = o.T_odom_base
+    n = len(plan)
+
+    def T_rel(u: float, leaf: bool) -> pin.SE3:  # base at the start -> base at share u
+        xy = plan[min(n - 1, round(u * (n - 1)))]
+        T_ob = pin.SE3(T_ob0.rotation, np.array([xy[0], xy[1], T_ob0.translation[2]]))
+        turn = rotation_about(*hinge, u * sweep) if leaf else pin.SE3.Identity()
+        return T_ob.inverse() * turn * T_ob0
+
     ctx.refresh_world()
     nominal = world.obstacles
 
@@ -201,64 +197,6 @@ def plan_ahead(
         return None
     finally:
         ctx.side = edge_arm
-        ctx.refresh_world()
-
-
-def _frames(ctx: OpenerContext, sp: SwingPlan) -> Callable[..., pin.SE3]:
-    """`T_rel(u, leaf, more=0.0)`: the base frame at the swing's start -> the base frame at
-    share `u` of swing `sp` (the leaf turned with it, and `more` [rad] further, if `leaf`)."""
-    plan, hinge, sweep = sp.plan, sp.hinge, sp.sweep
-    T_ob0 = ctx.backend.odometry().T_odom_base
-    n = len(plan)
-
-    def T_rel(u: float, leaf: bool, more: float = 0.0) -> pin.SE3:
-        xy = plan[min(n - 1, round(u * (n - 1)))]
-        T_ob = pin.SE3(T_ob0.rotation, np.array([xy[0], xy[1], T_ob0.translation[2]]))
-        turn = rotation_about(*hinge, u * sweep + more) if leaf else pin.SE3.Identity()
-        return T_ob.inverse() * turn * T_ob0
-
-    return T_rel
-
-
-def reachable_around(
-    ctx: OpenerContext,
-    sp: SwingPlan,
-    goal_of: Callable[[pin.SE3, np.ndarray], np.ndarray],
-    below: float,
-    spread: float = FELT_SPREAD,
-) -> bool:
-    """Whether the handle arm has a joint goal (`goal_of`) for the take-over's pre-hook pose
-    `below` [m] below the handle's axis, either roll of the hand, with the leaf `spread`
-    [rad] short of and past where swing `sp` will leave it (each in the world as it will
-    be at the swing's end, the edge arm where the swing's dry run has it, the handle arm
-    raised). The world is restored."""
-    assert ctx.handle_arm is not None
-    T_rel = _frames(ctx, sp)
-    edge_arm, hold = ctx.side, ctx.handle_arm
-    ctx.refresh_world()
-    nominal = ctx.world.obstacles
-    q0 = ctx.q_full()
-    q_end = ctx.robot.with_group(q0, f"{edge_arm}_arm", track_at(list(sp.track), 1.0))
-    q_start = ctx.robot.with_group(q_end, f"{hold}_arm", sp.moving[0].positions[-1])
-    ctx.side = hold
-    try:
-        for more in (-spread, spread):
-            ctx.world.set_obstacles(carried(nominal, T_rel(1.0, True, more), T_rel(1.0, False)))
-            a = ctx.door_angle + sp.sweep + more
-            for flip in (False, True):
-                T_pre = T_rel(1.0, False) * pull.edge_grasp_pose(ctx, a, pull.HOOK_OUT, flip, below)
-                try:
-                    goal_of(T_pre, q_start)
-                    break
-                except (PlanningError, UnreachableError):
-                    continue
-            else:
-                log.info("taking the edge over: no goal with the leaf %.2f rad off", more)
-                return False
-        return True
-    finally:
-        ctx.side = edge_arm
-        ctx.world.set_obstacles(nominal)
         ctx.refresh_world()
 
 

@@ -284,6 +284,41 @@ FINDINGS = [
     "- **The worst episodes could not be replayed**: the soaks now record every episode "
     "above 50 N with its `EpisodeSpec` (`soak_frame_over`, `soak_fresh_frame_over`; "
     "`--replay SPEC` runs one again) and the faults' with the whole door.",
+    "- **The ready pose before an ajar leaf sat on its lever** (soak episodes 13, 28 and "
+    "199: `arm_forward: PlanningError: INVALID_START`, unlatched push doors narrower than"
+    " about 0.81 m): the closed hand waits 0.65 m ahead of the base at 0.82-0.99 m, and "
+    "on these doors the lever's free end was right in front of it; driving to the optimal"
+    " pose brought the fingers onto the lever (0-0.8 mm by the ground truth, 2-4 mm into "
+    "it as perceived), and the move to the front, which may not touch the lever, was "
+    "refused from its first point. Before the arm moves, the robot now places the "
+    "perceived lever where it will be once the base stands at the optimal pose and keeps "
+    "the ready pose only if the hand is 3 cm clear of it, else lowers the hand step by "
+    "step, and draws it back if that is not enough (`opener/leaf_ready.py`): the three "
+    "episodes SUCCESS at 0 N.",
+    "- **The arm swung across the doorway while the base pushed the leaf** (soak episodes"
+    " 39 and 101: `the arm is blocked while driving through`, latched lever doors of 0.77"
+    " m released first): the straight move from the released lever to the front passed "
+    "within 4 cm of the latch-side jamb, so the planner found a 3.4 s detour that swung "
+    "the hand to 0.25-0.29 m from the hinge, where the base, already driving on, pushed "
+    "the leaf onto the fingertips (203 N) and the shoulder fell 0.15 rad behind at its "
+    "effort limit. A straight move not 4 cm clear of the frame now first backs the hand "
+    "off 4 cm toward the robot and 6 cm toward the centre line (`opener/front_path.py`), "
+    "and the base waits while the rest of the hand's path comes within 0.35 m of the "
+    "hinge: both SUCCESS at 0 N.",
+    "- **The hinge estimate read a sliding grip as a bent arc** (one-process soak episode"
+    " 186, fresh soak 176: `arm_forward: PlanningError: INVALID_START`, latched lever "
+    "push doors): the hand slides 1-3.5 mm along the lever's bar while it holds it, "
+    "radially on the door's arc and smoothly, so the circle fitted to a 0.13 rad path "
+    "passed the old test (sagitta 8x the residual) and read a 0.85 m leaf as 1.17 m; "
+    "`refresh_world` moved the wall and frame with it onto the arm. The hinge now moves "
+    "from the frames' radius toward the fitted circle only as far as the circle's radius "
+    "is better known than the frames' (the sagitta to hypot(residual, 3 mm of slide), the"
+    " frames' hinge to 2 cm): about none over a hold's arc, half at about 1.1 rad "
+    "(`estimation/hinge.py`, db0f23d); on 120 recorded hold paths the radius error's p95 "
+    "went 3.95 -> 0.51 cm. Also there: fresh soak 233 and 247 (`arc only 8 % feasible`, "
+    "levers turned 1.2 rad released first) had their push arc checked in 0.01 rad steps, "
+    "about 1 cm at the latch edge, coarser than the 1.5 cm it must clear; it is now "
+    "checked in tenths of that clearance.",
 ]
 
 

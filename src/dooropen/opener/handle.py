@@ -23,6 +23,7 @@ from dooropen.opener.touch import (
     OPEN_GAP,
     close_centred,
     grasp_by_touch,
+    holds_bar_size,
     straight_onto,
     wait_open,
 )
@@ -165,7 +166,7 @@ def grasp(ctx: OpenerContext, deadline: float) -> str:
     if ctx.description.push_pull is PushPull.PULL:
         _deeper_on_bar(ctx, deadline)
     gs = ctx.backend.gripper_state(ctx.side)
-    if not (gs.in_contact and 0.008 < gs.gap < 0.045):
+    if not (gs.in_contact and holds_bar_size(gs.gap)):
         ctx.retry_reason = (
             f"grasp: the fingers closed on nothing (gap {gs.gap * 1000:.1f} mm, "
             f"pad forces {gs.finger_forces[0]:.0f}/{gs.finger_forces[1]:.0f} N)"

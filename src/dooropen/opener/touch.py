@@ -39,7 +39,15 @@ from dooropen.messages import PushPull
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 
-__all__ = ["BAR_RADIUS", "OPEN_GAP", "centre_on_bar", "grasp_by_touch", "wait_open"]
+__all__ = [
+    "BAR_RADIUS",
+    "HELD_GAP",
+    "OPEN_GAP",
+    "centre_on_bar",
+    "grasp_by_touch",
+    "holds_bar_size",
+    "wait_open",
+]
 
 log = logging.getLogger(__name__)
 
@@ -51,6 +59,9 @@ START_BACK = 0.06
 REACH_PAST = 0.06
 #: A pad touches above this force [N].
 PAD_TOUCH = 2.0
+#: Fingers closed to a gap strictly between these hold something a lever's size [m] (a bar
+#: 16-25 mm; wider, a finger stopped on the bar's side; narrower, nothing between them).
+HELD_GAP = (0.008, 0.045)
 #: Once the guarded approach has stopped on something and the fingers closed on something
 #: not on both pads, the hand draws back this far along the fingers and closes again [m]:
 #: stopped by the fingertips on the leaf's face, the bar lies on the fingers' inner links,
@@ -100,6 +111,11 @@ CENTRE_DAMPING = 600.0
 CENTRE_DONE = 2.5
 CENTRE_TRAVEL = 0.03
 CENTRE_TIME = 0.5
+
+
+def holds_bar_size(gap: float) -> bool:
+    """Whether fingers closed to `gap` [m] hold something a lever's size (`HELD_GAP`)."""
+    return HELD_GAP[0] < gap < HELD_GAP[1]
 
 
 def _servo_line(
@@ -402,11 +418,11 @@ def grasp_by_touch(ctx: OpenerContext, T_believed: pin.SE3, deadline: float) -> 
     T_stop = servo.measured_pose()
     gap, l_pad, r_pad = _close(ctx, 20.0, deadline)
     push = float(hand.force() @ y)  # the bar pushes back on the finger that closed on it
-    if not 0.008 < gap < 0.045:  # the bar is not between the pads at this height
+    if not holds_bar_size(gap):  # the bar is not between the pads at this height
         if step.state in ("contact", "overload") and max(tip_pads) > PAD_TOUCH:
             sign = 1.0 if tip_pads[0] >= tip_pads[1] else -1.0  # towards the finger that felt
             how = f"a fingertip met it {step.travelled * 100:.1f} cm in"
-        elif gap >= 0.045 and abs(push) > PAD_TOUCH:  # a finger stopped on the bar's side
+        elif gap >= HELD_GAP[1] and abs(push) > PAD_TOUCH:  # a finger stopped on the bar's side
             sign = 1.0 if push > 0 else -1.0
             how = f"a finger stopped on it (gap {gap * 1000:.0f} mm, {abs(push):.0f} N across)"
         else:
@@ -426,7 +442,7 @@ def grasp_by_touch(ctx: OpenerContext, T_believed: pin.SE3, deadline: float) -> 
         # closed again: if no pad feels anything, the bar lies deeper, the frames' standoff
         # in front of the face. (A bar on one pad is centred on below.)
         gap, l_pad, r_pad = _off_the_face(ctx, servo, T_stop, deadline)
-        if 0.008 < gap < 0.045 and max(l_pad, r_pad) <= PAD_TOUCH:
+        if holds_bar_size(gap) and max(l_pad, r_pad) <= PAD_TOUCH:
             gap, l_pad, r_pad = _onto_bar_from_face(ctx, servo, T_stop, deadline)
     if not (l_pad > PAD_TOUCH and r_pad > PAD_TOUCH):  # the bar is deeper than the pads
         gap, l_pad, r_pad = _retract_until_felt(ctx, servo, deadline)
@@ -448,7 +464,7 @@ def grasp_by_touch(ctx: OpenerContext, T_believed: pin.SE3, deadline: float) -> 
             _retract_until_felt(ctx, servo, deadline)
         ctx.grip_shift = ctx.grip_shift + centre_on_bar(ctx, servo, hand, deadline) * y
     gap, l_pad, r_pad = _close(ctx, cfg.gripper_effort, deadline)
-    if not (l_pad > PAD_TOUCH and r_pad > PAD_TOUCH and 0.008 < gap < 0.045):
+    if not (l_pad > PAD_TOUCH and r_pad > PAD_TOUCH and holds_bar_size(gap)):
         ctx.retry_reason = (
             f"grasp by touch: the grasp did not verify (gap {gap * 1000:.1f} mm, "
             f"pads {l_pad:.0f}/{r_pad:.0f} N)"

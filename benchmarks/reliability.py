@@ -860,6 +860,17 @@ def _over_record(job: dict[str, Any], frame_n: float, status: str, reason: str) 
     return {"spec": job, "frame_N": frame_n, "status": status, "reason": reason[:200]}
 
 
+def _failed_line(o: dict[str, Any]) -> str:
+    """One non-SUCCESS soak episode as a docs line: its index, kind, outcome and spec."""
+    from dooropen.sweeps.spec import EpisodeSpec
+
+    kind = EpisodeSpec.from_dict(o["spec"]).door_spec().kind
+    return (
+        f"- episode {o['spec'].get('index', '?')}, {kind}: {o['status']} {o['reason'][:120]} "
+        f"({o['frame_N']:.1f} N); `--replay '{json.dumps(o['spec'])}'`"
+    )
+
+
 def replay(job: dict[str, Any]) -> dict[str, Any]:
     """Run a recorded soak episode again (`--replay SPEC`): its result, as the soak saw it."""
     from dooropen.sweeps.spec import EpisodeSpec
@@ -881,6 +892,7 @@ def soak(n: int, warmup: int = 10, budget_s: float = math.inf) -> dict[str, Any]
     done = 0
     reasons: dict[str, int] = {}
     over: list[dict[str, Any]] = []  # the episodes above the frame limit, to replay
+    failed: list[dict[str, Any]] = []  # every episode not SUCCESS, to replay
     for job in soak_jobs(n, 11):
         spec = EpisodeSpec.from_dict(job)
         kind, res = _episode(**spec.open_door_kwargs())
@@ -896,6 +908,7 @@ def soak(n: int, warmup: int = 10, budget_s: float = math.inf) -> dict[str, Any]
             if res.status != "SUCCESS":
                 why = f"{spec.door_spec().kind}: {res.reason[:70]}"
                 reasons[why] = reasons.get(why, 0) + 1
+                failed.append(_over_record(job, res.max_frame_contact_N, res.status, res.reason))
             if res.max_frame_contact_N > 50.0:
                 over.append(_over_record(job, res.max_frame_contact_N, res.status, res.reason))
                 print(f"soak over 50 N: {json.dumps(over[-1])}", file=sys.stderr, flush=True)
@@ -919,6 +932,7 @@ def soak(n: int, warmup: int = 10, budget_s: float = math.inf) -> dict[str, Any]
         "soak_rss_growth_mb": rss[-1] - rss[w] if rss else 0.0,
         "soak_max_frame_contact_N": max_frame,
         "soak_frame_over": sorted(over, key=lambda o: -o["frame_N"]),
+        "soak_failed": failed,
     }
 
 
@@ -935,6 +949,7 @@ def soak_fresh(n: int, workers: int = 2, budget_s: float = math.inf) -> dict[str
     errors: list[str] = []
     max_frame = 0.0
     over: list[dict[str, Any]] = []  # the episodes above the frame limit, to replay
+    failed: list[dict[str, Any]] = []  # every episode not SUCCESS, to replay
     jobs = iter(soak_jobs(n, 13))
     with ThreadPoolExecutor(workers) as ex:
         pending = {ex.submit(run_isolated, j) for j in itertools.islice(jobs, workers)}
@@ -955,6 +970,15 @@ def soak_fresh(n: int, workers: int = 2, budget_s: float = math.inf) -> dict[str
                     res = rec["result"]
                     statuses[res["status"]] = statuses.get(res["status"], 0) + 1
                     max_frame = max(max_frame, res["max_frame_contact_N"])
+                    if res["status"] != "SUCCESS":
+                        failed.append(
+                            _over_record(
+                                rec["spec"],
+                                res["max_frame_contact_N"],
+                                res["status"],
+                                res["reason"],
+                            )
+                        )
                     if res["max_frame_contact_N"] > 50.0:
                         over.append(
                             _over_record(
@@ -979,6 +1003,7 @@ def soak_fresh(n: int, workers: int = 2, budget_s: float = math.inf) -> dict[str
         "soak_fresh_errors": errors[:10],
         "soak_fresh_max_frame_contact_N": max_frame,
         "soak_fresh_frame_over": sorted(over, key=lambda o: -o["frame_N"]),
+        "soak_fresh_failed": sorted(failed, key=lambda o: int(o["spec"].get("index", 0))),
     }
 
 
@@ -1132,6 +1157,11 @@ def write_docs(r: dict[str, Any], s: dict[str, Any]) -> None:
         ]
         lines += [f"- {k} ({v})" for k, v in r.get("soak_reasons", {}).items()]
         lines.append("")
+    for key, where in (("soak_failed", "one process"), ("soak_fresh_failed", "fresh processes")):
+        if r.get(key):
+            lines += [f"Every non-SUCCESS soak episode ({where}), to replay with `--replay`:", ""]
+            lines += [_failed_line(o) for o in r[key]]
+            lines.append("")
     lines += [*FINDINGS, ""]
     if r.get("notes"):
         lines += ["## Notes on this run", "", *r["notes"], ""]

@@ -499,6 +499,21 @@ ms a frame, 1.13 with `quality` 5; medians of 5 encodes of the 259 frames, ffmpe
 included); `superfast` costs about 2 ms a frame, CABAC about 0.3 ms more. Nor skipping textures
 in the first render process (its GL context 0.2 s of CPU, about 0.1 s of it the sky's 512×3072
 texture): the sky shows in 1 721 pixels of the still layer.
+Then (thirteenth session): `frame_cull`'s ray test takes each ray's nearest and farthest
+slab crossing column by column (numpy reduces a few columns of a (600, 3) array row by row,
+about 5x slower), and a picture's canvas is made over from the still layer only where the
+picture before drew, not copied whole at every layer: the same pixels and the same geoms
+drawn; measured on this episode's 255 frames, the passes interleaved under load (load
+average 3.4): 3.88 -> 3.68 ms of CPU a frame (medians of 10 passes each; the occlusion test
+0.88 -> 0.66 ms). Not worth it, measured: the render processes at nice 5 (their weight
+beside the episode's: 335 against 1024) took the episode's process from 1.07 to 0.95 s of CPU
+with its video (0.88 s without; medians of 6 interleaved runs under load average 4-5) but
+made the video's wall time longer whenever other jobs ran (their share shrinks): under load
+average 4, 4.7 against 4.1 s (medians of 8 runs, alternating with main's). Where the
+first render process' 0.2 s of start-up goes: its MuJoCo context 0.15 s, of which 0.12 s is
+llvmpipe compiling (LLVM) the blits that make the mipmaps of the floor's and the sky's
+textures (0.06 s each: one a 2D, one a cube texture; Mesa's shader cache keeps the drawing's
+shaders, 0.19 -> 0.02 s for the still layer, but not these), 0.02 s without them.
 """,
         )
     if args.json:

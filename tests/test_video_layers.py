@@ -229,22 +229,26 @@ def test_what_occlusion_skips_never_shows() -> None:
     states = _states(sim)
     painter = Painter(model, "overview", 320, 240)
     cats = mujoco.mjtCatBit
+    rgb0, depth0 = painter.background()
+
+    def still() -> tuple[np.ndarray, np.ndarray]:  # (`_layer` draws on what it is given)
+        return rgb0.copy(), depth0.copy()
+
     try:
         shown = 0
         for s in states:
             painter(s)
             view = painter._view()
-            still = painter.background()
             everything = np.ones(len(view.ids), bool)
-            rgb, depth = painter._layer(everything, int(cats.mjCAT_DYNAMIC), *still)
+            rgb, depth = painter._layer(everything, int(cats.mjCAT_DYNAMIC), *still())
             hidden = view.hidden(depth, everything)
             assert 0 < hidden.sum() < len(view.ids)
-            without, _ = painter._layer(~hidden, int(cats.mjCAT_DYNAMIC), *still)
+            without, _ = painter._layer(~hidden, int(cats.mjCAT_DYNAMIC), *still())
             assert np.array_equal(without, rgb)
             for k in np.flatnonzero(~hidden)[::4]:  # and a geom it keeps can show
                 keep = ~hidden
                 keep[k] = False
-                other, _ = painter._layer(keep, int(cats.mjCAT_DYNAMIC), *still)
+                other, _ = painter._layer(keep, int(cats.mjCAT_DYNAMIC), *still())
                 shown += int(not np.array_equal(other, rgb))
         assert painter.drawn.max() == painter.pictures == len(states)
         assert painter.drawn.min() < len(states)  # some geom skipped in some picture
@@ -352,3 +356,52 @@ def test_an_episodes_pictures_with_slabs_are_mujocos(monkeypatch: pytest.MonkeyP
         for p in painters:
             p.close()
     sim.close()
+
+
+def test_a_picture_keeps_nothing_of_the_one_before() -> None:
+    """The canvas is made over only where the picture before drew (`Painter._fresh`): a
+    picture after one with the robot elsewhere, an arm out or the door open is still
+    MuJoCo's, and the pictures handed out before stay as they were."""
+    sim = MuJoCoBackend(start=(-1.6, 0.2, 0.4))
+    model = copy.deepcopy(sim.model)
+    model.vis.quality.offsamples = 0
+    states = _states(sim)
+    order = [states[3], states[0], states[2], states[0], states[1], states[3]]
+    painter = Painter(model, "overview", 160, 120)
+    try:
+        pictures = [painter(s) for s in order]
+        kept = [p.copy() for p in pictures]
+        painter(states[2])  # (drawing on must not change what was handed out)
+    finally:
+        painter.close()
+    want = _reference(model, "overview", order)
+    for got, copied, ref in zip(pictures, kept, want, strict=True):
+        assert np.array_equal(got, ref) and np.array_equal(got, copied)
+    assert not np.array_equal(pictures[0], pictures[1])  # (the robot and the door moved)
+    sim.close()
+
+
+def test_row_reductions_and_ray_entries_are_numpys() -> None:
+    """`frame_cull`'s column-by-column row reductions give numpy's `max`/`min` (NaN
+    included) whatever the shape, and `_enters` the straightforward formula's answers,
+    rays parallel to a slab (division by zero) and NaN included."""
+    from dooropen.backend import frame_cull
+
+    rng = np.random.default_rng(7)
+    for rows, cols in ((5, 3), (24, 3), (25, 3), (600, 3), (40, 13), (105, 13), (800, 13)):
+        x = rng.normal(size=(rows, cols))
+        x[rng.random(size=x.shape) < 0.02] = np.nan
+        np.testing.assert_array_equal(frame_cull._row_max(x), x.max(axis=1))
+        np.testing.assert_array_equal(frame_cull._row_min(x), x.min(axis=1))
+        d, o = rng.normal(size=(rows, cols)), rng.normal(size=(rows, cols))
+        d[rng.random(size=d.shape) < 0.05] = 0.0
+        o[rng.random(size=o.shape) < 0.01] = np.nan
+        lo, hi = -np.abs(rng.normal(size=(rows, cols))), np.abs(rng.normal(size=(rows, cols)))
+        z = 3 * np.abs(rng.normal(size=rows))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t1, t2 = (lo - o) / d, (hi - o) / d
+        enter = np.maximum(np.minimum(t1, t2).max(axis=1), 0.0)
+        want = ~(np.maximum(t1, t2).min(axis=1) < enter) & ~(z < enter - frame_cull.MARGIN)
+        got = frame_cull._enters(d, o, lo, hi, z)
+        np.testing.assert_array_equal(got, want)
+        assert 0 < got.sum() < rows  # (both answers occur)

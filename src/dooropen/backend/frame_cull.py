@@ -221,8 +221,9 @@ class Occlusion:
         t = TILE
         x0, y0, x1, y1 = x0 // t, y0 // t, -(-x1 // t), -(-y1 // t)
         w, n = x1 - x0, np.maximum(x1 - x0, 0) * np.maximum(y1 - y0, 0)
-        out[test[n == 0]] = True  # (a span empty in the picture)
-        test, x0, y0, w, n = test[n > 0], x0[n > 0], y0[n > 0], w[n > 0], n[n > 0]
+        some = n > 0
+        out[test[~some]] = True  # (a span empty in the picture)
+        test, x0, y0, w, n = test[some], x0[some], y0[some], w[some], n[some]
         if not len(test):
             return out
         ray = np.repeat(np.arange(len(test)), n)  # each tile's geom (of `test`)
@@ -260,7 +261,8 @@ class Occlusion:
         by ``GROW + spread[ray]`` [m]. Its box's 3 slabs first, then all of them for the
         rays the box alone lets show (the others meet more slabs no sooner)."""
         frame = np.einsum("gji,aj->gai", self._rot[test], self._axes)  # the axes, geom frame
-        d = frame[ray, 2] + xs[:, None] * frame[ray, 0] + ys[:, None] * frame[ray, 1]
+        f = frame[ray]  # (one gather, not three)
+        d = f[:, 2] + xs[:, None] * f[:, 0] + ys[:, None] * f[:, 1]
         a, b = self._depth
         z = a / (drawn + np.float32(b))  # [m] along the view (far: nothing drawn)
         widen = (GROW + spread)[:, None]
@@ -279,7 +281,32 @@ def _enters(d: Any, o: Any, lo: Any, hi: Any, z: Any) -> Any:
     """Whether rays of rates `d` along the slabs from `o` meet the slabs' intersection
     [`lo`, `hi`] (per ray and slab) no farther along the view than `z` [m] (+ `MARGIN`)."""
     with np.errstate(divide="ignore", invalid="ignore"):
-        t1, t2 = (lo - o) / d, (hi - o) / d
-    enter = np.maximum(np.minimum(t1, t2).max(axis=1), 0.0)  # [m] along the view
-    meets = ~(np.maximum(t1, t2).min(axis=1) < enter)  # (NaN: counted as meeting)
-    return meets & ~(z < enter - MARGIN)
+        t1, t2 = np.subtract(lo, o), np.subtract(hi, o)
+        t1 /= d
+        t2 /= d
+    near, far = np.minimum(t1, t2), np.maximum(t1, t2, out=t1)
+    enter = np.maximum(_row_max(near), 0.0)  # [m] along the view
+    meets = ~(_row_min(far) < enter)  # (NaN: counted as meeting)
+    enter -= MARGIN
+    return meets & ~(z < enter)
+
+
+def _row_max(x: Any) -> Any:
+    """Each row's largest value (NaN if it holds one), as ``x.max(axis=1)``: column by
+    column when the rows are many (numpy reduces a few columns row by row, 5x slower)."""
+    if len(x) <= 8 * x.shape[1]:
+        return x.max(axis=1)
+    out = x[:, 0].copy()
+    for j in range(1, x.shape[1]):
+        np.maximum(out, x[:, j], out=out)
+    return out
+
+
+def _row_min(x: Any) -> Any:
+    """Each row's least value (NaN if it holds one), as ``x.min(axis=1)`` (see `_row_max`)."""
+    if len(x) <= 8 * x.shape[1]:
+        return x.min(axis=1)
+    out = x[:, 0].copy()
+    for j in range(1, x.shape[1]):
+        np.minimum(out, x[:, j], out=out)
+    return out

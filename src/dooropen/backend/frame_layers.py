@@ -163,6 +163,8 @@ class Painter:
         moving = model.body_weldid[model.geom_bodyid] != 0
         self._moving_planes = bool((model.geom_type[moving] == mujoco.mjtGeom.mjGEOM_PLANE).any())
         self._back: tuple[Any, Any] | None = None
+        self._canvas: tuple[Any, Any] | None = None  # (`_fresh`'s)
+        self._dirty: list[tuple[int, int, int, int]] = []  # what `_layer` drew over it
         self._updated = False
         self._occlusion: Any = None  # frame_cull.Occlusion, once drawn layered
         self._seen: Any = None  # the moving geoms seen in the last picture (a mask)
@@ -209,7 +211,7 @@ class Painter:
             self._place(state, int(cats.mjCAT_ALL), True)
             self._draw(None)
             return self._rgb[::-1].copy()
-        rgb, depth = self.background()
+        rgb, depth = self._fresh()
         data = self._data
         data.time = float(state[0])
         data.qpos[:] = state[1:]
@@ -263,12 +265,25 @@ class Painter:
             self.drawn = np.zeros(len(ids), int)
         return self._occlusion
 
+    def _fresh(self) -> tuple[Any, Any]:
+        """The canvas (`rgb`, `depth`, GL's rows) as the still layer: the picture before
+        made over only where `_layer` drew on it (about a third of it), not copied whole."""
+        back_rgb, back_depth = self.background()
+        if self._canvas is None:
+            self._canvas, self._dirty = (back_rgb.copy(), back_depth.copy()), []
+        rgb, depth = self._canvas
+        for x0, x1, y0, y1 in self._dirty:
+            rgb[y0:y1, x0:x1] = back_rgb[y0:y1, x0:x1]
+            depth[y0:y1, x0:x1] = back_depth[y0:y1, x0:x1]
+        self._dirty = []
+        return rgb, depth
+
     def _layer(
         self, which: Any, categories: int, rgb: Any, depth: Any, spans: bool = True
     ) -> tuple[Any, Any]:
-        """`rgb`, `depth` (GL's rows) with the geoms of `which` (a mask of the moving geoms)
-        drawn over them, each pixel the nearer (a new pair; the same one if nothing is
-        drawn). With `spans` (the geoms placed by `frame_cull.Occlusion.place`), only the
+        """`rgb`, `depth` (GL's rows; the canvas, `_fresh`) with the geoms of `which` (a
+        mask of the moving geoms) drawn over them in place, each pixel the nearer (the same
+        pair). With `spans` (the geoms placed by `frame_cull.Occlusion.place`), only the
         rectangle round their spans is read back and compared: outside it no fragment of
         them falls (the spans bound every triangle), so the layer is the cleared far depth
         there and the pixels below stay."""
@@ -301,12 +316,11 @@ class Painter:
         mujoco.mjr_readPixels(got_rgb, got_depth, mujoco.MjrRect(x0, y0, w, h), self._con)
         below = depth[y0:y1, x0:x1]
         near = np.greater(got_depth, below, out=self._near_flat[: w * h].reshape(h, w))
-        out = rgb.copy()
         pixel = np.dtype((np.void, 3))  # a pixel's 3 bytes at once: 3x faster than per byte
-        np.copyto(out[y0:y1, x0:x1].view(pixel)[..., 0], got_rgb.view(pixel)[..., 0], where=near)
-        nearest = depth.copy()
-        np.maximum(below, got_depth, out=nearest[y0:y1, x0:x1])
-        return out, nearest
+        np.copyto(rgb[y0:y1, x0:x1].view(pixel)[..., 0], got_rgb.view(pixel)[..., 0], where=near)
+        np.maximum(below, got_depth, out=below)
+        self._dirty.append((x0, x1, y0, y1))
+        return rgb, depth
 
     def _bounded(self, which: Any) -> bool:
         """Whether every geom of the scene is one of the moving geoms of `which` (whose
@@ -345,7 +359,7 @@ class Painter:
     def set_background(self, rgb: Any, depth: Any) -> None:
         """Take the still layer another `Painter` of the same model, camera and size drew
         (`background`), instead of drawing it."""
-        self._back = (rgb, depth)
+        self._back, self._canvas = (rgb, depth), None
 
     def close(self) -> None:
         """Release the GL context."""

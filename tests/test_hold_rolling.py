@@ -12,7 +12,14 @@ import pytest
 from dooropen import DoorSpec, open_door
 from dooropen.opener import letting_go
 from dooropen.opener.handle import RELEASE_SHORT
-from dooropen.opener.hold import AJAR_ENOUGH, UNTWIST, _angle_profile, _profile_time, knob_heading
+from dooropen.opener.hold import (
+    AJAR_ENOUGH,
+    UNTWIST,
+    _angle_profile,
+    _profile_time,
+    knob_heading,
+)
+from dooropen.opener.hold_clear import base_advance, free_angle
 from dooropen.opener.letting_go import Rolling
 
 
@@ -25,6 +32,27 @@ def test_the_profile_reaches_its_angle_when_it_says(rate: float, acc: float, the
     assert th == pytest.approx(theta, abs=1e-9)
     assert 0 < w <= rate + 1e-12  # not braked: still turning at the end
     assert _angle_profile(rate, acc, t - 0.01)[0] < theta
+
+
+def test_the_hold_ends_before_the_leaf_holds_the_base_back() -> None:
+    # A 1 m door's geometry as a hold saw it (base corners, then the idle arm's elbow, wrist
+    # and fingers: ahead of the leaf's face, from the hinge along the doorway [m]).
+    points = np.array([[0.409, 0.83], [0.417, 0.16], [0.221, 0.2], [0.23, 0.2], [0.305, 0.205]])
+    radius = 0.889
+
+    def advance(th: float) -> float:
+        return base_advance(th, radius, points)
+
+    free = free_angle(0.5, radius, advance)
+    assert 0.15 < free < 0.25
+    # Up to it the base follows the grip; a little farther the elbow holds it back.
+    for th in np.linspace(0.01, free, 10):
+        assert advance(float(th)) == pytest.approx(radius * np.sin(th), abs=1e-4)
+    assert advance(free + 0.02) < radius * np.sin(free + 0.02) - 0.002
+    # The base's corners alone hold it back only near 0.5 rad: a hold to 0.4 is free.
+    assert free_angle(0.4, radius, lambda th: base_advance(th, radius, points[:2])) == 0.4
+    # The idle arm already at the leaf: held back at once.
+    assert free_angle(0.5, radius, lambda th: base_advance(th, radius, points - [0.2, 0])) == 0.0
 
 
 class _Follower:

@@ -11,7 +11,8 @@ pr2_doors' MOVE_THROUGH ∥ PUSH_DOOR), then the hand lets go while the base rol
 * the base's reference advances along the door's normal by how far the grip has advanced,
   r·sin θ (the hand stays about `reach` ahead), within `BASE_SHARE` of its caps from rest (the
   angle the arm can reach counts with that), but never so far that its front corner on the
-  hinge side, or the idle arm, would meet the swinging leaf (`base_advance`);
+  hinge side, or the idle arm, would meet the swinging leaf (`base_advance`); the hold ends
+  before that holds the base back (`free_angle`), so that it rolls on at the hand's pace;
 * the hand's target is the grip on the hinge arc at θ, in `odom_combined`, seen from where
   odometry puts the base now, through a Cartesian servo (`control.CartesianServo`), with an
   admittance soft along the leaf's radius and stiff along the arc (the hand drives the door).
@@ -55,26 +56,15 @@ from dooropen.opener import handle, turn
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.frame_guard import FrameGuard, stopping_offset
+from dooropen.opener.hold_clear import base_advance, context_points, free_angle
 from dooropen.opener.hold_posture import HOLD_STEP, predict_hold
 from dooropen.opener.letting_go import ROLL_SPEED, Rolling
 from dooropen.opener.push_feel import FIT_AFTER, GIVE, HELD_FORCE
 
-__all__ = [
-    "BASE_HALF_LENGTH",
-    "BASE_HALF_WIDTH",
-    "base_advance",
-    "drive_holding",
-    "knob_heading",
-    "robot_points",
-]
+__all__ = ["drive_holding", "knob_heading"]
 
 log = logging.getLogger(__name__)
 
-BASE_HALF_WIDTH = 0.335  # PR2 base footprint [m]
-BASE_HALF_LENGTH = 0.335
-LEAF_MARGIN = 0.08  # the base's front corner stays this far behind the leaf's face [m]
-LEAF_THICKNESS = 0.04  # the leaf's assumed thickness (not in the description) [m]
-ARM_RADIUS = 0.08  # half the thickness of an arm's link [m]
 MAX_REACH = 0.8  # largest distance from the shoulder to the grip while holding [m]
 MIN_HOLD_ANGLE = 0.15  # the door must open at least this far by the hand [rad]
 MAX_DOOR_RATE = 0.6  # peak door angular speed while holding [rad/s]
@@ -106,44 +96,6 @@ AJAR_ENOUGH = 0.05
 #: Holding a knob, the hand turns it back over this much door angle once the leaf is
 #: `AJAR_ENOUGH` open [rad] (`knob_heading`).
 UNTWIST = 0.15
-
-
-def base_advance(theta: float, radius: float, points: np.ndarray) -> float:
-    """How far the base may advance along the door's normal at door angle `theta` [m].
-
-    Args:
-        theta: Door angle [rad].
-        radius: Distance of the grip from the hinge axis [m].
-        points: (n, 2) points of the robot that must stay behind the swinging leaf: for each,
-            its distance from the closed leaf's robot face along the door's normal (before
-            it: > 0) and its distance from the hinge along the doorway [m].
-    """
-    follow = radius * math.sin(theta)
-    t = math.tan(min(theta, 1.4))
-    clear = float(np.min(points[:, 0] + np.maximum(points[:, 1], 0.0) * t)) - LEAF_MARGIN
-    return max(0.0, min(follow, clear))
-
-
-def _robot_points(ctx: OpenerContext, T_bd: pin.SE3) -> np.ndarray:
-    """The base's front corners and the idle arm's joints as `base_advance` points."""
-    return robot_points(Configuration(ctx.robot, ctx.q_full()), ctx.side, T_bd)
-
-
-def robot_points(conf: Configuration, side: str, T_bd: pin.SE3) -> np.ndarray:
-    """The base's front corners and the idle arm's joints (the working arm on `side`, the
-    robot at `conf`, `doors` at `T_bd` in base_footprint) as `base_advance` points."""
-    other = "r" if side == "left" else "l"
-    pts = [np.array([BASE_HALF_LENGTH, s * BASE_HALF_WIDTH, 0.0]) for s in (-1.0, 1.0)]
-    pts += [
-        conf.T_base_frame(f"{other}_{n}").translation + np.array([ARM_RADIUS, 0.0, 0.0])
-        for n in ("elbow_flex_link", "wrist_flex_link", "gripper_tool_frame")
-    ]
-    T_db = T_bd.inverse()
-    out = []
-    for p in pts:
-        q = T_db.act(p)
-        out.append((-LEAF_THICKNESS - float(q[0]), abs(float(q[1])) - (ARM_RADIUS if p[2] else 0)))
-    return np.array(out)
 
 
 def _angle_profile(rate: float, acc: float, t: float) -> tuple[float, float]:
@@ -194,7 +146,7 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
     radius = float(np.linalg.norm(r_vec - (r_vec @ k) * k))
     # Base geometry in doors: its front's distance from the leaf's robot face, and how far its
     # hinge-side edge is from the hinge along the doorway.
-    points = _robot_points(ctx, T_bd)
+    points = context_points(ctx, T_bd)
 
     def advance(th: float) -> float:
         return base_advance(th, radius, points)
@@ -247,6 +199,14 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
         theta_end,
         np.round(points, 3).tolist(),
     )
+    # The hold ends before the leaf holds the base back (`free_angle`), not above the base
+    # pinned behind it: the base lets go at the hand's pace instead of at the few cm/s the
+    # leaf's swing leaves its idle arm's elbow (0.04 vs 0.14 m/s at the thesis' caps; 0.5 s
+    # more to pass a 1 m door, matrix seeds 0 and 4000).
+    free = free_angle(theta_end, radius, advance)
+    if free < theta_end:
+        log.debug("hold: the leaf holds the base back from %.3f rad: ends there", free)
+        theta_end = max(free, min(theta_end, MIN_HOLD_ANGLE))
     if theta_end < MIN_HOLD_ANGLE:
         raise CheckError(
             f"holding the handle while driving: the hand can follow the door only to "
@@ -377,7 +337,7 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
                 shift[2] = 0.0
                 # The leaf where the hand found it, for the base's clearance (the base's
                 # reference moves by the change, which the follower takes up smoothly).
-                points = _robot_points(ctx, pin.SE3(T_bd.rotation, T_bd.translation + shift))
+                points = context_points(ctx, pin.SE3(T_bd.rotation, T_bd.translation + shift))
                 log.info(
                     "hold: hinge estimated (%s) %.1f cm from the frames', radius %.2f m",
                     est.method,

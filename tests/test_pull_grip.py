@@ -18,6 +18,9 @@ odometry, 2-8 cm off along the bar and in depth:
   frames' axis 52 mm beyond: its spring read as `locked`; now a lock felt through a grasp
   by the frames is felt again through one by touch, about the axis moved with what the
   fingers learnt (`ctx.grip_shift`);
+* episode 26: the frames 8 cm off along the bar; the fingers closed round the 60 mm rose at
+  the lever's axis on both pads, and the search went up and down; now the lever's axis is
+  taken where the hand is and the grip along the bar from there;
 * episode 185: the bar 6 mm beyond the fingertips' ends read 18.6 mm for 22 mm and was taken
   for a grasp; now the hand goes deeper (`handle.SHALLOW_GAP`).
 """
@@ -34,6 +37,21 @@ from dooropen.episode import EpisodeResult
 from dooropen.sweeps.spec import EpisodeSpec
 
 SPECS: dict[int, dict[str, Any]] = {
+    26: {
+        "index": 26,
+        "door": {
+            "width": 0.9047147764275256,
+            "opening": "pull",
+            "handle_height": 0.9430095428139351,
+            "unlatch_angle": 1.122506650698781,
+        },
+        "start": [-1.4141495684428897, 0.7514424262513985, -2.3370438893598577],
+        "profile": "fast",
+        "noise_pos": 0.00015714535725255051,
+        "noise_ang": 0.0039717445893865215,
+        "odometry_noise": True,
+        "seed": 26,
+    },
     11: {
         "index": 11,
         "door": {
@@ -143,3 +161,35 @@ def test_a_bar_beyond_the_fingertips_is_taken_deeper(caplog: pytest.LogCaptureFi
     res = _run(185, caplog)
     _strict(res)
     assert "the bar on the fingertips (gap 18.7 mm)" in caplog.text
+
+
+#: Fresh-process soak (`soak_jobs(200, 13)`) episode 140: the frames 62 mm off along the bar,
+#: the fingers round the rose, one pad pressed harder (6 N across), read as a finger on the
+#: bar's side: the search went up and down.
+FRESH_140: dict[str, Any] = {
+    "index": 140,
+    "door": {
+        "width": 1.059709157851532,
+        "opening": "pull",
+        "handle_height": 1.0222048852530232,
+        "unlatch_angle": 0.8475050770214717,
+        "closing_spring": 5.0,
+    },
+    "start": [-1.5547446658793327, -0.26237057298469946, 2.7068146207203023],
+    "profile": "fast",
+    "noise_pos": 0.005685277734598944,
+    "noise_ang": 0.016029748209872737,
+    "odometry_noise": True,
+    "seed": 140,
+}
+
+
+@pytest.mark.parametrize("spec", [SPECS[26], FRESH_140], ids=["soak-26", "fresh-140"])
+def test_fingers_round_the_rose_take_the_lever_axis_where_the_hand_is(
+    spec: dict[str, Any], caplog: pytest.LogCaptureFixture
+) -> None:
+    with caplog.at_level(logging.INFO, logger="dooropen.opener"):
+        res = open_door(**EpisodeSpec.from_dict(spec).open_door_kwargs())
+    _strict(res)
+    assert "round the rose (gap" in caplog.text
+    assert res.latch_released

@@ -93,6 +93,20 @@ CLOSE_STILL_GAP = 0.0002
 CLOSE_STILL_S = 0.1
 CLOSE_LEAST_S = 0.15
 CLOSE_LONGEST_S = 0.4
+#: The gap commanded to squeeze the leaf (below any leaf's thickness) [m].
+SQUEEZE_GAP = -0.01
+#: The hand placed on the leaf's edge by the frames alone (`hook_edge`) first closes with
+#: this squeeze per finger [N] (`_close_gently`), the full squeeze once the fingers have
+#: stopped. Closed at once with the full squeeze (60 N), one finger struck the leaf the
+#: other hand still held: with the leaf 17 mm off-centre across the fingers (the frames'
+#: drift), the near pad met its face and the tendon drove the free finger into the other
+#: face at 676 N on the wrist; with the fingertips 10 mm past the edge, the nearer one swept
+#: onto the edge's corner at 1288 N (soak episodes; a safety stop above 600 N). At 15 N:
+#: 48 N and 129 N at most. The corrections (placed by feel) and the take-over at the swing's
+#: end (placed by the leaf's angle felt through the edge hand) close at once as before:
+#: closed gently too, fresh-soak episode 108's folding arm caught the leaf and one-process
+#: episode 188 lost it entering the gap.
+CLOSE_GENTLY = 15.0
 #: The lever's bar sits this far beyond the tool frame along the fingers (`handle.grasp_pose`)
 #: [m].
 BAR_DEPTH = 0.004
@@ -316,16 +330,17 @@ def hook_edge(ctx: OpenerContext, deadline: float, below: float = BELOW_HANDLE) 
     _, ctx.flip, path, line_path = best
     ctx.check_motion(ctx.run_path(path, deadline), "to the leaf's edge")
     ctx.run_path(line_path, deadline, duration=cfg.contact_time, tolerance=math.inf)
-    close_on_edge(ctx, deadline)
+    close_on_edge(ctx, deadline, gently=True)
     return "done"
 
 
-def _wait_closed(ctx: OpenerContext, deadline: float) -> GripperState:
+def _wait_closed(ctx: OpenerContext, deadline: float, since: float | None = None) -> GripperState:
     """Wait (on simulation time) until the closing fingers have stopped (the gap still for
-    `CLOSE_STILL_S`, at least `CLOSE_LEAST_S` after the command), at most `CLOSE_LONGEST_S`:
-    the fingers' own sense, not a fixed wait. Returns the gripper's state then."""
+    `CLOSE_STILL_S`, at least `CLOSE_LEAST_S` after the command, sent at `since` [s] or now),
+    at most `CLOSE_LONGEST_S` after it: the fingers' own sense, not a fixed wait. Returns the
+    gripper's state then."""
     b = ctx.backend
-    t0 = b.time
+    t0 = b.time if since is None else since
     t_end = min(deadline, t0 + CLOSE_LONGEST_S)
     gs = b.gripper_state(ctx.side)
     still_since = b.time
@@ -340,6 +355,18 @@ def _wait_closed(ctx: OpenerContext, deadline: float) -> GripperState:
     return gs
 
 
+def _close_gently(ctx: OpenerContext, deadline: float) -> GripperState:
+    """Close the working hand on the leaf gently (`CLOSE_GENTLY`) until the fingers have
+    stopped (`_wait_closed`), then squeeze (`gripper_effort`) and let the squeeze settle
+    (`CLOSE_STILL_S` still). Returns the gripper's state then."""
+    b = ctx.backend
+    t0 = b.time
+    b.set_gripper(ctx.side, SQUEEZE_GAP, CLOSE_GENTLY)
+    _wait_closed(ctx, deadline, t0)
+    b.set_gripper(ctx.side, SQUEEZE_GAP, ctx.config.gripper_effort)
+    return _wait_closed(ctx, deadline, b.time - CLOSE_LEAST_S)  # the least wait served
+
+
 def _held(gs: GripperState, thick: float) -> bool:
     """Whether the closed fingers hold a leaf `thick` [m] thick on both pads."""
     return (
@@ -347,12 +374,13 @@ def _held(gs: GripperState, thick: float) -> bool:
     )
 
 
-def close_on_edge(ctx: OpenerContext, deadline: float) -> None:
-    """Close the working hand on the leaf's edge and feel where the edge is: nothing between
-    the fingers, the edge is deeper than believed (go on along the fingers); the leaf between
-    the fingers but not on the pads, it reaches past them onto the proximal links (back off);
-    the fingertips closed round the edge's corner (the gap `EDGE_GAP_TOL` short of the
-    leaf's thickness), deeper.
+def close_on_edge(ctx: OpenerContext, deadline: float, gently: bool = False) -> None:
+    """Close the working hand on the leaf's edge (`gently`: the first time with
+    `CLOSE_GENTLY`, the hand placed by the frames alone) and feel where the edge is: nothing
+    between the fingers, the edge is deeper than believed (go on along the fingers); the leaf
+    between the fingers but not on the pads, it reaches past them onto the proximal links
+    (back off); the fingertips closed round the edge's corner (the gap `EDGE_GAP_TOL` short
+    of the leaf's thickness), deeper.
     Bounded (`EDGE_TRIES`).
 
     Raises:
@@ -363,8 +391,11 @@ def close_on_edge(ctx: OpenerContext, deadline: float) -> None:
     servo = CartesianServo(ctx.backend, ctx.robot, ctx.side)
     shallow = False  # the last correction went deeper from an edge beyond the fingertips
     for attempt in range(EDGE_TRIES + 1):
-        ctx.backend.set_gripper(ctx.side, -0.01, cfg.gripper_effort)
-        gs = _wait_closed(ctx, deadline)
+        if gently and attempt == 0:
+            gs = _close_gently(ctx, deadline)
+        else:
+            ctx.backend.set_gripper(ctx.side, SQUEEZE_GAP, cfg.gripper_effort)
+            gs = _wait_closed(ctx, deadline)
         held = _held(gs, thick)
         if held and not shallow and not edge_grip.pads_even(gs.finger_forces):
             # The arm pushes the leaf across its faces: re-centre the closed hand.

@@ -15,6 +15,8 @@ the same way):
    pads (deeper, on the fingers' inner links) — slide back, squeezing gently, until the
    pads feel it; one pad only — the bar is `gap/2 - BAR_RADIUS` off-centre towards it:
    open, centre, close;
+   both pads on something round and wider than a bar — the rose round the lever's axis (the
+   frames off along the bar): take the axis where the hand is, and retry;
    nothing between the fingers — shift `SEARCH_STEP` towards the finger that felt the bar
    (its pad, or the force across the fingers while closing), else alternately, and retry;
 3. close gently and let the hand follow the force across the fingers (`centre_on_bar`),
@@ -422,6 +424,20 @@ def grasp_by_touch(ctx: OpenerContext, T_believed: pin.SE3, deadline: float) -> 
         if step.state in ("contact", "overload") and max(tip_pads) > PAD_TOUCH:
             sign = 1.0 if tip_pads[0] >= tip_pads[1] else -1.0  # towards the finger that felt
             how = f"a fingertip met it {step.travelled * 100:.1f} cm in"
+        elif gap >= HELD_GAP[1] and min(l_pad, r_pad) > PAD_TOUCH:
+            # Both pads on something round and wider than a bar (a finger on the bar's side
+            # presses one): the rose round the lever's axis. The frames are off along the bar;
+            # the axis is where the hand is.
+            u = ctx.T_base("handle_axis").rotation[:, 1]  # along the lever to its free end
+            off = float((T_stop.translation - ctx.T_base("handle_axis").translation) @ u)
+            along = off - float(ctx.grip_shift @ u)
+            ctx.grip_shift = ctx.grip_shift + along * u
+            ctx.retry_reason = (
+                f"grasp by touch: round the rose (gap {gap * 1000:.0f} mm): the lever's axis "
+                f"{along * 1000:.0f} mm along the bar from the frames'"
+            )
+            _back_off(ctx, servo, deadline)
+            return "retry"
         elif gap >= HELD_GAP[1] and abs(push) > PAD_TOUCH:  # a finger stopped on the bar's side
             sign = 1.0 if push > 0 else -1.0
             how = f"a finger stopped on it (gap {gap * 1000:.0f} mm, {abs(push):.0f} N across)"

@@ -79,12 +79,8 @@ MIN_PARTIAL = 0.25
 SPEED_SHARE = 0.95
 #: The gripper's opening when it lets go of the leaf's edge [m].
 EDGE_OPEN = 0.09
-#: Fastest the leaf is swung [rad/s]. 0.6 (0.45 before): with `fast` the leaf's rate, not
-#: the base, set the swing's pace; at 0.6 the base's path at `SPEED_SHARE` of its cap mostly
-#: does (0.75 gave the same swings on six `fast` matrix doors), the swing 0.04-0.9 s shorter
-#: and the edge wrist's peak force in it no higher (15-19 N on the same doors, hand weight
-#: included). `thesis` swings are paced by the base either way.
-MAX_RATE = 0.6
+#: Fastest the leaf is swung [rad/s].
+MAX_RATE = 0.45
 #: The open fingers slide off the leaf's edge in this share of `contact_time` (`release_edge`):
 #: 0.1-0.12 m along the fingers, away from the leaf (0.6 before: the base stood 0.3-0.4 s
 #: longer at each of the pull doors' two let-goes).

@@ -291,22 +291,23 @@ def _enters(d: Any, o: Any, lo: Any, hi: Any, z: Any) -> Any:
     return meets & ~(z < enter)
 
 
-def _row_max(x: Any) -> Any:
-    """Each row's largest value (NaN if it holds one), as ``x.max(axis=1)``: column by
-    column when the rows are many (numpy reduces a few columns row by row, 5x slower)."""
+def _row_reduce(x: Any, ufunc: Any) -> Any:
+    """Each row of `x` reduced by `ufunc` (`np.maximum` or `np.minimum`; NaN if the row holds
+    one), as ``ufunc.reduce(x, axis=1)``: column by column when the rows are many (numpy
+    reduces a few columns row by row, 5x slower)."""
     if len(x) <= 8 * x.shape[1]:
-        return x.max(axis=1)
+        return ufunc.reduce(x, axis=1)
     out = x[:, 0].copy()
     for j in range(1, x.shape[1]):
-        np.maximum(out, x[:, j], out=out)
+        ufunc(out, x[:, j], out=out)
     return out
+
+
+def _row_max(x: Any) -> Any:
+    """Each row's largest value (NaN if it holds one), as ``x.max(axis=1)``."""
+    return _row_reduce(x, np.maximum)
 
 
 def _row_min(x: Any) -> Any:
-    """Each row's least value (NaN if it holds one), as ``x.min(axis=1)`` (see `_row_max`)."""
-    if len(x) <= 8 * x.shape[1]:
-        return x.min(axis=1)
-    out = x[:, 0].copy()
-    for j in range(1, x.shape[1]):
-        np.minimum(out, x[:, j], out=out)
-    return out
+    """Each row's least value (NaN if it holds one), as ``x.min(axis=1)``."""
+    return _row_reduce(x, np.minimum)

@@ -428,8 +428,9 @@ def grasp_by_touch(ctx: OpenerContext, T_believed: pin.SE3, deadline: float) -> 
             # Both pads on something round and wider than a bar (a finger on the bar's side
             # presses one): the rose round the lever's axis. The frames are off along the bar;
             # the axis is where the hand is.
-            u = ctx.T_base("handle_axis").rotation[:, 1]  # along the lever to its free end
-            off = float((T_stop.translation - ctx.T_base("handle_axis").translation) @ u)
+            T_axis = ctx.T_base("handle_axis")
+            u = T_axis.rotation[:, 1]  # along the lever to its free end
+            off = float((T_stop.translation - T_axis.translation) @ u)
             along = off - float(ctx.grip_shift @ u)
             ctx.grip_shift = ctx.grip_shift + along * u
             ctx.retry_reason = (

@@ -25,6 +25,7 @@ from collections.abc import Callable
 import numpy as np
 import pinocchio as pin
 
+from dooropen.backend.base import GripperState
 from dooropen.control import Admittance, AdmittanceGains, HandForce
 from dooropen.estimation import EstimationError, fit_circle
 from dooropen.messages import RotDir
@@ -138,6 +139,7 @@ def carry_leaf(
     on_tick: Callable[[float], None] | None = None,
     twist: Callable[[float], pin.SE3] | None = None,
     reach_ends: float | None = None,
+    held: Callable[[GripperState], bool] | None = None,
 ) -> float:
     """Turn the held leaf by `sweep` [rad] in `duration` [s]; return the angle it turned.
 
@@ -165,6 +167,8 @@ def carry_leaf(
         reach_ends: Stop where the arm's servo is this far [m] from the hand's goal (the
             arm's reach ends: pulling on wrenches the grip), holding the hand where it is;
             None: go on (the caller checks the angle turned).
+        held: Whether the gripper's report (every 0.2 s) says the hand still holds the
+            leaf; None: both pads touch (`GripperState.in_contact`).
 
     Raises:
         CheckError: The hand lost the leaf, or the deadline passed.
@@ -254,7 +258,7 @@ def carry_leaf(
                 log.info("%s: hinge not fitted yet (%s)", what, exc)
         if grip and i % 10 == 0:
             gs = b.gripper_state(ctx.side)
-            if not gs.in_contact:
+            if not (gs.in_contact if held is None else held(gs)):
                 if follower is not None:
                     follower.stop()
                 raise CheckError(

@@ -25,10 +25,12 @@ from __future__ import annotations
 
 import logging
 import math
+from collections.abc import Callable
 
 import numpy as np
 import pinocchio as pin
 
+from dooropen.backend.base import GripperState
 from dooropen.opener import pull, pull_through
 from dooropen.opener.carry import carry_leaf, hinge_odom, ramp_time, rotation_about, timing
 from dooropen.opener.config import CheckError
@@ -36,7 +38,7 @@ from dooropen.opener.context import ODOM, OpenerContext
 from dooropen.opener.gap_start import GapMove, earliest_start
 from dooropen.opener.swing import SPEED_SHARE, SWING_ANGLE, release_edge
 
-__all__ = ["GAP_SPEED", "felt_angle", "folded", "land_leaf", "leaf_frame", "swing_end"]
+__all__ = ["GAP_SPEED", "edge_held", "felt_angle", "folded", "land_leaf", "leaf_frame", "swing_end"]
 
 log = logging.getLogger(__name__)
 
@@ -80,6 +82,30 @@ LOWER_RATE = 0.3
 LET_GO_BACK = 0.1
 #: A folded arm is this close to its goal joint by joint [rad] (`ctx.run_path`'s default).
 FOLD_TOL = 0.05
+
+
+def edge_held(leaf_thickness: float) -> Callable[[GripperState], bool]:
+    """Whether a hand closed on the leaf's edge still holds it (`carry.carry_leaf`'s
+    `held`): the fingers, squeezed towards `pull.SQUEEZE_GAP`, still stand the leaf's
+    thickness apart (within `pull.EDGE_GAP_TOL`; had the leaf left them they would close
+    on nothing within a tick) and at least one pad presses on it.
+
+    Not both pads: the hand that took the edge over holds it with 20-30 N a pad, and as the
+    base sets off the pads chatter across the leaf (one at 0 N while the other reads
+    30-40 N, alternating every few hundredths of a second, the gap a steady 40 mm: one-
+    process soak episode 169, `soak_jobs(200, 11)[169]`, whose 0.2 s check fell on a 34/0 N
+    reading and failed with the leaf still between the fingers; the same episode with the
+    base setting off 0.5 s later read 28/29 N there and succeeded).
+
+    Args:
+        leaf_thickness: Thickness of the leaf [m].
+    """
+
+    def held(gs: GripperState) -> bool:
+        between = abs(gs.gap - leaf_thickness) < pull.EDGE_GAP_TOL
+        return between and max(gs.finger_forces) > pull.PAD_TOUCH
+
+    return held
 
 
 def folded(
@@ -154,7 +180,8 @@ def _base_to(
     v = min(SPEED_SHARE * ctx.config.drive.max_lin, GAP_SPEED)
     duration, ramp = timing(((dist, v),), ramp_time(v, ctx.config.drive.max_lin_acc), 1.0)
     log.info("%s: the base %.2f m in %.1f s, the hand on the edge", what, dist, duration)
-    carry_leaf(ctx, 0.0, duration, deadline, what, rel_end, ramp=ramp)
+    held = edge_held(ctx.description.leaf_thickness)
+    carry_leaf(ctx, 0.0, duration, deadline, what, rel_end, ramp=ramp, held=held)
 
 
 def _rounded(
@@ -211,7 +238,11 @@ def _base_along(
         duration,
         sweep,
     )
-    return carry_leaf(ctx, sweep, duration, deadline, what, rel_at(1.0), ramp=ramp, rel_at=rel_at)
+    held = edge_held(ctx.description.leaf_thickness)
+    rel_end = rel_at(1.0)
+    return carry_leaf(
+        ctx, sweep, duration, deadline, what, rel_end, ramp=ramp, rel_at=rel_at, held=held
+    )
 
 
 def swing_end(width: float, leaf_thickness: float) -> float:
@@ -272,7 +303,8 @@ def land_leaf(ctx: OpenerContext, deadline: float) -> str:
             _fold_underway(ctx, deadline)
             log.info("entering the gap: the leaf felt at %.2f rad, opened %.2f more", angle, more)
             duration, ramp = timing(((more, LOWER_RATE),), least=ctx.config.contact_time)
-            carry_leaf(ctx, more, duration, deadline, "opening the leaf further", ramp=ramp)
+            what = "opening the leaf further"
+            carry_leaf(ctx, more, duration, deadline, what, ramp=ramp, held=edge_held(t))
             angle = felt_angle(ctx, t / 2, s - pull.EDGE_IN)
             edge_y = sy * (s * math.cos(angle) + t * math.sin(angle))
     if flank - sy * edge_y < CORNER_CLEAR:
@@ -318,7 +350,8 @@ def land_leaf(ctx: OpenerContext, deadline: float) -> str:
     ctx.fold_underway = None  # (done by now, if the base did not move)
     if r < MIN_CORNER_R:
         duration, ramp = timing(((sweep, LOWER_RATE),), least=ctx.config.contact_time)
-        moved = carry_leaf(ctx, sweep, duration, deadline, "letting the leaf down", ramp=ramp)
+        what = "letting the leaf down"
+        moved = carry_leaf(ctx, sweep, duration, deadline, what, ramp=ramp, held=edge_held(t))
     ctx.door_angle = angle + moved
     release_edge(ctx, deadline, LET_GO_BACK)
     # Planned round the leaf where it rests on the base and where it stands without a

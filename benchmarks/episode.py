@@ -80,6 +80,7 @@ def run(door: DoorSpec, start, profile: str) -> dict:
         "past_s": r.time_to_past_s,
         "states": per_state,
         "frame_N": r.max_frame_contact_N,
+        "leaf_N": r.max_leaf_contact_N,
         "cpu_time_s": cpu,
     }
     # the scene alone, the same number of steps, right after (the same load)

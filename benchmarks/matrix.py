@@ -121,6 +121,9 @@ def episode(
         "reason": r.reason,
         "optimal_s": r.time_from_optimal_s,
         "frame_N": r.max_frame_contact_N,
+        "leaf_N": r.max_leaf_contact_N,
+        "leaf_part": r.max_leaf_contact_part,
+        "leaf_t": r.max_leaf_contact_t_s,
         "closed": r.closed_behind,
         "closing_s": r.closing_behind_s,
         "wall_s": time.perf_counter() - t0,
@@ -252,6 +255,7 @@ def main() -> int:
         "max_frame_contact_N": max(r["frame_N"] for r in rows),
         "max_frame_contact_episode": max(rows, key=lambda r: r["frame_N"])["cell"]
         + f" seed {max(rows, key=lambda r: r['frame_N'])['seed']}",
+        "max_leaf_contact_N": max(r.get("leaf_N", 0.0) for r in rows),
         "median_state_s": _state_medians(rows),
         "wall_s": wall,
     }

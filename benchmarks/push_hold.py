@@ -96,6 +96,7 @@ def episode(job: tuple[str, int, int, str]) -> dict[str, Any]:
         "closed": r.closed_behind,
         "closing_s": r.closing_behind_s,
         "frame_N": r.max_frame_contact_N,
+        "leaf_N": r.max_leaf_contact_N,
         "wall_s": time.perf_counter() - t0,
     }
 
@@ -164,6 +165,7 @@ def main() -> int:
             [r["hold_s"] for r in rows if r["variant"] == "hold" and r["status"] == "SUCCESS"]
         ),
         "max_frame_contact_N": max(r["frame_N"] for r in rows),
+        "max_leaf_contact_N": max(r["leaf_N"] for r in rows),
         "wall_s": wall,
     }
     for r in rows:  # every episode on stderr, the summary on stdout

@@ -906,7 +906,7 @@ def soak(n: int, warmup: int = 10, budget_s: float = math.inf) -> dict[str, Any]
     rss: list[float] = []
     statuses: dict[str, int] = {}
     errors = []
-    max_frame = 0.0
+    max_frame = max_leaf = 0.0
     done = 0
     reasons: dict[str, int] = {}
     over: list[dict[str, Any]] = []  # the episodes above the frame limit, to replay
@@ -923,6 +923,7 @@ def soak(n: int, warmup: int = 10, budget_s: float = math.inf) -> dict[str, Any]
         else:
             statuses[res.status] = statuses.get(res.status, 0) + 1
             max_frame = max(max_frame, res.max_frame_contact_N)
+            max_leaf = max(max_leaf, res.max_leaf_contact_N)
             if res.status != "SUCCESS":
                 why = f"{spec.door_spec().kind}: {res.reason[:70]}"
                 reasons[why] = reasons.get(why, 0) + 1
@@ -949,6 +950,7 @@ def soak(n: int, warmup: int = 10, budget_s: float = math.inf) -> dict[str, Any]
         "soak_rss_every_25_mb": rss[::25],
         "soak_rss_growth_mb": rss[-1] - rss[w] if rss else 0.0,
         "soak_max_frame_contact_N": max_frame,
+        "soak_max_leaf_contact_N": max_leaf,
         "soak_frame_over": sorted(over, key=lambda o: -o["frame_N"]),
         "soak_failed": failed,
     }
@@ -965,7 +967,7 @@ def soak_fresh(n: int, workers: int = 2, budget_s: float = math.inf) -> dict[str
     crashes = hangs = done = 0
     statuses: dict[str, int] = {}
     errors: list[str] = []
-    max_frame = 0.0
+    max_frame = max_leaf = 0.0
     over: list[dict[str, Any]] = []  # the episodes above the frame limit, to replay
     failed: list[dict[str, Any]] = []  # every episode not SUCCESS, to replay
     jobs = iter(soak_jobs(n, 13))
@@ -988,6 +990,7 @@ def soak_fresh(n: int, workers: int = 2, budget_s: float = math.inf) -> dict[str
                     res = rec["result"]
                     statuses[res["status"]] = statuses.get(res["status"], 0) + 1
                     max_frame = max(max_frame, res["max_frame_contact_N"])
+                    max_leaf = max(max_leaf, res.get("max_leaf_contact_N", 0.0))
                     if res["status"] != "SUCCESS":
                         failed.append(
                             _over_record(
@@ -1020,6 +1023,7 @@ def soak_fresh(n: int, workers: int = 2, budget_s: float = math.inf) -> dict[str
         "soak_fresh_statuses": statuses,
         "soak_fresh_errors": errors[:10],
         "soak_fresh_max_frame_contact_N": max_frame,
+        "soak_fresh_max_leaf_contact_N": max_leaf,
         "soak_fresh_frame_over": sorted(over, key=lambda o: -o["frame_N"]),
         "soak_fresh_failed": sorted(failed, key=lambda o: int(o["spec"].get("index", 0))),
     }

@@ -92,3 +92,6 @@ def test_an_episode_judged_in_batches_equals_the_per_step_judge(monkeypatch) -> 
     assert res.max_base_yaw_rate_radps == ev.max_yaw_rate
     assert res.time_to_past_s == ev.t_past and res.latch_released == ev.latch_released
     assert res.max_frame_contact_N == ev.max_frame
+    assert res.max_leaf_contact_N == ev.max_leaf > 1.0  # the hand pushes the leaf open
+    assert res.max_leaf_contact_part == ev.max_leaf_part != ""
+    assert res.max_leaf_contact_t_s == ev.t_max_leaf

@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 
 from dooropen import DoorSpec, open_door
+from dooropen.backend.scene import LEAF_PARTS
 from dooropen.cli import main
 from dooropen.episode import EpisodeResult
 
@@ -37,6 +38,12 @@ def test_spring_closing_push_door_from_the_cli(capsys) -> None:
     assert out["base_past_doorway_m"] >= 0.5 and out["inside_corridor"]
     assert out["latch_released"] and out["max_frame_contact_N"] <= 50.0
     assert out["door_angle_max_rad"] > 1.0  # held open against the closer while passing
+    # How hard the robot pushed or struck the leaf is reported: by a robot part, while it
+    # moved the door (the hand pushes the leaf open: more than a graze).
+    assert out["max_leaf_contact_N"] > 5.0
+    assert out["max_leaf_contact_part"] in LEAF_PARTS
+    t_moved = next(s["t_start_s"] for s in out["states"] if s["name"] == "driving_holding")
+    assert t_moved <= out["max_leaf_contact_t_s"] <= out["sim_time_s"]
 
 
 def test_knob_door_from_the_cli(capsys) -> None:

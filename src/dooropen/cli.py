@@ -268,7 +268,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             f"sim {res.sim_time_s:.1f} s, wall {res.wall_time_s:.1f} s, "
             f"base {res.base_past_doorway_m:.2f} m past the doorway, "
             f"door max {res.door_angle_max_rad:.2f} rad, "
-            f"frame contact max {res.max_frame_contact_N:.0f} N"
+            f"frame contact max {res.max_frame_contact_N:.0f} N, "
+            f"leaf contact max {res.max_leaf_contact_N:.0f} N"
         )
     return {"SUCCESS": 0, "BAD_INFO": 2}.get(res.status, 1)
 

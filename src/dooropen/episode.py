@@ -279,6 +279,9 @@ def open_door(
         handle_angle_max_rad=monitor.max_handle,
         latch_released=verdict.latch_released,
         max_frame_contact_N=verdict.max_frame_contact_N,
+        max_leaf_contact_N=verdict.max_leaf_contact_N,
+        max_leaf_contact_part=verdict.max_leaf_contact_part,
+        max_leaf_contact_t_s=verdict.max_leaf_contact_t_s,
         max_base_speed_mps=monitor.max_speed,
         max_base_yaw_rate_radps=monitor.max_yaw_rate,
         states=tuple(

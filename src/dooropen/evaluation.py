@@ -32,7 +32,9 @@ import numpy as np
 import pinocchio as pin
 
 from dooropen.backend.base import Backend, Contact, DoorTruth, GroundTruth, TruthSamples
+from dooropen.backend.truth_samples import leaf_peak_of
 from dooropen.door import DoorGeometry, DoorSpec
+from dooropen.exceptions import BackendError
 from dooropen.results import Trace
 
 __all__ = [
@@ -149,6 +151,14 @@ class GuardedTruth(GroundTruth):
         self._guard.check("frame_contact_peak")
         return self.inner.frame_contact_peak()
 
+    def leaf_contact_peak(self) -> tuple[float, str]:
+        """The inner truth's (`MuJoCoTruth.leaf_contact_peak`); BackendError if it has none."""
+        self._guard.check("leaf_contact_peak")
+        peak = getattr(self.inner, "leaf_contact_peak", None)
+        if peak is None:
+            raise BackendError(f"{type(self.inner).__name__} does not measure the leaf's contacts")
+        return peak()
+
     def T_world_frame(self, body: str) -> pin.SE3:
         self._guard.check("T_world_frame")
         return self.inner.T_world_frame(body)
@@ -234,6 +244,10 @@ class Verdict:
         t_door_moved: First time the door was open more than `DOOR_MOVED_RAD` [s].
         max_frame_contact_N: Largest per-body, per-step sum of robot↔wall/frame forces [N].
         max_frame_contact_body: The robot body of that largest sum ("" if none).
+        max_leaf_contact_N: Largest per-part, per-step robot↔leaf contact force [N]
+            (`MuJoCoTruth.leaf_contact_peak`: the leaf's plate and rose, not the handle).
+        max_leaf_contact_part: The robot part of that largest force ("" if none).
+        max_leaf_contact_t_s: When it was [s] (None if the robot never touched the leaf).
     """
 
     success: bool
@@ -245,6 +259,9 @@ class Verdict:
     t_door_moved: float | None
     max_frame_contact_N: float
     max_frame_contact_body: str
+    max_leaf_contact_N: float
+    max_leaf_contact_part: str
+    max_leaf_contact_t_s: float | None
 
 
 class Evaluator:
@@ -262,6 +279,9 @@ class Evaluator:
         self.n = 0
         self.max_frame = 0.0
         self.max_frame_body = ""
+        self.max_leaf = 0.0
+        self.max_leaf_part = ""
+        self.t_max_leaf: float | None = None
         self.max_door = 0.0
         self.max_handle = 0.0
         self.max_speed = 0.0
@@ -284,6 +304,11 @@ class Evaluator:
         j = int(f.argmax())
         if f[j] > self.max_frame:
             self.max_frame, self.max_frame_body = float(f[j]), s.frame_body[j]
+        leaf = s.leaf_peak
+        j = int(leaf.argmax())
+        if leaf[j] > self.max_leaf:
+            self.max_leaf, self.max_leaf_part = float(leaf[j]), s.leaf_part[j]
+            self.t_max_leaf = float(s.t[j])
         hinge, handle, bolt, x, y = (s.judge[:, c] for c in range(5))
         speed, wz = s.judge[:, 6], s.judge[:, 7]
         self.max_door = max(self.max_door, float(hinge.max()))
@@ -321,6 +346,9 @@ class Evaluator:
         f, body = gt.frame_contact_peak()  # summed per robot body, this step
         if f > self.max_frame:
             self.max_frame, self.max_frame_body = f, body
+        leaf, leaf_part = leaf_peak_of(gt)  # (0 where not measured, as the batches have it)
+        if leaf > self.max_leaf:
+            self.max_leaf, self.max_leaf_part, self.t_max_leaf = leaf, leaf_part, t
         hinge, handle, bolt, x, y, yaw, speed, wz = gt.judge_sample()
         if hinge > self.max_door:
             self.max_door = hinge
@@ -391,4 +419,7 @@ class Evaluator:
             t_door_moved=self.t_door_moved,
             max_frame_contact_N=self.max_frame,
             max_frame_contact_body=self.max_frame_body,
+            max_leaf_contact_N=self.max_leaf,
+            max_leaf_contact_part=self.max_leaf_part,
+            max_leaf_contact_t_s=self.t_max_leaf,
         )

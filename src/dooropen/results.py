@@ -45,6 +45,17 @@ class EpisodeResult:
         handle_angle_max_rad: Largest handle angle [rad].
         latch_released: The bolt cleared the strike (its true position) before the door moved.
         max_frame_contact_N: Largest per-body, per-step sum of robot↔wall/frame forces [N].
+        max_leaf_contact_N: Largest per-part, per-step robot↔leaf contact force [N]: in each
+            physics step, for each part of the robot (the base, the torso, each arm's upper
+            arm, forearm and hand: `backend.scene.LEAF_PARTS`), the magnitude of the net force
+            of its contacts with the leaf's own geoms (the plate and the rose; the lever or
+            knob, which the hand grasps, and the bolt excluded); the largest over the parts
+            and the steps. A hand pushing the leaf open reads tens of N; a part striking the
+            leaf is a spike of hundreds in a step or two (a single step's peak: not averaged).
+        max_leaf_contact_part: The robot part of that largest force (`base`, `l_upper_arm`,
+            …; "" if none).
+        max_leaf_contact_t_s: Simulation time of it [s] (None if the robot never touched the
+            leaf).
         max_base_speed_mps: Largest true planar base speed [m/s].
         max_base_yaw_rate_radps: Largest true yaw rate [rad/s].
         max_base_command_mps: Largest planar speed commanded to the base [m/s] (the thesis'
@@ -102,6 +113,9 @@ class EpisodeResult:
     closed_behind: bool | None = None
     closing_behind_s: float | None = None
     time_to_past_s: float | None = None
+    max_leaf_contact_N: float = 0.0
+    max_leaf_contact_part: str = ""
+    max_leaf_contact_t_s: float | None = None
 
     @property
     def realtime_factor(self) -> float:

@@ -12,11 +12,24 @@ import numpy as np
 import pinocchio as pin
 
 from dooropen.backend.base import Contact, DoorTruth, GroundTruth
-from dooropen.backend.scene import HANDLE_SENSOR, JUDGE_SENSOR_PREFIX
+from dooropen.backend.scene import (
+    HANDLE_SENSOR,
+    JUDGE_SENSOR_PREFIX,
+    LEAF_PARTS,
+    LEAF_SENSOR_PREFIX,
+    LEAF_SENSORS,
+)
 from dooropen.door import DoorGeometry
 from dooropen.exceptions import BackendError, UnknownNameError
 
-__all__ = ["DOOR_JOINTS", "MuJoCoTruth", "base_velocity_in_base", "handle_torques", "wrap_angle"]
+__all__ = [
+    "DOOR_JOINTS",
+    "MuJoCoTruth",
+    "base_velocity_in_base",
+    "handle_torques",
+    "leaf_peaks",
+    "wrap_angle",
+]
 
 #: The door's joints (hinge, lever, bolt), named as in the scene.
 DOOR_JOINTS = ("door_hinge", "door_handle", "door_bolt")
@@ -43,6 +56,24 @@ def handle_torques(wrench: np.ndarray, anchor: np.ndarray, axis: np.ndarray) -> 
     f, tau, c = w[..., 1:4], w[..., 4:7], w[..., 7:10]
     moment = tau + np.cross(c - anchor, f)
     return np.where(w[..., 0] > 0, np.abs(np.einsum("...i,...i->...", moment, axis)), 0.0)
+
+
+def leaf_peaks(rows: np.ndarray, mix: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Each step's largest robot↔leaf force of one part [N] and that part's index.
+
+    Args:
+        rows: The leaf sensors' data of k steps (`scene.LEAF_SENSORS`' net forces, 3 each, in
+            the world frame), shape (k, 3 n).
+        mix: Which sensors, added or taken away, make each part (`scene.LEAF_PARTS`), shape
+            (parts, n).
+
+    Returns:
+        The largest |part's net force| of each step, shape (k,), and its part, shape (k,).
+    """
+    f = np.einsum("ps,ksc->kpc", mix, rows.reshape(len(rows), -1, 3))
+    per = np.sqrt(np.square(f).sum(axis=2))
+    j = per.argmax(axis=1)
+    return per[np.arange(len(rows)), j], j
 
 
 def base_velocity_in_base(data: mujoco.MjData, qadr: list[int], dadr: list[int]) -> np.ndarray:
@@ -97,6 +128,24 @@ class MuJoCoTruth(GroundTruth):
         ]
         # (added one after the other: contiguous; a wider span would only sum more often)
         self._touch = slice(min(gate), max(gate) + 1) if gate else None
+        # the robot's parts' net contact forces on the leaf (`scene.add_leaf_sensors`)
+        leaf = [
+            mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR, LEAF_SENSOR_PREFIX + n)
+            for n in LEAF_SENSORS
+        ]
+        #: The robot's parts the leaf's contacts are measured of (`scene.LEAF_PARTS`).
+        self.leaf_parts = tuple(LEAF_PARTS)
+        self._leaf: slice | None = None
+        self._leaf_mix = np.zeros((len(LEAF_PARTS), len(LEAF_SENSORS)))
+        if min(leaf) >= 0:
+            adr = [int(model.sensor_adr[i]) for i in leaf]
+            if adr != list(range(adr[0], adr[0] + 3 * len(adr), 3)):
+                raise BackendError("the leaf's contact sensors are not one block of sensordata")
+            self._leaf = slice(adr[0], adr[0] + 3 * len(adr))
+            names = list(LEAF_SENSORS)
+            for p, terms in enumerate(LEAF_PARTS.values()):
+                for sensor, sign in terms:
+                    self._leaf_mix[p, names.index(sensor)] = sign
         hs = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR, HANDLE_SENSOR)
         self._handle_gate = int(model.sensor_adr[hs]) if hs >= 0 else None
         # the lever's joint: at its body's origin, along the body's x axis (the scene's)
@@ -155,6 +204,21 @@ class MuJoCoTruth(GroundTruth):
         if self._touch is not None and not self._d.sensordata[self._touch].any():
             return 0.0, ""
         return super().frame_contact_peak()
+
+    def leaf_contact_peak(self) -> tuple[float, str]:
+        """The largest robot↔leaf contact force of one part of the robot now [N], and that
+        part (a ground truth that measures it; `truth_samples.leaf_peak_of` reads any).
+
+        Per part of the robot (the base, the torso, each arm's upper arm, forearm and hand:
+        `scene.LEAF_PARTS`), the magnitude of the net force of all its contacts with the leaf's
+        own geoms (the plate and the rose: not the lever or knob, which the hand grasps, nor
+        the bolt); the largest over the parts; (0.0, "") when nothing touches the leaf. MuJoCo
+        summed each part's forces in this step's mj_step (`scene.add_leaf_sensors`).
+        """
+        if self._leaf is None:
+            raise BackendError("the scene has no leaf contact sensors: no leaf contact")
+        f, j = leaf_peaks(self._d.sensordata[None, self._leaf], self._leaf_mix)
+        return (float(f[0]), self.leaf_parts[int(j[0])]) if f[0] > 0 else (0.0, "")
 
     def T_world_odom(self) -> pin.SE3:
         return self._T_world_odom.copy()

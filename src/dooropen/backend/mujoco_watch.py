@@ -6,9 +6,10 @@ looks at MuJoCo's contact counters (`judge_touch_*`, `judge_handle_contacts`, co
 counted such a contact, while the contacts of that step still exist. The handle torque and
 the hands' loads need no Python per contact: their inputs (the lever's net contact wrench,
 which MuJoCo sums in `mj_step`, the lever's axis, the wrist sensors and the palms' attitude)
-are copied into rows and reduced at once. Every `ROWS` steps (and on `flush`) the rows become
-one `TruthSamples` (the door, the base pose and speed of all those steps at once), so the
-judge sees every step without Python per step.
+are copied into rows and reduced at once; so are the robot's parts' net contact forces on the
+leaf (`judge_leaf_*`, summed per part inside `mj_step`). Every `ROWS` steps (and on `flush`)
+the rows become one `TruthSamples` (the door, the base pose and speed of all those steps at
+once), so the judge sees every step without Python per step.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ from collections.abc import Callable
 import mujoco
 import numpy as np
 
-from dooropen.backend.mujoco_truth import MuJoCoTruth, handle_torques
+from dooropen.backend.mujoco_truth import MuJoCoTruth, handle_torques, leaf_peaks
 from dooropen.backend.scene import FRAME_SENSORS
 from dooropen.backend.truth_samples import TruthSamples, TruthWatcher
 
@@ -77,6 +78,13 @@ class TruthWatch:
         self._wrist = np.zeros((ROWS, 6))
         self._zrow = np.zeros((ROWS, 2, 3))
         self._body = [""] * ROWS
+        # the robot's parts' net contact forces on the leaf (`scene.add_leaf_sensors`)
+        self._leaf_cols = truth._leaf
+        self._leaf_mix = truth._leaf_mix
+        self._leaf_names = np.array(("", *truth.leaf_parts), object)
+        self._leaf_now = sd[truth._leaf] if truth._leaf is not None else None
+        width = 3 * truth._leaf_mix.shape[1] if self._leaf_now is not None else 0
+        self._leaf = np.zeros((ROWS, width))
         # a rollout's sensor rows, kept whole and read at `flush` (`_raw`: rows taken so)
         self._sd_rows = np.zeros((ROWS, model.nsensordata))
         self._raw = np.zeros(ROWS, bool)
@@ -128,6 +136,8 @@ class TruthWatch:
             self._hand_rows[i] = True
             self._wrist[i] = self._sd[self._wrists]
             self._zrow[i] = self._xmat[self._palms, 6:9]
+        if self._leaf_now is not None:
+            self._leaf[i] = self._leaf_now
         self._n = i + 1
 
     def take_rows(self, state: np.ndarray, sensordata: np.ndarray) -> bool:
@@ -182,6 +192,8 @@ class TruthWatch:
             self._touch_handle[on] = True
             self._w[on] = sd[on, h : h + 10]
             self._axis[on] = sd[on][:, self._handle_cols].reshape(-1, 2, 3)
+        if self._leaf_cols is not None:
+            self._leaf[raw] = sd[raw, self._leaf_cols]
         hand = raw[self._hand_rows[raw]]
         if len(hand):
             self._wrist[hand] = sd[hand][:, self._wrists]
@@ -215,8 +227,21 @@ class TruthWatch:
             f = self._wrist[hand].reshape(-1, 2, 3)
             weight = -self._hand_weight[None, :, None] * self._zrow[hand]
             load[hand] = np.linalg.norm(f - weight, axis=2).max(axis=1)
+        leaf = np.zeros(k)
+        leaf_part: tuple[str, ...] = ("",) * k
+        if self._leaf.shape[1] and self._leaf[:k].any():
+            # per part |net force| (as `MuJoCoTruth.leaf_contact_peak`), the largest a step
+            leaf, j = leaf_peaks(self._leaf[:k], self._leaf_mix)
+            leaf_part = tuple(self._leaf_names[np.where(leaf > 0, j + 1, 0)].tolist())
         samples = TruthSamples(
-            self._s[:k, 0].copy(), judge, self._f[:k].copy(), tuple(self._body[:k]), tau, load
+            self._s[:k, 0].copy(),
+            judge,
+            self._f[:k].copy(),
+            tuple(self._body[:k]),
+            tau,
+            load,
+            leaf,
+            leaf_part,
         )
         self._n = 0
         self._f[:k] = 0.0

@@ -34,9 +34,14 @@ __all__ = [
     "HANDLE_SENSOR",
     "HANDLE_WRENCH",
     "JUDGE_SENSOR_PREFIX",
+    "LEAF_BODY",
+    "LEAF_PARTS",
+    "LEAF_SENSORS",
+    "LEAF_SENSOR_PREFIX",
     "add_door",
     "add_frame_sensors",
     "add_judge_sensors",
+    "add_leaf_sensors",
     "build_door_spec",
     "build_scene_spec",
     "look_at_xyaxes",
@@ -47,6 +52,11 @@ ENV_PREFIXES = {"wall": "wall_", "frame": "frame_", "leaf": "door_leaf", "handle
 WALL_HEIGHT = 2.6
 #: Name prefix of the contact sensors that tell the judge when the robot touches the wall/frame.
 JUDGE_SENSOR_PREFIX = "judge_touch_"
+#: Name prefix of the contact sensors of the robot's parts against the door's leaf (`LEAF_BODY`).
+LEAF_SENSOR_PREFIX = "judge_leaf_"
+#: The body whose own geoms are the leaf (the plate and the rose; the lever or knob and the
+#: bolt are bodies of their own).
+LEAF_BODY = "door_leaf"
 #: The robot's contacts with the door's lever: their count and net wrench (`HANDLE_WRENCH`).
 HANDLE_SENSOR = "judge_handle_contacts"
 #: The fields of `HANDLE_SENSOR`'s data, in order, and their sizes.
@@ -61,6 +71,7 @@ _CONDATA_FOUND_FORCE_TORQUE_POS = sum(
     )
 )
 _REDUCE_NETFORCE = 3  # the contact sensor's reduce="netforce"
+_CONDATA_FORCE = 1 << int(mujoco.mjtConDataField.mjCONDATA_FORCE)
 
 
 def _box(body: mujoco.MjsBody, name: str, lo, hi, rgba, contype=1, conaffinity=0, **kw):
@@ -301,6 +312,60 @@ def add_judge_sensors(spec: mujoco.MjSpec, robot_root: str = "base_footprint") -
             )
 
 
+#: The robot's parts the judge measures the leaf's contacts of (`add_leaf_sensors`): name ->
+#: the sensors (below) whose net forces, added (+1) or taken away (-1), are that part's.
+LEAF_PARTS: dict[str, tuple[tuple[str, int], ...]] = {
+    "base": (("base", 1),),
+    "torso": (("torso", 1),),
+    **{
+        f"{s}_{part}": terms
+        for s in "lr"
+        for part, terms in (
+            ("upper_arm", ((f"{s}_arm", 1), (f"{s}_elbow", -1))),
+            ("forearm", ((f"{s}_elbow", 1), (f"{s}_wrist", -1))),
+            ("hand", ((f"{s}_wrist", 1),)),
+        )
+    },
+}
+#: The leaf sensors, in order: name -> (matching: a body's own geoms or its subtree's, body).
+LEAF_SENSORS: dict[str, tuple[mujoco.mjtObj, str]] = {
+    "base": (mujoco.mjtObj.mjOBJ_BODY, "base_link"),
+    "torso": (mujoco.mjtObj.mjOBJ_BODY, "torso_lift_link"),
+    **{
+        f"{s}_{name}": (mujoco.mjtObj.mjOBJ_XBODY, f"{s}_{body}")
+        for s in "lr"
+        for name, body in (
+            ("arm", "shoulder_pan_link"),
+            ("elbow", "elbow_flex_link"),
+            ("wrist", "wrist_flex_link"),
+        )
+    },
+}
+
+
+def add_leaf_sensors(spec: mujoco.MjSpec) -> None:
+    """`<contact data="force" reduce="netforce">` sensors of the robot's parts against the
+    leaf's own geoms (`LEAF_BODY`: not the lever or knob, not the bolt), `LEAF_SENSORS`.
+
+    MuJoCo sums inside `mj_step` the force of all the contacts of each sensor's bodies with the
+    leaf (a 3-vector in the world frame; zero without a contact): the base's and the torso's
+    own geoms, and each arm's subtrees from the shoulder, the elbow and the wrist, whose
+    differences are the upper arm's and the forearm's (`LEAF_PARTS`). So the judge reads every
+    step's robot↔leaf force per part from the sensor rows, with no Python per step or contact,
+    and MuJoCo loops over the step's contacts 8 times (a sensor per body: 28).
+    """
+    for name, (match, body) in LEAF_SENSORS.items():
+        spec.add_sensor(
+            name=LEAF_SENSOR_PREFIX + name,
+            type=mujoco.mjtSensor.mjSENS_CONTACT,
+            objtype=match,
+            objname=body,
+            reftype=mujoco.mjtObj.mjOBJ_BODY,
+            refname=LEAF_BODY,
+            intprm=[_CONDATA_FORCE, _REDUCE_NETFORCE, 1],
+        )
+
+
 def add_handle_sensor(spec: mujoco.MjSpec, robot_root: str = "base_footprint") -> None:
     """A `<contact data="found force torque pos" reduce="netforce">` sensor of the robot's
     subtree against the lever's body (`HANDLE_SENSOR`).
@@ -367,6 +432,7 @@ def build_scene_spec(door: DoorSpec) -> mujoco.MjSpec:
     add_judge_sensors(spec)
     add_handle_sensor(spec)
     add_frame_sensors(spec)
+    add_leaf_sensors(spec)
     world = spec.worldbody
     for name, eye, target in (
         ("overview", [-2.3, 1.9, 2.2], [0.1, -0.1, 0.8]),

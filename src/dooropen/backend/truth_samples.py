@@ -18,7 +18,7 @@ import numpy as np
 
 from dooropen.exceptions import BackendError
 
-__all__ = ["TruthSamples", "TruthWatcher", "samples_of"]
+__all__ = ["TruthSamples", "TruthWatcher", "leaf_peak_of", "samples_of"]
 
 
 @dataclass(frozen=True)
@@ -36,6 +36,9 @@ class TruthSamples:
         handle_torque: `GroundTruth.handle_torque` [N·m], shape (k,) (0 where not measured).
         hand_load: Larger of `GroundTruth.hand_load` of both hands [N], shape (k,); NaN in
             the steps it was not asked for.
+        leaf_peak: `MuJoCoTruth.leaf_contact_peak` force [N], shape (k,) (0 where not
+            measured).
+        leaf_part: Its robot part ("" without a contact), k names.
     """
 
     t: np.ndarray
@@ -44,6 +47,8 @@ class TruthSamples:
     frame_body: tuple[str, ...]
     handle_torque: np.ndarray
     hand_load: np.ndarray
+    leaf_peak: np.ndarray
+    leaf_part: tuple[str, ...]
 
     def __len__(self) -> int:
         return len(self.t)
@@ -51,6 +56,18 @@ class TruthSamples:
 
 #: Called with the ground truth of every physics step, a batch per `Backend.step` call.
 TruthWatcher = Callable[[TruthSamples], None]
+
+
+def leaf_peak_of(gt: Any) -> tuple[float, str]:
+    """A ground truth's robot↔leaf contact peak now [N] and its robot part
+    (`MuJoCoTruth.leaf_contact_peak`); (0.0, "") from one that does not measure it."""
+    peak = getattr(gt, "leaf_contact_peak", None)
+    if peak is None:
+        return 0.0, ""
+    try:
+        return peak()
+    except BackendError:  # not measured (e.g. a scene without the leaf sensors)
+        return 0.0, ""
 
 
 def samples_of(gt: Any, t: float, hand_load: bool) -> TruthSamples:
@@ -66,6 +83,7 @@ def samples_of(gt: Any, t: float, hand_load: bool) -> TruthSamples:
     except BackendError:  # not measured: 0, as documented
         torque = 0.0
     load = max(gt.hand_load("left"), gt.hand_load("right")) if hand_load else math.nan
+    leaf, leaf_part = leaf_peak_of(gt)
     return TruthSamples(
         np.array([t]),
         np.array([gt.judge_sample()], float),
@@ -73,4 +91,6 @@ def samples_of(gt: Any, t: float, hand_load: bool) -> TruthSamples:
         (body,),
         np.array([torque]),
         np.array([load]),
+        np.array([leaf]),
+        (leaf_part,),
     )

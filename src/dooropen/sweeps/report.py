@@ -91,6 +91,7 @@ def summarize(
         "median_sim_time_s": _median([r["sim_time_s"] for r in res]),
         "median_time_from_optimal_s": _median([r["time_from_optimal_s"] for r in res]),
         "max_frame_contact_N": max((r["max_frame_contact_N"] for r in res), default=None),
+        "max_leaf_contact_N": max((r.get("max_leaf_contact_N", 0.0) for r in res), default=None),
         "wall_time_s": wall_s,
         "episodes_per_min": 60.0 * len(records) / wall_s if wall_s > 0 else None,
         "engine": engine,

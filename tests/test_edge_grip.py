@@ -157,3 +157,29 @@ def test_an_edge_held_at_the_first_close_is_not_moved_along_the_fingers(
     ctx, hand = _ctx(monkeypatch, 0.012, 0.0, 0.0)
     pull.close_on_edge(ctx, deadline=10.0)  # type: ignore[arg-type]
     assert hand._holds() and hand.x == pytest.approx(0.012) and not hand.moves_x
+
+
+def test_a_leaf_pressed_onto_one_pad_alone_is_recentred_onto_both(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # The servo's equilibrium 30 mm beyond the leaf (following each command): 60 N across,
+    # the left pad pressed off the leaf (0/60 N: the leaf between the fingers on the right
+    # pad alone), as when the other hand has let go of the handle
+    # (`spring.release_handle_arm`).
+    ctx, hand = _ctx(monkeypatch, 0.01, -0.03, 0.03)
+    hand.closed = True
+    before = hand.gripper_state("left")
+    assert not before.in_contact and before.finger_forces[0] == 0.0 < before.finger_forces[1]
+    done, _ = edge_grip.recenter(ctx, deadline=10.0)  # type: ignore[arg-type]
+    assert done.steps == 0  # (by default both pads must touch: `pull.close_on_edge`'s use)
+    done, gs = edge_grip.recenter(ctx, deadline=10.0, one_pad=True)  # type: ignore[arg-type]
+    assert gs.in_contact and min(gs.finger_forces) > edge_grip.PAD_TOUCH  # on both pads
+    assert done.steps >= 1 and done.moved < 0.0  # towards the pad that felt it (right: -y)
+    assert abs(done.moved) <= edge_grip.TOTAL_MAX + 1e-12
+
+
+def test_nothing_between_the_fingers_is_not_recentred(monkeypatch: pytest.MonkeyPatch) -> None:
+    ctx, hand = _ctx(monkeypatch, -0.01, 0.0, -0.04)  # the edge beyond the fingertips
+    hand.closed = True
+    done, _ = edge_grip.recenter(ctx, deadline=10.0, one_pad=True)  # type: ignore[arg-type]
+    assert done.steps == 0

@@ -29,6 +29,8 @@ __all__ = ["EvenPads", "pads_even", "recenter"]
 
 log = logging.getLogger(__name__)
 
+#: A pad presses the leaf above this force [N] (`recenter`'s `one_pad`).
+PAD_TOUCH = 2.0
 #: Pads count as even when their forces differ by at most this [N] ...
 EVEN_N = 6.0
 #: ... or by at most this share of their sum, whichever is larger.
@@ -73,10 +75,14 @@ def pads_even(forces: tuple[float, float]) -> bool:
     return abs(left - right) <= max(EVEN_N, EVEN_SHARE * (left + right))
 
 
-def recenter(ctx: OpenerContext, deadline: float) -> tuple[EvenPads, GripperState]:
+def recenter(
+    ctx: OpenerContext, deadline: float, one_pad: bool = False
+) -> tuple[EvenPads, GripperState]:
     """Move the closed working hand across the leaf (along the tool's y) by `COMPLIANCE` times
     the pads' difference, the way the leaf pushes it, until the pads are even (`pads_even`),
-    both no longer touch, `TRIES` steps, `TOTAL_MAX` or the deadline [s, simulation time].
+    both no longer touch (`one_pad`: neither presses above `PAD_TOUCH`; the leaf between
+    the fingers on one pad alone is recentred too), `TRIES` steps, `TOTAL_MAX` or the
+    deadline [s, simulation time].
 
     Returns:
         What it did, and the gripper's state at the end.
@@ -88,7 +94,8 @@ def recenter(ctx: OpenerContext, deadline: float) -> tuple[EvenPads, GripperStat
     moved = 0.0
     steps = 0
     while steps < TRIES and b.time < deadline:
-        if not gs.in_contact or pads_even(gs.finger_forces):
+        touching = max(gs.finger_forces) > PAD_TOUCH if one_pad else gs.in_contact
+        if not touching or pads_even(gs.finger_forces):
             break
         left, right = gs.finger_forces
         dy = float(np.clip(COMPLIANCE * (left - right), -STEP_MAX, STEP_MAX))

@@ -28,7 +28,7 @@ from dooropen.opener.touch import (
     wait_open,
 )
 from dooropen.opener.turn import LockedError, LostGripError, turn_by_feel
-from dooropen.planning import PlanningError
+from dooropen.planning import JointPath, PlanningError
 
 __all__ = [
     "KNOB_CLEAR",
@@ -37,6 +37,7 @@ __all__ = [
     "grasp",
     "grasp_pose",
     "is_knob",
+    "let_go",
     "near_pregrasp",
     "pregrasp",
     "release",
@@ -58,6 +59,8 @@ KNOB_GRIP = 0.02
 #: 5.5 cm wide), and the arm coming forward to push the leaf would strike the knob; from
 #: here it passes beside it.
 KNOB_CLEAR = 0.10
+#: The open hand retracts this far back along its fingers after letting go [m].
+RETREAT = 0.12
 #: A pull door's lever is pulled along the fingers and held there by the pads' friction
 #: alone: a bar held this much thinner than it is (`touch.BAR_RADIUS`) lies at the
 #: fingertips, which close round it (a bar 8 mm shallower than a good grasp read 15.5 mm for
@@ -248,6 +251,19 @@ def turn_handle(ctx: OpenerContext, deadline: float, caught_up: float | None = N
 def release(ctx: OpenerContext, deadline: float) -> str:
     """Turn the handle back (about its axis moved with the door) to `RELEASE_SHORT` before
     its rest, open (the lever's spring returns it between the open fingers), retract 0.12 m."""
+    line = let_go(ctx, deadline)
+    ctx.run_path(
+        line, deadline, duration=0.6 * ctx.config.contact_time, tolerance=math.inf, settle=0.0
+    )
+    if ctx.backend.gripper_state(ctx.side).in_contact:
+        raise CheckError("could not let go of the handle")
+    return "done"
+
+
+def let_go(ctx: OpenerContext, deadline: float) -> JointPath:
+    """`release` up to the open hand: turn the handle back and open; returns the straight
+    line `RETREAT` [m] back along the fingers (planned, not run: the caller runs it, or sends
+    it on with what follows, `spring.release_handle_arm`)."""
     p, axis = ctx.hinge_axis()
     R = pin.AngleAxis(ctx.door_angle, axis).matrix()
     T_ax = ctx.T_base("handle_axis")
@@ -270,15 +286,9 @@ def release(ctx: OpenerContext, deadline: float) -> str:
     ctx.backend.set_gripper(ctx.side, OPEN_GAP, ctx.config.gripper_effort)
     wait_open(ctx, deadline)
     T = ctx.tool_pose_measured()
-    back = pin.SE3(T.rotation, T.translation - 0.12 * T.rotation[:, 0])
+    to = pin.SE3(T.rotation, T.translation - RETREAT * T.rotation[:, 0])
     with ctx.world.allowed(touch, ["door_lever", "door_leaf"]):
-        line = ctx.planner().cartesian_line(ctx.q_full(), back)
-    ctx.run_path(
-        line.path, deadline, duration=0.6 * ctx.config.contact_time, tolerance=math.inf, settle=0.0
-    )
-    if ctx.backend.gripper_state(ctx.side).in_contact:
-        raise CheckError("could not let go of the handle")
-    return "done"
+        return ctx.planner().cartesian_line(ctx.q_full(), to).path
 
 
 def release_clear(ctx: OpenerContext, deadline: float) -> str:

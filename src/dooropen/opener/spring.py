@@ -26,7 +26,8 @@ whether there is a closer, so every pull door is opened this way:
 
 Time (issue 10: optimal pose -> 0.5 m past): arm moves overlap base and leaf moves where
 a check says they may (Chitta et al. 2010 and Jain & Kemp 2010 move arm and base together):
-the swing starts while the handle arm still rises (`swing.clear_of_swing`), the handle arm
+the handle arm's retreat from the handle and its raise are one move, and the swing starts
+while it still retreats and rises (`swing.clear_of_swing`), the handle arm
 sets off for the take-over during the swing (`swing_wide`, `takeover`), the edge arm
 folds while the base slides onto the centre line and into the gap (one move, its corner
 rounded: `gap.land_leaf`), and the base drives through while the last arm still folds, as
@@ -111,7 +112,7 @@ from dooropen.collision import CollisionWorld
 from dooropen.ik import UnreachableError, solve_ik
 from dooropen.kinematics import TOOL_FRAMES, Configuration
 from dooropen.opener import approach as approach_steps
-from dooropen.opener import gap, gap_start, handle, pull, pull_through, swing, takeover
+from dooropen.opener import edge_grip, gap, gap_start, handle, pull, pull_through, swing, takeover
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.swing import arm_arrived, release_edge
@@ -246,10 +247,12 @@ def own_side_after(ctx: OpenerContext, side: Side, traj: Trajectory) -> float:
     return 0.0
 
 
-def _raise_arm(ctx: OpenerContext, side: Side) -> None:
+def _raise_arm(ctx: OpenerContext, side: Side, via: JointPath | None = None) -> None:
     """Send arm `side` up and out to its side (`RAISED`), clear of the edge arm and the
-    swing, without waiting: the swing starts as soon as the rest of the move stays clear of
-    the leaf it carries (`swing.clear_of_swing`) and checks the arm got there."""
+    swing, without waiting (`via`: first along this path from where the arm is, the raise
+    planned from its end, both sent as one move): the swing starts as soon as the rest of
+    the move stays clear of the leaf it carries (`swing.clear_of_swing`) and checks the arm
+    got there."""
     keep = ctx.side
     ctx.side = side
     try:
@@ -257,9 +260,13 @@ def _raise_arm(ctx: OpenerContext, side: Side) -> None:
         s = 1.0 if side == "left" else -1.0
         T = pin.SE3(np.eye(3), np.array([RAISED[0], s * RAISED[1], RAISED[2]]))
         cfg = ctx.config
-        traj = time_parameterize(
-            ctx.plan_pose(T), ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc
-        )
+        if via is None:
+            path = ctx.plan_pose(T)
+        else:
+            q0 = ctx.robot.with_group(ctx.q_full(), ctx.group, via.positions[-1])
+            up = ctx.plan_pose(T, q=q0)
+            path = JointPath(up.names, np.vstack([via.positions, up.positions[1:]]))
+        traj = time_parameterize(path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
         ctx.backend.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
         ctx.moving_arm = (traj, ctx.backend.time)
     finally:
@@ -308,11 +315,20 @@ def release_handle_arm(ctx: OpenerContext, deadline: float) -> str:
     assert ctx.handle_arm is not None
     ctx.side = ctx.handle_arm
     try:
-        handle.release(ctx, deadline)
+        # The retreat from the handle goes on with the raise as one move: the swing may
+        # start during it, once the rest stays clear of the leaf and its lever
+        # (`swing.clear_of_swing`; 0.5-0.65 s of the base and the leaf standing before).
+        back = handle.let_go(ctx, deadline)
     finally:
         ctx.side = edge_arm
-    _raise_arm(ctx, ctx.handle_arm)
-    if not ctx.backend.gripper_state(edge_arm).in_contact:
+    _raise_arm(ctx, ctx.handle_arm, via=back)
+    gs = ctx.backend.gripper_state(edge_arm)
+    if not gs.in_contact and abs(gs.gap - ctx.description.leaf_thickness) < pull.EDGE_GAP_TOL:
+        # The leaf still between the fingers on one pad only: with the handle let go, the
+        # arm's push across the leaf's faces presses it off the other (`edge_grip`).
+        log.info("letting go of the handle: the edge on one pad (%.0f/%.0f N)", *gs.finger_forces)
+        _, gs = edge_grip.recenter(ctx, deadline, one_pad=True)
+    if not gs.in_contact:
         raise CheckError("letting go of the handle: the edge hand lost the leaf")
     return "done"
 

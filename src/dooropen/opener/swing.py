@@ -26,7 +26,7 @@ from typing import Protocol
 import numpy as np
 import pinocchio as pin
 
-from dooropen.backend.base import JointState
+from dooropen.backend.base import JointState, Side
 from dooropen.collision.door_scene import LEAF_OBSTACLE_NAMES
 from dooropen.collision.obstacles import Obstacle
 from dooropen.control import CartesianServo
@@ -291,6 +291,9 @@ def swing_door(
         wait = clear_of_swing(ctx, moving[0], moving[1], plan, (p, k), sweep, duration, ramp)
         log.info("swinging the door: waits %.2f s for the other arm's move", wait)
         ctx.wait(wait, deadline)
+        other: Side = "right" if moving[0].names[0].startswith("r_") else "left"
+        if ctx.backend.gripper_state(other).in_contact:  # (the hand left the handle open)
+            raise CheckError("swinging the door: the other hand still touches the handle")
     tick = None
     if during is not None and moving is not None and not partial:
         # Something to send on its way during the swing (`spring.swing_wide`).

@@ -1,0 +1,32 @@
+"""End to end: on a pull door the swing starts while the handle arm still retreats.
+
+The coverage matrix's `pull/left/lever/latched/noclose` episode 0 (`benchmarks/matrix.py`,
+seed 16000: a 0.96 m leaf, perception noise σ 1 cm / 0.02 rad, `thesis`). Once the handle
+arm has let go of the handle, its 12 cm retreat and its raise out of the swing's way are one
+move (`handle.let_go`, `spring.release_handle_arm`), and the swing starts as soon as the rest
+of it stays clear of the leaf (`swing.clear_of_swing`): 1.46 s in `releasing` before (the
+base and the leaf standing during the retreat), 0.84 s after.
+"""
+
+from __future__ import annotations
+
+from dooropen import DoorSpec, open_door
+
+
+def test_the_swing_starts_during_the_handle_arms_retreat() -> None:
+    door = DoorSpec(
+        width=0.961,
+        handle_height=1.03,
+        hinge="left",
+        opening="pull",
+        handle_type="lever",
+        latch="latched",
+        closing_spring=0.0,
+    )
+    res = open_door(door, start=(-1.2, 0.35, 0.7), profile="thesis", noise=(0.01, 0.02), seed=16000)
+    assert res.status == "SUCCESS", res.reason
+    assert res.base_past_doorway_m >= 0.5 and res.inside_corridor
+    assert res.max_frame_contact_N <= 50.0
+    took = {s["name"]: s["t_end_s"] - s["t_start_s"] for s in res.states}
+    assert took["releasing"] < 1.1  # 1.46 s with the retreat run before the raise
+    assert res.time_from_optimal_s is not None and res.time_from_optimal_s < 39.0  # 39.27 s

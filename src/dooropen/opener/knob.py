@@ -11,7 +11,9 @@ fingers feel tells where the knob is:
 
 1. close gently; nothing between the fingers: the knob is beside the pads, shift along the
    pads by `SEARCH_Z` (one side, then the other) and close again;
-2. centre across the fingers (`touch.centre_on_bar`: the force across the fingers);
+2. centre across the fingers (`touch.centre_on_bar`: the force across the fingers); found
+   by the search along the pads but on neither pad, the knob is on the links' edges beside
+   the pads: a step further that way onto them (`knob_pads`);
 3. centre along the pads: squeezing lightly, slide along them away from the latch-side jamb
    until the fingers close past the knob's side; the gap's fall as the pads' trailing edges
    leave the knob's top places its centre (`knob_sweep`: the pads' length is the PR2's, the
@@ -50,6 +52,7 @@ from dooropen.control import CartesianServo, GuardLimits
 from dooropen.messages import LatchState, PushPull
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
+from dooropen.opener.knob_pads import PAD_STEP, onto_pads
 from dooropen.opener.knob_sweep import sweep_centre
 from dooropen.opener.touch import (
     GENTLE,
@@ -410,6 +413,22 @@ def hold_knob(ctx: OpenerContext, deadline: float, felt: float | None = None) ->
         return _open(ctx, servo, deadline)
     ctx.grip_shift = ctx.grip_shift + tried[-1] * z
     ctx.grip_shift = ctx.grip_shift + centre_on_bar(ctx, servo, hand, deadline) * T0.rotation[:, 1]
+    steps = _pad_steps(ctx, servo, tried[-1])
+    if steps and max(ctx.backend.gripper_state(ctx.side).finger_forces) <= PAD_TOUCH:
+        shift = onto_pads(
+            ctx,
+            servo,
+            steps,
+            lambda: _let_go(ctx, deadline),
+            lambda T: _move(servo, T, deadline),
+            MIN_KNOB,
+            deadline,
+        )
+        if shift is not None:
+            ctx.grip_shift = ctx.grip_shift + shift
+            ctx.grip_shift = (
+                ctx.grip_shift + centre_on_bar(ctx, servo, hand, deadline) * T0.rotation[:, 1]
+            )
     # Sliding back along the fingers pulls on the knob: an unlatched pull door would swing
     # after them. There the depth stays where the frames put it; nor does one slide along
     # the pads place the knob's centre there (the leaf swung with the pads for 5 cm of the
@@ -455,6 +474,20 @@ def hold_knob(ctx: OpenerContext, deadline: float, felt: float | None = None) ->
     ctx.knob_blind = 0.0  # held: this depth is known by touch now
     log.info("knob by touch: holding (gap %.1f mm, pads %.0f/%.0f N)", gap * 1000, l_pad, r_pad)
     return "done"
+
+
+def _pad_steps(ctx: OpenerContext, servo: CartesianServo, searched: float) -> list[np.ndarray]:
+    """Where a knob on the links may be on the pads (`knob_pads`), as shifts [m,
+    base_footprint]: `PAD_STEP` on the way the search along the pads went (`searched` [m],
+    signed) unless the fingertips would come within `JAMB_CLEAR` of the latch-side jamb;
+    none if it was found where the frames put it (`searched` 0: see `knob_pads`)."""
+    T = servo.commanded_pose()
+    z = T.rotation[:, 2]
+    if not searched:
+        return []
+    if room_to_jamb(ctx, T.translation, np.sign(searched) * z, TIP_HALF_Z) < PAD_STEP:
+        return []
+    return [float(np.sign(searched)) * PAD_STEP * z]
 
 
 def _open(ctx: OpenerContext, servo: CartesianServo, deadline: float) -> str:

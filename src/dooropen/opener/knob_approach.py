@@ -7,7 +7,10 @@ searched for deeper at the next attempt (`knob.SEARCH_X`): that part of the way 
 the open fingers advance through it by a guarded move (`knob.DEEP`) and stop on anything
 that pushes back along them, draw back off it (`knob.DEEP_BACK`) and search no deeper there
 (`ctx.knob_blocked`): a knob straddled by the open fingers pushes nothing along them, the leaf
-or the door frame in front of the fingertips does. Then `knob.hold_knob`.
+or the door frame in front of the fingertips does. The fast part's end pushed back with no
+fingertip pad pressed: the knob's face on the palm, drawn back `PALM_BACK`. An approach
+stopped short on one fingertip pad (it came down on the knob's rim) goes `ACROSS` towards it
+at the next attempt. Then `knob.hold_knob`.
 """
 
 from __future__ import annotations
@@ -21,11 +24,25 @@ from dooropen.control import CartesianServo, GuardedMove, GuardLimits, HandForce
 from dooropen.control.moves import guarded_approach
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.knob import DEEP, DEEP_BACK, _move, hold_knob
-from dooropen.opener.touch import straight_onto
+from dooropen.opener.touch import PAD_TOUCH, straight_onto
 
-__all__ = ["approach_knob"]
+__all__ = ["ACROSS", "PALM_BACK", "approach_knob"]
 
 log = logging.getLogger(__name__)
+
+#: The approach's end pushed back along the open fingers and no fingertip pad pressed: the
+#: knob passed between the open fingers (8 cm; knobs are 40-65 mm across) and its front face
+#: met the palm, its centre some 3 cm behind the tool frame (fresh soak episode 125: 31 mm,
+#: the ground truth; a grasp holds it 7-8 mm in front); the hand draws back this far [m]
+#: (`knob.DEEP_BACK`, 2 cm, left the knob on the fingers' inner links, where the pads do not
+#: reach it: closed there three times, the fingers read 43-60 mm, pads 0 / 0 N).
+PALM_BACK = 0.039
+#: The approach stopped short on one fingertip pad: the next attempt goes this far across
+#: the fingers towards it [m] (the open fingertips 40 mm off the palm's middle, the knob's
+#: radius 20-32 mm; `touch.centre_on_bar` takes up the rest). Fresh soak episode 3: the
+#: frames 21 mm off across the fingers, the right fingertip on the knob's rim (160 N) stopped
+#: the approach 27 mm short three times over.
+ACROSS = 0.02
 
 
 def approach_knob(ctx: OpenerContext, T_grip: pin.SE3, deadline: float) -> str:
@@ -46,12 +63,14 @@ def approach_knob(ctx: OpenerContext, T_grip: pin.SE3, deadline: float) -> str:
     hand.zero()  # at the pre-grasp pose: the open hand touches nothing
     T_fast = pin.SE3(T_grip.rotation, T_grip.translation - blind * x)
     if not straight_onto(ctx, T_fast, deadline):  # met something early: feel for it
+        _across(ctx, T_grip)
         return "retry"
     push = -float(hand.force() @ x)  # against the fingers: 0 +- 0.5 N when nothing is met
     log.debug("knob approach: %.1f N along the fingers at its end", push)
     if push > DEEP.contact_force:  # the frames put the knob deeper still: the fingertips
-        # on the leaf or the frame (or the knob's face on the inner links): off it at once
-        _back_off(ctx, T_fast, blind, 0.0, push, deadline)
+        # on the leaf or the frame, or (no pad pressed) the knob's face on the palm
+        tips = max(b.gripper_state(ctx.side).finger_forces) > PAD_TOUCH
+        _back_off(ctx, T_fast, blind, 0.0, push, deadline, DEEP_BACK if tips else PALM_BACK)
         return hold_knob(ctx, deadline, 0.0)
     felt = _feel_deeper(ctx, hand, T_grip, blind, deadline) if blind > 0.0 else None
     return hold_knob(ctx, deadline, felt)
@@ -92,17 +111,38 @@ def _feel_deeper(
     return came
 
 
+def _across(ctx: OpenerContext, T_grip: pin.SE3) -> None:
+    """The approach stopped short with one fingertip pad pressed: that open fingertip came
+    down on the knob's rim (the knob `OPEN_GAP` / 2 less its radius off the palm's middle
+    towards it). The next attempt goes `ACROSS` towards that finger (`ctx.grip_shift`)."""
+    pads = ctx.backend.gripper_state(ctx.side).finger_forces
+    if (pads[0] > PAD_TOUCH) == (pads[1] > PAD_TOUCH):
+        return
+    sign = 1.0 if pads[0] > PAD_TOUCH else -1.0  # the left finger at the tool's +y
+    ctx.grip_shift = ctx.grip_shift + sign * ACROSS * T_grip.rotation[:, 1]
+    ctx.retry_reason += (
+        f"; a fingertip on the knob (pads {pads[0]:.0f}/{pads[1]:.0f} N): "
+        f"{ACROSS * 100:.0f} cm towards it"
+    )
+
+
 def _back_off(
-    ctx: OpenerContext, T_at: pin.SE3, blind: float, came: float, push: float, deadline: float
+    ctx: OpenerContext,
+    T_at: pin.SE3,
+    blind: float,
+    came: float,
+    push: float,
+    deadline: float,
+    back: float = DEEP_BACK,
 ) -> None:
     """The open fingers met something `came` [m] into the blind search (which started at
     `T_at`, `blind` [m] short of the grip sought), pushing back `push` [N]: draw back
-    `DEEP_BACK` off it and search no deeper (`ctx.grip_shift`, `ctx.knob_blind`,
+    `back` [m] off it and search no deeper (`ctx.grip_shift`, `ctx.knob_blind`,
     `ctx.knob_blocked`)."""
     servo = CartesianServo(ctx.backend, ctx.robot, ctx.side)
     servo.sync()
     x = T_at.rotation[:, 0]
-    keep = came - DEEP_BACK
+    keep = came - back
     _move(servo, pin.SE3(T_at.rotation, T_at.translation + keep * x), deadline)
     ctx.grip_shift = ctx.grip_shift - (blind - keep) * x
     ctx.knob_blind = max(keep, 0.0)
@@ -115,5 +155,5 @@ def _back_off(
         "(%.0f N along them): not the knob; %.0f mm back",
         came * 100,
         push,
-        DEEP_BACK * 1000,
+        back * 1000,
     )

@@ -44,6 +44,7 @@ __all__ = [
     "edge_grasp_pose",
     "hinge_in_doors",
     "hook_edge",
+    "knob_held",
     "leaf_tool_pose",
     "pull_door",
     "release_handle",
@@ -119,6 +120,13 @@ GAP = 0.003  # the leaf's gap to the jamb (the description has no such field) [m
 #: `EASE_TO` [rad] of the leaf's turn, while the pull goes on.
 EASE_FROM = 0.05
 EASE_TO = 0.15
+#: A knob pulled is still held while the fingers stand this close to the gap they closed to
+#: on it [m] and a pad presses (`knob_held`): turned back while pulled, a knob centred
+#: between the pads (the ground truth) read one pad 0 N at one of the pull's checks (fresh
+#: soak episode 86: pads 66/58, 71/0, 65/56 N 0.2 s apart, the gap 40.0, 39.5, 39.9 mm) and
+#: the door, held, was given up. A knob slipping out of the pads closes them on its round
+#: side: the gap falls by millimetres.
+KNOB_GAP_TOL = 0.002
 
 
 def _axis_doors(ctx: OpenerContext) -> np.ndarray:
@@ -164,8 +172,16 @@ def pull_door(ctx: OpenerContext, deadline: float, angle: float = PULL_ANGLE) ->
     felt_hinge(ctx)
     duration = max(ctx.config.contact_time, PEAK * angle / PULL_RATE)
     twist, eased = _knob_ease(ctx, angle)
+    held = knob_held(ctx.backend.gripper_state(ctx.side).gap) if handle.is_knob(ctx) else None
     ctx.door_angle = carry_leaf(
-        ctx, angle, duration, deadline, "pulling the door", twist=twist, reach_ends=REACH_ENDS
+        ctx,
+        angle,
+        duration,
+        deadline,
+        "pulling the door",
+        twist=twist,
+        reach_ends=REACH_ENDS,
+        held=held,
     )
     ctx.handle_angle -= eased
     ctx.refresh_world()
@@ -179,6 +195,18 @@ def pull_door(ctx: OpenerContext, deadline: float, angle: float = PULL_ANGLE) ->
         )
     log.info("pulled the door to %.3f rad", ctx.door_angle)
     return "done"
+
+
+def knob_held(gap: float) -> Callable[[GripperState], bool]:
+    """Whether the gripper's report says a knob the fingers closed on to `gap` [m] is still
+    held: both pads touch, or the fingers still stand within `KNOB_GAP_TOL` of that gap
+    and a pad presses (`carry.carry_leaf`'s `held`)."""
+
+    def held(gs: GripperState) -> bool:
+        near = abs(gs.gap - gap) < KNOB_GAP_TOL
+        return gs.in_contact or (near and max(gs.finger_forces) > PAD_TOUCH)
+
+    return held
 
 
 def _knob_ease(ctx: OpenerContext, angle: float) -> tuple[Callable[[float], pin.SE3] | None, float]:

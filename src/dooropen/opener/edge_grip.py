@@ -24,13 +24,12 @@ import pinocchio as pin
 from dooropen.backend.base import GripperState
 from dooropen.control import CartesianServo
 from dooropen.opener.context import OpenerContext
+from dooropen.opener.touch import PAD_TOUCH
 
 __all__ = ["EvenPads", "pads_even", "recenter"]
 
 log = logging.getLogger(__name__)
 
-#: A pad presses the leaf above this force [N] (`recenter`'s `one_pad`).
-PAD_TOUCH = 2.0
 #: Pads count as even when their forces differ by at most this [N] ...
 EVEN_N = 6.0
 #: ... or by at most this share of their sum, whichever is larger.

@@ -102,8 +102,7 @@ def edge_held(leaf_thickness: float) -> Callable[[GripperState], bool]:
     """
 
     def held(gs: GripperState) -> bool:
-        between = abs(gs.gap - leaf_thickness) < pull.EDGE_GAP_TOL
-        return between and max(gs.finger_forces) > pull.PAD_TOUCH
+        return pull.pad_holds(gs, leaf_thickness, pull.EDGE_GAP_TOL)
 
     return held
 

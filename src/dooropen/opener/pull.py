@@ -46,6 +46,7 @@ __all__ = [
     "hook_edge",
     "knob_held",
     "leaf_tool_pose",
+    "pad_holds",
     "pull_door",
     "release_handle",
 ]
@@ -203,10 +204,16 @@ def knob_held(gap: float) -> Callable[[GripperState], bool]:
     and a pad presses (`carry.carry_leaf`'s `held`)."""
 
     def held(gs: GripperState) -> bool:
-        near = abs(gs.gap - gap) < KNOB_GAP_TOL
-        return gs.in_contact or (near and max(gs.finger_forces) > PAD_TOUCH)
+        return gs.in_contact or pad_holds(gs, gap, KNOB_GAP_TOL)
 
     return held
+
+
+def pad_holds(gs: GripperState, width: float, tol: float) -> bool:
+    """Whether the fingers stand within `tol` [m] of `width` [m] apart (what they hold is
+    still between them: had it left, they would close on nothing within a tick) and at least
+    one pad presses above `PAD_TOUCH` (`gap.edge_held`, `knob_held`)."""
+    return abs(gs.gap - width) < tol and max(gs.finger_forces) > PAD_TOUCH
 
 
 def _knob_ease(ctx: OpenerContext, angle: float) -> tuple[Callable[[float], pin.SE3] | None, float]:

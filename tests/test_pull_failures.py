@@ -13,7 +13,12 @@ and seed), each a few seconds:
 * episode 0 of `pull/left/knob/unlatched/closer5` (`thesis`): the edge hand, let go after
   the take-over, stood within the planner's clearance of the other arm and its fold was
   refused (`handing_over: INVALID_START`); now it first moves straight off
-  (`spring.FREE_MOVE`).
+  (`spring.FREE_MOVE`). The take-over that ended there came from a pre-hook pose 12 cm
+  beyond the edge; from `spring.TAKE_OUT`'s 8 cm its arm ends in another posture, clear of
+  the edge hand, in this episode and in every other pull episode of the matrix (80, and 24
+  more of its knob doors, searched by the log), so the test sets the pre-hook pose back to
+  12 cm to put the arms where they were (the move-off is kept: where the take-over's IK
+  puts the arm is not chosen for its distance to the hand that lets go).
 """
 
 from __future__ import annotations
@@ -24,6 +29,7 @@ import pytest
 
 from dooropen import DoorSpec, open_door
 from dooropen.episode import EpisodeResult
+from dooropen.opener import spring
 
 NOISE = (0.01, 0.02)  # the matrix's perception noise (σ position [m], σ angle [rad])
 
@@ -67,8 +73,9 @@ def test_a_held_knob_is_turned_back_while_the_leaf_is_pulled(
 
 
 def test_the_edge_hand_moves_off_the_other_arm_before_it_folds(
-    caplog: pytest.LogCaptureFixture,
+    caplog: pytest.LogCaptureFixture, monkeypatch: pytest.MonkeyPatch
 ) -> None:
+    monkeypatch.setattr(spring, "TAKE_OUT", 0.12)  # (`pull.HOOK_OUT`, the pose before)
     door = DoorSpec(
         width=1.093,
         handle_height=1.095,

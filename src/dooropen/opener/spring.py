@@ -152,6 +152,13 @@ WEDGE_HAND_END = (0.55, -0.28)
 #: The handle arm takes the edge over this far above the handle's axis [m] (clear of the
 #: lever, and of the edge hand below it).
 OVER_HANDLE = 0.15
+#: The take-over's pre-hook pose: the fingertips this far beyond the edge along the leaf's
+#: plane [m] (`pull.HOOK_OUT`, 0.12, before), and its line onto the edge at the speed of
+#: `hooking_edge`'s (`pull.HOOK_OUT` in `contact_time`): the arm comes during the swing to a
+#: pose planned 3 cm clear of the leaf as predicted (`takeover`), and the leaf is held by the
+#: other hand all the while. The base stood through the line: 0.24-0.34 s less in
+#: `handing_over` on four pull doors of the matrix (lever and knob, both profiles).
+TAKE_OUT = 0.08
 #: The handle arm waits during the swing with its hand here (forward, out to its side, up) [m].
 RAISED = (0.35, 0.4, 1.15)
 #: The arm taking the edge over keeps this far from the other arm [m].
@@ -340,7 +347,8 @@ def swing_wide(ctx: OpenerContext, deadline: float) -> str:
     def goal_of(T: pin.SE3, q: np.ndarray) -> np.ndarray:
         return elbow_back(ctx, T, q)
 
-    return swing.swing_door(ctx, deadline, takeover.during_swing(ctx, goal_of, -OVER_HANDLE))
+    ahead = takeover.during_swing(ctx, goal_of, -OVER_HANDLE, TAKE_OUT)
+    return swing.swing_door(ctx, deadline, ahead)
 
 
 def hand_over_edge(ctx: OpenerContext, deadline: float) -> str:
@@ -362,13 +370,15 @@ def hand_over_edge(ctx: OpenerContext, deadline: float) -> str:
     try:
         ctx.backend.set_gripper(hold, 0.09, cfg.gripper_effort)
         touch = CollisionWorld.GRIPPER_LINKS[hold]
-        chosen: tuple[JointPath | None, JointPath] | None = _came_ahead(ctx, deadline, touch, below)
+        chosen: tuple[JointPath | None, JointPath, float] | None = _came_ahead(
+            ctx, deadline, touch, below
+        )
         ctx.refresh_world()
         q = ctx.q_full()
         why = ""
         for flip in (False, True) if chosen is None else ():  # the hand's roll: z up, or down
             try:
-                T_pre = pull.edge_grasp_pose(ctx, ctx.door_angle, pull.HOOK_OUT, flip, below)
+                T_pre = pull.edge_grasp_pose(ctx, ctx.door_angle, TAKE_OUT, flip, below)
                 path = ctx.planner().plan_to_joints(q, elbow_back(ctx, T_pre, q))
             except (PlanningError, UnreachableError) as exc:
                 why = str(exc)
@@ -380,13 +390,15 @@ def hand_over_edge(ctx: OpenerContext, deadline: float) -> str:
             if line.fraction < 0.999:
                 why = f"onto the leaf's edge: blocked at {line.fraction:.0%} ({line.reason})"
                 continue
-            chosen = (path, line.path)
+            chosen = (path, line.path, TAKE_OUT)
             break
         if chosen is None:
             raise CheckError(f"taking the edge over: no way ({why})")
         if chosen[0] is not None:
             ctx.check_motion(ctx.run_path(chosen[0], deadline), "taking the edge over")
-        ctx.run_path(chosen[1], deadline, duration=cfg.contact_time, tolerance=math.inf)
+        # At `hooking_edge`'s speed onto the edge (`pull.HOOK_OUT` in `contact_time`).
+        onto = cfg.contact_time * chosen[2] / pull.HOOK_OUT
+        ctx.run_path(chosen[1], deadline, duration=onto, tolerance=math.inf)
         pull.close_on_edge(ctx, deadline)
     finally:
         ctx.side = edge_arm
@@ -408,10 +420,11 @@ def hand_over_edge(ctx: OpenerContext, deadline: float) -> str:
 
 def _came_ahead(
     ctx: OpenerContext, deadline: float, touch: tuple[str, ...], below: float
-) -> tuple[JointPath | None, JointPath] | None:
+) -> tuple[JointPath | None, JointPath, float] | None:
     """If the arm taking the edge over set off during the swing (`takeover`, in
     `ctx.moving_arm`): wait for it, and the line from where it is onto the edge at the
-    angle the leaf is felt at (either roll of the hand, the first whose line is clear); None
+    angle the leaf is felt at (either roll of the hand, the first whose line is clear) and its
+    length [m]; None
     if it did not set off, or did not get there, or neither line is clear (then the caller
     plans from where the arm is)."""
     moving, ctx.moving_arm = ctx.moving_arm, None
@@ -434,13 +447,13 @@ def _came_ahead(
         T_grasp = pull.edge_grasp_pose(ctx, ctx.door_angle, 0.0, flip, below)
         far = float(np.linalg.norm(T_grasp.translation - here.translation))
         turn = float(np.linalg.norm(pin.log3(here.rotation.T @ T_grasp.rotation)))
-        if far > pull.HOOK_OUT + AHEAD_OFF or turn > AHEAD_TURN:
+        if far > TAKE_OUT + AHEAD_OFF or turn > AHEAD_TURN:
             continue  # not the pre-hook pose of this roll (or the leaf not where predicted)
         with ctx.world.allowed(touch, ["door_leaf"]):
             line = ctx.planner().cartesian_line(q, T_grasp)
         if line.fraction >= 0.999:
             log.info("taking the edge over: the arm came during the swing (rolled: %s)", flip)
-            return None, line.path
+            return None, line.path, far
     log.info("taking the edge over: no line from where the arm came during the swing")
     return None
 

@@ -95,18 +95,21 @@ class Sender:
 
 
 def during_swing(
-    ctx: OpenerContext, goal_of: Callable[[pin.SE3, np.ndarray], np.ndarray], below: float
+    ctx: OpenerContext,
+    goal_of: Callable[[pin.SE3, np.ndarray], np.ndarray],
+    below: float,
+    out: float = pull.HOOK_OUT,
 ) -> Callable[[SwingPlan], Sender | None]:
     """For `swing.swing_door`'s `during`: the take-over move planned (`plan_ahead`) to the
-    edge `below` [m] below the handle's axis (negative: above), its joint goal for a tool
-    pose and a whole-robot configuration from `goal_of`, sent during the swing; None if no
-    start is clear."""
+    pre-hook pose `out` [m] beyond the edge `below` [m] below the handle's axis (negative:
+    above), its joint goal for a tool pose and a whole-robot configuration from `goal_of`,
+    sent during the swing; None if no start is clear."""
 
     def make(sp: SwingPlan) -> Sender | None:
         traj, t_sent = sp.moving
         rest = float(traj.duration) - (ctx.backend.time - t_sent)
         after = max(0.0, rest) + ctx.config.settle
-        ahead = plan_ahead(ctx, sp, traj.positions[-1], after, goal_of, below)
+        ahead = plan_ahead(ctx, sp, traj.positions[-1], after, goal_of, below, out)
         return None if ahead is None else Sender(ctx, ahead, sp.moving)
 
     return make
@@ -119,6 +122,7 @@ def plan_ahead(
     after: float,
     goal_of: Callable[[pin.SE3, np.ndarray], np.ndarray],
     below: float,
+    out: float = pull.HOOK_OUT,
 ) -> Ahead | None:
     """Plan the handle arm's move to the take-over's pre-hook pose for the swing's end and
     when in the swing to send it (see the module docstring); None if no start is clear.
@@ -131,6 +135,7 @@ def plan_ahead(
         goal_of: The handle arm's joint goal for a tool pose [base_footprint] and a
             whole-robot configuration (`spring.elbow_back`).
         below: The grasp this far below the handle's axis [m] (negative: above it).
+        out: The pre-hook pose this far beyond the edge along the leaf's plane [m].
     """
     assert ctx.handle_arm is not None
     plan, hinge, sweep, duration, ramp = sp.plan, sp.hinge, sp.sweep, sp.duration, sp.ramp
@@ -164,7 +169,7 @@ def plan_ahead(
         traj: Trajectory | None = None
         why = ""
         for flip in (False, True):  # the hand's roll as `spring.hand_over_edge` tries them
-            T_pre = T_rel(1.0, False) * pull.edge_grasp_pose(ctx, a_end, pull.HOOK_OUT, flip, below)
+            T_pre = T_rel(1.0, False) * pull.edge_grasp_pose(ctx, a_end, out, flip, below)
             try:
                 goal = goal_of(T_pre, q_start)
                 path = ctx.planner().plan_to_joints(q_start, goal)

@@ -43,6 +43,7 @@ from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.handle import wait_open
 from dooropen.opener.posture import PostureServo
+from dooropen.opener.through import ARM_LAG_S
 from dooropen.planning import Trajectory
 
 __all__ = [
@@ -385,12 +386,14 @@ def clear_of_swing(
     T_ob0, R = o.T_odom_base, o.T_odom_base.rotation
     elapsed = b.time - t_sent
     rest = max(float(traj.duration) - elapsed, 0.0)
-    todo = traj.positions[traj.times >= elapsed][:, cols]
     n = len(plan)
     try:
         checker = world.group_checker(group)
         checker.set_fixed(ctx.q_full())
         for wait in np.arange(0.0, rest, START_STEP):
+            # The samples the arm may still be at once the leaf moves (lagging by up to
+            # `ARM_LAG_S`): those it has passed by then were planned round the leaf standing.
+            todo = traj.positions[traj.times + ARM_LAG_S >= elapsed + wait][:, cols]
             # Where the leaf goes while the arm still moves (the share of the swing by then).
             u_end = profile((rest - wait) / duration, ramp)
             copies = list(nominal)

@@ -65,3 +65,32 @@ def test_the_swing_waits_only_for_the_rest_of_the_arms_move(
     assert len(waits) == 1 and waits[0] < 1.0  # 2.83 s testing samples already passed
     took = {s["name"]: s["t_end_s"] - s["t_start_s"] for s in res.states}
     assert took["swinging_door"] < 9.5  # 11.02 s
+
+
+def test_the_last_fold_is_the_route_soonest_within_the_flank(
+    caplog: pytest.LogCaptureFixture,
+) -> None:
+    # Episode 0 of `pull/left/lever/latched/noclose`: of the 12 fold routes planned before
+    # (`pull_through.FOLD_PLANS`) the one soonest within the base's flank let the base drive
+    # on after 3.6 s; of `pull_through.PASS_FOLD_PLANS` after 3.0 s.
+    door = DoorSpec(
+        width=0.961,
+        handle_height=1.03,
+        hinge="left",
+        opening="pull",
+        handle_type="lever",
+        latch="latched",
+        closing_spring=0.0,
+    )
+    with caplog.at_level(logging.INFO, logger="dooropen.opener.pull_through"):
+        res = open_door(
+            door, start=(-1.2, 0.35, 0.7), profile="thesis", noise=(0.01, 0.02), seed=16000
+        )
+    assert res.status == "SUCCESS", res.reason
+    assert res.max_frame_contact_N <= 50.0
+    after = [
+        float(m.split("drives on after ")[1].split(" s")[0])
+        for m in caplog.messages
+        if "drives on after" in m
+    ]
+    assert len(after) == 1 and after[0] < 3.3  # 3.6 s from 12 routes

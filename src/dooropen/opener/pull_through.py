@@ -125,6 +125,10 @@ LEAF_PARTS = LEAF_OBSTACLE_NAMES
 FOLD_LAG = 0.25
 #: Paths planned for a fold, each from other seeds; the quickest is taken.
 FOLD_PLANS = 12
+#: ... for the last fold, beside the leaf, with the base waiting until the fold is within
+#: its flank (`fold_on_the_way`; the sampling planner's routes brought the arm in after
+#: 2.7-5.0 s, seeds apart).
+PASS_FOLD_PLANS = 36
 #: The arm waits this long after the hand let go before it folds [s]: a closer lays the leaf
 #: onto the flank (the fold is planned round the leaf where it rests).
 LAND_WAIT = 0.0
@@ -156,7 +160,7 @@ def fold_on_the_way(ctx: OpenerContext, deadline: float, angles: tuple[float, ..
     ctx.world.set_obstacles(others + leaves)
     try:
         t_clear, traj = min(
-            ((clear_to_pass(ctx, t), t) for t in fold_plans(ctx)),
+            ((clear_to_pass(ctx, t), t) for t in fold_plans(ctx, plans=PASS_FOLD_PLANS)),
             key=lambda c: (c[0], float(c[1].duration)),
         )
     finally:
@@ -171,7 +175,9 @@ def fold_on_the_way(ctx: OpenerContext, deadline: float, angles: tuple[float, ..
     ctx.arm_watch = arm_blocked(ctx, traj.names, traj.times, traj.positions, t0, FOLD_LAG)
 
 
-def fold_plans(ctx: OpenerContext, side: Side | None = None) -> list[Trajectory]:
+def fold_plans(
+    ctx: OpenerContext, side: Side | None = None, plans: int = FOLD_PLANS
+) -> list[Trajectory]:
     """Timed paths of arm `side` (default the working arm) to its folded pose within the base,
     planned in the current world with `FOLD_PLANS` planner seeds (a sampling planner's path
     round the leaf may wind: seeds gave 4.5–10.8 s for the same fold); at least one. Each is
@@ -193,7 +199,7 @@ def fold_plans(ctx: OpenerContext, side: Side | None = None) -> list[Trajectory]
         cfg = ctx.config
         out: list[Trajectory] = []
         error: PlanningError | None = None
-        for k in range(FOLD_PLANS):
+        for k in range(plans):
             planner = ctx.planner()
             planner.seed += k
             try:

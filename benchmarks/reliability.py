@@ -19,6 +19,10 @@ Parts (default all, in one process; run them as separate processes and `--merge`
   hash seeds): identical JSON apart from the wall-time fields.
 * `soak`: `--soak-n` random episodes in this process (RSS growth after a warm-up) and
   `--soak-fresh-n` in a fresh process each: crashes and hangs.
+* `wide` (not in the default parts): `--wide-n` episodes over the whole valid `DoorSpec`
+  space (`wide_door`: every field over its range, ends included; start poses anywhere in
+  front, either profile, noise up to 1 cm / 0.02 rad), each in a fresh process: statuses,
+  crashes, failure classes, frame contact, each failure's spec (`--replay` it).
 
 The last line with --json is one object with fuzz_n, fuzz_clean_rate, fault_classes,
 false_success, hangs, max_frame_contact_N, reproducible, soak_n, soak_crashes,
@@ -1029,6 +1033,118 @@ def soak_fresh(n: int, workers: int = 2, budget_s: float = math.inf) -> dict[str
     }
 
 
+# -- wide -------------------------------------------------------------------------------------
+#: `wide_door` draws each numeric `DoorSpec` field with this probability (else the default),
+#: so that a failure can be told from the few fields that differ ...
+WIDE_P_FIELD = 0.4
+#: ... and a drawn field at either end of its range with this probability each.
+WIDE_P_END = 0.2
+#: Door closers of the wide sampler [N·m/rad] (the issue's 1-10, and none twice as often).
+WIDE_CLOSERS = (0.0, 0.0, 1.0, 2.0, 5.0, 8.0, 10.0)
+#: Knobs need this much backset at least (`open --help`).
+KNOB_BACKSET = 0.08
+
+
+def wide_door(rng: np.random.Generator) -> dict[str, Any]:
+    """A valid door of the whole `DoorSpec` space, as the keyword arguments of `DoorSpec`:
+    push or pull, either hinge, lever or knob, latched or not, a closer of `WIDE_CLOSERS`,
+    and each numeric field (but the closer, the handle's stop and the wall's length) drawn
+    over its range, ends included (`WIDE_P_FIELD`, `WIDE_P_END`). A draw `DoorSpec` refuses
+    is drawn again."""
+    while True:
+        knob = bool(rng.random() < 0.3)
+        d: dict[str, Any] = {
+            "opening": str(rng.choice(["push", "pull"])),
+            "hinge": str(rng.choice(["left", "right"])),
+            "handle_type": "knob" if knob else "lever",
+            "latch": "latched" if rng.random() < 0.7 else "unlatched",
+            "closing_spring": float(rng.choice(WIDE_CLOSERS)),
+        }
+        for k, (lo, hi, _) in DoorSpec._RANGES.items():
+            if k in ("closing_spring", "handle_max_angle", "wall_half_length"):
+                continue
+            if rng.random() > WIDE_P_FIELD:
+                continue
+            if k == "handle_backset" and knob:
+                lo = KNOB_BACKSET
+            u = rng.random()
+            v = lo if u < WIDE_P_END else hi if u < 2 * WIDE_P_END else rng.uniform(lo, hi)
+            d[k] = round(float(v), 4)
+        if knob and "handle_backset" not in d:
+            d["handle_backset"] = 0.09
+        try:
+            DoorSpec(**d)
+        except InvalidSpecError:
+            continue
+        return d
+
+
+def wide_jobs(n: int, seed: int) -> list[dict[str, Any]]:
+    """`n` episodes of `wide_door` doors as `EpisodeSpec` dicts: start poses anywhere in
+    front of the doorway (x -2.5..-1.0 m, y -1..1 m, any heading), either profile,
+    perception noise up to 1 cm / 0.02 rad, odometry noise half the time."""
+    from dooropen.sweeps.spec import EpisodeSpec
+
+    rng = np.random.default_rng(seed)
+    base = DoorSpec()
+    jobs = []
+    for i in range(n):
+        door = {k: v for k, v in wide_door(rng).items() if getattr(base, k) != v}
+        start = (
+            float(rng.uniform(-2.5, -1.0)),
+            float(rng.uniform(-1.0, 1.0)),
+            float(rng.uniform(-math.pi, math.pi)),
+        )
+        jobs.append(
+            EpisodeSpec(
+                index=i,
+                door=door,
+                start=start,
+                profile=str(rng.choice(["thesis", "fast"])),
+                noise_pos=float(rng.uniform(0, 0.01)),
+                noise_ang=float(rng.uniform(0, 0.02)),
+                odometry_noise=bool(rng.random() < 0.5),
+                seed=1000 * seed + i,
+            ).to_dict()
+        )
+    return jobs
+
+
+def wide(n: int, workers: int = 2, seed: int = 1) -> dict[str, Any]:
+    """`n` episodes of `wide_jobs`, each in a fresh process (`workers` at a time): statuses,
+    crashes, the failures by state and reason (the first words of each), the largest frame
+    contact, and every episode not SUCCESS with its spec to replay."""
+    from dooropen.sweeps.worker import run_isolated
+
+    statuses: dict[str, int] = {}
+    classes: dict[str, int] = {}
+    failed: list[dict[str, Any]] = []
+    crashes, max_frame = 0, 0.0
+    with ThreadPoolExecutor(workers) as ex:
+        for rec in ex.map(run_isolated, wide_jobs(n, seed)):
+            res = rec["result"]
+            if rec["error"] is not None or res is None:
+                crashes += 1
+                status, reason, frame = "crash", str(rec["error"])[:200], 0.0
+            else:
+                status, reason = res["status"], res["reason"]
+                frame = res["max_frame_contact_N"]
+            statuses[status] = statuses.get(status, 0) + 1
+            max_frame = max(max_frame, frame)
+            if status != "SUCCESS":
+                why = f"{status} {' '.join(reason.split()[:4])}"
+                classes[why] = classes.get(why, 0) + 1
+                failed.append(_over_record(rec["spec"], frame, status, reason))
+    return {
+        "wide_n": n,
+        "wide_statuses": statuses,
+        "wide_crashes": crashes,
+        "wide_classes": dict(sorted(classes.items(), key=lambda kv: -kv[1])),
+        "wide_max_frame_contact_N": max_frame,
+        "wide_failed": failed,
+    }
+
+
 # -- report -----------------------------------------------------------------------------------
 def summary(r: dict[str, Any]) -> dict[str, Any]:
     frames = [
@@ -1038,6 +1154,7 @@ def summary(r: dict[str, Any]) -> dict[str, Any]:
             "safety_max_frame_contact_N",
             "soak_max_frame_contact_N",
             "soak_fresh_max_frame_contact_N",
+            "wide_max_frame_contact_N",
         )
     ]
     return {
@@ -1061,6 +1178,10 @@ def summary(r: dict[str, Any]) -> dict[str, Any]:
         "soak_fresh_n": r.get("soak_fresh_n", 0),
         "soak_crashes": r.get("soak_crashes", 0) + r.get("soak_fresh_crashes", 0),
         "soak_rss_growth_mb": r.get("soak_rss_growth_mb", 0.0),
+        "wide_n": r.get("wide_n", 0),
+        "wide_statuses": r.get("wide_statuses", {}),
+        "wide_crashes": r.get("wide_crashes", 0),
+        "wide_classes": r.get("wide_classes", {}),
     }
 
 
@@ -1211,14 +1332,15 @@ def main() -> None:
     ap.add_argument(
         "--part",
         action="append",
-        choices=("fuzz", "faults", "safety", "repro", "soak", "soak-fresh"),
+        choices=("fuzz", "faults", "safety", "repro", "soak", "soak-fresh", "wide"),
     )
     ap.add_argument("--fuzz-n", type=int, default=5000)
     ap.add_argument("--fault-n", type=int, default=10)
     ap.add_argument("--repro-n", type=int, default=20)
     ap.add_argument("--soak-n", type=int, default=500)
     ap.add_argument("--soak-fresh-n", type=int, default=500)
-    ap.add_argument("--workers", type=int, default=2, help="processes of the fresh soak")
+    ap.add_argument("--wide-n", type=int, default=80, help="episodes of the wide sampler")
+    ap.add_argument("--workers", type=int, default=2, help="processes of the fresh soak, wide")
     ap.add_argument("--budget-s", type=float, default=math.inf, help="time budget of a soak [s]")
     ap.add_argument("--out", type=Path)
     ap.add_argument("--merge", nargs="+", type=Path)
@@ -1251,6 +1373,8 @@ def main() -> None:
                 r.update(repro(a.repro_n))
             elif part == "soak":
                 r.update(soak(a.soak_n, budget_s=a.budget_s))
+            elif part == "wide":
+                r.update(wide(a.wide_n, a.workers))
             else:
                 r.update(soak_fresh(a.soak_fresh_n, a.workers, budget_s=a.budget_s))
             r[f"{part}_wall_s"] = time.perf_counter() - t0

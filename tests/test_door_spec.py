@@ -30,6 +30,8 @@ def test_default_is_the_thesis_door() -> None:
         ("opening", "slide", "opening must be one of push, pull, got 'slide'"),
         ("latch", "open", "latch must be one of latched, unlatched, locked, got 'open'"),
         ("handle_type", "crank", "handle_type must be one of lever, knob, got 'crank'"),
+        ("closing_spring", -5.0, "closing_spring must be >= 0 N·m/rad, got -5.0"),
+        ("leaf_mass", 0.0, "leaf_mass must be > 0 kg, got 0.0"),
     ],
 )
 def test_each_bad_field_has_its_own_message(field: str, value: object, message: str) -> None:
@@ -68,3 +70,15 @@ def test_geometry_invariants(hinge: str, opening: str) -> None:
     )
     assert d.rot_dir is expected
     assert math.isclose(np.linalg.det(g.R_leaf_handle), 1.0)
+
+
+def test_a_handle_that_does_not_fit_names_what_would() -> None:
+    with pytest.raises(InvalidSpecError) as err:
+        DoorSpec(width=0.6, lever_length=0.2, handle_backset=0.12)
+    (why,) = err.value.problems
+    assert why == (
+        "lever_length 0.2 m + handle_backset 0.12 m reach past the middle of the 0.6 m leaf, "
+        "5 cm to spare (lever_length at most 0.130 m, or a width of at least 0.740 m)"
+    )
+    DoorSpec(width=0.6, lever_length=0.13, handle_backset=0.12)  # each alternative fits
+    DoorSpec(width=0.74, lever_length=0.2, handle_backset=0.12)

@@ -111,6 +111,7 @@ def bad_description_dict(draw: st.DrawFn) -> dict[str, object]:
             "leaf_thickness": (0.01, 0.15),
             "wall_thickness": (0.05, 0.6),
             "frame_width": (0.02, 0.3),
+            "max_open_angle": (0.1, math.pi),
         }
         k = draw(st.sampled_from(list(ranges)))
         lo, hi = ranges[k]

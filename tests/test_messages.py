@@ -21,7 +21,7 @@ from dooropen.messages import (
 )
 
 THESIS_KEYS = ["width", "height", "latch_state", "handle_rot_angle", "rot_dir", "push_pull"]
-KEYS = [*THESIS_KEYS, "leaf_thickness", "wall_thickness", "frame_width"]
+KEYS = [*THESIS_KEYS, "leaf_thickness", "wall_thickness", "frame_width", "max_open_angle"]
 
 
 def thesis_door(**changes: object) -> DoorDescription:
@@ -83,6 +83,12 @@ def test_valid_description_validates_clean() -> None:
         ),
         ("frame_width", -0.06, "frame_width must be > 0 m, got -0.06"),
         ("frame_width", None, "frame_width must be a number, got None"),
+        ("max_open_angle", math.nan, "max_open_angle is NaN"),
+        (
+            "max_open_angle",
+            4.0,
+            "max_open_angle 4.0 rad is outside the plausible range [0.1, pi] rad",
+        ),
     ],
 )
 def test_each_numeric_problem_has_its_own_message(field: str, value: object, message: str) -> None:
@@ -230,6 +236,7 @@ def test_the_thesis_message_gets_the_default_sizes() -> None:
     door = DoorDescription.from_dict(d)
     assert door == thesis_door()
     assert (door.leaf_thickness, door.wall_thickness, door.frame_width) == (0.04, 0.1, 0.06)
+    assert door.max_open_angle == 1.9
     thick = DoorDescription.from_dict(
         d | {"wall_thickness": 0.2, "leaf_thickness": np.float32(0.05)}
     )

@@ -83,6 +83,11 @@ def test_bad_info_when_the_frames_are_missing() -> None:
     [
         (DoorSpec(latch="locked"), "unsupported: locked door"),
         (DoorSpec(latch="locked", opening="pull"), "unsupported: locked door"),
+        (
+            DoorSpec(opening="pull", max_open_angle=1.5),
+            "unsupported: a pull door that stops at 86° (max_open_angle 1.50 rad): the base"
+            " passes a 0.90 m doorway's leaf from 89° (1.55 rad) on",
+        ),
     ],
 )
 def test_unsupported_doors_fail_before_moving(door: DoorSpec, what: str) -> None:

@@ -152,7 +152,7 @@ class DoorSpec:
             elif not math.isfinite(v):
                 out.append(f"{f.name} must be finite, got {v}")
             elif v < 0 or (v == 0 and lo > 0):
-                out.append(f"{f.name} must be > 0 {unit}, got {v}")
+                out.append(f"{f.name} must be {'>' if lo > 0 else '>='} 0 {unit}, got {v}")
             elif not lo <= v <= hi:
                 out.append(
                     f"{f.name} {v} {unit} is outside the plausible range [{lo}, {hi}] {unit}"
@@ -164,10 +164,20 @@ class DoorSpec:
                     f"{self.unlatch_angle} rad"
                 )
             if self.handle_height + 0.1 > self.height:
-                out.append(f"handle_height {self.handle_height} m leaves no leaf above it")
+                out.append(
+                    f"handle_height {self.handle_height} m leaves no leaf above it (at most "
+                    f"height - 0.1 = {self.height - 0.1:.3g} m)"
+                )
             reach = self.lever_length if self.handle_type == "lever" else KNOB_RADIUS
             if reach + self.handle_backset + 0.05 > self.width / 2:
-                out.append("lever_length + handle_backset reach past the middle of the leaf")
+                what = "lever_length" if self.handle_type == "lever" else "the knob's radius"
+                most = self.width / 2 - 0.05 - self.handle_backset
+                alt = f"lever_length at most {most:.3f} m, or " if most >= 0.08 else ""
+                out.append(
+                    f"{what} {reach} m + handle_backset {self.handle_backset} m reach past the"
+                    f" middle of the {self.width} m leaf, 5 cm to spare ({alt}a width of at "
+                    f"least {2 * (reach + self.handle_backset + 0.05):.3f} m)"
+                )
         return out
 
     @property
@@ -207,6 +217,7 @@ class DoorSpec:
             leaf_thickness=self.thickness,
             wall_thickness=self.wall_thickness,
             frame_width=DoorGeometry.FRAME_WIDTH,
+            max_open_angle=self.max_open_angle,
         )
 
     @cached_property

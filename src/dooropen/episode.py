@@ -15,6 +15,7 @@ import functools
 import gc
 import logging
 import math
+import numbers
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -141,6 +142,12 @@ def open_door(
         The strict, ground-truth result.
     """
     door = door_spec if door_spec is not None else DoorSpec()
+    if not isinstance(door, DoorSpec):
+        raise InvalidSpecError(
+            [f"door_spec must be a DoorSpec (e.g. DoorSpec(width=0.9)), got {door_spec!r}"]
+        )
+    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or not 0 <= seed < 2**32:
+        raise InvalidSpecError([f"seed must be an integer in [0, 2**32), got {seed!r}"])
     cfg = config or OpenerConfig.for_profile(profile)
     if hold_handle is not None:
         cfg = dataclasses.replace(cfg, hold_handle=bool(hold_handle))

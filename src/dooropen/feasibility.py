@@ -196,17 +196,23 @@ def feasibility_problems(
     grip_offset = float(T_axis_grip.translation[1])
     thickness = _described(d, "leaf_thickness", a.leaf_thickness)
     wall = _described(d, "wall_thickness", a.wall_thickness)
-    # 1. The doorway.
+    # 1. The doorway, with the leaf open as far as the base pushes it or its stop lets it.
+    stop = _described(d, "max_open_angle", a.open_angle)
+    angle = min(a.open_angle, stop)
     clear = clear_width(
-        d.width, right, push, T_doors_handle, grip_offset, thickness, a.open_angle, a.lever_radius
+        d.width, right, push, T_doors_handle, grip_offset, thickness, angle, a.lever_radius
     )
     need = 2 * BASE_HALF_WIDTH + a.margin
     if clear < need:
+        if angle < a.open_angle:
+            wider = f"a door stop at {math.degrees(a.open_angle):.0f}° or more is needed"
+        else:
+            wider = f"a doorway of at least {d.width + need - clear:.2f} m is needed"
         out.append(
             f"infeasible: the doorway's clear width with the leaf open to "
-            f"{math.degrees(a.open_angle):.0f}° is {clear:.3f} m, below the base's "
-            f"{2 * BASE_HALF_WIDTH:.3f} m + {a.margin:.2f} m margin (a doorway of at least "
-            f"{d.width + need - clear:.2f} m is needed)"
+            f"{math.degrees(angle):.0f}°{' (its stop)' if angle < a.open_angle else ''} is "
+            f"{clear:.3f} m, below the base's {2 * BASE_HALF_WIDTH:.3f} m + {a.margin:.2f} m "
+            f"margin ({wider})"
         )
     # 2. The handle from the optimal pose.
     T_doors_grip = T_doors_handle * T_axis_grip

@@ -4,10 +4,12 @@ They rebuild the thesis' two ROS messages:
 
 * ``Doors.msg``: ``float32 width``, ``float32 height``, ``int32 latch_state``,
   ``float32 handle_rot_angle``, ``int32 rot_dir``, ``int32 push_pull`` -> `DoorDescription`,
-  with the ``int32`` codes replaced by str-valued enums so that JSON stays readable, and three
+  with the ``int32`` codes replaced by str-valued enums so that JSON stays readable, and four
   optional fields the thesis' message lacks (``leaf_thickness``, ``wall_thickness``,
-  ``frame_width``): the planning world is built with them; a message without them (the
-  thesis' six fields) gets the defaults 0.04 / 0.1 / 0.06 m.
+  ``frame_width``: the planning world is built with them; ``max_open_angle``, the door stop,
+  which a map of the building gives and no camera sees: a door that cannot open as far as
+  the doorway needs is refused before anything moves); a message without them (the thesis'
+  six fields) gets the defaults 0.04 / 0.1 / 0.06 m and 1.9 rad.
 * ``Opening_progress.msg``: ``progress`` -> `Progress`, whose `ProgressStatus` is BAD_INFO
   (invalid or insufficient information) or STARTING in answer to a description, then SUCCESS
   (door open, robot drove through) or FAILURE at the end.
@@ -85,10 +87,12 @@ _RANGES: dict[str, tuple[float, float, str, str]] = {
     "leaf_thickness": (0.01, 0.15, "m", "[0.01, 0.15]"),
     "wall_thickness": (0.05, 0.6, "m", "[0.05, 0.6]"),
     "frame_width": (0.02, 0.3, "m", "[0.02, 0.3]"),
+    "max_open_angle": (0.1, math.pi, "rad", "[0.1, pi]"),
 }
-#: The optional fields (not in the thesis' message) and their defaults [m].
+#: The optional fields (not in the thesis' message) and their defaults [m, rad] (door stops
+#: sit at 100-110°: `feasibility.Feasibility.open_angle`).
 OPTIONAL_DEFAULTS: Mapping[str, float] = MappingProxyType(
-    {"leaf_thickness": 0.04, "wall_thickness": 0.1, "frame_width": 0.06}
+    {"leaf_thickness": 0.04, "wall_thickness": 0.1, "frame_width": 0.06, "max_open_angle": 1.9}
 )
 # Slack on the upper bounds so that float32 values (the thesis' type) of pi/2 still pass.
 _RANGE_TOL = 1e-6
@@ -169,6 +173,8 @@ class DoorDescription:
             (optional).
         frame_width: Width of the jambs and the header, seen from the front [m], plausible in
             [0.02, 0.3] (optional).
+        max_open_angle: How far the leaf opens before its door stop [rad], plausible in
+            [0.1, pi] (optional: a map of the building gives it, no camera sees it).
     """
 
     width: float
@@ -180,6 +186,7 @@ class DoorDescription:
     leaf_thickness: float = OPTIONAL_DEFAULTS["leaf_thickness"]
     wall_thickness: float = OPTIONAL_DEFAULTS["wall_thickness"]
     frame_width: float = OPTIONAL_DEFAULTS["frame_width"]
+    max_open_angle: float = OPTIONAL_DEFAULTS["max_open_angle"]
 
     def validate(self) -> list[str]:
         """Return every problem of the description, one specific message each (empty if valid)."""

@@ -50,6 +50,10 @@ __all__ = [
 BOX = mujoco.mjtGeom.mjGEOM_BOX
 ENV_PREFIXES = {"wall": "wall_", "frame": "frame_", "leaf": "door_leaf", "handle": "door_lever"}
 WALL_HEIGHT = 2.6
+#: The wall rises at least this far above the frame's header [m] (a 2.6 m doorway's header
+#: reaches 2.66 m: the wall above it had a negative height and MuJoCo refused the scene; the
+#: planning world raises its wall the same way, `collision.door_scene`).
+WALL_ABOVE_HEADER = 0.1
 #: Name prefix of the contact sensors that tell the judge when the robot touches the wall/frame.
 JUDGE_SENSOR_PREFIX = "judge_touch_"
 #: Name prefix of the contact sensors of the robot's parts against the door's leaf (`LEAF_BODY`).
@@ -102,11 +106,12 @@ def look_at_xyaxes(eye, target, up=(0.0, 0.0, 1.0)) -> list[float]:
 def _wall(world: mujoco.MjsBody, door: DoorSpec) -> None:
     t = door.wall_thickness / 2
     hw, f, L, h = door.width / 2, DoorGeometry.FRAME_WIDTH, door.wall_half_length, door.height
+    top = max(WALL_HEIGHT, h + f + WALL_ABOVE_HEADER)
     wall = [0.82, 0.80, 0.74, 1]
     frame = [0.45, 0.42, 0.40, 1]
-    _box(world, "wall_left", [-t, hw + f, 0], [t, L, WALL_HEIGHT], wall)
-    _box(world, "wall_right", [-t, -L, 0], [t, -hw - f, WALL_HEIGHT], wall)
-    _box(world, "wall_top", [-t, -hw - f, h + f], [t, hw + f, WALL_HEIGHT], wall)
+    _box(world, "wall_left", [-t, hw + f, 0], [t, L, top], wall)
+    _box(world, "wall_right", [-t, -L, 0], [t, -hw - f, top], wall)
+    _box(world, "wall_top", [-t, -hw - f, h + f], [t, hw + f, top], wall)
     _box(world, "frame_jamb_left", [-t - 0.005, hw, 0], [t + 0.005, hw + f, h + f], frame)
     _box(world, "frame_jamb_right", [-t - 0.005, -hw - f, 0], [t + 0.005, -hw, h + f], frame)
     _box(world, "frame_header", [-t - 0.005, -hw, h], [t + 0.005, hw, h + f], frame)

@@ -31,6 +31,7 @@ import numpy as np
 import pinocchio as pin
 
 from dooropen.backend.base import GripperState
+from dooropen.messages import DoorDescription
 from dooropen.opener import pull, pull_through
 from dooropen.opener.carry import carry_leaf, hinge_odom, ramp_time, rotation_about, timing
 from dooropen.opener.config import CheckError
@@ -38,7 +39,17 @@ from dooropen.opener.context import ODOM, OpenerContext
 from dooropen.opener.gap_start import GapMove, earliest_start
 from dooropen.opener.swing import SPEED_SHARE, SWING_ANGLE, release_edge
 
-__all__ = ["GAP_SPEED", "edge_held", "felt_angle", "folded", "land_leaf", "leaf_frame", "swing_end"]
+__all__ = [
+    "GAP_SPEED",
+    "edge_held",
+    "felt_angle",
+    "folded",
+    "land_leaf",
+    "leaf_frame",
+    "pass_angle",
+    "swing_end",
+    "swing_stop",
+]
 
 log = logging.getLogger(__name__)
 
@@ -259,6 +270,32 @@ def swing_end(width: float, leaf_thickness: float) -> float:
     flank = width / 2 - HALF_BASE
     a = _angle_at(s, leaf_thickness, flank - CORNER_CLEAR - SWING_MARGIN)
     return min(SWING_ANGLE, max(MIN_SWING_END, a))
+
+
+#: The swing ends this far [rad] short of the leaf's stop where the stop comes first (the leaf
+#: pulled against its stop would be pulled out of the hand).
+STOP_SHY = 0.03
+
+
+def swing_stop(d: DoorDescription) -> float:
+    """Where the swing ends [rad]: `swing_end`, or `STOP_SHY` short of the described stop
+    (`DoorDescription.max_open_angle`) if that comes first (`kinds.unsupported` refused a stop
+    short of `pass_angle`)."""
+    return min(swing_end(d.width, d.leaf_thickness), d.max_open_angle - STOP_SHY)
+
+
+def pass_angle(width: float, leaf_thickness: float) -> float:
+    """The least leaf angle [rad] at which the base on the centre line passes the latch edge:
+    its back face there `CORNER_CLEAR` off the base's path (`swing_end` less its
+    `SWING_MARGIN`), and at least `MIN_SWING_END`, from where the take-over was measured. A
+    pull door whose stop is nearer than this cannot be passed (`kinds.unsupported`).
+
+    Args:
+        width: Clear width of the doorway [m].
+        leaf_thickness: Thickness of the leaf [m].
+    """
+    flank = width / 2 - HALF_BASE
+    return max(MIN_SWING_END, _angle_at(width - pull.GAP, leaf_thickness, flank - CORNER_CLEAR))
 
 
 def leaf_room(width: float, leaf_thickness: float) -> float:

@@ -10,11 +10,12 @@ place the handle (`hold_reach.hold_problem`); the others release first (`push_le
 from __future__ import annotations
 
 import logging
+import math
 
 from dooropen.messages import DoorDescription, LatchState, PushPull
 from dooropen.opener.closing import with_close_behind
 from dooropen.opener.config import OpenerConfig
-from dooropen.opener.gap import HALF_BASE, MIN_MARGIN, leaf_room
+from dooropen.opener.gap import HALF_BASE, MIN_MARGIN, leaf_room, pass_angle
 from dooropen.opener.hold_reach import HandleSeen, hold_problem
 from dooropen.opener.pull_ajar import PULL_AJAR
 from dooropen.opener.pull_lever import PULL_LEVER
@@ -70,6 +71,13 @@ def unsupported(d: DoorDescription, config: OpenerConfig | None = None) -> list[
             f"a {d.width:.2f} m pull doorway leaves no room for the leaf beside the base"
             f" ({100 * leaf_room(d.width, d.leaf_thickness):.1f} cm; pull_spring needs"
             f" more than {need:.2f} m with a {100 * d.leaf_thickness:.0f} cm leaf)"
+        )
+    stop = pass_angle(d.width, d.leaf_thickness)
+    if d.push_pull is PushPull.PULL and d.max_open_angle < stop:
+        out.append(
+            f"a pull door that stops at {math.degrees(d.max_open_angle):.0f}° (max_open_angle"
+            f" {d.max_open_angle:.2f} rad): the base passes a {d.width:.2f} m doorway's leaf"
+            f" from {math.degrees(stop):.0f}° ({stop:.2f} rad) on"
         )
     return out
 

@@ -116,6 +116,7 @@ from dooropen.opener import edge_grip, gap, gap_start, handle, pull, pull_throug
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.swing import arm_arrived, release_edge
+from dooropen.opener.takeover import Links
 from dooropen.planning import JointPath, PlanningError, Trajectory, time_parameterize
 
 __all__ = [
@@ -150,7 +151,7 @@ MIN_SPRING_PULL = 0.26
 #: standing 2 s longer) in 2 of 4 doors.
 WEDGE_HAND_END = (0.55, -0.28)
 #: The handle arm takes the edge over this far above the handle's axis [m] (clear of the
-#: lever, and of the edge hand below it).
+#: lever, and of the edge hand below it; lower where that has no way: `takeover.heights`).
 OVER_HANDLE = 0.15
 #: The take-over's pre-hook pose: the fingertips this far beyond the edge along the leaf's
 #: plane [m] (`pull.HOOK_OUT`, 0.12, before), and its line onto the edge at the speed of
@@ -311,7 +312,7 @@ def hook_edge_other(ctx: OpenerContext, deadline: float) -> str:
     the handle; the swing's end is `WEDGE_HAND_END`."""
     ctx.side = _other(ctx.handle_arm or ctx.side)
     ctx.hand_end = WEDGE_HAND_END
-    ctx.swing_to = gap.swing_end(ctx.description.width, ctx.description.leaf_thickness)
+    ctx.swing_to = gap.swing_stop(ctx.description)
     return pull.hook_edge(ctx, deadline)
 
 
@@ -352,9 +353,9 @@ def swing_wide(ctx: OpenerContext, deadline: float) -> str:
 
 
 def hand_over_edge(ctx: OpenerContext, deadline: float) -> str:
-    """The handle arm takes the leaf's edge `OVER_HANDLE` above the handle while the edge
-    hand still holds it below; then the edge hand lets go and folds. The leaf is held all
-    the while."""
+    """The handle arm takes the leaf's edge `OVER_HANDLE` above the handle (lower where that
+    has no way: `takeover.heights`) while the edge hand still holds it below; then the edge
+    hand lets go and folds. The leaf is held all the while."""
     cfg = ctx.config
     edge_arm = ctx.side
     assert ctx.handle_arm is not None
@@ -376,10 +377,11 @@ def hand_over_edge(ctx: OpenerContext, deadline: float) -> str:
         ctx.refresh_world()
         q = ctx.q_full()
         why = ""
-        for flip in (False, True) if chosen is None else ():  # the hand's roll: z up, or down
+        ways = takeover.ways(ctx, OVER_HANDLE, edge_arm) if chosen is None else []
+        for below, flip, holding in ways:  # flip: the hand's roll, z up or down
             try:
                 T_pre = pull.edge_grasp_pose(ctx, ctx.door_angle, TAKE_OUT, flip, below)
-                path = ctx.planner().plan_to_joints(q, elbow_back(ctx, T_pre, q))
+                path = ctx.planner().plan_to_joints(q, elbow_back(ctx, T_pre, q, holding))
             except (PlanningError, UnreachableError) as exc:
                 why = str(exc)
                 continue
@@ -391,6 +393,8 @@ def hand_over_edge(ctx: OpenerContext, deadline: float) -> str:
                 why = f"onto the leaf's edge: blocked at {line.fraction:.0%} ({line.reason})"
                 continue
             chosen = (path, line.path, TAKE_OUT)
+            if holding is not None:
+                log.info("taking the edge over %.0f mm above the handle (fallback)", -1000 * below)
             break
         if chosen is None:
             raise CheckError(f"taking the edge over: no way ({why})")
@@ -458,11 +462,11 @@ def _came_ahead(
     return None
 
 
-def elbow_back(ctx: OpenerContext, T: pin.SE3, q: np.ndarray) -> np.ndarray:
+def elbow_back(ctx: OpenerContext, T: pin.SE3, q: np.ndarray, holding: Links = None) -> np.ndarray:
     """Joint goal of the working arm putting its tool at `T` [base_footprint] with the elbow
-    the furthest back (of `IK_SEEDS` IK solutions `ARMS_APART` clear of everything): the
-    arm later holds the leaf's edge beside the base, where an elbow ahead of the edge would
-    be caught between the leaf (or its lever) and the base."""
+    the furthest back (of `IK_SEEDS` IK solutions `ARMS_APART` clear of all but the other
+    arm's `holding` links, default its gripper's, on the leaf): the arm later holds the leaf's
+    edge beside the base, where an elbow ahead of the edge would be caught by leaf and base."""
     best: tuple[float, np.ndarray] | None = None
     idx = ctx.robot.group_indices(ctx.group)
     lo, hi = ctx.robot.limits(ctx.group)
@@ -483,8 +487,8 @@ def elbow_back(ctx: OpenerContext, T: pin.SE3, q: np.ndarray) -> np.ndarray:
         if not r.success:
             continue
         qg = ctx.robot.with_group(q, ctx.group, np.asarray(r.q))
-        other = CollisionWorld.GRIPPER_LINKS[_other(ctx.side)]
-        with ctx.world.allowed(other, ["door_leaf"]):  # the other hand holds the leaf
+        other = CollisionWorld.GRIPPER_LINKS[_other(ctx.side)] if holding is None else holding
+        with ctx.world.allowed(other, ["door_leaf"]):  # the other arm holds the leaf
             if not ctx.world.group_checker(None, ARMS_APART).is_valid(qg):
                 continue
         x = float(Configuration(ctx.robot, qg).T_base_frame(elbow).translation[0])

@@ -44,9 +44,33 @@ from dooropen.opener.context import OpenerContext
 from dooropen.opener.swing import SwingPlan, raised, track_at
 from dooropen.planning import PlanningError, Trajectory, time_parameterize
 
-__all__ = ["AHEAD_CLEARANCE", "Ahead", "Sender", "during_swing", "plan_ahead"]
+__all__ = [
+    "AHEAD_CLEARANCE",
+    "Ahead",
+    "Links",
+    "Sender",
+    "during_swing",
+    "heights",
+    "holding_links",
+    "plan_ahead",
+    "ways",
+]
 
 log = logging.getLogger(__name__)
+
+#: Where the take-over `spring.OVER_HANDLE` above the handle has no way: as high as the arm
+#: takes the edge with the torso down
+#: [m above the floor] (the edge at 90°, its tool 0.43 m ahead of the base: IK solutions up
+#: to 1.28 m, none at 1.29-1.30 m, which a 1.15 m handle asked for) ...
+TAKEOVER_TOP = 1.26
+#: ... but at least this far above the handle's axis [m] (the fingers clear of the lever's
+#: bar by the planner's clearance; 4 cm above it they were not).
+OVER_HANDLE_MIN = 0.06
+#: Heights tried between them, this far apart [m].
+TAKEOVER_STEP = 0.02
+#: Links of the arm holding the leaf that the take-over's checks let near it (None: its
+#: gripper's, `CollisionWorld.GRIPPER_LINKS`).
+Links = list[str] | None
 
 #: The move's samples inside the swing keep this far from the leaf, its lever and the edge
 #: arm as predicted [m] (the base tracks its reference to ~2 mm, the hinge refit moves the leaf
@@ -231,3 +255,36 @@ def _clear(
         if not checker.is_valid(traj.positions[i, cols]):
             return False
     return True
+
+
+def holding_links(ctx: OpenerContext, side: str) -> list[str]:
+    """The collision links of arm `side` (the arm holding the leaf while the other takes it
+    over): allowed against the leaf in the take-over's fallback checks. Its hand holds the
+    leaf and its forearm may lie within the checks' clearance of it (a leaf held 0.95 m up put
+    the forearm within 3 cm: every IK solution of the other arm was refused), which no pose of
+    the other arm changes."""
+    return [link for link in ctx.world.links if link.startswith(f"{side[0]}_")]
+
+
+def heights(ctx: OpenerContext, over: float) -> list[float]:
+    """Where the take-over may grasp the edge, as `pull.edge_grasp_pose`'s `below` [m]
+    (negative: above the handle's axis): `over` above the handle (`spring.OVER_HANDLE`), then lower,
+    `TAKEOVER_STEP` apart, from no higher than `TAKEOVER_TOP` (the arm's reach) down to
+    `OVER_HANDLE_MIN` above it (a handle higher than that leaves only the first)."""
+    grip_z = float(ctx.tree.lookup_transform("doors", "handle_grip").translation[2])
+    out = [-over]
+    low = min(over - TAKEOVER_STEP, TAKEOVER_TOP - grip_z)
+    while low >= OVER_HANDLE_MIN - 1e-9:
+        out.append(-low)
+        low -= TAKEOVER_STEP
+    return out
+
+
+def ways(ctx: OpenerContext, over: float, holding: str) -> list[tuple[float, bool, Links]]:
+    """The take-over's tries after the swing, in order, as (`below` [m] of
+    `pull.edge_grasp_pose`, the hand rolled half a turn, the links of the arm `holding` the
+    leaf let near it, or None for its gripper's only): `over` above the handle either roll,
+    then, if neither has a way, `heights` with the holding arm's links let near the leaf."""
+    near = holding_links(ctx, holding)
+    out: list[tuple[float, bool, Links]] = [(-over, f, None) for f in (False, True)]
+    return out + [(b, f, near) for b in heights(ctx, over) for f in (False, True)]

@@ -1305,6 +1305,30 @@ def write_docs(r: dict[str, Any], s: dict[str, Any]) -> None:
             lines += [f"Every non-SUCCESS soak episode ({where}), to replay with `--replay`:", ""]
             lines += [_failed_line(o) for o in r[key]]
             lines.append("")
+    if r.get("wide_n"):
+        outcomes = ", ".join(f"{k} {v}" for k, v in sorted(r.get("wide_statuses", {}).items()))
+        lines += [
+            "## Doors over the whole valid `DoorSpec` space (`--part wide`)",
+            "",
+            f"{r['wide_n']} episodes, each in a fresh process (`wide_jobs`: push or pull, either "
+            "hinge, lever or knob, latched or not, closers 0-10 N·m/rad, every other numeric "
+            "field drawn over its whole valid range with its ends; start poses x -2.5..-1.0 m, "
+            "y -1..1 m, any heading; either profile; perception noise up to 1 cm / 0.02 rad, "
+            f"odometry noise half the time): {outcomes}; crashes {r.get('wide_crashes', 0)}; "
+            f"largest frame contact {r.get('wide_max_frame_contact_N', 0.0):.1f} N. Unlike the "
+            "soaks these doors go beyond what a strategy was built for (door stops, stiff "
+            "handle springs, 0.3 m walls, 0.6 m doorways): a door refused before anything moves "
+            "(BAD_INFO, `unsupported`) is the right outcome where no strategy can do it safely.",
+            "",
+            "| outcome (status and the reason's first words) | episodes |",
+            "|---|---|",
+            *[f"| {k} | {v} |" for k, v in r.get("wide_classes", {}).items()],
+            "",
+            "Every episode not SUCCESS, to replay with `--replay`:",
+            "",
+            *[_failed_line(o) for o in r.get("wide_failed", [])],
+            "",
+        ]
     lines += [*FINDINGS, ""]
     if r.get("notes"):
         lines += ["## Notes on this run", "", *r["notes"], ""]

@@ -22,18 +22,21 @@ import pytest
 
 from dooropen import DoorSpec, open_door
 
+#: The matrix's `pull/left/lever/latched/noclose` episode 0 (seed 16000) and its start pose.
+DOOR_16000 = DoorSpec(
+    width=0.961,
+    handle_height=1.03,
+    hinge="left",
+    opening="pull",
+    handle_type="lever",
+    latch="latched",
+    closing_spring=0.0,
+)
+START_16000 = (-1.2, 0.35, 0.7)
+
 
 def test_the_swing_starts_during_the_handle_arms_retreat() -> None:
-    door = DoorSpec(
-        width=0.961,
-        handle_height=1.03,
-        hinge="left",
-        opening="pull",
-        handle_type="lever",
-        latch="latched",
-        closing_spring=0.0,
-    )
-    res = open_door(door, start=(-1.2, 0.35, 0.7), profile="thesis", noise=(0.01, 0.02), seed=16000)
+    res = open_door(DOOR_16000, start=START_16000, profile="thesis", noise=(0.01, 0.02), seed=16000)
     assert res.status == "SUCCESS", res.reason
     assert res.base_past_doorway_m >= 0.5 and res.inside_corridor
     assert res.max_frame_contact_N <= 50.0
@@ -73,18 +76,9 @@ def test_the_last_fold_is_the_route_soonest_within_the_flank(
     # Episode 0 of `pull/left/lever/latched/noclose`: of the 12 fold routes planned before
     # (`pull_through.FOLD_PLANS`) the one soonest within the base's flank let the base drive
     # on after 3.6 s; of `pull_through.PASS_FOLD_PLANS` after 3.0 s.
-    door = DoorSpec(
-        width=0.961,
-        handle_height=1.03,
-        hinge="left",
-        opening="pull",
-        handle_type="lever",
-        latch="latched",
-        closing_spring=0.0,
-    )
     with caplog.at_level(logging.INFO, logger="dooropen.opener.pull_through"):
         res = open_door(
-            door, start=(-1.2, 0.35, 0.7), profile="thesis", noise=(0.01, 0.02), seed=16000
+            DOOR_16000, start=START_16000, profile="thesis", noise=(0.01, 0.02), seed=16000
         )
     assert res.status == "SUCCESS", res.reason
     assert res.max_frame_contact_N <= 50.0

@@ -34,7 +34,6 @@ import pinocchio as pin
 from dooropen.backend.base import Backend, Contact, DoorTruth, GroundTruth, TruthSamples
 from dooropen.backend.truth_samples import leaf_peak_of
 from dooropen.door import DoorGeometry, DoorSpec
-from dooropen.exceptions import BackendError
 from dooropen.results import Trace
 
 __all__ = [
@@ -152,12 +151,8 @@ class GuardedTruth(GroundTruth):
         return self.inner.frame_contact_peak()
 
     def leaf_contact_peak(self) -> tuple[float, str]:
-        """The inner truth's (`MuJoCoTruth.leaf_contact_peak`); BackendError if it has none."""
         self._guard.check("leaf_contact_peak")
-        peak = getattr(self.inner, "leaf_contact_peak", None)
-        if peak is None:
-            raise BackendError(f"{type(self.inner).__name__} does not measure the leaf's contacts")
-        return peak()
+        return self.inner.leaf_contact_peak()
 
     def T_world_frame(self, body: str) -> pin.SE3:
         self._guard.check("T_world_frame")

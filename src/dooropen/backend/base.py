@@ -9,9 +9,8 @@ Two sides, clearly apart:
   `set_joint_trajectory`, `set_gripper`, `gripper_state`, `set_head`, `wrist_wrench`): what a
   real PR2 offers. Controllers use only this side.
 * the **ground-truth side** (`Backend.ground_truth`): the door's true hinge and handle angles,
-  the latch, the base's true pose, robot↔environment contacts with forces. It exists for
-  evaluation and for simulated perception (the detector adds noise); controllers must not read
-  it.
+  the latch, the base's true pose, robot↔environment contacts with forces: for evaluation and
+  simulated perception (the detector adds noise) only; controllers must not read it.
 
 All quantities are SI; poses are `pin.SE3`; the base's planar pose is (x [m], y [m], yaw [rad]).
 """
@@ -294,12 +293,10 @@ class GroundTruth(abc.ABC):
         return d.hinge_angle, d.handle_angle, d.bolt, x, y, yaw, math.hypot(vx, vy), wz
 
     def frame_contact_peak(self) -> tuple[float, str]:
-        """The largest per-robot-body sum of robot↔wall/frame normal forces now [N], and that body.
-
-        Every contact of one robot body with the wall or the door frame counts, summed (many
-        small contacts of one link are one push); (0.0, "") when there is none. Backends may
-        answer faster (e.g. skip the sum when the physics reports no such contact); the result
-        must equal this one.
+        """The largest per-robot-body sum of robot↔wall/frame normal forces now [N], and that body:
+        every contact of one robot body with the wall or the frame counts, summed (many small
+        contacts of one link are one push); (0.0, "") when there is none. Backends may answer
+        faster (e.g. skip the sum when the physics reports no contact); the result must be this.
         """
         per_body: dict[str, float] = {}
         for c in self.robot_contacts():
@@ -319,6 +316,10 @@ class GroundTruth(abc.ABC):
     def hand_load(self, side: str) -> float:
         """Force on a wrist beyond the hand's own weight [N] (if measured)."""
         raise BackendError(f"{type(self).__name__} does not measure the hand's load")
+
+    def leaf_contact_peak(self) -> tuple[float, str]:
+        """The largest robot part↔leaf contact force now [N] and that part (if measured)."""
+        raise BackendError(f"{type(self).__name__} does not measure the leaf's contacts")
 
 
 class Backend(abc.ABC):
@@ -407,9 +408,8 @@ class Backend(abc.ABC):
     ) -> None:
         """Hand `watcher` the ground truth of every physics step (the judge's way in).
 
-        Every step is seen, in order; a backend may gather the steps of one `step` call in C
-        and hand them over at once (`TruthSamples`), so no Python runs per step. This default
-        reads the ground truth after every step through a step hook.
+        Every step is seen, in order; a backend may hand over one `step` call's steps at once
+        (`TruthSamples`, gathered in C). This default reads them through a step hook.
 
         Args:
             watcher: Called with the samples (evaluation only: it may read the ground truth).

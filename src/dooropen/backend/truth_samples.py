@@ -60,12 +60,9 @@ TruthWatcher = Callable[[TruthSamples], None]
 
 def leaf_peak_of(gt: Any) -> tuple[float, str]:
     """A ground truth's robot↔leaf contact peak now [N] and its robot part
-    (`MuJoCoTruth.leaf_contact_peak`); (0.0, "") from one that does not measure it."""
-    peak = getattr(gt, "leaf_contact_peak", None)
-    if peak is None:
-        return 0.0, ""
+    (`GroundTruth.leaf_contact_peak`); (0.0, "") from one that does not measure it."""
     try:
-        return peak()
+        return gt.leaf_contact_peak()
     except BackendError:  # not measured (e.g. a scene without the leaf sensors)
         return 0.0, ""
 

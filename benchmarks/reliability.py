@@ -341,6 +341,31 @@ FINDINGS = [
     "levers turned 1.2 rad released first) had their push arc checked in 0.01 rad steps, "
     "about 1 cm at the latch edge, coarser than the 1.5 cm it must clear; it is now "
     "checked in tenths of that clearance.",
+    "- **A low held lever's arm was carried into the jamb** (not in any benchmark: a push "
+    "door's lever 0.82-0.86 m up, `thesis`, σ 1 cm / 0.02 rad, seed 3: 1533-1764 N on the "
+    "latch-side jamb by the working arm's upper arm): holding a low handle the elbow is "
+    "out, the upper arm 2 cm from the jamb after the hold, so the hand backs off before "
+    "coming forward (`front_path`), and the base, still rolling on at 0.14 m/s after the "
+    "hold, carried the upper arm into the jamb 0.24 s into the back-off. The base now "
+    "stops first (`front_path.stop_rolling`, 1.1 cm at the `thesis` deceleration): 0.84 "
+    "and 0.86 m right-hinged SUCCESS at 0 N, 0.82 m left-hinged a named FAILURE at 0 N "
+    "(the arm's way to the front from so low a hold, a 13 s detour or blocked, left "
+    "alone); none of the 80 push matrix episodes nor 32 others backs off while rolling.",
+    "- **Doors of the wide sample ended late or unnamed** (`--part wide`): a start 30 m "
+    "away drove at 0.15 m/s until the approach's 90 s deadline (now BAD_INFO before "
+    "anything moves: `the start pose is 29.3 m from the optimal pose ... at least 195 s`); "
+    "a 1.2 m push leaf stopped at 74° passed the clear-width check and the base stalled "
+    "against it (600 N on the leaf), as did an 8 cm leaf in a 0.8 m doorway at its stop "
+    "(now BAD_INFO: the leaf at its stop in the footprint of the base driving on the "
+    "centre line, `feasibility.corridor_intrusion`; a 0.75 m doorway's 4 cm leaf, 4 mm "
+    "beside it, still opens); a push lever 0.80-0.82 m up had no IK for the pre-grasp "
+    "0.2 m before it (`pregrasping: INVALID_GOAL`; the arm reaches no nearer than "
+    "0.48-0.50 m ahead that low): it is now taken from 0.16 m (then 0.12 m) (pull doors "
+    "so low still end there: grasped so they were lost later, in `entering_gap`); a "
+    "handle resisting 3.5 N·m early in the turn is still `locked`, and the reason now "
+    "says whether it turned while its torque rose (`a handle spring stiffer than the "
+    "hand may turn`, the rate and roughly the torque the unlatching would take) or did "
+    "not move (`a locked latch, or a handle spring preloaded beyond 3.5 N·m`).",
 ]
 
 

@@ -8,6 +8,7 @@ from dataclasses import replace
 
 import numpy as np
 import pinocchio as pin
+import pytest
 
 from _at_door import context_at
 from dooropen import DoorSpec
@@ -99,3 +100,24 @@ def test_soak_episode_39_comes_forward_clear_of_the_jamb_and_the_hinge() -> None
     assert res.status == "SUCCESS", res.reason
     assert res.strategy == "push_lever"
     assert res.max_frame_contact_N < 1.0
+
+
+@pytest.mark.parametrize("height", [0.84, 0.86])
+def test_a_base_rolling_on_stops_before_an_arm_beside_the_jamb_backs_off(
+    caplog: pytest.LogCaptureFixture, height: float
+) -> None:
+    """A held lever 0.84-0.86 m up (`thesis`, σ 1 cm / 0.02 rad): after the hold the upper
+    arm, its elbow out to the low handle, is within 2 cm of the latch-side jamb, so the hand
+    backs off before coming forward; the base rolled on meanwhile and carried the upper arm
+    into the jamb (1533 N and 1735 N, then `the arm is blocked coming forward`). It stops
+    first now (`front_path.stop_rolling`)."""
+    import logging
+
+    from dooropen import open_door
+
+    door = DoorSpec(handle_height=height)
+    with caplog.at_level(logging.INFO, logger="dooropen.opener.front_path"):
+        res = open_door(door, profile="thesis", noise=(0.01, 0.02), seed=3)
+    assert "the base stopped rolling on before the hand backs off" in caplog.text
+    assert res.status == "SUCCESS", res.reason
+    assert res.max_frame_contact_N <= 50.0

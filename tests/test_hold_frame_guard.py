@@ -34,9 +34,11 @@ def test_a_knob_held_beside_the_jamb_does_not_push_a_finger_into_it() -> None:
 def test_whether_the_hand_is_kept_on_the_handle_follows_the_detected_handle() -> None:
     # The same 9 cm knob, its detection true or 3 cm nearer the latch edge (a 6 cm backset,
     # which the held hand would swing within the frame guard's clearance of the jamb). The
-    # episodes end at approaching's (shortened) deadline: the strategy is chosen before.
+    # episodes end at approaching's (shortened) deadline: the strategy is chosen before. (3 s:
+    # the optimal pose, 1.1 m away, must be within the 0.5 m/s cap's reach of the deadline,
+    # else the start is refused before anything moves, `feasibility`; the approach takes 6 s.)
     cfg = OpenerConfig.for_profile("fast")
-    cfg = dataclasses.replace(cfg, deadlines={**cfg.deadlines, State.APPROACHING: 0.3})
+    cfg = dataclasses.replace(cfg, deadlines={**cfg.deadlines, State.APPROACHING: 3.0})
     door = DoorSpec(handle_type="knob", handle_backset=0.09)
     seen_true = open_door(door, config=cfg)
     seen_near = open_door(door, config=cfg, handle_bias=(0.0, 0.03, 0.0))

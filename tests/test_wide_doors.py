@@ -149,3 +149,42 @@ def test_bad_api_inputs_are_refused_by_name_before_a_scene_exists(
     with pytest.raises(InvalidSpecError) as err:
         open_door(**kwargs)  # type: ignore[arg-type]
     assert words in str(err.value)
+
+
+@pytest.mark.parametrize(
+    ("hinge", "profile", "start"),
+    [("right", "fast", (-1.8, 0.3, 0.0)), ("left", "thesis", (-1.8, -0.3, 0.0))],
+)
+def test_a_low_handle_is_grasped_from_a_nearer_pre_grasp(
+    caplog: pytest.LogCaptureFixture, hinge: str, profile: str, start: tuple[float, float, float]
+) -> None:
+    """A lever 0.8 m up: the usual pre-grasp 0.2 m before it, 0.476 m ahead of the base, is
+    nearer than the arm reaches with the hand that low (0.48-0.50 m): `pregrasping:
+    INVALID_GOAL`. The pre-grasp 0.16 m before it is within reach, and the door opens."""
+    from dooropen.opener import handle
+
+    door = DoorSpec(handle_height=0.8, hinge=hinge)  # type: ignore[arg-type]
+    with caplog.at_level(logging.INFO, logger="dooropen.opener.handle"):
+        res = open_door(door, start=start, profile=profile)
+    _strict(res)
+    assert "pre-grasp 0.16 m before the handle: within the arm's reach" in caplog.text
+    assert handle.SHORTER_STANDOFFS[0] == 0.16
+
+
+def test_a_handle_too_stiff_for_the_hand_is_told_from_a_locked_one() -> None:
+    """Both resist the hand's 3.5 N·m early in the turn (`locked`); a lever that turns while
+    its torque rises is a spring stiffer than the hand may turn, one that does not move is a
+    locked latch (or a spring preloaded beyond 3.5 N·m)."""
+    from dooropen.opener.turn import locked_why
+
+    stiff = open_door(DoorSpec(handle_spring=5.0, unlatch_angle=1.2), profile="fast")
+    assert stiff.status == "FAILURE" and stiff.reason.startswith("turning_handle")
+    assert "locked: it resists" in stiff.reason
+    assert "a handle spring stiffer than the hand may turn" in stiff.reason
+    locked = open_door(DoorSpec(latch="locked"), profile="fast", described_latch="latched")
+    assert "it did not turn: a locked latch" in locked.reason
+    assert "stiffer than the hand" not in locked.reason
+    why = locked_why((0.1, 1.75), (0.3, 3.55), 0.65)
+    assert "turned 0.20 rad as its torque rose 9.0 N·m/rad" in why and "roughly 7 N·m" in why
+    assert "did not turn" in locked_why((0.0, 1.75), (0.02, 3.6), 0.65)
+    assert "did not turn" in locked_why(None, (0.0, 3.6), 0.65)

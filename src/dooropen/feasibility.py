@@ -12,6 +12,17 @@ model) and refuses the door with the reason if any answer is no, so that nothing
   the kinematic model, wrist upright or rolled)?
 * **Is the start pose clear of the wall?** No corner of the base's footprint may lie in the
   wall (or the closed leaf): a robot that starts inside it can only push it.
+* **Does a push door's leaf at its stop leave the base's way free?** The base drives on the
+  doorway's centre line and stalls against a leaf that reaches into its footprint at the stop
+  (the base cannot push it farther): a leaf stopped short of 90° slants across the way ahead
+  (a 1.2 m doorway stopped at 74°: 7 mm into it 0.83 m past the doorway), a thick one stands
+  in it by the hinge (a 0.8 m doorway, an 8 cm leaf at 109°: 9 mm). Only what lies before
+  the base's front when it is through counts, the leaf's faces only (the handle is above the
+  base), and no margin: a 0.75 m doorway's 4 cm leaf passes its corner with 4 mm to spare,
+  and it does (clear width is the check with margin).
+* **Can the approach get there in time?** The base drives from the start pose to the
+  optimal pose at most at its speed cap: a start farther than the approach's deadline lets
+  it drive is refused, not driven until the deadline passes.
 
 Layer 2 (robot knowledge): it reads the frame tree and the kinematic model, never the
 simulation.
@@ -35,6 +46,7 @@ __all__ = [
     "BASE_HALF_WIDTH",
     "Feasibility",
     "clear_width",
+    "corridor_intrusion",
     "feasibility_problems",
     "frame_problems",
 ]
@@ -59,6 +71,8 @@ class Feasibility:
         margin: Clearance required beyond the base's width, for the drive's lateral error and
             perception [m].
         lever_radius: Half the lever bar's thickness [m].
+        through_past: The base is through once it is this far past the `doors` frame
+            (`OpenerConfig.through_past`) [m]: its front then is `BASE_HALF_WIDTH` farther.
     """
 
     open_angle: float = 1.9
@@ -66,6 +80,7 @@ class Feasibility:
     wall_thickness: float = 0.1
     margin: float = 0.04
     lever_radius: float = 0.012
+    through_past: float = 0.5
 
 
 def _hinge_right(d: DoorDescription) -> bool:
@@ -112,6 +127,33 @@ def clear_width(
     R = pin.AngleAxis(open_angle, np.array([0.0, 0.0, -sx * sy])).matrix()
     intrusion = max(0.0, max(float(sy * (R @ p)[1]) for p in pts))
     return width - intrusion
+
+
+def corridor_intrusion(
+    width: float, hinge_right: bool, leaf_thickness: float, open_angle: float, depth: float
+) -> float:
+    """How far a push door's leaf open at `open_angle` reaches from the hinge into the
+    doorway (toward its centre), counting only its parts at most `depth` past the `doors`
+    frame [m]: a leaf stopped short of 90° slants across the way ahead of the base, and
+    only what lies before the base's front matters. The leaf only, which stands from the
+    floor up: the handle is 0.8-1.2 m up, above the base (beside the arms and torso, which
+    a 0.9 m doorway's knob at 85° passed 4 cm inside the base's width: SUCCESS).
+
+    Args:
+        width: The doorway's width [m].
+        hinge_right: The hinge is on the right seen from the robot.
+        leaf_thickness: [m].
+        open_angle: Door angle [rad].
+        depth: Farthest distance past the `doors` frame that counts [m].
+    """
+    sy = 1.0 if hinge_right else -1.0
+    # Both faces of the leaf every 5 mm along it (the robot-side face at x = -t).
+    ys = np.linspace(LEAF_GAP, width, max(2, int(width / 0.005) + 1))
+    pts = np.array([[x, sy * y, 0.0] for x in (0.0, -leaf_thickness) for y in ys])
+    R = pin.AngleAxis(open_angle, np.array([0.0, 0.0, -sy])).matrix()
+    rotated = pts @ R.T
+    reach = sy * rotated[rotated[:, 0] <= depth, 1]
+    return max(0.0, float(reach.max())) if len(reach) else 0.0
 
 
 def frame_problems(
@@ -170,6 +212,7 @@ def feasibility_problems(
     reach: float,
     assume: Feasibility | None = None,
     pregrasp: float = 0.0,
+    drive: tuple[float, float] | None = None,
 ) -> list[str]:
     """Every reason the robot cannot open this door and drive through, before it moves.
 
@@ -184,6 +227,8 @@ def feasibility_problems(
         assume: What to assume of what the description does not say.
         pregrasp: The hand must also reach this far before the grip point (the pre-grasp)
             [m].
+        drive: The base's speed cap [m/s] and the approach's deadline [s]: the optimal pose
+            must be near enough to be driven to in time (None: not checked).
 
     Returns:
         One message per problem (empty if feasible).
@@ -214,6 +259,18 @@ def feasibility_problems(
             f"{clear:.3f} m, below the base's {2 * BASE_HALF_WIDTH:.3f} m + {a.margin:.2f} m "
             f"margin ({wider})"
         )
+    elif push and stop <= a.open_angle:  # the leaf stands at its stop beside the base's way
+        front = a.through_past + BASE_HALF_WIDTH
+        into = corridor_intrusion(d.width, right, thickness, stop, front)
+        room = d.width / 2 - BASE_HALF_WIDTH
+        if into > room:
+            out.append(
+                f"infeasible: the leaf at its stop ({math.degrees(stop):.0f}°) reaches "
+                f"{into:.3f} m from the hinge into the base's way within {front:.2f} m beyond "
+                f"the wall, where the base, on the doorway's centre line, leaves "
+                f"{room:.3f} m beside it (a wider doorway, a thinner leaf or a door stop "
+                f"nearer 90° is needed)"
+            )
     # 2. The handle from the optimal pose.
     T_doors_grip = T_doors_handle * T_axis_grip
     g = T_doors_grip.translation
@@ -253,4 +310,16 @@ def feasibility_problems(
             f"the closed door (a footprint corner at x = {worst:.3f} m in `doors`, the wall "
             f"begins at {face:.3f} m)"
         )
+    # 4. The way to the optimal pose, at the base's speed cap within the approach's deadline.
+    if drive is not None:
+        speed, deadline = drive
+        here = T_doors_base.translation
+        far = math.hypot(float(g[0]) - reach - float(here[0]), centre_y - float(here[1]))
+        if far > speed * deadline:
+            out.append(
+                f"infeasible: the start pose is {far:.1f} m from the optimal pose before the "
+                f"door: at the base's {speed:.2f} m/s cap that takes at least "
+                f"{far / speed:.0f} s, beyond the approach's {deadline:.0f} s deadline "
+                f"(start within {speed * deadline:.1f} m of it)"
+            )
     return out

@@ -140,6 +140,9 @@ class OpenerContext:
         self.rolling: Rolling | None = None
         self.grip_shift = np.zeros(3)  # correction of the grip point learnt by touch [m, base]
         self.grasp_attempts = 0
+        # The pre-grasp's stand-off before the handle where the usual one is out of the
+        # arm's reach (`handle.standoff`) [m], or None.
+        self.pregrasp_standoff: float | None = None
         # A knob searched for deeper than the frames put it (`knob_approach`): how far of
         # `grip_shift` along the fingers is that blind search [m], and why it can go no
         # deeper (the open fingertips met something that is not the knob), or None.

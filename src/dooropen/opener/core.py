@@ -17,7 +17,7 @@ from transitions import Machine
 
 from dooropen.backend.base import Backend
 from dooropen.exceptions import DoorOpenError
-from dooropen.feasibility import feasibility_problems, frame_problems
+from dooropen.feasibility import Feasibility, feasibility_problems, frame_problems
 from dooropen.frames import FrameTree
 from dooropen.kinematics import RobotModel
 from dooropen.messages import DoorDescription, Progress, ProgressLog, ProgressStatus
@@ -220,5 +220,7 @@ class DoorOpener:
                 odom.T_odom_base,
                 self.ctx.q_full(),
                 self.config.reach,
+                Feasibility(through_past=self.config.through_past),
+                drive=(self.config.drive.max_lin, self.config.deadlines[S.APPROACHING]),
             )
         return problems

@@ -50,6 +50,7 @@ __all__ = [
     "line_clear",
     "plan_clear_of_frame",
     "start_clear",
+    "stop_rolling",
 ]
 
 #: Clearances [m] from the wall and the door frame the arm's path to the front keeps, tried
@@ -88,7 +89,11 @@ def plan_clear_of_frame(
     A hand that starts nearer to the frame than the first clearance (just let go of a knob
     beside the jamb), or whose straight joint-space move to `goal` passes nearer
     (`line_clear`: a lever let go of beside the jamb of a narrow doorway), first moves away
-    from it (`BACK_OFF`, once; not while the base still rolls on)."""
+    from it (`BACK_OFF`, once; the straight move is not checked while the base still rolls
+    on). A base still rolling on after a hold stops before an arm that starts that near
+    backs off (`stop_rolling`): it carried the arm into the jamb while it did (a lever
+    0.84-0.86 m up, `thesis`: the upper arm, its elbow out to the low handle, 2 cm from the
+    latch-side jamb, met it with 1.5-1.7 kN 0.24 s into the back-off)."""
     world = ctx.world
     nominal = world.obstacles
     backed = False
@@ -97,6 +102,7 @@ def plan_clear_of_frame(
             world.set_obstacles([_grown(o, clearance) for o in nominal])
             if not backed and clearance > 0 and _near_frame(ctx, goal, touch, first=k == 0):
                 world.set_obstacles(nominal)
+                stop_rolling(ctx, deadline)
                 _back_off(ctx, deadline)
                 backed = True
                 world.set_obstacles([_grown(o, clearance) for o in nominal])
@@ -142,6 +148,19 @@ def start_clear(ctx: OpenerContext) -> bool:
         checker, q = ctx.world.group_checker(ctx.group), ctx.q_full()
         checker.set_fixed(q)
         return bool(checker.is_valid(q[ctx.robot.group_indices(ctx.group)]))
+
+
+def stop_rolling(ctx: OpenerContext, deadline: float) -> None:
+    """Brake a base still rolling on after a hold (`ctx.rolling`) to standstill, one
+    rate-limited command a control period (0.15 m/s stops within 0.15 s, 1.1 cm at the
+    `thesis` deceleration), and forget it: the base drives on from standstill."""
+    if ctx.rolling is None:
+        return
+    period = max(1, round(ctx.config.drive.control_period / ctx.backend.timestep))
+    while not ctx.rolling.brake() and ctx.backend.time < deadline:
+        ctx.backend.step(period)
+    log.info("arm to the front: the base stopped rolling on before the hand backs off")
+    ctx.rolling = None
 
 
 def _back_off(ctx: OpenerContext, deadline: float) -> None:

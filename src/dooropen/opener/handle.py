@@ -42,6 +42,7 @@ __all__ = [
     "pregrasp",
     "release",
     "release_clear",
+    "standoff",
     "turn_handle",
     "wait_open",
 ]
@@ -81,6 +82,15 @@ DEEPER_TRIES = 2
 #: for a correction of a centimetre (0.16-0.28 s and a settle from the optimal pose).
 PREGRASP_NEAR = 0.025
 PREGRASP_NEAR_ANGLE = 0.05
+#: Shorter pre-grasp stand-offs [m], tried in turn where the arm has no IK solution for
+#: `pregrasp_distance` (upright nor rolled): with the hand level at 0.78-0.86 m the arm
+#: reaches no nearer than 0.475-0.495 m ahead of base_footprint (IK on the kinematic model,
+#: torso down), and the usual pre-grasp before a handle `reach` (0.68 m) ahead lies at
+#: 0.476 m; 0.16 m puts it 2 cm beyond that, 0.12 m 6 cm. The fingers (8 cm open) still
+#: start clear of the bar (handle stand-offs are 4-9 cm). Push doors only: a pull door's
+#: lever 0.8 m up, grasped so, was pulled open and then lost in `entering_gap` (`fast` and
+#: `thesis`, 0.0 N on the frame): its pre-grasp still ends the episode (`INVALID_GOAL`).
+SHORTER_STANDOFFS = (0.16, 0.12)
 
 
 def is_knob(ctx: OpenerContext) -> bool:
@@ -106,10 +116,20 @@ def grasp_pose(ctx: OpenerContext, offset: float) -> pin.SE3:
     return pin.SE3(R, p + ctx.grip_shift + (offset - 0.004) * x)
 
 
+def standoff(ctx: OpenerContext) -> float:
+    """The pre-grasp's distance before the handle [m]: `pregrasp_distance`, or the shorter
+    one of `SHORTER_STANDOFFS` the first pre-grasp could reach (`ctx.pregrasp_standoff`)."""
+    if ctx.pregrasp_standoff is not None:
+        return ctx.pregrasp_standoff
+    return ctx.config.pregrasp_distance
+
+
 def pregrasp(ctx: OpenerContext, deadline: float) -> str:
-    """Plan (collision-aware) to `pregrasp_distance` before the handle; upright or rolled.
+    """Plan (collision-aware) to `standoff` before the handle; upright or rolled.
     Nothing moves on a first attempt with the hand upright within `PREGRASP_NEAR` of it:
-    the approach (`grasp`) sets off from there."""
+    the approach (`grasp`) sets off from there. A push door's first pre-grasp the arm cannot
+    reach (no IK solution upright nor rolled: a low handle) is tried nearer the handle
+    (`SHORTER_STANDOFFS`), and the grasps of the episode keep the stand-off that worked."""
     ctx.backend.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
     if ctx.grasp_attempts == 0 and near_pregrasp(ctx):
         return "done"
@@ -117,16 +137,26 @@ def pregrasp(ctx: OpenerContext, deadline: float) -> str:
     # After a felt attempt the fingers may still touch the lever: they may, on the way back.
     near = ctx.grasp_attempts > 0
     allow = (CollisionWorld.GRIPPER_LINKS[ctx.side], ["door_lever"]) if near else ([], [])
-    for flip in (False, True) if not near else (ctx.flip,):  # wrist upright, or rolled
-        ctx.flip = flip
-        try:
-            with ctx.world.allowed(*allow):
-                path = ctx.plan_pose(grasp_pose(ctx, -ctx.config.pregrasp_distance))
+    push = ctx.description.push_pull is PushPull.PUSH  # (pull doors: see SHORTER_STANDOFFS)
+    shorter = SHORTER_STANDOFFS if push and not near and ctx.pregrasp_standoff is None else ()
+    standoffs = (standoff(ctx), *shorter)
+    for i, d in enumerate(standoffs):
+        for flip in (False, True) if not near else (ctx.flip,):  # wrist upright, or rolled
+            ctx.flip = flip
+            try:
+                with ctx.world.allowed(*allow):
+                    path = ctx.plan_pose(grasp_pose(ctx, -d))
+                break
+            except PlanningError as exc:
+                nearer = i + 1 < len(standoffs) and exc.status == "INVALID_GOAL"
+                if near or (flip and not nearer):
+                    raise
+                log.info("pre-grasp %.2f m before the handle failed (%s)", d, exc)
+        if path is not None:
+            if d != standoff(ctx):
+                log.info("pre-grasp %.2f m before the handle: within the arm's reach", d)
+                ctx.pregrasp_standoff = d
             break
-        except PlanningError as exc:
-            if flip or near:
-                raise
-            log.info("pre-grasp with the wrist upright failed (%s); trying it rolled", exc)
     assert path is not None
     ctx.check_motion(ctx.run_path(path, deadline), "pre-grasp")
     return "done"
@@ -137,7 +167,7 @@ def near_pregrasp(ctx: OpenerContext) -> bool:
     pre-grasp pose (`ctx.flip` is then False)."""
     ctx.flip = False
     T = ctx.tool_pose_measured()
-    G = grasp_pose(ctx, -ctx.config.pregrasp_distance)
+    G = grasp_pose(ctx, -standoff(ctx))
     off = float(np.linalg.norm(T.translation - G.translation))
     turn = float(np.linalg.norm(pin.log3(T.rotation.T @ G.rotation)))
     near = off < PREGRASP_NEAR and turn < PREGRASP_NEAR_ANGLE
@@ -175,7 +205,7 @@ def grasp(ctx: OpenerContext, deadline: float) -> str:
             f"pad forces {gs.finger_forces[0]:.0f}/{gs.finger_forces[1]:.0f} N)"
         )
         ctx.backend.set_gripper(ctx.side, 0.08, cfg.gripper_effort)
-        back = grasp_pose(ctx, -cfg.pregrasp_distance)
+        back = grasp_pose(ctx, -standoff(ctx))
         retreat = ctx.planner().cartesian_line(ctx.q_full(), back, check_collisions=False)
         ctx.run_path(retreat.path, deadline, duration=cfg.contact_time)
         return "retry"

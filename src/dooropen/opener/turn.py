@@ -69,6 +69,10 @@ log = logging.getLogger(__name__)
 TAU_LOCK = 3.5
 LOCK_FRACTION = 0.6
 LOCK_ANGLE = math.radians(30.0)
+#: A lever that turned at least this far [rad] while its torque rose from half `TAU_LOCK` to
+#: `TAU_LOCK` is a return spring stiffer than the hand may turn, not a lock (a locked handle
+#: does not move: its torque rises at the angle it was grasped at); the reason says which.
+SPRING_TURN = 0.05
 #: Radial / tangential / axial stiffness of the hand on the arc [N/m].
 GAINS = AdmittanceGains(
     stiffness=(150.0, 3000.0, 300.0),
@@ -193,6 +197,7 @@ def turn_by_feel(
     fitted_at, tried = -math.inf, 0  # the angle felt at the last fit taken; the path's length
     doubted = False  # a later fit moved the centre by more than `REFIT_MOVES`
     tau_max = th_meas = 0.0
+    half: tuple[float, float] | None = None  # where the torque first passed TAU_LOCK / 2
     lock_before = min(LOCK_FRACTION * angle, LOCK_ANGLE)
     knob = centre is not None
     tau_period, slips = 0.0, 0  # a knob's torque at the last control period; its collapses
@@ -210,12 +215,15 @@ def turn_by_feel(
             th_meas = float((R0 @ pin.log3(R0.T @ pose.tool.rotation)) @ k)
         else:
             th_meas = math.atan2(float(cross3(p0 - c, r) @ k), float((p0 - c) @ r)) + th0
+        if half is None and tau > TAU_LOCK / 2:
+            half = (th_meas, tau)
         if tau > TAU_LOCK and th_meas < lock_before:
             servo.command(pin.SE3(pose.tool.rotation, p))  # relax at once
             let_go(ctx, servo, deadline)
             raise LockedError(
                 f"turning the handle: locked: it resists {tau:.1f} N·m at {th_meas:.2f} rad "
-                f"(limit {TAU_LOCK} N·m before {lock_before:.2f} rad)"
+                f"(limit {TAU_LOCK} N·m before {lock_before:.2f} rad); "
+                + locked_why(half, (th_meas, tau), angle)
             )
         if knob and i % _EVERY == 0:
             if tau_period > SLIP_MIN and tau < tau_period - SLIP_DROP and th < angle:
@@ -329,6 +337,29 @@ def take_over(ctx: OpenerContext, servo: CartesianServo) -> pin.SE3:
             return servo.commanded_pose()
         log.info("take-over: the arm lags the turn's last command by %.2f rad", lag)
     return servo.measured_pose()
+
+
+def locked_why(half: tuple[float, float] | None, at: tuple[float, float], angle: float) -> str:
+    """What a lever that resisted `TAU_LOCK` is, from how it turned: the angle [rad] and
+    torque [N·m] where its torque first passed half `TAU_LOCK` (`half`) and where it passed
+    `TAU_LOCK` (`at`); `angle` is the turn the unlatching needs [rad].
+
+    A lever that turned `SPRING_TURN` or more between the two is a return spring stiffer than
+    the hand may turn (its rate, and the torque it would take at `angle`, extrapolated); one
+    that did not is a locked latch or a spring preloaded beyond `TAU_LOCK` (the hand cannot
+    tell them apart: neither moves)."""
+    if half is not None and at[0] - half[0] >= SPRING_TURN:
+        rate = (at[1] - half[1]) / (at[0] - half[0])
+        need = at[1] + rate * (angle - at[0])
+        return (
+            f"it turned {at[0] - half[0]:.2f} rad as its torque rose {rate:.1f} N·m/rad: a "
+            f"handle spring stiffer than the hand may turn (roughly {need:.0f} N·m at the "
+            f"{angle:.2f} rad unlatching turn, the hand {TAU_LOCK} N·m at most)"
+        )
+    return (
+        f"it did not turn: a locked latch, or a handle spring preloaded beyond the "
+        f"{TAU_LOCK} N·m the hand may turn"
+    )
 
 
 def _turned(p_start: np.ndarray, p: np.ndarray, c: np.ndarray, k: np.ndarray) -> float:

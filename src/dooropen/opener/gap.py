@@ -33,7 +33,7 @@ import pinocchio as pin
 from dooropen.backend.base import GripperState
 from dooropen.messages import DoorDescription
 from dooropen.opener import pull, pull_through
-from dooropen.opener.carry import carry_leaf, hinge_odom, ramp_time, rotation_about, timing
+from dooropen.opener.carry import ACC_SHARE, carry_leaf, hinge_odom, rotation_about, timing
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import ODOM, OpenerContext
 from dooropen.opener.gap_start import GapMove, earliest_start
@@ -87,12 +87,25 @@ CORNER_R = 0.15
 FRONT_MARGIN = 0.05
 #: ... and not at all if less than this would be rounded [m].
 MIN_CORNER_R = 0.03
+#: The base's ramps into the gap last at least this long [s] (`carry.RAMP_S`, 0.6, before:
+#: the `thesis` base reaches its 0.14 m/s in 0.28 s at `carry.ACC_SHARE` of its cap; the
+#: `fast` one's 0.25 m/s takes 0.61 s either way).
+GAP_RAMP_S = 0.3
 #: Fastest the hand lets the leaf down [rad/s].
 LOWER_RATE = 0.3
 #: The open hand slides this far off the edge along its fingers [m].
 LET_GO_BACK = 0.1
 #: A folded arm is this close to its goal joint by joint [rad] (`ctx.run_path`'s default).
 FOLD_TOL = 0.05
+#: An arm whose fold ended before it is waited for stands still once every joint is slower
+#: than this [rad/s]: it is not given `OpenerConfig.settle` again.
+STILL = 0.02
+
+
+def _ramp_time(speed: float, acc: float) -> float:
+    """How long [s] the base's cosine ramp up to `speed` [m/s] into the gap takes at
+    `carry.ACC_SHARE` of the acceleration cap `acc` [m/s²], at least `GAP_RAMP_S`."""
+    return max(GAP_RAMP_S, math.pi / 2 * speed / (ACC_SHARE * acc))
 
 
 def edge_held(leaf_thickness: float) -> Callable[[GripperState], bool]:
@@ -121,11 +134,16 @@ def edge_held(leaf_thickness: float) -> Callable[[GripperState], bool]:
 def folded(
     ctx: OpenerContext, names: tuple[str, ...], goal: np.ndarray, deadline: float, what: str
 ) -> None:
-    """Wait for a fold sent by `spring._start_fold` to end (and settle), and check it got there."""
+    """Wait for a fold sent by `spring._start_fold` to end (and settle, unless it had ended
+    and the arm stands still: its joints slower than `STILL`), and check it got there."""
     b = ctx.backend
+    ended = b.trajectory_done(list(names))
     while not b.trajectory_done(list(names)) and b.time < deadline:
         b.step(10)
-    ctx.wait(ctx.config.settle, deadline)
+    js = b.joint_state()
+    speed = max(abs(float(js.velocity[js.names.index(n)])) for n in names)
+    if not ended or speed > STILL:
+        ctx.wait(ctx.config.settle, deadline)
     err = float(np.max(np.abs(b.joint_state().positions(list(names)) - goal)))
     if err > FOLD_TOL:
         raise CheckError(f"{what}: arm did not get there (joint error {err:.3f} rad)")
@@ -188,7 +206,7 @@ def _base_to(
         return
     rel_end = ctx.tool_pose_measured().translation[:2] - goal_b[:2]
     v = min(SPEED_SHARE * ctx.config.drive.max_lin, GAP_SPEED)
-    duration, ramp = timing(((dist, v),), ramp_time(v, ctx.config.drive.max_lin_acc), 1.0)
+    duration, ramp = timing(((dist, v),), _ramp_time(v, ctx.config.drive.max_lin_acc), 1.0)
     log.info("%s: the base %.2f m in %.1f s, the hand on the edge", what, dist, duration)
     held = edge_held(ctx.description.leaf_thickness)
     carry_leaf(ctx, 0.0, duration, deadline, what, rel_end, ramp=ramp, held=held)
@@ -239,7 +257,7 @@ def _base_along(
     v = min(SPEED_SHARE * ctx.config.drive.max_lin, GAP_SPEED)
     spans = ((length, v), (sweep, LOWER_RATE))
     least = ctx.config.contact_time if sweep else 0.0
-    duration, ramp = timing(spans, ramp_time(v, ctx.config.drive.max_lin_acc), least)
+    duration, ramp = timing(spans, _ramp_time(v, ctx.config.drive.max_lin_acc), least)
     _fold_underway(ctx, deadline, GapMove(path, turn, sweep, duration, ramp))
     log.info(
         "%s: the base %.2f m in %.1f s, the hand on the edge turning it %.2f rad",

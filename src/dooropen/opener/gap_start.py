@@ -47,7 +47,7 @@ CLEARANCE = 0.03
 #: earlier in the move.
 LAG = 0.1
 #: Later starts are tried in these steps [s] ...
-START_STEP = 0.1
+START_STEP = 0.02
 #: ... and the fold is checked at samples this far apart [s].
 SAMPLE_DT = 0.05
 #: The folded arm is checked against every this many ticks of the rest of the move.

@@ -104,8 +104,10 @@ def let_go(ctx: OpenerContext, deadline: float) -> str:
 
 
 def pass_leaf(ctx: OpenerContext, deadline: float) -> str:
-    """Drive through past the leaf's back face, the arms folded within the base."""
-    return drive_through(ctx, deadline)
+    """Drive through past the leaf's back face, the arms folded within the base (or the last
+    still folding, `fold_on_the_way`), turning to the target on the way: a facing turn from
+    a standstill kept the base standing 0.1-0.45 s more with the arm already clear."""
+    return drive_through(ctx, deadline, face_first=False)
 
 
 #: How far back along the base the leaf is swept for the check that the base may drive on

@@ -376,9 +376,11 @@ def base_past_doorway(ctx: OpenerContext) -> tuple[float, float]:
     return float(p[0]) - wall, float(p[1]) - ctx.doorway_centre_y()
 
 
-def drive_through(ctx: OpenerContext, deadline: float) -> str:
+def drive_through(ctx: OpenerContext, deadline: float, face_first: bool = True) -> str:
     """Drive to `drive_past` beyond the `doors` frame on the doorway's centre line while the
-    arm finishes coming forward; the arm and base push the leaf open."""
+    arm finishes coming forward; the arm and base push the leaf open. `face_first`: a base
+    at a standstill faces the target before it drives (else, within `FACE_WITHIN`, it
+    turns to it on the way, as a rolling base does)."""
     # Position only: the base already faces the doorway; a final heading fight against the
     # swinging leaf would only cost time.
     wall = 0.0 if ctx.description.push_pull.value == "PUSH" else ctx.description.wall_thickness
@@ -395,7 +397,7 @@ def drive_through(ctx: OpenerContext, deadline: float) -> str:
             raise CheckError(f"the arm is blocked while driving through ({why})")
 
     # From standstill the turn costs no braking, and gives an arm still coming forward time.
-    rolling = ctx.backend.odometry().speed > ROLLING
+    rolling = ctx.backend.odometry().speed > ROLLING or not face_first
     ctx.backend.add_step_hook(after=look, every=WATCH_STEPS)
     try:
         res = ctx.driver.drive_to_target(

@@ -92,11 +92,11 @@ def profile(s: float, ramp: float = RAMP) -> float:
     return peak * (ramp / 2 + s - ramp)
 
 
-def ramp_time(speed: float, acc: float) -> float:
+def ramp_time(speed: float, acc: float, least: float = RAMP_S) -> float:
     """How long [s] a cosine ramp up to `speed` [m/s] takes at `ACC_SHARE` of the
     acceleration cap `acc` [m/s²] (its peak acceleration is pi/2 times the mean), at least
-    `RAMP_S`."""
-    return max(RAMP_S, math.pi / 2 * speed / (ACC_SHARE * acc))
+    `least` [s]."""
+    return max(least, math.pi / 2 * speed / (ACC_SHARE * acc))
 
 
 def timing(

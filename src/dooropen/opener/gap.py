@@ -33,7 +33,7 @@ import pinocchio as pin
 from dooropen.backend.base import GripperState
 from dooropen.messages import DoorDescription
 from dooropen.opener import pull, pull_through
-from dooropen.opener.carry import ACC_SHARE, carry_leaf, hinge_odom, rotation_about, timing
+from dooropen.opener.carry import carry_leaf, hinge_odom, ramp_time, rotation_about, timing
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import ODOM, OpenerContext
 from dooropen.opener.gap_start import GapMove, earliest_start
@@ -100,12 +100,6 @@ FOLD_TOL = 0.05
 #: An arm whose fold ended before it is waited for stands still once every joint is slower
 #: than this [rad/s]: it is not given `OpenerConfig.settle` again.
 STILL = 0.02
-
-
-def _ramp_time(speed: float, acc: float) -> float:
-    """How long [s] the base's cosine ramp up to `speed` [m/s] into the gap takes at
-    `carry.ACC_SHARE` of the acceleration cap `acc` [m/s²], at least `GAP_RAMP_S`."""
-    return max(GAP_RAMP_S, math.pi / 2 * speed / (ACC_SHARE * acc))
 
 
 def edge_held(leaf_thickness: float) -> Callable[[GripperState], bool]:
@@ -206,7 +200,8 @@ def _base_to(
         return
     rel_end = ctx.tool_pose_measured().translation[:2] - goal_b[:2]
     v = min(SPEED_SHARE * ctx.config.drive.max_lin, GAP_SPEED)
-    duration, ramp = timing(((dist, v),), _ramp_time(v, ctx.config.drive.max_lin_acc), 1.0)
+    ramp_s = ramp_time(v, ctx.config.drive.max_lin_acc, GAP_RAMP_S)
+    duration, ramp = timing(((dist, v),), ramp_s, 1.0)
     log.info("%s: the base %.2f m in %.1f s, the hand on the edge", what, dist, duration)
     held = edge_held(ctx.description.leaf_thickness)
     carry_leaf(ctx, 0.0, duration, deadline, what, rel_end, ramp=ramp, held=held)
@@ -257,7 +252,7 @@ def _base_along(
     v = min(SPEED_SHARE * ctx.config.drive.max_lin, GAP_SPEED)
     spans = ((length, v), (sweep, LOWER_RATE))
     least = ctx.config.contact_time if sweep else 0.0
-    duration, ramp = timing(spans, _ramp_time(v, ctx.config.drive.max_lin_acc), least)
+    duration, ramp = timing(spans, ramp_time(v, ctx.config.drive.max_lin_acc, GAP_RAMP_S), least)
     _fold_underway(ctx, deadline, GapMove(path, turn, sweep, duration, ramp))
     log.info(
         "%s: the base %.2f m in %.1f s, the hand on the edge turning it %.2f rad",

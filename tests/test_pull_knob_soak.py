@@ -19,7 +19,13 @@ have drifted with odometry by 2-8 cm. Three episodes of the fresh-process soak
 And one of the one-process soak (`soak_jobs(200, 11)`), 102: the knob 63 mm off along the
 pads; the search 2.5 cm along them closed the fingers' links on its side (31 mm, pads 0 / 0 N),
 and four grasps never held it; now a step further along the pads puts it on them (`knob_pads`)
-and the first grasp holds it. (The episode is then lost later, by the edge hand in the swing.)
+and the first grasp holds it. It was then lost in `handing_over`: the frames' knob 64 mm
+from where the hand held it, the hinge from the handle in the hand (`pull.felt_hinge`) turned
+that error with the knob's 1.2 rad turn and left the hinge 48 mm off along the leaf, so the
+edge hand took the edge with its pads' ends at its corner (28 mm further out than planned),
+the leaf slipped out of the pads as the swing began, the fingertips hooked its corner through
+the swing, and the leaf's angle felt through them put the other hand 57 mm across the leaf,
+onto its face; now a knob's turn moves nothing in that estimate and the episode succeeds.
 """
 
 from __future__ import annotations
@@ -130,3 +136,12 @@ def test_a_knob_on_the_fingers_links_is_stepped_onto_the_pads_and_held() -> None
     assert names.count("grasping") == 1  # held at the first attempt
     assert "turning_handle" in names and "pulling_door" in names
     assert res.latch_released
+
+
+def test_a_turned_knob_leaves_the_hinge_estimate_where_the_hand_felt_it() -> None:
+    res = open_door(**EpisodeSpec.from_dict(SPEC_SOAK_102).open_door_kwargs())
+    assert res.status == "SUCCESS", res.reason
+    assert res.base_past_doorway_m >= 0.5 and res.inside_corridor
+    assert res.max_frame_contact_N <= 50.0
+    names = [s["name"] for s in res.states]
+    assert names.count("hooking_edge") == 1 and names.count("handing_over") == 1

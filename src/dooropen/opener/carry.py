@@ -69,8 +69,14 @@ ACC_SHARE = 0.8
 REFIT_EVERY = 0.12
 #: A fit is taken when its points lie this close to the circle [m] ...
 FIT_RMS = 0.003
-#: ... and its centre this close to the described hinge [m].
-FIT_NEAR = 0.1
+#: ... and its centre this close to the described hinge [m]. The hinge from the handle in
+#: the hand (`pull.felt_hinge`) moves the frames, not their heading: a heading error δ of the
+#: frames leaves the hinge r·δ off along the handle's arc (r: 0.7-1.1 m). Coverage matrix
+#: seed 22013 (frames 0.087 rad off from a start 2.6 m away): the estimate 113 mm off, the
+#: swing's fit at 0.45 rad on the true hinge (rms 0.0 mm, radius 1.191 m, the leaf's 1.191)
+#: refused at 0.1 m; carried about the wrong hinge the hand's goal left the leaf's arc, the
+#: admittance's 5 cm ran out, the arm pulled 114 N across the arc and the leaf slipped out.
+FIT_NEAR = 0.15
 
 
 def rotation_about(p: np.ndarray, k: np.ndarray, a: float) -> pin.SE3:

@@ -53,6 +53,7 @@ from dooropen.messages import LatchState, PushPull
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.knob_pads import PAD_STEP, onto_pads
+from dooropen.opener.knob_slide import Slid, slide
 from dooropen.opener.knob_sweep import sweep_centre
 from dooropen.opener.touch import (
     GENTLE,
@@ -208,37 +209,32 @@ def _move(servo: CartesianServo, T: pin.SE3, deadline: float) -> None:
 
 def _slide(
     ctx: OpenerContext, servo: CartesianServo, direction: np.ndarray, deadline: float
-) -> np.ndarray | None:
+) -> Slid:
     """Squeezing lightly, slide the hand from its commanded pose along `direction` until the
-    fingers close `PAST_CLOSE` past the widest gap of the slide; return where the tool was
-    then [m, base_footprint], or None if they kept the knob for `SLIDE_MAX` (less along the
-    pads toward the latch-side jamb: `room_to_jamb`), or if nothing was between them (the
-    fingers closing further then says nothing about the knob)."""
-    b = ctx.backend
+    fingers close `PAST_CLOSE` past the widest gap of the slide (`Slid.felt`: where the tool
+    was then [m, base_footprint]; None if they kept the knob for `SLIDE_MAX`, less along the
+    pads toward the latch-side jamb (`room_to_jamb`), or if nothing was between them: the
+    fingers closing further then says nothing about the knob). Wedged on the knob's flank,
+    it steps over it (`knob_slide`)."""
     T0 = servo.commanded_pose()
-    widest = b.gripper_state(ctx.side).gap
-    if widest < MIN_KNOB:
-        log.debug("slide: nothing between the fingers (gap %.4f): nothing to feel", widest)
-        return None
     along = abs(float(direction @ T0.rotation[:, 2]))  # the tips' width counts along the pads
     room = room_to_jamb(ctx, T0.translation, direction, along * TIP_HALF_Z)
-    n = int(SLIDE_MAX / (SLIDE_SPEED * 10 * b.timestep))
     if room < SLIDE_MAX:
         log.info("knob by touch: slide toward the jamb limited to %.1f cm", room * 100)
-    lost = 0
-    for k in range(1, n + 1):
-        s = SLIDE_MAX * k / n
-        if s > room:  # the fingertips would come within `JAMB_CLEAR` of the jamb
-            break
-        servo.command(pin.SE3(T0.rotation, T0.translation + s * direction))
-        b.step(10)
-        gap = b.gripper_state(ctx.side).gap
-        widest = max(widest, gap)
-        lost = lost + 1 if gap < widest - PAST_CLOSE else 0
-        log.debug("slide %.3f: gap %.4f (widest %.4f)", s, gap, widest)
-        if lost >= 2:
-            return servo.measured_pose().translation.copy()
-    return None
+    return slide(
+        ctx,
+        servo,
+        direction,
+        room,
+        deadline,
+        effort=SLIDE_EFFORT,
+        speed=SLIDE_SPEED,
+        longest=SLIDE_MAX,
+        past=PAST_CLOSE,
+        min_knob=MIN_KNOB,
+        let_go=lambda: _let_go(ctx, deadline),
+        move=lambda T: _move(servo, T, deadline),
+    )
 
 
 def _centre_along_pads(ctx: OpenerContext, servo: CartesianServo, deadline: float) -> float | None:
@@ -247,13 +243,15 @@ def _centre_along_pads(ctx: OpenerContext, servo: CartesianServo, deadline: floa
     T0 = servo.commanded_pose()
     z = T0.rotation[:, 2]
     _close(ctx, SLIDE_EFFORT, deadline)
-    one = _slide(ctx, servo, z, deadline)
-    other = None
-    if one is not None:  # open, back to the start, close and slide the other way
+    first = _slide(ctx, servo, z, deadline)
+    one, other = first.felt, None
+    if one is not None:  # open, back to the start, close and slide the other way (from past
+        # the knob's flank if the slide stepped over it: the pads back on its flank, the
+        # fingers held 19 mm apart by its edge, read nothing between them: seed 23013)
         _let_go(ctx, deadline)
-        _move(servo, T0, deadline)
+        _move(servo, first.start, deadline)
         _close(ctx, SLIDE_EFFORT, deadline)
-        other = _slide(ctx, servo, -z, deadline)
+        other = _slide(ctx, servo, -z, deadline).felt
     if one is None or other is None:
         _move(servo, T0, deadline)
         return None
@@ -274,7 +272,7 @@ def _find_depth(ctx: OpenerContext, servo: CartesianServo, deadline: float) -> f
     T0 = servo.commanded_pose()
     x = T0.rotation[:, 0]
     _close(ctx, SLIDE_EFFORT, deadline)
-    left = _slide(ctx, servo, -x, deadline)
+    left = _slide(ctx, servo, -x, deadline).felt
     out = None if left is None else float((T0.translation - left) @ x)
     _let_go(ctx, deadline)
     shift = 0.0 if out is None else DEPTH_IN - out
@@ -343,7 +341,7 @@ def _feel_in_one_sweep(
     Tc = pin.SE3(T0.rotation, T0.translation + mid * z)
     depth = None
     regrip(Tc)  # on the knob's centre, holding lightly: back along the fingers
-    left = _slide(ctx, servo, -x, deadline)
+    left = _slide(ctx, servo, -x, deadline).felt
     if left is not None:
         out = float((Tc.translation - left) @ x)
         depth = DEPTH_IN - out

@@ -152,7 +152,10 @@ def felt_hinge(ctx: OpenerContext) -> None:
     T_ba = ctx.T_base("handle_axis")
     g = ctx.T_base("handle_grip").translation
     c = T_ba.translation if ctx.handle_axis_point is None else ctx.handle_axis_point
-    R_turn = pin.AngleAxis(ctx.handle_angle, T_ba.rotation[:, 0]).matrix()
+    # A knob's grip point lies on its axis: turning it moves nothing, and `g - c` is the
+    # frames' error alone (turned with the knob, it put soak episode 102's hinge 48 mm off).
+    turn = 0.0 if handle.is_knob(ctx) else ctx.handle_angle
+    R_turn = pin.AngleAxis(turn, T_ba.rotation[:, 0]).matrix()
     g_turned = c + R_turn @ (g - c)
     T = ctx.tool_pose_measured()
     bar = T.translation + BAR_DEPTH * T.rotation[:, 0]

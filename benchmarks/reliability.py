@@ -366,6 +366,21 @@ FINDINGS = [
     "says whether it turned while its torque rose (`a handle spring stiffer than the "
     "hand may turn`, the rate and roughly the torque the unlatching would take) or did "
     "not move (`a locked latch, or a handle spring preloaded beyond 3.5 N·m`).",
+    "- **A lever without a return spring was looked for level** (`--part wide`, "
+    "`handle_spring` 0: episodes 7, 45, 71): the bar's weight turns such a lever down "
+    "until the latch bolt's spring, pulled through the handle past its play, holds it "
+    "(0.32 rad for a 0.12 m bar, 0.49 rad for 0.2 m: 0.3 rad of preload on a 1.5 N·m/rad "
+    "spring holds every other door's up), but the detector published it level, as "
+    "designed, where a camera sees it sagging: the fingers closed 2.7 cm above the bar "
+    "(`grasp by touch: the grasp did not verify (gap -6.8 mm, pads 0/0 N)`), or round a "
+    "0.2 m bar lifted level and turned short of the unlatching. The detector now "
+    "publishes the lever where it rests (`DoorGeometry.handle_rest_angle`, the model's "
+    "static balance, within 0.01 rad of the simulated rest), the description's turn is "
+    "what is left from there, and the fingers close across the bar as the frames show it "
+    "(`handle.grasp_pose`): 7 and 45 SUCCESS; 71 now ends `still latched` in the hold (its "
+    "20 N·m of hinge friction on a 40 kg leaf: the hand feels 46 N within 0.1 s of "
+    "setting off; the same with a return spring); doors whose lever rests level are "
+    "unchanged to the bit.",
 ]
 
 

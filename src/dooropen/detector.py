@@ -258,7 +258,7 @@ class DoorDetector:
         T_odom_doors = pin.SE3(
             R_up, T_odom_marker.translation - R_up @ g.T_hinge_marker.translation
         )
-        T_doors_handle = g.T_hinge_handle_axis
+        T_doors_handle = g.T_hinge_handle_rest  # the lever as seen: a weak spring's sags
         T_doors_handle = pin.SE3(
             T_doors_handle.rotation, T_doors_handle.translation + self.handle_bias
         )

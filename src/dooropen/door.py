@@ -206,7 +206,9 @@ class DoorSpec:
                 0.15 rad of margin, capped at the handle's stop.
         """
         if handle_rot_angle is None:
-            handle_rot_angle = min(self.unlatch_angle + 0.15, self.handle_stop - 0.02)
+            # Turned from where the lever rests (a sagging lever is part way already).
+            turn = min(self.unlatch_angle + 0.15, self.handle_stop - 0.02)
+            handle_rot_angle = max(turn - self.geometry.handle_rest_angle, 0.02)
         return DoorDescription(
             width=self.width,
             height=self.height,
@@ -239,6 +241,9 @@ class DoorGeometry:
     STRIKE_DEPTH = 0.02  # depth of the strike pocket [m]
     BOLT_CLEARANCE = 0.0015  # play between bolt and strike lip [m]
     HANDLE_PLAY = 0.3  # share of the unlatch angle the handle turns before it moves the bolt
+    LEVER_MASS = 0.2  # mass of a lever's bar [kg] (the model's)
+    BOLT_SPRING = 300.0  # stiffness of the latch bolt's spring [N/m] (the model's)
+    BOLT_PRELOAD = 0.005  # the bolt spring's compression with the bolt out [m]
 
     def __init__(self, spec: DoorSpec) -> None:
         self.spec = spec
@@ -310,6 +315,49 @@ class DoorGeometry:
     def T_hinge_handle_axis(self) -> pin.SE3:
         """`handle_axis` in `doors` (closed door, handle at rest)."""
         return pin.SE3(self.R_leaf_handle.copy(), self.handle_pos.copy())
+
+    @cached_property
+    def handle_rest_angle(self) -> float:
+        """Where the lever rests, turned down from its design angle [rad] (0 for a knob).
+
+        The return spring holds the lever up against its stop (the spring's 0.3 rad preload)
+        unless it is weaker than the bar's weight: a lever with little or no spring sags until
+        the latch bolt's spring, pulled through the handle past its play, balances the bar's
+        weight (or to the handle's stop). The static balance of the model's handle: the bar's
+        weight at half its length (`LEVER_MASS`), the spring, and the bolt's spring
+        (`BOLT_SPRING`, `BOLT_PRELOAD`) through `bolt_per_rad`.
+        """
+        s = self.spec
+        if s.handle_type != "lever":
+            return 0.0
+        stop = 0.01 if s.latch == "locked" else s.handle_stop  # (as the model's joint range)
+        weight = self.LEVER_MASS * 9.81 * s.lever_length / 2
+        # How far the bolt is held back before the handle takes it [m] (an unlatched door's
+        # bolt rests against its retracted stop).
+        held = self.BOLT_THROW - self.GAP + 0.002 if s.latch == "unlatched" else 0.0
+
+        def torque(theta: float) -> float:
+            pulled = max(0.0, self.bolt_per_rad * (theta - self.handle_play) - held)
+            bolt = self.bolt_per_rad * self.BOLT_SPRING * (self.BOLT_PRELOAD + held + pulled)
+            bolt = bolt if pulled > 0 else 0.0
+            return weight * math.cos(theta) - s.handle_spring * (theta + 0.3) - bolt
+
+        if torque(0.0) <= 0.0:
+            return 0.0
+        if torque(stop) >= 0.0:
+            return stop
+        lo, hi = 0.0, stop
+        for _ in range(50):
+            mid = (lo + hi) / 2
+            lo, hi = (mid, hi) if torque(mid) > 0.0 else (lo, mid)
+        return (lo + hi) / 2
+
+    @property
+    def T_hinge_handle_rest(self) -> pin.SE3:
+        """`handle_axis` in `doors` as the lever rests (closed door): `T_hinge_handle_axis`
+        turned about its x by `handle_rest_angle` (what a camera sees)."""
+        R = pin.AngleAxis(self.handle_rest_angle, np.array([1.0, 0.0, 0.0])).matrix()
+        return self.T_hinge_handle_axis * pin.SE3(R, np.zeros(3))
 
     @property
     def T_handle_axis_grip(self) -> pin.SE3:

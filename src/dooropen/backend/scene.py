@@ -155,8 +155,8 @@ def _latch(
         type=mujoco.mjtJoint.mjJNT_SLIDE,
         axis=g.bolt_axis,
         range=brange,
-        stiffness=[300.0, 0, 0],
-        springref=0.005,
+        stiffness=[g.BOLT_SPRING, 0, 0],
+        springref=g.BOLT_PRELOAD,
         damping=[2.0, 0, 0],
         armature=0.01,
     )
@@ -251,7 +251,7 @@ def _handle(leaf: mujoco.MjsBody, g: DoorGeometry) -> None:
             fromto=[0, 0, 0, 0, door.lever_length, 0],
             size=[0.011, 0, 0],
             rgba=metal,
-            mass=0.2,
+            mass=g.LEVER_MASS,
             friction=[1.0, 0.005, 0.0001],
         )
     leaf.add_geom(

@@ -99,6 +99,13 @@ def is_knob(ctx: OpenerContext) -> bool:
     return float(abs(grip[1])) < KNOB_GRIP
 
 
+def rest_angle(ctx: OpenerContext) -> float:
+    """How far the frames show the lever turned down from level as it rests [rad] (a lever
+    with a weak return spring sags under its weight, `DoorGeometry.handle_rest_angle`)."""
+    along = ctx.tree.lookup_transform("doors", "handle_axis").rotation[:, 1]
+    return math.asin(max(-1.0, min(1.0, -float(along[2]))))
+
+
 def grasp_pose(ctx: OpenerContext, offset: float) -> pin.SE3:
     """Tool pose on the grip point (offset along the approach axis) in base_footprint.
 
@@ -109,7 +116,12 @@ def grasp_pose(ctx: OpenerContext, offset: float) -> pin.SE3:
     T_bd = ctx.T_base("doors")
     p = ctx.T_base("handle_grip").translation
     x = T_bd.rotation[:, 0]
-    y = T_bd.rotation[:, 2] * (-1.0 if ctx.flip else 1.0)
+    y = T_bd.rotation[:, 2]
+    if abs(rest_angle(ctx)) > 1e-6:  # a sagging lever: the fingers close across its bar
+        up = -ctx.T_base("handle_axis").rotation[:, 2]
+        y = up - float(up @ x) * x
+        y = y / float(np.linalg.norm(y))
+    y = y * (-1.0 if ctx.flip else 1.0)
     R = np.column_stack([x, y, np.cross(x, y)])
     # The lever's bar sits 4 mm inside the pads' centre (tool x from -9 to +18 mm); the
     # shift is what the fingers learnt by touch in earlier attempts.

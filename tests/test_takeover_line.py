@@ -13,7 +13,7 @@ from typing import Any
 
 import pytest
 
-from dooropen import DoorSpec, open_door
+from dooropen import DoorSpec, OpenerConfig, open_door
 from dooropen.opener import pull, spring
 
 SEED = 16001
@@ -40,7 +40,15 @@ def test_the_take_over_comes_onto_the_edge_from_nearer(monkeypatch: pytest.Monke
             lines.append(out[2])
         return out
 
+    closes: list[float] = []
+    close = pull.close_on_edge
+
+    def close_spy(ctx: Any, deadline: float, gently: bool = False) -> None:
+        closes.append(ctx.backend.time)  # the hand on the edge: it closes
+        close(ctx, deadline, gently)
+
     monkeypatch.setattr(spring, "_came_ahead", spy)
+    monkeypatch.setattr(pull, "close_on_edge", close_spy)
     res = open_door(DOOR, start=START, profile="fast", noise=(0.01, 0.02), seed=SEED)
     assert res.status == "SUCCESS", res.reason
     assert res.max_frame_contact_N <= 50.0
@@ -48,4 +56,11 @@ def test_the_take_over_comes_onto_the_edge_from_nearer(monkeypatch: pytest.Monke
     assert lines[0] <= spring.TAKE_OUT + spring.AHEAD_OFF
     assert lines[0] < pull.HOOK_OUT
     (over,) = [s for s in res.states if s["name"] == "handing_over"]
-    assert over["t_end_s"] - over["t_start_s"] < 1.25  # 1.34 s from HOOK_OUT
+    # On the edge and closing 0.76 s into the state; along a line from `pull.HOOK_OUT` instead
+    # of `spring.TAKE_OUT` it is `contact_time` x (HOOK_OUT - TAKE_OUT) / HOOK_OUT = 0.23 s
+    # longer (the whole state lasted 1.34 s from there, the fingers closing at once; they now
+    # close gently, `pull.CLOSE_GENTLY`, 0.14 s longer).
+    (t_close,) = [t for t in closes if over["t_start_s"] <= t <= over["t_end_s"]]
+    cfg = OpenerConfig.for_profile("fast")
+    longer = cfg.contact_time * (pull.HOOK_OUT - spring.TAKE_OUT) / pull.HOOK_OUT
+    assert t_close - over["t_start_s"] < 0.76 + longer / 2

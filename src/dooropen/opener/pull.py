@@ -104,10 +104,10 @@ SQUEEZE_GAP = -0.01
 #: drift), the near pad met its face and the tendon drove the free finger into the other
 #: face at 676 N on the wrist; with the fingertips 10 mm past the edge, the nearer one swept
 #: onto the edge's corner at 1288 N (soak episodes; a safety stop above 600 N). At 15 N:
-#: 48 N and 129 N at most. The corrections (placed by feel) and the take-over at the swing's
-#: end (placed by the leaf's angle felt through the edge hand) close at once as before:
-#: closed gently too, fresh-soak episode 108's folding arm caught the leaf and one-process
-#: episode 188 lost it entering the gap.
+#: 48 N and 129 N at most. The take-over at the swing's end (`spring.hand_over_edge`, the
+#: leaf held by the edge hand) closes so too: at once, its close was the largest leaf contact
+#: of 10 of the coverage matrix's 80 pull episodes (700-820 N, 2.1 kN in a soak episode),
+#: gently at most 345-355 N there. The corrections (placed by feel) close at once.
 CLOSE_GENTLY = 15.0
 #: The lever's bar sits this far beyond the tool frame along the fingers (`handle.grasp_pose`)
 #: [m].

@@ -403,7 +403,7 @@ def hand_over_edge(ctx: OpenerContext, deadline: float) -> str:
         # At `hooking_edge`'s speed onto the edge (`pull.HOOK_OUT` in `contact_time`).
         onto = cfg.contact_time * chosen[2] / pull.HOOK_OUT
         ctx.run_path(chosen[1], deadline, duration=onto, tolerance=math.inf)
-        pull.close_on_edge(ctx, deadline)
+        pull.close_on_edge(ctx, deadline, gently=True)  # the leaf held: `pull.CLOSE_GENTLY`
     finally:
         ctx.side = edge_arm
     release_edge(ctx, deadline, 0.1)

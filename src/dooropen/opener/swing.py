@@ -11,6 +11,12 @@ follow the mechanism). The base tracks its reference with the `PathFollower`, an
 is put into `base_footprint` with the odometry of that tick, so the arm takes up the base's
 tracking error.
 
+Where the base's speed cap sets the swing's pace (`thesis`), the arm takes up part of the bow
+of the base's path, the base on a straighter line between the same two ends, as much as the
+servo's dry run follows with room to spare (`swing_path`), and the ramps are timed by the
+base's and the leaf's own peak rates; where the leaf's `MAX_RATE` sets it (`fast`), the swing
+is as before.
+
 The hand is compliant across the arc (an admittance, soft radially and along the axis, stiff
 along the arc's tangent), so an error of the hinge estimate costs a few newtons, not the grip.
 """
@@ -43,6 +49,16 @@ from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.handle import wait_open
 from dooropen.opener.posture import PostureServo
+from dooropen.opener.swing_path import (
+    STRAIGHT,
+    STRAIGHT_MARGIN,
+    base_plan,
+    hand_in_base,
+    hand_rel,
+    linear,
+    path_length,
+    swing_timing,
+)
 from dooropen.opener.through import ARM_LAG_S
 from dooropen.planning import Trajectory
 
@@ -95,56 +111,6 @@ def hand_end(ctx: OpenerContext) -> np.ndarray:
     return np.array([fwd, (1.0 if ctx.hinge_right() else -1.0) * side])
 
 
-def base_plan(
-    hand0: np.ndarray,
-    rel0: np.ndarray,
-    rel1: np.ndarray,
-    p: np.ndarray,
-    k: np.ndarray,
-    sweep: float,
-    yaw: float,
-    n: int = 60,
-) -> np.ndarray:
-    """The base's planar reference positions (n, 2) along the sweep, in odom.
-
-    Args:
-        hand0: The hand's position at the start, in odom [m].
-        rel0: The hand in the base's frame at the start (planar) [m].
-        rel1: ... at the end [m].
-        p: A point of the hinge axis in odom [m]. k: Its direction (positive opens).
-        sweep: Angle the leaf turns [rad].
-        yaw: The base's constant heading [rad].
-        n: Samples.
-    """
-    c, s = math.cos(yaw), math.sin(yaw)
-    R2 = np.array([[c, -s], [s, c]])
-    out = np.empty((n, 2))
-    for i, u in enumerate(np.linspace(0.0, 1.0, n)):
-        h = rotation_about(p, k, u * sweep).act(hand0)
-        rel = (1 - u) * rel0 + u * rel1
-        out[i] = h[:2] - R2 @ rel
-    return out
-
-
-def hand_in_base(
-    T_bh0: pin.SE3, p: np.ndarray, k: np.ndarray, sweep: float, rel1: np.ndarray, u: float
-) -> pin.SE3:
-    """The hand's goal in the base's frame at share `u` of the swing (the base's heading is
-    constant, so the base frame only translates; everything in the starting base frame).
-
-    Args:
-        T_bh0: The hand's grasp in the base frame at the start.
-        p: A point of the hinge axis [m]. k: Its direction (positive opens).
-        sweep: Angle the leaf turns [rad].
-        rel1: The hand's planar position in front of the base at the end [m].
-        u: Share of the swing, 0–1.
-    """
-    T = rotation_about(p, k, u * sweep) * T_bh0
-    rel = (1 - u) * T_bh0.translation[:2] + u * rel1
-    base = np.array([*(T.translation[:2] - rel), 0.0])
-    return pin.SE3(T.rotation, T.translation - base)
-
-
 class DryArm:
     """Stands in for the backend in a dry run of the servo: the arm is where it is commanded."""
 
@@ -175,17 +141,20 @@ def swing_reach(
     q_grasp: np.ndarray,
     ticks: int = 150,
     track: list[tuple[float, np.ndarray]] | None = None,
+    straight: float = 0.0,
 ) -> float:
     """Share of the swing the working arm follows from the grasp `T_bh0` (base frame): a dry
     run of the swing's own servo (`PostureServo`) on the kinematic model, from the arm's
     configuration at the grasp `q_grasp` (full joint vector) along the hand's goals, until its
     residual passes 1 cm or a joint comes within 0.02 rad of a limit (kinematics only:
     nothing moves); `track`, if given, gets the arm's (share of the swing, joints) at every
-    tick."""
+    tick; `straight`: the share of the base path's bow the arm takes up (`hand_rel`)."""
     p_o, k_o = hinge_odom(ctx)
     T_bo = ctx.backend.odometry().T_odom_base.inverse()
     p, k = T_bo.act(p_o), T_bo.rotation @ k_o
-    rel1 = hand_end(ctx)
+    rel_at = hand_rel(
+        T_bh0.translation, T_bh0.translation[:2], hand_end(ctx), p, k, sweep, straight
+    )
     js = ctx.backend.joint_state()
     dry = DryArm(js.names, js.position)
     idx = [js.names.index(n) for n in ctx.robot.groups[ctx.group]]
@@ -196,7 +165,7 @@ def swing_reach(
         track.append((0.0, dry.position[idx].copy()))
     for i in range(1, ticks + 1):
         u = 0.5 * (1 - math.cos(math.pi * i / ticks))
-        res = servo.command(hand_in_base(T_bh0, p, k, sweep, rel1, u))
+        res = servo.command(hand_in_base(T_bh0, p, k, sweep, rel_at, u))
         qa = dry.position[idx]
         if track is not None:
             track.append((u, qa.copy()))
@@ -267,6 +236,7 @@ def swing_door(
     track: list[tuple[float, np.ndarray]] = []
     share = swing_reach(ctx, T_bh, sweep, ctx.q_full(), track=track)
     partial = share < 1.0
+    straight = 0.0
     if partial:  # as far as the arm follows (the cosine profile's share at that time)
         u = max(0.5 * (1 - math.cos(math.pi * share)) - 0.08, 0.0)
         if u * sweep < MIN_PARTIAL:
@@ -276,17 +246,43 @@ def swing_door(
             )
         rel1 = (1 - u) * rel0 + u * rel1
         sweep *= u
-    plan = base_plan(T_oh0.translation, rel0, rel1, p, k, sweep, o.yaw)
-    # The sweep's duration: the base's path at SPEED_SHARE of the caps, the leaf at MAX_RATE,
-    # at the profile's peak, its ramps as short as the base's acceleration allows
-    # (`carry.timing`).
-    length = float(np.sum(np.linalg.norm(np.diff(plan, axis=0), axis=1)))
-    drive = ctx.config.drive
-    v_max = SPEED_SHARE * drive.max_lin
-    duration, ramp = timing(
-        ((length, v_max), (sweep, MAX_RATE)), ramp_time(v_max, drive.max_lin_acc), 1.0
+    v_max = SPEED_SHARE * ctx.config.drive.max_lin
+    bowed = path_length(base_plan(T_oh0.translation, linear(rel0, rel1), p, k, sweep, o.yaw))
+    if not partial and bowed / v_max > sweep / MAX_RATE:
+        # The base sets the pace (`thesis`): the base on a straighter path, as much of it as
+        # the arm follows all the way (`swing_path`).
+        q = ctx.q_full()
+        for s in STRAIGHT:  # (followed with `STRAIGHT_MARGIN` more too: room for the leaf)
+            if swing_reach(ctx, T_bh, sweep, q, straight=min(1.0, s + STRAIGHT_MARGIN)) < 1.0:
+                continue
+            straight_track: list[tuple[float, np.ndarray]] = []
+            if swing_reach(ctx, T_bh, sweep, q, track=straight_track, straight=s) >= 1.0:
+                straight, track = s, straight_track
+                break
+    T_ob = o.T_odom_base
+    rel_b = hand_rel(
+        T_bh.translation, rel0, rel1, T_ob.inverse().act(p), T_ob.rotation.T @ k, sweep, straight
     )
-    log.info("swinging the door %.2f rad in %.1f s (base path %.2f m)", sweep, duration, length)
+    plan = base_plan(T_oh0.translation, rel_b, p, k, sweep, o.yaw)
+    # The sweep's duration: the base's path at SPEED_SHARE of the caps, the leaf at MAX_RATE,
+    # at the profile's peak (`carry.timing`); where the base sets the pace its ramps as short
+    # as its acceleration and the leaf's allow at their own peak rates on this swing
+    # (`swing_path.swing_timing`), else as short as the base's acceleration allows at its cap.
+    length = path_length(plan)
+    acc = ctx.config.drive.max_lin_acc
+    if length / v_max > sweep / MAX_RATE:
+        duration, ramp = swing_timing(length, sweep, v_max, MAX_RATE, acc)
+    else:  # the leaf sets the pace (`fast`)
+        spans = ((length, v_max), (sweep, MAX_RATE))
+        duration, ramp = timing(spans, ramp_time(v_max, acc), 1.0)
+    log.info(
+        "swinging the door %.2f rad in %.2f s (base path %.2f m, the arm taking up %.0f%% of "
+        "its bow)",
+        sweep,
+        duration,
+        length,
+        100 * straight,
+    )
     moving, ctx.moving_arm = ctx.moving_arm, None
     if moving is not None:  # the other arm still on its way (`spring.release_handle_arm`)
         wait = clear_of_swing(ctx, moving[0], moving[1], plan, (p, k), sweep, duration, ramp)
@@ -308,6 +304,7 @@ def swing_door(
         rel1,
         FIT_AFTER,
         ramp=ramp,
+        rel_at=rel_b if straight > 0.0 else None,  # (None: the line to rel1, as before)
         on_tick=tick,
     )
     if tick is not None and tick.sent is not None:

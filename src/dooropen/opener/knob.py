@@ -59,9 +59,9 @@ from dooropen.opener.touch import (
     GENTLE,
     OPEN_GAP,
     PAD_TOUCH,
-    _close,
     _servo_line,
     centre_on_bar,
+    close_fingers,
     hold_arm,
     wait_open,
 )
@@ -242,7 +242,7 @@ def _centre_along_pads(ctx: OpenerContext, servo: CartesianServo, deadline: floa
     to the middle. Returns the shift [m] along the tool's z, or None if a side was not felt."""
     T0 = servo.commanded_pose()
     z = T0.rotation[:, 2]
-    _close(ctx, SLIDE_EFFORT, deadline)
+    close_fingers(ctx, SLIDE_EFFORT, deadline)
     first = _slide(ctx, servo, z, deadline)
     one, other = first.felt, None
     if one is not None:  # open, back to the start, close and slide the other way (from past
@@ -250,7 +250,7 @@ def _centre_along_pads(ctx: OpenerContext, servo: CartesianServo, deadline: floa
         # fingers held 19 mm apart by its edge, read nothing between them: seed 23013)
         _let_go(ctx, deadline)
         _move(servo, first.start, deadline)
-        _close(ctx, SLIDE_EFFORT, deadline)
+        close_fingers(ctx, SLIDE_EFFORT, deadline)
         other = _slide(ctx, servo, -z, deadline).felt
     if one is None or other is None:
         _move(servo, T0, deadline)
@@ -271,7 +271,7 @@ def _find_depth(ctx: OpenerContext, servo: CartesianServo, deadline: float) -> f
     `DEPTH_IN`. Returns the change of depth [m] along the tool's x, or None if not felt."""
     T0 = servo.commanded_pose()
     x = T0.rotation[:, 0]
-    _close(ctx, SLIDE_EFFORT, deadline)
+    close_fingers(ctx, SLIDE_EFFORT, deadline)
     left = _slide(ctx, servo, -x, deadline).felt
     out = None if left is None else float((T0.translation - left) @ x)
     _let_go(ctx, deadline)
@@ -311,7 +311,7 @@ def _feel_in_one_sweep(
     """
     T0 = servo.commanded_pose()
     x, z = T0.rotation[:, 0], T0.rotation[:, 2]
-    _close(ctx, SLIDE_EFFORT, deadline)
+    close_fingers(ctx, SLIDE_EFFORT, deadline)
     room_plus, room_minus = (room_to_jamb(ctx, T0.translation, s * z, TIP_HALF_Z) for s in (1, -1))
     away = 1.0 if room_plus >= room_minus else -1.0  # the first slide away from the jamb
     rooms = (room_plus, room_minus) if away > 0 else (room_minus, room_plus)
@@ -319,7 +319,7 @@ def _feel_in_one_sweep(
     def regrip(T: pin.SE3) -> None:
         _loosen(ctx, gap_top, deadline)
         _move(servo, T, deadline)
-        _close(ctx, SLIDE_EFFORT, deadline, slow_from=gap_top + KNOB_NEAR)
+        close_fingers(ctx, SLIDE_EFFORT, deadline, slow_from=gap_top + KNOB_NEAR)
 
     gap_top = ctx.backend.gripper_state(ctx.side).gap
     found = sweep_centre(
@@ -374,13 +374,13 @@ def hold_knob(ctx: OpenerContext, deadline: float, felt: float | None = None) ->
     servo, hand = hold_arm(ctx, deadline)
     T0 = servo.commanded_pose()
     z = T0.rotation[:, 2]
-    gap, l_pad, r_pad = _close(ctx, GENTLE, deadline)
+    gap, l_pad, r_pad = close_fingers(ctx, GENTLE, deadline)
     if l_pad > PAD_TOUCH and r_pad > PAD_TOUCH and gap < MIN_KNOB:  # on the neck: too deep
         _let_go(ctx, deadline)
         T0 = pin.SE3(T0.rotation, T0.translation - NECK_BACK * T0.rotation[:, 0])
         ctx.grip_shift = ctx.grip_shift - NECK_BACK * T0.rotation[:, 0]
         _move(servo, T0, deadline)
-        gap, l_pad, r_pad = _close(ctx, GENTLE, deadline)
+        gap, l_pad, r_pad = close_fingers(ctx, GENTLE, deadline)
     tried = [0.0]
     for dz in (SEARCH_Z, -SEARCH_Z):  # nothing between the fingers: the knob is beside them
         if gap >= MIN_KNOB:
@@ -390,7 +390,7 @@ def hold_knob(ctx: OpenerContext, deadline: float, felt: float | None = None) ->
         _let_go(ctx, deadline)
         _move(servo, pin.SE3(T0.rotation, T0.translation + dz * z), deadline)
         tried.append(dz)
-        gap, l_pad, r_pad = _close(ctx, GENTLE, deadline)
+        gap, l_pad, r_pad = close_fingers(ctx, GENTLE, deadline)
     if gap < MIN_KNOB:  # not beside the pads either: in front of them (deeper inside, a
         # knob too deep for the pads held the fingers' links apart, or one pad pressed)
         nothing = (
@@ -457,9 +457,9 @@ def hold_knob(ctx: OpenerContext, deadline: float, felt: float | None = None) ->
     # fast to `KNOB_NEAR` short of it, the fingers left the hand 1-2 mm farther out along
     # them (the ground truth), and a pull door's pull drew the knob out of the pads (soak
     # episode 43, `lost the leaf`).
-    _close(ctx, GENTLE, deadline)
+    close_fingers(ctx, GENTLE, deadline)
     ctx.grip_shift = ctx.grip_shift + centre_on_bar(ctx, servo, hand, deadline) * T0.rotation[:, 1]
-    gap, l_pad, r_pad = _close(ctx, cfg.gripper_effort, deadline, longest=0.25)
+    gap, l_pad, r_pad = close_fingers(ctx, cfg.gripper_effort, deadline, longest=0.25)
     if not (l_pad > PAD_TOUCH and r_pad > PAD_TOUCH and MIN_KNOB < gap < MAX_KNOB):
         ctx.retry_reason = (
             f"knob by touch: the grasp did not verify (gap {gap * 1000:.1f} mm, "

@@ -33,7 +33,7 @@ import pinocchio as pin
 
 from dooropen.control import CartesianServo
 from dooropen.opener.context import OpenerContext
-from dooropen.opener.touch import GENTLE, PAD_TOUCH, _close
+from dooropen.opener.touch import GENTLE, PAD_TOUCH, close_fingers
 
 __all__ = ["PAD_STEP", "on_pads", "onto_pads"]
 
@@ -72,7 +72,7 @@ def onto_pads(
     for d in shifts:
         let_go()
         move(pin.SE3(T0.rotation, T0.translation + d))
-        gap, l_pad, r_pad = _close(ctx, GENTLE, deadline)
+        gap, l_pad, r_pad = close_fingers(ctx, GENTLE, deadline)
         if on_pads(l_pad, r_pad, gap, min_gap):
             log.info(
                 "knob by touch: on the links, not the pads; %s mm (tool x, z): on the pads "
@@ -86,7 +86,7 @@ def onto_pads(
     if shifts:
         let_go()
         move(T0)
-        _close(ctx, GENTLE, deadline)
+        close_fingers(ctx, GENTLE, deadline)
         log.info(
             "knob by touch: on the links, not the pads; not on them %s mm (tool x, z) either",
             " / ".join(_tool_xz(T0, d) for d in shifts),

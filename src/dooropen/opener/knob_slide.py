@@ -26,7 +26,7 @@ import pinocchio as pin
 
 from dooropen.control import CartesianServo
 from dooropen.opener.context import OpenerContext
-from dooropen.opener.touch import _close
+from dooropen.opener.touch import close_fingers
 
 __all__ = [
     "ALONG_PADS",
@@ -159,7 +159,7 @@ def slide(
         start = pin.SE3(T0.rotation, T0.translation + s * direction)
         move(start)
         k = math.ceil(s * n / longest)
-        widest, _, _ = _close(ctx, effort, deadline)
+        widest, _, _ = close_fingers(ctx, effort, deadline)
         lost = 0
         if widest < min_knob:
             log.info("knob by touch: nothing between the fingers past the flank")

@@ -20,7 +20,7 @@ from collections.abc import Callable
 import numpy as np
 import pinocchio as pin
 
-from dooropen.opener.carry import ACC_SHARE, rotation_about, timing
+from dooropen.opener.carry import ramp_time, rotation_about, timing
 
 __all__ = [
     "MAX_LEAF_ACC",
@@ -79,13 +79,14 @@ def hand_rel(
         sweep: Angle the leaf turns [rad].
         straight: Share of the base path's bow taken up by the arm (0-1).
     """
+    line = linear(rel0, rel1)
+    if straight == 0.0:
+        return line
     b0 = hand0[:2] - rel0
     b1 = rotation_about(p, k, sweep).act(hand0)[:2] - rel1
 
     def rel(u: float) -> np.ndarray:
-        lin = (1 - u) * rel0 + u * rel1
-        if straight == 0.0:
-            return lin
+        lin = line(u)
         bow = rotation_about(p, k, u * sweep).act(hand0)[:2] - lin - ((1 - u) * b0 + u * b1)
         return lin + straight * bow
 
@@ -145,7 +146,7 @@ def hand_in_base(
 
 def linear(rel0: np.ndarray, rel1: np.ndarray) -> Callable[[float], np.ndarray]:
     """The hand on the straight line from `rel0` to `rel1` in front of the base (`hand_rel`
-    with `straight` 0, for a partial swing's shorter end)."""
+    with `straight` 0: the bowed base path)."""
     return lambda u: (1 - u) * rel0 + u * rel1
 
 
@@ -165,9 +166,5 @@ def swing_timing(
     at least `SWING_RAMP_S`."""
     t_cap = max(length / v_max, abs(sweep) / rate, 1e-3)
     v_peak, w_peak = length / t_cap, abs(sweep) / t_cap
-    ramp_s = max(
-        SWING_RAMP_S,
-        math.pi / 2 * v_peak / (ACC_SHARE * acc),
-        math.pi / 2 * w_peak / MAX_LEAF_ACC,
-    )
+    ramp_s = max(ramp_time(v_peak, acc, least=SWING_RAMP_S), math.pi / 2 * w_peak / MAX_LEAF_ACC)
     return timing(((length, v_max), (sweep, rate)), ramp_s, 1.0)

@@ -46,6 +46,7 @@ __all__ = [
     "HELD_GAP",
     "OPEN_GAP",
     "centre_on_bar",
+    "close_fingers",
     "grasp_by_touch",
     "holds_bar_size",
     "wait_open",
@@ -138,7 +139,7 @@ def _servo_line(
         b.step(every)
 
 
-def _close(
+def close_fingers(
     ctx: OpenerContext,
     effort: float,
     deadline: float,
@@ -179,10 +180,10 @@ def close_centred(ctx: OpenerContext, deadline: float) -> tuple[float, float, fl
         (gap [m], left pad [N], right pad [N]) after the squeeze.
     """
     servo, hand = hold_arm(ctx, deadline)
-    _close(ctx, GENTLE, deadline)
+    close_fingers(ctx, GENTLE, deadline)
     shift = centre_on_bar(ctx, servo, hand, deadline)
     ctx.grip_shift = ctx.grip_shift + shift * servo.commanded_pose().rotation[:, 1]
-    return _close(ctx, ctx.config.gripper_effort, deadline, longest=0.25)
+    return close_fingers(ctx, ctx.config.gripper_effort, deadline, longest=0.25)
 
 
 def centre_on_bar(
@@ -359,7 +360,7 @@ def _off_the_face(
     wait_open(ctx, deadline)
     back = T_stop.translation - FACE_CLEAR * T_stop.rotation[:, 0]
     _servo_line(servo, pin.SE3(T_stop.rotation, back), FACE_CLEAR / TOUCH.speed, deadline)
-    return _close(ctx, GENTLE, deadline)
+    return close_fingers(ctx, GENTLE, deadline)
 
 
 def _onto_bar_from_face(
@@ -383,7 +384,7 @@ def _onto_bar_from_face(
     far = float(abs((T_to.translation - here) @ x))
     _servo_line(servo, T_to, max(0.2, far / TOUCH.speed), deadline)
     log.info("grasp by touch: the face felt; the bar %.0f mm in front of it", -1000 * depth)
-    return _close(ctx, GENTLE, deadline)
+    return close_fingers(ctx, GENTLE, deadline)
 
 
 def grasp_by_touch(ctx: OpenerContext, T_believed: pin.SE3, deadline: float) -> str:
@@ -418,7 +419,7 @@ def grasp_by_touch(ctx: OpenerContext, T_believed: pin.SE3, deadline: float) -> 
     tip_pads = b.gripper_state(ctx.side).finger_forces
     stopped = step.state in ("contact", "overload")
     T_stop = servo.measured_pose()
-    gap, l_pad, r_pad = _close(ctx, 20.0, deadline)
+    gap, l_pad, r_pad = close_fingers(ctx, 20.0, deadline)
     push = float(hand.force() @ y)  # the bar pushes back on the finger that closed on it
     if not holds_bar_size(gap):  # the bar is not between the pads at this height
         if step.state in ("contact", "overload") and max(tip_pads) > PAD_TOUCH:
@@ -473,14 +474,14 @@ def grasp_by_touch(ctx: OpenerContext, T_believed: pin.SE3, deadline: float) -> 
         ctx.grip_shift = ctx.grip_shift + offset * y
         _servo_line(servo, pin.SE3(R, T_here.translation + offset * y), 0.4, deadline)
         log.info("grasp by touch: the bar is %.1f mm off-centre; centring", offset * 1000)
-    _close(ctx, GENTLE, deadline)
+    close_fingers(ctx, GENTLE, deadline)
     ctx.grip_shift = ctx.grip_shift + centre_on_bar(ctx, servo, hand, deadline) * y
     if find_bar_end(ctx, servo, deadline) is not None:  # re-placed along the bar: close again
-        _, l_pad, r_pad = _close(ctx, GENTLE, deadline)
+        _, l_pad, r_pad = close_fingers(ctx, GENTLE, deadline)
         if not (l_pad > PAD_TOUCH and r_pad > PAD_TOUCH):
             _retract_until_felt(ctx, servo, deadline)
         ctx.grip_shift = ctx.grip_shift + centre_on_bar(ctx, servo, hand, deadline) * y
-    gap, l_pad, r_pad = _close(ctx, cfg.gripper_effort, deadline)
+    gap, l_pad, r_pad = close_fingers(ctx, cfg.gripper_effort, deadline)
     if not (l_pad > PAD_TOUCH and r_pad > PAD_TOUCH and holds_bar_size(gap)):
         ctx.retry_reason = (
             f"grasp by touch: the grasp did not verify (gap {gap * 1000:.1f} mm, "

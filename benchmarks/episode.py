@@ -253,7 +253,15 @@ rows are checked in one call, the door's boxes are made once per door in its own
 same products: the same poses to the bit), obstacles are validated without numpy's dispatch.
 Python per raw physics (CPU, 3 interleaved processes each, load ~6): `fast` 1.83 -> 1.77,
 `thesis` 1.64 -> 1.43, a variant 1.56 -> 1.52, the pull door 8.5 -> 6.4; 18 episodes'
-whole results byte-identical."""
+whole results byte-identical. Issue 12's eighth round (the eighteenth session): half of a pull
+door's CPU went to choosing the last fold's route (`pull_through.clear_to_pass` on each of
+`PASS_FOLD_PLANS` = 36 routes: 6.6 of 13.3 s, the default pull door `fast`; 8.2 of 17.2 s
+`thesis`); a route is now checked only as far as it may still beat the best so far (the first
+sample short of what a start by then needs ends its check: the same route chosen). That part
+6.6 -> 1.6 s and 8.2 -> 2.0 s; whole episodes' CPU, before and after interleaved on a loaded
+machine (load 6): `fast` 18.8 -> 14.9 s, `thesis` 24.5 -> 17.1 s; 16 pull matrix episodes
+(one a cell, `thesis`) and the default pull door in both profiles give the same JSON to the
+bit (wall times aside)."""
 
 
 def write_docs(s: dict, n_starts: int, n_variants: int) -> None:

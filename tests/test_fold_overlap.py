@@ -8,6 +8,7 @@ planning world with one box for the leaf (nothing moves).
 
 from __future__ import annotations
 
+import math
 from types import SimpleNamespace
 
 import numpy as np
@@ -103,6 +104,31 @@ def test_the_base_drives_on_once_the_leaf_cannot_reach_the_folding_arm_in_time()
     assert reach <= 0.08
     # The thesis' slower base may start no later.
     assert clear_to_pass(leaf_ahead(0.08, THESIS), traj) <= t_near  # type: ignore[arg-type]
+
+
+def test_a_route_that_cannot_beat_the_best_is_given_up_and_no_other() -> None:
+    # `clear_to_pass(..., beat)`, as `fold_on_the_way` chooses among its routes: the same
+    # start wherever one up to `beat` exists; `math.inf` only where none can.
+    q = ROBOT.with_group(_ctx((5.0, 0.0)).q_full(), GROUP, OUT)
+    tool = Configuration(ROBOT, q).T_base_frame("r_gripper_tool_frame").translation
+    for gap in (0.05, 0.08, 0.15, 0.3):
+        ctx = _ctx((float(tool[0]) + gap + 0.45, float(tool[1])))
+        ctx.q_full = lambda: q.copy()
+        for traj in (_folding(0.6, 1.4, 2.5), _folding(0.2, 0.9, 2.0), _still(1.0)):
+            t0 = clear_to_pass(ctx, traj)  # type: ignore[arg-type]
+            for beat in (t0, t0 + 0.02, t0 + 1.0, math.inf):
+                assert clear_to_pass(ctx, traj, beat=beat) == t0  # type: ignore[arg-type]
+            for beat in (t0 - 0.3, t0 - 0.1, t0 - 0.02, 0.0):
+                if beat >= 0.0:
+                    assert clear_to_pass(ctx, traj, beat=beat) in (t0, math.inf)  # type: ignore[arg-type]
+    # And it does give up: the arm out in the leaf's line until 0.6 s cannot let a base
+    # that starts at once pass a leaf 5 cm ahead of the hand.
+    ctx = _ctx((float(tool[0]) + 0.05 + 0.45, float(tool[1])))
+    ctx.q_full = lambda: q.copy()
+    traj = _folding(0.6, 1.4, 2.5)
+    assert clear_to_pass(ctx, traj) > 0.1  # type: ignore[arg-type]
+    assert clear_to_pass(ctx, traj, beat=0.0) == math.inf  # type: ignore[arg-type]
+    assert [o.name for o in ctx.world.obstacles] == ["door_leaf"]  # the copies are gone
 
 
 def test_the_swing_waits_for_an_arm_the_leaf_would_turn_into() -> None:

@@ -131,6 +131,10 @@ FOLD_PLANS = 12
 #: its flank (`fold_on_the_way`; the sampling planner's routes brought the arm in after
 #: 2.7-5.0 s, seeds apart).
 PASS_FOLD_PLANS = 36
+#: `clear_to_pass` gives up on a route only where a sample falls this much more short than
+#: the start's own test tolerates (1e-9 m): rounding never turns a start it would find into
+#: `math.inf` [m].
+BEAT_TOL = 2e-9
 #: The arm waits this long after the hand let go before it folds [s]: a closer lays the leaf
 #: onto the flank (the fold is planned round the leaf where it rests).
 LAND_WAIT = 0.0
@@ -161,10 +165,16 @@ def fold_on_the_way(ctx: OpenerContext, deadline: float, angles: tuple[float, ..
     others = [o for o in ctx.world.obstacles if o.name not in LEAF_PARTS]
     ctx.world.set_obstacles(others + leaves)
     try:
-        t_clear, traj = min(
-            ((clear_to_pass(ctx, t), t) for t in fold_plans(ctx, plans=PASS_FOLD_PLANS)),
-            key=lambda c: (c[0], float(c[1].duration)),
-        )
+        # The route soonest clear (the quickest of those), each checked only as far as it
+        # may still beat the best so far (`clear_to_pass`'s `beat`: the same choice).
+        best: tuple[tuple[float, float], Trajectory] | None = None
+        for t in fold_plans(ctx, plans=PASS_FOLD_PLANS):
+            beat = math.inf if best is None else best[0][0]
+            key = (clear_to_pass(ctx, t, beat=beat), float(t.duration))
+            if best is None or key < best[0]:
+                best = (key, t)
+        assert best is not None
+        (t_clear, _), traj = best
     finally:
         ctx.refresh_world()
     b.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
@@ -244,7 +254,7 @@ def nearest_turns(ctx: OpenerContext, goal: np.ndarray) -> np.ndarray:
     return out
 
 
-def clear_to_pass(ctx: OpenerContext, traj: Trajectory) -> float:
+def clear_to_pass(ctx: OpenerContext, traj: Trajectory, beat: float = math.inf) -> float:
     """When the base may drive on [s after the arm's trajectory starts]: once every later
     sample of the arm's move stays clear of the world shifted back along the base as far as
     the base can have driven by the time the arm is there (`through.base_reach` from rest,
@@ -259,6 +269,13 @@ def clear_to_pass(ctx: OpenerContext, traj: Trajectory) -> float:
     Sweeping the leaf the whole way for every sample (the arm's whole fold clear of it before
     the base moves) kept the base standing for 3.9 s of a 6.5 s fold (`fast`): the base
     covers only centimetres before the arm, folding, is within the flank.
+
+    `beat` [s]: the caller wants only a time up to it (the best of other routes): as soon as
+    a sample is found clear of less than the base can have covered by `beat` while the arm
+    is there, no start up to `beat` can be clear and `math.inf` is returned (what else is
+    returned is what it would be without `beat`). The sweep is most of a pull door's
+    planning: choosing among `PASS_FOLD_PLANS` routes took half of a `fast` pull episode's
+    CPU time (6.6 of 13.3 s, the default pull door).
     """
     world = ctx.world
     nominal = world.obstacles
@@ -289,7 +306,15 @@ def clear_to_pass(ctx: OpenerContext, traj: Trajectory) -> float:
         world.set_obstacles(far)
         if not checker.is_valid(rows[-1]):
             return duration  # the base drives on past where the arm ends: after it
-        part = sweep_levels(world, checker, grown, rows, np.arange(len(times)), levels, clear)
+        least = None
+        if beat < math.inf:  # what a sample must be clear of for a start by `beat` [m]
+            reach = base_reach(times + ARM_LAG_S - beat, drive.max_lin, drive.max_lin_acc)
+            least = np.where(times + ARM_LAG_S > beat, reach - BEAT_TOL, -math.inf)
+        part = sweep_levels(
+            world, checker, grown, rows, np.arange(len(times)), levels, clear, least
+        )
+        if part is None:  # a sample short of what a start by `beat` needs
+            return math.inf
         if len(part) and most > LEAF_SWEEP:  # clear of every level: and of the whole way?
             world.set_obstacles(far)
             clear[[k for k in part if checker.is_valid(rows[k])]] = math.inf

@@ -172,14 +172,23 @@ def sweep_levels(
     part: np.ndarray,
     levels: np.ndarray,
     clear: np.ndarray,
-) -> np.ndarray:
+    least: np.ndarray | None = None,
+) -> np.ndarray | None:
     """Shift the `grown` obstacles toward the robot level by level [m] and mark in `clear`
     the largest level each sample of `part` (indices into `rows`) stays clear of at every
-    level up to it; return the samples clear of all of them."""
+    level up to it; return the samples clear of all of them.
+
+    With `least` (per sample of `rows`, [m]), stop as soon as a sample is found clear of
+    less than its `least` and return None (`clear` then holds only what was found so far).
+    """
     for level in levels:
         shift = pin.SE3(np.eye(3), np.array([-level, 0.0, 0.0]))
         world.set_obstacles([replace(o, T_base=shift * o.T_base) for o in grown])
-        part = part[checker.valid_rows(rows[part])] if len(part) else part
+        if len(part):
+            free = checker.valid_rows(rows[part])
+            if least is not None and np.any(least[part[~free]] > clear[part[~free]]):
+                return None
+            part = part[free]
         clear[part] = level
         if not len(part):
             break

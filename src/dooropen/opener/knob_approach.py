@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import logging
 
+import numpy as np
 import pinocchio as pin
 
 from dooropen.collision import CollisionWorld
@@ -43,6 +44,21 @@ PALM_BACK = 0.039
 #: frames 21 mm off across the fingers, the right fingertip on the knob's rim (160 N) stopped
 #: the approach 27 mm short three times over.
 ACROSS = 0.02
+#: The approach's end, or the blind search's guarded move within this much of its start [m],
+#: pushed back along the fingers `TIP_LEVER` or more off their middle: one open fingertip's
+#: end on the knob's face (the knob stands 4-6 cm proud of the leaf and the jamb; the frames
+#: off across the fingers by more than the open fingertips' half-gap less the knob's radius,
+#: 26 mm: matrix seeds 30005 and 31008, 39 mm by the ground truth, the push 44 and -42 mm
+#: off); the next attempt goes `ACROSS` towards that finger, not deeper. (Before, it was taken
+#: for the leaf or the frame: the search stopped there and the grasp gave up.)
+TIP_DEPTH = 0.02
+#: ... [m]: a fingertip's end acts 40-52 mm off the middle (its 12 mm pad about 46 mm); the
+#: knob's face on the palm or on the fingers' inner links pushes within about its radius of
+#: it (17-28 mm in seeds 21006 and 29006, where the search by the pads finds it; at 25 mm
+#: 29006 was sent across three times and lost).
+TIP_LEVER = 0.035
+#: `_feel_deeper`'s answer when one fingertip met the knob's face.
+TIP_ON_KNOB = -1.0
 
 
 def approach_knob(ctx: OpenerContext, T_grip: pin.SE3, deadline: float) -> str:
@@ -68,11 +84,19 @@ def approach_knob(ctx: OpenerContext, T_grip: pin.SE3, deadline: float) -> str:
     push = -float(hand.force() @ x)  # against the fingers: 0 +- 0.5 N when nothing is met
     log.debug("knob approach: %.1f N along the fingers at its end", push)
     if push > DEEP.contact_force:  # the frames put the knob deeper still: the fingertips
-        # on the leaf or the frame, or (no pad pressed) the knob's face on the palm
+        # on the leaf or the frame, or (no pad pressed) the knob's face on the palm, or
+        # one open fingertip's end on the knob's face (the push off the fingers' middle)
         tips = max(b.gripper_state(ctx.side).finger_forces) > PAD_TOUCH
+        lever = _push_across(ctx, hand, T_grip)
+        log.info("knob approach: %.0f N back along the fingers, %.1f mm across", push, lever * 1000)
+        if abs(lever) > TIP_LEVER:
+            _tip_on_knob(ctx, T_fast, 0.0, lever, deadline)
+            return "retry"
         _back_off(ctx, T_fast, blind, 0.0, push, deadline, DEEP_BACK if tips else PALM_BACK)
         return hold_knob(ctx, deadline, 0.0)
     felt = _feel_deeper(ctx, hand, T_grip, blind, deadline) if blind > 0.0 else None
+    if felt == TIP_ON_KNOB:
+        return "retry"
     return hold_knob(ctx, deadline, felt)
 
 
@@ -107,8 +131,46 @@ def _feel_deeper(
             )
         return None
     came = max(float(step.travelled), 0.0)
+    lever = _push_across(ctx, hand, T_grip)
+    log.info("knob by touch: met %.1f cm in, %.1f mm across the fingers", came * 100, lever * 1000)
+    if came < TIP_DEPTH and abs(lever) > TIP_LEVER:  # one fingertip on the knob's face
+        _tip_on_knob(ctx, pin.SE3(R, p0), came, lever, deadline)
+        return TIP_ON_KNOB
     _back_off(ctx, pin.SE3(R, p0), blind, came, step.resistance, deadline)
     return came
+
+
+def _tip_on_knob(
+    ctx: OpenerContext, T_at: pin.SE3, came: float, lever: float, deadline: float
+) -> None:
+    """One open fingertip's end met the knob's face `came` [m] past `T_at`, the push back
+    `lever` [m] across the fingers: draw back `DEEP_BACK` off it, and the next attempt goes
+    `ACROSS` towards that finger (`ctx.grip_shift`)."""
+    servo = CartesianServo(ctx.backend, ctx.robot, ctx.side)
+    servo.sync()
+    R, x = T_at.rotation, T_at.rotation[:, 0]
+    _move(servo, pin.SE3(R, T_at.translation + (came - DEEP_BACK) * x), deadline)
+    sign = 1.0 if lever > 0.0 else -1.0
+    ctx.grip_shift = ctx.grip_shift + sign * ACROSS * R[:, 1]
+    ctx.retry_reason = (
+        f"knob by touch: one open fingertip met the knob's face {came * 100:.1f} cm into the "
+        f"blind search (the push {lever * 1000:.0f} mm across the fingers): "
+        f"{ACROSS * 100:.0f} cm towards it"
+    )
+
+
+def _push_across(ctx: OpenerContext, hand: HandForce, T_grip: pin.SE3) -> float:
+    """Where across the open fingers (along the tool's y, the left finger's side +) the push
+    back along them acts [m]: from the wrist's moment about the tool frame (a push on one
+    fingertip 45 mm off the palm's middle, a push on both or on the palm about 0)."""
+    force, moment, origin = hand.applied_wrench()  # in base_footprint, about the sensor
+    R = T_grip.rotation
+    T_tool = ctx.tool_pose_measured()
+    m_tool = R.T @ (moment + np.cross(origin - T_tool.translation, force))
+    f_x = float(R[:, 0] @ force)  # the hand pushing on along its fingers
+    if f_x <= 1e-6:
+        return 0.0
+    return -float(m_tool[2]) / f_x
 
 
 def _across(ctx: OpenerContext, T_grip: pin.SE3) -> None:

@@ -19,7 +19,14 @@ from dooropen.collision.obstacles import Obstacle
 from dooropen.driving import FAST
 from dooropen.kinematics import RobotModel
 from dooropen.opener.approach import idle_tuck
-from dooropen.opener.gap_start import CLEARANCE, FoldUnderway, GapMove, earliest_start
+from dooropen.opener.gap_start import (
+    CLEARANCE,
+    PLAN_CLEARANCE,
+    FoldUnderway,
+    GapMove,
+    clearance_at,
+    earliest_start,
+)
 from dooropen.planning import Trajectory
 
 ROBOT = RobotModel()
@@ -97,3 +104,13 @@ def test_the_base_never_sets_off_before_now_nor_after_the_own_side_bound() -> No
     assert earliest_start(_ctx(0.75, time=1.5), fold, _forward(0.1), FOLD, "right") == 0.5  # type: ignore[arg-type]
     # Past the bound: the bound (the caller's wait is then none).
     assert earliest_start(_ctx(0.75, time=2.5), fold, _forward(0.6), FOLD, "right") == 0.8  # type: ignore[arg-type]
+
+
+def test_the_clearance_asked_grows_with_how_far_the_move_has_carried_the_world() -> None:
+    move = _forward(0.1)
+    assert clearance_at(move, 0.0) == PLAN_CLEARANCE  # the fold runs as planned
+    assert PLAN_CLEARANCE < clearance_at(move, 0.1) < CLEARANCE  # 1 cm carried: 2 cm asked
+    assert clearance_at(move, 1.0) == CLEARANCE  # 0.1 m carried: all of it
+    # The leaf's turn counts at the hinge's distance from the base (2.8 m here).
+    turn = GapMove(np.array([[0.0, 0.0], [1e-6, 0.0]]), HINGE, 0.02, 1.5, 0.25)
+    assert clearance_at(turn, 0.5) == CLEARANCE

@@ -12,6 +12,12 @@ passes near the leaf early on; the swing's start used to be checked against ever
 the move left when the swing was planned, also those the arm passes before a later start
 (where the leaf still stands, as planned): 2.83 s of waiting; now only the samples the arm
 may still be at once the leaf moves (lagging by `through.ARM_LAG_S`): 0.30 s.
+
+The default pull door (`fast`): the base stood 0.52 s after the take-over before it set off
+into the gap, and 2.7 s of the last 4.8 s fold before it drove through; with the edge hand
+sliding further off the edge before each fold (`gap_start.EDGE_LET_GO`, `gap.LET_GO_BACK`) and
+the fold's first samples asked only the planner's clearance where the base has not moved
+(`gap_start.clearance_at`): 0.00 s and 1.9 s of 4.6 s.
 """
 
 from __future__ import annotations
@@ -21,6 +27,7 @@ import logging
 import pytest
 
 from dooropen import DoorSpec, open_door
+from dooropen.opener import gap_start
 
 #: The matrix's `pull/left/lever/latched/noclose` episode 0 (seed 16000) and its start pose.
 DOOR_16000 = DoorSpec(
@@ -88,3 +95,30 @@ def test_the_last_fold_is_the_route_soonest_within_the_flank(
         if "drives on after" in m
     ]
     assert len(after) == 1 and after[0] < 3.3  # 3.6 s from 12 routes
+
+
+def test_the_base_stands_little_before_and_after_the_gap(
+    caplog: pytest.LogCaptureFixture,
+) -> None:
+    # The default pull door (`fast`, 0.9 m, right hinge, lever, no closer, the default start).
+    # Into the gap: the base moves onto the centre line, away from the leaf and from the
+    # folding edge hand, so it may set off as soon as the fold's samples are the planner's
+    # own clearance off the world where it stands (`gap_start.clearance_at`), the hand having
+    # slid `gap_start.EDGE_LET_GO` off the edge: within the servo's lag (`gap_start.LAG`; 0.52 s
+    # with the full `gap_start.CLEARANCE` from the start and a 0.1 m slide). Out of it: the
+    # open hand slides `gap.LET_GO_BACK` off the edge, past where the leaf's edge comes along
+    # the flank as the base drives on, so the base goes before half of the last fold has run
+    # (2.7 s of 4.8 s with a 0.1 m slide).
+    with caplog.at_level(logging.INFO, logger="dooropen.opener"):
+        res = open_door(DoorSpec(opening="pull"), profile="fast")
+    assert res.status == "SUCCESS", res.reason
+    assert res.base_past_doorway_m >= 0.5 and res.inside_corridor
+    assert res.max_frame_contact_N <= 50.0
+    msgs = caplog.messages
+    sets_off = [float(m.split("sets off ")[1].split(" s")[0]) for m in msgs if "into the fold" in m]
+    assert len(sets_off) == 1 and sets_off[0] <= gap_start.LAG
+    last = [m for m in msgs if "drives on after" in m]
+    assert len(last) == 1
+    fold = float(last[0].split("folding the arm in ")[1].split(" s")[0])
+    after = float(last[0].split("drives on after ")[1].split(" s")[0])
+    assert after < fold / 2

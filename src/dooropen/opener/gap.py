@@ -93,8 +93,14 @@ MIN_CORNER_R = 0.03
 GAP_RAMP_S = 0.3
 #: Fastest the hand lets the leaf down [rad/s].
 LOWER_RATE = 0.3
-#: The open hand slides this far off the edge along its fingers [m].
-LET_GO_BACK = 0.1
+#: The open hand slides this far off the edge along its fingers [m] before the last fold
+#: (`pull_through.fold_on_the_way`): the fold then starts with the fingers past where the
+#: leaf's edge comes along the flank as the base drives on, and the base drives on sooner
+#: (0.1 m before; 0.18 m on the coverage matrix's 160 pull episodes, paired: the same 80/80
+#: and soak 198/198, 0 N, median optimal pose -> 0.5 m past 37.76 -> 37.33 s `thesis`,
+#: 22.54 -> 21.80 s `fast`; the default pull door `fast` drove on 1.9 s into a 4.6 s fold,
+#: 2.7 s into 4.8 s before; 0.25 m: no sooner).
+LET_GO_BACK = 0.18
 #: A folded arm is this close to its goal joint by joint [rad] (`ctx.run_path`'s default).
 FOLD_TOL = 0.05
 #: An arm whose fold ended before it is waited for stands still once every joint is slower

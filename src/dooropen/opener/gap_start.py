@@ -15,17 +15,25 @@ hand-holding arm where a dry run of the move's own servo (`carry.carry_leaf`'s
 likewise for the rest of the move. Never later than the own-side wait: that stays the bound
 (the dry run's elbow came within 1.8 cm of the real arm's: the rest of a 7-joint arm's
 posture is the servo's null space; wrist and tool where the hand holds the leaf).
+
+The clearance asked of a sample grows with how far the move has carried the world by then
+(`clearance_at`: the planner's own 1 cm where the base has not moved, the fold running as
+planned, up to `CLEARANCE`): the whole 3 cm from the first millimetre of the move kept the
+base standing 0.2-0.6 s longer while the edge hand's first fold samples passed 1-3 cm from
+the leaf where it stands.
 """
 
 from __future__ import annotations
 
 import logging
+import math
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 import pinocchio as pin
 
+from dooropen.collision.checker import GroupChecker
 from dooropen.collision.door_scene import carried
 from dooropen.collision.obstacles import Obstacle
 from dooropen.opener.carry import profile, rotation_about
@@ -34,7 +42,14 @@ from dooropen.opener.posture import PostureServo
 from dooropen.opener.swing import DryArm, track_at
 from dooropen.planning import Trajectory
 
-__all__ = ["CLEARANCE", "FoldUnderway", "GapMove", "earliest_start"]
+__all__ = [
+    "CLEARANCE",
+    "EDGE_LET_GO",
+    "FoldUnderway",
+    "GapMove",
+    "clearance_at",
+    "earliest_start",
+]
 
 log = logging.getLogger(__name__)
 
@@ -52,6 +67,19 @@ START_STEP = 0.02
 SAMPLE_DT = 0.05
 #: The folded arm is checked against every this many ticks of the rest of the move.
 TRACK_STEP = 5
+#: The edge hand, let go of the leaf after the take-over, slides this far off the edge along
+#: its fingers before it folds [m] (`spring.hand_over_edge`, `swing.release_edge`): 0.1 m
+#: left the fold's first ~0.5 s within `CLEARANCE` of the leaf, the base standing for it;
+#: 0.18 m ended the hand within the planner's clearance of the other arm on the default pull
+#: door (`spring.FREE_MOVE` first: 0.44 s).
+EDGE_LET_GO = 0.14
+#: The fold was planned this far clear of the world as it stands (the planner's own
+#: clearance, half `ArmPlanner`'s 0.02 m resolution) [m]: a sample of it passed before the
+#: base has moved needs no more (the fold runs as planned with the base standing) ...
+PLAN_CLEARANCE = 0.01
+#: ... and the clearance asked of a sample grows from there by as much as the move has
+#: carried the world relative to the base by then, in steps of this [m], up to `CLEARANCE`.
+CLEAR_STEP = 0.005
 
 
 @dataclass(frozen=True)
@@ -105,6 +133,25 @@ class GapMove:
         return shift * rotation_about(*self.hinge, u * self.sweep) if leaf else shift
 
 
+def clearance_at(move: GapMove, u: float) -> float:
+    """The clearance [m] asked of a fold sample against the world carried to share `u` of
+    `move`: `PLAN_CLEARANCE`, plus how far the move has carried any of it relative to the
+    base by then (the base's way, and the leaf's turn at the hinge's distance from the base:
+    the leaf's parts beside the base and the hand on it are no further out), rounded up to
+    `CLEAR_STEP`, at most `CLEARANCE`.
+
+    What `CLEARANCE` guards against (the base's tracking error, the hand's compliance, the
+    dry run's elbow off the real one's) comes with the move: a base that has moved a few
+    millimetres is off its prediction by no more than that. Asking the whole 3 cm from the
+    first millimetre kept the base standing 0.2-0.6 s after the take-over while the edge
+    hand's first fold samples passed 1-3 cm from the leaf where it stands (planned so).
+    """
+    way = float(np.linalg.norm(move.base_at(u) - move.base_at(0.0)))
+    moved = way + abs(u * move.sweep) * float(np.linalg.norm(move.hinge[0][:2]))
+    c = CLEAR_STEP * math.ceil((PLAN_CLEARANCE + moved) / CLEAR_STEP - 1e-9)
+    return min(CLEARANCE, c)
+
+
 def hand_track(ctx: OpenerContext, move: GapMove, side: str) -> list[tuple[float, np.ndarray]]:
     """The hand-holding arm `side`'s joints at (move time [s], joints) over the move: a dry
     run of `carry.carry_leaf`'s servo on the kinematic model from the arm as it is, one
@@ -156,9 +203,11 @@ def earliest_start(
                 min(tau - start, move.duration),
                 max(0.0, min(tau - start - LAG, move.duration)),
             }:
-                world.set_obstacles(world_at(profile(t / move.duration, move.ramp)))
-                checker.set_fixed(ctx.robot.with_group(q0, hold_group, track_at(track, t)))
-                if not checker.is_valid(traj.positions[i, cols]):
+                u = profile(t / move.duration, move.ramp)
+                world.set_obstacles(world_at(u))
+                ck = checker_at(u)
+                ck.set_fixed(ctx.robot.with_group(q0, hold_group, track_at(track, t)))
+                if not ck.is_valid(traj.positions[i, cols]):
                     return False
         # The folded arm where it ends, for the rest of the move.
         rest = [t for t, _ in track[::TRACK_STEP] if t > float(traj.duration) - start]
@@ -171,6 +220,10 @@ def earliest_start(
 
     now = max(0.0, ctx.backend.time - fold.sent)
     checker = world.group_checker(fold_group, CLEARANCE)
+
+    def checker_at(u: float) -> GroupChecker:
+        return world.group_checker(fold_group, clearance_at(move, u))
+
     try:
         start = now
         while start < fold.latest:

@@ -268,7 +268,10 @@ def clear_to_pass(ctx: OpenerContext, traj: Trajectory, beat: float = math.inf) 
 
     Sweeping the leaf the whole way for every sample (the arm's whole fold clear of it before
     the base moves) kept the base standing for 3.9 s of a 6.5 s fold (`fast`): the base
-    covers only centimetres before the arm, folding, is within the flank.
+    covers only centimetres before the arm, folding, is within the flank. A start at less
+    acceleration is not sooner by enough: the samples before the arm is within the flank are
+    clear of hardly any shift (the default pull door `fast`: 1.90 s at the full 0.8 m/s²,
+    1.76 s at 0.4, 1.58 s at 0.2, for 0.31 and 0.94 s more ramp).
 
     `beat` [s]: the caller wants only a time up to it (the best of other routes): as soon as
     a sample is found clear of less than the base can have covered by `beat` while the arm

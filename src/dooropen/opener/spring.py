@@ -406,7 +406,7 @@ def hand_over_edge(ctx: OpenerContext, deadline: float) -> str:
         pull.close_on_edge(ctx, deadline, gently=True)  # the leaf held: `pull.CLOSE_GENTLY`
     finally:
         ctx.side = edge_arm
-    release_edge(ctx, deadline, 0.1)
+    release_edge(ctx, deadline, gap_start.EDGE_LET_GO)
     # The edge arm folds while the base slides onto the centre line and into the gap
     # (`gap.land_leaf`): the base moves away from the leaf and then along it, the hand on the
     # edge away from the folding arm. The base sets off once the rest of the fold is clear

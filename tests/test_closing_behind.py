@@ -91,3 +91,22 @@ def test_closer_knob_door_closed_behind() -> None:
     assert res.status == "SUCCESS", res.reason
     assert res.closed_behind is True and res.max_frame_contact_N <= 50.0
     assert res.closing_behind_s is not None and res.closing_behind_s < 20.0
+
+
+def test_leaf_wider_than_the_sweeps_start_is_met_gently_reaching_out() -> None:
+    # matrix push/left/knob/unlatched/noclose seed 6007: the wall cut the sweep's start to
+    # 1.88 rad, the 1.16 m leaf stood on its 1.90 rad stop; reaching out at the arm's speed the
+    # fingertips struck its far face 2.2 cm before the reach's end at 0.23 m/s and the wrist
+    # read 759 N (safety stop). The reach's last stretch is now slowed (`closing.REACH_SPEED`).
+    door = _matrix_door(1.156, 0.975, "left", "unlatched", 0.0)
+    res = open_door(
+        door,
+        start=(-2.4, 1.0, -2.4),
+        profile="fast",
+        noise=(0.01, 0.02),
+        seed=6007,
+        close_behind=True,
+    )
+    assert res.status == "SUCCESS", res.reason
+    assert res.closed_behind is True and res.max_frame_contact_N <= 50.0
+    assert res.closing_behind_s is not None and res.closing_behind_s < 20.0

@@ -34,8 +34,9 @@ from dooropen.kinematics import Configuration
 from dooropen.opener.closing_route import AROUND, come_to_rest, follow_route, route_round, timed
 from dooropen.opener.config import CheckError, State
 from dooropen.opener.context import ODOM, OpenerContext
+from dooropen.opener.leaf import CONTACT_MARGIN, CONTACT_SPEED
 from dooropen.opener.strategy import Strategy
-from dooropen.planning import JointPath, time_parameterize
+from dooropen.planning import JointPath, Trajectory, time_parameterize
 
 __all__ = ["END_ANGLE", "START_ANGLE", "close_behind", "sweep_pose", "with_close_behind"]
 
@@ -77,6 +78,18 @@ BACK_OFF = 0.15  # the hand backs off the shut leaf this far [m]
 RETRACT = 0.3
 #: Reaching out onto the leaf stops when the hand feels more than this [N] (the leaf there).
 REACH_STOP = 40.0
+#: The reach's last stretch, from this far before its end [m] (the far face of a leaf open by
+#: the sweep's start angle) plus `CONTACT_S` times the start angle's shortfall from
+#: `START_ANGLE` (the wall in the way: the leaf may stand wider, up to its stop), is timed
+#: for the hand at `REACH_SPEED` at most, so that it meets a leaf there as gently as the
+#: arm meets it coming forward (`leaf.CONTACT_MARGIN`, `leaf.CONTACT_SPEED`). At the arm's
+#: speed a 1.16 m leaf on its 1.90 rad stop, the start 1.88 rad (the wall), was met 2.2 cm
+#: before the reach's end at 0.23 m/s: the fingertips struck it with 650 N in one 2 ms
+#: physics step, the wrist read 759 N (matrix seed 6007); slowed, the reach stopped on it at
+#: 81 N. The matrix' 80 closings behind (episodes 0-9 of the push `fast` cells): 0.44-0.78 s
+#: longer (median +0.54 s), none later than 18.8 s after passing.
+REACH_MARGIN = CONTACT_MARGIN
+REACH_SPEED = CONTACT_SPEED
 _EVERY = 10
 
 
@@ -130,12 +143,42 @@ def _draw_back(ctx: OpenerContext) -> JointPath | None:
     return line.path
 
 
-def _reach_out(ctx: OpenerContext, back: JointPath, hand: HandForce, deadline: float) -> float:
-    """Reach the hand out again along `back` reversed, stopping where it feels the leaf
-    (`REACH_STOP`); the largest force felt [N]."""
+def _reach_timing(ctx: OpenerContext, path: JointPath, slow_for: float) -> Trajectory:
+    """Time the reach `path` at the configuration's arm speed, the hand (its tool frame: the
+    reach is a straight line without turning, so all of the hand moves alike) capped at
+    `REACH_SPEED` on the segments that start within `slow_for` [m] of the path's end."""
+    cfg = ctx.config
+    rows = np.asarray(path.positions)
+    q = ctx.q_full()
+    pts = np.array(
+        [
+            ctx.configuration(ctx.robot.with_group(q, ctx.group, row))
+            .T_base_frame(ctx.tool)
+            .translation
+            for row in rows
+        ]
+    )
+    moved = np.linalg.norm(np.diff(pts, axis=0), axis=1)  # [m] per segment
+    length = np.maximum(np.linalg.norm(np.diff(rows, axis=0), axis=1), 1e-12)  # [rad]
+    left = np.linalg.norm(pts[:-1] - pts[-1], axis=1)
+    cap = np.full(len(rows) - 1, np.inf)
+    near = (left < slow_for) & (moved > 1e-9)
+    cap[near] = REACH_SPEED * length[near] / moved[near]
+    return time_parameterize(
+        path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc, seg_speed=cap
+    )
+
+
+def _reach_out(
+    ctx: OpenerContext, back: JointPath, hand: HandForce, deadline: float, theta0: float
+) -> float:
+    """Reach the hand out again along `back` reversed (the last stretch slowed: `REACH_MARGIN`
+    for a leaf opened `theta0` [rad]), stopping where it feels the leaf (`REACH_STOP`); the
+    largest force felt [N]."""
     b, cfg = ctx.backend, ctx.config
     path = JointPath(back.names, back.positions[::-1].copy())
-    traj = time_parameterize(path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc)
+    slow_for = REACH_MARGIN + CONTACT_S * max(START_ANGLE - theta0, 0.0)
+    traj = _reach_timing(ctx, path, slow_for)
     b.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
     end = b.time + traj.duration + cfg.settle
     felt = 0.0
@@ -163,6 +206,7 @@ def close_behind(ctx: OpenerContext, deadline: float) -> str:
         if theta0 < MIN_START_ANGLE:
             raise CheckError("closing behind: no room between the wall and the leaf")
     start = sweep_pose(theta0, sigma, pusher, alpha)
+    log.debug("closing behind: the sweep starts at %.2f rad", theta0)
     hand = HandForce(b, ctx.robot, ctx.side)
     hand.zero()  # touching nothing: the arm is in front, the leaf (if at all) on the base
     back = _draw_back(ctx)
@@ -195,7 +239,7 @@ def close_behind(ctx: OpenerContext, deadline: float) -> str:
         raise CheckError(f"closing behind: did not get round the leaf ({res.reason})")
     log.debug("closing behind: at the sweep's start at %.2f s", b.time)
     if back is not None:
-        _reach_out(ctx, back, hand, deadline)
+        _reach_out(ctx, back, hand, deadline, theta0)
     # The sweep from where the hand is (short of full reach if it met the leaf reaching out:
     # the circle whose start is nearest the base's pose): the door angle the hand would touch
     # falls from theta0 to END_ANGLE.

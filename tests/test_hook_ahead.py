@@ -36,7 +36,7 @@ def test_the_edge_arm_comes_during_the_pull(caplog: pytest.LogCaptureFixture) ->
 
 
 def test_a_pull_ended_short_takes_the_edge_as_if_the_arm_had_not_set_off(
-    caplog: pytest.LogCaptureFixture,
+    caplog: pytest.LogCaptureFixture, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     # The coverage matrix's episode 4 of `pull/left/lever/latched/closer5` (seed 17004,
     # `thesis`, σ 1 cm / 0.02 rad): the arm's reach ended the pull at 0.203 rad of 0.26, so
@@ -45,6 +45,10 @@ def test_a_pull_ended_short_takes_the_edge_as_if_the_arm_had_not_set_off(
     # swing's dry run follows 11-12 % of the way from: taken, FAILURE `the arm cannot follow
     # the leaf`. So the grasp is planned again, its IK seeded from where the arm set off: the
     # one it would have chosen without setting off (the swing followed 100 %).
+    # The pull's dry run (`pull_reach.within_reach`) now plans that pull 0.231 rad beforehand,
+    # so the arm sets off for the right angle; taken out here, the pull ends short as it did
+    # (the servo's own stop, `pull.REACH_ENDS`: what a dry run wrong about the reach leaves).
+    monkeypatch.setattr(pull, "within_reach", lambda ctx, angle, *_a: angle)
     door = DoorSpec(
         width=1.115, handle_height=0.913, hinge="left", opening="pull", closing_spring=5.0
     )

@@ -5,16 +5,15 @@ hand on the handle runs into the robot's own shoulder after about 0.3 rad. So th
 opened in two phases (Jain & Kemp 2010; Chitta et al. 2010 switch contacts the same way):
 
 1. `pull_door`: the hand holding the turned handle pulls the leaf ajar along the hinge arc
-   (the hinge from the `doors` frame, the door angle measured from the hand's path);
+   (as far as the arm reaches, `pull_reach`; the door angle measured from the hand's path);
 2. `hook_edge`: the hand lets go of the handle (`handle.release`), reaches through the gap
    beside the leaf's latch edge and takes the edge between its fingers, the fingers along the
    leaf towards the hinge and closing across its faces, below the handle and the bolt. From
    then on the leaf cannot swing away from (or back against) the hand; `swing.swing_door`
    carries it wide open with the base.
 
-The edge counts as held only once the fingers' gap is within `EDGE_GAP_TOL` of the leaf's
-thickness; an uneven squeeze on it (the arm pushing the leaf across its faces) is evened out
-by `edge_grip.recenter`.
+The edge is held once the fingers' gap is within `EDGE_GAP_TOL` of the leaf's thickness; an
+uneven squeeze (the arm pushing the leaf across its faces) is evened out by `edge_grip.recenter`.
 """
 
 from __future__ import annotations
@@ -31,9 +30,10 @@ from dooropen.collision import CollisionWorld
 from dooropen.control import CartesianServo
 from dooropen.messages import RotDir
 from dooropen.opener import edge_grip, handle
-from dooropen.opener.carry import PEAK, carry_leaf, hinge_odom, rotation_about
+from dooropen.opener.carry import carry_leaf, hinge_odom, rotation_about
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
+from dooropen.opener.pull_reach import pull_time, within_reach
 from dooropen.opener.swing import SWING_ANGLE, swing_reach
 from dooropen.planning import JointPath, PlanningError, time_parameterize
 
@@ -62,8 +62,8 @@ MIN_PULL_ANGLE = 0.22
 #: ... or the gap that angle leaves beside an 0.8 m leaf [m], whichever is the smaller angle.
 MIN_GAP = 0.8 * math.sin(MIN_PULL_ANGLE)
 #: The pull stops where the arm's servo is this far from the hand's goal [m] (its reach
-#: ends: a 1.19 m knob door's arm fell 4 mm, 27 mm, 48 mm, 64 mm behind at 0.18-0.21 rad,
-#: 60 ms apart, and the knob slipped out of the fingers; the swing's dry run uses 1 cm too).
+#: ends: a 1.19 m knob door's arm fell 4-64 mm behind at 0.18-0.21 rad and the knob slipped
+#: out; a last resort: the pull is first shortened to where a dry run follows, `pull_reach`).
 REACH_ENDS = 0.01
 #: The pads' centre this far in from the leaf's latch edge [m].
 EDGE_IN = 0.016
@@ -182,10 +182,16 @@ def pull_door(
     `during(angle, duration, twist)`, called once the hinge is felt: the `carry_leaf` `on_tick`
     of the pull or None (the other arm setting off for the edge: `hook_ahead`)."""
     felt_hinge(ctx)
-    duration = max(ctx.config.contact_time, PEAK * angle / PULL_RATE)
+    # At least the angle giving the gap an 0.8 m leaf has at `MIN_PULL_ANGLE`; less than
+    # `angle` where a dry run of the pull says the arm's reach ends (`pull_reach`).
+    least = min(MIN_PULL_ANGLE, math.asin(min(1.0, MIN_GAP / ctx.description.width)))
+    angle = within_reach(ctx, angle, least, PULL_RATE, lambda a: _knob_ease(ctx, a)[0])
+    duration = pull_time(ctx, angle, PULL_RATE)
     twist, eased = _knob_ease(ctx, angle)
     on_tick = None if during is None else during(angle, duration, twist)
     held = knob_held(ctx.backend.gripper_state(ctx.side).gap) if handle.is_knob(ctx) else None
+    if eased:
+        log.info("pulling the door: the knob turned back %.2f rad on the way", eased)
     ctx.door_angle = carry_leaf(
         ctx,
         angle,
@@ -200,9 +206,6 @@ def pull_door(
     ctx.handle_angle -= eased
     ctx.refresh_world()
     ctx.holding("pulling the door")
-    # The gap beside the edge the narrowest leaf has at `MIN_PULL_ANGLE`; a wider one has it
-    # sooner (where the arm's reach may end).
-    least = min(MIN_PULL_ANGLE, math.asin(min(1.0, MIN_GAP / ctx.description.width)))
     if ctx.door_angle < least:
         raise CheckError(f"pulling the door: opened only {ctx.door_angle:.2f} rad (still latched?)")
     log.info("pulled the door to %.3f rad", ctx.door_angle)
@@ -227,11 +230,10 @@ def pad_holds(gs: GripperState, width: float, tol: float) -> bool:
 
 
 def _knob_ease(ctx: OpenerContext, angle: float) -> tuple[Callable[[float], pin.SE3] | None, float]:
-    """For a held, turned knob and a pull of `angle` [rad]: the hand's twist at share u of
-    the pull (`carry.carry_leaf`'s `twist`: the knob turned back about its axis as the hand
-    found it, smoothly between the leaf at `EASE_FROM` and `EASE_TO`), and how far it turns
-    the knob back [rad] (`handle.release`'s turn back); (None, 0) for a lever or an unturned
-    knob."""
+    """For a held, turned knob and a pull of `angle` [rad]: the hand's twist at share u (the
+    `carry.carry_leaf` `twist`: the knob turned back about its axis as the hand found it,
+    smoothly between the leaf at `EASE_FROM` and `EASE_TO`) and how far it turns it back [rad]
+    (`handle.release`'s turn back); (None, 0) for a lever or an unturned knob."""
     if not handle.is_knob(ctx) or ctx.handle_angle <= 0.0 or ctx.handle_axis_point is None:
         return None, 0.0
     if angle <= EASE_TO:
@@ -246,7 +248,6 @@ def _knob_ease(ctx: OpenerContext, angle: float) -> tuple[Callable[[float], pin.
         s = min(max((u - u0) / (u1 - u0), 0.0), 1.0)
         return rotation_about(c, axis, -back * 0.5 * (1.0 - math.cos(math.pi * s)))
 
-    log.info("pulling the door: the knob turned back %.2f rad on the way", back)
     return twist, back
 
 

@@ -32,14 +32,13 @@ import pinocchio as pin
 
 from dooropen.backend.base import Side
 from dooropen.collision import CollisionWorld
-from dooropen.collision.checker import GroupChecker
 from dooropen.opener import pull
-from dooropen.opener.carry import RAMP, hinge_odom, profile, rotation_about
+from dooropen.opener.carry import RAMP, hinge_odom, rotation_about
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.posture import PostureServo
 from dooropen.opener.swing import SWING_ANGLE, DryArm, arm_arrived, swing_reach, track_at
-from dooropen.opener.takeover import AHEAD_CLEARANCE, SAMPLE_DT, START_STEP
+from dooropen.opener.takeover import AHEAD_CLEARANCE, SAMPLE_DT, START_STEP, clear_during
 from dooropen.planning import PlanningError, Trajectory, time_parameterize
 
 __all__ = ["HookAhead", "during_pull", "hook_from_here", "plan_during_pull", "take_edge"]
@@ -142,8 +141,16 @@ def plan_during_pull(
         k = np.unique(np.searchsorted(traj.times, np.arange(0.0, float(traj.duration), SAMPLE_DT)))
         checker = world.group_checker(ctx.group, AHEAD_CLEARANCE)
         start = max(0.0, duration - float(traj.duration))
+
+        def world_at(u: float) -> None:
+            ctx.door_angle = u * angle
+            ctx.refresh_world()
+
+        def fixed_at(u: float) -> np.ndarray:
+            return ctx.robot.with_group(q0, f"{hold}_arm", track_at(track, u))
+
         while start < duration:
-            if _clear(ctx, checker, traj, cols, k, start, duration, angle, q0, hold, track):
+            if clear_during(checker, traj, cols, k, start, duration, RAMP, world_at, fixed_at):
                 log.info(
                     "to the leaf's edge during the pull: the arm sets off at %.2f s of %.2f s, "
                     "there in %.2f s",
@@ -159,34 +166,6 @@ def plan_during_pull(
         ctx.side = hold
         ctx.door_angle = keep_angle
         ctx.refresh_world()
-
-
-def _clear(
-    ctx: OpenerContext,
-    checker: GroupChecker,
-    traj: Trajectory,
-    cols: list[int],
-    k: np.ndarray,
-    start: float,
-    duration: float,
-    angle: float,
-    q0: np.ndarray,
-    hold: Side,
-    track: list[tuple[float, np.ndarray]],
-) -> bool:
-    """Whether the move's samples `k` sent at pull time `start` [s] are clear of the leaf
-    and of the handle arm where they are at each sample's time inside the pull."""
-    for i in k:
-        t = start + float(traj.times[i])
-        if t >= duration:
-            break  # the rest was planned in the pull's end world
-        u = profile(t / duration, RAMP)
-        ctx.door_angle = u * angle
-        ctx.refresh_world()
-        checker.set_fixed(ctx.robot.with_group(q0, f"{hold}_arm", track_at(track, u)))
-        if not checker.is_valid(traj.positions[i, cols]):
-            return False
-    return True
 
 
 #: The arm that came during the pull comes onto the edge from where it is if its tool is at

@@ -95,11 +95,6 @@ CLOSE_STILL_GAP = 0.0002
 CLOSE_STILL_S = 0.1
 CLOSE_LEAST_S = 0.15
 CLOSE_LONGEST_S = 0.4
-#: Sooner once both pads press with `CLOSE_PRESSED` of the squeeze commanded, the gap still
-#: for `CLOSE_PRESSED_S` [s]: the force servo at its goal (gentle: 12-16 N of 15 N 60-80 ms in;
-#: squeeze: 61-63 N of 60 N in 20 ms, the gap still to 0.05 mm; stillness waited 0.16-0.2 s).
-CLOSE_PRESSED = 0.8
-CLOSE_PRESSED_S = 0.04
 #: The gap commanded to squeeze the leaf (below any leaf's thickness) [m].
 SQUEEZE_GAP = -0.01
 #: The hand placed on the leaf's edge by the frames alone (`hook_edge`) first closes with
@@ -114,7 +109,8 @@ SQUEEZE_GAP = -0.01
 #: of 10 of the coverage matrix's 80 pull episodes (700-820 N, 2.1 kN in a soak episode),
 #: gently at most 345-355 N there. The corrections (placed by feel) close at once.
 CLOSE_GENTLY = 15.0
-#: The lever's bar sits this far beyond the tool frame along the fingers [m] (`handle.grasp_pose`).
+#: The lever's bar sits this far beyond the tool frame along the fingers (`handle.grasp_pose`)
+#: [m].
 BAR_DEPTH = 0.004
 GAP = 0.003  # the leaf's gap to the jamb (the description has no such field) [m]
 #: A knob is held turned by the pads' friction alone (about 1.4 N·m of its spring at 20 mm:
@@ -173,14 +169,10 @@ def felt_hinge(ctx: OpenerContext) -> None:
     )
 
 
-def pull_door(
-    ctx: OpenerContext, deadline: float, angle: float = PULL_ANGLE, during: Callable | None = None
-) -> str:
+def pull_door(ctx: OpenerContext, deadline: float, angle: float = PULL_ANGLE) -> str:
     """Pull the leaf ajar by `angle` [rad] along the hinge arc with the handle held turned,
     the hand compliant across the arc and the hinge fitted to its path (`carry.carry_leaf`);
-    at least `MIN_PULL_ANGLE` (the bolt far past the strike, the fingers fit the gap).
-    `during(angle, duration, twist)`, called once the hinge is felt: the `carry_leaf` `on_tick`
-    of the pull or None (the other arm setting off for the edge: `hook_ahead`)."""
+    at least `MIN_PULL_ANGLE` (the bolt far past the strike, the fingers fit the gap)."""
     felt_hinge(ctx)
     # At least the angle giving the gap an 0.8 m leaf has at `MIN_PULL_ANGLE`; less than
     # `angle` where a dry run of the pull says the arm's reach ends (`pull_reach`).
@@ -188,7 +180,6 @@ def pull_door(
     angle = within_reach(ctx, angle, least, PULL_RATE, lambda a: _knob_ease(ctx, a)[0])
     duration = pull_time(ctx, angle, PULL_RATE)
     twist, eased = _knob_ease(ctx, angle)
-    on_tick = None if during is None else during(angle, duration, twist)
     held = knob_held(ctx.backend.gripper_state(ctx.side).gap) if handle.is_knob(ctx) else None
     if eased:
         log.info("pulling the door: the knob turned back %.2f rad on the way", eased)
@@ -201,20 +192,22 @@ def pull_door(
         twist=twist,
         reach_ends=REACH_ENDS,
         held=held,
-        on_tick=on_tick,
     )
     ctx.handle_angle -= eased
     ctx.refresh_world()
     ctx.holding("pulling the door")
     if ctx.door_angle < least:
-        raise CheckError(f"pulling the door: opened only {ctx.door_angle:.2f} rad (still latched?)")
+        raise CheckError(
+            f"pulling the door: it opened only {ctx.door_angle:.2f} rad (still latched?)"
+        )
     log.info("pulled the door to %.3f rad", ctx.door_angle)
     return "done"
 
 
 def knob_held(gap: float) -> Callable[[GripperState], bool]:
-    """Whether the gripper says a knob the fingers closed on to `gap` [m] is still held: both
-    pads touch, or the fingers within `KNOB_GAP_TOL` of that gap and a pad presses."""
+    """Whether the gripper's report says a knob the fingers closed on to `gap` [m] is still
+    held: both pads touch, or the fingers still stand within `KNOB_GAP_TOL` of that gap
+    and a pad presses (`carry.carry_leaf`'s `held`)."""
 
     def held(gs: GripperState) -> bool:
         return gs.in_contact or pad_holds(gs, gap, KNOB_GAP_TOL)
@@ -316,25 +309,23 @@ def leaf_tool_pose(
 
 
 def _hook_ways(
-    ctx: OpenerContext, below: float, q: np.ndarray | None = None, seed: np.ndarray | None = None
+    ctx: OpenerContext, below: float
 ) -> tuple[tuple[float, bool, JointPath, JointPath] | None, str]:
     """The way of the working arm to the leaf's edge at `ctx.door_angle` in the current world:
     both rolls of the hand (z up or down) are planned; the one whose arm can follow the most
     of the swing from there (a dry run of the swing's servo: which one depends on the leaf's
     width and the arm's redundancy), of two that follow all of it the quicker to get there.
     Returns (share of the swing followed, rolled, path to the pre-hook pose, line onto the
-    edge), or None and why not. `q`: plan from this configuration (default: as it is); `seed`:
-    the arm's joints to seed the pre-hook pose's IK from (default: `q`'s)."""
+    edge), or None and why not."""
     sweep = SWING_ANGLE - ctx.door_angle
     touch = CollisionWorld.GRIPPER_LINKS[ctx.side]
-    q = ctx.q_full() if q is None else q
+    q = ctx.q_full()
     cfg = ctx.config
     best: tuple[float, float, bool, JointPath, JointPath] | None = None
     why = ""
     for flip in (False, True):
         try:
-            T_pre = edge_grasp_pose(ctx, ctx.door_angle, HOOK_OUT, flip, below)
-            path = ctx.plan_pose(T_pre, seed=seed, q=q)
+            path = ctx.plan_pose(edge_grasp_pose(ctx, ctx.door_angle, HOOK_OUT, flip, below))
         except PlanningError as exc:
             why = str(exc)
             continue
@@ -365,16 +356,14 @@ def _hook_ways(
     return (best[0], best[2], best[3], best[4]), why
 
 
-def hook_edge(
-    ctx: OpenerContext, deadline: float, below: float = BELOW_HANDLE, seed: np.ndarray | None = None
-) -> str:
+def hook_edge(ctx: OpenerContext, deadline: float, below: float = BELOW_HANDLE) -> str:
     """Reach through the gap beside the latch edge and take the edge between the fingers,
-    `below` [m] below the handle's axis (negative: above it; `seed` as `_hook_ways`')."""
+    `below` [m] below the handle's axis (negative: above it)."""
     cfg = ctx.config
     b = ctx.backend
     b.set_gripper(ctx.side, 0.09, cfg.gripper_effort)
     ctx.refresh_world()
-    best, why = _hook_ways(ctx, below, seed=seed)
+    best, why = _hook_ways(ctx, below)
     if best is None:
         raise CheckError(f"to the leaf's edge: no way ({why})")
     _, ctx.flip, path, line_path = best
@@ -384,15 +373,11 @@ def hook_edge(
     return "done"
 
 
-def _wait_closed(
-    ctx: OpenerContext, deadline: float, since: float | None = None, effort: float | None = None
-) -> GripperState:
+def _wait_closed(ctx: OpenerContext, deadline: float, since: float | None = None) -> GripperState:
     """Wait (on simulation time) until the closing fingers have stopped (the gap still for
     `CLOSE_STILL_S`, at least `CLOSE_LEAST_S` after the command, sent at `since` [s] or now),
-    at most `CLOSE_LONGEST_S` after it: the fingers' own sense, not a fixed wait; with the
-    squeeze commanded (`effort` [N] per finger) as soon as both pads press with
-    `CLOSE_PRESSED` of it, the gap still for `CLOSE_PRESSED_S`. Returns the gripper's state
-    then."""
+    at most `CLOSE_LONGEST_S` after it: the fingers' own sense, not a fixed wait. Returns the
+    gripper's state then."""
     b = ctx.backend
     t0 = b.time if since is None else since
     t_end = min(deadline, t0 + CLOSE_LONGEST_S)
@@ -404,27 +389,21 @@ def _wait_closed(
         gs = b.gripper_state(ctx.side)
         if abs(gs.gap - last) > CLOSE_STILL_GAP:
             still_since = b.time
-            continue
-        still = b.time - still_since
-        pressed = effort is not None and min(gs.finger_forces) >= CLOSE_PRESSED * effort
-        if (b.time - t0 >= CLOSE_LEAST_S and still >= CLOSE_STILL_S) or (
-            pressed and still >= CLOSE_PRESSED_S - 1e-9
-        ):
+        elif b.time - t0 >= CLOSE_LEAST_S and b.time - still_since >= CLOSE_STILL_S:
             break
     return gs
 
 
 def _close_gently(ctx: OpenerContext, deadline: float) -> GripperState:
     """Close the working hand on the leaf gently (`CLOSE_GENTLY`) until the fingers have
-    stopped or pressed (`_wait_closed`), then squeeze (`gripper_effort`) and let the squeeze
-    settle (still, or pressed). Returns the gripper's state then."""
+    stopped (`_wait_closed`), then squeeze (`gripper_effort`) and let the squeeze settle
+    (`CLOSE_STILL_S` still). Returns the gripper's state then."""
     b = ctx.backend
     t0 = b.time
     b.set_gripper(ctx.side, SQUEEZE_GAP, CLOSE_GENTLY)
-    _wait_closed(ctx, deadline, t0, CLOSE_GENTLY)
-    effort = ctx.config.gripper_effort
-    b.set_gripper(ctx.side, SQUEEZE_GAP, effort)
-    return _wait_closed(ctx, deadline, b.time - CLOSE_LEAST_S, effort)  # the least wait served
+    _wait_closed(ctx, deadline, t0)
+    b.set_gripper(ctx.side, SQUEEZE_GAP, ctx.config.gripper_effort)
+    return _wait_closed(ctx, deadline, b.time - CLOSE_LEAST_S)  # the least wait served
 
 
 def _held(gs: GripperState, thick: float) -> bool:

@@ -56,41 +56,33 @@ def _matrix_door(width: float, height: float, hinge: str, latch: str, closer: fl
     )
 
 
+def _closes_behind(door: DoorSpec, start: tuple[float, float, float], seed: int) -> None:
+    """A matrix push episode (`fast`, σ 1 cm / 0.02 rad) closed behind: strict success, shut
+    and latched within 20 s of passing, nothing on the frame above 50 N."""
+    res = open_door(
+        door, start=start, profile="fast", noise=(0.01, 0.02), seed=seed, close_behind=True
+    )
+    assert res.status == "SUCCESS", res.reason
+    assert res.closed_behind is True and res.max_frame_contact_N <= 50.0
+    assert res.closing_behind_s is not None and res.closing_behind_s < 20.0
+
+
 def test_knob_door_closed_behind_without_touching_the_frame() -> None:
     # benchmarks/matrix.py push/left/knob/unlatched/noclose seed 6003: the hand at full reach
     # caught the open leaf's edge on the way round, was dragged to it, and ended with a finger
     # over the latch-side jamb as the leaf shut (172 N on the frame).
-    door = _matrix_door(0.879, 1.018, "left", "unlatched", 0.0)
-    res = open_door(
-        door,
-        start=(-1.8, -1.0, math.pi),
-        profile="fast",
-        noise=(0.01, 0.02),
-        seed=6003,
-        close_behind=True,
+    _closes_behind(
+        _matrix_door(0.879, 1.018, "left", "unlatched", 0.0), (-1.8, -1.0, math.pi), 6003
     )
-    assert res.status == "SUCCESS", res.reason
-    assert res.closed_behind is True
-    assert res.max_frame_contact_N <= 50.0
-    assert res.closing_behind_s is not None and res.closing_behind_s < 20.0
 
 
 def test_closer_knob_door_closed_behind() -> None:
     # matrix push/right/knob/latched/closer5 seed 13001: the closer swung the leaf back onto the
     # base with the knob ahead of the torso; leaving straight ahead (or turning away from the
     # leaf) the torso ran into the knob and the base stalled.
-    door = _matrix_door(0.843, 1.086, "right", "latched", 5.0)
-    res = open_door(
-        door,
-        start=(-2.4, 0.35, math.pi),
-        profile="fast",
-        noise=(0.01, 0.02),
-        seed=13001,
-        close_behind=True,
+    _closes_behind(
+        _matrix_door(0.843, 1.086, "right", "latched", 5.0), (-2.4, 0.35, math.pi), 13001
     )
-    assert res.status == "SUCCESS", res.reason
-    assert res.closed_behind is True and res.max_frame_contact_N <= 50.0
-    assert res.closing_behind_s is not None and res.closing_behind_s < 20.0
 
 
 def test_leaf_wider_than_the_sweeps_start_is_met_gently_reaching_out() -> None:
@@ -98,15 +90,4 @@ def test_leaf_wider_than_the_sweeps_start_is_met_gently_reaching_out() -> None:
     # 1.88 rad, the 1.16 m leaf stood on its 1.90 rad stop; reaching out at the arm's speed the
     # fingertips struck its far face 2.2 cm before the reach's end at 0.23 m/s and the wrist
     # read 759 N (safety stop). The reach's last stretch is now slowed (`closing.REACH_SPEED`).
-    door = _matrix_door(1.156, 0.975, "left", "unlatched", 0.0)
-    res = open_door(
-        door,
-        start=(-2.4, 1.0, -2.4),
-        profile="fast",
-        noise=(0.01, 0.02),
-        seed=6007,
-        close_behind=True,
-    )
-    assert res.status == "SUCCESS", res.reason
-    assert res.closed_behind is True and res.max_frame_contact_N <= 50.0
-    assert res.closing_behind_s is not None and res.closing_behind_s < 20.0
+    _closes_behind(_matrix_door(1.156, 0.975, "left", "unlatched", 0.0), (-2.4, 1.0, -2.4), 6007)

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from tests._matrix import matrix_door
 
 from dooropen import DoorSpec, open_door
 from dooropen.opener.closing_route import AROUND, route_round
@@ -44,18 +45,6 @@ def test_route_round_keeps_off_the_leaf_and_has_no_corners(sigma: float, width: 
     assert float(np.dot(start - pts[-2], u)) < 0  # in along the leaf, toward the hinge
 
 
-def _matrix_door(width: float, height: float, hinge: str, latch: str, closer: float) -> DoorSpec:
-    return DoorSpec(
-        width=width,
-        handle_height=height,
-        hinge=hinge,  # type: ignore[arg-type]
-        handle_type="knob",
-        handle_backset=0.09,
-        latch=latch,  # type: ignore[arg-type]
-        closing_spring=closer,
-    )
-
-
 def _closes_behind(door: DoorSpec, start: tuple[float, float, float], seed: int) -> None:
     """A matrix push episode (`fast`, σ 1 cm / 0.02 rad) closed behind: strict success, shut
     and latched within 20 s of passing, nothing on the frame above 50 N."""
@@ -72,7 +61,9 @@ def test_knob_door_closed_behind_without_touching_the_frame() -> None:
     # caught the open leaf's edge on the way round, was dragged to it, and ended with a finger
     # over the latch-side jamb as the leaf shut (172 N on the frame).
     _closes_behind(
-        _matrix_door(0.879, 1.018, "left", "unlatched", 0.0), (-1.8, -1.0, math.pi), 6003
+        matrix_door(0.879, 1.018, "left", "push", "knob", "unlatched", 0.0),
+        (-1.8, -1.0, math.pi),
+        6003,
     )
 
 
@@ -81,7 +72,9 @@ def test_closer_knob_door_closed_behind() -> None:
     # base with the knob ahead of the torso; leaving straight ahead (or turning away from the
     # leaf) the torso ran into the knob and the base stalled.
     _closes_behind(
-        _matrix_door(0.843, 1.086, "right", "latched", 5.0), (-2.4, 0.35, math.pi), 13001
+        matrix_door(0.843, 1.086, "right", "push", "knob", "latched", 5.0),
+        (-2.4, 0.35, math.pi),
+        13001,
     )
 
 
@@ -90,4 +83,6 @@ def test_leaf_wider_than_the_sweeps_start_is_met_gently_reaching_out() -> None:
     # 1.88 rad, the 1.16 m leaf stood on its 1.90 rad stop; reaching out at the arm's speed the
     # fingertips struck its far face 2.2 cm before the reach's end at 0.23 m/s and the wrist
     # read 759 N (safety stop). The reach's last stretch is now slowed (`closing.REACH_SPEED`).
-    _closes_behind(_matrix_door(1.156, 0.975, "left", "unlatched", 0.0), (-2.4, 1.0, -2.4), 6007)
+    _closes_behind(
+        matrix_door(1.156, 0.975, "left", "push", "knob", "unlatched", 0.0), (-2.4, 1.0, -2.4), 6007
+    )

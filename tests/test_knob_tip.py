@@ -14,8 +14,9 @@ the palm about on it. Now the next attempt goes `knob_approach.ACROSS` towards t
 from __future__ import annotations
 
 import pytest
+from tests._matrix import assert_passed, matrix_door
 
-from dooropen import DoorSpec, open_door
+from dooropen import open_door
 
 #: seed -> (width [m], handle height [m], closer [N·m/rad], start pose, profile):
 #: `matrix.episode`'s for `pull/right/knob/unlatched/*`.
@@ -28,19 +29,8 @@ EPISODES = {
 @pytest.mark.parametrize("seed", sorted(EPISODES))
 def test_a_fingertip_on_the_knobs_face_moves_the_grasp_across(seed: int) -> None:
     width, height, closer, start, profile = EPISODES[seed]
-    door = DoorSpec(
-        width=width,
-        handle_height=height,
-        hinge="right",
-        opening="pull",
-        handle_type="knob",
-        handle_backset=0.09,
-        latch="unlatched",
-        closing_spring=closer,
-    )
+    door = matrix_door(width, height, "right", "pull", "knob", "unlatched", closer)
     res = open_door(door, start=start, profile=profile, noise=(0.01, 0.02), seed=seed)
-    assert res.status == "SUCCESS", res.reason
-    assert res.base_past_doorway_m >= 0.5 and res.inside_corridor
-    assert res.max_frame_contact_N <= 50.0
+    assert_passed(res)
     names = [s["name"] for s in res.states]
     assert names.count("grasping") == 2 and res.retries == 1  # on the fingertip, then held

@@ -17,8 +17,9 @@ unlatched knob pull doors (`fast`, σ 1 cm / 0.02 rad), each for a cause the rob
 from __future__ import annotations
 
 import pytest
+from tests._matrix import assert_passed, matrix_door
 
-from dooropen import DoorSpec, open_door
+from dooropen import open_door
 from dooropen.opener.knob_slide import STALL_FROM, STALL_SHARE, wedged
 
 #: seed -> (width [m], handle height [m], closer [N·m/rad], start pose): `matrix.episode`'s.
@@ -39,19 +40,8 @@ def test_a_slide_is_wedged_only_when_the_hand_stays_behind_most_of_the_way() -> 
 @pytest.mark.parametrize("seed", sorted(EPISODES))
 def test_a_left_knob_pull_door_beyond_the_matrix_episodes_opens(seed: int) -> None:
     width, height, closer, start = EPISODES[seed]
-    door = DoorSpec(
-        width=width,
-        handle_height=height,
-        hinge="left",
-        opening="pull",
-        handle_type="knob",
-        handle_backset=0.09,
-        latch="unlatched",
-        closing_spring=closer,
-    )
+    door = matrix_door(width, height, "left", "pull", "knob", "unlatched", closer)
     res = open_door(door, start=start, profile="fast", noise=(0.01, 0.02), seed=seed)
-    assert res.status == "SUCCESS", res.reason
-    assert res.base_past_doorway_m >= 0.5 and res.inside_corridor
-    assert res.max_frame_contact_N <= 50.0
+    assert_passed(res)
     names = [s["name"] for s in res.states]
     assert names.count("grasping") == 1  # the knob held at the first attempt

@@ -15,25 +15,16 @@ from __future__ import annotations
 import logging
 
 import pytest
+from tests._matrix import assert_passed, matrix_door
 
-from dooropen import DoorSpec, open_door
+from dooropen import open_door
 
 
 def test_a_wide_leafs_pull_ends_within_the_arms_reach(caplog: pytest.LogCaptureFixture) -> None:
-    door = DoorSpec(
-        width=1.192,
-        handle_height=1.032,
-        hinge="right",
-        opening="pull",
-        handle_type="lever",
-        latch="latched",
-        closing_spring=0.0,
-    )
+    door = matrix_door(1.192, 1.032, "right", "pull", "lever", "latched", 0.0)
     with caplog.at_level(logging.INFO, logger="dooropen.opener.pull_reach"):
         res = open_door(
             door, start=(-1.2, -1.0, 0.0), profile="fast", noise=(0.01, 0.02), seed=24009
         )
-    assert res.status == "SUCCESS", res.reason
-    assert res.base_past_doorway_m >= 0.5 and res.inside_corridor
-    assert res.max_frame_contact_N <= 50.0
+    assert_passed(res)
     assert any("the arm reaches" in r.getMessage() for r in caplog.records)  # shortened

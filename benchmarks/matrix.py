@@ -75,17 +75,14 @@ def cell_name(c: tuple[str, str, str, str, float]) -> str:
 PUSH = {"default": None, "release": False, "hold": True}
 
 
-def episode(
-    job: tuple[int, int, tuple[str, str, str, str, float]]
-    | tuple[int, int, tuple[str, str, str, str, float], str],
-) -> dict[str, Any]:
-    k, i, c = job[:3]
-    push = job[3] if len(job) > 3 else "default"  # type: ignore[misc]
+def door_of(width: float, height: float, c: tuple[str, str, str, str, float]) -> DoorSpec:
+    """The door of an episode of cell `c` (opening, hinge, handle, latch, closer [N·m/rad]):
+    its width and handle height [m]; a knob on a 0.09 m backset (the seed regression tests
+    build the matrix's doors with it too, `tests/_matrix.py`)."""
     opening, hinge, handle, latch, closer = c
-    rng = np.random.default_rng(1000 * k + i)
-    door = DoorSpec(
-        width=round(float(rng.uniform(0.8, 1.2)), 3),
-        handle_height=round(float(rng.uniform(0.9, 1.1)), 3),
+    return DoorSpec(
+        width=width,
+        handle_height=height,
         hinge=hinge,  # type: ignore[arg-type]
         opening=opening,  # type: ignore[arg-type]
         handle_type=handle,  # type: ignore[arg-type]
@@ -93,6 +90,18 @@ def episode(
         latch=latch,  # type: ignore[arg-type]
         closing_spring=closer,
     )
+
+
+def episode(
+    job: tuple[int, int, tuple[str, str, str, str, float]]
+    | tuple[int, int, tuple[str, str, str, str, float], str],
+) -> dict[str, Any]:
+    k, i, c = job[:3]
+    push = job[3] if len(job) > 3 else "default"  # type: ignore[misc]
+    opening = c[0]
+    rng = np.random.default_rng(1000 * k + i)
+    width = round(float(rng.uniform(0.8, 1.2)), 3)
+    door = door_of(width, round(float(rng.uniform(0.9, 1.1)), 3), c)
     poses = start_poses()
     start = poses[int(rng.integers(len(poses)))]
     profile = ("thesis", "fast")[i % 2]

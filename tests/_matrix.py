@@ -1,10 +1,15 @@
-"""The coverage matrix's doors (`benchmarks/matrix.py` `episode`) for seed regression tests."""
+"""The coverage matrix's doors (`benchmarks/matrix.py` `door_of`) for seed regression tests."""
 
 from __future__ import annotations
 
+import sys
+from pathlib import Path
 from typing import Any
 
 from dooropen import DoorSpec
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+from matrix import door_of
 
 
 def matrix_door(
@@ -17,17 +22,8 @@ def matrix_door(
     closer: float,
 ) -> DoorSpec:
     """The door of a matrix episode: its width and handle height [m], its cell's kind and
-    closer [N·m/rad]; a knob on a 0.09 m backset, as the matrix has it."""
-    return DoorSpec(
-        width=width,
-        handle_height=height,
-        hinge=hinge,  # type: ignore[arg-type]
-        opening=opening,  # type: ignore[arg-type]
-        handle_type=handle,  # type: ignore[arg-type]
-        handle_backset=0.09 if handle == "knob" else DoorSpec().handle_backset,
-        latch=latch,  # type: ignore[arg-type]
-        closing_spring=closer,
-    )
+    closer [N·m/rad] (`matrix.door_of`: a knob on a 0.09 m backset)."""
+    return door_of(width, height, (opening, hinge, handle, latch, closer))
 
 
 def assert_passed(res: Any) -> None:

@@ -169,6 +169,9 @@ class OpenerContext:
         # An arm trajectory still running while the next step starts, and when it was sent
         # [s, sim], or None.
         self.moving_arm: tuple[Trajectory, float] | None = None
+        # The edge arm's move to a pull door's edge sent during the pull
+        # (`hook_ahead.HookAhead`), or None.
+        self.hook_ahead: Any | None = None
         # An arm folding while the base is about to move (`gap_start.FoldUnderway`), or None.
         self.fold_underway: Any | None = None
         self._conf = Configuration(robot)  # scratch forward kinematics (see `configuration`)

@@ -121,3 +121,55 @@ def recenter(
             1000 * moved,
         )
     return out, gs
+
+
+#: The fingers open to this gap to come onto the leaf's edge [m].
+HOOK_OPEN = 0.09
+#: A fingertip on the leaf's edge face: the gentle close (`pull._close_gently`) left the fingers
+#: within this of `HOOK_OPEN` [m] (they did not close at all) with one pad pressing. The
+#: frames' across error (odometry drift since the look, the felt hinge's shift keeping the
+#: frames' heading: 33 mm at the edge in soak episodes 63 and 161, more than the 25 mm a 9 cm
+#: opening leaves each side of a 4 cm leaf) put one finger's tip onto the 4 cm edge face, the
+#: line onto the edge pressing it there (pads 119-141 N, the gap 92 mm, the hand stopped
+#: 55 mm short). Squeezed, that fingertip slid off the face's corner: outside the leaf (both
+#: fingers closed beside it, 40 mm in front of its face: deeper never met it), or both tips on
+#: the edge face, or (by luck) round the corner. Not squeezed, the hand first moves across
+#: (`pull.close_on_edge`).
+ON_FACE_OPEN = 0.005
+#: ... the hand then backs off the face this far along the fingers [m] before it moves
+#: across (the arm pressed the fingertip onto the face: dragged across it at 120 N, the
+#: friction would hold the finger), then comes in again `2 * pull.EDGE_STEP` deeper.
+ON_FACE_BACK = 0.01
+
+
+def on_edge_face(gs: GripperState) -> bool:
+    """Whether the fingers stand open (`ON_FACE_OPEN`) with one pad alone pressing: one
+    fingertip on the leaf's edge face, the leaf off across the fingers towards it."""
+    felt = [f > PAD_TOUCH for f in gs.finger_forces]
+    return gs.gap > HOOK_OPEN - ON_FACE_OPEN and felt[0] != felt[1]
+
+
+def face_across(gs: GripperState, thick: float) -> float:
+    """The move across the fingers [m] (+: towards the left finger) from a fingertip on the
+    edge face (`on_edge_face`) of a leaf `thick` [m] thick: the leaf is towards that finger
+    by at least half the opening less half its thickness (the finger's inner face over the
+    edge face); that much puts the nearest such leaf mid-way between the pads."""
+    side = (gs.gap - thick) / 2
+    return side if gs.finger_forces[0] > PAD_TOUCH else -side
+
+
+def move_by(
+    ctx: OpenerContext, servo: CartesianServo, step: float, across: float, back: float
+) -> None:
+    """Move the (synced) hand `step` [m] along its fingers and `across` [m] across them
+    (`pull.close_on_edge`'s corrections), in 0.3 s; with `back` [m], first that far back off
+    the face, then across, then in (`ON_FACE_BACK`)."""
+    T = servo.measured_pose()
+    x, y = T.rotation[:, 0], T.rotation[:, 1]
+    legs = [step * x + across * y] if not back else [-back * x, across * y, (step + back) * x]
+    p = T.translation.copy()
+    for move in legs:
+        for a in np.linspace(0.0, 1.0, 16)[1:]:
+            servo.command(pin.SE3(T.rotation, p + a * move))
+            ctx.backend.step(10)
+        p = p + move

@@ -95,6 +95,11 @@ CLOSE_STILL_GAP = 0.0002
 CLOSE_STILL_S = 0.1
 CLOSE_LEAST_S = 0.15
 CLOSE_LONGEST_S = 0.4
+#: Sooner once both pads press with `CLOSE_PRESSED` of the squeeze commanded, the gap still
+#: for `CLOSE_PRESSED_S` [s]: the force servo at its goal (gentle: 12-16 N of 15 N 60-80 ms in;
+#: squeeze: 61-63 N of 60 N in 20 ms, the gap still to 0.05 mm; stillness waited 0.16-0.2 s).
+CLOSE_PRESSED = 0.8
+CLOSE_PRESSED_S = 0.04
 #: The gap commanded to squeeze the leaf (below any leaf's thickness) [m].
 SQUEEZE_GAP = -0.01
 #: The hand placed on the leaf's edge by the frames alone (`hook_edge`) first closes with
@@ -109,8 +114,7 @@ SQUEEZE_GAP = -0.01
 #: of 10 of the coverage matrix's 80 pull episodes (700-820 N, 2.1 kN in a soak episode),
 #: gently at most 345-355 N there. The corrections (placed by feel) close at once.
 CLOSE_GENTLY = 15.0
-#: The lever's bar sits this far beyond the tool frame along the fingers (`handle.grasp_pose`)
-#: [m].
+#: The lever's bar sits this far beyond the tool frame along the fingers [m] (`handle.grasp_pose`).
 BAR_DEPTH = 0.004
 GAP = 0.003  # the leaf's gap to the jamb (the description has no such field) [m]
 #: A knob is held turned by the pads' friction alone (about 1.4 N·m of its spring at 20 mm:
@@ -169,10 +173,14 @@ def felt_hinge(ctx: OpenerContext) -> None:
     )
 
 
-def pull_door(ctx: OpenerContext, deadline: float, angle: float = PULL_ANGLE) -> str:
+def pull_door(
+    ctx: OpenerContext, deadline: float, angle: float = PULL_ANGLE, during: Callable | None = None
+) -> str:
     """Pull the leaf ajar by `angle` [rad] along the hinge arc with the handle held turned,
     the hand compliant across the arc and the hinge fitted to its path (`carry.carry_leaf`);
-    at least `MIN_PULL_ANGLE` (the bolt far past the strike, the fingers fit the gap)."""
+    at least `MIN_PULL_ANGLE` (the bolt far past the strike, the fingers fit the gap).
+    `during(angle, duration, twist)`, called once the hinge is felt: the `carry_leaf` `on_tick`
+    of the pull or None (the other arm setting off for the edge: `hook_ahead`)."""
     felt_hinge(ctx)
     # At least the angle giving the gap an 0.8 m leaf has at `MIN_PULL_ANGLE`; less than
     # `angle` where a dry run of the pull says the arm's reach ends (`pull_reach`).
@@ -180,6 +188,7 @@ def pull_door(ctx: OpenerContext, deadline: float, angle: float = PULL_ANGLE) ->
     angle = within_reach(ctx, angle, least, PULL_RATE, lambda a: _knob_ease(ctx, a)[0])
     duration = pull_time(ctx, angle, PULL_RATE)
     twist, eased = _knob_ease(ctx, angle)
+    on_tick = None if during is None else during(angle, duration, twist)
     held = knob_held(ctx.backend.gripper_state(ctx.side).gap) if handle.is_knob(ctx) else None
     if eased:
         log.info("pulling the door: the knob turned back %.2f rad on the way", eased)
@@ -192,22 +201,20 @@ def pull_door(ctx: OpenerContext, deadline: float, angle: float = PULL_ANGLE) ->
         twist=twist,
         reach_ends=REACH_ENDS,
         held=held,
+        on_tick=on_tick,
     )
     ctx.handle_angle -= eased
     ctx.refresh_world()
     ctx.holding("pulling the door")
     if ctx.door_angle < least:
-        raise CheckError(
-            f"pulling the door: it opened only {ctx.door_angle:.2f} rad (still latched?)"
-        )
+        raise CheckError(f"pulling the door: opened only {ctx.door_angle:.2f} rad (still latched?)")
     log.info("pulled the door to %.3f rad", ctx.door_angle)
     return "done"
 
 
 def knob_held(gap: float) -> Callable[[GripperState], bool]:
-    """Whether the gripper's report says a knob the fingers closed on to `gap` [m] is still
-    held: both pads touch, or the fingers still stand within `KNOB_GAP_TOL` of that gap
-    and a pad presses (`carry.carry_leaf`'s `held`)."""
+    """Whether the gripper says a knob the fingers closed on to `gap` [m] is still held: both
+    pads touch, or the fingers within `KNOB_GAP_TOL` of that gap and a pad presses."""
 
     def held(gs: GripperState) -> bool:
         return gs.in_contact or pad_holds(gs, gap, KNOB_GAP_TOL)
@@ -309,23 +316,25 @@ def leaf_tool_pose(
 
 
 def _hook_ways(
-    ctx: OpenerContext, below: float
+    ctx: OpenerContext, below: float, q: np.ndarray | None = None, seed: np.ndarray | None = None
 ) -> tuple[tuple[float, bool, JointPath, JointPath] | None, str]:
     """The way of the working arm to the leaf's edge at `ctx.door_angle` in the current world:
     both rolls of the hand (z up or down) are planned; the one whose arm can follow the most
     of the swing from there (a dry run of the swing's servo: which one depends on the leaf's
     width and the arm's redundancy), of two that follow all of it the quicker to get there.
     Returns (share of the swing followed, rolled, path to the pre-hook pose, line onto the
-    edge), or None and why not."""
+    edge), or None and why not. `q`: plan from this configuration (default: as it is); `seed`:
+    the arm's joints to seed the pre-hook pose's IK from (default: `q`'s)."""
     sweep = SWING_ANGLE - ctx.door_angle
     touch = CollisionWorld.GRIPPER_LINKS[ctx.side]
-    q = ctx.q_full()
+    q = ctx.q_full() if q is None else q
     cfg = ctx.config
     best: tuple[float, float, bool, JointPath, JointPath] | None = None
     why = ""
     for flip in (False, True):
         try:
-            path = ctx.plan_pose(edge_grasp_pose(ctx, ctx.door_angle, HOOK_OUT, flip, below))
+            T_pre = edge_grasp_pose(ctx, ctx.door_angle, HOOK_OUT, flip, below)
+            path = ctx.plan_pose(T_pre, seed=seed, q=q)
         except PlanningError as exc:
             why = str(exc)
             continue
@@ -356,14 +365,16 @@ def _hook_ways(
     return (best[0], best[2], best[3], best[4]), why
 
 
-def hook_edge(ctx: OpenerContext, deadline: float, below: float = BELOW_HANDLE) -> str:
+def hook_edge(
+    ctx: OpenerContext, deadline: float, below: float = BELOW_HANDLE, seed: np.ndarray | None = None
+) -> str:
     """Reach through the gap beside the latch edge and take the edge between the fingers,
-    `below` [m] below the handle's axis (negative: above it)."""
+    `below` [m] below the handle's axis (negative: above it; `seed` as `_hook_ways`')."""
     cfg = ctx.config
     b = ctx.backend
-    b.set_gripper(ctx.side, 0.09, cfg.gripper_effort)
+    b.set_gripper(ctx.side, edge_grip.HOOK_OPEN, cfg.gripper_effort)
     ctx.refresh_world()
-    best, why = _hook_ways(ctx, below)
+    best, why = _hook_ways(ctx, below, seed=seed)
     if best is None:
         raise CheckError(f"to the leaf's edge: no way ({why})")
     _, ctx.flip, path, line_path = best
@@ -373,11 +384,15 @@ def hook_edge(ctx: OpenerContext, deadline: float, below: float = BELOW_HANDLE) 
     return "done"
 
 
-def _wait_closed(ctx: OpenerContext, deadline: float, since: float | None = None) -> GripperState:
+def _wait_closed(
+    ctx: OpenerContext, deadline: float, since: float | None = None, effort: float | None = None
+) -> GripperState:
     """Wait (on simulation time) until the closing fingers have stopped (the gap still for
     `CLOSE_STILL_S`, at least `CLOSE_LEAST_S` after the command, sent at `since` [s] or now),
-    at most `CLOSE_LONGEST_S` after it: the fingers' own sense, not a fixed wait. Returns the
-    gripper's state then."""
+    at most `CLOSE_LONGEST_S` after it: the fingers' own sense, not a fixed wait; with the
+    squeeze commanded (`effort` [N] per finger) as soon as both pads press with
+    `CLOSE_PRESSED` of it, the gap still for `CLOSE_PRESSED_S`. Returns the gripper's state
+    then."""
     b = ctx.backend
     t0 = b.time if since is None else since
     t_end = min(deadline, t0 + CLOSE_LONGEST_S)
@@ -389,21 +404,28 @@ def _wait_closed(ctx: OpenerContext, deadline: float, since: float | None = None
         gs = b.gripper_state(ctx.side)
         if abs(gs.gap - last) > CLOSE_STILL_GAP:
             still_since = b.time
-        elif b.time - t0 >= CLOSE_LEAST_S and b.time - still_since >= CLOSE_STILL_S:
+            continue
+        still = b.time - still_since
+        pressed = effort is not None and min(gs.finger_forces) >= CLOSE_PRESSED * effort
+        if (b.time - t0 >= CLOSE_LEAST_S and still >= CLOSE_STILL_S) or (
+            pressed and still >= CLOSE_PRESSED_S - 1e-9
+        ):
             break
     return gs
 
 
 def _close_gently(ctx: OpenerContext, deadline: float) -> GripperState:
     """Close the working hand on the leaf gently (`CLOSE_GENTLY`) until the fingers have
-    stopped (`_wait_closed`), then squeeze (`gripper_effort`) and let the squeeze settle
-    (`CLOSE_STILL_S` still). Returns the gripper's state then."""
-    b = ctx.backend
-    t0 = b.time
+    stopped or pressed (`_wait_closed`), then squeeze (`gripper_effort`) and let the squeeze
+    settle (still, or pressed; not with a fingertip on the edge face). Returns its state."""
+    b, t0 = ctx.backend, ctx.backend.time
     b.set_gripper(ctx.side, SQUEEZE_GAP, CLOSE_GENTLY)
-    _wait_closed(ctx, deadline, t0)
-    b.set_gripper(ctx.side, SQUEEZE_GAP, ctx.config.gripper_effort)
-    return _wait_closed(ctx, deadline, b.time - CLOSE_LEAST_S)  # the least wait served
+    gs = _wait_closed(ctx, deadline, t0, CLOSE_GENTLY)
+    if edge_grip.on_edge_face(gs):
+        return gs
+    effort = ctx.config.gripper_effort
+    b.set_gripper(ctx.side, SQUEEZE_GAP, effort)
+    return _wait_closed(ctx, deadline, b.time - CLOSE_LEAST_S, effort)  # the least wait served
 
 
 def _held(gs: GripperState, thick: float) -> bool:
@@ -419,8 +441,8 @@ def close_on_edge(ctx: OpenerContext, deadline: float, gently: bool = False) -> 
     between the fingers, the edge is deeper than believed (go on along the fingers); the leaf
     between the fingers but not on the pads, it reaches past them onto the proximal links
     (back off); the fingertips closed round the edge's corner (the gap `EDGE_GAP_TOL` short
-    of the leaf's thickness), deeper.
-    Bounded (`EDGE_TRIES`).
+    of the leaf's thickness), deeper; one pad on a face or a fingertip on the edge face
+    (`edge_grip.on_edge_face`), across and deeper. Bounded (`EDGE_TRIES`).
 
     Raises:
         CheckError: The edge is not held on the pads after the corrections.
@@ -430,8 +452,9 @@ def close_on_edge(ctx: OpenerContext, deadline: float, gently: bool = False) -> 
     servo = CartesianServo(ctx.backend, ctx.robot, ctx.side)
     shallow = False  # the last correction went deeper from an edge beyond the fingertips
     for attempt in range(EDGE_TRIES + 1):
-        if gently and attempt == 0:
+        if gently:
             gs = _close_gently(ctx, deadline)
+            gently = False
         else:
             ctx.backend.set_gripper(ctx.side, SQUEEZE_GAP, cfg.gripper_effort)
             gs = _wait_closed(ctx, deadline)
@@ -447,8 +470,11 @@ def close_on_edge(ctx: OpenerContext, deadline: float, gently: bool = False) -> 
                 return
             break
         felt = [f > PAD_TOUCH for f in gs.finger_forces]
-        across = 0.0
-        if held:
+        across, back = 0.0, 0.0
+        if edge_grip.on_edge_face(gs):  # off the face, across, deeper; closed gently again
+            back, gently, how = edge_grip.ON_FACE_BACK, True, "a fingertip on the edge face"
+            step, across = 2 * EDGE_STEP, edge_grip.face_across(gs, thick)
+        elif held:
             # Held, but the edge was beyond the fingertips one step shallower: it is on the
             # tips' ends, not the pads; a half step more puts the pads on the leaf.
             step, how, shallow = EDGE_STEP / 2, "held on the fingertips: deeper", False
@@ -463,15 +489,10 @@ def close_on_edge(ctx: OpenerContext, deadline: float, gently: bool = False) -> 
         else:
             step, how = -EDGE_STEP, "the leaf past the pads: back"
         log.info("taking the leaf's edge: %s by %.0f mm", how, 1000 * abs(across or step))
-        ctx.backend.set_gripper(ctx.side, 0.09, cfg.gripper_effort)
-        handle.wait_open(ctx, deadline, 0.09)  # not a fixed wait: the fingers open in ~0.05 s
+        ctx.backend.set_gripper(ctx.side, edge_grip.HOOK_OPEN, cfg.gripper_effort)
+        handle.wait_open(ctx, deadline, edge_grip.HOOK_OPEN)  # not a fixed wait: ~0.05 s
         servo.sync()
-        T = servo.measured_pose()
-        move = step * T.rotation[:, 0] + across * T.rotation[:, 1]
-        T_to = pin.SE3(T.rotation, T.translation + move)
-        for a in np.linspace(0.0, 1.0, 16)[1:]:
-            servo.command(pin.SE3(T.rotation, (1 - a) * T.translation + a * T_to.translation))
-            ctx.backend.step(10)
+        edge_grip.move_by(ctx, servo, step, across, back)
     raise CheckError(
         f"taking the leaf's edge: not held after {EDGE_TRIES} corrections (gap "
         f"{gs.gap * 1000:.0f} mm for a {thick * 1000:.0f} mm leaf, pads "

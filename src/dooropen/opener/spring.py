@@ -82,22 +82,20 @@ The geometry comes from what the hands felt, not from the perceived frames alone
 from the arc fitted to the edge hand's path, the leaf's angle from where the hand holding it
 is (`gap.felt_angle`: the frames' heading error cancels).
 
-Measured (2026-12-15, the coverage matrix's own episodes of the 16 pull cells, σ 1 cm /
-0.02 rad, widths 0.8–1.2 m, the thesis' start poses, 5 per cell, seeds 0–4 of
-`benchmarks/matrix.py`; the `fast` ones rerun with `gap.GAP_SPEED`): with a 5 N·m/rad closer
-36 of 40 (every cell 80–100 %; `pull_lever` 0 of 40), without one 39 of 40 (`pull_lever`
-34 of 40); frame contact 0 N throughout. The pull stops when the latch edge is `PULL_GAP`
-off the jamb: a full 0.34 rad on a wide leaf put the edge out of the edge arm's reach and
-often lost the lever at its end (7 of the 8 such failures of a first run pass now).
-The six failures of the matrix's 80 pull episodes on 84f6483 (2026-12-16), each fixed at
-its cause: a lever taken on the fingertips slid out as the pull began (`handle.DEEPER_STEP`);
-a knob held turned by the pads' friction slipped out near the pull's end
-(`pull.EASE_FROM`); a wide leaf's pull went on past the arm's reach and wrenched the knob
-out of the fingers (`pull.REACH_ENDS`); the edge hand, let go after the take-over, stood
-within the planner's clearance of the other arm, so its fold was refused (`INVALID_START`,
-`FREE_MOVE`); the frames' heading error put the edge 2.7 cm across from where the fingers
-closed (`pull.EDGE_ACROSS`).
-"""
+Measured (2026-12-15, the coverage matrix's own episodes of the 16 pull cells, σ 1 cm / 0.02 rad,
+widths 0.8–1.2 m, the thesis' start poses, 5 per cell, seeds 0–4 of `benchmarks/matrix.py`; the
+`fast` ones rerun with `gap.GAP_SPEED`): with a 5 N·m/rad closer 36 of 40 (every cell 80–100 %;
+`pull_lever` 0 of 40), without one 39 of 40 (`pull_lever` 34 of 40); frame contact 0 N throughout.
+The pull stops when the latch edge is `PULL_GAP` off the jamb: a full 0.34 rad on a wide leaf put
+the edge out of the edge arm's reach and often lost the lever at its end (7 of the 8 such failures
+of a first run pass now). The six failures of the matrix's 80 pull episodes on 84f6483
+(2026-12-16), each fixed at its cause: a lever taken on the fingertips slid out as the pull began
+(`handle.DEEPER_STEP`); a knob held turned by the pads' friction slipped out near the pull's end
+(`pull.EASE_FROM`); a wide leaf's pull went on past the arm's reach and wrenched the knob out of
+the fingers (`pull.REACH_ENDS`); the edge hand, let go after the take-over, stood within the
+planner's clearance of the other arm, so its fold was refused (`INVALID_START`, `FREE_MOVE`); the
+frames' heading error put the edge 2.7 cm across from where the fingers closed
+(`pull.EDGE_ACROSS`)."""
 
 from __future__ import annotations
 
@@ -115,6 +113,7 @@ from dooropen.opener import approach as approach_steps
 from dooropen.opener import edge_grip, gap, gap_start, handle, pull, pull_through, swing, takeover
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
+from dooropen.opener.hook_ahead import during_pull, take_edge
 from dooropen.opener.swing import arm_arrived, release_edge
 from dooropen.opener.takeover import Links
 from dooropen.planning import JointPath, PlanningError, Trajectory, time_parameterize
@@ -304,16 +303,17 @@ def pull_gap(ctx: OpenerContext, deadline: float) -> str:
     turns less: its edge stays within the edge arm's reach), at least `MIN_SPRING_PULL`."""
     w = ctx.description.width
     angle = min(pull.PULL_ANGLE, max(MIN_SPRING_PULL, math.asin(min(1.0, PULL_GAP / w))))
-    return pull.pull_door(ctx, deadline, angle)
+    return pull.pull_door(ctx, deadline, angle, during_pull(ctx))  # the edge arm sets off
 
 
 def hook_edge_other(ctx: OpenerContext, deadline: float) -> str:
-    """The edge arm takes the leaf's latch edge (`pull.hook_edge`) while the handle arm holds
-    the handle; the swing's end is `WEDGE_HAND_END`."""
+    """The edge arm takes the leaf's latch edge (from where it came during the pull,
+    `hook_ahead`, else `pull.hook_edge`) while the handle arm holds the handle; the swing's
+    end is `WEDGE_HAND_END`."""
     ctx.side = _other(ctx.handle_arm or ctx.side)
     ctx.hand_end = WEDGE_HAND_END
     ctx.swing_to = gap.swing_stop(ctx.description)
-    return pull.hook_edge(ctx, deadline)
+    return take_edge(ctx, deadline)
 
 
 def release_handle_arm(ctx: OpenerContext, deadline: float) -> str:

@@ -211,8 +211,16 @@ def plan_ahead(
         k = np.unique(np.searchsorted(traj.times, np.arange(0.0, float(traj.duration), SAMPLE_DT)))
         checker = world.group_checker(ctx.group, AHEAD_CLEARANCE)
         start = max(after, duration - float(traj.duration))
+        other = "left_arm" if ctx.group == "right_arm" else "right_arm"
+
+        def set_world(u: float) -> None:
+            world.set_obstacles(world_at(u))
+
+        def fixed_at(u: float) -> np.ndarray:
+            return ctx.robot.with_group(q_start, other, track_at(track, u))
+
         while start < duration:
-            if _clear(ctx, checker, traj, cols, k, start, duration, ramp, world_at, q_start, track):
+            if clear_during(checker, traj, cols, k, start, duration, ramp, set_world, fixed_at):
                 log.info(
                     "taking the edge over during the swing: the arm sets off at %.2f s of "
                     "%.2f s, there in %.2f s",
@@ -229,8 +237,7 @@ def plan_ahead(
         ctx.refresh_world()
 
 
-def _clear(
-    ctx: OpenerContext,
+def clear_during(
     checker: GroupChecker,
     traj: Trajectory,
     cols: list[int],
@@ -238,20 +245,22 @@ def _clear(
     start: float,
     duration: float,
     ramp: float,
-    world_at: Callable[[float], list[Obstacle]],
-    q_start: np.ndarray,
-    track: list[tuple[float, np.ndarray]],
+    world_at: Callable[[float], None],
+    fixed_at: Callable[[float], np.ndarray],
 ) -> bool:
-    """Whether the move's samples `k` sent at swing time `start` [s] are clear of the leaf
-    and of the edge arm where they are at each sample's time inside the swing."""
-    other = "left_arm" if ctx.group == "right_arm" else "right_arm"
+    """Whether the move `traj`'s samples `k` (its group's columns `cols`), sent at time `start`
+    [s] of a motion of `duration` [s] on `carry.profile` (`ramp`), are clear of the world as
+    `world_at(u)` sets it and of the robot's other joints at `fixed_at(u)` (whole-robot
+    configuration) at each sample's share u of that motion; the samples after it are not
+    checked (they were planned in its end world): the take-over during the swing, the edge
+    arm setting off during the pull (`hook_ahead`)."""
     for i in k:
         t = start + float(traj.times[i])
         if t >= duration:
-            break  # the rest is planned in the swing's end world
+            break
         u = profile(t / duration, ramp)
-        ctx.world.set_obstacles(world_at(u))
-        checker.set_fixed(ctx.robot.with_group(q_start, other, track_at(track, u)))
+        world_at(u)
+        checker.set_fixed(fixed_at(u))
         if not checker.is_valid(traj.positions[i, cols]):
             return False
     return True

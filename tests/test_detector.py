@@ -135,6 +135,21 @@ def test_the_camera_sees_only_in_view_in_range_and_not_through_the_leaf(
     assert tree.can_transform("odom_combined", "doors") == vis.visible
 
 
+@pytest.mark.parametrize("opening", ["push", "pull"])
+def test_the_marker_faces_the_robots_side_for_either_opening(opening: str) -> None:
+    """The marker is printed on the leaf's robot-side face: seen from the robot's side of a
+    pull door as of a push door (its frame's z points away on a pull door), never from the far
+    side."""
+    door = DoorSpec(opening=opening)  # type: ignore[arg-type]
+    for start, seen in (((-1.8, 0.3, 0.0), True), ((0.8, -0.2, math.pi), False)):
+        b = MuJoCoBackend(door, start=start)
+        b.step(300)
+        vis = DoorDetector(b, door).visibility()
+        assert vis.visible == seen, (opening, start, vis)
+        if not seen:
+            assert "behind the leaf" in vis.reason
+
+
 def test_out_of_range() -> None:
     b = MuJoCoBackend(DOOR, start=(-4.6, 0.3, 0.0))
     vis = DoorDetector(b, DOOR).visibility()

@@ -2,8 +2,9 @@
 
 In `pull_spring` the edge hand closes on the leaf's latch edge while the other hand still
 holds the handle, so the leaf cannot give way. The fingers closed at once with the full
-squeeze (60 N), and with the frames' error (the marker of a pull door faces away from the
-robot at the door: they drift with odometry) one finger struck the leaf first:
+squeeze (60 N), and with the frames' error (found while the detector never saw a pull door's
+marker after the first look, so the frames drifted with odometry; fixed in the twentieth
+session) one finger struck the leaf first:
 
 * one-process soak (`soak_jobs(200, 11)`) episode 170: the fingertips 10 mm past the edge and
   the leaf 18 mm off-centre across them; the nearer fingertip swept onto the edge's corner,
@@ -24,6 +25,7 @@ from typing import Any
 import pytest
 
 from dooropen import open_door
+from dooropen.faults import MarkerOccluded
 from dooropen.opener import pull
 from dooropen.sweeps.spec import EpisodeSpec
 
@@ -89,7 +91,9 @@ def test_the_edge_hand_closes_on_the_leaf_without_striking_it(
             peaks.append(peak)
 
     monkeypatch.setattr(pull, "_close_gently", watched)
-    res = open_door(**EpisodeSpec.from_dict(SPECS[name]).open_door_kwargs())
+    res = open_door(
+        **EpisodeSpec.from_dict(SPECS[name]).open_door_kwargs(), inject=MarkerOccluded()
+    )
     assert res.status == "SUCCESS", res.reason
     assert res.base_past_doorway_m >= 0.5 and res.inside_corridor
     assert res.max_frame_contact_N <= 50.0

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from dooropen import open_door
 from dooropen.backend.base import GripperState
+from dooropen.faults import MarkerOccluded
 from dooropen.opener.gap import edge_held
 from dooropen.sweeps.spec import EpisodeSpec
 
@@ -51,7 +52,7 @@ def test_edge_held_by_the_fingers_gap_and_a_pad() -> None:
 
 
 def test_the_hand_keeps_the_leaf_into_the_gap() -> None:
-    res = open_door(**EpisodeSpec.from_dict(SPEC_169).open_door_kwargs())
+    res = open_door(**EpisodeSpec.from_dict(SPEC_169).open_door_kwargs(), inject=MarkerOccluded())
     assert res.status == "SUCCESS", res.reason
     assert res.base_past_doorway_m >= 0.5 and res.inside_corridor
     assert res.max_frame_contact_N <= 50.0

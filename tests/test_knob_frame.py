@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 
 from dooropen import DoorSpec, open_door
+from dooropen.faults import MarkerOccluded
 from dooropen.sweeps.spec import EpisodeSpec
 
 #: Fresh soak episode 405: an ajar pull door, a knob 9 cm from its latch edge, the marker on
@@ -51,7 +52,9 @@ EPISODE_132 = {
 
 def _run(spec: dict[str, object]):  # type: ignore[no-untyped-def]
     s = EpisodeSpec.from_dict(spec)
-    return open_door(**s.open_door_kwargs())
+    # The pull door's episode was found while no look after the first saw its marker.
+    pull = s.door_spec().opening == "pull"
+    return open_door(**s.open_door_kwargs(), inject=MarkerOccluded() if pull else None)
 
 
 def test_a_knob_far_from_drifted_frames_is_not_searched_for_in_the_jamb() -> None:

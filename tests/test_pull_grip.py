@@ -1,9 +1,11 @@
 """End to end: pull doors of the one-process soak that lost the lever, now opened (strict).
 
 Each is one of `benchmarks/reliability.py`'s soak episodes (`soak_jobs(200, 11)`: its door,
-start pose, perception and odometry noise, seed), a few seconds each. The marker of a pull
-door faces away from the robot at the door, so by the grasp the frames have drifted with
-odometry, 2-8 cm off along the bar and in depth:
+start pose, perception and odometry noise, seed), a few seconds each. They were found while
+the detector never saw a pull door's marker after the first look (fixed in the twentieth
+session: `DoorDetector.visibility`), so by the grasp the frames had drifted with odometry,
+2-8 cm off along the bar and in depth; now the looks at the door correct them, and these
+doors check that the grasp still holds:
 
 * episode 11: the grasp by the frames held the bar 0.12 m from its axis, the frames' axis
   35 mm beyond; the first fit of the turn (0.25 rad) took the frames' arc, the lever turned
@@ -34,6 +36,7 @@ import pytest
 
 from dooropen import open_door
 from dooropen.episode import EpisodeResult
+from dooropen.faults import MarkerOccluded
 from dooropen.sweeps.spec import EpisodeSpec
 
 SPECS: dict[int, dict[str, Any]] = {
@@ -122,7 +125,9 @@ SPECS: dict[int, dict[str, Any]] = {
 
 def _run(index: int, caplog: pytest.LogCaptureFixture) -> EpisodeResult:
     with caplog.at_level(logging.INFO, logger="dooropen.opener"):
-        return open_door(**EpisodeSpec.from_dict(SPECS[index]).open_door_kwargs())
+        return open_door(
+            **EpisodeSpec.from_dict(SPECS[index]).open_door_kwargs(), inject=MarkerOccluded()
+        )
 
 
 def _strict(res: EpisodeResult) -> None:
@@ -189,7 +194,7 @@ def test_fingers_round_the_rose_take_the_lever_axis_where_the_hand_is(
     spec: dict[str, Any], caplog: pytest.LogCaptureFixture
 ) -> None:
     with caplog.at_level(logging.INFO, logger="dooropen.opener"):
-        res = open_door(**EpisodeSpec.from_dict(spec).open_door_kwargs())
+        res = open_door(**EpisodeSpec.from_dict(spec).open_door_kwargs(), inject=MarkerOccluded())
     _strict(res)
     assert "round the rose (gap" in caplog.text
     assert res.latch_released

@@ -1,7 +1,8 @@
 """End to end: the soaks' knob pull doors whose frames had drifted by the grasp (strict success).
 
-On pull doors the marker faces away from the robot at the door, so by the grasp the frames
-have drifted with odometry by 2-8 cm. Three episodes of the fresh-process soak
+Found while the detector never saw a pull door's marker after the first look (fixed in the
+twentieth session, `DoorDetector.visibility`), so by the grasp the frames had drifted with
+odometry by 2-8 cm. Three episodes of the fresh-process soak
 (`benchmarks/reliability.py`'s `soak_jobs(200, 13)`: knob pull doors, perception noise,
 `fast`) that failed before the robot used what it sensed:
 
@@ -35,6 +36,7 @@ from typing import Any
 import pytest
 
 from dooropen import open_door
+from dooropen.faults import MarkerOccluded
 from dooropen.sweeps.spec import EpisodeSpec
 
 SPECS: dict[int, dict[str, Any]] = {
@@ -119,7 +121,9 @@ SPEC_SOAK_102: dict[str, Any] = {
 
 @pytest.mark.parametrize("index", sorted(SPECS))
 def test_a_drifted_knob_pull_door_is_grasped_and_opened(index: int) -> None:
-    res = open_door(**EpisodeSpec.from_dict(SPECS[index]).open_door_kwargs())
+    res = open_door(
+        **EpisodeSpec.from_dict(SPECS[index]).open_door_kwargs(), inject=MarkerOccluded()
+    )
     assert res.status == "SUCCESS", res.reason
     assert res.base_past_doorway_m >= 0.5 and res.inside_corridor
     assert res.max_frame_contact_N <= 50.0
@@ -129,7 +133,9 @@ def test_a_drifted_knob_pull_door_is_grasped_and_opened(index: int) -> None:
 
 
 def test_a_knob_on_the_fingers_links_is_stepped_onto_the_pads_and_held() -> None:
-    res = open_door(**EpisodeSpec.from_dict(SPEC_SOAK_102).open_door_kwargs())
+    res = open_door(
+        **EpisodeSpec.from_dict(SPEC_SOAK_102).open_door_kwargs(), inject=MarkerOccluded()
+    )
     assert "grasping" not in res.reason, res.reason
     assert res.max_frame_contact_N <= 50.0
     names = [s["name"] for s in res.states]
@@ -139,7 +145,9 @@ def test_a_knob_on_the_fingers_links_is_stepped_onto_the_pads_and_held() -> None
 
 
 def test_a_turned_knob_leaves_the_hinge_estimate_where_the_hand_felt_it() -> None:
-    res = open_door(**EpisodeSpec.from_dict(SPEC_SOAK_102).open_door_kwargs())
+    res = open_door(
+        **EpisodeSpec.from_dict(SPEC_SOAK_102).open_door_kwargs(), inject=MarkerOccluded()
+    )
     assert res.status == "SUCCESS", res.reason
     assert res.base_past_doorway_m >= 0.5 and res.inside_corridor
     assert res.max_frame_contact_N <= 50.0

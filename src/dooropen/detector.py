@@ -193,7 +193,10 @@ class DoorDetector:
         d = float(np.linalg.norm(p_cm))
         cam = self.camera
         to_camera = T_wc.translation - T_wm.translation
-        normal = T_wm.rotation[:, 2]  # out of the marker's face, toward the robot's side
+        # Out of the marker's printed face: it is on the leaf's robot-side face, so it faces
+        # the robot's side for either opening (its frame's z does so for a push door only,
+        # `DoorGeometry.T_hinge_marker`: a pull door's points away, doorway +x).
+        normal = T_wm.rotation[:, 2] * self.door_spec.geometry.sx
         cos_view = float(normal @ to_camera) / max(d, 1e-9)
         if cos_view <= 0.0:
             return Visibility(False, "behind the leaf (the marker faces away)", d)

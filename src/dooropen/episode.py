@@ -234,7 +234,7 @@ def open_door(
         on_progress=progress_cb,
         on_state=state_cb,
         robot=robot,
-        perception=detector,
+        perception=inject.perception(detector) if inject is not None else detector,
     )
     try:
         with guard.armed():

@@ -4,6 +4,7 @@ An `Injection` has three places to act, all outside the state machine:
 
 * `customize(spec)`: the world before it is compiled (a box in the base's way);
 * `perceive(tree, description, sim)`: what the detector published (nothing, stale frames);
+* `perception(detector)`: what the machine's later looks see (the marker occluded);
 * `wrap(backend)`: the robot side, through a `BackendWrapper` with the same interface (the
   squeeze drops, odometry jumps, a physics step raises, the lever is stiffer than the door
   as described, the planner or IK fails N times).
@@ -45,6 +46,7 @@ __all__ = [
     "GripSlips",
     "IKFails",
     "Injection",
+    "MarkerOccluded",
     "OdometryJump",
     "PlannerFails",
     "StepRaises",
@@ -115,6 +117,10 @@ class Injection:
     def wrap(self, backend: Backend) -> Backend:
         """The robot side the machine drives."""
         return backend
+
+    def perception(self, detector: Any) -> Any:
+        """What the machine looks through after the first detection (its `look`)."""
+        return detector
 
     def close(self) -> None:
         """Undo whatever outlives the episode."""
@@ -206,6 +212,38 @@ class DetectorStale(Injection):
             T = tree.lookup_transform(parent, f)
             old.set_transform(parent, f, T, sim.time - self.age, static=f != "ar_code")
         return old, desc
+
+
+class MarkerOccluded(Injection):
+    """After the first detection the marker is never seen again (something stands between it
+    and the camera), so the frames drift with odometry from the first look on.
+
+    Until the twentieth session the detector took a pull door's marker for facing away
+    (`DoorDetector.visibility`), so every pull door ran so; the soaks' pull doors found then
+    replay those conditions with it (the looks see nothing and draw no noise: the same episode
+    to the bit). Not in `FAULT_CLASSES`.
+    """
+
+    name = "marker_occluded"
+
+    def perception(self, detector: Any) -> Any:
+        return _Occluded(detector, self)
+
+
+class _Occluded:
+    """A detector whose looks see nothing (`MarkerOccluded`)."""
+
+    def __init__(self, detector: Any, fault: MarkerOccluded) -> None:
+        self._detector = detector
+        self._fault = fault
+
+    def look(self, tree: FrameTree, odom_to_base: Any = None) -> Any:
+        from dooropen.detector import Visibility
+
+        b = self._detector.backend
+        self._fault._fire(b.time)
+        log.info("look at t=%.2f s: marker not seen (occluded)", b.time)
+        return Visibility(False, "occluded", math.nan)
 
 
 # -- the robot side ---------------------------------------------------------------------------

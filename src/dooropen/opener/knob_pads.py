@@ -3,9 +3,11 @@
 The PR2's fingertip pads are 22 mm tall along the tool's z (`knob.TIP_HALF_Z` either side of
 their middle); the finger links they sit on are about 5 cm wide. A knob whose centre is some
 3-4.5 cm off the pads' middle along them is closed on by the links' edges: the gap reads
-something a knob's size (25-45 mm) and neither pad feels it. On pull doors the marker faces
-away from the robot at the door, and by the grasp the frames have drifted with odometry by
-2-8 cm along the leaf: one-process soak episode 102 (a knob 63 mm off along the pads; the
+something a knob's size (25-45 mm) and neither pad feels it. Until the twentieth session the
+detector never saw a pull door's marker after the first look (its visibility test took the
+marker frame's z, which points away on a pull door, for its face), so by the grasp the frames
+had drifted with odometry by 2-8 cm along the leaf (as they do when the marker is occluded,
+`faults.MarkerOccluded`): one-process soak episode 102 (a knob 63 mm off along the pads; the
 search 2.5 cm along them closed the links' edges on it, 31 mm, pads 0 / 0 N) then slid along
 the links, took a fall of the gap for the knob's face, went 2 cm deeper and closed on
 nothing, three times over.

@@ -22,6 +22,7 @@ from typing import Any
 import pytest
 
 from dooropen import open_door
+from dooropen.faults import MarkerOccluded
 from dooropen.sweeps.spec import EpisodeSpec
 
 SPECS: dict[int, dict[str, Any]] = {
@@ -64,7 +65,9 @@ def test_a_fingertip_on_the_edge_face_moves_across_and_takes_the_edge(
     index: int, caplog: pytest.LogCaptureFixture
 ) -> None:
     with caplog.at_level(logging.INFO, logger="dooropen.opener"):
-        res = open_door(**EpisodeSpec.from_dict(SPECS[index]).open_door_kwargs())
+        # Found while no look after the first saw a pull door's marker: the same drift.
+        kwargs = EpisodeSpec.from_dict(SPECS[index]).open_door_kwargs()
+        res = open_door(**kwargs, inject=MarkerOccluded())
     assert res.status == "SUCCESS", res.reason
     assert res.base_past_doorway_m >= 0.5 and res.inside_corridor
     assert res.max_frame_contact_N <= 50.0

@@ -17,6 +17,7 @@ import pytest
 from tests._matrix import assert_passed, matrix_door
 
 from dooropen import open_door
+from dooropen.faults import MarkerOccluded
 
 #: seed -> (width [m], handle height [m], closer [N·m/rad], start pose, profile):
 #: `matrix.episode`'s for `pull/right/knob/unlatched/*`.
@@ -30,7 +31,15 @@ EPISODES = {
 def test_a_fingertip_on_the_knobs_face_moves_the_grasp_across(seed: int) -> None:
     width, height, closer, start, profile = EPISODES[seed]
     door = matrix_door(width, height, "right", "pull", "knob", "unlatched", closer)
-    res = open_door(door, start=start, profile=profile, noise=(0.01, 0.02), seed=seed)
+    # Found while no look after the first saw a pull door's marker: the same frames.
+    res = open_door(
+        door,
+        start=start,
+        profile=profile,
+        noise=(0.01, 0.02),
+        seed=seed,
+        inject=MarkerOccluded(),
+    )
     assert_passed(res)
     names = [s["name"] for s in res.states]
     assert names.count("grasping") == 2 and res.retries == 1  # on the fingertip, then held

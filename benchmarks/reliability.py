@@ -135,6 +135,22 @@ FAULT_DOCS: dict[str, tuple[str, tuple[str, ...]]] = {
 FINDINGS = [
     "## Found broken and fixed",
     "",
+    "- **A pull door's marker was never seen again after the first look** (a new random "
+    "sample, `soak_jobs(120, 21)` with its odd episodes at the `thesis` caps: 5 of its 34 "
+    "pull doors with odometry noise failed on d653c0d, none of its other 86 doors): the "
+    "marker is printed on the leaf's robot-side face, but the detector's visibility test "
+    "took the marker frame's z for its face, and on a pull door that z points away from "
+    "the robot (doorway +x, `docs/conventions.md`), so every look on the way in read "
+    "`behind the leaf (the marker faces away)` and by the grasp the frames had drifted "
+    "with odometry (episode 55: the fingers closed 2.8 cm beyond the lever's free end, 6 "
+    "cm along the bar from the grip; then `grasping: deadline of 14.0 s passed`; 63 the "
+    "same; 84 `still latched` about the drifted axis; 8 a knob grasp that did not verify; "
+    "103 the approach blocked by the leaf). The test now takes the face as the robot-side "
+    "one for either opening (`DoorDetector.visibility`): the looks at about 1.2 and 0.75 "
+    "m see the marker and correct the drift, and all five open "
+    "(`tests/test_pull_marker.py` replays 84 and 55). The soak-found pull-door tests that "
+    "check grasps by touch under drifted frames replay them with the marker occluded "
+    "after the first look (`faults.MarkerOccluded`, the old conditions to the bit).",
     "- **Pull doors lost the lever they had not found** (one-process soak episodes 11, "
     "15, 155, 161, 185: `pulling the door: lost the leaf` x4 and a latched door felt "
     "`locked`): a pull door's marker faces away from the robot at the door, so by the "

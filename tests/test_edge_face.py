@@ -20,6 +20,7 @@ import logging
 from typing import Any
 
 import pytest
+from tests._matrix import assert_passed
 
 from dooropen import open_door
 from dooropen.faults import MarkerOccluded
@@ -68,9 +69,7 @@ def test_a_fingertip_on_the_edge_face_moves_across_and_takes_the_edge(
         # Found while no look after the first saw a pull door's marker: the same drift.
         kwargs = EpisodeSpec.from_dict(SPECS[index]).open_door_kwargs()
         res = open_door(**kwargs, inject=MarkerOccluded())
-    assert res.status == "SUCCESS", res.reason
-    assert res.base_past_doorway_m >= 0.5 and res.inside_corridor
-    assert res.max_frame_contact_N <= 50.0
+    assert_passed(res)
     messages = caplog.messages
     assert any("came during the pull" in m for m in messages)
     assert any("a fingertip on the edge face" in m for m in messages)

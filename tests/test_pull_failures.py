@@ -35,6 +35,16 @@ from dooropen.opener import spring
 NOISE = (0.01, 0.02)  # the matrix's perception noise (σ position [m], σ angle [rad])
 
 
+def _found(
+    door: DoorSpec, start: tuple[float, float, float], profile: str, seed: int
+) -> EpisodeResult:
+    """The matrix episode as it was found: its noise and seed, and no look after the first
+    seeing the marker (`faults.MarkerOccluded`: the frames drift as they did then)."""
+    return open_door(
+        door, start=start, profile=profile, noise=NOISE, seed=seed, inject=MarkerOccluded()
+    )
+
+
 def _strict(res: EpisodeResult) -> None:
     assert res.status == "SUCCESS", res.reason
     assert res.machine_status == "SUCCESS"
@@ -48,14 +58,7 @@ def test_a_lever_taken_on_the_fingertips_is_taken_deeper(caplog: pytest.LogCaptu
         width=0.846, handle_height=1.074, hinge="left", opening="pull", latch="unlatched"
     )
     with caplog.at_level(logging.INFO, logger="dooropen.opener"):
-        res = open_door(
-            door,
-            start=(-1.8, -0.35, 0.7),
-            profile="fast",
-            noise=NOISE,
-            seed=18003,
-            inject=MarkerOccluded(),  # found so: no look after the first saw the marker
-        )
+        res = _found(door, (-1.8, -0.35, 0.7), "fast", 18003)
     _strict(res)
     assert "the bar on the fingertips" in caplog.text
     assert res.door_angle_max_rad > 1.2
@@ -74,14 +77,7 @@ def test_a_held_knob_is_turned_back_while_the_leaf_is_pulled(
         closing_spring=5.0,
     )
     with caplog.at_level(logging.INFO, logger="dooropen.opener"):
-        res = open_door(
-            door,
-            start=(-2.4, -0.35, 0.0),
-            profile="fast",
-            noise=NOISE,
-            seed=21003,
-            inject=MarkerOccluded(),  # found so: no look after the first saw the marker
-        )
+        res = _found(door, (-2.4, -0.35, 0.0), "fast", 21003)
     _strict(res)
     assert res.latch_released
     assert "the knob turned back" in caplog.text
@@ -102,14 +98,7 @@ def test_the_edge_hand_moves_off_the_other_arm_before_it_folds(
         closing_spring=5.0,
     )
     with caplog.at_level(logging.INFO, logger="dooropen.opener"):
-        res = open_door(
-            door,
-            start=(-1.8, 0.35, 0.0),
-            profile="thesis",
-            noise=NOISE,
-            seed=23000,
-            inject=MarkerOccluded(),  # found so: no look after the first saw the marker
-        )
+        res = _found(door, (-1.8, 0.35, 0.0), "thesis", 23000)
     _strict(res)
     assert "folding: the hand first" in caplog.text
     # Past 90° against the closer: it moved only because the robot held it.

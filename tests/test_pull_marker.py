@@ -23,6 +23,7 @@ from __future__ import annotations
 from typing import Any
 
 import pytest
+from tests._matrix import assert_passed
 
 from dooropen import open_door
 from dooropen.faults import MarkerOccluded
@@ -70,9 +71,7 @@ def test_a_pull_door_seen_at_the_door_opens_despite_odometry_drift(
 ) -> None:
     with caplog.at_level("INFO", logger="dooropen.detector"):
         res = open_door(**EpisodeSpec.from_dict(SPECS[index]).open_door_kwargs())
-    assert res.status == "SUCCESS", res.reason
-    assert res.base_past_doorway_m >= 0.5 and res.inside_corridor
-    assert res.max_frame_contact_N <= 50.0
+    assert_passed(res)
     assert res.latch_released
     assert caplog.text.count("marker seen at") >= 2  # looks on the way in, not only the first
     assert "faces away" not in caplog.text

@@ -26,7 +26,17 @@ from dooropen.control import CartesianServo
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.touch import PAD_TOUCH
 
-__all__ = ["EvenPads", "pads_even", "recenter"]
+__all__ = [
+    "HOOK_OPEN",
+    "ON_FACE_BACK",
+    "ON_FACE_OPEN",
+    "EvenPads",
+    "face_across",
+    "move_by",
+    "on_edge_face",
+    "pads_even",
+    "recenter",
+]
 
 log = logging.getLogger(__name__)
 
@@ -48,6 +58,24 @@ TRIES = 6
 #: ticks' wait for the pads to settle.
 MOVE_TICKS = 4
 SETTLE_TICKS = 3
+
+#: The fingers open to this gap to come onto the leaf's edge [m].
+HOOK_OPEN = 0.09
+#: A fingertip on the leaf's edge face: the gentle close (`pull._close_gently`) left the fingers
+#: within this of `HOOK_OPEN` [m] (they did not close at all) with one pad pressing. The
+#: frames' across error (odometry drift since the look, the felt hinge's shift keeping the
+#: frames' heading: 33 mm at the edge in soak episodes 63 and 161, more than the 25 mm a 9 cm
+#: opening leaves each side of a 4 cm leaf) put one finger's tip onto the 4 cm edge face, the
+#: line onto the edge pressing it there (pads 119-141 N, the gap 92 mm, the hand stopped
+#: 55 mm short). Squeezed, that fingertip slid off the face's corner: outside the leaf (both
+#: fingers closed beside it, 40 mm in front of its face: deeper never met it), or both tips on
+#: the edge face, or (by luck) round the corner. Not squeezed, the hand first moves across
+#: (`pull.close_on_edge`).
+ON_FACE_OPEN = 0.005
+#: ... the hand then backs off the face this far along the fingers [m] before it moves
+#: across (the arm pressed the fingertip onto the face: dragged across it at 120 N, the
+#: friction would hold the finger), then comes in again `2 * pull.EDGE_STEP` deeper.
+ON_FACE_BACK = 0.01
 
 
 @dataclass(frozen=True)
@@ -121,25 +149,6 @@ def recenter(
             1000 * moved,
         )
     return out, gs
-
-
-#: The fingers open to this gap to come onto the leaf's edge [m].
-HOOK_OPEN = 0.09
-#: A fingertip on the leaf's edge face: the gentle close (`pull._close_gently`) left the fingers
-#: within this of `HOOK_OPEN` [m] (they did not close at all) with one pad pressing. The
-#: frames' across error (odometry drift since the look, the felt hinge's shift keeping the
-#: frames' heading: 33 mm at the edge in soak episodes 63 and 161, more than the 25 mm a 9 cm
-#: opening leaves each side of a 4 cm leaf) put one finger's tip onto the 4 cm edge face, the
-#: line onto the edge pressing it there (pads 119-141 N, the gap 92 mm, the hand stopped
-#: 55 mm short). Squeezed, that fingertip slid off the face's corner: outside the leaf (both
-#: fingers closed beside it, 40 mm in front of its face: deeper never met it), or both tips on
-#: the edge face, or (by luck) round the corner. Not squeezed, the hand first moves across
-#: (`pull.close_on_edge`).
-ON_FACE_OPEN = 0.005
-#: ... the hand then backs off the face this far along the fingers [m] before it moves
-#: across (the arm pressed the fingertip onto the face: dragged across it at 120 N, the
-#: friction would hold the finger), then comes in again `2 * pull.EDGE_STEP` deeper.
-ON_FACE_BACK = 0.01
 
 
 def on_edge_face(gs: GripperState) -> bool:

@@ -896,9 +896,19 @@ def repro(n: int) -> dict[str, Any]:
 
 
 # -- soak -------------------------------------------------------------------------------------
+#: The soaks' drive profiles, episode `i` takes `SOAK_PROFILES[i % 2]`: until the
+#: twenty-first session every soak episode was `fast`, and the `thesis` caps' pull doors with
+#: odometry noise went unsoaked; a sample with its odd episodes at the `thesis` caps
+#: (`soak_jobs(120, 21)`) found 5 failures of one class in its 34 such doors (the marker of a
+#: pull door never seen after the first look), none in its other 86.
+SOAK_PROFILES = ("fast", "thesis")
+
+
 def soak_jobs(n: int, seed: int) -> list[dict[str, Any]]:
     """`n` random episodes (doors of every supported kind, start poses, perception and
-    odometry noise) as `EpisodeSpec` dicts."""
+    odometry noise; the drive profiles alternate, `SOAK_PROFILES`) as `EpisodeSpec` dicts.
+    The profile draws nothing from the generator: episode `i`'s door, start and noise are
+    the same whichever profile it takes."""
     from dooropen.sweeps.spec import EpisodeSpec
 
     rng = np.random.default_rng(seed)
@@ -926,7 +936,7 @@ def soak_jobs(n: int, seed: int) -> list[dict[str, Any]]:
                 index=i,
                 door=fields,
                 start=random_start(rng),
-                profile="fast",
+                profile=SOAK_PROFILES[i % len(SOAK_PROFILES)],
                 noise_pos=float(rng.uniform(0, 0.01)),
                 noise_ang=float(rng.uniform(0, 0.02)),
                 odometry_noise=bool(rng.random() < 0.5),
@@ -934,6 +944,12 @@ def soak_jobs(n: int, seed: int) -> list[dict[str, Any]]:
             ).to_dict()
         )
     return jobs
+
+
+def _count_profile(counts: dict[str, dict[str, int]], job: dict[str, Any], status: str) -> None:
+    """Count `status` under the profile of soak job `job` (`SOAK_PROFILES`)."""
+    row = counts.setdefault(str(job["profile"]), {})
+    row[status] = row.get(status, 0) + 1
 
 
 def _over_record(job: dict[str, Any], frame_n: float, status: str, reason: str) -> dict[str, Any]:
@@ -975,6 +991,7 @@ def soak(n: int, warmup: int = 10, budget_s: float = math.inf) -> dict[str, Any]
     reasons: dict[str, int] = {}
     over: list[dict[str, Any]] = []  # the episodes above the frame limit, to replay
     failed: list[dict[str, Any]] = []  # every episode not SUCCESS, to replay
+    by_profile: dict[str, dict[str, int]] = {}
     for job in soak_jobs(n, 11):
         spec = EpisodeSpec.from_dict(job)
         kind, res = _episode(**spec.open_door_kwargs())
@@ -986,6 +1003,7 @@ def soak(n: int, warmup: int = 10, budget_s: float = math.inf) -> dict[str, Any]
             hangs += 1
         else:
             statuses[res.status] = statuses.get(res.status, 0) + 1
+            _count_profile(by_profile, job, res.status)
             max_frame = max(max_frame, res.max_frame_contact_N)
             max_leaf = max(max_leaf, res.max_leaf_contact_N)
             if res.status != "SUCCESS":
@@ -1006,6 +1024,7 @@ def soak(n: int, warmup: int = 10, budget_s: float = math.inf) -> dict[str, Any]
         "soak_crashes": crashes,
         "soak_hangs": hangs,
         "soak_statuses": statuses,
+        "soak_statuses_by_profile": by_profile,
         "soak_errors": errors[:10],
         "soak_reasons": dict(sorted(reasons.items(), key=lambda kv: -kv[1])[:15]),
         "soak_rss_warm_mb": rss[w] if rss else 0.0,
@@ -1034,6 +1053,7 @@ def soak_fresh(n: int, workers: int = 2, budget_s: float = math.inf) -> dict[str
     max_frame = max_leaf = 0.0
     over: list[dict[str, Any]] = []  # the episodes above the frame limit, to replay
     failed: list[dict[str, Any]] = []  # every episode not SUCCESS, to replay
+    by_profile: dict[str, dict[str, int]] = {}
     jobs = iter(soak_jobs(n, 13))
     with ThreadPoolExecutor(workers) as ex:
         pending = {ex.submit(run_isolated, j) for j in itertools.islice(jobs, workers)}
@@ -1053,6 +1073,7 @@ def soak_fresh(n: int, workers: int = 2, budget_s: float = math.inf) -> dict[str
                 else:
                     res = rec["result"]
                     statuses[res["status"]] = statuses.get(res["status"], 0) + 1
+                    _count_profile(by_profile, rec["spec"], res["status"])
                     max_frame = max(max_frame, res["max_frame_contact_N"])
                     max_leaf = max(max_leaf, res.get("max_leaf_contact_N", 0.0))
                     if res["status"] != "SUCCESS":
@@ -1085,6 +1106,7 @@ def soak_fresh(n: int, workers: int = 2, budget_s: float = math.inf) -> dict[str
         "soak_fresh_crashes": crashes,
         "soak_fresh_hangs": hangs,
         "soak_fresh_statuses": statuses,
+        "soak_fresh_statuses_by_profile": by_profile,
         "soak_fresh_errors": errors[:10],
         "soak_fresh_max_frame_contact_N": max_frame,
         "soak_fresh_max_leaf_contact_N": max_leaf,
@@ -1353,8 +1375,10 @@ def write_docs(r: dict[str, Any], s: dict[str, Any]) -> None:
         lines.append("")
     if r.get("soak_statuses"):
         lines += [
-            f"Soak outcomes (one process): {r['soak_statuses']}; fresh processes: "
-            f"{r.get('soak_fresh_statuses', {})}. Most frequent non-SUCCESS reasons in the "
+            f"Soak outcomes (one process): {r['soak_statuses']} (by drive profile: "
+            f"{r.get('soak_statuses_by_profile', {})}); fresh processes: "
+            f"{r.get('soak_fresh_statuses', {})} (by drive profile: "
+            f"{r.get('soak_fresh_statuses_by_profile', {})}). Most frequent non-SUCCESS reasons in the "
             "long process:",
             "",
         ]

@@ -6,6 +6,8 @@ import json
 import sys
 from pathlib import Path
 
+import pytest
+
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 
 import reliability
@@ -27,6 +29,21 @@ def test_a_failed_soak_episode_is_listed_with_a_spec_that_replays_it() -> None:
 def test_the_soak_jobs_are_the_same_every_time_and_differ_by_seed() -> None:
     assert reliability.soak_jobs(5, 11) == reliability.soak_jobs(5, 11)
     assert reliability.soak_jobs(5, 11) != reliability.soak_jobs(5, 13)
+
+
+def test_the_soaks_alternate_the_drive_profiles_over_the_same_doors(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    jobs = reliability.soak_jobs(40, 11)
+    assert [j["profile"] for j in jobs[:4]] == ["fast", "thesis", "fast", "thesis"]
+    # both profiles meet pull doors with odometry noise (the class all-`fast` soaks missed)
+    pulls = {j["profile"] for j in jobs if j["door"].get("opening") == "pull"}
+    odo = {j["profile"] for j in jobs if j["door"].get("opening") == "pull" and j["odometry_noise"]}
+    assert pulls == odo == {"fast", "thesis"}
+    # the profile draws nothing: every other field is what an all-`fast` soak draws
+    monkeypatch.setattr(reliability, "SOAK_PROFILES", ("fast",))
+    fast = reliability.soak_jobs(40, 11)
+    assert [{**j, "profile": "fast"} for j in jobs] == fast
 
 
 def test_the_wide_sampler_covers_the_valid_door_space_reproducibly() -> None:

@@ -28,7 +28,10 @@ fingers feel tells where the knob is:
    it (its size known);
 4. the depth: on the centre, slide back along the fingers until they close past the knob's
    front face, then in by `DEPTH_IN` (the pads over the knob's first 2.5 cm, clear of the
-   fingers' inner links); not on an unlatched pull door, which the slide would pull open;
+   fingers' inner links); a fall of the gap with the fingers still on a knob's size is the
+   face coming off the inner links (`knob_depth`: the knob was deeper), slid on past if the
+   knob is centred along the pads, else the depth kept there; not on an unlatched pull
+   door, which the slide would pull open;
    the centre found, the hand goes `ASIDE` along the pads towards the hinge (off the jamb);
 5. squeeze, verify (both pads, a gap of a knob's size), and tell the turn the knob's axis: the
    tool's x through the centre felt (`ctx.handle_axis_point`; the hold turns about it too).
@@ -52,6 +55,7 @@ from dooropen.control import CartesianServo, GuardLimits
 from dooropen.messages import LatchState, PushPull
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
+from dooropen.opener.knob_depth import find_depth
 from dooropen.opener.knob_pads import PAD_STEP, onto_pads
 from dooropen.opener.knob_slide import Slid, slide
 from dooropen.opener.knob_sweep import sweep_centre
@@ -266,26 +270,25 @@ def _centre_along_pads(ctx: OpenerContext, servo: CartesianServo, deadline: floa
     return mid
 
 
-def _find_depth(ctx: OpenerContext, servo: CartesianServo, deadline: float) -> float | None:
-    """Slide back along the fingers until they close past the knob's front face, then in by
-    `DEPTH_IN`. Returns the change of depth [m] along the tool's x, or None if not felt."""
-    T0 = servo.commanded_pose()
-    x = T0.rotation[:, 0]
-    close_fingers(ctx, SLIDE_EFFORT, deadline)
-    left = _slide(ctx, servo, -x, deadline).felt
-    out = None if left is None else float((T0.translation - left) @ x)
-    _let_go(ctx, deadline)
-    shift = 0.0 if out is None else DEPTH_IN - out
-    _move(servo, pin.SE3(T0.rotation, T0.translation + shift * x), deadline)
-    if out is None:
-        log.info(
-            "knob by touch: its face was not felt (nothing between the fingers, or the knob "
-            "kept for %.0f cm)",
-            SLIDE_MAX * 100,
-        )
-        return None
-    log.info("knob by touch: its face %.1f cm back; %.1f mm deeper", out * 100, shift * 1000)
-    return shift
+def _find_depth(
+    ctx: OpenerContext, servo: CartesianServo, deadline: float, centred: bool
+) -> float | None:
+    """The knob's depth by a slide back along the fingers (`knob_depth.find_depth`): the hand
+    then `DEPTH_IN` behind its face. Returns the change of depth [m] along the tool's x, or
+    None if nothing was felt."""
+    return find_depth(
+        ctx,
+        servo,
+        deadline,
+        centred,
+        close=lambda: close_fingers(ctx, SLIDE_EFFORT, deadline),
+        slide_back=lambda x: _slide(ctx, servo, -x, deadline).felt,
+        let_go=lambda: _let_go(ctx, deadline),
+        move=lambda T: _move(servo, T, deadline),
+        depth_in=DEPTH_IN,
+        min_knob=MIN_KNOB,
+        longest=SLIDE_MAX,
+    )
 
 
 def _loosen(ctx: OpenerContext, knob: float, deadline: float) -> None:
@@ -445,7 +448,7 @@ def hold_knob(ctx: OpenerContext, deadline: float, felt: float | None = None) ->
         # slide along the fingers would drift with it. Then the depth; then along the pads
         # again if the first try did not feel both sides (too deep: the inner links held it).
         mid = _centre_along_pads(ctx, servo, deadline)
-        depth = None if free else _find_depth(ctx, servo, deadline)
+        depth = None if free else _find_depth(ctx, servo, deadline, mid is not None)
         if mid is None and depth is not None:
             mid = _centre_along_pads(ctx, servo, deadline)
     if mid is not None:

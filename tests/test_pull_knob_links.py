@@ -1,20 +1,22 @@
 """A knob too deep between the fingers, on their inner links: the depth found by touch.
 
-`benchmarks/matrix.py --only 'pull/*' --first 5` (episodes 5-9 of each cell, σ 1 cm /
-0.02 rad, `thesis`) lost seed 21006 (`pull/left/knob/latched/closer5`, a 1.19 m leaf) and took
-four grasps of seed 29006 (`pull/right/knob/latched/closer5`). On a pull door the marker is
-unseen at the grasp and the frames drift; the fingers first closed with the knob 11 mm
-(21006) and 22 mm (29006) deeper than a grasp holds it (the ground truth), its front face on
-the fingers' inner links, which are 55 mm tall along the pads (the pads 22 mm) and held the
-fingers 39-45 mm apart: pads 0 / 0 N. Sliding back along the fingers, the gap fell 3 mm as
-the face came off the links 9-12 mm back; that was taken for the fingertips passing the face,
-and the hand went 17-20 mm deeper, onto the links for good, at every attempt (21006: the
+`benchmarks/matrix.py --only 'pull/*' --first 5` (episodes 5-9 of each cell, σ 1 cm / 0.02 rad,
+`thesis`) lost seed 21006 (`pull/left/knob/latched/closer5`, a 1.19 m leaf) and took four
+grasps of seed 29006 (`pull/right/knob/latched/closer5`). On a pull door the marker is unseen
+at the grasp and the frames drift (so it was until the twentieth session, which found the
+detector took that marker for facing away; the episodes replay those conditions with
+`faults.MarkerOccluded`, the marker unseen after the first look); the fingers first closed with
+the knob 11 mm (21006) and 22 mm (29006) deeper than a grasp holds it (the ground truth), its
+front face on the fingers' inner links, which are 55 mm tall along the pads (the pads 22 mm)
+and held the fingers 39-45 mm apart: pads 0 / 0 N. Sliding back along the fingers, the gap fell
+3 mm as the face came off the links 9-12 mm back; that was taken for the fingertips passing the
+face, and the hand went 17-20 mm deeper, onto the links for good, at every attempt (21006: the
 knob also 24 mm off the pads' middle along them, so the slides along the pads rode the links
-and never felt its sides). Past the face the fingers close on nothing (the gap 20-22 mm at
-the fall, 0 mm 0.02 s later); off the links they still hold a knob's size. Now the fall
-off the links is told apart (`knob_depth.off_links`): 21006's hand stays there and the slides
-along the pads then centre it; 29006's, centred already, slides on to the face. Both held
-at the first grasp.
+and never felt its sides). Past the face the fingers close on nothing (the gap 20-22 mm at the
+fall, 0 mm 0.02 s later); off the links they still hold a knob's size. Now the fall off the
+links is told apart (`knob_depth.off_links`): 21006's hand stays there and the slides along the
+pads then centre it; 29006's, centred already, slides on to the face. Both held at the first
+grasp.
 """
 
 from __future__ import annotations
@@ -27,6 +29,7 @@ import pytest
 from tests._matrix import assert_passed, matrix_door
 
 from dooropen import open_door
+from dooropen.faults import MarkerOccluded
 from dooropen.opener.knob import MIN_KNOB
 from dooropen.opener.knob_depth import LINKS_WAIT, off_links
 
@@ -88,7 +91,14 @@ def test_a_slower_fall_past_the_face_is_still_the_face() -> None:
 def test_a_knob_on_the_inner_links_is_held_at_the_first_grasp(seed: int) -> None:
     hinge, width, height, start = EPISODES[seed]
     door = matrix_door(width, height, hinge, "pull", "knob", "latched", 5.0)
-    res = open_door(door, start=start, profile="thesis", noise=(0.01, 0.02), seed=seed)
+    res = open_door(
+        door,
+        start=start,
+        profile="thesis",
+        noise=(0.01, 0.02),
+        seed=seed,
+        inject=MarkerOccluded(),
+    )
     assert_passed(res)
     names = [s["name"] for s in res.states]
     assert names.count("grasping") == 1 and res.retries == 0

@@ -14,7 +14,7 @@ from dooropen.backend.base import GripperState
 from dooropen.opener import edge_grip, pull
 
 THICK = 0.04
-SQUEEZE = 30.0  # each pad's share of the grip [N]
+SQUEEZE = 30.0  # each pad's share of the grip: the squeeze commanded per finger [N]
 STIFF = 2000.0  # the arm's servo across the leaf [N/m]
 
 
@@ -33,6 +33,9 @@ class HandOnEdge:
         self.sag = sag  # the servo's equilibrium this far from where it is synced to [m]
         self.closed = False
         self.moves_x: list[float] = []
+        #: From this depth on [m] the edge wedges between the proximal links: they take most
+        #: of the squeeze (None: never).
+        self.links_from: float | None = None
 
     # the backend
     def step(self, n: int = 1) -> None:
@@ -55,7 +58,8 @@ class HandOnEdge:
         if not self._holds():  # the leaf past the pads, on the proximal links
             return GripperState(self.time, side, THICK + 0.02, 60.0, (0.0, 0.0), False)
         push = STIFF * (self.y - float(self.cmd[1]))  # the leaf on the hand along +y: L - R
-        left, right = max(SQUEEZE + push / 2, 0.0), max(SQUEEZE - push / 2, 0.0)
+        share = 0.4 if self.links_from is not None and self.x >= self.links_from else 1.0
+        left, right = max(share * SQUEEZE + push / 2, 0.0), max(share * SQUEEZE - push / 2, 0.0)
         return GripperState(self.time, side, THICK, 60.0, (left, right), left > 1 and right > 1)
 
 
@@ -89,7 +93,7 @@ def _ctx(
         backend=hand,
         robot=None,
         side="left",
-        config=SimpleNamespace(gripper_effort=60.0),
+        config=SimpleNamespace(gripper_effort=SQUEEZE),
         description=SimpleNamespace(leaf_thickness=THICK),
     )
     return ctx, hand
@@ -183,3 +187,20 @@ def test_nothing_between_the_fingers_is_not_recentred(monkeypatch: pytest.Monkey
     hand.closed = True
     done, _ = edge_grip.recenter(ctx, deadline=10.0, one_pad=True)  # type: ignore[arg-type]
     assert done.steps == 0
+
+
+def test_an_edge_wedged_between_the_proximal_links_is_taken_shallower(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # The edge 22 mm in, on the proximal links from 18 mm: the pads read 40 % of the squeeze
+    # (the matrix's 30/28 N of 60 N), and the hand backs off a step onto the pads.
+    ctx, hand = _ctx(monkeypatch, 0.022, 0.0, 0.0)
+    hand.links_from = 0.018
+    assert edge_grip.on_links(
+        GripperState(0.0, "left", THICK, 60.0, (0.4 * SQUEEZE,) * 2, True), THICK, SQUEEZE
+    )
+    pull.close_on_edge(ctx, deadline=10.0)  # type: ignore[arg-type]
+    assert hand._holds()
+    assert hand.x == pytest.approx(0.022 - pull.EDGE_STEP)
+    gs = hand.gripper_state("left")
+    assert not edge_grip.on_links(gs, THICK, SQUEEZE) and min(gs.finger_forces) == SQUEEZE

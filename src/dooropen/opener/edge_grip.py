@@ -34,6 +34,7 @@ __all__ = [
     "face_across",
     "move_by",
     "on_edge_face",
+    "on_links",
     "pads_even",
     "recenter",
 ]
@@ -72,6 +73,17 @@ HOOK_OPEN = 0.09
 #: the edge face, or (by luck) round the corner. Not squeezed, the hand first moves across
 #: (`pull.close_on_edge`).
 ON_FACE_OPEN = 0.005
+#: The edge is held on the proximal links, not the pads, when both pads press with less than
+#: this share of the squeeze commanded, the fingers standing the leaf's thickness apart
+#: (`on_links`). The fingers' proximal links are closer together than a leaf is thick: taken
+#: deeper than the pads' length (the frames' error along the leaf: the pads' centre 23 mm in
+#: from the edge against `pull.EDGE_IN`'s 16 mm, matrix episode 24002, and the take-over of
+#: fresh soak episode 82), the edge's corners wedge between the links, which then take most
+#: of the squeeze (the ground truth: links 33-58 N a side, the tips 6-15 N), and the pads read
+#: 30/28 N and 18/12 N of 60 N where a grip on the pads reads 55-68 N each (the pads' centre
+#: 8-15 mm in). Swung or held so, the pads chattered to 3/0 N and 4/0 N within a second and
+#: the grip checks let the leaf go.
+LINK_SHARE = 0.6
 #: ... the hand then backs off the face this far along the fingers [m] before it moves
 #: across (the arm pressed the fingertip onto the face: dragged across it at 120 N, the
 #: friction would hold the finger), then comes in again `2 * pull.EDGE_STEP` deeper.
@@ -156,6 +168,14 @@ def on_edge_face(gs: GripperState) -> bool:
     fingertip on the leaf's edge face, the leaf off across the fingers towards it."""
     felt = [f > PAD_TOUCH for f in gs.finger_forces]
     return gs.gap > HOOK_OPEN - ON_FACE_OPEN and felt[0] != felt[1]
+
+
+def on_links(gs: GripperState, thick: float, effort: float) -> bool:
+    """Whether the closed fingers hold a leaf `thick` [m] thick on their proximal links: they
+    stand its thickness apart or wider (the fingertips closing round the edge's corner stand
+    closer, `pull.EDGE_GAP_TOL`) and both pads press with less than `LINK_SHARE` of the
+    squeeze `effort` [N per finger]."""
+    return gs.gap > thick - ON_FACE_OPEN / 2 and max(gs.finger_forces) < LINK_SHARE * effort
 
 
 def face_across(gs: GripperState, thick: float) -> float:

@@ -134,16 +134,11 @@ EASE_TO = 0.15
 KNOB_GAP_TOL = 0.002
 
 
-def _axis_doors(ctx: OpenerContext) -> np.ndarray:
-    """The hinge axis (positive opens) in `doors`."""
-    sign = -1.0 if ctx.description.rot_dir is RotDir.CLOCKWISE else 1.0
-    return np.array([0.0, 0.0, sign])
-
-
 def hinge_in_doors(ctx: OpenerContext) -> tuple[np.ndarray, float]:
     """The hinge axis in `doors` (positive opens), and the side `sy` towards which the leaf
     runs from its hinge (+1: towards +y, a hinge on the right)."""
-    return _axis_doors(ctx), (1.0 if ctx.hinge_right() else -1.0)
+    sign = -1.0 if ctx.description.rot_dir is RotDir.CLOCKWISE else 1.0
+    return np.array([0.0, 0.0, sign]), (1.0 if ctx.hinge_right() else -1.0)
 
 
 def felt_hinge(ctx: OpenerContext) -> None:
@@ -439,10 +434,11 @@ def close_on_edge(ctx: OpenerContext, deadline: float, gently: bool = False) -> 
     """Close the working hand on the leaf's edge (`gently`: the first time with
     `CLOSE_GENTLY`, the hand placed by the frames alone) and feel where the edge is: nothing
     between the fingers, the edge is deeper than believed (go on along the fingers); the leaf
-    between the fingers but not on the pads, it reaches past them onto the proximal links
-    (back off); the fingertips closed round the edge's corner (the gap `EDGE_GAP_TOL` short
-    of the leaf's thickness), deeper; one pad on a face or a fingertip on the edge face
-    (`edge_grip.on_edge_face`), across and deeper. Bounded (`EDGE_TRIES`).
+    between the fingers but not on the pads, it reaches past them onto the proximal links,
+    or its corners wedge between them (`edge_grip.on_links`): back off; the fingertips
+    closed round the edge's corner (the gap `EDGE_GAP_TOL` short of the leaf's thickness),
+    deeper; one pad on a face or a fingertip on the edge face (`edge_grip.on_edge_face`),
+    across and deeper. Bounded (`EDGE_TRIES`).
 
     Raises:
         CheckError: The edge is not held on the pads after the corrections.
@@ -463,7 +459,8 @@ def close_on_edge(ctx: OpenerContext, deadline: float, gently: bool = False) -> 
             # The arm pushes the leaf across its faces: re-centre the closed hand.
             _, gs = edge_grip.recenter(ctx, deadline)
             held = _held(gs, thick)
-        if held and not shallow:
+        links = held and edge_grip.on_links(gs, thick, cfg.gripper_effort)
+        if held and not shallow and not links:
             return
         if attempt == EDGE_TRIES:
             if held:
@@ -474,6 +471,8 @@ def close_on_edge(ctx: OpenerContext, deadline: float, gently: bool = False) -> 
         if edge_grip.on_edge_face(gs):  # off the face, across, deeper; closed gently again
             back, gently, how = edge_grip.ON_FACE_BACK, True, "a fingertip on the edge face"
             step, across = 2 * EDGE_STEP, edge_grip.face_across(gs, thick)
+        elif links:  # closed gently again: at once, a fingertip struck the face at 623 N
+            step, gently, how = -EDGE_STEP, True, "the edge on the proximal links: back"
         elif held:
             # Held, but the edge was beyond the fingertips one step shallower: it is on the
             # tips' ends, not the pads; a half step more puts the pads on the leaf.

@@ -82,7 +82,8 @@ def test_the_last_fold_is_the_route_soonest_within_the_flank(
 ) -> None:
     # Episode 0 of `pull/left/lever/latched/noclose`: of the 12 fold routes planned before
     # (`pull_through.FOLD_PLANS`) the one soonest within the base's flank let the base drive
-    # on after 3.6 s; of `pull_through.PASS_FOLD_PLANS` after 3.0 s.
+    # on after 3.6 s; of `pull_through.PASS_FOLD_PLANS` after 3.0 s (2.5 s on fbc7ac2); that
+    # route bent towards a sooner start (`fold_refine`): after 1.8 s.
     with caplog.at_level(logging.INFO, logger="dooropen.opener.pull_through"):
         res = open_door(
             DOOR_16000, start=START_16000, profile="thesis", noise=(0.01, 0.02), seed=16000
@@ -94,7 +95,7 @@ def test_the_last_fold_is_the_route_soonest_within_the_flank(
         for m in caplog.messages
         if "drives on after" in m
     ]
-    assert len(after) == 1 and after[0] < 3.3  # 3.6 s from 12 routes
+    assert len(after) == 1 and after[0] < 2.2  # 2.5 s from 36 routes unbent
 
 
 def test_the_base_stands_little_before_and_after_the_gap(

@@ -20,6 +20,7 @@ from dooropen.collision.obstacles import Obstacle
 from dooropen.opener.approach import idle_tuck
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
+from dooropen.opener.fold_refine import refine
 from dooropen.opener.swing import release_edge
 from dooropen.opener.through import (
     ARM_LAG_S,
@@ -33,9 +34,23 @@ from dooropen.opener.through import (
     sweep_levels,
     swept_frame,
 )
-from dooropen.planning import PlanningError, Trajectory, round_corners, time_parameterize
+from dooropen.planning import (
+    ArmPlanner,
+    JointPath,
+    PlanningError,
+    Trajectory,
+    round_corners,
+    time_parameterize,
+)
 
-__all__ = ["clear_to_pass", "fold_on_the_way", "fold_plans", "let_go", "pass_leaf"]
+__all__ = [
+    "clear_to_pass",
+    "fold_on_the_way",
+    "fold_plans",
+    "fold_routes",
+    "let_go",
+    "pass_leaf",
+]
 
 log = logging.getLogger(__name__)
 
@@ -148,8 +163,10 @@ def fold_on_the_way(ctx: OpenerContext, deadline: float, angles: tuple[float, ..
     one; the robot cannot tell which); the base may start once the rest of the fold stays
     clear of the leaf and of the wall and frame however far the base drives on
     (`clear_to_pass`; the base drives straight along its x, so relative to it the leaf and
-    the frame slide back). `drive_through` then watches the arm (`through.arm_blocked`) and
-    checks that it got there (`ctx.arm_goal`).
+    the frame slide back). Of `PASS_FOLD_PLANS` routes the one the base may soonest drive
+    on with is taken, then bent locally towards a sooner start (`fold_refine.refine`, checked
+    as the seeds' routes are). `drive_through` then watches the arm (`through.arm_blocked`)
+    and checks that it got there (`ctx.arm_goal`).
     """
     b = ctx.backend
     ctx.wait(LAND_WAIT, deadline)
@@ -167,14 +184,28 @@ def fold_on_the_way(ctx: OpenerContext, deadline: float, angles: tuple[float, ..
     try:
         # The route soonest clear (the quickest of those), each checked only as far as it
         # may still beat the best so far (`clear_to_pass`'s `beat`: the same choice).
-        best: tuple[tuple[float, float], Trajectory] | None = None
-        for t in fold_plans(ctx, plans=PASS_FOLD_PLANS):
+        best: tuple[tuple[float, float], JointPath, Trajectory] | None = None
+        for path, t in fold_routes(ctx, plans=PASS_FOLD_PLANS):
             beat = math.inf if best is None else best[0][0]
             key = (clear_to_pass(ctx, t, beat=beat), float(t.duration))
             if best is None or key < best[0]:
-                best = (key, t)
+                best = (key, path, t)
         assert best is not None
-        (t_clear, _), traj = best
+        key, path, traj = best
+        # The chosen route bent locally towards a sooner start (`fold_refine`).
+        planner, q = ctx.planner(), ctx.q_full()
+        cfg = ctx.config
+        key, _, traj = refine(
+            path,
+            traj,
+            key,
+            lambda a, b: planner.segment_valid(q, a, b),
+            lambda p: _timed(ctx, planner, q, p),
+            lambda t, beat, why: clear_to_pass(ctx, t, beat=beat, binding=why),
+            cfg.arm_speed * ctx.robot.velocity_limits(ctx.group),
+            ctx.robot.limits(ctx.group),
+        )
+        t_clear = key[0]
     finally:
         ctx.refresh_world()
     b.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
@@ -204,12 +235,23 @@ def fold_plans(
     Raises:
         PlanningError: No seed found a path.
     """
+    return [t for _, t in fold_routes(ctx, side, plans)]
+
+
+def fold_routes(
+    ctx: OpenerContext, side: Side | None = None, plans: int = FOLD_PLANS
+) -> list[tuple[JointPath, Trajectory]]:
+    """`fold_plans`' routes as planned (before their corners are rounded) with their timed
+    paths.
+
+    Raises:
+        PlanningError: No seed found a path.
+    """
     keep = ctx.side
     ctx.side = side or keep
     try:
         goal = nearest_turns(ctx, idle_tuck(ctx.robot, ctx.side, folded=True))
-        cfg = ctx.config
-        out: list[Trajectory] = []
+        out: list[tuple[JointPath, Trajectory]] = []
         error: PlanningError | None = None
         for k in range(plans):
             planner = ctx.planner()
@@ -219,19 +261,7 @@ def fold_plans(
             except PlanningError as exc:
                 error = exc
                 continue
-            q = ctx.q_full()
-            path, caps = round_corners(
-                path,
-                ctx.robot,
-                lambda a, b, p=planner, q=q: p.segment_valid(q, a, b),  # type: ignore[misc]
-                vel_scale=cfg.arm_speed,
-                acc=cfg.arm_acc,
-            )
-            out.append(
-                time_parameterize(
-                    path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc, seg_speed=caps
-                )
-            )
+            out.append((path, _timed(ctx, planner, ctx.q_full(), path)))
             if len(path.positions) == 2:  # the direct move: nothing is quicker
                 break
         if not out:
@@ -240,6 +270,22 @@ def fold_plans(
         return out
     finally:
         ctx.side = keep
+
+
+def _timed(ctx: OpenerContext, planner: ArmPlanner, q: np.ndarray, path: JointPath) -> Trajectory:
+    """`path` timed at the arm's caps with its corners rounded where `planner`'s motion
+    check (the rest of the robot at `q`) allows."""
+    cfg = ctx.config
+    path, caps = round_corners(
+        path,
+        ctx.robot,
+        lambda a, b: planner.segment_valid(q, a, b),
+        vel_scale=cfg.arm_speed,
+        acc=cfg.arm_acc,
+    )
+    return time_parameterize(
+        path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc, seg_speed=caps
+    )
 
 
 def nearest_turns(ctx: OpenerContext, goal: np.ndarray) -> np.ndarray:
@@ -254,7 +300,9 @@ def nearest_turns(ctx: OpenerContext, goal: np.ndarray) -> np.ndarray:
     return out
 
 
-def clear_to_pass(ctx: OpenerContext, traj: Trajectory, beat: float = math.inf) -> float:
+def clear_to_pass(
+    ctx: OpenerContext, traj: Trajectory, beat: float = math.inf, binding: list[float] | None = None
+) -> float:
     """When the base may drive on [s after the arm's trajectory starts]: once every later
     sample of the arm's move stays clear of the world shifted back along the base as far as
     the base can have driven by the time the arm is there (`through.base_reach` from rest,
@@ -276,9 +324,11 @@ def clear_to_pass(ctx: OpenerContext, traj: Trajectory, beat: float = math.inf) 
     `beat` [s]: the caller wants only a time up to it (the best of other routes): as soon as
     a sample is found clear of less than the base can have covered by `beat` while the arm
     is there, no start up to `beat` can be clear and `math.inf` is returned (what else is
-    returned is what it would be without `beat`). The sweep is most of a pull door's
-    planning: choosing among `PASS_FOLD_PLANS` routes took half of a `fast` pull episode's
-    CPU time (6.6 of 13.3 s, the default pull door).
+    returned is what it would be without `beat`). `binding`, if given, gets the trajectory
+    time [s] of the sample the base waited for last (the one furthest short of its sweep a
+    control period before the start returned; nothing if the base need not wait). The sweep
+    is most of a pull door's planning: choosing among `PASS_FOLD_PLANS` routes took half of
+    a `fast` pull episode's CPU time (6.6 of 13.3 s, the default pull door).
     """
     world = ctx.world
     nominal = world.obstacles
@@ -323,11 +373,14 @@ def clear_to_pass(ctx: OpenerContext, traj: Trajectory, beat: float = math.inf) 
             clear[[k for k in part if checker.is_valid(rows[k])]] = math.inf
     finally:
         world.set_obstacles(nominal)
-    t = 0.0
+    t, short = 0.0, np.zeros(len(times))
     while t < duration:
         need = base_reach(times + ARM_LAG_S - t, drive.max_lin, drive.max_lin_acc)
         later = times + ARM_LAG_S > t
         if np.all(~later | (need <= clear + 1e-9)):
-            return t
+            break
+        short = np.where(later, need - clear, 0.0)
         t += drive.control_period
-    return duration
+    if binding is not None and short.max() > 0:  # the sample that held the base last
+        binding.append(float(times[int(np.argmax(short))]))
+    return min(t, duration)

@@ -110,14 +110,17 @@ def test_a_base_rolling_on_stops_before_an_arm_beside_the_jamb_backs_off(
     arm, its elbow out to the low handle, is within 2 cm of the latch-side jamb, so the hand
     backs off before coming forward; the base rolled on meanwhile and carried the upper arm
     into the jamb (1533 N and 1735 N, then `the arm is blocked coming forward`). It stops
-    first now (`front_path.stop_rolling`)."""
+    first now (`front_path.stop_rolling`). Since `hold_front.straight_until` the hold foresees
+    that the straight move to the front from its end would meet the frame and is not driven:
+    the base stands and the arm comes straight (1.2 s sooner at both heights)."""
     import logging
 
     from dooropen import open_door
 
     door = DoorSpec(handle_height=height)
-    with caplog.at_level(logging.INFO, logger="dooropen.opener.front_path"):
+    with caplog.at_level(logging.INFO, logger="dooropen.opener"):
         res = open_door(door, profile="thesis", noise=(0.01, 0.02), seed=3)
-    assert "the base stopped rolling on before the hand backs off" in caplog.text
+    assert "the arm's straight way to the front would meet the door frame" in caplog.text
+    assert "rolling on" not in caplog.text  # the base stood: nothing to carry the arm on
     assert res.status == "SUCCESS", res.reason
     assert res.max_frame_contact_N <= 50.0

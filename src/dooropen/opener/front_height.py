@@ -31,7 +31,7 @@ SHOULDER_LIFT_STEP = 0.05
 SHOULDER_LIFT_MAX = 0.6
 
 
-def below_lever(ctx: OpenerContext, goal: np.ndarray) -> np.ndarray:
+def below_lever(ctx: OpenerContext, goal: np.ndarray, quiet: bool = False) -> np.ndarray:
     """The front `goal` with the shoulder lifted down (`SHOULDER_LIFT_STEP` at a time, up to
     `SHOULDER_LIFT_MAX`) until the hand's collision boxes there are `LEVER_CLEARANCE` below
     the door's lever as perceived, when at `goal` they are within it of the lever's height
@@ -39,7 +39,8 @@ def below_lever(ctx: OpenerContext, goal: np.ndarray) -> np.ndarray:
     as the leaf swung open, and the bar held the fingertips: `the arm is blocked`).
 
     The lever's height comes from the planning world (the detector's handle frame); the hand
-    pushes the leaf lower, which the leaf does not mind. Otherwise `goal` as it is."""
+    pushes the leaf lower, which the leaf does not mind. Otherwise `goal` as it is (`quiet`:
+    not logged, for a foresight)."""
     lever = next((o for o in ctx.world.obstacles if o.name == "door_lever"), None)
     if lever is None:
         return goal
@@ -66,6 +67,8 @@ def below_lever(ctx: OpenerContext, goal: np.ndarray) -> np.ndarray:
         out[1] = min(out[1] + SHOULDER_LIFT_STEP, SHOULDER_LIFT_MAX)
         bottom, top = hand_z(out)
         if top <= low:
+            if quiet:
+                return out
             log.info(
                 "arm to the front: the hand %.2f m lower, below the lever at %.2f m",
                 float(top0 - top),

@@ -29,7 +29,11 @@ check it every period (`FrameGuard.foresee`). A hold the guard would stop is not
 base stands, the hand pushes the leaf ajar (`OpenerConfig.push_angle`) and the sequence goes
 on as releasing first. (Driven, the guard stopped the base from 0.34 m/s with a forearm
 beside the jamb's edge; the base carried deep into the doorway trapped the arm there: the arm
-was blocked coming forward, fresh soak episode 394.)
+was blocked coming forward, fresh soak episode 394.) The hold also ends where the arm's
+straight move to the front from its predicted posture would still keep its clearance from
+the frame (`hold_front.straight_until`), and is not driven if that is short of
+`MIN_HOLD_ANGLE` (held deeper, the arm's way round the jamb took 6.6 s and the closer swung
+the leaf back onto the open hand meanwhile: soak 11 episode 25).
 
 The door moves only because the hand pushes it through the handle. A bolt still in the strike
 (too small a turn) is felt as `push_by_feel` feels it: the hand pushing `HELD_FORCE` along the
@@ -57,6 +61,7 @@ from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.frame_guard import FrameGuard, stopping_offset
 from dooropen.opener.hold_clear import base_advance, context_points, free_angle
+from dooropen.opener.hold_front import straight_until
 from dooropen.opener.hold_posture import HOLD_STEP, predict_hold
 from dooropen.opener.letting_go import ROLL_SPEED, Rolling
 from dooropen.opener.push_feel import FIT_AFTER, GIVE, HELD_FORCE
@@ -227,6 +232,23 @@ def drive_holding(ctx: OpenerContext, deadline: float) -> str:
 
     postures = predict_hold(ctx, T_ob0, T_bd, (c, k, p0, R0), heading, theta_end, base_at, aside)
     stop = guard.foresee(postures, period, brake)
+    if stop is None:
+        # The hold ends where the arm still comes straight to the front (`hold_front`).
+        stops = [
+            stopping_offset(float(p.speed[0]), float(p.speed[1]), period, brake) for p in postures
+        ]
+        straight = straight_until(ctx, postures, stops)
+        if straight is not None and straight >= MIN_HOLD_ANGLE:
+            log.info("hold: ends at %.3f rad, the arm's way to the front straight", straight)
+            theta_end = straight
+        elif straight is not None:
+            stop = (
+                straight,
+                (
+                    f"the arm's straight way to the front would meet the door frame after "
+                    f"{straight:.2f} rad"
+                ),
+            )
     if stop is not None:
         standing = True
         theta_end = min(theta_end, cfg.push_angle)

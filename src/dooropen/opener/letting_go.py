@@ -22,7 +22,7 @@ from dooropen.opener.context import OpenerContext
 from dooropen.opener.front_path import start_clear
 from dooropen.opener.handle import KNOB_CLEAR, is_knob
 
-__all__ = ["OPEN_ALONG", "ROLL_SPEED", "SLIDE_OFF", "Rolling", "let_go"]
+__all__ = ["DRAW_BACK", "OPEN_ALONG", "ROLL_SPEED", "SLIDE_OFF", "Rolling", "let_go"]
 
 log = logging.getLogger(__name__)
 
@@ -41,6 +41,8 @@ OPEN_ALONG = 0.2
 #: Letting go of a lever, the hand slides this far along the bar toward its free end [m]: past
 #: it from the grip (3.5 cm from the end), with the fingers' half width and a margin.
 SLIDE_OFF = 0.08
+#: Letting go, the hand draws back this far along its fingers [m].
+DRAW_BACK = 0.12
 #: Letting go, the fingers open in full [m]. (Opened only 2 cm wider than a held knob, the
 #: fingers caught the knob as the arm came forward after a hold cut short: 710 N on the wrist,
 #: coverage matrix seed 12001; the graze that narrower opening was for, soak episode 132, is
@@ -135,7 +137,7 @@ def let_go(ctx: OpenerContext, deadline: float) -> str:
     along = pin.AngleAxis(ctx.door_angle, axis).matrix() @ ctx.T_base("handle_axis").rotation[:, 1]
     along -= (along @ T.rotation[:, 0]) * T.rotation[:, 0]
     along /= np.linalg.norm(along)
-    back = -0.12 * T.rotation[:, 0]
+    back = -DRAW_BACK * T.rotation[:, 0]
     moves = (back + (KNOB_CLEAR if is_knob(ctx) else SLIDE_OFF) * along,)
     steps = max(2, round(0.5 * ctx.config.contact_time / (_EVERY * b.timestep)))
     # The way out in odom_combined (the base may be rolling on under the arm).

@@ -129,11 +129,17 @@ def _near_frame(ctx: OpenerContext, goal: np.ndarray, touch: Sequence[str], firs
     return first and ctx.rolling is None and not line_clear(ctx, goal, touch)
 
 
-def line_clear(ctx: OpenerContext, goal: np.ndarray, touch: Sequence[str] = LEAF_OBSTACLES) -> bool:
-    """Whether the working arm's straight joint-space move from where it is to `goal` is
-    clear of the planning world as set (the obstacles in `touch` allowed), checked every
-    `LINE_STEP` [rad] (max-norm) (the planner takes that move if it is clear)."""
-    q = ctx.q_full()
+def line_clear(
+    ctx: OpenerContext,
+    goal: np.ndarray,
+    touch: Sequence[str] = LEAF_OBSTACLES,
+    q: np.ndarray | None = None,
+) -> bool:
+    """Whether the working arm's straight joint-space move from where it is (or from the full
+    joint vector `q`) to `goal` is clear of the planning world as set (the obstacles in
+    `touch` allowed), checked every `LINE_STEP` [rad] (max-norm) (the planner takes that
+    move if it is clear)."""
+    q = ctx.q_full() if q is None else q
     start = q[ctx.robot.group_indices(ctx.group)]
     checker = ctx.world.group_checker(ctx.group)
     checker.set_fixed(q)

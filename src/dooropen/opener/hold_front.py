@@ -27,7 +27,6 @@ holding a knob was not clear even at the hold's start on a door whose let-go arm
 from __future__ import annotations
 
 import logging
-import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -36,7 +35,7 @@ import pinocchio as pin
 from dooropen.kinematics import Configuration
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.front_height import below_lever
-from dooropen.opener.front_path import FRAME_CLEARANCES, LEAF_OBSTACLES, LINE_STEP, _grown
+from dooropen.opener.front_path import FRAME_CLEARANCES, _grown, line_clear
 from dooropen.opener.handle import KNOB_CLEAR, is_knob
 from dooropen.opener.hold_posture import HeldPosture, follow
 from dooropen.opener.letting_go import DRAW_BACK, OPEN_ALONG, ROLL_SPEED, SLIDE_OFF
@@ -117,17 +116,12 @@ def let_go_posture(ctx: OpenerContext, p: HeldPosture, roll: np.ndarray) -> np.n
 
 def _line_clear(ctx: OpenerContext, q: np.ndarray, goal: np.ndarray) -> bool:
     """Whether the working arm's straight joint-space move from the full joint vector `q` to
-    `goal` keeps `FRAME_CLEARANCES[0]` from the world's wall and frame, checked every
-    `LINE_STEP` (as `front_path.line_clear`)."""
+    `goal` keeps `FRAME_CLEARANCES[0]` from the world's wall and frame
+    (`front_path.line_clear` with the wall and frame grown by it)."""
     world = ctx.world
     nominal = world.obstacles
-    start = q[ctx.robot.group_indices(ctx.group)]
-    n = max(2, math.ceil(float(np.abs(goal - start).max()) / LINE_STEP) + 1)
     try:
         world.set_obstacles([_grown(o, FRAME_CLEARANCES[0]) for o in nominal])
-        checker = world.group_checker(ctx.group)
-        checker.set_fixed(q)
-        with world.allowed(ctx.arm_links(), list(LEAF_OBSTACLES)):
-            return all(checker.is_valid(start + s * (goal - start)) for s in np.linspace(0, 1, n))
+        return line_clear(ctx, goal, q=q)
     finally:
         world.set_obstacles(nominal)

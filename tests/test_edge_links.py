@@ -14,7 +14,11 @@ the pads reads all of it, and soon after chatter to a few newtons.
 
 Now `pull.close_on_edge` reads pads pressing with less than `edge_grip.LINK_SHARE` of the
 squeeze, the fingers the leaf's thickness apart, as the edge on the links
-(`edge_grip.on_links`), backs off `pull.EDGE_STEP` and closes again: on the pads.
+(`edge_grip.on_links`), backs off `pull.EDGE_STEP` and closes again: on the pads. Since the
+line onto the edge runs at the arm's speed (`edge_grip.onto_edge`: the hand there 0.3-0.6 s
+sooner after the pull or the swing, at the same pose within 1.5 mm) the same grasps, as deep,
+read as the leaf past the pads, which backs off the same step (the on-links reading itself:
+`tests/test_edge_grip.py`).
 """
 
 from __future__ import annotations
@@ -27,7 +31,8 @@ from tests._matrix import assert_passed, matrix_door
 from dooropen import open_door
 from dooropen.sweeps.spec import EpisodeSpec
 
-BACK = "the edge on the proximal links: back"
+#: The too-deep grasp's readings that back off `pull.EDGE_STEP` and close again.
+BACKS = ("the edge on the proximal links: back", "the leaf past the pads: back")
 
 SOAK_82 = {
     "index": 82,
@@ -62,10 +67,10 @@ def test_an_edge_on_the_links_is_taken_again_shallower_before_the_swing(
         )
     assert_passed(res)
     messages = caplog.messages
-    i_back = next(i for i, m in enumerate(messages) if BACK in m)
+    i_back = next(i for i, m in enumerate(messages) if any(b in m for b in BACKS))
     i_swing = next(i for i, m in enumerate(messages) if m.startswith("swinging the door"))
     assert i_back < i_swing  # the edge arm's own grasp, before the leaf is swung
-    assert sum(BACK in m for m in messages) == 1
+    assert sum(any(b in m for b in BACKS) for m in messages) == 1
     assert res.door_angle_max_rad > 1.2
 
 
@@ -77,6 +82,6 @@ def test_a_take_over_on_the_links_is_taken_again_shallower(
     assert_passed(res)
     messages = caplog.messages
     i_over = next(i for i, m in enumerate(messages) if m.startswith("the leaf felt at"))
-    i_back = next(i for i, m in enumerate(messages) if BACK in m)
+    i_back = next(i for i, m in enumerate(messages) if any(b in m for b in BACKS))
     assert i_over < i_back  # the take-over hand's grasp, the edge hand still holding
-    assert sum(BACK in m for m in messages) == 1
+    assert sum(any(b in m for b in BACKS) for m in messages) == 1

@@ -16,6 +16,7 @@ total move, the simulation's deadline.
 from __future__ import annotations
 
 import logging
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -25,6 +26,7 @@ from dooropen.backend.base import GripperState
 from dooropen.control import CartesianServo
 from dooropen.opener.context import OpenerContext
 from dooropen.opener.touch import PAD_TOUCH
+from dooropen.planning import JointPath
 
 __all__ = [
     "HOOK_OPEN",
@@ -35,6 +37,7 @@ __all__ = [
     "move_by",
     "on_edge_face",
     "on_links",
+    "onto_edge",
     "pads_even",
     "recenter",
 ]
@@ -202,3 +205,18 @@ def move_by(
             servo.command(pin.SE3(T.rotation, p + a * move))
             ctx.backend.step(10)
         p = p + move
+
+
+def onto_edge(ctx: OpenerContext, path: JointPath, deadline: float) -> None:
+    """Run the straight line `path` (`cartesian_line`, the working arm) onto the leaf's edge
+    at the arm's own speed: the hand comes to rest at the grasp on the arm's acceleration
+    limit, so it is slowest where the fingertips, open across the leaf, pass its edge.
+
+    The line was stretched to `pull.HOOK_OUT` in `contact_time` (0.7 s `fast`, 1.0 s `thesis`
+    for 12 cm) with the base standing; the line is acceleration-bound, so at the arm's speed
+    it takes 0.57 / 0.62 s (`fast` / `thesis`, a 12 cm line from the optimal pose,
+    `tests/test_edge_line.py`), the tool at 0.30 / 0.28 m/s where the fingertips pass the
+    edge (0.25 / 0.17 stretched; 2.7 cm before the grasp: the pads' centre `pull.EDGE_IN`
+    in from it, their half-length 1.1 cm beyond).
+    """
+    ctx.run_path(path, deadline, tolerance=math.inf)

@@ -24,7 +24,6 @@ arm is, its IK seeded from where the arm set off (`take_edge`).
 from __future__ import annotations
 
 import logging
-import math
 from collections.abc import Callable
 
 import numpy as np
@@ -276,8 +275,6 @@ def hook_from_here(
     if aside is not None:
         ctx.check_motion(ctx.run_path(aside, deadline), "to the leaf's edge")
         here = ctx.tool_pose_measured()
-    far = float(np.linalg.norm(T_grasp.translation - here.translation))
-    onto = ctx.config.contact_time * far / pull.HOOK_OUT  # `pull.hook_edge`'s speed
-    ctx.run_path(line.path, deadline, duration=onto, tolerance=math.inf)
+    edge_grip.onto_edge(ctx, line.path, deadline)  # as `pull.hook_edge`'s
     pull.close_on_edge(ctx, deadline, gently=True)
     return True

@@ -374,7 +374,7 @@ def hook_edge(
         raise CheckError(f"to the leaf's edge: no way ({why})")
     _, ctx.flip, path, line_path = best
     ctx.check_motion(ctx.run_path(path, deadline), "to the leaf's edge")
-    ctx.run_path(line_path, deadline, duration=cfg.contact_time, tolerance=math.inf)
+    edge_grip.onto_edge(ctx, line_path, deadline)
     close_on_edge(ctx, deadline, gently=True)
     return "done"
 

@@ -153,8 +153,8 @@ WEDGE_HAND_END = (0.55, -0.28)
 #: lever, and of the edge hand below it; lower where that has no way: `takeover.heights`).
 OVER_HANDLE = 0.15
 #: The take-over's pre-hook pose: the fingertips this far beyond the edge along the leaf's
-#: plane [m] (`pull.HOOK_OUT`, 0.12, before), and its line onto the edge at the speed of
-#: `hooking_edge`'s (`pull.HOOK_OUT` in `contact_time`): the arm comes during the swing to a
+#: plane [m] (`pull.HOOK_OUT`, 0.12, before), and its line onto the edge timed as
+#: `hooking_edge`'s (`edge_grip.onto_edge`): the arm comes during the swing to a
 #: pose planned 3 cm clear of the leaf as predicted (`takeover`), and the leaf is held by the
 #: other hand all the while. The base stood through the line: 0.24-0.34 s less in
 #: `handing_over` on four pull doors of the matrix (lever and knob, both profiles).
@@ -400,9 +400,8 @@ def hand_over_edge(ctx: OpenerContext, deadline: float) -> str:
             raise CheckError(f"taking the edge over: no way ({why})")
         if chosen[0] is not None:
             ctx.check_motion(ctx.run_path(chosen[0], deadline), "taking the edge over")
-        # At `hooking_edge`'s speed onto the edge (`pull.HOOK_OUT` in `contact_time`).
-        onto = cfg.contact_time * chosen[2] / pull.HOOK_OUT
-        ctx.run_path(chosen[1], deadline, duration=onto, tolerance=math.inf)
+        # Onto the edge as `hooking_edge` (`edge_grip.onto_edge`: at the arm's speed, to rest).
+        edge_grip.onto_edge(ctx, chosen[1], deadline)
         pull.close_on_edge(ctx, deadline, gently=True)  # the leaf held: `pull.CLOSE_GENTLY`
     finally:
         ctx.side = edge_arm

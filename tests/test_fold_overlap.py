@@ -131,6 +131,33 @@ def test_a_route_that_cannot_beat_the_best_is_given_up_and_no_other() -> None:
     assert [o.name for o in ctx.world.obstacles] == ["door_leaf"]  # the copies are gone
 
 
+def test_samples_swept_first_change_no_answer() -> None:
+    # `clear_to_pass(..., hint=...)`, as `fold_refine` asks: the samples where earlier routes
+    # waited are swept first, alone; the answer (and where the base waited) stays the same
+    # wherever they are: before, at or after the start, or past the trajectory's end.
+    q = ROBOT.with_group(_ctx((5.0, 0.0)).q_full(), GROUP, OUT)
+    tool = Configuration(ROBOT, q).T_base_frame("r_gripper_tool_frame").translation
+    gave_up = 0
+    for gap in (0.05, 0.15):
+        ctx = _ctx((float(tool[0]) + gap + 0.45, float(tool[1])))
+        ctx.q_full = lambda: q.copy()
+        for traj in (_folding(0.6, 1.4, 2.5), _folding(0.2, 0.9, 2.0)):
+            t0 = clear_to_pass(ctx, traj)  # type: ignore[arg-type]
+            for beat in (t0 - 0.3, t0 - 0.02, t0 + 0.5):
+                if beat < 0.0:
+                    continue
+                plain: list[float] = []
+                want = clear_to_pass(ctx, traj, beat=beat, binding=plain)  # type: ignore[arg-type]
+                gave_up += want == math.inf
+                for hint in ((0.0,), (t0,), (0.3, 0.9, 1.7), (traj.duration, 9.0)):
+                    why: list[float] = []
+                    got = clear_to_pass(ctx, traj, beat=beat, binding=why, hint=hint)  # type: ignore[arg-type]
+                    assert got == want
+                    assert why == plain or want == math.inf  # (where it found one short)
+    assert gave_up  # some of these routes cannot beat the beat: the hints were tried
+    assert [o.name for o in ctx.world.obstacles] == ["door_leaf"]  # the copies are gone
+
+
 def test_the_swing_waits_for_an_arm_the_leaf_would_turn_into() -> None:
     traj = _still(1.0)
     plan = np.zeros((60, 2))  # the base stays where it is (odom = base_footprint)

@@ -7,7 +7,7 @@ from itertools import pairwise
 
 import numpy as np
 
-from dooropen.opener.fold_refine import refine
+from dooropen.opener.fold_refine import refine, segment_memo
 from dooropen.planning import JointPath, Trajectory
 
 NAMES = ("a", "b")
@@ -58,3 +58,27 @@ def test_refine_bends_the_route_towards_a_sooner_start_and_keeps_it_valid() -> N
     # Deterministic: the same route again.
     again = refine(route, traj, key, _ok, _timed, _start, speed, limits)
     assert again[0] == new_key and np.array_equal(again[1].positions, bent.positions)
+
+
+def test_segment_memo_answers_as_the_check_and_asks_it_once_a_segment() -> None:
+    asked: list[tuple[float, ...]] = []
+
+    def ok(p: np.ndarray, q: np.ndarray) -> bool:
+        asked.append((*p, *q))
+        return _ok(p, q)
+
+    memo = segment_memo(ok)
+    rng = np.random.default_rng(3)
+    pairs = [(rng.uniform(0, 3, 2), rng.uniform(0, 3, 2)) for _ in range(40)]
+    for p, q in pairs + pairs[::-1]:
+        assert memo(p, q) == _ok(p, q)
+        assert memo(q, p) == _ok(q, p)  # each direction its own segment
+    assert len(asked) == 80
+    # Refining with the memo gives the same route.
+    route = JointPath(NAMES, np.array([[0.0, 2.0], [2.5, 2.0], [2.5, 0.0], [3.0, 0.0]]))
+    traj = _timed(route)
+    key = (_start(traj, math.inf, []), traj.duration)
+    speed, limits = np.ones(2), (np.full(2, -5.0), np.full(2, 5.0))
+    plain = refine(route, traj, key, _ok, _timed, _start, speed, limits)
+    memoised = refine(route, traj, key, segment_memo(_ok), _timed, _start, speed, limits)
+    assert plain[0] == memoised[0] and np.array_equal(plain[1].positions, memoised[1].positions)

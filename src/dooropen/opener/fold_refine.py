@@ -45,7 +45,7 @@ import numpy as np
 
 from dooropen.planning import JointPath, Trajectory
 
-__all__ = ["REFINE_TRIES", "refine"]
+__all__ = ["REFINE_TRIES", "refine", "segment_memo"]
 
 #: Local changes tried on the chosen route.
 REFINE_TRIES = 80
@@ -129,6 +129,28 @@ def refine(
         if k2 < key:
             key, rows, traj, binding = k2, new, t, found
     return key, JointPath(path.names, np.array(rows)), traj
+
+
+def segment_memo(
+    segment_ok: Callable[[np.ndarray, np.ndarray], bool],
+) -> Callable[[np.ndarray, np.ndarray], bool]:
+    """`segment_ok` answering a segment it was asked before from memory.
+
+    The motion check is a pure function of the segment's ends while the world and the rest
+    of the robot stand still, as they do while a route is refined; a change moves one
+    waypoint, so all but two or three of a route's segments, and of its rounded corners'
+    arcs (`round_corners` cuts the same arcs from the same three waypoints), were checked
+    for an earlier route. The answers are the check's, bit for bit.
+    """
+    seen: dict[tuple[bytes, bytes], bool] = {}
+
+    def ok(a: np.ndarray, b: np.ndarray) -> bool:
+        k = (np.asarray(a, dtype=float).tobytes(), np.asarray(b, dtype=float).tobytes())
+        if k not in seen:
+            seen[k] = bool(segment_ok(a, b))
+        return seen[k]
+
+    return ok
 
 
 def _nearest_segment(rows: list[np.ndarray], q: np.ndarray) -> int:

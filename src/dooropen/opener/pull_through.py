@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import logging
 import math
+from collections.abc import Callable, Sequence
 
 import numpy as np
 import pinocchio as pin
@@ -20,7 +21,7 @@ from dooropen.collision.obstacles import Obstacle
 from dooropen.opener.approach import idle_tuck
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
-from dooropen.opener.fold_refine import refine
+from dooropen.opener.fold_refine import refine, segment_memo
 from dooropen.opener.swing import release_edge
 from dooropen.opener.through import (
     ARM_LAG_S,
@@ -150,6 +151,8 @@ PASS_FOLD_PLANS = 36
 #: the start's own test tolerates (1e-9 m): rounding never turns a start it would find into
 #: `math.inf` [m].
 BEAT_TOL = 2e-9
+#: Where the last this many routes checked in full waited (`clear_to_pass`'s `hint`).
+HINTS = 8
 #: The arm waits this long after the hand let go before it folds [s]: a closer lays the leaf
 #: onto the flank (the fold is planned round the leaf where it rests).
 LAND_WAIT = 0.0
@@ -195,13 +198,21 @@ def fold_on_the_way(ctx: OpenerContext, deadline: float, angles: tuple[float, ..
         # The chosen route bent locally towards a sooner start (`fold_refine`).
         planner, q = ctx.planner(), ctx.q_full()
         cfg = ctx.config
+        segment_ok = segment_memo(lambda a, b: planner.segment_valid(q, a, b))
+        waited: list[float] = []  # where the routes checked in full waited last [s]
+
+        def start_of(t: Trajectory, beat: float, why: list[float]) -> float:
+            out = clear_to_pass(ctx, t, beat=beat, binding=why, hint=waited[-HINTS:])
+            waited.extend(w for w in why if w not in waited)
+            return out
+
         key, _, traj = refine(
             path,
             traj,
             key,
-            lambda a, b: planner.segment_valid(q, a, b),
-            lambda p: _timed(ctx, planner, q, p),
-            lambda t, beat, why: clear_to_pass(ctx, t, beat=beat, binding=why),
+            segment_ok,
+            lambda p: _timed(ctx, planner, q, p, segment_ok),
+            start_of,
             cfg.arm_speed * ctx.robot.velocity_limits(ctx.group),
             ctx.robot.limits(ctx.group),
         )
@@ -272,20 +283,36 @@ def fold_routes(
         ctx.side = keep
 
 
-def _timed(ctx: OpenerContext, planner: ArmPlanner, q: np.ndarray, path: JointPath) -> Trajectory:
+def _timed(
+    ctx: OpenerContext,
+    planner: ArmPlanner,
+    q: np.ndarray,
+    path: JointPath,
+    segment_ok: Callable[[np.ndarray, np.ndarray], bool] | None = None,
+) -> Trajectory:
     """`path` timed at the arm's caps with its corners rounded where `planner`'s motion
-    check (the rest of the robot at `q`) allows."""
+    check (the rest of the robot at `q`; or `segment_ok`, the same check memoised) allows."""
     cfg = ctx.config
     path, caps = round_corners(
         path,
         ctx.robot,
-        lambda a, b: planner.segment_valid(q, a, b),
+        segment_ok or (lambda a, b: planner.segment_valid(q, a, b)),
         vel_scale=cfg.arm_speed,
         acc=cfg.arm_acc,
     )
     return time_parameterize(
         path, ctx.robot, vel_scale=cfg.arm_speed, acc_limit=cfg.arm_acc, seg_speed=caps
     )
+
+
+def _hinted(times: np.ndarray, least: np.ndarray, hint: Sequence[float]) -> np.ndarray:
+    """Indices of the samples at and beside each `hint` time [s] that must be clear of
+    something for a start by the beat (a finite `least`)."""
+    near: set[int] = set()
+    for h in hint:
+        k = int(np.searchsorted(times, h))
+        near.update(j for j in range(k - 1, k + 2) if 0 <= j < len(times))
+    return np.array(sorted(j for j in near if least[j] > -math.inf), dtype=int)
 
 
 def nearest_turns(ctx: OpenerContext, goal: np.ndarray) -> np.ndarray:
@@ -301,7 +328,11 @@ def nearest_turns(ctx: OpenerContext, goal: np.ndarray) -> np.ndarray:
 
 
 def clear_to_pass(
-    ctx: OpenerContext, traj: Trajectory, beat: float = math.inf, binding: list[float] | None = None
+    ctx: OpenerContext,
+    traj: Trajectory,
+    beat: float = math.inf,
+    binding: list[float] | None = None,
+    hint: Sequence[float] = (),
 ) -> float:
     """When the base may drive on [s after the arm's trajectory starts]: once every later
     sample of the arm's move stays clear of the world shifted back along the base as far as
@@ -326,7 +357,13 @@ def clear_to_pass(
     is there, no start up to `beat` can be clear and `math.inf` is returned (what else is
     returned is what it would be without `beat`). `binding`, if given, gets the trajectory
     time [s] of the sample the base waited for last (the one furthest short of its sweep a
-    control period before the start returned; nothing if the base need not wait). The sweep
+    control period before the start returned; nothing if the base need not wait; with
+    `math.inf` for the beat, the times of the samples found short). `hint`
+    [s]: times whose nearest samples are swept first, alone, when there is a `beat` (a
+    sample found short there is found short by the whole sweep too: the same answer);
+    `fold_refine` passes where the routes before it waited, since a route bent elsewhere
+    still waits there (a whole sweep of a route that cannot beat the best tests every
+    sample level by level until one falls short: about 65 ms, most of refining's CPU). The sweep
     is most of a pull door's planning: choosing among `PASS_FOLD_PLANS` routes took half of
     a `fast` pull episode's CPU time (6.6 of 13.3 s, the default pull door).
     """
@@ -363,10 +400,25 @@ def clear_to_pass(
         if beat < math.inf:  # what a sample must be clear of for a start by `beat` [m]
             reach = base_reach(times + ARM_LAG_S - beat, drive.max_lin, drive.max_lin_acc)
             least = np.where(times + ARM_LAG_S > beat, reach - BEAT_TOL, -math.inf)
+        missed: list[int] = []  # samples found short of their `least`
+        if least is not None:
+            first = _hinted(times, least, hint)
+            if len(first):  # only the levels where a hinted sample may fall short
+                lmax = float(least[first].max())
+                some = levels[np.concatenate([[True], levels[:-1] < lmax])]
+                found = sweep_levels(
+                    world, checker, grown, rows, first, some, clear.copy(), least, missed
+                )
+                if found is None:
+                    if binding is not None:
+                        binding.extend(float(times[k]) for k in missed)
+                    return math.inf
         part = sweep_levels(
-            world, checker, grown, rows, np.arange(len(times)), levels, clear, least
+            world, checker, grown, rows, np.arange(len(times)), levels, clear, least, missed
         )
         if part is None:  # a sample short of what a start by `beat` needs
+            if binding is not None:
+                binding.extend(float(times[k]) for k in missed)
             return math.inf
         if len(part) and most > LEAF_SWEEP:  # clear of every level: and of the whole way?
             world.set_obstacles(far)

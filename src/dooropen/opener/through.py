@@ -173,21 +173,28 @@ def sweep_levels(
     levels: np.ndarray,
     clear: np.ndarray,
     least: np.ndarray | None = None,
+    short: list[int] | None = None,
 ) -> np.ndarray | None:
     """Shift the `grown` obstacles toward the robot level by level [m] and mark in `clear`
     the largest level each sample of `part` (indices into `rows`) stays clear of at every
     level up to it; return the samples clear of all of them.
 
     With `least` (per sample of `rows`, [m]), stop as soon as a sample is found clear of
-    less than its `least` and return None (`clear` then holds only what was found so far).
+    less than its `least` and return None (`clear` then holds only what was found so far;
+    `short`, if given, gets the indices of the samples found short).
     """
     for level in levels:
         shift = pin.SE3(np.eye(3), np.array([-level, 0.0, 0.0]))
         world.set_obstacles([replace(o, T_base=shift * o.T_base) for o in grown])
         if len(part):
             free = checker.valid_rows(rows[part])
-            if least is not None and np.any(least[part[~free]] > clear[part[~free]]):
-                return None
+            if least is not None:
+                out = part[~free]
+                out = out[least[out] > clear[out]]
+                if len(out):
+                    if short is not None:
+                        short.extend(int(k) for k in out)
+                    return None
             part = part[free]
         clear[part] = level
         if not len(part):

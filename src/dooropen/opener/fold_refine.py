@@ -32,7 +32,10 @@ On the next 5 episodes of each pull cell (`--first 5`, against main's run of fbc
 -> 19.80 s (46 of 48 faster, two the same; median 0.20 s); leaf peaks likewise (largest
 1337 -> 1288 N).
 The CPU it costs: 4-9 s a pull episode (seed 16000 `thesis`: 9.4 -> 18 s of user CPU
-on a loaded machine).
+on a loaded machine). Since a segment's check is asked once (`segment_memo`) and the samples
+where earlier routes waited are swept first (`pull_through.clear_to_pass`'s `hint`), the same
+routes to the bit: the robot's rows collision-checked while refining seed 16000's fold 163 k
+-> 92 k, the whole episode's 313 k -> 243 k (counted, so independent of the machine's load).
 """
 
 from __future__ import annotations

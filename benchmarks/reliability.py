@@ -401,6 +401,20 @@ FINDINGS = [
     "20 N·m of hinge friction on a 40 kg leaf: the hand feels 46 N within 0.1 s of "
     "setting off; the same with a return spring); doors whose lever rests level are "
     "unchanged to the bit.",
+    "- **Pull handles 0.80-0.85 m up never got past the pre-grasp** (`--part wide`, "
+    "episodes 9 and 78; twenty-second session): the pre-grasp 0.2 m before so low a handle "
+    "has no IK (`pregrasping: INVALID_GOAL`, 26 of 26 such pull doors drawn for it, either "
+    "hinge, lever or knob, 0.86-1.27 m wide, both profiles). The nearer pre-grasps of push "
+    "doors alone then got them pulled open and lost: the edge taken 0.2 m below the handle "
+    "(0.60 m up) was too low for the arm to follow the swing from (`the arm follows only "
+    "56-61% of the swing`, 14 of 20), and taken over 0.15 m above it (0.95 m up) too low "
+    "for the arm to keep as the base came up to the leaf into the gap (`entering_gap: lost "
+    "the leaf`, the elbow at its stop). The pre-grasp now comes nearer for pull doors too, "
+    "and the edge is taken and taken over no lower than the matrix's doors take them "
+    "(`edge_grip.EDGE_LOW` 0.69 m, `takeover.TAKEOVER_LOW` 1.04 m; handles from 0.9 m up are "
+    "unchanged to the bit): 26 of 26 SUCCESS, 0 N on the frame; episode 9 (20 N·m of hinge "
+    "friction) SUCCESS, 78 now ends in the turn, its 7.3 N·m/rad handle spring stiffer "
+    "than the hand may turn (`tests/test_low_pull.py`).",
 ]
 
 

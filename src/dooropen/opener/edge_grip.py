@@ -44,6 +44,14 @@ __all__ = [
 
 log = logging.getLogger(__name__)
 
+#: The edge hand takes the leaf no lower than this above the floor [m] (`pull.edge_grasp_pose`;
+#: the lowest the doors of the coverage matrix and the soaks, handles from 0.9 m up, take it
+#: at, `pull.BELOW_HANDLE` below them): the arm cannot follow the swing from an edge held
+#: lower. Pull doors with handles 0.80-0.84 m up, 0.86-1.27 m wide, the edge taken 0.60 m
+#: up, ended `the arm follows only 56-61% of the swing from its grasp` (14 of 20); taken
+#: 0.68 m up, 0.12 m below the handle (the bolt is 0.06 m below it), 20 of 20 SUCCESS.
+EDGE_LOW = 0.69
+
 #: Pads count as even when their forces differ by at most this [N] ...
 EVEN_N = 6.0
 #: ... or by at most this share of their sum, whichever is larger.

@@ -87,9 +87,11 @@ PREGRASP_NEAR_ANGLE = 0.05
 #: reaches no nearer than 0.475-0.495 m ahead of base_footprint (IK on the kinematic model,
 #: torso down), and the usual pre-grasp before a handle `reach` (0.68 m) ahead lies at
 #: 0.476 m; 0.16 m puts it 2 cm beyond that, 0.12 m 6 cm. The fingers (8 cm open) still
-#: start clear of the bar (handle stand-offs are 4-9 cm). Push doors only: a pull door's
-#: lever 0.8 m up, grasped so, was pulled open and then lost in `entering_gap` (`fast` and
-#: `thesis`, 0.0 N on the frame): its pre-grasp still ends the episode (`INVALID_GOAL`).
+#: start clear of the bar (handle stand-offs are 4-9 cm). Pull doors too since the edge is
+#: taken and taken over no lower than the matrix's doors take it (`edge_grip.EDGE_LOW`,
+#: `takeover.TAKEOVER_LOW`): a pull door's lever 0.80-0.85 m up, grasped so, had been pulled
+#: open and then lost in `entering_gap` or `swinging_door`; 26 of 26 such doors now SUCCESS
+#: (every one `INVALID_GOAL` at the pre-grasp before).
 SHORTER_STANDOFFS = (0.16, 0.12)
 
 
@@ -139,8 +141,8 @@ def standoff(ctx: OpenerContext) -> float:
 def pregrasp(ctx: OpenerContext, deadline: float) -> str:
     """Plan (collision-aware) to `standoff` before the handle; upright or rolled.
     Nothing moves on a first attempt with the hand upright within `PREGRASP_NEAR` of it:
-    the approach (`grasp`) sets off from there. A push door's first pre-grasp the arm cannot
-    reach (no IK solution upright nor rolled: a low handle) is tried nearer the handle
+    the approach (`grasp`) sets off from there. A first pre-grasp the arm cannot reach (no
+    IK solution upright nor rolled: a low handle) is tried nearer the handle
     (`SHORTER_STANDOFFS`), and the grasps of the episode keep the stand-off that worked."""
     ctx.backend.set_gripper(ctx.side, 0.08, ctx.config.gripper_effort)
     if ctx.grasp_attempts == 0 and near_pregrasp(ctx):
@@ -149,8 +151,7 @@ def pregrasp(ctx: OpenerContext, deadline: float) -> str:
     # After a felt attempt the fingers may still touch the lever: they may, on the way back.
     near = ctx.grasp_attempts > 0
     allow = (CollisionWorld.GRIPPER_LINKS[ctx.side], ["door_lever"]) if near else ([], [])
-    push = ctx.description.push_pull is PushPull.PUSH  # (pull doors: see SHORTER_STANDOFFS)
-    shorter = SHORTER_STANDOFFS if push and not near and ctx.pregrasp_standoff is None else ()
+    shorter = SHORTER_STANDOFFS if not near and ctx.pregrasp_standoff is None else ()
     standoffs = (standoff(ctx), *shorter)
     for i, d in enumerate(standoffs):
         for flip in (False, True) if not near else (ctx.flip,):  # wrist upright, or rolled

@@ -348,7 +348,7 @@ def swing_wide(ctx: OpenerContext, deadline: float) -> str:
     def goal_of(T: pin.SE3, q: np.ndarray) -> np.ndarray:
         return elbow_back(ctx, T, q)
 
-    ahead = takeover.during_swing(ctx, goal_of, -OVER_HANDLE, TAKE_OUT)
+    ahead = takeover.during_swing(ctx, goal_of, -takeover.over_handle(ctx, OVER_HANDLE), TAKE_OUT)
     return swing.swing_door(ctx, deadline, ahead)
 
 
@@ -367,7 +367,7 @@ def hand_over_edge(ctx: OpenerContext, deadline: float) -> str:
     log.info("the leaf felt at %.3f rad (%.3f believed)", felt, ctx.door_angle)
     ctx.door_angle = felt
     ctx.side = hold
-    below = -OVER_HANDLE
+    below = -takeover.over_handle(ctx, OVER_HANDLE)  # (`takeover.TAKEOVER_LOW`)
     try:
         ctx.backend.set_gripper(hold, 0.09, cfg.gripper_effort)
         touch = CollisionWorld.GRIPPER_LINKS[hold]
@@ -377,7 +377,7 @@ def hand_over_edge(ctx: OpenerContext, deadline: float) -> str:
         ctx.refresh_world()
         q = ctx.q_full()
         why = ""
-        ways = takeover.ways(ctx, OVER_HANDLE, edge_arm) if chosen is None else []
+        ways = takeover.ways(ctx, -below, edge_arm) if chosen is None else []
         for below, flip, holding in ways:  # flip: the hand's roll, z up or down
             try:
                 T_pre = pull.edge_grasp_pose(ctx, ctx.door_angle, TAKE_OUT, flip, below)

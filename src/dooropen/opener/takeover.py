@@ -52,6 +52,7 @@ __all__ = [
     "during_swing",
     "heights",
     "holding_links",
+    "over_handle",
     "plan_ahead",
     "ways",
 ]
@@ -68,6 +69,13 @@ TAKEOVER_TOP = 1.26
 OVER_HANDLE_MIN = 0.06
 #: Heights tried between them, this far apart [m].
 TAKEOVER_STEP = 0.02
+#: The take-over is no lower than this above the floor [m] (`over_handle`; the lowest the
+#: doors of the coverage matrix and the soaks, handles from 0.9 m up, take it at): an edge
+#: taken over lower leaves the arm too little of the elbow's bend as the base comes up to
+#: the leaf into the gap (the elbow at its 2.32 rad stop). Pull doors with handles 0.80 m
+#: up, taken over 0.95 m up, lost the leaf in `entering_gap` (4 of 4, pads 0/0 N), and 3 of
+#: 5 wider ones taken over 1.00 m up; 1.04-1.10 m up none.
+TAKEOVER_LOW = 1.04
 #: Links of the arm holding the leaf that the take-over's checks let near it (None: its
 #: gripper's, `CollisionWorld.GRIPPER_LINKS`).
 Links = list[str] | None
@@ -273,6 +281,13 @@ def holding_links(ctx: OpenerContext, side: str) -> list[str]:
     the forearm within 3 cm: every IK solution of the other arm was refused), which no pose of
     the other arm changes."""
     return [link for link in ctx.world.links if link.startswith(f"{side[0]}_")]
+
+
+def over_handle(ctx: OpenerContext, over: float) -> float:
+    """How far above the handle's axis the take-over grasps the edge [m]: `over`, or more
+    where that is below `TAKEOVER_LOW` above the floor (the frames' grip height)."""
+    grip_z = float(ctx.tree.lookup_transform("doors", "handle_grip").translation[2])
+    return max(over, TAKEOVER_LOW - grip_z)
 
 
 def heights(ctx: OpenerContext, over: float) -> list[float]:

@@ -43,7 +43,7 @@ def test_the_edge_heights_of_a_handle_0_9_m_up_or_higher_are_unchanged() -> None
     """The matrix's and the soaks' doors (handles 0.9-1.1 m up; the frames' height of a
     level lever is the model's) take the edge and take it over as before, to the bit."""
     for z in np.linspace(0.9, 1.2, 31):
-        assert max(float(z) - pull.BELOW_HANDLE, edge_grip.EDGE_LOW) == float(z) - pull.BELOW_HANDLE
+        assert edge_grip.edge_height(float(z), pull.BELOW_HANDLE) == float(z) - pull.BELOW_HANDLE
         over = takeover.over_handle(_Ctx(float(z)), spring.OVER_HANDLE)  # type: ignore[arg-type]
         assert over == spring.OVER_HANDLE
 
@@ -53,7 +53,7 @@ def test_a_low_handle_s_edge_is_taken_no_lower_than_the_matrix_s(z: float) -> No
     over = takeover.over_handle(_Ctx(z), spring.OVER_HANDLE)  # type: ignore[arg-type]
     assert z + over == pytest.approx(max(takeover.TAKEOVER_LOW, z + spring.OVER_HANDLE))
     # the edge hand stays clear of the bolt, 0.06 m below the handle's axis
-    assert z - max(z - pull.BELOW_HANDLE, edge_grip.EDGE_LOW) >= 0.11 - 1e-9
+    assert z - edge_grip.edge_height(z, pull.BELOW_HANDLE) >= 0.11 - 1e-9
 
 
 @pytest.mark.parametrize(

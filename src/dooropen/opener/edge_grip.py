@@ -29,10 +29,12 @@ from dooropen.opener.touch import PAD_TOUCH
 from dooropen.planning import JointPath
 
 __all__ = [
+    "EDGE_LOW",
     "HOOK_OPEN",
     "ON_FACE_BACK",
     "ON_FACE_OPEN",
     "EvenPads",
+    "edge_height",
     "face_across",
     "move_by",
     "on_edge_face",
@@ -228,3 +230,9 @@ def onto_edge(ctx: OpenerContext, path: JointPath, deadline: float) -> None:
     in from it, their half-length 1.1 cm beyond).
     """
     ctx.run_path(path, deadline, tolerance=math.inf)
+
+
+def edge_height(grip_z: float, below: float) -> float:
+    """Height of the edge grasp above the floor [m]: `below` [m] under the handle's grip
+    height `grip_z` [m] (negative: above it), no lower than `EDGE_LOW`."""
+    return max(grip_z - below, EDGE_LOW)

@@ -33,7 +33,6 @@ from dooropen.opener import edge_grip, handle
 from dooropen.opener.carry import carry_leaf, hinge_odom, rotation_about
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
-from dooropen.opener.edge_grip import EDGE_LOW
 from dooropen.opener.pull_reach import pull_time, within_reach
 from dooropen.opener.swing import SWING_ANGLE, swing_reach
 from dooropen.planning import JointPath, PlanningError, time_parameterize
@@ -281,14 +280,14 @@ def edge_grasp_pose(
     one on the left (the two arms mirror each other; `flip` rolls it half a turn). The pads'
     centre is `EDGE_IN` in from the edge (only the fingertips reach over the leaf: the
     proximal fingers are closer together than a leaf is thick) at mid-thickness,
-    `below` [m] below the handle's axis (negative: above it), no lower than `EDGE_LOW` above
-    the floor; `out` moves it beyond the edge [m].
+    `below` [m] below the handle's axis (negative: above it), no lower than `edge_grip.EDGE_LOW`
+    above the floor; `out` moves it beyond the edge [m].
     """
     d = ctx.description
     _, sy = hinge_in_doors(ctx)
     grip = ctx.tree.lookup_transform("doors", "handle_grip").translation
     s = d.width - GAP - EDGE_IN + out  # along the leaf from the hinge [m]
-    p = np.array([d.leaf_thickness / 2, sy * s, max(float(grip[2]) - below, EDGE_LOW)])
+    p = np.array([d.leaf_thickness / 2, sy * s, edge_grip.edge_height(float(grip[2]), below)])
     x = np.array([0.0, -sy, 0.0])
     y = np.array([1.0, 0.0, 0.0]) * (-1.0 if flip else 1.0)
     return leaf_tool_pose(ctx, p, x, y, angle)

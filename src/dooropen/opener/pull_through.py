@@ -400,26 +400,23 @@ def clear_to_pass(
         if beat < math.inf:  # what a sample must be clear of for a start by `beat` [m]
             reach = base_reach(times + ARM_LAG_S - beat, drive.max_lin, drive.max_lin_acc)
             least = np.where(times + ARM_LAG_S > beat, reach - BEAT_TOL, -math.inf)
+        # (samples, levels, clear): the hinted samples alone first, on the levels where they
+        # may fall short (into a copy of `clear`), then every sample.
+        sweeps: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = [
+            (np.arange(len(times)), levels, clear)
+        ]
+        if least is not None and len(first := _hinted(times, least, hint)):
+            lmax = float(least[first].max())
+            some = levels[np.concatenate([[True], levels[:-1] < lmax])]
+            sweeps.insert(0, (first, some, clear.copy()))
         missed: list[int] = []  # samples found short of their `least`
-        if least is not None:
-            first = _hinted(times, least, hint)
-            if len(first):  # only the levels where a hinted sample may fall short
-                lmax = float(least[first].max())
-                some = levels[np.concatenate([[True], levels[:-1] < lmax])]
-                found = sweep_levels(
-                    world, checker, grown, rows, first, some, clear.copy(), least, missed
-                )
-                if found is None:
-                    if binding is not None:
-                        binding.extend(float(times[k]) for k in missed)
-                    return math.inf
-        part = sweep_levels(
-            world, checker, grown, rows, np.arange(len(times)), levels, clear, least, missed
-        )
-        if part is None:  # a sample short of what a start by `beat` needs
-            if binding is not None:
-                binding.extend(float(times[k]) for k in missed)
-            return math.inf
+        for samples, lv, into in sweeps:
+            found = sweep_levels(world, checker, grown, rows, samples, lv, into, least, missed)
+            if found is None:  # a sample short of what a start by `beat` needs
+                if binding is not None:
+                    binding.extend(float(times[k]) for k in missed)
+                return math.inf
+            part = found
         if len(part) and most > LEAF_SWEEP:  # clear of every level: and of the whole way?
             world.set_obstacles(far)
             clear[[k for k in part if checker.is_valid(rows[k])]] = math.inf

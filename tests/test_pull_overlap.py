@@ -5,7 +5,9 @@ seed 16000: a 0.96 m leaf, perception noise σ 1 cm / 0.02 rad, `thesis`). Once 
 arm has let go of the handle, its 12 cm retreat and its raise out of the swing's way are one
 move (`handle.let_go`, `spring.release_handle_arm`), and the swing starts as soon as the rest
 of it stays clear of the leaf (`swing.clear_of_swing`): 1.46 s in `releasing` before (the
-base and the leaf standing during the retreat), 0.84 s after.
+base and the leaf standing during the retreat), 0.84 s after; and with the lever turned back
+while the edge arm comes onto the edge (`handle.send_turn_back`, `hook_ahead.take_edge`),
+where `releasing` turned it back 0.45 rad before it opened the hand: 0.06 s.
 
 `pull/right/lever/latched/closer5` episode 4 (seed 25004, `thesis`): the handle arm's move
 passes near the leaf early on; the swing's start used to be checked against every sample of
@@ -48,7 +50,8 @@ def test_the_swing_starts_during_the_handle_arms_retreat() -> None:
     assert res.base_past_doorway_m >= 0.5 and res.inside_corridor
     assert res.max_frame_contact_N <= 50.0
     took = {s["name"]: s["t_end_s"] - s["t_start_s"] for s in res.states}
-    assert took["releasing"] < 1.1  # 1.46 s with the retreat run before the raise
+    # 1.46 s with the retreat run before the raise, 0.84 s turning the lever back here
+    assert took["releasing"] < 0.2
     assert res.time_from_optimal_s is not None and res.time_from_optimal_s < 39.0  # 39.27 s
 
 

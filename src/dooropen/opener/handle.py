@@ -28,7 +28,7 @@ from dooropen.opener.touch import (
     wait_open,
 )
 from dooropen.opener.turn import LockedError, LostGripError, turn_by_feel
-from dooropen.planning import JointPath, PlanningError
+from dooropen.planning import JointPath, PlanningError, Trajectory, time_parameterize
 
 __all__ = [
     "KNOB_CLEAR",
@@ -301,6 +301,35 @@ def release(ctx: OpenerContext, deadline: float) -> str:
     if ctx.backend.gripper_state(ctx.side).in_contact:
         raise CheckError("could not let go of the handle")
     return "done"
+
+
+def send_turn_back(ctx: OpenerContext) -> Trajectory | None:
+    """Send the held handle's turn back (`let_go`'s: to `RELEASE_SHORT` before its rest, about
+    its axis moved with the door, at the pace it was turned) without waiting; the trajectory
+    sent, or None if the handle is not turned. `let_go` then opens the hand at once."""
+    if not ctx.handle_angle:
+        return None
+    p, axis = ctx.hinge_axis()
+    R = pin.AngleAxis(ctx.door_angle, axis).matrix()
+    T_ax = ctx.T_base("handle_axis")
+    c = T_ax.translation if ctx.handle_axis_point is None else ctx.handle_axis_point
+    ax_point = p + R @ (c - p)
+    ax_dir = R @ T_ax.rotation[:, 0]
+    ctx.refresh_world()
+    with ctx.world.allowed(ctx.arm_links(), ["door_lever", "door_leaf"]):
+        back = max(ctx.handle_angle - RELEASE_SHORT, 0.5 * ctx.handle_angle)
+        arc = ctx.planner().cartesian_arc(ctx.q_full(), ax_point, ax_dir, -back)
+    cfg = ctx.config
+    traj = time_parameterize(
+        arc.path,
+        ctx.robot,
+        vel_scale=cfg.arm_speed,
+        acc_limit=cfg.arm_acc,
+        min_duration=cfg.contact_time * back / ctx.handle_angle,
+    )
+    ctx.backend.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
+    ctx.handle_angle = 0.0
+    return traj
 
 
 def let_go(ctx: OpenerContext, deadline: float) -> JointPath:

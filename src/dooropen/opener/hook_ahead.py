@@ -31,7 +31,7 @@ import pinocchio as pin
 
 from dooropen.backend.base import Side
 from dooropen.collision import CollisionWorld
-from dooropen.opener import edge_grip, pull
+from dooropen.opener import edge_grip, handle, pull
 from dooropen.opener.carry import RAMP, hinge_odom, rotation_about
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
@@ -204,23 +204,74 @@ def take_edge(ctx: OpenerContext, deadline: float, below: float = pull.BELOW_HAN
     pull (`hook_from_here`) or else by `pull.hook_edge` from where it is, the pre-hook pose's
     IK seeded from where the arm set off (as if it had not moved: the grasp `pull.hook_edge`
     would have chosen then; seeded from where it came, the 0.06 rad shorter pull of seed 17004
-    put the grasps on an elbow the swing's dry run followed 11-12 % of the way from)."""
+    put the grasps on an elbow the swing's dry run followed 11-12 % of the way from).
+
+    While the edge arm that set off during the pull still comes, the handle arm (holding the
+    leaf alone) turns the handle back (`handle.send_turn_back`, as `releasing` turned it
+    once the edge was held: 0.5 s `fast`, 0.7 s `thesis` of a lever's 0.45 rad with the
+    base, the leaf and both arms standing); the edge arm's line onto the edge waits for it."""
     ahead, ctx.hook_ahead = ctx.hook_ahead, None
     if ahead is None or ahead.sent is None:
         return pull.hook_edge(ctx, deadline, below)
-    if hook_from_here(ctx, ahead, deadline, below):
+    keep, back = ctx.side, None
+    if ctx.handle_arm is not None and ctx.handle_arm != keep:
+        ctx.side = ctx.handle_arm
+        try:
+            back = handle.send_turn_back(ctx)
+        finally:
+            ctx.side = keep
+    if hook_from_here(ctx, ahead, deadline, below, back):
         return "done"
     return pull.hook_edge(ctx, deadline, below, seed=ahead.set_off)
 
 
+def _turned_at_end(ctx: OpenerContext, q: np.ndarray, back: Trajectory) -> np.ndarray:
+    """The whole-robot configuration `q` with the handle arm where its turn back `back` ends."""
+    group = f"{ctx.handle_arm}_arm"
+    names = list(back.names)
+    cols = [names.index(n) for n in ctx.robot.groups[group]]
+    return ctx.robot.with_group(q, group, np.asarray(back.positions[-1, cols], dtype=float))
+
+
+def _turned_back(ctx: OpenerContext, back: Trajectory | None, deadline: float) -> None:
+    """Wait for the handle arm's turn back `back` (`handle.send_turn_back`) to end: the edge
+    arm plans and runs its line onto the edge with the handle arm standing."""
+    if back is None:
+        return
+    b, names = ctx.backend, list(back.names)
+    while not b.trajectory_done(names) and b.time < deadline:
+        b.step(10)
+
+
 def hook_from_here(
-    ctx: OpenerContext, ahead: HookAhead, deadline: float, below: float = pull.BELOW_HANDLE
+    ctx: OpenerContext,
+    ahead: HookAhead,
+    deadline: float,
+    below: float = pull.BELOW_HANDLE,
+    back: Trajectory | None = None,
 ) -> bool:
     """The edge arm (`ctx.side`) that set off during the pull (`ahead`, sent): wait for it,
     come onto the edge along a line from where it is to the grasp at the angle the pull
     ended at, at `pull.hook_edge`'s speed, and close on it (`pull.close_on_edge`); whether it
     did (False: it did not get there, the line is not clear, or the swing's dry run does not
-    follow all the way from the line's end; nothing moved but the arm's waiting)."""
+    follow all the way from the line's end; nothing moved but the arm's waiting). `back`:
+    the handle arm's turn back under way (`take_edge`): the line is planned with the handle
+    arm where the turn ends and runs while it turns if it is clear of that arm where it is
+    too (else it waits for the turn's end); the turn has ended when this returns."""
+    try:
+        return _hook_from_here(ctx, ahead, deadline, below, back)
+    finally:
+        _turned_back(ctx, back, deadline)
+
+
+def _hook_from_here(
+    ctx: OpenerContext,
+    ahead: HookAhead,
+    deadline: float,
+    below: float,
+    back: Trajectory | None,
+) -> bool:
+    """`hook_from_here`, the handle arm's turn back `back` (or None) perhaps still under way."""
     assert ahead.sent is not None
     try:
         arm_arrived(ctx, ahead.sent[0], deadline, "to the leaf's edge during the pull")
@@ -228,7 +279,8 @@ def hook_from_here(
         log.info("%s: planned again from here", exc)
         return False
     ctx.refresh_world()
-    q = ctx.q_full()
+    q_now = ctx.q_full()
+    q = q_now if back is None else _turned_at_end(ctx, q_now, back)
     here = ctx.tool_pose_measured()
     T_pre = pull.edge_grasp_pose(ctx, ctx.door_angle, pull.HOOK_OUT, ahead.rolled, below)
     T_grasp = pull.edge_grasp_pose(ctx, ctx.door_angle, 0.0, ahead.rolled, below)
@@ -245,14 +297,27 @@ def hook_from_here(
     planner = ctx.planner()
     aside = None
     if off > ASIDE_FROM:
+        _turned_back(ctx, back, deadline)  # (planned and run with the handle arm standing)
+        back = None
+        q = ctx.q_full()
         try:
             aside = ctx.plan_pose(T_pre)  # IK seeded from where the arm is
         except PlanningError as exc:
             log.info("to the leaf's edge: no way to the pre-hook pose from here (%s)", exc)
             return False
         q = ctx.robot.with_group(q, ctx.group, aside.positions[-1])
-    with ctx.world.allowed(CollisionWorld.GRIPPER_LINKS[ctx.side], ["door_leaf"]):
+    touch = CollisionWorld.GRIPPER_LINKS[ctx.side]
+    with ctx.world.allowed(touch, ["door_leaf"]):
         line = planner.cartesian_line(q, T_grasp)
+        if back is not None and line.fraction >= 0.999:
+            checker = ctx.world.group_checker(ctx.group)
+            checker.set_fixed(q_now)  # the handle arm where it is, still turning
+            if not all(checker.is_valid(p) for p in line.path.positions):
+                log.info("to the leaf's edge: the line waits for the handle's turn back")
+                _turned_back(ctx, back, deadline)
+                back = None
+                q = ctx.q_full()
+                line = planner.cartesian_line(q, T_grasp)
     if line.fraction < 0.999:
         log.info(
             "to the leaf's edge: the line from where the arm came blocked at %.0f%% (%s)",

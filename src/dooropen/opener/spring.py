@@ -26,8 +26,9 @@ whether there is a closer, so every pull door is opened this way:
 
 Time (issue 10: optimal pose -> 0.5 m past): arm moves overlap base and leaf moves where
 a check says they may (Chitta et al. 2010 and Jain & Kemp 2010 move arm and base together):
-the handle arm's retreat from the handle and its raise are one move, and the swing starts
-while it still retreats and rises (`swing.clear_of_swing`), the handle arm
+the handle arm turns the handle back while the edge arm comes onto the edge
+(`hook_ahead.take_edge`), its retreat from the handle and its raise are one move, and the
+swing starts while it still retreats and rises (`swing.clear_of_swing`), the handle arm
 sets off for the take-over during the swing (`swing_wide`, `takeover`), the edge arm
 folds while the base slides onto the centre line and into the gap (one move, its corner
 rounded: `gap.land_leaf`), and the base drives through while the last arm still folds, as
@@ -308,8 +309,8 @@ def pull_gap(ctx: OpenerContext, deadline: float) -> str:
 
 def hook_edge_other(ctx: OpenerContext, deadline: float) -> str:
     """The edge arm takes the leaf's latch edge (from where it came during the pull,
-    `hook_ahead`, else `pull.hook_edge`) while the handle arm holds the handle; the swing's
-    end is `WEDGE_HAND_END`."""
+    `hook_ahead`, else `pull.hook_edge`) while the handle arm holds the handle (turning it
+    back: `hook_ahead.take_edge`); the swing's end is `WEDGE_HAND_END`."""
     ctx.side = _other(ctx.handle_arm or ctx.side)
     ctx.hand_end = WEDGE_HAND_END
     ctx.swing_to = gap.swing_stop(ctx.description)

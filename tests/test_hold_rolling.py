@@ -10,7 +10,7 @@ import pinocchio as pin
 import pytest
 
 from dooropen import DoorSpec, open_door
-from dooropen.opener import letting_go
+from dooropen.opener import front_path
 from dooropen.opener.handle import RELEASE_SHORT
 from dooropen.opener.hold import (
     AJAR_ENOUGH,
@@ -102,15 +102,15 @@ def test_an_open_hand_in_the_perceived_frame_moves_toward_the_centre(caplog, mon
     # `turn.take_over`), that episode lets go elsewhere (nor do 24 others tried: seeds
     # 1000-1011, both profiles, two starts): here the perceived frame holds the open hand at
     # the first look.
-    caplog.set_level(logging.INFO, logger="dooropen.opener.letting_go")
+    caplog.set_level(logging.INFO, logger="dooropen.opener.front_path")
     looks: list[bool] = []
 
     def start_clear(ctx) -> bool:  # type: ignore[no-untyped-def]
         looks.append(real(ctx))
         return len(looks) > 1 and looks[-1]
 
-    real = letting_go.start_clear
-    monkeypatch.setattr(letting_go, "start_clear", start_clear)
+    real = front_path.start_clear  # `letting_go` steps out through `front_path.clear_of_frame`
+    monkeypatch.setattr(front_path, "start_clear", start_clear)
     res = open_door(
         DoorSpec(),
         start=(-1.8, 0.3, 0.0),

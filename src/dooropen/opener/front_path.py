@@ -24,13 +24,14 @@ from __future__ import annotations
 
 import logging
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 import pinocchio as pin
 
 from dooropen.collision.door_scene import FRAME_OBSTACLE_NAMES, LEAF_OBSTACLE_NAMES
 from dooropen.collision.obstacles import Obstacle
+from dooropen.control import CartesianServo
 from dooropen.messages import PushPull
 from dooropen.opener.context import OpenerContext
 from dooropen.planning import JointPath, PlanningError, Trajectory
@@ -39,12 +40,15 @@ log = logging.getLogger(__name__)
 
 __all__ = [
     "BACK_OFF",
+    "CENTRE_STEP",
+    "CENTRE_STEPS",
     "FINGER_TIPS",
     "FRAME_CLEARANCES",
     "FRAME_OBSTACLES",
     "LEAF_OBSTACLES",
     "LINE_STEP",
     "MIN_PUSH_RADIUS",
+    "clear_of_frame",
     "hand_near_hinge_until",
     "hinge_radii",
     "line_clear",
@@ -61,6 +65,11 @@ FRAME_CLEARANCES = (0.04, 0.02, 0.0)
 #: How far a hand near the frame moves back toward the robot and toward the doorway's
 #: centre line before it comes forward [m].
 BACK_OFF = (0.04, 0.06)
+#: An open hand the planning world puts in the frame moves this far toward the doorway's
+#: centre line at a time [m] ...
+CENTRE_STEP = 0.02
+#: ... at most this many times (`clear_of_frame`).
+CENTRE_STEPS = 4
 #: The straight move is checked this far apart in joint space (max-norm) [rad].
 LINE_STEP = 0.02
 #: The planning world's wall and frame obstacles.
@@ -154,6 +163,40 @@ def start_clear(ctx: OpenerContext) -> bool:
         checker, q = ctx.world.group_checker(ctx.group), ctx.q_full()
         checker.set_fixed(q)
         return bool(checker.is_valid(q[ctx.robot.group_indices(ctx.group)]))
+
+
+def clear_of_frame(ctx: OpenerContext, each: Callable[[], None] | None = None) -> None:
+    """Move the open hand toward the doorway's centre line (`CENTRE_STEP` at a time, at most
+    `CENTRE_STEPS`) while the planning world puts the arm in the door frame.
+
+    The hand is where the handle was, so the real frame is not there: the perceived one is
+    off by centimetres (σ 3-5 cm), and the arm's way to the front could not be planned from
+    a start in it. Toward the centre line is away from the latch-side jamb and the wall.
+
+    Args:
+        ctx: The opener's context.
+        each: Run before every command (the base rolling on under the arm), or None.
+    """
+    b = ctx.backend
+    servo = CartesianServo(b, ctx.robot, ctx.side)
+    for _ in range(CENTRE_STEPS):
+        if start_clear(ctx):
+            return
+        servo.sync()
+        T_bd = ctx.T_base("doors")
+        T = servo.measured_pose()
+        y_hand = float(T_bd.actInv(T.translation)[1])
+        toward = float(np.sign(ctx.doorway_centre_y() - y_hand))
+        T_ob = b.odometry().T_odom_base
+        R_o, p_o = T_ob.rotation @ T.rotation, T_ob.act(T.translation)
+        step = T_ob.rotation @ T_bd.rotation @ np.array([0.0, toward * CENTRE_STEP, 0.0])
+        log.info("letting go: the arm is in the perceived frame; the hand 2 cm toward the centre")
+        for a in np.linspace(0.0, 1.0, 6)[1:]:
+            if each is not None:
+                each()
+            servo.command(b.odometry().T_odom_base.inverse() * pin.SE3(R_o, p_o + a * step))
+            b.step(10)  # a command every 20 ms
+        ctx.refresh_world()
 
 
 def stop_rolling(ctx: OpenerContext, deadline: float) -> None:

@@ -42,6 +42,7 @@ from dooropen.collision.door_scene import door_obstacles
 from dooropen.collision.robot_boxes import robot_collision_boxes
 from dooropen.kinematics import TOOL_FRAMES, Configuration, RobotModel
 from dooropen.messages import DoorDescription, RotDir
+from dooropen.opener.fingers import finger_joints
 from dooropen.opener.frame_guard import CLEARANCES
 from dooropen.opener.handle import KNOB_GRIP
 from dooropen.opener.hold import knob_heading
@@ -86,42 +87,10 @@ class HandleSeen:
     grip_offset: float
 
 
-def _finger_angle(robot: RobotModel, side: str, gap: float) -> np.ndarray:
-    """The arm's reference joints with the gripper's finger joints (coupled equal in the
-    MJCF) opened until the fingertip boxes' facing sides are `gap` apart."""
-    s = side[0]
-    idx = [
-        robot.joint_index(f"{s}_gripper_{j}_joint")
-        for j in ("l_finger", "r_finger", "l_finger_tip", "r_finger_tip")
-    ]
-    boxes = {b.link: b for b in robot_collision_boxes()}
-    tool = TOOL_FRAMES[f"{side}_arm"]
-
-    def pad_gap(a: float) -> float:
-        q = np.array(robot.reference_joints(), dtype=float)
-        q[idx] = a
-        c = Configuration(robot, q)
-        T_tb = c.T_base_frame(tool).inverse()
-        ys = []
-        for f in ("l", "r"):
-            b = boxes[f"{s}_gripper_{f}_finger_tip_link"]
-            T = T_tb * c.T_base_frame(b.link) * b.T_link_box
-            ys.append(float(T.translation[1]) - np.sign(T.translation[1]) * b.half_extents[1])
-        return abs(ys[0] - ys[1])
-
-    lo, hi = 0.0, 0.548  # the finger joint's range
-    for _ in range(40):
-        mid = (lo + hi) / 2
-        lo, hi = (mid, hi) if pad_gap(mid) < gap else (lo, mid)
-    q = np.array(robot.reference_joints(), dtype=float)
-    q[idx] = hi
-    return q
-
-
 @cache
 def _hand_points(side: str) -> np.ndarray:
     robot = RobotModel()
-    q = _finger_angle(robot, side, WIDEST_HELD)
+    q = finger_joints(robot, side, WIDEST_HELD)
     c = Configuration(robot, q)
     T_tb = c.T_base_frame(TOOL_FRAMES[f"{side}_arm"]).inverse()
     pts = []

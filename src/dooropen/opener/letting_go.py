@@ -19,7 +19,8 @@ from dooropen.control import CartesianServo
 from dooropen.driving import PathFollower
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
-from dooropen.opener.front_path import start_clear
+from dooropen.opener.fingers import release_gap, reopen
+from dooropen.opener.front_path import clear_of_frame
 from dooropen.opener.handle import KNOB_CLEAR, is_knob
 
 __all__ = ["DRAW_BACK", "OPEN_ALONG", "ROLL_SPEED", "SLIDE_OFF", "Rolling", "let_go"]
@@ -27,11 +28,6 @@ __all__ = ["DRAW_BACK", "OPEN_ALONG", "ROLL_SPEED", "SLIDE_OFF", "Rolling", "let
 log = logging.getLogger(__name__)
 
 _EVERY = 10  # physics steps per command (20 ms)
-#: An open hand the planning world puts in the frame moves this far toward the doorway's
-#: centre line at a time [m] ...
-CENTRE_STEP = 0.02
-#: ... at most this many times.
-CENTRE_STEPS = 4
 #: The base rolls on at most this fast while the hand lets go [m/s] (it brakes in 1-5 cm
 #: if the arm's way to the front is not clear of the frame).
 ROLL_SPEED = 0.3
@@ -43,7 +39,8 @@ OPEN_ALONG = 0.2
 SLIDE_OFF = 0.08
 #: Letting go, the hand draws back this far along its fingers [m].
 DRAW_BACK = 0.12
-#: Letting go, the fingers open in full [m]. (Opened only 2 cm wider than a held knob, the
+#: Letting go, the fingers open in full [m], if that keeps them clear of the perceived frame
+#: (`fingers.release_gap`: else narrower). (Opened only 2 cm wider than a held knob, the
 #: fingers caught the knob as the arm came forward after a hold cut short: 710 N on the wrist,
 #: coverage matrix seed 12001; the graze that narrower opening was for, soak episode 132, is
 #: gone since the hold is foreseen, c867c87.)
@@ -116,7 +113,10 @@ def let_go(ctx: OpenerContext, deadline: float) -> str:
     servo = CartesianServo(b, ctx.robot, ctx.side)
     servo.sync()
     rolling = ctx.rolling if isinstance(ctx.rolling, Rolling) else None
-    b.set_gripper(ctx.side, FULL_OPEN, ctx.config.gripper_effort)
+    gap = release_gap(ctx, FULL_OPEN)  # in full, unless that meets the perceived frame
+    if gap < FULL_OPEN:
+        log.info("letting go: the fingers open to %.0f mm (wider meets the frame)", 1e3 * gap)
+    b.set_gripper(ctx.side, gap, ctx.config.gripper_effort)
     if rolling is None:
         ctx.wait(0.2, deadline)
     else:
@@ -153,36 +153,7 @@ def let_go(ctx: OpenerContext, deadline: float) -> str:
         p_o = p_o + move
     if b.gripper_state(ctx.side).in_contact:
         raise CheckError("could not let go of the handle")
+    reopen(ctx, FULL_OPEN)
     ctx.refresh_world()
-    _clear_of_frame(ctx, rolling)
+    clear_of_frame(ctx, None if rolling is None else lambda: rolling.step(ctx.backend.time))
     return "done"
-
-
-def _clear_of_frame(ctx: OpenerContext, rolling: Rolling | None) -> None:
-    """Move the open hand toward the doorway's centre line (`CENTRE_STEP` at a time, at most
-    `CENTRE_STEPS`) while the planning world puts the arm in the door frame.
-
-    The hand is where the handle was, so the real frame is not there: the perceived one is
-    off by centimetres (σ 3-5 cm), and the arm's way to the front could not be planned from
-    a start in it. Toward the centre line is away from the latch-side jamb and the wall.
-    """
-    b = ctx.backend
-    servo = CartesianServo(b, ctx.robot, ctx.side)
-    for _ in range(CENTRE_STEPS):
-        if start_clear(ctx):
-            return
-        servo.sync()
-        T_bd = ctx.T_base("doors")
-        T = servo.measured_pose()
-        y_hand = float(T_bd.actInv(T.translation)[1])
-        toward = float(np.sign(ctx.doorway_centre_y() - y_hand))
-        T_ob = b.odometry().T_odom_base
-        R_o, p_o = T_ob.rotation @ T.rotation, T_ob.act(T.translation)
-        step = T_ob.rotation @ T_bd.rotation @ np.array([0.0, toward * CENTRE_STEP, 0.0])
-        log.info("letting go: the arm is in the perceived frame; the hand 2 cm toward the centre")
-        for a in np.linspace(0.0, 1.0, 6)[1:]:
-            if rolling is not None:
-                rolling.step(b.time)
-            servo.command(b.odometry().T_odom_base.inverse() * pin.SE3(R_o, p_o + a * step))
-            b.step(_EVERY)
-        ctx.refresh_world()

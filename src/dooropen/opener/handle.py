@@ -306,25 +306,34 @@ def release(ctx: OpenerContext, deadline: float) -> str:
     return "done"
 
 
-def send_turn_back(ctx: OpenerContext) -> Trajectory | None:
-    """Send the held handle's turn back (`let_go`'s: to `RELEASE_SHORT` before its rest, about
-    its axis moved with the door, at the pace it was turned) without waiting; the trajectory
-    sent, or None if the handle is not turned. `let_go` then opens the hand at once."""
-    if not ctx.handle_angle:
-        return None
+def _turn_back_arc(ctx: OpenerContext) -> tuple[JointPath, float]:
+    """The held handle's turn back, planned (the hand may touch the lever and the leaf):
+    to `RELEASE_SHORT` before its rest (at least half way), about its axis as the hand found
+    it while turning (the frames' if it was not fitted) moved with the door; and the angle
+    turned back [rad]."""
     p, axis = ctx.hinge_axis()
     R = pin.AngleAxis(ctx.door_angle, axis).matrix()
     T_ax = ctx.T_base("handle_axis")
     c = T_ax.translation if ctx.handle_axis_point is None else ctx.handle_axis_point
     ax_point = p + R @ (c - p)
     ax_dir = R @ T_ax.rotation[:, 0]
-    ctx.refresh_world()
     with ctx.world.allowed(ctx.arm_links(), ["door_lever", "door_leaf"]):
         back = max(ctx.handle_angle - RELEASE_SHORT, 0.5 * ctx.handle_angle)
         arc = ctx.planner().cartesian_arc(ctx.q_full(), ax_point, ax_dir, -back)
+    return arc.path, back
+
+
+def send_turn_back(ctx: OpenerContext) -> Trajectory | None:
+    """Send the held handle's turn back (`let_go`'s: to `RELEASE_SHORT` before its rest, about
+    its axis moved with the door, at the pace it was turned) without waiting; the trajectory
+    sent, or None if the handle is not turned. `let_go` then opens the hand at once."""
+    if not ctx.handle_angle:
+        return None
+    ctx.refresh_world()
+    path, back = _turn_back_arc(ctx)
     cfg = ctx.config
     traj = time_parameterize(
-        arc.path,
+        path,
         ctx.robot,
         vel_scale=cfg.arm_speed,
         acc_limit=cfg.arm_acc,
@@ -339,23 +348,14 @@ def let_go(ctx: OpenerContext, deadline: float) -> JointPath:
     """`release` up to the open hand: turn the handle back and open; returns the straight
     line `RETREAT` [m] back along the fingers (planned, not run: the caller runs it, or sends
     it on with what follows, `spring.release_handle_arm`)."""
-    p, axis = ctx.hinge_axis()
-    R = pin.AngleAxis(ctx.door_angle, axis).matrix()
-    T_ax = ctx.T_base("handle_axis")
-    # The axis as the hand found it while turning (the frames' if it was not fitted).
-    c = T_ax.translation if ctx.handle_axis_point is None else ctx.handle_axis_point
-    ax_point = p + R @ (c - p)
-    ax_dir = R @ T_ax.rotation[:, 0]
     touch = ctx.arm_links()
     ctx.refresh_world()
     if ctx.handle_angle:
-        with ctx.world.allowed(touch, ["door_lever", "door_leaf"]):
-            back = max(ctx.handle_angle - RELEASE_SHORT, 0.5 * ctx.handle_angle)
-            arc = ctx.planner().cartesian_arc(ctx.q_full(), ax_point, ax_dir, -back)
+        path, back = _turn_back_arc(ctx)
         # Back at the pace it was turned (`contact_time` for the whole angle), not slower;
         # nothing waits on where the arm ends (the fingers open at once).
         pace = ctx.config.contact_time * back / ctx.handle_angle
-        ctx.run_path(arc.path, deadline, duration=pace, tolerance=math.inf, settle=0.0)
+        ctx.run_path(path, deadline, duration=pace, tolerance=math.inf, settle=0.0)
         ctx.handle_angle = 0.0
         ctx.refresh_world()
     gap = release_gap(ctx, OPEN_GAP)  # in full, unless that meets the perceived frame

@@ -311,21 +311,24 @@ class OpenerContext:
     ) -> MotionResult:
         """Time-parameterise a joint path and execute it on the arm servos (`duration`: at
         least this long [s]; `settle`: the wait after it [s], default the config's)."""
+        return execute(
+            self.backend,
+            self.timed(path, duration),
+            deadline=deadline,
+            tolerance=tolerance,
+            settle=self.config.settle if settle is None else settle,
+            on_chunk=self.publish_odometry,
+        )
+
+    def timed(self, path: JointPath, duration: float | None = None) -> Trajectory:
+        """A joint path timed at the profile's arm caps, at least `duration` [s] long."""
         cfg = self.config
-        traj = time_parameterize(
+        return time_parameterize(
             path,
             self.robot,
             vel_scale=cfg.arm_speed,
             acc_limit=cfg.arm_acc,
             min_duration=duration or 0.0,
-        )
-        return execute(
-            self.backend,
-            traj,
-            deadline=deadline,
-            tolerance=tolerance,
-            settle=cfg.settle if settle is None else settle,
-            on_chunk=self.publish_odometry,
         )
 
     def plan_pose(

@@ -30,7 +30,7 @@ from dooropen.opener.touch import (
     wait_open,
 )
 from dooropen.opener.turn import LockedError, LostGripError, turn_by_feel
-from dooropen.planning import JointPath, PlanningError, Trajectory, time_parameterize
+from dooropen.planning import JointPath, PlanningError, Trajectory
 
 __all__ = [
     "KNOB_CLEAR",
@@ -331,14 +331,7 @@ def send_turn_back(ctx: OpenerContext) -> Trajectory | None:
         return None
     ctx.refresh_world()
     path, back = _turn_back_arc(ctx)
-    cfg = ctx.config
-    traj = time_parameterize(
-        path,
-        ctx.robot,
-        vel_scale=cfg.arm_speed,
-        acc_limit=cfg.arm_acc,
-        min_duration=cfg.contact_time * back / ctx.handle_angle,
-    )
+    traj = ctx.timed(path, ctx.config.contact_time * back / ctx.handle_angle)
     ctx.backend.set_joint_trajectory(list(traj.names), traj.times.tolist(), traj.positions)
     ctx.handle_angle = 0.0
     return traj

@@ -96,7 +96,7 @@ def test_a_lever_let_go_beside_the_jamb_does_not_touch_it(
     index: int, caplog: pytest.LogCaptureFixture
 ) -> None:
     spec = SPECS[index]
-    with caplog.at_level("INFO", logger="dooropen.opener.letting_go"):
+    with caplog.at_level("INFO", logger="dooropen.opener.fingers"):
         res = open_door(**EpisodeSpec.from_dict(spec).open_door_kwargs())
     assert_passed(res)
     assert res.strategy == "push_hold"
@@ -107,7 +107,7 @@ def test_a_lever_let_go_beside_the_jamb_does_not_touch_it(
 def test_a_lever_held_far_from_the_jamb_is_let_go_in_full(
     caplog: pytest.LogCaptureFixture,
 ) -> None:
-    with caplog.at_level("INFO", logger="dooropen.opener.letting_go"):
+    with caplog.at_level("INFO", logger="dooropen.opener.fingers"):
         res = open_door(profile="fast", seed=3)
     assert_passed(res)
     assert res.strategy == "push_hold"

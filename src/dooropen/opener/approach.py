@@ -234,8 +234,7 @@ def wait_for_arm(ctx: OpenerContext, deadline: float) -> None:
     if not names:
         return
     ctx.arm_goal = ((), np.zeros(0))
-    while not ctx.backend.trajectory_done(list(names)) and ctx.backend.time < deadline:
-        ctx.backend.step(10)
+    ctx.wait_trajectory(names, deadline)
     ctx.wait(ctx.config.settle, deadline)
     err = float(np.max(np.abs(ctx.backend.joint_state().positions(list(names)) - goal)))
     if err > 0.05:

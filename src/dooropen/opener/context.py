@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import logging
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any, Protocol
 
 import numpy as np
@@ -265,6 +265,13 @@ class OpenerContext:
         t_end = min(deadline, self.backend.time + duration)
         while self.backend.time < t_end:
             self.backend.step(10)
+
+    def wait_trajectory(self, names: Sequence[str], deadline: float, every: int = 10) -> None:
+        """Let the simulation run, `every` physics steps at a time, until the arm servos of
+        joints `names` have played their trajectory out (not past `deadline` [s])."""
+        b, joints = self.backend, list(names)
+        while not b.trajectory_done(joints) and b.time < deadline:
+            b.step(every)
 
     # -- planning world ---------------------------------------------------------------------
     def refresh_world(self, ahead: np.ndarray | None = None) -> None:

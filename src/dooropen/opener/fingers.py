@@ -22,6 +22,7 @@ toward the doorway's centre before it clears the knob (`front_path.clear_of_fram
 
 from __future__ import annotations
 
+import logging
 from functools import cache
 
 import numpy as np
@@ -38,9 +39,12 @@ __all__ = [
     "RELEASE_GAPS",
     "finger_angle",
     "finger_joints",
+    "open_to_release",
     "release_gap",
     "reopen",
 ]
+
+log = logging.getLogger(__name__)
 
 #: Letting go, the openings tried, widest first [m] (the first is `letting_go.FULL_OPEN`).
 RELEASE_GAPS = (0.08, 0.07, 0.06, 0.05)
@@ -119,6 +123,16 @@ def release_gap(ctx: OpenerContext, widest: float) -> float:
             break
         out = gap
     return out
+
+
+def open_to_release(ctx: OpenerContext, widest: float) -> float:
+    """Command the working gripper open to `release_gap(ctx, widest)` with the profile's
+    effort (not waiting for it); that opening [m]."""
+    gap = release_gap(ctx, widest)
+    if gap < widest:
+        log.info("letting go: the fingers open to %.0f mm (wider meets the frame)", 1e3 * gap)
+    ctx.backend.set_gripper(ctx.side, gap, ctx.config.gripper_effort)
+    return gap
 
 
 def _clear_at(ctx: OpenerContext, gap: float) -> bool:

@@ -138,8 +138,7 @@ def folded(
     and the arm stands still: its joints slower than `STILL`), and check it got there."""
     b = ctx.backend
     ended = b.trajectory_done(list(names))
-    while not b.trajectory_done(list(names)) and b.time < deadline:
-        b.step(10)
+    ctx.wait_trajectory(names, deadline)
     js = b.joint_state()
     speed = max(abs(float(js.velocity[js.names.index(n)])) for n in names)
     if not ended or speed > STILL:

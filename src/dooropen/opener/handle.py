@@ -16,8 +16,8 @@ from dooropen.collision import CollisionWorld
 from dooropen.messages import PushPull
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
-from dooropen.opener.fingers import release_gap, reopen
-from dooropen.opener.front_path import clear_of_frame, start_clear
+from dooropen.opener.fingers import open_to_release, reopen
+from dooropen.opener.front_path import clear_of_frame
 from dooropen.opener.knob import KNOB_SHORT
 from dooropen.opener.knob_approach import approach_knob
 from dooropen.opener.touch import (
@@ -351,10 +351,7 @@ def let_go(ctx: OpenerContext, deadline: float) -> JointPath:
         ctx.run_path(path, deadline, duration=pace, tolerance=math.inf, settle=0.0)
         ctx.handle_angle = 0.0
         ctx.refresh_world()
-    gap = release_gap(ctx, OPEN_GAP)  # in full, unless that meets the perceived frame
-    if gap < OPEN_GAP:
-        log.info("letting go: the fingers open to %.0f mm (wider meets the frame)", 1e3 * gap)
-    ctx.backend.set_gripper(ctx.side, gap, ctx.config.gripper_effort)
+    gap = open_to_release(ctx, OPEN_GAP)  # in full, unless that meets the perceived frame
     wait_open(ctx, deadline, gap)
     T = ctx.tool_pose_measured()
     to = pin.SE3(T.rotation, T.translation - RETREAT * T.rotation[:, 0])
@@ -372,9 +369,8 @@ def release_clear(ctx: OpenerContext, deadline: float) -> str:
     _, axis = ctx.hinge_axis()
     R = pin.AngleAxis(ctx.door_angle, axis).matrix()
     towards_hinge = R @ ctx.T_base("handle_axis").rotation[:, 1]
-    if not start_clear(ctx):  # the open hand in the perceived frame: planned from nowhere
-        clear_of_frame(ctx)
-        reopen(ctx, OPEN_GAP)
+    clear_of_frame(ctx)  # (an open hand in the perceived frame: nothing is planned from there)
+    reopen(ctx, OPEN_GAP)
     T = ctx.tool_pose_measured()
     side = pin.SE3(T.rotation, T.translation + KNOB_CLEAR * towards_hinge)
     line = ctx.planner().cartesian_line(ctx.q_full(), side)

@@ -238,9 +238,7 @@ def _turned_back(ctx: OpenerContext, back: Trajectory | None, deadline: float) -
     arm plans and runs its line onto the edge with the handle arm standing."""
     if back is None:
         return
-    b, names = ctx.backend, list(back.names)
-    while not b.trajectory_done(names) and b.time < deadline:
-        b.step(10)
+    ctx.wait_trajectory(back.names, deadline)
 
 
 def hook_from_here(

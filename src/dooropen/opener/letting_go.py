@@ -19,7 +19,7 @@ from dooropen.control import CartesianServo
 from dooropen.driving import PathFollower
 from dooropen.opener.config import CheckError
 from dooropen.opener.context import OpenerContext
-from dooropen.opener.fingers import release_gap, reopen
+from dooropen.opener.fingers import open_to_release, reopen
 from dooropen.opener.front_path import clear_of_frame
 from dooropen.opener.handle import KNOB_CLEAR, is_knob
 
@@ -113,10 +113,7 @@ def let_go(ctx: OpenerContext, deadline: float) -> str:
     servo = CartesianServo(b, ctx.robot, ctx.side)
     servo.sync()
     rolling = ctx.rolling if isinstance(ctx.rolling, Rolling) else None
-    gap = release_gap(ctx, FULL_OPEN)  # in full, unless that meets the perceived frame
-    if gap < FULL_OPEN:
-        log.info("letting go: the fingers open to %.0f mm (wider meets the frame)", 1e3 * gap)
-    b.set_gripper(ctx.side, gap, ctx.config.gripper_effort)
+    open_to_release(ctx, FULL_OPEN)  # in full, unless that meets the perceived frame
     if rolling is None:
         ctx.wait(0.2, deadline)
     else:

@@ -102,8 +102,7 @@ def let_go(ctx: OpenerContext, deadline: float) -> str:
     t0 = b.time
     res = ctx.driver.drive(float(goal[0]), float(goal[1]), deadline=deadline - b.time)
     t_drive = b.time
-    while not b.trajectory_done(names) and b.time < deadline:
-        b.step(10)
+    ctx.wait_trajectory(names, deadline)
     log.info(
         "let go: the arm folds in %.1f s, the base slid %.2f m in %.1f s (waited %.1f s more)",
         traj.duration,

@@ -416,8 +416,7 @@ def arm_arrived(ctx: OpenerContext, traj: Trajectory, deadline: float, what: str
         CheckError: The arm is more than 0.05 rad from the trajectory's end.
     """
     b, names = ctx.backend, list(traj.names)
-    while not b.trajectory_done(names) and b.time < deadline:
-        b.step(10)
+    ctx.wait_trajectory(names, deadline)
     ctx.wait(ctx.config.settle, deadline)
     err = float(np.max(np.abs(b.joint_state().positions(names) - traj.positions[-1])))
     if err > 0.05:

@@ -426,8 +426,7 @@ def drive_through(ctx: OpenerContext, deadline: float, face_first: bool = True) 
         ctx.backend.remove_step_hook(look)
         ctx.arm_watch = None
     if names:  # (an arm still moving when the base stops finishes first)
-        while not ctx.backend.trajectory_done(list(names)) and ctx.backend.time < deadline:
-            ctx.backend.step(WATCH_STEPS)
+        ctx.wait_trajectory(names, deadline, WATCH_STEPS)
         err = float(np.max(np.abs(ctx.backend.joint_state().positions(names) - goal)))
         if not ctx.backend.trajectory_done(list(names)) or err > 0.3:
             raise CheckError(f"the arm did not come forward (joint error {err:.2f} rad)")
